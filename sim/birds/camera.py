@@ -1,0 +1,78 @@
+"""The fixed, fully-zoomed-out view: world units <-> screenshot pixels, and the sling box.
+
+The camera fits the whole world into the 840 x 480 frame, bottom-left aligned:
+``px = x * ppu``, ``py = 480 - y * ppu`` with ``ppu = min(840 / width, 480 / height)``
+pixels per world unit. The sling is drawn as a ``SLING_WIDTH x SLING_HEIGHT`` world-unit
+post (rounded to whole pixels); the box an original AIBIRDS vision reports is that
+drawn box enlarged (vision contract: x - w/10, y - h/3, 1.2 w, 4 h/3). From the box
+come the planner's scene scale ``s = width + height`` and reference point
+``(x + 0.5 w, y + 0.65 w)`` (spec section 2), and from those the physics constants
+that make the planner's model true (spec section 3): gravity ``s / 0.815^2`` px/s^2
+and launch speed ``v * s / 0.815`` px/s.
+
+>>> from sim.birds.level import World, Sling
+>>> cam = Camera.fit(World(21.0, 12.0, 1.0), Sling(3.0, 1.0))
+>>> cam.ppu, cam.sling_drawn
+(40.0, (114, 396, 12, 44))
+>>> cam.sling_box, cam.scale, cam.reference_point
+((113, 381, 14, 59), 73, (120.0, 390.1))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sim.birds.level import Level, Sling, World
+
+SCREEN_WIDTH, SCREEN_HEIGHT = 840, 480
+SLING_WIDTH, SLING_HEIGHT = 0.3, 1.1  # world units (ours)
+TIME_UNIT = 0.815  # seconds per normalised planner time unit (spec section 3)
+
+Box = tuple[int, int, int, int]  # x, y, width, height in pixels, origin top-left
+
+
+@dataclass(frozen=True)
+class Camera:
+    ppu: float
+    sling_drawn: Box  # the sling post as drawn
+    sling_box: Box  # as the original vision reports it
+
+    @classmethod
+    def fit(cls, world: World, sling: Sling) -> "Camera":
+        ppu = min(SCREEN_WIDTH / world.width, SCREEN_HEIGHT / world.height)
+        w0 = max(6, round(SLING_WIDTH * ppu))
+        h0 = max(9, round(SLING_HEIGHT * ppu))
+        left = round(sling.x * ppu - w0 / 2)
+        top = round(SCREEN_HEIGHT - sling.y * ppu) - h0
+        box = (left - round(w0 / 10), top - round(h0 / 3), round(1.2 * w0), round(4 * h0 / 3))
+        return cls(ppu, (left, top, w0, h0), box)
+
+    @classmethod
+    def of(cls, level: Level) -> "Camera":
+        return cls.fit(level.world, level.sling)
+
+    @property
+    def scale(self) -> int:
+        """The planner's scene scale s = sling box width + height (pixels)."""
+        return self.sling_box[2] + self.sling_box[3]
+
+    @property
+    def reference_point(self) -> tuple[float, float]:
+        """Where the bird sits on the sling and leaves from (screen pixels)."""
+        x, y, w, _ = self.sling_box
+        return (x + 0.5 * w, y + 0.65 * w)
+
+    def to_screen(self, x: float, y: float) -> tuple[float, float]:
+        return (x * self.ppu, SCREEN_HEIGHT - y * self.ppu)
+
+    def to_world(self, px: float, py: float) -> tuple[float, float]:
+        return (px / self.ppu, (SCREEN_HEIGHT - py) / self.ppu)
+
+    @property
+    def gravity(self) -> float:
+        """Gravity in world units/s^2: s / 0.815^2 px/s^2 (spec section 3)."""
+        return self.scale / TIME_UNIT**2 / self.ppu
+
+    def world_speed(self, v: float) -> float:
+        """A normalised planner speed v in world units/s: v * s / 0.815 px/s."""
+        return v * self.scale / TIME_UNIT / self.ppu

@@ -1,0 +1,122 @@
+"""pymunk shapes for terrain and objects, and the layout checks a level must pass.
+
+Terrain is static: the ground is a thick box below ``world.ground`` that reaches past
+both world edges, hills are split into convex pieces, platforms are boxes. Objects
+become one dynamic body each with one or more convex shapes in body coordinates.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+import pymunk.autogeometry
+
+from sim.birds.level import Level, LevelError
+from sim.birds.objects import GameObject, level_objects, terrain_objects
+from sim.birds.shapes import BLOCKS, TNT_SIZE
+
+#: A penetration deeper than this between two bodies at the start is an overlap (world units).
+OVERLAP_TOLERANCE = 0.01
+GROUND_DEPTH = 2.0
+_GROUND_MARGIN = 50.0
+
+
+def _ccw(vertices) -> list[tuple[float, float]]:
+    pts = [tuple(map(float, v)) for v in vertices]
+    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
+    return pts if signed > 0 else pts[::-1]
+
+
+def hill_pieces(vertices) -> list[list[tuple[float, float]]]:
+    """Convex pieces of a simple polygon (pymunk's convex decomposition)."""
+    pts = _ccw(vertices)
+    pieces = pymunk.autogeometry.convex_decomposition(pts + [pts[0]], 0.0)
+    return [[(p.x, p.y) for p in piece[:-1]] for piece in pieces]
+
+
+def terrain_shapes(level: Level, body: pymunk.Body) -> list[pymunk.Shape]:
+    """Static shapes of the ground, hills and platforms on ``body`` (a static body)."""
+    w, g = level.world.width, level.world.ground
+    ground = pymunk.Poly(body, [(-_GROUND_MARGIN, g - GROUND_DEPTH), (w + _GROUND_MARGIN, g - GROUND_DEPTH),
+                                (w + _GROUND_MARGIN, g), (-_GROUND_MARGIN, g)])
+    ground.owner = "the ground"
+    shapes: list[pymunk.Shape] = [ground]
+    for obj in terrain_objects(level):
+        if obj.kind == "hill":
+            pieces = [pymunk.Poly(body, piece) for piece in hill_pieces(obj.vertices)]
+            name = f"hills[{-1 - obj.id}]"
+        else:
+            pieces = [pymunk.Poly(body, list(obj.vertices))]
+            name = f"platforms[{-1 - obj.id - len(level.hills)}]"
+        for piece in pieces:
+            piece.owner = name
+        shapes.extend(pieces)
+    return shapes
+
+
+def object_shapes(obj: GameObject, body: pymunk.Body) -> list[pymunk.Shape]:
+    """The shapes of one movable object, in body coordinates (the body carries position and angle)."""
+    if obj.kind == "block":
+        spec = BLOCKS[obj.shape]
+        if spec.kind == "circle":
+            return [pymunk.Circle(body, spec.radius)]
+        return [pymunk.Poly(body, list(piece), radius=0.0) for piece in spec.pieces()]
+    if obj.kind == "tnt":
+        return [pymunk.Poly.create_box(body, (TNT_SIZE, TNT_SIZE))]
+    return [pymunk.Circle(body, obj.radius)]
+
+
+def _describe(level: Level, index: int) -> str:
+    nb, np_ = len(level.blocks), len(level.pigs)
+    if index < nb:
+        return f"blocks[{index}]"
+    if index < nb + np_:
+        return f"pigs[{index - nb}]"
+    return f"tnt[{index - nb - np_}]"
+
+
+def check_layout(level: Level) -> None:
+    """Objects inside the world, no overlaps at the start, the sling usable."""
+    from sim.birds.camera import Camera  # camera imports level; keep the cycle out of import time
+
+    src, w = level.source, level.world
+    if not (0 <= level.sling.x <= w.width and w.ground - 1e-9 <= level.sling.y <= w.height):
+        raise LevelError(src, "sling", f"({level.sling.x}, {level.sling.y}) is outside the world above the ground")
+    cam = Camera.of(level)
+    bx, by, bw, bh = cam.sling_box
+    rx, ry = cam.reference_point
+    if bx >= 300 or rx > 600 - 1:
+        raise LevelError(src, "sling", f"too far right: its box starts at x = {bx} px (must be < 300)")
+    if by < 60 or ry < 100:
+        raise LevelError(src, "sling", f"too high: its box starts at y = {by} px (must be >= 60)")
+
+    for i, h in enumerate(level.hills):
+        try:
+            hill_pieces(h.vertices)
+        except (AssertionError, ValueError) as e:
+            raise LevelError(src, f"hills[{i}]", f"not a simple polygon: {e}") from e
+
+    objects = level_objects(level)
+    for obj in objects + terrain_objects(level):
+        x0, y0, x1, y1 = obj.bounds()
+        if x0 < -1e-9 or y0 < -1e-9 or x1 > w.width + 1e-9 or y1 > w.height + 1e-9:
+            name = _describe(level, obj.id) if obj.id >= 0 else (
+                f"hills[{-1 - obj.id}]" if obj.kind == "hill" else f"platforms[{-1 - obj.id - len(level.hills)}]")
+            raise LevelError(src, name, f"outside the world: spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f} "
+                             f"of {w.width} x {w.height}")
+
+    space = pymunk.Space()
+    space.add(*terrain_shapes(level, space.static_body))
+    for obj in objects:
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        body.position, body.angle = (obj.x, obj.y), obj.angle
+        shapes = object_shapes(obj, body)
+        for s in shapes:
+            s.owner = _describe(level, obj.id)
+        for s in shapes:
+            for hit in space.shape_query(s):
+                depth = -min(p.distance for p in hit.contact_point_set.points) if hit.contact_point_set.points else 0
+                if depth > OVERLAP_TOLERANCE:
+                    raise LevelError(src, s.owner, f"overlaps {hit.shape.owner} by {depth:.3f} world units at the start")
+        space.add(body, *shapes)

@@ -1,0 +1,70 @@
+"""The colours of our screenshots: shared by the renderer (sim.birds.render) and vision.
+
+Every colour is chosen for the MBR code an original AIBIRDS vision expects
+(shared/spec/vision-contract.md): ``code = 64*(R>>5) + 8*(G>>5) + (B>>5)``.
+The code each colour must have is pinned in tests/vision/test_palette.py.
+
+>>> mbr_code(WOOD), mbr_code(ICE), mbr_code(STONE), mbr_code(PIG)
+(481, 311, 365, 376)
+"""
+
+from __future__ import annotations
+
+RGB = tuple[int, int, int]
+
+
+def mbr_code(rgb: RGB) -> int:
+    """The 9-bit colour code of the original MBR vision."""
+    r, g, b = rgb
+    return 64 * (r >> 5) + 8 * (g >> 5) + (b >> 5)
+
+
+# background
+SKY: RGB = (176, 208, 240)  # code 375, used by no object
+GROUND: RGB = (24, 40, 96)  # code 11, a ground training colour of the real-shape vision
+TERRAIN: RGB = (72, 56, 40)  # hills and platforms, code 137: no object uses it
+TERRAIN_EDGE: RGB = (40, 32, 24)  # code 72
+
+# sling
+SLING: RGB = (160, 112, 48)  # code 345
+SLING_MARK: RGB = (48, 16, 8)  # code 64, the dark marker inside the sling box
+
+# blocks: body and 1-px outline (the outline keeps touching blocks apart)
+WOOD: RGB = (224, 144, 32)  # code 481
+WOOD_EDGE: RGB = (128, 64, 0)  # code 272
+ICE: RGB = (144, 216, 240)  # code 311
+ICE_EDGE: RGB = (64, 128, 160)  # code 165
+STONE: RGB = (168, 168, 168)  # code 365
+STONE_EDGE: RGB = (96, 96, 96)  # code 219
+BLOCK: dict[str, RGB] = {"wood": WOOD, "ice": ICE, "stone": STONE}
+BLOCK_EDGE: dict[str, RGB] = {"wood": WOOD_EDGE, "ice": ICE_EDGE, "stone": STONE_EDGE}
+
+# pigs
+PIG: RGB = (160, 232, 0)  # code 376
+PIG_SNOUT: RGB = (104, 224, 72)  # code 250, must overlap the pig
+PIG_EDGE: RGB = (64, 104, 0)  # code 152
+PIG_EYE: RGB = (40, 40, 40)  # code 73 (never code 0: that is the black bird)
+
+# TNT: a 410 crate with 457 (red) and 511 (white) regions inside
+TNT: RGB = (200, 112, 72)  # code 410
+TNT_RED: RGB = (232, 48, 40)  # code 457
+TNT_WHITE: RGB = (255, 255, 255)  # code 511
+
+# birds: body colour and their required features
+BEAK: RGB = (232, 176, 0)  # code 488: red, blue and black birds' beak / fuse
+BIRD: dict[str, RGB] = {
+    "red": (208, 0, 40),  # code 385
+    "blue": (112, 176, 208),  # code 238
+    "yellow": (240, 208, 48),  # code 497
+    "white": (240, 176, 80),  # code 490
+    "black": (0, 0, 0),  # code 0
+}
+YELLOW_MARK: RGB = (144, 144, 16)  # code 288, inside the yellow bird
+WHITE_MARK_A: RGB = (240, 240, 144)  # code 508, inside the white bird
+WHITE_MARK_B: RGB = (240, 240, 208)  # code 510, inside the white bird
+BLACK_MARK: RGB = (48, 16, 8)  # code 64, inside the black bird
+EGG: RGB = (248, 248, 232)  # code 511
+
+# overlays
+SCORE: RGB = (255, 255, 255)  # pure white digits, top right
+TRAJECTORY: RGB = (208, 208, 208)  # code 438
