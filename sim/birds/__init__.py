@@ -1,5 +1,29 @@
 """A headless Angry Birds simulator: levels, physics, scoring and rendering."""
 
-from sim.birds.level import Level, LevelError, from_dict, load, save, to_dict
+from importlib.resources import files
+from pathlib import Path
 
-__all__ = ["Level", "LevelError", "from_dict", "load", "save", "to_dict"]
+from sim.birds.launch import Shot
+from sim.birds.level import Level, LevelError, from_dict, load, save, to_dict
+from sim.birds.world import LOST, PLAYING, WON, ShotResult, World
+
+LEVELS = Path(str(files("levels"))) / "birds"
+
+
+def bundled_packs() -> list[str]:
+    """Names of the level packs that ship with arena (``levels/birds/<pack>``)."""
+    return sorted(p.name for p in LEVELS.iterdir() if p.is_dir())
+
+
+def bundled_levels(pack: str) -> list[Path]:
+    """The level files of a bundled pack, in play order."""
+    return sorted((LEVELS / pack).glob("*.json"))
+
+
+def load_bundled(pack: str, name: str) -> Level:
+    """Load a bundled level by pack and file stem."""
+    return load(LEVELS / pack / f"{name}.json")
+
+
+__all__ = ["Level", "LevelError", "from_dict", "load", "save", "to_dict", "Shot", "World", "ShotResult",
+           "PLAYING", "WON", "LOST", "bundled_packs", "bundled_levels", "load_bundled", "LEVELS"]

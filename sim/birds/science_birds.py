@@ -1,0 +1,225 @@
+"""Import Science Birds level files (XML, spec section 8) as our :class:`Level`.
+
+Repair. Published level packs are often not well-formed: ``Camera``, ``Slingshot``
+and ``Score`` tags are left unclosed, and the declaration says ``encoding="utf-16"``
+over ASCII bytes. Before parsing, the bytes are decoded by their BOM (UTF-8 or
+UTF-16; no BOM means UTF-8), the XML declaration is dropped, every ``Camera`` /
+``Slingshot`` / ``Score`` start tag is made self-closing and their closing tags are
+dropped. Line numbers survive the repair, so parse errors name the file's line.
+
+Mapping. Science Birds puts the origin at the level centre (y up, ground top at
+y = -3.5). Our world is framed on the SB camera: W = the camera's ``maxWidth``
+(20 without a Camera), H = W * 480 / 840, and with the camera centre (cx, cy)
+(default (0, -1))::
+
+    x_ours = x_sb - cx + W / 2        y_ours = y_sb - (cy - H / 2)
+
+Everything - the objects' bounding boxes, the sling post and the ground line -
+must lie at least ``MARGIN`` (0.5) inside that frame. If it does not, the frame is
+first widened just enough (W = max(maxWidth, content width + 2 MARGIN,
+(content height + 2 MARGIN) * 840 / 480), H = W * 480 / 840) and then moved the
+least distance from the camera centre that fits everything (cx, cy in the formula
+become the centre of the moved frame). ``world.ground`` is y = -3.5 mapped.
+Coordinates are rounded to 1e-6.
+
+Elements. The ``Slingshot`` (x, y) is the sling sprite's centre; our sling stands
+with its foot at (x, max(ground, y - 1.0)). A ``Platform`` is a static rectangle of
+``PLATFORM_SIZE`` (0.62, ours) times ``scaleX`` x ``scaleY``. Materials are
+case-insensitive, type names are exact. Pig and Level ``rotation``/``width``
+attributes, ``minWidth`` and ``Score`` are ignored. Errors name the element by its
+0-based index among the elements of its tag, e.g. ``GameObjects/Block[3].material``
+(the same index as ``blocks[3]`` in our format; layout errors are renamed so).
+
+Stars. SB files have no thresholds; with P pigs and B birds they are 5000 P,
+5000 P + 10000 floor((B - 1) / 2) and 5000 P + 10000 (B - 1), each raised to at
+least 1000 above the previous one.
+
+>>> xml = b'''<?xml version="1.0" encoding="utf-16"?><Level>
+... <Camera x="0" y="-1" minWidth="15" maxWidth="17.5">
+... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-5" y="-2.5">
+... <GameObjects><Pig type="BasicSmall" x="5" y="-3.25"/></GameObjects></Level>'''
+>>> level = parse_science_birds(xml, "demo.xml")
+>>> level.name, level.world, level.sling, level.pigs[0], level.stars
+('demo', World(width=17.5, height=10.0, ground=2.5), Sling(x=3.75, y=2.5), Pig(size='small', x=13.75, y=2.75), (5000, 6000, 7000))
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+from pathlib import Path
+
+from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
+from sim.birds.level import MATERIALS, Block, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from sim.birds.objects import level_objects, terrain_objects
+from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
+
+SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (spec)
+DEFAULT_CAMERA = {"x": 0.0, "y": -1.0, "maxWidth": 20.0}
+MARGIN = 0.5  # world units everything keeps from the frame's edges
+PLATFORM_SIZE = 0.62  # world units per unit of scaleX / scaleY (ours)
+SLING_DROP = 1.0  # sling sprite centre to foot (world units)
+
+_DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
+_LOOSE_START = re.compile(r"<(Camera|Slingshot|Score)\b([^>]*?)/?\s*>")
+_LOOSE_END = re.compile(r"</(Camera|Slingshot|Score)\s*>")
+_OUR_NAMES = re.compile(r"\b(blocks|pigs|tnt|platforms)\[(\d+)\]")
+_SB_TAGS = {"blocks": "GameObjects/Block", "pigs": "GameObjects/Pig", "tnt": "GameObjects/TNT",
+            "platforms": "GameObjects/Platform"}
+
+
+def load_science_birds(path: str | Path) -> Level:
+    """Read and import a Science Birds XML level file."""
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise LevelError(str(path), "file", f"cannot read: {e.strerror or e}") from e
+    return parse_science_birds(data, str(path))
+
+
+def repair(data: bytes, source: str) -> str:
+    """Decode the bytes and make the usual malformations well-formed XML text."""
+    try:
+        if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+            text = data.decode("utf-16")
+        else:
+            text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise LevelError(source, "xml", f"not UTF-8 or UTF-16 text: {e.reason} at byte {e.start}") from e
+    text = _DECLARATION.sub("", text)
+    if "<!DOCTYPE" in text or "<!ENTITY" in text:
+        raise LevelError(source, "xml", "document type declarations are not allowed")
+    return _LOOSE_END.sub("", _LOOSE_START.sub(r"<\1\2/>", text))
+
+
+class _Elements:
+    """Reads attributes of SB elements, raising LevelError named like ``GameObjects/Block[3].x``."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, element: str, problem: str) -> LevelError:
+        return LevelError(self.source, element, problem)
+
+    def number(self, e: ET.Element, name: str, where: str, default: float | None = None) -> float:
+        raw = e.get(name)
+        if raw is None:
+            if default is None:
+                raise self.fail(f"{where}.{name}", "missing")
+            return default
+        try:
+            value = float(raw)
+        except ValueError:
+            raise self.fail(f"{where}.{name}", f"not a number: {raw!r}") from None
+        if not math.isfinite(value):
+            raise self.fail(f"{where}.{name}", f"not a finite number: {raw!r}")
+        return value
+
+    def choice(self, e: ET.Element, name: str, where: str, table: dict[str, str], what: str,
+               fold: bool = False) -> str:
+        raw = e.get(name)
+        if fold and raw is not None:
+            raw = raw.lower()
+        if raw not in table:
+            raise self.fail(f"{where}.{name}", f"unknown {what} {raw!r} (one of {', '.join(table)})")
+        return table[raw]
+
+
+def parse_science_birds(data: bytes, source: str) -> Level:
+    """Import Science Birds XML ``data``; ``source`` names the file in errors and gives the level name."""
+    try:
+        root = ET.fromstring(repair(data, source))
+    except ET.ParseError as e:
+        line, column = e.position
+        raise LevelError(source, "xml", f"not well-formed XML at line {line} column {column + 1}") from None
+    r = _Elements(source)
+    if root.tag != "Level":
+        raise r.fail(root.tag, "not a Science Birds level: the root element must be <Level>")
+
+    cam_el = root.find("Camera")
+    cam = {k: (v if cam_el is None else r.number(cam_el, k, "Camera", v)) for k, v in DEFAULT_CAMERA.items()}
+    if cam["maxWidth"] <= 0:
+        raise r.fail("Camera.maxWidth", f"must be positive, got {cam['maxWidth']}")
+    sling_el = root.find("Slingshot")
+    if sling_el is None:
+        raise r.fail("Slingshot", "missing: a level needs a sling")
+    sling_x = r.number(sling_el, "x", "Slingshot")
+    sling_foot = max(SB_GROUND, r.number(sling_el, "y", "Slingshot") - SLING_DROP)
+    birds = tuple(r.choice(b, "type", f"Birds/Bird[{i}]", SB_BIRDS, "bird")
+                  for i, b in enumerate(root.findall("Birds/Bird")))
+
+    blocks, pigs, tnt, platforms = [], [], [], []
+    materials = {m: m for m in MATERIALS}
+    shapes = {name: name for name in BLOCKS}
+    counts: dict[str, int] = {}
+    for e in root.findall("GameObjects/*"):
+        i = counts[e.tag] = counts.get(e.tag, -1) + 1
+        where = f"GameObjects/{e.tag}[{i}]"
+        x, y = r.number(e, "x", where), r.number(e, "y", where)
+        rotation = r.number(e, "rotation", where, 0.0)
+        if e.tag == "Block":
+            material = r.choice(e, "material", where, materials, "material", fold=True)
+            blocks.append(Block(r.choice(e, "type", where, shapes, "block type"), material, x, y, rotation))
+        elif e.tag == "Pig":
+            pigs.append(Pig(r.choice(e, "type", where, SB_PIGS, "pig type"), x, y))
+        elif e.tag == "TNT":
+            tnt.append(Tnt(x, y, rotation))
+        elif e.tag == "Platform":
+            w = PLATFORM_SIZE * r.number(e, "scaleX", where, 1.0)
+            h = PLATFORM_SIZE * r.number(e, "scaleY", where, 1.0)
+            platforms.append(Platform(x, y, w, h, rotation))
+        else:
+            raise r.fail(where, "unknown game object (Block, Pig, TNT or Platform)")
+
+    # The level in SB coordinates; the frame decides the shift into ours.
+    sb = Level(Path(source).stem, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, stars(len(pigs), len(birds)),
+               (), tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source)
+    width, left, bottom = frame(sb, cam["x"], cam["y"], cam["maxWidth"])
+    level = shifted(sb, width, -left, -bottom)
+    try:
+        validate(level)
+    except LevelError as e:
+        def sb_name(text: str) -> str:
+            return _OUR_NAMES.sub(lambda m: f"{_SB_TAGS[m[1]]}[{m[2]}]", text)
+        element = "Slingshot" if e.element == "sling" else sb_name(e.element)
+        raise LevelError(source, element, sb_name(e.problem)) from None
+    return level
+
+
+def stars(pigs: int, birds: int) -> tuple[int, int, int]:
+    """Derived star thresholds (see the module docstring), strictly ascending."""
+    base = 5000 * pigs
+    out = [base, base + 10000 * ((birds - 1) // 2), base + 10000 * (birds - 1)]
+    for k in (1, 2):
+        out[k] = max(out[k], out[k - 1] + 1000)
+    return tuple(out)  # type: ignore[return-value]
+
+
+def frame(sb: Level, cam_x: float, cam_y: float, max_width: float) -> tuple[float, float, float]:
+    """(W, left, bottom): the frame in SB coordinates that holds the level (module docstring)."""
+    boxes = [o.bounds() for o in level_objects(sb) + terrain_objects(sb)]
+    s = sb.sling
+    boxes.append((s.x - SLING_WIDTH / 2, s.y, s.x + SLING_WIDTH / 2, s.y + SLING_HEIGHT))
+    x0, x1 = min(b[0] for b in boxes), max(b[2] for b in boxes)
+    y0, y1 = min(SB_GROUND, *(b[1] for b in boxes)), max(SB_GROUND, *(b[3] for b in boxes))
+    aspect = SCREEN_HEIGHT / SCREEN_WIDTH
+    width = max(max_width, x1 - x0 + 2 * MARGIN, (y1 - y0 + 2 * MARGIN) / aspect)
+    height = width * aspect
+    left = min(max(cam_x - width / 2, x1 + MARGIN - width), x0 - MARGIN)
+    bottom = min(max(cam_y - height / 2, y1 + MARGIN - height), y0 - MARGIN)
+    return width, left, bottom
+
+
+def shifted(sb: Level, width: float, dx: float, dy: float) -> Level:
+    """The SB-coordinate level moved by (dx, dy) into a world ``width`` wide (ours)."""
+
+    def at(o):
+        return replace(o, x=round(o.x + dx, 6), y=round(o.y + dy, 6))
+
+    world = World(round(width, 6), round(width * SCREEN_HEIGHT / SCREEN_WIDTH, 6), round(SB_GROUND + dy, 6))
+    return replace(sb, world=world, sling=at(sb.sling),
+                   platforms=tuple(at(p) for p in sb.platforms), blocks=tuple(at(b) for b in sb.blocks),
+                   pigs=tuple(at(p) for p in sb.pigs), tnt=tuple(at(t) for t in sb.tnt))

@@ -1,0 +1,369 @@
+"""One game of one level: the pymunk world, shots, damage, explosions and the score.
+
+>>> from sim.birds import load_bundled
+>>> world = World(load_bundled("tutorial", "01-first-shot"), seed=0)
+>>> world.state, world.waiting[0]
+('PLAYING', 'red')
+
+A shot (``World.shoot``) launches the next bird the way the AIBIRDS planner assumes
+(``sim.birds.launch``) and steps the world until it has settled: every dynamic body
+slower than ``SETTLED_SPEED`` for ``SETTLED_CHECKS`` checks in a row (or asleep), or
+``MAX_SHOT_SECONDS`` after release. Then the birds leave the scene and the outcome
+is decided: WON when no pig remains (each unused bird scores 10,000), LOST when no
+bird remains.
+
+Damage follows Science Birds: it is dealt once per collision, when two bodies start
+touching, from the impulse the solver applied in that first step of contact (read
+after the step from the contact's arbiter). Resting contacts are never re-read, which
+keeps the per-step cost of damage near zero (``benchmarks/sim_birds.py``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pymunk
+
+from sim.birds import abilities
+from sim.birds.camera import Camera
+from sim.birds.geometry import object_shapes, terrain_shapes
+from sim.birds.launch import Shot, flight_angle, normalised_speed
+from sim.birds.level import Level
+from sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
+                                 MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TERRAIN, TNT, TNT_TRIGGER,
+                                 block_hit_points, damage_points)
+from sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
+
+DT = 1 / 120  # simulated seconds per step
+ITERATIONS = 12
+SETTLED_SPEED = 0.03  # world units/s (about 1 px/s)
+SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
+CHECK_EVERY = 6
+MAX_SHOT_SECONDS = 15.0
+SLEEP_TIME = 0.4
+ROLLING_DAMPING = 1.2  # 1/s, for round bodies in contact
+
+PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
+_SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
+
+
+class Entity:
+    """A movable body of the game: block, pig, TNT, bird or egg."""
+
+    def __init__(self, obj: GameObject, body: pymunk.Body, shapes: list[pymunk.Shape], hit_points: float):
+        self.id, self.kind, self.type, self.shape = obj.id, obj.kind, obj.type, obj.shape
+        self.body, self.shapes = body, shapes
+        self.hit_points = hit_points
+        self.alive = True
+        self.collided = False  # birds: has it hit anything yet
+        self.contacts = 0  # shapes touching it now (begin / separate)
+        self.round = obj.radius > 0  # rolls: gets rolling resistance while touching
+        self.fuse: float | None = None  # black bird: sim time of its own explosion
+        for s in shapes:
+            s.entity = self
+
+    def material(self) -> str:
+        """Row key of the damage table for what this body is made of."""
+        return "pig" if self.kind == "pig" else (self.type if self.kind == "block" else "wood")
+
+
+@dataclass
+class ShotResult:
+    """What one shot did. Positions in screenshot pixels."""
+
+    score: int  # the game's score after the shot
+    shot_score: int
+    outcome: str
+    pigs_left: int
+    birds_left: int
+    destroyed: list[dict] = field(default_factory=list)
+    trajectory: list[tuple[float, float]] = field(default_factory=list)
+    sim_seconds: float = 0.0
+
+
+class World:
+    """The running game of one level (deterministic for a given level, seed and shots)."""
+
+    def __init__(self, level: Level, seed: int = 0):
+        self.level = level
+        self.camera = Camera.of(level)
+        self.rng = np.random.default_rng(seed)
+        self.space = space = pymunk.Space()
+        space.gravity = (0.0, -self.camera.gravity)
+        space.iterations = ITERATIONS
+        space.collision_slop = 0.002
+        space.sleep_time_threshold = SLEEP_TIME
+        for s in terrain_shapes(level, space.static_body):
+            s.friction, s.elasticity, s.entity = TERRAIN.friction, TERRAIN.elasticity, None
+            space.add(s)
+        space.on_collision(begin=_on_begin, separate=_on_separate, data=self)
+        self.entities: dict[int, Entity] = {}
+        for obj in level_objects(level):
+            self._add(obj)
+        self._next_id = len(self.entities)
+        self.waiting: list[str] = list(level.birds)
+        self.score = 0
+        self.time = 0.0
+        self.state = PLAYING
+        self.trajectory: list[tuple[float, float]] = []  # world points of the last shot's bird
+        self.destroyed: list[dict] = []  # everything destroyed, in order
+        self._contacts: list[tuple[pymunk.Shape, pymunk.Shape]] = []
+        self._blasts: list[tuple[tuple[float, float], str]] = []
+        self._tap_at: float | None = None
+        self._flying: Entity | None = None
+
+    # -- building -------------------------------------------------------------------
+
+    def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
+        if obj.kind == "block":
+            mat, hp = MATERIALS[obj.type], block_hit_points(obj.shape, obj.type)
+        elif obj.kind == "pig":
+            mat, hp = PIG, PIG_HIT_POINTS[obj.type]
+        elif obj.kind == "tnt":
+            mat, hp = TNT, TNT_TRIGGER
+        else:
+            mat, hp = BIRD, math.inf
+        body = pymunk.Body()
+        body.position, body.angle, body.velocity = (obj.x, obj.y), obj.angle, velocity
+        shapes = object_shapes(obj, body)
+        for s in shapes:
+            s.density, s.friction, s.elasticity = mat.density, mat.friction, mat.elasticity
+            if obj.kind in ("bird", "egg"):
+                s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
+        self.space.add(body, *shapes)
+        entity = Entity(obj, body, shapes, hp)
+        self.entities[obj.id] = entity
+        return entity
+
+    def new_id(self) -> int:
+        self._next_id += 1
+        return self._next_id - 1
+
+    def add_bird(self, bird: str, pos, velocity) -> Entity:
+        return self._add(bird_object(self.new_id(), bird, *pos), velocity)
+
+    def add_egg(self, pos, velocity) -> Entity:
+        return self._add(egg_object(self.new_id(), *pos), velocity)
+
+    # -- the ground truth -------------------------------------------------------------
+
+    def objects(self) -> list[GameObject]:
+        """Every movable object now, in world units (for the renderer, tests and symbolic mode)."""
+        out = []
+        for e in self.entities.values():
+            (x, y), a = e.body.position, e.body.angle
+            if e.kind == "block":
+                out.append(block_object(e.id, e.shape, e.type, x, y, a))
+            elif e.kind == "pig":
+                out.append(pig_object(e.id, e.type, x, y, a))
+            elif e.kind == "tnt":
+                out.append(tnt_object(e.id, x, y, a))
+            elif e.kind == "bird":
+                out.append(bird_object(e.id, e.type, x, y, a))
+            else:
+                out.append(egg_object(e.id, x, y))
+        return out
+
+    @property
+    def pigs_left(self) -> int:
+        return sum(e.kind == "pig" for e in self.entities.values())
+
+    def snapshot(self) -> "World":
+        """An independent copy to try shots from (restore by using the copy)."""
+        return copy.deepcopy(self)
+
+    # -- shots ------------------------------------------------------------------------
+
+    def shoot(self, shot: Shot) -> ShotResult:
+        """Launch the next bird with ``shot`` and simulate until the world has settled."""
+        if self.state != PLAYING or not self.waiting:
+            raise RuntimeError(f"cannot shoot: the game is {self.state}")
+        score0, destroyed0 = self.score, len(self.destroyed)
+        for _ in range(round(shot.t1 / 1000 / DT)):
+            self.step()
+        self.launch(shot)
+        start = self.time
+        self.settle()
+        return ShotResult(self.score, self.score - score0, self.state, self.pigs_left, len(self.waiting),
+                          self.destroyed[destroyed0:], [self.camera.to_screen(x, y) for x, y in self.trajectory],
+                          self.time - start)
+
+    def launch(self, shot: Shot) -> Entity:
+        """Put the next bird in flight from the reference point (spec section 3).
+
+        The planner's path is the exact parabola from the reference point. pymunk moves
+        a body with its velocity before adding gravity's, so after n steps it lies
+        ``g * t * dt / 2`` above the parabola (t = n dt); launching with ``g * dt / 2``
+        less upward speed puts every step exactly on it.
+        """
+        cam = self.camera
+        theta_r = shot.release_angle
+        phi = flight_angle(theta_r)
+        speed = cam.world_speed(normalised_speed(theta_r, shot.drag, cam.scale))
+        velocity = (speed * math.cos(phi), speed * math.sin(phi) - cam.gravity * DT / 2)
+        bird = self.waiting.pop(0)
+        pos = cam.to_world(*cam.reference_point)
+        entity = self.add_bird(bird, pos, velocity)
+        self.trajectory = [pos]
+        self._flying = entity
+        self._tap_at = self.time + shot.t2 / 1000 if shot.t2 > 0 else None
+        return entity
+
+    def settle(self, max_seconds: float = MAX_SHOT_SECONDS) -> None:
+        """Step until settled or ``max_seconds`` have passed, then end the shot."""
+        end, calm = self.time + max_seconds, 0
+        steps = 0
+        while self.time < end - 1e-9:
+            self.step()
+            steps += 1
+            if steps % CHECK_EVERY == 0:
+                calm = calm + 1 if self._calm() else 0
+                if calm >= SETTLED_CHECKS:
+                    break
+        self._end_shot()
+
+    def _calm(self) -> bool:
+        if self._blasts or self._tap_at is not None:
+            return False
+        for e in self.entities.values():
+            b = e.body
+            if e.fuse is not None or (not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.2)):
+                return False
+        return True
+
+    def _end_shot(self) -> None:
+        for e in [e for e in self.entities.values() if e.kind in ("bird", "egg")]:
+            self.remove_bird(e)
+        self._tap_at, self._flying = None, None
+        if self.pigs_left == 0:
+            self.score += BIRD_SCORE * len(self.waiting)
+            self.state = WON
+        elif not self.waiting:
+            self.state = LOST
+
+    # -- stepping ---------------------------------------------------------------------
+
+    def step(self) -> None:
+        """Advance one step of DT: physics, then damage, abilities, explosions, removals."""
+        self.space.step(DT)
+        self.time += DT
+        flying = self._flying
+        if flying is not None and flying.alive and not flying.collided:
+            self.trajectory.append(tuple(flying.body.position))
+        if self._contacts:
+            self._resolve_contacts()
+        self._roll_resistance()
+        if self._tap_at is not None and self.time >= self._tap_at - 1e-9:
+            self._tap_at = None
+            if flying is not None and flying.alive:
+                abilities.tap(self, flying)
+        for e in list(self.entities.values()):
+            if e.fuse is not None and self.time >= e.fuse and e.alive:
+                abilities.tap(self, e)
+        while self._blasts:
+            pos, kind = self._blasts.pop(0)
+            abilities.explode(self, pos, kind)
+        if round(self.time / DT) % CHECK_EVERY == 0:
+            self._remove_outside()
+
+    def _roll_resistance(self) -> None:
+        """Round bodies that touch something slow down (pymunk has no rolling resistance)."""
+        keep = 1.0 - ROLLING_DAMPING * DT
+        for e in self.entities.values():
+            if e.round and e.contacts > 0 and not e.body.is_sleeping:
+                b = e.body
+                b.velocity *= keep
+                b.angular_velocity *= keep
+
+    def _resolve_contacts(self) -> None:
+        contacts, self._contacts = self._contacts, []
+        for a, b in contacts:
+            ea, eb = a.entity, b.entity
+            if (ea is not None and not ea.alive) or (eb is not None and not eb.alive):
+                continue
+            impulse = _first_impulse(a, b)
+            for this, other in ((ea, eb), (eb, ea)):
+                if this is None or this.kind in ("bird", "egg"):
+                    continue
+                mult = DAMAGE_MULTIPLIER[other.type][this.material()] if other is not None and other.kind == "bird" else 1.0
+                self.damage(this, DAMAGE_PER_IMPULSE * impulse * mult, cause="impact")
+
+    def damage(self, entity: Entity, amount: float, cause: str) -> None:
+        """Deal ``amount`` hit points; destroy the body when none are left."""
+        if amount < MIN_DAMAGE or not entity.alive:
+            return
+        entity.hit_points -= amount
+        if entity.hit_points > 1e-9:
+            self.score += damage_points(amount)
+            return
+        self.destroy(entity, cause)
+
+    def destroy(self, entity: Entity, cause: str) -> None:
+        self._remove(entity)
+        points = PIG_SCORE if entity.kind == "pig" else BLOCK_SCORE if entity.kind == "block" else 0
+        self.score += points
+        x, y = entity.body.position
+        self.destroyed.append({"id": entity.id, "kind": entity.kind, "type": entity.type, "shape": entity.shape,
+                               "cause": cause, "points": points, "at": list(self.camera.to_screen(x, y))})
+        if entity.kind == "tnt":
+            self.blast((x, y), "tnt blast")
+
+    def blast(self, centre: tuple[float, float], kind: str) -> None:
+        """Queue an explosion (applied after the current step, see ``abilities.explode``)."""
+        self._blasts.append((centre, kind))
+
+    def remove_bird(self, entity: Entity) -> None:
+        """A bird (or egg) leaves the scene: exploded, or the shot is over."""
+        if entity.alive:
+            self._remove(entity)
+
+    def _remove(self, entity: Entity) -> None:
+        entity.alive = False
+        self.space.remove(entity.body, *entity.shapes)
+        del self.entities[entity.id]
+
+    def _remove_outside(self) -> None:
+        w, g = self.level.world.width, self.level.world.ground
+        for e in list(self.entities.values()):
+            x, y = e.body.position
+            if x < -1.0 or x > w + 1.0 or y < g - 1.0:
+                if e.kind in ("bird", "egg"):
+                    self.remove_bird(e)
+                else:
+                    self.destroy(e, "left the world")
+
+
+def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
+    a, b = arbiter.shapes
+    world._contacts.append((a, b))
+    for s in (a, b):
+        e = s.entity
+        if e is None:
+            continue
+        e.contacts += 1
+        if e.kind in ("bird", "egg") and not e.collided:
+            e.collided = True
+            abilities.first_impact(world, e)
+
+
+def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
+    for s in arbiter.shapes:
+        e = s.entity
+        if e is not None:
+            e.contacts -= 1
+
+
+def _first_impulse(a: pymunk.Shape, b: pymunk.Shape) -> float:
+    """The impulse the solver applied between shapes a and b in the step their contact began."""
+    found = [0.0]
+
+    def visit(arbiter: pymunk.Arbiter) -> None:
+        if set(arbiter.shapes) == {a, b}:
+            found[0] = arbiter.total_impulse.length
+
+    body = a.body if a.body.body_type == pymunk.Body.DYNAMIC else b.body
+    body.each_arbiter(visit)
+    return found[0]
