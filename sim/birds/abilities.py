@@ -57,7 +57,6 @@ def tap(world: "World", bird: "Entity") -> None:
     elif kind == "yellow":
         body.velocity = v * 2
     elif kind == "black":
-        bird.fuse = None
         world.blast(tuple(body.position), "black blast")
         world.remove_bird(bird)
     elif kind == "white":
@@ -73,7 +72,7 @@ def first_impact(world: "World", entity: "Entity") -> None:
         world.blast(tuple(entity.body.position), "egg blast")
         world.remove_bird(entity)
     elif entity.type == "black":
-        entity.fuse = world.time + world.rng.uniform(*BLACK_FUSE)
+        world.light_fuse(entity, world.time + world.rng.uniform(*BLACK_FUSE))
 
 
 def explode(world: "World", centre: tuple[float, float], kind: str) -> None:

@@ -37,17 +37,20 @@ from sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIE
                                  block_hit_points, damage_points)
 from sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
 
-DT = 1 / 120  # simulated seconds per step
+DT = 1 / 60  # simulated seconds per step
 ITERATIONS = 12
-SETTLED_SPEED = 0.03  # world units/s (about 1 px/s)
+SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
 SLEEP_TIME = 0.4
-ROLLING_DAMPING = 1.2  # 1/s, for round bodies in contact
+ROLLING_DAMPING = 2.5  # 1/s, for round bodies in contact
+DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
+_TERRAIN = 0b10  # shape-filter category of terrain
+_MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
 
 
 class Entity:
@@ -61,9 +64,11 @@ class Entity:
         self.collided = False  # birds: has it hit anything yet
         self.contacts = 0  # shapes touching it now (begin / separate)
         self.round = obj.radius > 0  # rolls: gets rolling resistance while touching
-        self.fuse: float | None = None  # black bird: sim time of its own explosion
         for s in shapes:
             s.entity = self
+
+    def __hash__(self) -> int:
+        return self.id
 
     def material(self) -> str:
         """Row key of the damage table for what this body is made of."""
@@ -96,8 +101,10 @@ class World:
         space.iterations = ITERATIONS
         space.collision_slop = 0.002
         space.sleep_time_threshold = SLEEP_TIME
+        space.idle_speed_threshold = SETTLED_SPEED
         for s in terrain_shapes(level, space.static_body):
             s.friction, s.elasticity, s.entity = TERRAIN.friction, TERRAIN.elasticity, None
+            s.filter = pymunk.ShapeFilter(categories=_TERRAIN)
             space.add(s)
         space.on_collision(begin=_on_begin, separate=_on_separate, data=self)
         self.entities: dict[int, Entity] = {}
@@ -110,10 +117,13 @@ class World:
         self.state = PLAYING
         self.trajectory: list[tuple[float, float]] = []  # world points of the last shot's bird
         self.destroyed: list[dict] = []  # everything destroyed, in order
-        self._contacts: list[tuple[pymunk.Shape, pymunk.Shape]] = []
+        self._contacts: list[tuple[pymunk.Shape, pymunk.Shape, pymunk.Arbiter]] = []  # begun this step
         self._blasts: list[tuple[tuple[float, float], str]] = []
         self._tap_at: float | None = None
         self._flying: Entity | None = None
+        self._fuses: list[tuple[float, Entity]] = []  # (sim time, black bird) of pending explosions
+        self._rolling: set[Entity] = set()  # round bodies touching something now
+        self._steps = 0
 
     # -- building -------------------------------------------------------------------
 
@@ -215,29 +225,34 @@ class World:
     def settle(self, max_seconds: float = MAX_SHOT_SECONDS) -> None:
         """Step until settled or ``max_seconds`` have passed, then end the shot."""
         end, calm = self.time + max_seconds, 0
-        steps = 0
         while self.time < end - 1e-9:
             self.step()
-            steps += 1
-            if steps % CHECK_EVERY == 0:
+            if self._steps % CHECK_EVERY == 0:
                 calm = calm + 1 if self._calm() else 0
                 if calm >= SETTLED_CHECKS:
                     break
         self._end_shot()
 
     def _calm(self) -> bool:
-        if self._blasts or self._tap_at is not None:
+        if self._blasts or self._fuses or self._tap_at is not None:
+            return False
+        if self._flying is not None and self._flying.alive and self._flying.body.velocity.length > SETTLED_SPEED:
             return False
         for e in self.entities.values():
             b = e.body
-            if e.fuse is not None or (not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.2)):
+            if not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.3):
                 return False
         return True
+
+    def light_fuse(self, bird: Entity, at: float) -> None:
+        """The black bird explodes by itself at sim time ``at`` (unless tapped before)."""
+        self._fuses.append((at, bird))
 
     def _end_shot(self) -> None:
         for e in [e for e in self.entities.values() if e.kind in ("bird", "egg")]:
             self.remove_bird(e)
         self._tap_at, self._flying = None, None
+        self.space.damping = 1.0
         if self.pigs_left == 0:
             self.score += BIRD_SCORE * len(self.waiting)
             self.state = WON
@@ -250,41 +265,50 @@ class World:
         """Advance one step of DT: physics, then damage, abilities, explosions, removals."""
         self.space.step(DT)
         self.time += DT
+        self._steps += 1
         flying = self._flying
         if flying is not None and flying.alive and not flying.collided:
             self.trajectory.append(tuple(flying.body.position))
         if self._contacts:
             self._resolve_contacts()
-        self._roll_resistance()
         if self._tap_at is not None and self.time >= self._tap_at - 1e-9:
             self._tap_at = None
             if flying is not None and flying.alive:
                 abilities.tap(self, flying)
-        for e in list(self.entities.values()):
-            if e.fuse is not None and self.time >= e.fuse and e.alive:
-                abilities.tap(self, e)
+        if self._fuses:
+            due = [bird for at, bird in self._fuses if at <= self.time + 1e-9]
+            self._fuses = [(at, bird) for at, bird in self._fuses if at > self.time + 1e-9 and bird.alive]
+            for bird in due:
+                if bird.alive:
+                    abilities.tap(self, bird)
         while self._blasts:
             pos, kind = self._blasts.pop(0)
             abilities.explode(self, pos, kind)
-        if round(self.time / DT) % CHECK_EVERY == 0:
+        if self._steps % CHECK_EVERY == 0:
+            if self._rolling:
+                self._roll_resistance()
             self._remove_outside()
 
     def _roll_resistance(self) -> None:
-        """Round bodies that touch something slow down (pymunk has no rolling resistance)."""
-        keep = 1.0 - ROLLING_DAMPING * DT
-        for e in self.entities.values():
-            if e.round and e.contacts > 0 and not e.body.is_sleeping:
-                b = e.body
+        """Round bodies that touch something slow down (pymunk has no rolling resistance).
+
+        Applied every CHECK_EVERY steps, as exp(-ROLLING_DAMPING * elapsed)."""
+        keep = math.exp(-ROLLING_DAMPING * DT * CHECK_EVERY)
+        for e in self._rolling:
+            b = e.body
+            if not b.is_sleeping:
                 b.velocity *= keep
                 b.angular_velocity *= keep
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
-        for a, b in contacts:
+        for a, b, arbiter in contacts:
             ea, eb = a.entity, b.entity
             if (ea is not None and not ea.alive) or (eb is not None and not eb.alive):
                 continue
-            impulse = _first_impulse(a, b)
+            # Chipmunk keeps the arbiter of a live contact after the step: this is the
+            # impulse applied in the step the contact began
+            impulse = arbiter.total_impulse.length
             for this, other in ((ea, eb), (eb, ea)):
                 if this is None or this.kind in ("bird", "egg"):
                     continue
@@ -322,14 +346,20 @@ class World:
 
     def _remove(self, entity: Entity) -> None:
         entity.alive = False
+        self._rolling.discard(entity)
         self.space.remove(entity.body, *entity.shapes)
         del self.entities[entity.id]
 
     def _remove_outside(self) -> None:
+        """Bodies more than 1 unit past a world edge or below the ground leave the game."""
         w, g = self.level.world.width, self.level.world.ground
-        for e in list(self.entities.values()):
+        far = 1e6
+        candidates = set()
+        for bb in (pymunk.BB(-far, -far, -1.0, far), pymunk.BB(w + 1.0, -far, far, far), pymunk.BB(-far, -far, far, g - 1.0)):
+            candidates.update(s.entity for s in self.space.bb_query(bb, _MOVABLE))
+        for e in sorted(candidates, key=lambda e: e.id):
             x, y = e.body.position
-            if x < -1.0 or x > w + 1.0 or y < g - 1.0:
+            if e.alive and (x < -1.0 or x > w + 1.0 or y < g - 1.0):
                 if e.kind in ("bird", "egg"):
                     self.remove_bird(e)
                 else:
@@ -338,14 +368,17 @@ class World:
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
     a, b = arbiter.shapes
-    world._contacts.append((a, b))
+    world._contacts.append((a, b, arbiter))
     for s in (a, b):
         e = s.entity
         if e is None:
             continue
         e.contacts += 1
+        if e.round and e.alive:
+            world._rolling.add(e)
         if e.kind in ("bird", "egg") and not e.collided:
             e.collided = True
+            space.damping = DEBRIS_DAMPING
             abilities.first_impact(world, e)
 
 
@@ -354,16 +387,5 @@ def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> 
         e = s.entity
         if e is not None:
             e.contacts -= 1
-
-
-def _first_impulse(a: pymunk.Shape, b: pymunk.Shape) -> float:
-    """The impulse the solver applied between shapes a and b in the step their contact began."""
-    found = [0.0]
-
-    def visit(arbiter: pymunk.Arbiter) -> None:
-        if set(arbiter.shapes) == {a, b}:
-            found[0] = arbiter.total_impulse.length
-
-    body = a.body if a.body.body_type == pymunk.Body.DYNAMIC else b.body
-    body.each_arbiter(visit)
-    return found[0]
+            if e.contacts <= 0:
+                world._rolling.discard(e)

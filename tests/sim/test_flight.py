@@ -6,6 +6,7 @@ import pytest
 
 from sim.birds import Shot, World, from_dict
 from sim.birds.camera import Camera
+from sim.birds.world import DT
 
 # spec section 3: release angle (deg) -> correction (rad), speed (normalised)
 RELEASE = list(range(10, 71, 5))
@@ -65,7 +66,7 @@ def test_flight_time_is_815_ms_per_normalised_unit():
     world.launch(Shot(ref[0], ref[1], -10 * s * math.cos(theta), 10 * s * math.sin(theta)))
     phi = theta - interp(45, CORRECTION)
     ux = interp(45, SPEED) * 1.005 * math.cos(phi)
-    for _ in range(120):  # one simulated second
+    for _ in range(round(1 / DT)):  # one simulated second
         world.step()
     px, _ = cam.to_screen(*world.trajectory[-1])
     assert ((px - ref[0]) / s) / ux * 815 == pytest.approx(1000, abs=1.0)
