@@ -185,7 +185,7 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
     if data.get("format", FORMAT) != FORMAT:
         raise r.fail("format", f"not an arena level file: {data.get('format')!r}")
     version = data.get("version")
-    if version != VERSION:
+    if type(version) is not int or version != VERSION:
         raise r.fail("version", f"unsupported version {version!r} (this reader knows {VERSION})")
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str):
@@ -205,7 +205,10 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
         birds.append(b)
     stars = []
     for i, v in enumerate(r.items(data, "stars")):
-        stars.append(int(r.value(v, f"stars[{i}]")))
+        score = r.value(v, f"stars[{i}]")
+        if score != int(score):
+            raise r.fail(f"stars[{i}]", f"a score threshold must be a whole number, got {v!r}")
+        stars.append(int(score))
 
     hills = []
     for i, h in enumerate(r.items(data, "hills")):
@@ -257,6 +260,8 @@ def load(path: str | Path) -> Level:
         text = path.read_text(encoding="utf-8")
     except OSError as e:
         raise LevelError(str(path), "file", f"cannot read: {e.strerror or e}") from e
+    except UnicodeDecodeError as e:
+        raise LevelError(str(path), "file", f"not UTF-8 text: {e.reason} at byte {e.start}") from e
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:

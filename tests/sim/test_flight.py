@@ -7,18 +7,7 @@ import pytest
 from sim.birds import Shot, World, from_dict
 from sim.birds.camera import Camera
 from sim.birds.world import DT
-
-# spec section 3: release angle (deg) -> correction (rad), speed (normalised)
-RELEASE = list(range(10, 71, 5))
-CORRECTION = [0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025]
-SPEED = [2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730]
-
-
-def interp(deg, table):
-    i = min(max(0, int((deg - 10) // 5)), len(table) - 2)
-    f = (deg - RELEASE[i]) / 5
-    return table[i] + f * (table[i + 1] - table[i])
-
+from tests.sim.model import CORRECTION, SPEED, interp
 
 def open_level(width):
     """A level with nothing in the air: one pig far right on the ground."""

@@ -1,0 +1,60 @@
+"""Same level, seed and shots: same score, outcome and final positions, in and across processes."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from sim.birds import Shot, World, from_dict
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# two towers, TNT between them, a blue bird (its split angle comes from the seed) and a black one
+LEVEL = {
+    "format": "arena-birds-level", "version": 1, "name": "determinism",
+    "world": {"width": 21, "height": 12, "ground": 1}, "sling": {"x": 3, "y": 1},
+    "birds": ["blue", "black", "red"], "stars": [5000, 10000, 20000],
+    "blocks": [{"shape": "RectSmall", "material": m, "x": x + dx, "y": 1.425 + 1.07 * f, "rotation": 90}
+               for x, m in ((11.0, "ice"), (14.0, "wood")) for f in range(3) for dx in (-0.6, 0.6)]
+    + [{"shape": "RectMedium", "material": "stone", "x": x, "y": 1.96 + 1.07 * f} for x in (11.0, 14.0) for f in range(3)],
+    "pigs": [{"size": "small", "x": 11.0, "y": 1.25}, {"size": "medium", "x": 14.0, "y": 1.35}],
+    "tnt": [{"x": 12.5, "y": 1.275}],
+}
+SHOTS = [(-40, 20, 1300), (-45, 20, 1500), (-35, 35, 0)]  # three shots, the game is lost
+
+
+def play(seed: int) -> dict:
+    world = World(from_dict(LEVEL), seed=seed)
+    ref = world.camera.reference_point
+    results = []
+    for dx, dy, tap in SHOTS:
+        if world.state != "PLAYING":
+            break
+        r = world.shoot(Shot(ref[0], ref[1], dx, dy, 0, tap))
+        results.append([r.score, r.outcome, len(r.destroyed)])
+    positions = sorted((o.id, o.x, o.y, o.angle) for o in world.objects())
+    return {"results": results, "score": world.score, "state": world.state, "positions": positions}
+
+
+def _in_subprocess(seed: int, hashseed: str) -> dict:
+    code = f"import json; from tests.sim.test_determinism import play; print(json.dumps(play({seed})))"
+    env = {**os.environ, "PYTHONHASHSEED": hashseed}
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def test_twice_in_one_process():
+    assert play(7) == play(7)
+
+
+def test_across_processes():
+    here = json.loads(json.dumps(play(7)))  # same float -> text conversion as the subprocesses
+    assert _in_subprocess(7, "1") == here
+    assert _in_subprocess(7, "2") == here
+
+
+def test_the_seed_matters_where_chance_does():
+    # the blue bird's split angle is drawn from the seed: some seed must change the game
+    base = play(0)
+    assert any(play(seed) != base for seed in range(1, 6))
