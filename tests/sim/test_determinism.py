@@ -24,11 +24,11 @@ LEVEL = {
 SHOTS = [(-40, 20, 1300), (-45, 20, 1500), (-35, 35, 0)]  # three shots, the game is lost
 
 
-def play(seed: int) -> dict:
+def play(seed: int, shots=SHOTS) -> dict:
     world = World(from_dict(LEVEL), seed=seed)
     ref = world.camera.reference_point
     results = []
-    for dx, dy, tap in SHOTS:
+    for dx, dy, tap in shots:
         if world.state != "PLAYING":
             break
         r = world.shoot(Shot(ref[0], ref[1], dx, dy, 0, tap))
@@ -56,5 +56,6 @@ def test_across_processes():
 
 def test_the_seed_matters_where_chance_does():
     # the blue bird's split angle is drawn from the seed: some seed must change the game
-    base = play(0)
-    assert any(play(seed) != base for seed in range(1, 6))
+    shots = [(-40, 20, 600)]  # the blue bird splits in mid-air
+    base = play(0, shots)
+    assert any(play(seed, shots) != base for seed in range(1, 6))
