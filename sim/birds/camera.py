@@ -3,19 +3,25 @@
 The camera fits the whole world into the 840 x 480 frame, bottom-left aligned:
 ``px = x * ppu``, ``py = 480 - y * ppu`` with ``ppu = min(840 / width, 480 / height)``
 pixels per world unit. The sling is drawn as a ``SLING_WIDTH x SLING_HEIGHT`` world-unit
-post (rounded to whole pixels); the box an original AIBIRDS vision reports is that
-drawn box enlarged (vision contract: x - w/10, y - h/3, 1.2 w, 4 h/3). From the box
-come the planner's scene scale ``s = width + height`` and reference point
-``(x + 0.5 w, y + 0.65 w)`` (spec section 2), and from those the physics constants
-that make the planner's model true (spec section 3): gravity ``s / 0.815^2`` px/s^2
-and launch speed ``v * s / 0.815`` px/s.
+post (whole pixels, at least 11 x 12).
+
+``sling_box`` is the box the original AIBIRDS vision (MBR) reports for that post, to
+the pixel: its flood fill grows a ``java.awt.Rectangle`` by points, so the box of a
+W0 x H0 post is ``w = W0 - 1`` by ``h = H0 - 1``; it then adds the rectangle
+``(x - w/10, y - h/3, w/10*12, h/3*4)`` in integer arithmetic (the vision
+contract's "x - w/10, y - h/3, 1.2 w, 4 h/3"). From the box come the planner's scene
+scale ``s = width + height`` and its reference point ``(int)(x + 0.5 w), (int)(y + 0.65 w)``
+(spec section 2; the planner returns a ``java.awt.Point``), and from those the physics
+constants that make the planner's model true (spec section 3): gravity
+``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s. Because an original
+agent computes exactly this box, its planner's model is exact for our world.
 
 >>> from sim.birds.level import World, Sling
 >>> cam = Camera.fit(World(21.0, 12.0, 1.0), Sling(3.0, 1.0))
 >>> cam.ppu, cam.sling_drawn
 (40.0, (114, 396, 12, 44))
 >>> cam.sling_box, cam.scale, cam.reference_point
-((113, 381, 14, 59), 73, (120.0, 390.1))
+((113, 382, 12, 57), 69, (119, 389))
 """
 
 from __future__ import annotations
@@ -40,12 +46,11 @@ class Camera:
     @classmethod
     def fit(cls, world: World, sling: Sling) -> "Camera":
         ppu = min(SCREEN_WIDTH / world.width, SCREEN_HEIGHT / world.height)
-        w0 = max(6, round(SLING_WIDTH * ppu))
-        h0 = max(9, round(SLING_HEIGHT * ppu))
+        w0 = max(11, round(SLING_WIDTH * ppu))
+        h0 = max(12, round(SLING_HEIGHT * ppu))
         left = round(sling.x * ppu - w0 / 2)
         top = round(SCREEN_HEIGHT - sling.y * ppu) - h0
-        box = (left - round(w0 / 10), top - round(h0 / 3), round(1.2 * w0), round(4 * h0 / 3))
-        return cls(ppu, (left, top, w0, h0), box)
+        return cls(ppu, (left, top, w0, h0), mbr_sling_box((left, top, w0, h0)))
 
     @classmethod
     def of(cls, level: Level) -> "Camera":
@@ -57,10 +62,10 @@ class Camera:
         return self.sling_box[2] + self.sling_box[3]
 
     @property
-    def reference_point(self) -> tuple[float, float]:
+    def reference_point(self) -> tuple[int, int]:
         """Where the bird sits on the sling and leaves from (screen pixels)."""
         x, y, w, _ = self.sling_box
-        return (x + 0.5 * w, y + 0.65 * w)
+        return (int(x + 0.5 * w), int(y + 0.65 * w))
 
     def to_screen(self, x: float, y: float) -> tuple[float, float]:
         return (x * self.ppu, SCREEN_HEIGHT - y * self.ppu)
@@ -76,3 +81,13 @@ class Camera:
     def world_speed(self, v: float) -> float:
         """A normalised planner speed v in world units/s: v * s / 0.815 px/s."""
         return v * self.scale / TIME_UNIT / self.ppu
+
+
+def mbr_sling_box(drawn: Box) -> Box:
+    """The sling box the original MBR vision reports for a drawn post (see the module doc)."""
+    x, y, w0, h0 = drawn
+    w, h = w0 - 1, h0 - 1  # a Rectangle grown point by point spans max - min
+    ex, ey, ew, eh = x - w // 10, y - h // 3, w // 10 * 12, h // 3 * 4
+    x1, y1 = min(x, ex), min(y, ey)
+    x2, y2 = max(x + w, ex + ew), max(y + h, ey + eh)
+    return (x1, y1, x2 - x1, y2 - y1)

@@ -35,6 +35,35 @@ def hill_pieces(vertices) -> list[list[tuple[float, float]]]:
     return [[(p.x, p.y) for p in piece[:-1]] for piece in pieces]
 
 
+def _orient(a, b, c) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _segments_touch(p1, p2, q1, q2) -> bool:
+    """Whether the closed segments p1p2 and q1q2 share a point."""
+    d1, d2, d3, d4 = _orient(q1, q2, p1), _orient(q1, q2, p2), _orient(p1, p2, q1), _orient(p1, p2, q2)
+    if d1 * d2 < 0 and d3 * d4 < 0:  # a proper crossing
+        return True
+
+    def on(a, b, c, d):  # c collinear with ab (d == 0) and within its box
+        return d == 0 and min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
+
+    return on(q1, q2, p1, d1) or on(q1, q2, p2, d2) or on(p1, p2, q1, d3) or on(p1, p2, q2, d4)
+
+
+def polygon_problem(vertices) -> str | None:
+    """Why ``vertices`` is not a simple polygon with an area (None if it is one)."""
+    pts = [tuple(map(float, v)) for v in vertices]
+    n = len(pts)
+    for i in range(n):
+        for j in range(i + 2, n - (i == 0)):  # every pair of non-adjacent edges
+            if _segments_touch(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]):
+                return f"edge {i} meets edge {j}"
+    if abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))) < 1e-9:
+        return "it has no area"
+    return None
+
+
 def terrain_shapes(level: Level, body: pymunk.Body) -> list[pymunk.Shape]:
     """Static shapes of the ground, hills and platforms on ``body`` (a static body)."""
     w, g = level.world.width, level.world.ground
@@ -92,10 +121,13 @@ def check_layout(level: Level) -> None:
         raise LevelError(src, "sling", f"too high: its box starts at y = {by} px (must be >= 60)")
 
     for i, h in enumerate(level.hills):
-        try:
+        try:  # pymunk's decomposition silently "repairs" crossing edges: check first
+            problem = polygon_problem(h.vertices)
             hill_pieces(h.vertices)
         except (AssertionError, ValueError) as e:
-            raise LevelError(src, f"hills[{i}]", f"not a simple polygon: {e}") from e
+            problem = str(e)
+        if problem:
+            raise LevelError(src, f"hills[{i}]", f"not a simple polygon: {problem}")
 
     objects = level_objects(level)
     for obj in objects + terrain_objects(level):

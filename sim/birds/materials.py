@@ -21,11 +21,11 @@ bird use the "black blast" row, the white bird's egg the "egg blast" row):
 | bird        | wood | ice | stone | pig |
 |-------------|------|-----|-------|-----|
 | red         | 1.0  | 1.0 | 1.0   | 1.0 |
-| blue        | 0.6  | 3.0 | 0.3   | 1.0 |
-| yellow      | 2.5  | 0.8 | 0.5   | 1.0 |
+| blue        | 0.4  | 4.0 | 0.2   | 1.0 |
+| yellow      | 3.0  | 0.6 | 0.4   | 1.0 |
 | black       | 1.0  | 1.0 | 1.2   | 1.0 |
 | white       | 1.0  | 1.0 | 1.0   | 1.0 |
-| black blast | 1.0  | 1.0 | 3.0   | 1.0 |
+| black blast | 1.0  | 1.0 | 4.0   | 1.0 |
 | egg blast   | 1.0  | 1.0 | 1.5   | 1.0 |
 | tnt blast   | 1.0  | 1.0 | 1.0   | 1.0 |
 
@@ -55,14 +55,14 @@ MATERIALS: dict[str, Material] = {
     "stone": Material(2.6, 0.80, 0.05, 90.0),
 }
 PIG = Material(0.9, 0.8, 0.2, 0.0)  # hit points by size in PIG_HIT_POINTS
-PIG_HIT_POINTS = {"small": 6.0, "medium": 9.0, "big": 14.0}
+PIG_HIT_POINTS = {"small": 14.0, "medium": 22.0, "big": 32.0}
 TNT = Material(0.6, 0.7, 0.1, 1.0)  # explodes on any hit dealing TNT_TRIGGER or more
 TNT_TRIGGER = 6.0
 BIRD = Material(4.0, 0.6, 0.3, 0.0)  # birds are never destroyed by hits
 TERRAIN = Material(0.0, 0.9, 0.1, 0.0)
 
 REFERENCE_AREA = BLOCKS["RectSmall"].area
-DAMAGE_PER_IMPULSE = 30.0
+DAMAGE_PER_IMPULSE = 20.0
 MIN_DAMAGE = 1.0
 
 _TARGETS = ("wood", "ice", "stone", "pig")
@@ -70,11 +70,11 @@ DAMAGE_MULTIPLIER: dict[str, dict[str, float]] = {
     row: dict(zip(_TARGETS, values))
     for row, values in {
         "red": (1.0, 1.0, 1.0, 1.0),
-        "blue": (0.6, 3.0, 0.3, 1.0),
-        "yellow": (2.5, 0.8, 0.5, 1.0),
+        "blue": (0.4, 4.0, 0.2, 1.0),
+        "yellow": (3.0, 0.6, 0.4, 1.0),
         "black": (1.0, 1.0, 1.2, 1.0),
         "white": (1.0, 1.0, 1.0, 1.0),
-        "black blast": (1.0, 1.0, 3.0, 1.0),
+        "black blast": (1.0, 1.0, 4.0, 1.0),
         "egg blast": (1.0, 1.0, 1.5, 1.0),
         "tnt blast": (1.0, 1.0, 1.0, 1.0),
     }.items()

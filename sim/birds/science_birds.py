@@ -3,9 +3,11 @@
 Repair. Published level packs are often not well-formed: ``Camera``, ``Slingshot``
 and ``Score`` tags are left unclosed, and the declaration says ``encoding="utf-16"``
 over ASCII bytes. Before parsing, the bytes are decoded by their BOM (UTF-8 or
-UTF-16; no BOM means UTF-8), the XML declaration is dropped, every ``Camera`` /
-``Slingshot`` / ``Score`` start tag is made self-closing and their closing tags are
-dropped. Line numbers survive the repair, so parse errors name the file's line.
+UTF-16; UTF-16 without a BOM is recognised by its zero bytes; anything else is
+UTF-8), the XML declaration is blanked out, every ``Camera`` / ``Slingshot`` /
+``Score`` start tag is made self-closing and their closing tags are dropped.
+Line numbers survive the repair, so parse errors name the file's line. Document
+type declarations (entities) are refused.
 
 Mapping. Science Birds puts the origin at the level centre (y up, ground top at
 y = -3.5). Our world is framed on the SB camera: W = the camera's ``maxWidth``
@@ -24,11 +26,12 @@ Coordinates are rounded to 1e-6.
 
 Elements. The ``Slingshot`` (x, y) is the sling sprite's centre; our sling stands
 with its foot at (x, max(ground, y - 1.0)). A ``Platform`` is a static rectangle of
-``PLATFORM_SIZE`` (0.62, ours) times ``scaleX`` x ``scaleY``. Materials are
-case-insensitive, type names are exact. Pig and Level ``rotation``/``width``
-attributes, ``minWidth`` and ``Score`` are ignored. Errors name the element by its
-0-based index among the elements of its tag, e.g. ``GameObjects/Block[3].material``
-(the same index as ``blocks[3]`` in our format; layout errors are renamed so).
+``PLATFORM_SIZE`` (0.62, ours) times ``|scaleX|`` x ``|scaleY|``. Materials are
+case-insensitive, type names are exact. A pig's ``rotation``, the Level's
+``width``, the Camera's ``minWidth`` and ``Score`` are ignored. Errors name the
+element by its 0-based index among the elements of its tag, e.g.
+``GameObjects/Block[3].material`` (the same index as ``blocks[3]`` in our format;
+layout errors from :func:`validate` are renamed so).
 
 Stars. SB files have no thresholds; with P pigs and B birds they are 5000 P,
 5000 P + 10000 floor((B - 1) / 2) and 5000 P + 10000 (B - 1), each raised to at
@@ -50,6 +53,7 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import replace
 from pathlib import Path
+from xml.parsers.expat import ErrorString
 
 from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
 from sim.birds.level import MATERIALS, Block, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
@@ -68,6 +72,7 @@ _LOOSE_END = re.compile(r"</(Camera|Slingshot|Score)\s*>")
 _OUR_NAMES = re.compile(r"\b(blocks|pigs|tnt|platforms)\[(\d+)\]")
 _SB_TAGS = {"blocks": "GameObjects/Block", "pigs": "GameObjects/Pig", "tnt": "GameObjects/TNT",
             "platforms": "GameObjects/Platform"}
+_SB_WHOLE = {"sling": "Slingshot", "birds": "Birds", "pigs": "GameObjects/Pig"}
 
 
 def load_science_birds(path: str | Path) -> Level:
@@ -85,11 +90,13 @@ def repair(data: bytes, source: str) -> str:
     try:
         if data.startswith((b"\xff\xfe", b"\xfe\xff")):
             text = data.decode("utf-16")
+        elif data[:1] == b"<" and data[1:2] == b"\x00" or data[:2] == b"\x00<":  # UTF-16 without a BOM
+            text = data.decode("utf-16-le" if data[1:2] == b"\x00" else "utf-16-be")
         else:
             text = data.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         raise LevelError(source, "xml", f"not UTF-8 or UTF-16 text: {e.reason} at byte {e.start}") from e
-    text = _DECLARATION.sub("", text)
+    text = _DECLARATION.sub(lambda m: re.sub(r"\S", " ", m[0]), text)  # blank it: lines and columns stay
     if "<!DOCTYPE" in text or "<!ENTITY" in text:
         raise LevelError(source, "xml", "document type declarations are not allowed")
     return _LOOSE_END.sub("", _LOOSE_START.sub(r"<\1\2/>", text))
@@ -134,7 +141,8 @@ def parse_science_birds(data: bytes, source: str) -> Level:
         root = ET.fromstring(repair(data, source))
     except ET.ParseError as e:
         line, column = e.position
-        raise LevelError(source, "xml", f"not well-formed XML at line {line} column {column + 1}") from None
+        raise LevelError(source, "xml", f"not well-formed XML at line {line} column {column + 1}: "
+                         f"{ErrorString(e.code)}") from None
     r = _Elements(source)
     if root.tag != "Level":
         raise r.fail(root.tag, "not a Science Birds level: the root element must be <Level>")
@@ -168,8 +176,8 @@ def parse_science_birds(data: bytes, source: str) -> Level:
         elif e.tag == "TNT":
             tnt.append(Tnt(x, y, rotation))
         elif e.tag == "Platform":
-            w = PLATFORM_SIZE * r.number(e, "scaleX", where, 1.0)
-            h = PLATFORM_SIZE * r.number(e, "scaleY", where, 1.0)
+            w = PLATFORM_SIZE * abs(r.number(e, "scaleX", where, 1.0))  # a negative scale mirrors
+            h = PLATFORM_SIZE * abs(r.number(e, "scaleY", where, 1.0))
             platforms.append(Platform(x, y, w, h, rotation))
         else:
             raise r.fail(where, "unknown game object (Block, Pig, TNT or Platform)")
@@ -184,7 +192,7 @@ def parse_science_birds(data: bytes, source: str) -> Level:
     except LevelError as e:
         def sb_name(text: str) -> str:
             return _OUR_NAMES.sub(lambda m: f"{_SB_TAGS[m[1]]}[{m[2]}]", text)
-        element = "Slingshot" if e.element == "sling" else sb_name(e.element)
+        element = _SB_WHOLE.get(e.element) or sb_name(e.element)
         raise LevelError(source, element, sb_name(e.problem)) from None
     return level
 

@@ -13,8 +13,8 @@ is decided: WON when no pig remains (each unused bird scores 10,000), LOST when 
 bird remains.
 
 Damage follows Science Birds: it is dealt once per collision, when two bodies start
-touching, from the impulse the solver applied in that first step of contact (read
-after the step from the contact's arbiter). Resting contacts are never re-read, which
+touching faster than ``MIN_IMPACT_SPEED``, from the impulse the solver applied in that
+first step of contact (read after the step from the contact's arbiter). Resting contacts are never re-read, which
 keeps the per-step cost of damage near zero (``benchmarks/sim_birds.py``).
 """
 
@@ -43,6 +43,7 @@ SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
+MIN_IMPACT_SPEED = 0.25  # world units/s: slower contacts (resting, settling) deal no damage
 SLEEP_TIME = 0.4
 ROLLING_DAMPING = 2.5  # 1/s, for round bodies in contact
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
@@ -368,7 +369,8 @@ class World:
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
     a, b = arbiter.shapes
-    world._contacts.append((a, b, arbiter))
+    if _approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:
+        world._contacts.append((a, b, arbiter))
     for s in (a, b):
         e = s.entity
         if e is None:
@@ -380,6 +382,16 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
             e.collided = True
             space.damping = DEBRIS_DAMPING
             abilities.first_impact(world, e)
+
+
+def _approach_speed(arbiter: pymunk.Arbiter, a: pymunk.Body, b: pymunk.Body) -> float:
+    """How fast the two bodies close in along the contact normal as they start touching."""
+    points = arbiter.contact_point_set.points
+    if not points:
+        return 0.0
+    p = points[0].point_a
+    relative = b.velocity_at_world_point(p) - a.velocity_at_world_point(p)
+    return max(0.0, -relative.dot(arbiter.normal))
 
 
 def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:

@@ -22,7 +22,7 @@ def interp(deg, table):
 def sling(box):
     """Scale and reference point of a sling box (spec section 2)."""
     x, y, w, h = box
-    return w + h, (x + 0.5 * w, y + 0.65 * w)
+    return w + h, (int(x + 0.5 * w), int(y + 0.65 * w))  # java.awt.Point: truncated
 
 
 def parabola(release_deg, stretch=1.0):

@@ -108,7 +108,7 @@ def test_black_bird_blast_pushes_nearby_blocks(material):
         assert world.destroyed[0]["cause"] == "black blast"
 
 
-@pytest.mark.parametrize("kind, stone_factor", [("black blast", 3.0), ("tnt blast", 1.0)])
+@pytest.mark.parametrize("kind, stone_factor", [("black blast", 4.0), ("tnt blast", 1.0)])
 def test_blast_damage_falls_off_linearly_and_the_black_blast_is_strong_on_stone(kind, stone_factor):
     blast = BLASTS[kind]
     # a wood and a stone RectBig lying on the ground, their top faces 0.5 and 1.0 below the blast centre

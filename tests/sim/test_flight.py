@@ -27,7 +27,7 @@ def test_path_lies_on_the_planner_parabola(width, stretch, release_deg):
     # sling box and reference point, spec section 2, from the drawn box and the contract's enlargement
     x, y, w, h = cam.sling_box
     s = w + h
-    ref = (x + 0.5 * w, y + 0.65 * w)
+    ref = (int(x + 0.5 * w), int(y + 0.65 * w))  # the planner returns a java.awt.Point
     assert cam.scale == s and cam.reference_point == ref
     drag = 0.4 * s * stretch if stretch < 1 else 10 * h  # original agents drag far past full stretch
     theta = math.radians(release_deg)
