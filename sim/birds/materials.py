@@ -55,7 +55,7 @@ MATERIALS: dict[str, Material] = {
     "stone": Material(2.6, 0.80, 0.05, 90.0),
 }
 PIG = Material(0.9, 0.8, 0.2, 0.0)  # hit points by size in PIG_HIT_POINTS
-PIG_HIT_POINTS = {"small": 14.0, "medium": 22.0, "big": 32.0}
+PIG_HIT_POINTS = {"small": 10.0, "medium": 18.0, "big": 28.0}
 TNT = Material(0.6, 0.7, 0.1, 1.0)  # explodes on any hit dealing TNT_TRIGGER or more
 TNT_TRIGGER = 6.0
 BIRD = Material(4.0, 0.6, 0.3, 0.0)  # birds are never destroyed by hits

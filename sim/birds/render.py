@@ -31,7 +31,8 @@ import math
 import os
 from collections.abc import Iterable, Sequence
 
-# Headless by default for anyone who imports pygame after us (this module does not need it).
+# This renderer draws with numpy and needs no display; should pygame be imported after it
+# (the Ms. Pac-Man renderer), it starts headless.
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")

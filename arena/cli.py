@@ -1,0 +1,123 @@
+"""The ``arena`` command line: simulate, render and demo the Angry Birds simulator.
+
+    arena demo                                  play the bundled tutorial levels
+    arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
+    arena render LEVEL -o first.png             the level's first screenshot
+
+LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
+``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from sim.birds import LEVELS, Level, LevelError, Shot, World, load
+
+
+def load_level(ref: str) -> Level:
+    """A level from a file path (JSON or Science Birds XML) or a bundled ``PACK/NAME``."""
+    path = Path(ref)
+    if not path.exists() and not path.suffix and (LEVELS / f"{ref}.json").exists():
+        path = LEVELS / f"{ref}.json"
+    if path.suffix.lower() == ".xml":
+        from sim.birds.science_birds import load_science_birds
+
+        return load_science_birds(path)
+    return load(path)
+
+
+def write_png(path: str | Path, image) -> None:
+    import cv2
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(path), cv2.cvtColor(image, cv2.COLOR_RGB2BGR)):
+        raise OSError(f"cannot write {path}")
+
+
+def cmd_sim_shot(args: argparse.Namespace) -> int:
+    level = load_level(args.level)
+    world = World(level, seed=args.seed)
+    cam = world.camera
+    fx, fy = cam.reference_point
+    start = time.perf_counter()
+    result = world.shoot(Shot(fx, fy, args.dx, args.dy, 0, args.tap))
+    wall = time.perf_counter() - start
+    x, y, w, h = cam.sling_box
+    report = {
+        "level": level.name, "score": result.score, "outcome": result.outcome,
+        "pigs_left": result.pigs_left, "birds_left": result.birds_left, "destroyed": result.destroyed,
+        "trajectory": [[round(px, 2), round(py, 2)] for px, py in result.trajectory],
+        "sling": {"x": x, "y": y, "w": w, "h": h}, "reference_point": [fx, fy],
+        "sim_seconds": round(result.sim_seconds, 4), "wall_seconds": round(wall, 4),
+    }
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(f"{level.name}: {result.outcome}, score {result.score}, {result.pigs_left} pig(s) and "
+              f"{result.birds_left} bird(s) left, {len(result.destroyed)} destroyed; "
+              f"{result.sim_seconds:.2f} s simulated in {wall * 1000:.0f} ms")
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from sim.birds.render import screenshot
+
+    write_png(args.output, screenshot(World(load_level(args.level))))
+    print(f"wrote {args.output}")
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from arena.demo import run_demo
+
+    return run_demo(args.pack, args.out, args.seed)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="arena", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    demo = sub.add_parser("demo", help="play the bundled levels with a simulator-side search")
+    demo.add_argument("--pack", default="tutorial", help="bundled pack name or a folder of levels (default: tutorial)")
+    demo.add_argument("--out", help="write before/after screenshots of each level to this folder")
+    demo.add_argument("--seed", type=int, default=0)
+    demo.set_defaults(run=cmd_demo)
+
+    sim = sub.add_parser("sim", help="run the simulator directly")
+    sim_sub = sim.add_subparsers(dest="sim_command", required=True, metavar="SIM_COMMAND")
+    shot = sim_sub.add_parser("shot", help="simulate one shot from the reference point")
+    shot.add_argument("level", help="level file or PACK/NAME")
+    shot.add_argument("--dx", type=int, required=True, help="drag in x, screenshot pixels (negative: pull left)")
+    shot.add_argument("--dy", type=int, required=True, help="drag in y, screenshot pixels (positive: pull down)")
+    shot.add_argument("--tap", type=int, default=0, help="tap time in ms after release (0: no tap)")
+    shot.add_argument("--seed", type=int, default=0)
+    shot.add_argument("--json", action="store_true", help="print one JSON object")
+    shot.set_defaults(run=cmd_sim_shot)
+
+    render = sub.add_parser("render", help="write a level's first screenshot as PNG")
+    render.add_argument("level", help="level file or PACK/NAME")
+    render.add_argument("-o", "--output", required=True, help="PNG file to write")
+    render.set_defaults(run=cmd_render)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except LevelError as e:
+        print(f"arena: bad level: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"arena: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,57 @@
+"""The command line: sim shot, render, demo and their errors."""
+
+import json
+import subprocess
+import sys
+
+import cv2
+
+from arena.cli import main
+from sim.birds import LEVELS, World, load_bundled
+
+
+def test_help_lists_the_subcommands():
+    out = subprocess.run([sys.executable, "-m", "arena.cli", "--help"], capture_output=True, text=True, check=True).stdout
+    for command in ("demo", "sim", "render"):
+        assert command in out
+
+
+def test_sim_shot_prints_one_json_object(capsys):
+    assert main(["sim", "shot", "tutorial/01-first-shot", "--dx", "-400", "--dy", "300", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    for key in ("score", "outcome", "pigs_left", "birds_left", "destroyed", "trajectory", "sling",
+                "reference_point", "sim_seconds", "wall_seconds"):
+        assert key in report
+    cam = World(load_bundled("tutorial", "01-first-shot")).camera
+    assert report["sling"] == dict(zip("xywh", cam.sling_box))
+    assert report["reference_point"] == list(cam.reference_point)
+    assert report["trajectory"][0] == list(cam.reference_point)  # the bird leaves the reference point
+    assert report["outcome"] in ("PLAYING", "WON", "LOST") and report["birds_left"] == 2
+
+
+def test_render_writes_the_first_screenshot(tmp_path, capsys):
+    out = tmp_path / "first.png"
+    assert main(["render", "tutorial/07-hills", "-o", str(out)]) == 0
+    image = cv2.imread(str(out))
+    assert image.shape == (480, 840, 3)
+
+
+def test_a_bad_level_is_reported_with_exit_status_1(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"version": 1, "world": {"width": 21, "height": 12, "ground": 1}, "birds": ["red"]}')
+    assert main(["sim", "shot", str(bad), "--dx", "-100", "--dy", "100"]) == 1
+    err = capsys.readouterr().err
+    assert "bad.json" in err and "sling" in err
+    assert main(["render", str(tmp_path / "missing.json"), "-o", str(tmp_path / "x.png")]) == 1
+
+
+def test_demo_plays_a_pack_and_writes_screenshots(tmp_path, capsys):
+    pack = tmp_path / "pack"
+    pack.mkdir()
+    for name in ("01-first-shot", "06-tnt"):
+        (pack / f"{name}.json").write_text((LEVELS / "tutorial" / f"{name}.json").read_text())
+    assert main(["demo", "--pack", str(pack), "--out", str(tmp_path / "shots")]) == 0
+    out = capsys.readouterr().out
+    assert "2/2 levels won" in out
+    assert sorted(p.name for p in (tmp_path / "shots").iterdir()) == [
+        "01-first-shot-end.png", "01-first-shot-start.png", "06-tnt-end.png", "06-tnt-start.png"]
