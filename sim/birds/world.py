@@ -45,7 +45,7 @@ CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
 MIN_IMPACT_SPEED = 0.25  # world units/s: slower contacts (resting, settling) deal no damage
 SLEEP_TIME = 0.4
-ROLLING_DAMPING = 2.5  # 1/s, for round bodies in contact
+ROLLING_DAMPING = 2.5  # 1/s: how fast a rolling round body slows down
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
@@ -60,16 +60,13 @@ class Entity:
     def __init__(self, obj: GameObject, body: pymunk.Body, shapes: list[pymunk.Shape], hit_points: float):
         self.id, self.kind, self.type, self.shape = obj.id, obj.kind, obj.type, obj.shape
         self.body, self.shapes = body, shapes
+        self.constraints: list[pymunk.Constraint] = []
         self.hit_points = hit_points
         self.alive = True
         self.collided = False  # birds: has it hit anything yet
-        self.contacts = 0  # shapes touching it now (begin / separate)
-        self.round = obj.radius > 0  # rolls: gets rolling resistance while touching
+        self.rolls = obj.radius > 0  # round: gets rolling resistance
         for s in shapes:
             s.entity = self
-
-    def __hash__(self) -> int:
-        return self.id
 
     def material(self) -> str:
         """Row key of the damage table for what this body is made of."""
@@ -97,17 +94,7 @@ class World:
         self.level = level
         self.camera = Camera.of(level)
         self.rng = np.random.default_rng(seed)
-        self.space = space = pymunk.Space()
-        space.gravity = (0.0, -self.camera.gravity)
-        space.iterations = ITERATIONS
-        space.collision_slop = 0.002
-        space.sleep_time_threshold = SLEEP_TIME
-        space.idle_speed_threshold = SETTLED_SPEED
-        for s in terrain_shapes(level, space.static_body):
-            s.friction, s.elasticity, s.entity = TERRAIN.friction, TERRAIN.elasticity, None
-            s.filter = pymunk.ShapeFilter(categories=_TERRAIN)
-            space.add(s)
-        space.on_collision(begin=_on_begin, separate=_on_separate, data=self)
+        self.space = self._new_space()
         self.entities: dict[int, Entity] = {}
         for obj in level_objects(level):
             self._add(obj)
@@ -123,10 +110,38 @@ class World:
         self._tap_at: float | None = None
         self._flying: Entity | None = None
         self._fuses: list[tuple[float, Entity]] = []  # (sim time, black bird) of pending explosions
-        self._rolling: set[Entity] = set()  # round bodies touching something now
         self._steps = 0
 
     # -- building -------------------------------------------------------------------
+
+    def _new_space(self) -> pymunk.Space:
+        """An empty pymunk space with the level's terrain and our solver settings."""
+        space = pymunk.Space()
+        space.gravity = (0.0, -self.camera.gravity)
+        space.iterations = ITERATIONS
+        space.collision_slop = 0.002
+        space.sleep_time_threshold = SLEEP_TIME
+        space.idle_speed_threshold = SETTLED_SPEED
+        for s in terrain_shapes(self.level, space.static_body):
+            s.friction, s.elasticity, s.entity = TERRAIN.friction, TERRAIN.elasticity, None
+            s.filter = pymunk.ShapeFilter(categories=_TERRAIN)
+            space.add(s)
+        space.on_collision(begin=_on_begin, data=self)
+        return space
+
+    def _fresh_space(self) -> None:
+        """Move every body into a new space, in id order, forgetting pymunk's contact cache.
+
+        Done between shots, so a snapshot (which pymunk rebuilds without its cache) and
+        the world it was taken from continue exactly alike.
+        """
+        space = self._new_space()
+        for e in sorted(self.entities.values(), key=lambda e: e.id):
+            self.space.remove(e.body, *e.shapes, *e.constraints)
+            space.add(e.body, *e.shapes)
+            e.constraints = _rolling_resistance(e, space)
+            space.add(*e.constraints)
+        self.space = space
 
     def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
         if obj.kind == "block":
@@ -144,8 +159,10 @@ class World:
             s.density, s.friction, s.elasticity = mat.density, mat.friction, mat.elasticity
             if obj.kind in ("bird", "egg"):
                 s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
-        self.space.add(body, *shapes)
         entity = Entity(obj, body, shapes, hp)
+        self.space.add(body, *shapes)  # gives the body its mass and moment from the densities
+        entity.constraints = _rolling_resistance(entity, self.space)
+        self.space.add(*entity.constraints)
         self.entities[obj.id] = entity
         return entity
 
@@ -183,8 +200,13 @@ class World:
         return sum(e.kind == "pig" for e in self.entities.values())
 
     def snapshot(self) -> "World":
-        """An independent copy to try shots from (restore by using the copy)."""
-        return copy.deepcopy(self)
+        """An independent copy to try shots from (restore by using the copy).
+
+        Between shots the copy plays on exactly like this world; taken in the middle of
+        a shot it may differ slightly (pymunk does not copy its contact cache)."""
+        twin = copy.deepcopy(self)
+        twin._fresh_space()
+        return twin
 
     # -- shots ------------------------------------------------------------------------
 
@@ -254,6 +276,7 @@ class World:
             self.remove_bird(e)
         self._tap_at, self._flying = None, None
         self.space.damping = 1.0
+        self._fresh_space()
         if self.pigs_left == 0:
             self.score += BIRD_SCORE * len(self.waiting)
             self.state = WON
@@ -286,20 +309,8 @@ class World:
             pos, kind = self._blasts.pop(0)
             abilities.explode(self, pos, kind)
         if self._steps % CHECK_EVERY == 0:
-            if self._rolling:
-                self._roll_resistance()
-            self._remove_outside()
-
-    def _roll_resistance(self) -> None:
-        """Round bodies that touch something slow down (pymunk has no rolling resistance).
-
-        Applied every CHECK_EVERY steps, as exp(-ROLLING_DAMPING * elapsed)."""
-        keep = math.exp(-ROLLING_DAMPING * DT * CHECK_EVERY)
-        for e in self._rolling:
-            b = e.body
-            if not b.is_sleeping:
-                b.velocity *= keep
-                b.angular_velocity *= keep
+            if self._steps % (5 * CHECK_EVERY) == 0:
+                self._remove_outside()
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
@@ -347,8 +358,7 @@ class World:
 
     def _remove(self, entity: Entity) -> None:
         entity.alive = False
-        self._rolling.discard(entity)
-        self.space.remove(entity.body, *entity.shapes)
+        self.space.remove(entity.body, *entity.shapes, *entity.constraints)
         del self.entities[entity.id]
 
     def _remove_outside(self) -> None:
@@ -375,9 +385,6 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
         e = s.entity
         if e is None:
             continue
-        e.contacts += 1
-        if e.round and e.alive:
-            world._rolling.add(e)
         if e.kind in ("bird", "egg") and not e.collided:
             e.collided = True
             space.damping = DEBRIS_DAMPING
@@ -385,19 +392,18 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
 
 
 def _approach_speed(arbiter: pymunk.Arbiter, a: pymunk.Body, b: pymunk.Body) -> float:
-    """How fast the two bodies close in along the contact normal as they start touching."""
-    points = arbiter.contact_point_set.points
-    if not points:
-        return 0.0
-    p = points[0].point_a
-    relative = b.velocity_at_world_point(p) - a.velocity_at_world_point(p)
-    return max(0.0, -relative.dot(arbiter.normal))
+    """How fast the two bodies' centres close in along the contact normal as they start touching."""
+    return max(0.0, (a.velocity - b.velocity).dot(arbiter.normal))
 
 
-def _on_separate(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
-    for s in arbiter.shapes:
-        e = s.entity
-        if e is not None:
-            e.contacts -= 1
-            if e.contacts <= 0:
-                world._rolling.discard(e)
+def _rolling_resistance(entity: Entity, space: pymunk.Space) -> list[pymunk.Constraint]:
+    """pymunk has no rolling resistance: a round body gets a rotary damper to the static
+    body, torque ``-c * w`` with ``c = ROLLING_DAMPING * (I + m r^2)``, so a body rolling
+    without slipping slows down at the rate ROLLING_DAMPING. It only acts on spin, so a
+    bird launched without spin flies its parabola untouched."""
+    if not entity.rolls:
+        return []
+    body = entity.body
+    r = entity.shapes[0].radius
+    c = ROLLING_DAMPING * (body.moment + body.mass * r * r)
+    return [pymunk.DampedRotarySpring(space.static_body, body, 0.0, 0.0, c)]

@@ -59,3 +59,14 @@ def test_the_seed_matters_where_chance_does():
     shots = [(-40, 20, 600)]  # the blue bird splits in mid-air
     base = play(0, shots)
     assert any(play(seed, shots) != base for seed in range(1, 6))
+
+
+def test_a_snapshot_plays_on_exactly_like_the_original():
+    world = World(from_dict(LEVEL), seed=3)
+    ref = world.camera.reference_point
+    world.shoot(Shot(ref[0], ref[1], *SHOTS[0][:2], 0, SHOTS[0][2]))
+    copy = world.snapshot()
+    shot = Shot(ref[0], ref[1], *SHOTS[1][:2], 0, SHOTS[1][2])
+    a, b = world.shoot(shot), copy.shoot(shot)
+    assert (a.score, a.outcome, a.destroyed) == (b.score, b.outcome, b.destroyed)
+    assert sorted((o.id, o.x, o.y) for o in world.objects()) == sorted((o.id, o.x, o.y) for o in copy.objects())
