@@ -111,6 +111,10 @@ class World:
         self._flying: Entity | None = None
         self._fuses: list[tuple[float, Entity]] = []  # (sim time, black bird) of pending explosions
         self._steps = 0
+        self._release_time: float | None = None  # sim time of the release, while a shot is in progress
+        self._calm_checks = 0
+        self._shot_start = (0, 0)  # score and destroyed count before the shot
+        self.last_result: ShotResult | None = None
 
     # -- building -------------------------------------------------------------------
 
@@ -212,17 +216,45 @@ class World:
 
     def shoot(self, shot: Shot) -> ShotResult:
         """Launch the next bird with ``shot`` and simulate until the world has settled."""
-        if self.state != PLAYING or not self.waiting:
-            raise RuntimeError(f"cannot shoot: the game is {self.state}")
-        score0, destroyed0 = self.score, len(self.destroyed)
+        self.begin_shot(shot)
+        while not self.advance():
+            pass
+        return self.last_result
+
+    def begin_shot(self, shot: Shot) -> None:
+        """Start a shot: wait ``t1`` ms, launch the bird. Then call ``advance`` until it is over."""
+        if self.state != PLAYING or not self.waiting or self.shot_in_progress:
+            raise RuntimeError(f"cannot shoot: the game is {self.state}"
+                               + (" and a shot is in progress" if self.shot_in_progress else ""))
+        self._shot_start = (self.score, len(self.destroyed))
         for _ in range(round(shot.t1 / 1000 / DT)):
             self.step()
         self.launch(shot)
-        start = self.time
-        self.settle()
-        return ShotResult(self.score, self.score - score0, self.state, self.pigs_left, len(self.waiting),
-                          self.destroyed[destroyed0:], [self.camera.to_screen(x, y) for x, y in self.trajectory],
-                          self.time - start)
+        self._release_time, self._calm_checks = self.time, 0
+
+    @property
+    def shot_in_progress(self) -> bool:
+        return self._release_time is not None
+
+    def advance(self) -> bool:
+        """One step of the shot in progress; True once it is over (and ``last_result`` is set).
+
+        Over means settled, ``SETTLED_CHECKS`` calm checks in a row, or ``MAX_SHOT_SECONDS``
+        after the release."""
+        if self._release_time is None:
+            return True
+        self.step()
+        if self._steps % CHECK_EVERY == 0:
+            self._calm_checks = self._calm_checks + 1 if self._calm() else 0
+        if self._calm_checks < SETTLED_CHECKS and self.time < self._release_time + MAX_SHOT_SECONDS - 1e-9:
+            return False
+        seconds, self._release_time = self.time - self._release_time, None
+        trajectory = [self.camera.to_screen(x, y) for x, y in self.trajectory]
+        self._end_shot()
+        score0, destroyed0 = self._shot_start
+        self.last_result = ShotResult(self.score, self.score - score0, self.state, self.pigs_left, len(self.waiting),
+                                      self.destroyed[destroyed0:], trajectory, seconds)
+        return True
 
     def launch(self, shot: Shot) -> Entity:
         """Put the next bird in flight from the reference point (spec section 3).
@@ -244,17 +276,6 @@ class World:
         self._flying = entity
         self._tap_at = self.time + shot.t2 / 1000 if shot.t2 > 0 else None
         return entity
-
-    def settle(self, max_seconds: float = MAX_SHOT_SECONDS) -> None:
-        """Step until settled or ``max_seconds`` have passed, then end the shot."""
-        end, calm = self.time + max_seconds, 0
-        while self.time < end - 1e-9:
-            self.step()
-            if self._steps % CHECK_EVERY == 0:
-                calm = calm + 1 if self._calm() else 0
-                if calm >= SETTLED_CHECKS:
-                    break
-        self._end_shot()
 
     def _calm(self) -> bool:
         if self._blasts or self._fuses or self._tap_at is not None:

@@ -1,0 +1,184 @@
+"""The AIBIRDS wire protocol (shared/spec/aibirds.md section 1): ids, states, byte layouts.
+
+Plain TCP. A request is a 1-byte message id and a fixed body; a reply has a fixed
+size that depends on the request. Every int is a 4-byte big-endian signed integer.
+This module holds the codec that the servers and the client share: request encoders,
+the body length of every request, and reply encoders / decoders. Nothing here does
+I/O.
+
+>>> shoot(Msg.CSHOOT, 192, 326, -100, 60, 0, 1200).hex()
+'1f000000c000000146ffffff9c0000003c00000000000004b0'
+>>> decode_configure(bytes([1, 0, 21]))
+Configuration(round=1, time_limit=0, levels=21)
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+
+class Msg(IntEnum):
+    """Message ids of the original ABServer, and the optional Science Birds ones."""
+
+    CONFIGURE = 1
+    SET_SPEED = 2  # Science Birds
+    SCREENSHOT = 11
+    GET_STATE = 12
+    GET_BEST_SCORES = 13
+    GET_CURRENT_LEVEL = 14
+    GET_LEVEL_COUNT = 15  # Science Birds
+    GET_MY_SCORE = 23
+    CSHOOT = 31
+    PSHOOT = 32
+    SHOOT_SEQ = 33
+    FULLY_ZOOM_OUT = 34
+    FULLY_ZOOM_IN = 35
+    CLICK_IN_CENTRE = 36
+    CFAST_SHOOT = 41
+    PFAST_SHOOT = 42
+    SHOOT_SEQ_FAST = 43
+    LOAD_LEVEL = 51
+    RESTART_LEVEL = 52
+    GET_SYMBOLIC = 61  # Science Birds: ground truth as JSON
+    GET_LEVEL_SCORE = 65  # Science Birds
+
+
+class GameState(IntEnum):
+    UNKNOWN = 0
+    MAIN_MENU = 1
+    EPISODE_MENU = 2
+    LEVEL_SELECTION = 3
+    LOADING = 4
+    PLAYING = 5
+    WON = 6
+    LOST = 7
+
+
+#: Body bytes after the id, for every request of fixed length. SHOOT_SEQ(_FAST) is
+#: variable: ``[n:u8]`` then n x 25 bytes. CONFIGURE may carry a 5th (mode) byte and
+#: LOAD_LEVEL a 4-byte level from Science Birds clients (see the server).
+BODY_LENGTH: dict[int, int] = {
+    Msg.CONFIGURE: 4, Msg.SET_SPEED: 4, Msg.SCREENSHOT: 0, Msg.GET_STATE: 0, Msg.GET_BEST_SCORES: 0,
+    Msg.GET_CURRENT_LEVEL: 0, Msg.GET_LEVEL_COUNT: 0, Msg.GET_MY_SCORE: 0,
+    Msg.CSHOOT: 24, Msg.PSHOOT: 24, Msg.CFAST_SHOOT: 24, Msg.PFAST_SHOOT: 24,
+    Msg.SHOOT_SEQ: 1, Msg.SHOOT_SEQ_FAST: 1,
+    Msg.FULLY_ZOOM_OUT: 0, Msg.FULLY_ZOOM_IN: 0, Msg.CLICK_IN_CENTRE: 0,
+    Msg.LOAD_LEVEL: 1, Msg.RESTART_LEVEL: 0, Msg.GET_SYMBOLIC: 0, Msg.GET_LEVEL_SCORE: 0,
+}
+SHOT_BYTES = 25  # one shot inside a sequence: [31 or 32] + 6 x i32
+MAX_SEQUENCE = 16
+TIME_UP = b"\xff"  # the reply to every request once the round's time is up
+CARTESIAN_SHOTS = (Msg.CSHOOT, Msg.CFAST_SHOOT)
+POLAR_SHOTS = (Msg.PSHOOT, Msg.PFAST_SHOOT)
+SAFE_SHOTS = (Msg.CSHOOT, Msg.PSHOOT, Msg.SHOOT_SEQ)
+
+
+def i32(*values: int) -> bytes:
+    """Big-endian signed 32-bit ints."""
+    return struct.pack(f">{len(values)}i", *values)
+
+
+def read_i32s(data: bytes) -> list[int]:
+    if len(data) % 4:
+        raise ValueError(f"{len(data)} bytes is not a whole number of i32")
+    return list(struct.unpack(f">{len(data) // 4}i", data))
+
+
+# -- requests (what a client sends) --------------------------------------------------
+
+
+def configure(team_id: int, mode: int | None = None) -> bytes:
+    """``[1][team_id]``; Science Birds clients append ``[mode:u8]``."""
+    return bytes([Msg.CONFIGURE]) + i32(team_id) + (b"" if mode is None else bytes([mode]))
+
+
+def simple(msg: Msg) -> bytes:
+    """A request with no body (screenshot, state, scores, zoom, click, restart...)."""
+    if BODY_LENGTH.get(msg) != 0:
+        raise ValueError(f"{msg!r} has a body")
+    return bytes([msg])
+
+
+def shoot(msg: Msg, a: int, b: int, c: int, d: int, t1: int, t2: int) -> bytes:
+    """A shot: cartesian ``(fx, fy, dx, dy, t1, t2)`` or polar ``(fx, fy, r, theta, t1, t2)``,
+    theta in hundredths of a degree."""
+    if msg not in CARTESIAN_SHOTS + POLAR_SHOTS:
+        raise ValueError(f"{msg!r} is not a single shot")
+    return bytes([msg]) + i32(a, b, c, d, t1, t2)
+
+
+def shoot_sequence(shots: list[tuple[int, ...]], fast: bool = False) -> bytes:
+    """``[33 or 43][n]`` then n x ``[31 or 32][6 x i32]``; each shot is (msg, six ints)."""
+    head = Msg.SHOOT_SEQ_FAST if fast else Msg.SHOOT_SEQ
+    body = b"".join(bytes([s[0]]) + i32(*s[1:]) for s in shots)
+    return bytes([head, len(shots)]) + body
+
+
+def load_level(level: int, wide: bool = False) -> bytes:
+    """``[51][level:u8]`` (0 = the current level); Science Birds sends a 4-byte level."""
+    return bytes([Msg.LOAD_LEVEL]) + (i32(level) if wide else bytes([level]))
+
+
+def set_speed(speed: int) -> bytes:
+    return bytes([Msg.SET_SPEED]) + i32(speed)
+
+
+def polar_to_drag(r: int, theta_hundredths: int) -> tuple[int, int]:
+    """The original's polar shot: dx = -(int)(r cos theta), dy = (int)(r sin theta),
+    keeping theta's hundredths (the 2014 server truncated to whole degrees)."""
+    import math
+
+    theta = math.radians(theta_hundredths / 100)
+    return -int(r * math.cos(theta)), int(r * math.sin(theta))
+
+
+# -- replies (what a server sends) ---------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Configuration:
+    round: int
+    time_limit: int  # minutes
+    levels: int
+
+
+def configure_reply(round_: int, time_limit: int, levels: int) -> bytes:
+    return bytes([round_ & 0xFF, min(time_limit, 255), min(levels, 255)])
+
+
+def decode_configure(data: bytes) -> Configuration:
+    if len(data) != 3:
+        raise ValueError(f"a configure reply has 3 bytes, got {len(data)}")
+    return Configuration(data[0], data[1], data[2])
+
+
+def screenshot_reply(image: np.ndarray) -> bytes:
+    """``[w][h]`` then w*h*3 bytes RGB, row-major, origin top-left."""
+    h, w, _ = image.shape
+    return i32(w, h) + np.ascontiguousarray(image, dtype=np.uint8).tobytes()
+
+
+def decode_screenshot_header(data: bytes) -> tuple[int, int]:
+    w, h = read_i32s(data)
+    if not (0 <= w <= 8192 and 0 <= h <= 8192):
+        raise ValueError(f"implausible screenshot size {w} x {h}")
+    return w, h
+
+
+def decode_screenshot(w: int, h: int, pixels: bytes) -> np.ndarray:
+    if len(pixels) != w * h * 3:
+        raise ValueError(f"a {w} x {h} screenshot has {w * h * 3} bytes, got {len(pixels)}")
+    return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3).copy()
+
+
+def scores_reply(scores: list[int]) -> bytes:
+    return i32(*scores)
+
+
+def json_reply(text: str) -> bytes:
+    data = text.encode("utf-8")
+    return i32(len(data)) + data
