@@ -3,6 +3,7 @@
     arena demo                                  play the bundled tutorial levels
     arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
     arena render LEVEL -o first.png             the level's first screenshot
+    arena serve birds [--port 2004]             the AIBIRDS-compatible game server
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -78,6 +79,43 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return run_demo(args.pack, args.out, args.seed)
 
 
+def level_pack(ref: str) -> list[Path]:
+    """The level files of a bundled pack name or a folder (JSON and Science Birds XML), in name order."""
+    folder = Path(ref) if Path(ref).is_dir() else LEVELS / ref
+    paths = sorted(p for p in folder.glob("*") if p.suffix.lower() in (".json", ".xml"))
+    if not paths:
+        raise OSError(f"no level files in {ref!r} (a bundled pack name or a folder)")
+    return paths
+
+
+def read_teams(path: str) -> set[int]:
+    """Team ids, one per line; '#' starts a comment."""
+    teams = set()
+    for number, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
+        text = line.split("#", 1)[0].strip()
+        if text:
+            try:
+                teams.add(int(text))
+            except ValueError:
+                raise OSError(f"{path}:{number}: not a team id: {text!r}") from None
+    return teams
+
+
+def cmd_serve_birds(args: argparse.Namespace) -> int:
+    import logging
+
+    from server.birds import ServerConfig, serve
+
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    levels = level_pack(args.levels)
+    for path in levels:  # a bad level is reported now, not when a client loads it
+        load_level(str(path))
+    serve(ServerConfig(levels=levels, host=args.host, port=args.port, time_limit=args.time_limit, round=args.round,
+                       teams=read_teams(args.teams) if args.teams else None, realtime=args.realtime,
+                       record_dir=Path(args.record) if args.record else None, seed=args.seed))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arena", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -99,6 +137,20 @@ def build_parser() -> argparse.ArgumentParser:
     shot.add_argument("--seed", type=int, default=0)
     shot.add_argument("--json", action="store_true", help="print one JSON object")
     shot.set_defaults(run=cmd_sim_shot)
+
+    serve = sub.add_parser("serve", help="run a game server")
+    serve_sub = serve.add_subparsers(dest="game", required=True, metavar="GAME")
+    birds = serve_sub.add_parser("birds", help="the Angry Birds server, AIBIRDS protocol (default port 2004)")
+    birds.add_argument("--host", default="127.0.0.1")
+    birds.add_argument("--port", type=int, default=2004)
+    birds.add_argument("--levels", default="tutorial", help="bundled pack name or a folder of levels")
+    birds.add_argument("--time-limit", type=float, default=0.0, metavar="MIN", help="round time in minutes (0: none)")
+    birds.add_argument("--round", type=int, default=1, choices=(1, 2, 3, 4))
+    birds.add_argument("--teams", metavar="FILE", help="accept only these team ids (one per line)")
+    birds.add_argument("--realtime", action="store_true", help="run the world with the wall clock")
+    birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
+    birds.add_argument("--seed", type=int, default=0)
+    birds.set_defaults(run=cmd_serve_birds)
 
     render = sub.add_parser("render", help="write a level's first screenshot as PNG")
     render.add_argument("level", help="level file or PACK/NAME")

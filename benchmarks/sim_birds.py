@@ -1,8 +1,8 @@
 """Angry Birds simulator speed: wall time per shot and our overhead over bare pymunk.
 
 For levels of about 20, 60 and 150 bodies (towers of wood / ice / stone with pigs),
-several shots each (release angles 15..60 degrees, full stretch): the wall time from
-launch to settled, the real-time factor (simulated / wall seconds), and our cost per
+several shots each (release angles 15..60 degrees, full stretch; the fastest of
+``--repeat`` runs of each): the wall time from launch to settled, the real-time factor (simulated / wall seconds), and our cost per
 step against bare ``pymunk.Space.step`` on the same bodies (same shapes, materials,
 gravity, solver settings and launched bird, no damage, abilities or bookkeeping),
 stepped as many times, in the same run.
@@ -77,19 +77,18 @@ def shot_for(world: World, angle: float) -> Shot:
 
 
 def measure(level_doc: dict, repeat: int) -> dict:
+    """Each shot ``repeat`` times, ours and bare; the fastest of the repeats counts (least noise)."""
     level = from_dict(level_doc, level_doc["name"])
     walls, ours, bare, sims = [], [], [], []
     for angle in ANGLES:
+        best_ours, best_bare = math.inf, math.inf
         for _ in range(repeat):
             world = World(level)
             shot = shot_for(world, angle)
             t0 = time.perf_counter()
             result = world.shoot(shot)
-            wall = time.perf_counter() - t0
+            best_ours = min(best_ours, time.perf_counter() - t0)
             steps = round(result.sim_seconds / DT)
-            walls.append(wall)
-            sims.append(result.sim_seconds)
-            ours.append(wall / steps)
             # the bare baseline: same level, same launched bird, same number of steps
             probe = World(level)
             bird = probe.launch(shot)
@@ -97,16 +96,21 @@ def measure(level_doc: dict, repeat: int) -> dict:
             t0 = time.perf_counter()
             for _ in range(steps):
                 space.step(DT)
-            bare.append((time.perf_counter() - t0) / steps)
+            best_bare = min(best_bare, time.perf_counter() - t0)
+        walls.append(best_ours)
+        sims.append(result.sim_seconds)
+        ours.append(best_ours / steps)
+        bare.append(best_bare / steps)
     return {"name": level.name, "bodies": len(level.blocks) + len(level.pigs) + len(level.tnt),
             "wall_median": statistics.median(walls), "wall_max": max(walls),
             "realtime": sum(sims) / sum(walls), "ours_us": statistics.median(ours) * 1e6,
-            "bare_us": statistics.median(bare) * 1e6, "ratio": sum(ours) / sum(bare)}
+            "bare_us": statistics.median(bare) * 1e6,
+            "ratio": sum(w for w in walls) / sum(b * round(s / DT) for b, s in zip(bare, sims))}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"{'level':>16} {'bodies':>6} {'shot wall median':>16} {'max':>7} {'real-time x':>11} "
           f"{'ours us/step':>12} {'bare us/step':>12} {'ratio':>6}")

@@ -357,3 +357,10 @@ def render(level: Level, objects: Iterable[GameObject], waiting: Sequence[str], 
 def screenshot(world) -> np.ndarray:
     """The current frame of a running ``sim.birds.world.World``."""
     return render(world.level, world.objects(), world.waiting, world.score, world.trajectory)
+
+
+def menu_frame() -> np.ndarray:
+    """A frame with no level: the sky only (the server's level-selection screen)."""
+    img = np.empty((H, W, 3), np.uint8)
+    img[:] = palette.SKY
+    return img

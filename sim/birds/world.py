@@ -8,14 +8,16 @@
 A shot (``World.shoot``) launches the next bird the way the AIBIRDS planner assumes
 (``sim.birds.launch``) and steps the world until it has settled: every dynamic body
 slower than ``SETTLED_SPEED`` for ``SETTLED_CHECKS`` checks in a row (or asleep), or
-``MAX_SHOT_SECONDS`` after release. Then the birds leave the scene and the outcome
-is decided: WON when no pig remains (each unused bird scores 10,000), LOST when no
-bird remains.
+``MAX_SHOT_SECONDS`` after release. A bird vanishes ``BIRD_LIFETIME`` seconds after its
+first impact, as in the game; when the shot is over the birds leave the scene and
+the outcome is decided: WON when no pig remains (each unused bird scores 10,000),
+LOST when no bird remains.
 
 Damage follows Science Birds: it is dealt once per collision, when two bodies start
 touching faster than ``MIN_IMPACT_SPEED``, from the impulse the solver applied in that
-first step of contact (read after the step from the contact's arbiter). Resting contacts are never re-read, which
-keeps the per-step cost of damage near zero (``benchmarks/sim_birds.py``).
+first step of contact (read after the step from the contact's arbiter). Resting
+contacts are never re-read, which keeps the per-step cost of damage near zero
+(``benchmarks/sim_birds.py``).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
+BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
 MIN_IMPACT_SPEED = 0.25  # world units/s: slower contacts (resting, settling) deal no damage
 SLEEP_TIME = 0.4
 ROLLING_DAMPING = 2.5  # 1/s: how fast a rolling round body slows down
@@ -110,6 +113,7 @@ class World:
         self._tap_at: float | None = None
         self._flying: Entity | None = None
         self._fuses: list[tuple[float, Entity]] = []  # (sim time, black bird) of pending explosions
+        self._expiring: list[tuple[float, Entity]] = []  # (sim time, bird) when a landed bird vanishes
         self._steps = 0
         self._release_time: float | None = None  # sim time of the release, while a shot is in progress
         self._calm_checks = 0
@@ -295,7 +299,7 @@ class World:
     def _end_shot(self) -> None:
         for e in [e for e in self.entities.values() if e.kind in ("bird", "egg")]:
             self.remove_bird(e)
-        self._tap_at, self._flying = None, None
+        self._tap_at, self._flying, self._expiring = None, None, []
         self.space.damping = 1.0
         self._fresh_space()
         if self.pigs_left == 0:
@@ -332,6 +336,11 @@ class World:
         if self._steps % CHECK_EVERY == 0:
             if self._steps % (5 * CHECK_EVERY) == 0:
                 self._remove_outside()
+            if self._expiring and self._expiring[0][0] <= self.time:
+                due = [bird for at, bird in self._expiring if at <= self.time]
+                self._expiring = [(at, bird) for at, bird in self._expiring if at > self.time]
+                for bird in due:
+                    self.remove_bird(bird)
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
@@ -409,6 +418,7 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
         if e.kind in ("bird", "egg") and not e.collided:
             e.collided = True
             space.damping = DEBRIS_DAMPING
+            world._expiring.append((world.time + BIRD_LIFETIME, e))
             abilities.first_impact(world, e)
 
 

@@ -1,0 +1,367 @@
+"""The Angry Birds server: our simulator behind the AIBIRDS wire protocol.
+
+``arena serve birds`` listens on port 2004 like the original ABServer; an agent
+written for the 2014 competition connects and plays unmodified. Each connection is
+its own game over the server's level pack; the best score of every team on every
+level is kept for the whole run. Requests are read exactly (one id byte, then the
+body with a timeout); every reply has the size the protocol fixes, so a rejected
+request gets the reply's "no" form: ``[0]``, or zeros of the reply's size.
+
+Timing: by default the world runs in simulated time. A safe shot (31-33) replies
+once the world has settled; a fast shot (41-43) replies at once and the shot is
+simulated before the next request is read, so every later request sees the settled
+world. With ``realtime`` the world advances with the wall clock (times the speed set
+by message 2): a safe shot replies after the shot's simulated duration, and after a
+fast shot the agent sees the bird fly.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import select
+import socket
+import socketserver
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from server import protocol as p
+from server.game import BirdsGame
+from server.protocol import GameState, Msg
+
+log = logging.getLogger("arena.server")
+
+IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
+MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
+
+
+@dataclass
+class ServerConfig:
+    levels: list[Path]
+    host: str = "127.0.0.1"
+    port: int = 2004
+    time_limit: float = 0.0  # minutes; 0 = no limit
+    round: int = 1
+    teams: set[int] | None = None
+    realtime: bool = False
+    record_dir: Path | None = None
+    seed: int = 0
+    body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
+    drop_after: float = 180.0  # s after the time is up until clients are dropped
+
+
+class Scoreboard:
+    """Each team's best score per level for the whole server run (thread-safe)."""
+
+    def __init__(self, levels: int):
+        self.levels = levels
+        self._best: dict[int, list[int]] = {}
+        self._lock = threading.Lock()
+
+    def record(self, team: int, level: int, score: int) -> int:
+        """Keep ``score`` for ``team`` on 1-based ``level`` if it beats the best; return the best."""
+        with self._lock:
+            row = self._best.setdefault(team, [0] * self.levels)
+            row[level - 1] = max(row[level - 1], score)
+            return row[level - 1]
+
+    def team(self, team: int | None) -> list[int]:
+        with self._lock:
+            return list(self._best.get(team, [0] * self.levels))
+
+    def best(self) -> list[int]:
+        with self._lock:
+            return [max([row[k] for row in self._best.values()], default=0) for k in range(self.levels)]
+
+
+class BirdsServer(socketserver.ThreadingTCPServer):
+    """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port."""
+
+    allow_reuse_address = True
+    daemon_threads = True
+
+    def __init__(self, config: ServerConfig):
+        if not config.levels:
+            raise ValueError("the server needs at least one level")
+        self.config = config
+        self.scoreboard = Scoreboard(len(config.levels))
+        self.started = time.monotonic()
+        self._connections = 0
+        self._lock = threading.Lock()
+        super().__init__((config.host, config.port), Connection)
+
+    @property
+    def time_up_at(self) -> float | None:
+        """Monotonic time when the round ends (None: no limit)."""
+        return self.started + self.config.time_limit * 60 if self.config.time_limit > 0 else None
+
+    def next_connection(self) -> int:
+        with self._lock:
+            self._connections += 1
+            return self._connections
+
+    def handle_error(self, request, client_address) -> None:  # never crash on a connection
+        log.exception("connection %s failed", client_address)
+
+
+class Connection(socketserver.BaseRequestHandler):
+    """One client: its game, its record file, its request loop."""
+
+    server: BirdsServer
+
+    def setup(self) -> None:
+        self.config = self.server.config
+        self.number = self.server.next_connection()
+        self.team: int | None = None
+        self.science_birds = False  # configured with a mode byte: 4-byte loadLevel
+        self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime)
+        self.record_file = None
+        if self.config.record_dir is not None:
+            self.config.record_dir.mkdir(parents=True, exist_ok=True)
+            name = f"{time.strftime('%Y%m%d-%H%M%S')}-c{self.number:03d}.jsonl"
+            self.record_file = open(self.config.record_dir / name, "w", encoding="utf-8")
+        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
+                    levels=[str(path) for path in self.config.levels], seed=self.config.seed)
+        self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+
+    def finish(self) -> None:
+        self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
+        if self.record_file:
+            self.record_file.close()
+
+    # -- records and logs ---------------------------------------------------------
+
+    def record(self, event: str, **fields) -> None:
+        """One JSON line per event, flushed at once (a killed server loses nothing played)."""
+        if self.record_file:
+            line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
+            self.record_file.write(json.dumps(line) + "\n")
+            self.record_file.flush()
+
+    def reject(self, msg: int, why: str) -> None:
+        log.warning("team %s (connection %d): %s rejected: %s", self.team, self.number, _name(msg), why)
+
+    # -- the request loop ---------------------------------------------------------
+
+    def handle(self) -> None:
+        sock = self.request
+        while True:
+            msg = self._read_id(sock)
+            if msg is None:
+                return
+            try:
+                body = self._read_body(sock, msg)
+            except (TimeoutError, ConnectionError) as e:
+                log.warning("team %s (connection %d): dropped in the body of %s: %s", self.team, self.number,
+                            _name(msg), e)
+                return
+            if self._time_up():
+                reply = p.TIME_UP
+            elif body is None:  # unknown id
+                self.reject(msg, "unknown message id")
+                reply = b"\x00"
+            else:
+                reply = self.dispatch(msg, body)
+            try:
+                sock.sendall(reply)
+            except OSError as e:
+                log.warning("team %s (connection %d): gone before the reply to %s: %s", self.team, self.number,
+                            _name(msg), e)
+                return
+            self.game.after_reply()  # a fast shot is simulated now, after its reply
+
+    def _time_up(self) -> bool:
+        end = self.server.time_up_at
+        return end is not None and time.monotonic() >= end
+
+    def _read_id(self, sock: socket.socket) -> int | None:
+        """Wait for the next request's id; None when the client is gone or must be dropped."""
+        end = self.server.time_up_at
+        while True:
+            if end is not None and time.monotonic() >= end + self.config.drop_after:
+                log.info("team %s (connection %d): dropped, the round is over", self.team, self.number)
+                return None
+            sock.settimeout(IDLE_POLL)
+            try:
+                data = sock.recv(1)
+            except TimeoutError:
+                continue
+            except OSError:
+                return None
+            return data[0] if data else None
+
+    def _read_exactly(self, sock: socket.socket, n: int, deadline: float) -> bytes:
+        buf = bytearray()
+        while len(buf) < n:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError(f"{len(buf)} of {n} bytes after {self.config.body_timeout} s")
+            sock.settimeout(remaining)
+            chunk = sock.recv(n - len(buf))
+            if not chunk:
+                raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
+            buf += chunk
+        return bytes(buf)
+
+    def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
+        """The request's body, read exactly within ``body_timeout``; None for an unknown id."""
+        if msg not in p.BODY_LENGTH:
+            return None
+        deadline = time.monotonic() + self.config.body_timeout
+        body = self._read_exactly(sock, p.BODY_LENGTH[msg], deadline)
+        if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
+            body += self._read_exactly(sock, body[0] * p.SHOT_BYTES, deadline)
+        elif msg == Msg.CONFIGURE and select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
+            peek = sock.recv(1, socket.MSG_PEEK)
+            if peek and peek[0] in (0, 1):  # a Science Birds client's mode byte
+                body += self._read_exactly(sock, 1, deadline)
+        elif msg == Msg.LOAD_LEVEL and self.science_birds:
+            body += self._read_exactly(sock, 3, deadline)  # Science Birds sends a 4-byte level
+        return body
+
+    # -- requests -----------------------------------------------------------------
+
+    def dispatch(self, msg: int, body: bytes) -> bytes:
+        game = self.game
+        if msg == Msg.CONFIGURE:
+            return self.configure(body)
+        if self.config.teams is not None and self.team is None:
+            self.reject(msg, "not configured with a listed team id")
+            return _refusal(msg, body, len(self.config.levels))
+        if msg == Msg.SCREENSHOT:
+            return game.screenshot()
+        if msg == Msg.GET_STATE:
+            return bytes([game.state])
+        if msg == Msg.GET_BEST_SCORES:
+            return p.scores_reply(self.server.scoreboard.best())
+        if msg == Msg.GET_MY_SCORE:
+            return p.scores_reply(self.server.scoreboard.team(self.team))
+        if msg == Msg.GET_CURRENT_LEVEL:
+            return bytes([game.level_number])
+        if msg == Msg.GET_LEVEL_COUNT:
+            return p.i32(len(self.config.levels))
+        if msg in (Msg.FULLY_ZOOM_OUT, Msg.FULLY_ZOOM_IN, Msg.CLICK_IN_CENTRE):
+            return b"\x01"  # accepted; the picture does not change
+        if msg == Msg.SET_SPEED:
+            game.speed = max(1, p.read_i32s(body)[0])
+            return b"\x01"
+        if msg in p.CARTESIAN_SHOTS + p.POLAR_SHOTS:
+            return bytes([self.shot(msg, p.read_i32s(body), safe=msg in p.SAFE_SHOTS)])
+        if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
+            return self.sequence(msg, body)
+        if msg == Msg.LOAD_LEVEL:
+            level = body[0] if len(body) == 1 else p.read_i32s(body)[0]
+            return bytes([self.load(level)])
+        if msg == Msg.RESTART_LEVEL:
+            return bytes([self.load(game.level_number, restart=True)])
+        if msg == Msg.GET_SYMBOLIC:
+            return p.json_reply(json.dumps(game.symbolic()))
+        if msg == Msg.GET_LEVEL_SCORE:
+            return p.i32(game.level_score())
+        raise AssertionError(f"no handler for {msg}")
+
+    def configure(self, body: bytes) -> bytes:
+        team = p.read_i32s(body[:4])[0]
+        mode = body[4] if len(body) == 5 else None
+        if self.config.teams is not None and team not in self.config.teams:
+            self.reject(Msg.CONFIGURE, f"team id {team} is not on the roster")
+            self.record("configure", team=team, accepted=False)
+            return b"\x00\x00\x00"
+        self.team, self.science_birds = team, mode is not None
+        self.record("configure", team=team, accepted=True, mode=mode)
+        minutes = math.ceil(self.config.time_limit) if self.config.time_limit > 0 else 0
+        return p.configure_reply(self.config.round, minutes, len(self.config.levels))
+
+    def load(self, level: int, restart: bool = False) -> int:
+        self.keep_score()
+        level = level or self.game.level_number
+        if not 1 <= level <= len(self.config.levels):
+            self.reject(Msg.RESTART_LEVEL if restart else Msg.LOAD_LEVEL, f"no level {level} (1..{len(self.config.levels)})")
+            return 0
+        self.game.load(level)
+        self.record("restart" if restart else "load_level", level=level, file=str(self.config.levels[level - 1]),
+                    seed=self.config.seed)
+        return 1
+
+    def keep_score(self) -> None:
+        """A won level's score goes on the scoreboard (safe shots, loadLevel, restartLevel)."""
+        if self.team is not None and self.game.state == GameState.WON and not self.game.score_kept:
+            best = self.server.scoreboard.record(self.team, self.game.level_number, self.game.level_score())
+            self.game.score_kept = True
+            self.record("score", level=self.game.level_number, score=self.game.level_score(), best=best)
+
+    def shot(self, msg: int, fields: list[int], safe: bool) -> int:
+        fx, fy, a, b, t1, t2 = fields
+        dx, dy = p.polar_to_drag(a, b) if msg in p.POLAR_SHOTS else (a, b)
+        why = self.game.shot_problem(fx, fy, dx, dy)
+        if why:
+            self.reject(msg, why)
+            self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
+                        t2=t2, accepted=False, reason=why)
+            return 0
+
+        def done(result) -> None:
+            self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
+                        t2=t2, accepted=True, score=result.score, outcome=result.outcome,
+                        destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
+            if safe:
+                self.keep_score()
+
+        self.game.shoot(fx, fy, dx, dy, t1, t2, safe, done)
+        return 1
+
+    def sequence(self, msg: int, body: bytes) -> bytes:
+        n = body[0]
+        if n > p.MAX_SEQUENCE:
+            self.reject(msg, f"{n} shots in a sequence (at most {p.MAX_SEQUENCE})")
+            return b"\x00"
+        replies = []
+        for k in range(n):
+            part = body[1 + k * p.SHOT_BYTES: 1 + (k + 1) * p.SHOT_BYTES]
+            inner = part[0]
+            if inner not in (Msg.CSHOOT, Msg.PSHOOT):
+                self.reject(msg, f"shot {k + 1} of the sequence has id {inner} (31 or 32 expected)")
+                replies.append(0)
+                continue
+            fast = msg == Msg.SHOOT_SEQ_FAST
+            inner_msg = (Msg.CFAST_SHOOT if inner == Msg.CSHOOT else Msg.PFAST_SHOOT) if fast else inner
+            self.game.finish_pending()  # each shot starts from the settled world
+            replies.append(self.shot(inner_msg, p.read_i32s(part[1:]), safe=not fast))
+        return bytes(replies)
+
+
+def _refusal(msg: int, body: bytes, levels: int) -> bytes:
+    """The "no" form of a request's reply, of the size the client expects."""
+    if msg == Msg.SCREENSHOT:
+        return p.i32(0, 0)
+    if msg in (Msg.GET_BEST_SCORES, Msg.GET_MY_SCORE):
+        return p.scores_reply([0] * levels)
+    if msg in (Msg.GET_LEVEL_COUNT, Msg.GET_LEVEL_SCORE):
+        return p.i32(0)
+    if msg == Msg.GET_SYMBOLIC:
+        return p.json_reply("{}")
+    if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
+        return bytes(body[0]) if body[0] <= p.MAX_SEQUENCE else b"\x00"
+    return b"\x00"
+
+
+def _name(msg: int) -> str:
+    try:
+        return Msg(msg).name.lower()
+    except ValueError:
+        return f"id {msg}"
+
+
+def serve(config: ServerConfig) -> None:
+    """Run the server until interrupted."""
+    with BirdsServer(config) as server:
+        host, port = server.server_address[:2]
+        log.info("arena birds server on %s:%d, %d levels, round %d%s", host, port, len(config.levels), config.round,
+                 f", {config.time_limit} min" if config.time_limit else "")
+        try:
+            server.serve_forever()
+        except KeyboardInterrupt:
+            pass
