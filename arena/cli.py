@@ -4,6 +4,7 @@
     arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
+    arena replay RECORD.jsonl                   re-simulate a server's game record
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -116,6 +117,12 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_replay(args: argparse.Namespace) -> int:
+    from arena.replay import run_replay
+
+    return run_replay(args.record)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arena", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -152,6 +159,10 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--seed", type=int, default=0)
     birds.set_defaults(run=cmd_serve_birds)
 
+    replay = sub.add_parser("replay", help="re-simulate a game record of the server and compare the scores")
+    replay.add_argument("record", help="a .jsonl record written by 'arena serve birds --record DIR'")
+    replay.set_defaults(run=cmd_replay)
+
     render = sub.add_parser("render", help="write a level's first screenshot as PNG")
     render.add_argument("level", help="level file or PACK/NAME")
     render.add_argument("-o", "--output", required=True, help="PNG file to write")
@@ -166,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     except LevelError as e:
         print(f"arena: bad level: {e}", file=sys.stderr)
         return 1
-    except OSError as e:
+    except (OSError, ValueError) as e:
         print(f"arena: {e}", file=sys.stderr)
         return 1
 

@@ -1,0 +1,304 @@
+"""The Angry Birds server over real sockets on 127.0.0.1, with bytes from the spec's table."""
+
+import json
+import socket
+import struct
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from server.birds import BirdsServer, ServerConfig
+from sim.birds import LEVELS
+
+TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
+SOLUTION = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json").read_text())
+
+
+@pytest.fixture
+def start():
+    """start(**config) -> (host, port) of a running server; all are shut down after the test."""
+    servers = []
+
+    def _start(**overrides):
+        config = ServerConfig(levels=overrides.pop("levels", TUTORIAL), port=0, body_timeout=0.5, **overrides)
+        server = BirdsServer(config)
+        threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+        servers.append(server)
+        return server.server_address[:2]
+
+    yield _start
+    for server in servers:
+        server.shutdown()
+        server.server_close()
+
+
+class Raw:
+    """A bare socket speaking the wire by hand."""
+
+    def __init__(self, address, timeout=10.0):
+        self.sock = socket.create_connection(address, timeout=timeout)
+
+    def ask(self, request: bytes, reply_size: int) -> bytes:
+        self.sock.sendall(request)
+        return self.read(reply_size)
+
+    def read(self, n: int) -> bytes:
+        data = b""
+        while len(data) < n:
+            chunk = self.sock.recv(n - len(data))
+            if not chunk:
+                raise ConnectionError(f"closed after {len(data)} of {n} bytes")
+            data += chunk
+        return data
+
+    def close(self):
+        self.sock.close()
+
+
+def i32(*v):
+    return struct.pack(f">{len(v)}i", *v)
+
+
+def configure(raw, team=28888):
+    return raw.ask(b"\x01" + i32(team), 3)
+
+
+def win_level_1(raw):
+    s = SOLUTION["shots"][0]
+    assert raw.ask(bytes([51, 1]), 1) == b"\x01"
+    return raw.ask(bytes([31]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], s["t1"], s["t2"]), 1)
+
+
+def test_configure_state_level_and_screenshot(start):
+    raw = Raw(start(round=2))
+    assert configure(raw) == bytes([2, 0, len(TUTORIAL)])  # [round][time limit][levels]
+    assert raw.ask(b"\x0c", 1) == bytes([3])  # LEVEL_SELECTION before a level is loaded
+    assert raw.ask(bytes([51, 2]), 1) == b"\x01"  # loadLevel 2
+    assert raw.ask(b"\x0c", 1) == bytes([5])  # PLAYING
+    assert raw.ask(b"\x0e", 1) == bytes([2])  # getCurrentLevel
+    header = raw.ask(b"\x0b", 8)
+    assert header == i32(840, 480)
+    pixels = raw.read(840 * 480 * 3)
+    assert len(pixels) == 840 * 480 * 3
+    for zoom_or_click in (34, 35, 36):
+        assert raw.ask(bytes([zoom_or_click]), 1) == b"\x01"
+    assert raw.ask(b"\x0b", 8) == header and raw.read(840 * 480 * 3) == pixels  # zoom changed nothing
+    raw.close()
+
+
+def test_a_won_level_is_scored_for_the_team_and_the_best_over_teams(start):
+    address = start()
+    a, b = Raw(address), Raw(address)
+    configure(a, 1)
+    configure(b, 2)
+    assert win_level_1(a) == b"\x01"
+    assert a.ask(b"\x0c", 1) == bytes([6])  # WON
+    scores_a = struct.unpack(f">{len(TUTORIAL)}i", a.ask(bytes([23]), 4 * len(TUTORIAL)))
+    assert scores_a[0] == SOLUTION["score"] and not any(scores_a[1:])
+    # the other team has no score of its own, but sees the best over all teams
+    assert b.ask(bytes([23]), 4 * len(TUTORIAL)) == i32(*[0] * len(TUTORIAL))
+    best = struct.unpack(f">{len(TUTORIAL)}i", b.ask(bytes([13]), 4 * len(TUTORIAL)))
+    assert best[0] == SOLUTION["score"]
+    assert struct.unpack(">i", a.ask(bytes([65]), 4))[0] == SOLUTION["score"]  # current level score
+    # a worse replay does not lower the best
+    assert a.ask(bytes([52]), 1) == b"\x01" and a.ask(b"\x0c", 1) == bytes([5])
+    assert struct.unpack(f">{len(TUTORIAL)}i", a.ask(bytes([23]), 4 * len(TUTORIAL)))[0] == SOLUTION["score"]
+    a.close()
+    b.close()
+
+
+@pytest.mark.parametrize("fx, fy, dx, dy", [(601, 300, -100, 50), (500, 300, 101, 50), (120, 99, -100, 50),
+                                            (120, 300, -100, -201)])
+def test_shots_outside_the_bounds_are_rejected(start, fx, fy, dx, dy):
+    raw = Raw(start())
+    configure(raw)
+    raw.ask(bytes([51, 1]), 1)
+    assert raw.ask(bytes([31]) + i32(fx, fy, dx, dy, 0, 0), 1) == b"\x00"
+    assert raw.ask(bytes([41]) + i32(fx, fy, dx, dy, 0, 0), 1) == b"\x00"
+    assert raw.ask(b"\x0c", 1) == bytes([5])  # still playing, nothing was shot
+    raw.close()
+
+
+def test_a_shot_while_not_playing_and_bad_levels_are_rejected(start):
+    raw = Raw(start())
+    configure(raw)
+    assert raw.ask(bytes([31]) + i32(120, 390, -300, 300, 0, 0), 1) == b"\x00"  # no level yet
+    assert raw.ask(bytes([51, len(TUTORIAL) + 1]), 1) == b"\x00"
+    assert raw.ask(bytes([52]), 1) == b"\x01"  # restart with nothing loaded: loads the current level (1)
+    win_level_1(raw)
+    assert raw.ask(bytes([31]) + i32(120, 390, -300, 300, 0, 0), 1) == b"\x00"  # WON: no more shots
+    raw.close()
+
+
+def test_unknown_ids_get_0_and_the_connection_stays(start):
+    raw = Raw(start())
+    for unknown in (0, 3, 99, 200, 255):
+        assert raw.ask(bytes([unknown]), 1) == b"\x00"
+    assert configure(raw)[2] == len(TUTORIAL)
+    raw.close()
+
+
+def test_shoot_sequences(start):
+    raw = Raw(start())
+    configure(raw)
+    raw.ask(bytes([51, 2]), 1)  # three blue birds
+    shot = bytes([31]) + i32(119, 389, -400, 300, 0, 0)
+    bad = bytes([11]) + i32(119, 389, -400, 300, 0, 0)
+    polar = bytes([32]) + i32(119, 389, 500, 3550, 0, 0)
+    assert raw.ask(bytes([33, 3]) + shot + bad + polar, 3) == b"\x01\x00\x01"
+    too_many = bytes([33, 17]) + shot * 17
+    assert raw.ask(too_many, 1) == b"\x00"
+    assert raw.ask(b"\x0c", 1) in (bytes([5]), bytes([6]), bytes([7]))  # the stream is still in step
+    raw.close()
+
+
+def test_fast_shots_reply_at_once_and_the_next_request_sees_the_settled_world(start):
+    raw = Raw(start())
+    configure(raw)
+    raw.ask(bytes([51, 1]), 1)
+    s = SOLUTION["shots"][0]
+    assert raw.ask(bytes([41]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], 0, 0), 1) == b"\x01"
+    assert raw.ask(b"\x0c", 1) == bytes([6])  # WON once simulated
+    raw.close()
+
+
+def test_a_stalled_half_message_is_dropped_without_disturbing_others(start):
+    address = start()
+    staller, player = Raw(address), Raw(address)
+    staller.sock.sendall(bytes([31]) + i32(120, 390)[:6])  # 7 of 25 bytes, then nothing
+    configure(player)
+    t0 = time.monotonic()
+    assert player.ask(bytes([51, 1]), 1) == b"\x01" and time.monotonic() - t0 < 0.4
+    staller.sock.settimeout(3)
+    assert staller.sock.recv(1) == b""  # dropped after the 0.5 s body timeout
+    assert player.ask(b"\x0c", 1) == bytes([5])
+    staller.close()
+    player.close()
+
+
+def test_a_client_gone_in_the_middle_of_a_shot_leaves_the_server_healthy(start):
+    address = start()
+    raw = Raw(address)
+    configure(raw)
+    raw.ask(bytes([51, 3]), 1)
+    raw.sock.sendall(bytes([31]) + i32(119, 389, -400, 300, 0, 900))
+    raw.close()  # gone before the reply
+    other = Raw(address)
+    assert configure(other)[2] == len(TUTORIAL)
+    assert other.ask(bytes([51, 3]), 1) == b"\x01"
+    other.close()
+
+
+def test_64_clients_play_at_once_each_in_their_own_game(start):
+    address = start()
+    errors, results = [], {}
+
+    def play(k):
+        try:
+            raw = Raw(address, timeout=60)
+            configure(raw, 1000 + k)
+            level = 1 + k % len(TUTORIAL)
+            assert raw.ask(bytes([51, level]), 1) == b"\x01"
+            assert raw.ask(bytes([31]) + i32(119, 389, -300 - k, 200 + 3 * k, 0, 0), 1) == b"\x01"
+            results[k] = (raw.ask(bytes([14]), 1)[0], raw.ask(b"\x0c", 1)[0])
+            raw.close()
+        except Exception as e:  # noqa: BLE001 - collected and reported below
+            errors.append((k, repr(e)))
+
+    threads = [threading.Thread(target=play, args=(k,)) for k in range(64)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    assert not errors
+    assert all(results[k][0] == 1 + k % len(TUTORIAL) for k in range(64))
+    assert all(results[k][1] in (5, 6, 7) for k in range(64))
+
+
+def test_time_up_answers_ff_then_drops(start):
+    raw = Raw(start(time_limit=0.3 / 60, drop_after=0.5))  # 0.3 s round
+    assert configure(raw) == bytes([1, 1, len(TUTORIAL)])  # the limit rounds up to whole minutes
+    time.sleep(0.4)
+    assert raw.ask(b"\x0b", 1) == b"\xff"
+    assert raw.ask(bytes([51, 1]), 1) == b"\xff"
+    raw.sock.settimeout(5)
+    assert raw.sock.recv(1) == b""  # dropped 0.5 s after the time is up
+    raw.close()
+
+
+def test_the_team_roster(start):
+    address = start(teams={28888})
+    stranger = Raw(address)
+    assert configure(stranger, 4242) == b"\x00\x00\x00"
+    assert stranger.ask(bytes([51, 1]), 1) == b"\x00"
+    assert stranger.ask(b"\x0b", 8) == i32(0, 0)  # refused: an empty screenshot
+    assert stranger.ask(bytes([13]), 4 * len(TUTORIAL)) == i32(*[0] * len(TUTORIAL))
+    member = Raw(address)
+    assert configure(member, 28888) == bytes([1, 0, len(TUTORIAL)])
+    assert member.ask(bytes([51, 1]), 1) == b"\x01"
+    stranger.close()
+    member.close()
+
+
+def test_science_birds_additions(start):
+    raw = Raw(start())
+    assert raw.ask(b"\x01" + i32(7) + b"\x01", 3)[2] == len(TUTORIAL)  # with the mode byte
+    assert raw.ask(bytes([51]) + i32(3), 1) == b"\x01"  # their loadLevel has a 4-byte level
+    assert raw.ask(bytes([14]), 1) == bytes([3])
+    assert raw.ask(bytes([15]), 4) == i32(len(TUTORIAL))
+    assert raw.ask(bytes([2]) + i32(2), 1) == b"\x01"
+    n = struct.unpack(">i", raw.ask(bytes([61]), 4))[0]
+    state = json.loads(raw.read(n))
+    assert state["state"] == "PLAYING" and state["level"] == 3
+    assert {o["kind"] for o in state["objects"]} >= {"block", "pig"}
+    assert raw.ask(bytes([65]), 4) == i32(0)
+    raw.close()
+
+
+def test_every_connection_writes_a_record_a_replay_can_use(start, tmp_path):
+    raw = Raw(start(record_dir=tmp_path))
+    configure(raw, 28888)
+    win_level_1(raw)
+    raw.ask(bytes([31]) + i32(700, 389, -300, 300, 0, 0), 1)  # rejected: the level is won
+    raw.close()
+    time.sleep(0.2)
+    (record,) = tmp_path.glob("*.jsonl")
+    events = [json.loads(line) for line in record.read_text().splitlines()]
+    kinds = [e["event"] for e in events]
+    assert kinds == ["connect", "configure", "load_level", "shot", "score", "shot", "disconnect"]
+    load = events[2]
+    assert Path(load["file"]).name == "01-first-shot.json" and load["seed"] == 0
+    shot = events[3]
+    s = SOLUTION["shots"][0]
+    assert (shot["fx"], shot["fy"], shot["dx"], shot["dy"], shot["t2"]) == (s["fx"], s["fy"], s["dx"], s["dy"], s["t2"])
+    assert shot["accepted"] and shot["outcome"] == "WON" and shot["score"] == SOLUTION["score"]
+    assert events[5]["accepted"] is False and "WON" in events[5]["reason"]
+    assert events[-1]["my_scores"][0] == SOLUTION["score"]
+
+
+def test_realtime_runs_the_world_with_the_wall_clock(start):
+    raw = Raw(start(realtime=True))
+    configure(raw)
+    raw.ask(bytes([51, 1]), 1)
+    assert raw.ask(bytes([2]) + i32(4), 1) == b"\x01"  # 4 x real time
+    s = SOLUTION["shots"][0]
+    t0 = time.monotonic()
+    assert raw.ask(bytes([41]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], 0, 0), 1) == b"\x01"
+    assert time.monotonic() - t0 < 0.2  # a fast shot answers at once
+    assert raw.ask(b"\x0c", 1) == bytes([5])  # the bird is still flying
+    first = raw.ask(b"\x0b", 8) + raw.read(840 * 480 * 3)
+    time.sleep(0.15)
+    second = raw.ask(b"\x0b", 8) + raw.read(840 * 480 * 3)
+    assert first != second  # the world moved on between the two screenshots
+    deadline = time.monotonic() + 10
+    while raw.ask(b"\x0c", 1) != bytes([6]):
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    elapsed = time.monotonic() - t0
+    raw.ask(bytes([52]), 1)
+    t0 = time.monotonic()
+    assert raw.ask(bytes([31]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], 0, 0), 1) == b"\x01"
+    safe = time.monotonic() - t0  # a safe shot replies once the shot is over, in real time
+    assert 0.5 * elapsed < safe < 2 * elapsed + 0.5 and safe > 0.3
