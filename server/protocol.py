@@ -14,9 +14,11 @@ Configuration(round=1, time_limit=0, levels=21)
 
 from __future__ import annotations
 
+import json
 import struct
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import Any
 
 import numpy as np
 
@@ -78,8 +80,11 @@ SAFE_SHOTS = (Msg.CSHOOT, Msg.PSHOOT, Msg.SHOOT_SEQ)
 
 
 def i32(*values: int) -> bytes:
-    """Big-endian signed 32-bit ints."""
-    return struct.pack(f">{len(values)}i", *values)
+    """Big-endian signed 32-bit ints (ValueError if one does not fit)."""
+    try:
+        return struct.pack(f">{len(values)}i", *values)
+    except struct.error as e:
+        raise ValueError(f"not a list of 32-bit ints: {values!r} ({e})") from None
 
 
 def read_i32s(data: bytes) -> list[int]:
@@ -114,6 +119,8 @@ def shoot(msg: Msg, a: int, b: int, c: int, d: int, t1: int, t2: int) -> bytes:
 def shoot_sequence(shots: list[tuple[int, ...]], fast: bool = False) -> bytes:
     """``[33 or 43][n]`` then n x ``[31 or 32][6 x i32]``; each shot is (msg, six ints)."""
     head = Msg.SHOOT_SEQ_FAST if fast else Msg.SHOOT_SEQ
+    if any(len(s) != 7 for s in shots):
+        raise ValueError("each shot of a sequence is (msg, six ints)")
     body = b"".join(bytes([s[0]]) + i32(*s[1:]) for s in shots)
     return bytes([head, len(shots)]) + body
 
@@ -163,6 +170,8 @@ def screenshot_reply(image: np.ndarray) -> bytes:
 
 
 def decode_screenshot_header(data: bytes) -> tuple[int, int]:
+    if len(data) != 8:
+        raise ValueError(f"a screenshot header has 8 bytes, got {len(data)}")
     w, h = read_i32s(data)
     if not (0 <= w <= 8192 and 0 <= h <= 8192):
         raise ValueError(f"implausible screenshot size {w} x {h}")
@@ -170,6 +179,8 @@ def decode_screenshot_header(data: bytes) -> tuple[int, int]:
 
 
 def decode_screenshot(w: int, h: int, pixels: bytes) -> np.ndarray:
+    if w < 0 or h < 0:
+        raise ValueError(f"negative screenshot size {w} x {h}")
     if len(pixels) != w * h * 3:
         raise ValueError(f"a {w} x {h} screenshot has {w * h * 3} bytes, got {len(pixels)}")
     return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3).copy()
@@ -182,3 +193,47 @@ def scores_reply(scores: list[int]) -> bytes:
 def json_reply(text: str) -> bytes:
     data = text.encode("utf-8")
     return i32(len(data)) + data
+
+
+def decode_i32(data: bytes) -> int:
+    """One i32 reply (level count 15, level score 65, the length of a JSON reply)."""
+    if len(data) != 4:
+        raise ValueError(f"an i32 reply has 4 bytes, got {len(data)}")
+    return read_i32s(data)[0]
+
+
+def decode_u8(data: bytes) -> int:
+    """A 1-byte number reply (the current level, 14)."""
+    if len(data) != 1:
+        raise ValueError(f"a 1-byte reply has 1 byte, got {len(data)}")
+    return data[0]
+
+
+def decode_state(data: bytes) -> GameState:
+    value = decode_u8(data)
+    if value not in GameState._value2member_map_:
+        raise ValueError(f"unknown game state {value}")
+    return GameState(value)
+
+
+def decode_acks(data: bytes) -> list[bool]:
+    """``[1]`` accepted / ``[0]`` rejected, one byte per request (n bytes for a sequence)."""
+    if any(b > 1 for b in data):
+        raise ValueError(f"an acknowledgement is 0 or 1, got {bytes(data).hex()}")
+    return [b == 1 for b in data]
+
+
+def decode_ack(data: bytes) -> bool:
+    if len(data) != 1:
+        raise ValueError(f"an acknowledgement has 1 byte, got {len(data)}")
+    return decode_acks(data)[0]
+
+
+def decode_json(data: bytes) -> Any:
+    """``[len:i32][json bytes]`` (symbolic state, 61) -> the decoded JSON value."""
+    if len(data) < 4 or decode_i32(data[:4]) != len(data) - 4:
+        raise ValueError("a JSON reply is [len:i32] then exactly len bytes")
+    try:
+        return json.loads(bytes(data[4:]).decode("utf-8"))
+    except RecursionError:  # absurdly deep nesting
+        raise ValueError("JSON nested too deeply") from None
