@@ -55,3 +55,20 @@ def test_demo_plays_a_pack_and_writes_screenshots(tmp_path, capsys):
     assert "2/2 levels won" in out
     assert sorted(p.name for p in (tmp_path / "shots").iterdir()) == [
         "01-first-shot-end.png", "01-first-shot-start.png", "06-tnt-end.png", "06-tnt-start.png"]
+
+
+def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):
+    assert main(["serve", "birds", "--levels", str(tmp_path / "nowhere")]) == 1
+    assert "no level files" in capsys.readouterr().err
+    roster = tmp_path / "teams.txt"
+    roster.write_text("28888  # the sample agent\n\nbanana\n")
+    assert main(["serve", "birds", "--teams", str(roster), "--port", "0"]) == 1
+    assert "teams.txt:3: not a team id: 'banana'" in capsys.readouterr().err
+
+
+def test_read_teams_skips_comments_and_blank_lines(tmp_path):
+    from arena.cli import read_teams
+
+    roster = tmp_path / "teams.txt"
+    roster.write_text("# roster\n28888\n 42 # another\n\n")
+    assert read_teams(str(roster)) == {28888, 42}
