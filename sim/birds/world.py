@@ -325,20 +325,17 @@ class World:
             if flying is not None and flying.alive:
                 abilities.tap(self, flying)
         if self._fuses:
-            due = [bird for at, bird in self._fuses if at <= self.time + 1e-9]
-            self._fuses = [(at, bird) for at, bird in self._fuses if at > self.time + 1e-9 and bird.alive]
+            due, self._fuses = _split_due(self._fuses, self.time)
             for bird in due:
-                if bird.alive:
-                    abilities.tap(self, bird)
+                abilities.tap(self, bird)
         while self._blasts:
             pos, kind = self._blasts.pop(0)
             abilities.explode(self, pos, kind)
         if self._steps % CHECK_EVERY == 0:
             if self._steps % (5 * CHECK_EVERY) == 0:
                 self._remove_outside()
-            if self._expiring and self._expiring[0][0] <= self.time:
-                due = [bird for at, bird in self._expiring if at <= self.time]
-                self._expiring = [(at, bird) for at, bird in self._expiring if at > self.time]
+            if self._expiring:
+                due, self._expiring = _split_due(self._expiring, self.time)
                 for bird in due:
                     self.remove_bird(bird)
 
@@ -405,6 +402,12 @@ class World:
                     self.remove_bird(e)
                 else:
                     self.destroy(e, "left the world")
+
+
+def _split_due(pending: list[tuple[float, Entity]], now: float) -> tuple[list[Entity], list[tuple[float, Entity]]]:
+    """(the live entities due by ``now``, the live rest still pending) of a list of (time, entity)."""
+    due = [e for at, e in pending if at <= now + 1e-9 and e.alive]
+    return due, [(at, e) for at, e in pending if at > now + 1e-9 and e.alive]
 
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
