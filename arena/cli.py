@@ -5,6 +5,8 @@
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
     arena replay RECORD.jsonl                   re-simulate a server's game record
+    arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
+    arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -18,6 +20,7 @@ import sys
 import time
 from pathlib import Path
 
+from arena import pacman_cmd
 from sim.birds import LEVELS, Level, LevelError, Shot, World, load
 
 
@@ -147,6 +150,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     serve = sub.add_parser("serve", help="run a game server")
     serve_sub = serve.add_subparsers(dest="game", required=True, metavar="GAME")
+    pacman_cmd.add_serve_parser(serve_sub)
     birds = serve_sub.add_parser("birds", help="the Angry Birds server, AIBIRDS protocol (default port 2004)")
     birds.add_argument("--host", default="127.0.0.1")
     birds.add_argument("--port", type=int, default=2004)
@@ -158,6 +162,8 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
     birds.add_argument("--seed", type=int, default=0)
     birds.set_defaults(run=cmd_serve_birds)
+
+    pacman_cmd.add_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game record of the server and compare the scores")
     replay.add_argument("record", help="a .jsonl record written by 'arena serve birds --record DIR'")

@@ -1,0 +1,292 @@
+"""The Ms. Pac-Man server: the tile engine behind the AIBIRDS framing (server/pacman_protocol.py).
+
+``arena serve pacman`` listens on port 2005. Each connection plays its own game
+over the server's maze cycle; the best score of every team per starting maze is kept
+for the whole run. Robustness as the Angry Birds server: requests are read exactly
+(the id, then the body within ``body_timeout``), every reply has its fixed size, an
+unknown id gets ``[0]``, many clients are served at once, and ``record_dir`` gets one
+JSON-lines record per connection (each game's seed, start maze and moves, enough to
+replay it with ``sim.pacman.Game``).
+
+Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread
+plays 25 ticks per second with the agent's latest move (the Essex competition's
+timing, shared/spec/pacman.md section 2).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import socket
+import socketserver
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from server import protocol as p
+from server import pacman_protocol as pp
+from server.birds import Scoreboard
+from server.pacman_protocol import PacMsg, TickResult
+from server.protocol import GameState
+from sim.pacman import load_maze
+from sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
+
+log = logging.getLogger("arena.server.pacman")
+IDLE_POLL = 1.0
+
+
+@dataclass
+class PacmanConfig:
+    mazes: list[Path]
+    host: str = "127.0.0.1"
+    port: int = 2005
+    realtime: bool = False
+    tick_rate: float = 25.0  # ticks per second in real time
+    record_dir: Path | None = None
+    seed: int = 0
+    rules: str = "thesis"
+    ghosts: str = "thesis"
+    round: int = 1
+    body_timeout: float = 10.0
+
+
+class PacmanServer(socketserver.ThreadingTCPServer):
+    """``PacmanServer(config).serve_forever()``; ``server_address`` has the bound port."""
+
+    allow_reuse_address = True
+    daemon_threads = True
+
+    def __init__(self, config: PacmanConfig):
+        if not config.mazes:
+            raise ValueError("the server needs at least one maze")
+        self.config = config
+        self.mazes = [load_maze(m) for m in config.mazes]  # validated once, before listening
+        self.scoreboard = Scoreboard(len(self.mazes))
+        self.started = time.monotonic()
+        self._connections = 0
+        self._lock = threading.Lock()
+        super().__init__((config.host, config.port), PacmanConnection)
+
+    def next_connection(self) -> int:
+        with self._lock:
+            self._connections += 1
+            return self._connections
+
+    def handle_error(self, request, client_address) -> None:
+        log.exception("connection %s failed", client_address)
+
+
+class PacmanConnection(socketserver.BaseRequestHandler):
+    """One client: its game, its record file, its request loop (and its clock in real time)."""
+
+    server: PacmanServer
+
+    def setup(self) -> None:
+        self.config = self.server.config
+        self.number = self.server.next_connection()
+        self.team: int | None = None
+        self.lock = threading.Lock()
+        self.games = 0
+        self.latest_move = NOOP
+        self.pending = 0  # events since the last tick reply (real time)
+        self.renderer = None
+        self.record_file = None
+        if self.config.record_dir is not None:
+            self.config.record_dir.mkdir(parents=True, exist_ok=True)
+            name = f"{time.strftime('%Y%m%d-%H%M%S')}-pacman-c{self.number:03d}.jsonl"
+            self.record_file = open(self.config.record_dir / name, "w", encoding="utf-8")
+        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
+                    mazes=[str(m) for m in self.config.mazes], rules=self.config.rules, ghosts=self.config.ghosts,
+                    realtime=self.config.realtime)
+        self.new_game(0)
+        self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self.closed = threading.Event()
+        if self.config.realtime:
+            threading.Thread(target=self._clock, daemon=True).start()
+
+    def finish(self) -> None:
+        self.closed.set()
+        with self.lock:
+            self.end_game("disconnect")
+        self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
+        if self.record_file:
+            self.record_file.close()
+
+    def record(self, event: str, **fields) -> None:
+        if self.record_file:
+            line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
+            self.record_file.write(json.dumps(line) + "\n")
+            self.record_file.flush()
+
+    # -- games --------------------------------------------------------------------
+
+    def new_game(self, start_maze: int) -> None:
+        """A new game from 0-based ``start_maze`` with the connection's next seed."""
+        seed = self.config.seed + self.games
+        self.games += 1
+        self.game = Game(self.server.mazes, rules=self.config.rules, ghosts=self.config.ghosts, seed=seed,
+                         start_maze=start_maze)
+        self.moves: list[int] = []
+        self.kept = False
+        self.record("new_game", seed=seed, start_maze=start_maze + 1)
+
+    def end_game(self, why: str) -> None:
+        """Record the game's moves; a finished game's score goes on the scoreboard."""
+        game = self.game
+        if self.kept:
+            return
+        self.kept = True
+        best = None
+        if game.game_over and self.team is not None:
+            best = self.server.scoreboard.record(self.team, game.start_maze + 1, game.score)
+        self.record("game", why=why, seed=game.seed, start_maze=game.start_maze + 1, score=game.score,
+                    ticks=game.tick, level=game.level, game_over=game.game_over, best=best,
+                    moves="".join(map(str, self.moves)))
+
+    def play(self, direction: int) -> int:
+        """One tick (the lock is held)."""
+        if self.game.game_over:
+            return 0
+        self.moves.append(direction)
+        ev = self.game.step(direction)
+        if ev & GAME_OVER:
+            self.end_game("game_over")
+        return ev
+
+    def _clock(self) -> None:
+        period = 1.0 / self.config.tick_rate
+        next_at = time.monotonic() + period
+        while not self.closed.wait(max(0.0, next_at - time.monotonic())):
+            next_at += period
+            with self.lock:
+                self.pending |= self.play(self.latest_move)
+
+    def tick_result(self, events: int) -> bytes:
+        g = self.game
+        return pp.tick_reply(TickResult(g.tick, g.score, g.lives, events))
+
+    # -- the request loop ---------------------------------------------------------
+
+    def handle(self) -> None:
+        sock = self.request
+        while True:
+            try:
+                sock.settimeout(IDLE_POLL)
+                data = sock.recv(1)
+            except TimeoutError:
+                continue
+            except OSError:
+                return
+            if not data:
+                return
+            msg = data[0]
+            if msg not in pp.BODY_LENGTH:
+                log.warning("connection %d: unknown message id %d", self.number, msg)
+                reply = b"\x00"
+            else:
+                try:
+                    body = self._read_exactly(sock, pp.BODY_LENGTH[msg])
+                except (TimeoutError, ConnectionError, OSError) as e:
+                    log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
+                    return
+                reply = self.dispatch(msg, body)
+            try:
+                sock.sendall(reply)
+            except OSError:
+                return
+
+    def _read_exactly(self, sock: socket.socket, n: int) -> bytes:
+        deadline = time.monotonic() + self.config.body_timeout
+        buf = bytearray()
+        while len(buf) < n:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError(f"{len(buf)} of {n} bytes after {self.config.body_timeout} s")
+            sock.settimeout(remaining)
+            chunk = sock.recv(n - len(buf))
+            if not chunk:
+                raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
+            buf += chunk
+        return bytes(buf)
+
+    def dispatch(self, msg: int, body: bytes) -> bytes:
+        n_mazes = len(self.server.mazes)
+        if msg == PacMsg.CONFIGURE:
+            self.team = p.read_i32s(body)[0]
+            self.record("configure", team=self.team)
+            return p.configure_reply(self.config.round, 0, n_mazes)
+        if msg == PacMsg.GET_BEST_SCORES:
+            return p.scores_reply(self.server.scoreboard.best())
+        if msg == PacMsg.GET_MY_SCORE:
+            return p.scores_reply(self.server.scoreboard.team(self.team))
+        if msg == PacMsg.ADVANCE and self.config.realtime:
+            return self._wait_ticks(p.read_i32s(body)[0])
+        with self.lock:
+            game = self.game
+            if msg == PacMsg.SCREENSHOT:
+                if self.renderer is None:
+                    from sim.pacman.render import Renderer
+
+                    self.renderer = Renderer()
+                return p.screenshot_reply(self.renderer.render(game))
+            if msg == PacMsg.GET_STATE:
+                if not game.game_over:
+                    return bytes([GameState.PLAYING])
+                return bytes([GameState.WON if game.events & GAME_TIMEOUT and game.lives > 0 else GameState.LOST])
+            if msg in (PacMsg.GET_SYMBOLIC, PacMsg.GET_PACMAN_STATE):
+                return p.json_reply(json.dumps(game.state()))
+            if msg in (PacMsg.LOAD_LEVEL, PacMsg.RESTART_LEVEL):
+                maze = body[0] if msg == PacMsg.LOAD_LEVEL else 0
+                if not 0 <= maze <= n_mazes:
+                    log.warning("connection %d: no maze %d (1..%d)", self.number, maze, n_mazes)
+                    return b"\x00"
+                self.end_game("load" if msg == PacMsg.LOAD_LEVEL else "restart")
+                self.new_game(maze - 1 if maze else game.start_maze)
+                self.pending = 0
+                return b"\x01"
+            if msg == PacMsg.MOVE:
+                direction = body[0]
+                if direction > NOOP:
+                    log.warning("connection %d: direction %d (0-4)", self.number, direction)
+                    return bytes(pp.TICK_REPLY_BYTES)
+                if self.config.realtime:
+                    self.latest_move = direction
+                    events, self.pending = self.pending, 0
+                    return self.tick_result(events)
+                return self.tick_result(self.play(direction))
+            if msg == PacMsg.ADVANCE:
+                n = p.read_i32s(body)[0]
+                if not 1 <= n <= pp.MAX_ADVANCE:
+                    return bytes(pp.TICK_REPLY_BYTES)
+                events = 0
+                for _ in range(n):
+                    if game.game_over:
+                        break
+                    events |= self.play(NOOP)
+                return self.tick_result(events)
+        raise AssertionError(f"no handler for {msg}")
+
+    def _wait_ticks(self, n: int) -> bytes:
+        """Real time: reply after n more ticks (or at game over) with the events since the last reply."""
+        if not 1 <= n <= pp.MAX_ADVANCE:
+            return bytes(pp.TICK_REPLY_BYTES)
+        target = self.game.tick + n
+        deadline = time.monotonic() + n / self.config.tick_rate + 1.0
+        while self.game.tick < target and not self.game.game_over and time.monotonic() < deadline:
+            time.sleep(0.5 / self.config.tick_rate)
+        with self.lock:
+            events, self.pending = self.pending, 0
+            return self.tick_result(events)
+
+
+def serve(config: PacmanConfig) -> None:
+    """Run the server until interrupted."""
+    with PacmanServer(config) as server:
+        host, port = server.server_address[:2]
+        log.info("arena pacman server on %s:%d, %d mazes, %s%s", host, port, len(config.mazes), config.rules,
+                 ", real time" if config.realtime else ", lock-step")
+        try:
+            server.serve_forever()
+        except KeyboardInterrupt:
+            pass

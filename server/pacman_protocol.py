@@ -1,0 +1,97 @@
+"""The Ms. Pac-Man wire protocol: AIBIRDS framing (shared/spec/aibirds.md section 1) plus new ids.
+
+A request is a 1-byte id and a fixed body; every int is a big-endian i32; every
+reply has a fixed size (``[len:i32][json]`` for the symbolic state). The AIBIRDS ids
+keep their meaning; levels are mazes.
+
+====  =======================  ====================  ==================================================
+id    request                  body                  reply
+====  =======================  ====================  ==================================================
+1     configure                ``[team:i32]``        ``[round:u8][time_limit:u8][mazes:u8]``
+11    doScreenShot             -                     ``[w:i32][h:i32]`` then w*h*3 RGB bytes
+12    getState                 -                     ``[state:u8]`` 5 playing, 6 won (time cap), 7 lost
+13    getBestScores            -                     ``[score:i32]`` per maze (games started there)
+23    getMyScore               -                     ``[score:i32]`` per maze, this team
+51    loadLevel                ``[maze:u8]``         ``[1]`` a new game from maze (0: the same), or ``[0]``
+52    restartLevel             -                     ``[1]`` a new game from the same maze
+61    getSymbolic (SB alias)   -                     as 73
+71    move                     ``[dir:u8]``          tick reply: the tick's events
+72    advance                  ``[n:i32]``           tick reply: the n ticks' events (OR)
+73    getPacmanState           -                     ``[len:i32][json]`` the symbolic state
+====  =======================  ====================  ==================================================
+
+``dir``: 0 north, 1 west, 2 south, 3 east, 4 keep going. The tick reply is 16 bytes
+``[tick:i32][score:i32][lives:i32][events:i32]``; ``events`` is the engine's bit mask
+(1 pill, 2 power pill, 4 ghost eaten, 8 death, 16 level clear, 32 game over, 64 extra
+life, 128 level timeout, 256 wall, 512 game timeout). Lock-step (default): a move
+plays one tick, an advance plays n (``1 <= n <= MAX_ADVANCE``) keeping the direction.
+Real time: the game ticks 25 times a second with the latest move; a move only sets
+it, an advance waits n ticks; both reply with the events since the last tick reply.
+A rejected request gets zeros of its reply's size; an unknown id gets ``[0]``.
+
+>>> move(3).hex(), advance(10).hex()
+('4703', '480000000a')
+>>> tick_reply(TickResult(1, 10, 3, 1)).hex()
+'000000010000000a0000000300000001'
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+from server.protocol import i32, read_i32s
+
+
+class PacMsg(IntEnum):
+    CONFIGURE = 1
+    SCREENSHOT = 11
+    GET_STATE = 12
+    GET_BEST_SCORES = 13
+    GET_MY_SCORE = 23
+    LOAD_LEVEL = 51
+    RESTART_LEVEL = 52
+    GET_SYMBOLIC = 61
+    MOVE = 71
+    ADVANCE = 72
+    GET_PACMAN_STATE = 73
+
+
+BODY_LENGTH: dict[int, int] = {
+    PacMsg.CONFIGURE: 4, PacMsg.SCREENSHOT: 0, PacMsg.GET_STATE: 0, PacMsg.GET_BEST_SCORES: 0,
+    PacMsg.GET_MY_SCORE: 0, PacMsg.LOAD_LEVEL: 1, PacMsg.RESTART_LEVEL: 0, PacMsg.GET_SYMBOLIC: 0,
+    PacMsg.MOVE: 1, PacMsg.ADVANCE: 4, PacMsg.GET_PACMAN_STATE: 0,
+}
+TICK_REPLY_BYTES = 16
+MAX_ADVANCE = 100_000
+NOOP = 4
+
+
+@dataclass(frozen=True)
+class TickResult:
+    tick: int
+    score: int
+    lives: int
+    events: int
+
+
+def move(direction: int) -> bytes:
+    """``[71][dir:u8]``: 0 north, 1 west, 2 south, 3 east, 4 keep going."""
+    if not 0 <= direction <= NOOP:
+        raise ValueError(f"a direction is 0-4, got {direction}")
+    return bytes([PacMsg.MOVE, direction])
+
+
+def advance(n: int) -> bytes:
+    """``[72][n:i32]``: play n ticks in lock-step (wait n ticks in real time)."""
+    return bytes([PacMsg.ADVANCE]) + i32(n)
+
+
+def tick_reply(result: TickResult) -> bytes:
+    return i32(result.tick, result.score, result.lives, result.events)
+
+
+def decode_tick(data: bytes) -> TickResult:
+    if len(data) != TICK_REPLY_BYTES:
+        raise ValueError(f"a tick reply has {TICK_REPLY_BYTES} bytes, got {len(data)}")
+    return TickResult(*read_i32s(data))

@@ -1,0 +1,154 @@
+"""``arena/MsPacman-tile-v0``: the tile engine as a Gymnasium environment.
+
+Actions: Discrete(4), north, west, south, east (thesis 6.1: "the four directions");
+``noop=True`` adds action 4, keep going. Reward: the score gained in the tick (the
+ALE's convention, spec section 5). Observation: a dict of arrays (default) or the
+RGB screenshot (``observation="rgb"``)::
+
+    maze     (31, 28) uint8   0 floor, 1 wall, 2 pill, 3 power pill, 4 door, 5 lair
+    pacman   (3,)     int64   col, row, direction
+    ghosts   (4, 6)   int64   col, row, direction, edible time, lair time, in lair (0/1)
+    lives    (1,)     int64
+
+An episode ends (terminated) on game over, or with ``terminate_on_level_clear`` on a
+cleared level (the thesis' training episodes: a win, or with ``lives=1`` the first
+death). It is truncated at the time limit: the level's with
+``terminate_on_level_clear``, else the game's (``max_episode_ticks``).
+
+>>> import gymnasium as gym
+>>> register()
+>>> env = gym.make("arena/MsPacman-tile-v0")
+>>> obs, info = env.reset(seed=1)
+>>> obs["maze"].shape, env.action_space
+((31, 28), Discrete(4))
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
+from sim.pacman.maze import Maze
+
+ENV_ID = "arena/MsPacman-tile-v0"
+FLOOR, WALL, PILL, POWER, DOOR, LAIR = range(6)
+MAX_TIMER = 1 << 15
+
+
+class MsPacmanTileEnv(gym.Env):
+    """See the module docstring. ``mazes`` defaults to the four bundled mazes."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(self, mazes: Sequence[Maze] | None = None, rules: str = "thesis",
+                 ghosts: Any = "thesis", noop: bool = False, observation: str = "dict",
+                 terminate_on_level_clear: bool = False, max_episode_ticks: int | None = 20_000,
+                 render_mode: str | None = None, tile: int = 8, **rules_overrides: Any):
+        if mazes is None:
+            from sim.pacman import bundled_mazes
+
+            mazes = bundled_mazes()
+        mazes = list(mazes)
+        if len({(m.width, m.height) for m in mazes}) != 1:
+            raise ValueError("all mazes of an environment must have the same size")
+        if observation not in ("dict", "rgb"):
+            raise ValueError(f"observation is 'dict' or 'rgb', not {observation!r}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"unsupported render mode {render_mode!r}")
+        self.game = Game(mazes, rules=rules, ghosts=ghosts, **rules_overrides)
+        self.observation_mode = observation
+        self.terminate_on_level_clear = terminate_on_level_clear
+        self.max_episode_ticks = max_episode_ticks
+        self.render_mode = render_mode
+        self.tile = tile
+        self._renderer = None
+        w, h = mazes[0].width, mazes[0].height
+        self.action_space = spaces.Discrete(5 if noop else 4)
+        if observation == "rgb":
+            self.observation_space = spaces.Box(0, 255, (h * tile, w * tile, 3), np.uint8)
+        else:
+            self.observation_space = spaces.Dict({
+                "maze": spaces.Box(0, LAIR, (h, w), np.uint8),
+                "pacman": spaces.Box(0, max(w, h), (3,), np.int64),
+                "ghosts": spaces.Box(0, MAX_TIMER, (4, 6), np.int64),
+                "lives": spaces.Box(0, MAX_TIMER, (1,), np.int64),
+            })
+        self._static: dict[int, np.ndarray] = {}
+
+    # -- observation ---------------------------------------------------------------
+
+    def _static_grid(self) -> np.ndarray:
+        maze = self.game.maze
+        key = id(maze)
+        if key not in self._static:
+            grid = np.zeros((maze.height, maze.width), np.uint8)
+            for tiles, code in ((maze.walls, WALL), (maze.door, DOOR), (maze.lair, LAIR)):
+                for c, r in tiles:
+                    grid[r, c] = code
+            self._static[key] = grid
+        return self._static[key]
+
+    def _observation(self) -> Any:
+        game = self.game
+        if self.observation_mode == "rgb":
+            return self.render()
+        grid = self._static_grid().copy()
+        tiles = game.graph.tiles
+        for n, kind in enumerate(game.pellet):
+            if kind:
+                c, r = tiles[n]
+                grid[r, c] = PILL if kind == 1 else POWER
+        c, r = tiles[game.pac]
+        ghosts = np.zeros((4, 6), np.int64)
+        for k in range(game.n_ghosts):
+            node = game.ghost_node[k]
+            gc, gr = game.maze.ghost_homes[k] if node < 0 else tiles[node]
+            ghosts[k] = (gc, gr, game.ghost_dir[k], game.edible[k], min(game.lair[k], MAX_TIMER), node < 0)
+        return {"maze": grid, "pacman": np.array([c, r, game.pac_dir], np.int64), "ghosts": ghosts,
+                "lives": np.array([min(game.lives, MAX_TIMER)], np.int64)}
+
+    def _info(self, events: int = 0) -> dict[str, Any]:
+        g = self.game
+        return {"score": g.score, "lives": g.lives, "level": g.level, "maze": g.maze.name, "tick": g.tick,
+                "events": event_names(events)}
+
+    # -- the Gymnasium interface ---------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self.game.reset(int(self.np_random.integers(2 ** 31 - 1)))
+        return self._observation(), self._info()
+
+    def step(self, action):
+        if not self.action_space.contains(action):
+            raise ValueError(f"action {action!r} is not in {self.action_space}")
+        before = self.game.score
+        events = self.game.step(int(action))
+        reward = float(self.game.score - before)
+        cleared = bool(events & LEVEL_CLEAR)
+        terminated = (self.game.game_over and not events & GAME_TIMEOUT) or (self.terminate_on_level_clear and cleared)
+        truncated = not terminated and bool(
+            events & GAME_TIMEOUT or (self.terminate_on_level_clear and events & LEVEL_TIMEOUT)
+            or (self.max_episode_ticks is not None and self.game.tick >= self.max_episode_ticks))
+        return self._observation(), reward, bool(terminated), truncated, self._info(events)
+
+    def render(self):
+        if self._renderer is None:
+            from sim.pacman.render import Renderer
+
+            self._renderer = Renderer(self.tile)
+        return self._renderer.render(self.game)
+
+
+def register() -> None:
+    """Register ``arena/MsPacman-tile-v0`` with Gymnasium (idempotent)."""
+    if ENV_ID not in gym.registry:
+        gym.register(id=ENV_ID, entry_point="sim.pacman.env:MsPacmanTileEnv")
+
+
+register()  # importing this module makes gym.make("arena/MsPacman-tile-v0") work, as does
+# gym.make("sim.pacman.env:arena/MsPacman-tile-v0") without an import

@@ -1,0 +1,131 @@
+"""The Ms. Pac-Man server on 127.0.0.1: golden bytes of the new ids, lock-step play, robustness."""
+
+import json
+import socket
+import struct
+import threading
+import time
+
+import pytest
+
+from server import pacman_protocol as pp
+from server.pacman import PacmanConfig, PacmanServer
+from sim.pacman import bundled_maze_paths, bundled_mazes
+from sim.pacman.engine import PILL, Game
+from sim.pacman.graph import EAST, WEST
+
+
+def test_golden_bytes():
+    assert pp.move(0) == b"\x47\x00" and pp.move(4) == b"\x47\x04"
+    assert pp.advance(1) == b"\x48\x00\x00\x00\x01"
+    assert pp.advance(256) == b"\x48\x00\x00\x01\x00"
+    assert pp.tick_reply(pp.TickResult(2, 260, 3, 1 | 256)) == bytes.fromhex("00000002" "00000104" "00000003" "00000101")
+    assert pp.decode_tick(bytes.fromhex("00000001000000320000000200000002")) == pp.TickResult(1, 50, 2, 2)
+    with pytest.raises(ValueError):
+        pp.move(5)
+    with pytest.raises(ValueError):
+        pp.decode_tick(b"\x00" * 15)
+
+
+@pytest.fixture
+def start():
+    servers = []
+
+    def _start(**overrides):
+        config = PacmanConfig(mazes=overrides.pop("mazes", bundled_maze_paths()), port=0, body_timeout=0.5,
+                              **overrides)
+        server = PacmanServer(config)
+        threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+        servers.append(server)
+        return server.server_address[:2]
+
+    yield _start
+    for server in servers:
+        server.shutdown()
+        server.server_close()
+
+
+class Raw:
+    def __init__(self, address):
+        self.sock = socket.create_connection(address, timeout=10)
+
+    def ask(self, data: bytes, n: int) -> bytes:
+        self.sock.sendall(data)
+        buf = b""
+        while len(buf) < n:
+            chunk = self.sock.recv(n - len(buf))
+            if not chunk:
+                raise ConnectionError("closed")
+            buf += chunk
+        return buf
+
+    def json(self, msg=pp.PacMsg.GET_PACMAN_STATE):
+        n = struct.unpack(">i", self.ask(bytes([msg]), 4))[0]
+        return json.loads(self.ask(b"", n))
+
+    def close(self):
+        self.sock.close()
+
+
+def test_lock_step_game_matches_the_engine(start, tmp_path):
+    client = Raw(start(record_dir=tmp_path, seed=5))
+    assert client.ask(b"\x01" + struct.pack(">i", 42), 3) == bytes([1, 0, 4])
+    assert client.ask(b"\x0c", 1) == b"\x05"  # playing
+    reply = pp.decode_tick(client.ask(pp.move(WEST), 16))
+    assert reply == pp.TickResult(1, 10, 3, PILL)  # pink: a pill west of the start
+    local = Game(bundled_mazes(), seed=5)
+    local.step(WEST)
+    moves = [EAST, 4, 2, 0, 1] * 20
+    for d in moves:
+        remote = pp.decode_tick(client.ask(pp.move(d), 16))
+        ev = local.step(d)
+        assert remote == pp.TickResult(local.tick, local.score, local.lives, ev)
+    state = client.json()
+    assert state["tick"] == local.tick and state["pacman"]["pos"] == list(local.graph.tiles[local.pac])
+    assert client.json(pp.PacMsg.GET_SYMBOLIC) == state
+    adv = pp.decode_tick(client.ask(pp.advance(5), 16))
+    events = 0
+    for _ in range(5):
+        events |= local.step(4)
+    assert adv == pp.TickResult(local.tick, local.score, local.lives, events)
+    w, h = struct.unpack(">ii", client.ask(b"\x0b", 8))
+    assert (w, h) == (224, 248)
+    client.ask(b"", w * h * 3)
+    assert client.ask(bytes([51, 2]), 1) == b"\x01"
+    assert client.json()["maze"] == "light-blue" and client.json()["tick"] == 0
+    assert client.ask(bytes([51, 9]), 1) == b"\x00"
+    assert client.ask(bytes([52]), 1) == b"\x01"
+    assert len(client.ask(b"\x0d", 16)) == 16 and len(client.ask(b"\x17", 16)) == 16
+    client.close()
+    time.sleep(0.3)
+    lines = [json.loads(l) for f in tmp_path.iterdir() for l in f.read_text().splitlines()]
+    games = [l for l in lines if l["event"] == "game"]
+    assert games[0]["moves"].startswith("13420") and games[0]["seed"] == 5
+    assert lines[-1]["event"] == "disconnect"
+
+
+def test_robustness(start):
+    address = start()
+    client = Raw(address)
+    assert client.ask(b"\x63", 1) == b"\x00"  # unknown id
+    assert client.ask(pp.move(3)[:1] + b"\x09", 16) == bytes(16)  # a bad direction: zeros of the reply
+    assert client.ask(pp.advance(0), 16) == bytes(16)
+    assert client.ask(pp.move(3), 16)[:4] == b"\x00\x00\x00\x01"  # still playing
+    # a client that stops mid-body is dropped after the body timeout; others are served meanwhile
+    half = socket.create_connection(address, timeout=5)
+    half.sendall(b"\x48\x00")
+    other = Raw(address)
+    assert other.ask(b"\x0c", 1) == b"\x05"
+    half.settimeout(3)
+    assert half.recv(1) == b""
+    for c in (client, other):
+        c.close()
+    half.close()
+
+
+def test_realtime_ticks_with_the_latest_move(start):
+    client = Raw(start(realtime=True, tick_rate=100.0))
+    client.ask(pp.move(WEST), 16)
+    reply = pp.decode_tick(client.ask(pp.advance(10), 16))
+    assert reply.tick >= 10 and reply.score >= 10
+    client.close()
