@@ -5,6 +5,7 @@
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
     arena replay RECORD.jsonl                   re-simulate a server's game record
+    arena levels list|show|validate|verify|generate|export   level packs (arena levels --help)
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
     arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
 
@@ -20,28 +21,9 @@ import sys
 import time
 from pathlib import Path
 
-from arena import pacman_cmd
-from sim.birds import LEVELS, Level, LevelError, Shot, World, load
-
-
-def load_level(ref: str) -> Level:
-    """A level from a file path (JSON or Science Birds XML) or a bundled ``PACK/NAME``."""
-    path = Path(ref)
-    if not path.exists() and not path.suffix and (LEVELS / f"{ref}.json").exists():
-        path = LEVELS / f"{ref}.json"
-    if path.suffix.lower() == ".xml":
-        from sim.birds.science_birds import load_science_birds
-
-        return load_science_birds(path)
-    return load(path)
-
-
-def write_png(path: str | Path, image) -> None:
-    import cv2
-
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), cv2.cvtColor(image, cv2.COLOR_RGB2BGR)):
-        raise OSError(f"cannot write {path}")
+from arena import levels_cmd, pacman_cmd
+from arena.files import level_paths, load_level, write_png
+from sim.birds import LevelError, Shot, World, load_any
 
 
 def cmd_sim_shot(args: argparse.Namespace) -> int:
@@ -80,16 +62,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from arena.demo import run_demo
 
-    return run_demo(args.pack, args.out, args.seed)
-
-
-def level_pack(ref: str) -> list[Path]:
-    """The level files of a bundled pack name or a folder (JSON and Science Birds XML), in name order."""
-    folder = Path(ref) if Path(ref).is_dir() else LEVELS / ref
-    paths = sorted(p for p in folder.glob("*") if p.suffix.lower() in (".json", ".xml"))
-    if not paths:
-        raise OSError(f"no level files in {ref!r} (a bundled pack name or a folder)")
-    return paths
+    return run_demo(args.pack, args.out, args.seed, args.workers)
 
 
 def read_teams(path: str) -> set[int]:
@@ -111,9 +84,9 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
     from server.birds import ServerConfig, serve
 
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
-    levels = level_pack(args.levels)
+    levels = level_paths([args.levels])
     for path in levels:  # a bad level is reported now, not when a client loads it
-        load_level(str(path))
+        load_any(path)
     serve(ServerConfig(levels=levels, host=args.host, port=args.port, time_limit=args.time_limit, round=args.round,
                        teams=read_teams(args.teams) if args.teams else None, realtime=args.realtime,
                        record_dir=Path(args.record) if args.record else None, seed=args.seed))
@@ -135,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--pack", default="tutorial", help="bundled pack name or a folder of levels (default: tutorial)")
     demo.add_argument("--out", help="write before/after screenshots of each level to this folder")
     demo.add_argument("--seed", type=int, default=0)
+    demo.add_argument("--workers", type=int, help="processes (default: one per core)")
     demo.set_defaults(run=cmd_demo)
 
     sim = sub.add_parser("sim", help="run the simulator directly")
@@ -154,7 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     birds = serve_sub.add_parser("birds", help="the Angry Birds server, AIBIRDS protocol (default port 2004)")
     birds.add_argument("--host", default="127.0.0.1")
     birds.add_argument("--port", type=int, default=2004)
-    birds.add_argument("--levels", default="tutorial", help="bundled pack name or a folder of levels")
+    birds.add_argument("--levels", default="episode-1", help="bundled pack name or a folder of levels (default: episode-1)")
     birds.add_argument("--time-limit", type=float, default=0.0, metavar="MIN", help="round time in minutes (0: none)")
     birds.add_argument("--round", type=int, default=1, choices=(1, 2, 3, 4))
     birds.add_argument("--teams", metavar="FILE", help="accept only these team ids (one per line)")
@@ -163,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--seed", type=int, default=0)
     birds.set_defaults(run=cmd_serve_birds)
 
+    levels_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game record of the server and compare the scores")

@@ -13,8 +13,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from sim.birds import Shot, World
-from server.game import load_level_file
+from sim.birds import Shot, World, load_any
 
 
 @dataclass(frozen=True)
@@ -49,7 +48,7 @@ def replay(path: str | Path) -> list[Replayed]:
     for event in read_record(path):
         kind = event["event"]
         if kind in ("load_level", "restart"):
-            world, level = World(load_level_file(Path(event["file"])), event["seed"]), event["level"]
+            world, level = World(load_any(event["file"]), event["seed"]), event["level"]
         elif kind == "shot" and event["accepted"]:
             if world is None:
                 raise ValueError(f"{path}: a shot before any level was loaded")

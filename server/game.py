@@ -8,23 +8,12 @@ from pathlib import Path
 
 from server import protocol as p
 from server.protocol import GameState
-from sim.birds import Level, Shot, ShotResult, World
+from sim.birds import Level, Shot, ShotResult, World, load_any
 from sim.birds.objects import GameObject, terrain_objects
 from sim.birds.render import menu_frame, screenshot
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
 REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progress
-
-
-def load_level_file(path: Path) -> Level:
-    """Our JSON or a Science Birds XML level."""
-    from sim.birds import load
-
-    if path.suffix.lower() == ".xml":
-        from sim.birds.science_birds import load_science_birds
-
-        return load_science_birds(path)
-    return load(path)
 
 
 class BirdsGame:
@@ -58,7 +47,7 @@ class BirdsGame:
     def load(self, level: int) -> None:
         """Start 1-based ``level`` afresh (loadLevel and restartLevel)."""
         if level not in self._levels:
-            self._levels[level] = load_level_file(self.paths[level - 1])
+            self._levels[level] = load_any(self.paths[level - 1])
         self._pending, self._shot_clock = None, None
         self.world = World(self._levels[level], self.seed)
         self.level_number, self.score_kept = level, False

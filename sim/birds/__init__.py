@@ -10,6 +10,15 @@ from sim.birds.world import LOST, PLAYING, WON, ShotResult, World
 LEVELS = Path(str(files("levels"))) / "birds"
 
 
+def load_any(path: str | Path) -> Level:
+    """Load a level file: our JSON, or Science Birds XML (by the ``.xml`` suffix)."""
+    if Path(path).suffix.lower() == ".xml":
+        from sim.birds.science_birds import load_science_birds
+
+        return load_science_birds(path)
+    return load(path)
+
+
 def bundled_packs() -> list[str]:
     """Names of the level packs that ship with arena (``levels/birds/<pack>``)."""
     return sorted(p.name for p in LEVELS.iterdir() if p.is_dir())
@@ -25,5 +34,5 @@ def load_bundled(pack: str, name: str) -> Level:
     return load(LEVELS / pack / f"{name}.json")
 
 
-__all__ = ["Level", "LevelError", "from_dict", "load", "save", "to_dict", "Shot", "World", "ShotResult",
+__all__ = ["Level", "LevelError", "from_dict", "load", "load_any", "save", "to_dict", "Shot", "World", "ShotResult",
            "PLAYING", "WON", "LOST", "bundled_packs", "bundled_levels", "load_bundled", "LEVELS"]

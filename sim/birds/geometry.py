@@ -148,7 +148,8 @@ def check_layout(level: Level) -> None:
             s.owner = _describe(level, obj.id)
         for s in shapes:
             for hit in space.shape_query(s):
-                depth = -min(p.distance for p in hit.contact_point_set.points) if hit.contact_point_set.points else 0
+                # pymunk signs the distance by the query's shape order: its size is the depth
+                depth = max((abs(p.distance) for p in hit.contact_point_set.points), default=0.0)
                 if depth > OVERLAP_TOLERANCE:
                     raise LevelError(src, s.owner, f"overlaps {hit.shape.owner} by {depth:.3f} world units at the start")
         space.add(body, *shapes)

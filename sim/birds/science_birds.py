@@ -37,6 +37,24 @@ Stars. SB files have no thresholds; with P pigs and B birds they are 5000 P,
 5000 P + 10000 floor((B - 1) / 2) and 5000 P + 10000 (B - 1), each raised to at
 least 1000 above the previous one.
 
+Our extensions. Science Birds has no hills, level names or star thresholds, and its
+loader stops reading at ``</GameObjects>``. What it lacks is written after that, in
+``<Arena name="..." stars="10000 20000 30000"><Hill points="x,y x,y ..."/></Arena>``
+(SB coordinates); when an ``Arena`` element is present its name, stars and hills are
+used, and ``Platform`` elements carrying a ``hill`` attribute (the export's stand-ins
+for a hill, so Science Birds shows something there) are skipped. Platform sizes are
+rounded to 1e-6 like the coordinates.
+
+Export (:func:`to_science_birds`). The camera is our whole world: ``maxWidth`` =
+``minWidth`` = W, x = 0 (the SB origin at the level's horizontal centre), and y
+chosen so that our ground maps to SB's -3.5; the sling sprite centre is 1.0 above
+its foot; a hill also becomes ``HILL_SLICE``-high platforms, one per run of each
+horizontal slice through it. Importing the export gives back an equal level when
+(:func:`round_trip_problems`) the world is 840:480 (H = W * 480 / 840 to 1e-6),
+everything - objects, terrain, the sling post and the ground line - keeps
+``MARGIN`` from the world's edges, and every number is a multiple of 1e-6
+(otherwise they come back rounded to 1e-6, or the frame moves as described above).
+
 >>> xml = b'''<?xml version="1.0" encoding="utf-16"?><Level>
 ... <Camera x="0" y="-1" minWidth="15" maxWidth="17.5">
 ... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-5" y="-2.5">
@@ -56,7 +74,7 @@ from pathlib import Path
 from xml.parsers.expat import ErrorString
 
 from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
-from sim.birds.level import MATERIALS, Block, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
 from sim.birds.objects import level_objects, terrain_objects
 from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 
@@ -65,14 +83,15 @@ DEFAULT_CAMERA = {"x": 0.0, "y": -1.0, "maxWidth": 20.0}
 MARGIN = 0.5  # world units everything keeps from the frame's edges
 PLATFORM_SIZE = 0.62  # world units per unit of scaleX / scaleY (ours)
 SLING_DROP = 1.0  # sling sprite centre to foot (world units)
+HILL_SLICE = 0.25  # height of the platforms standing in for a hill in an export
 
 _DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
 _LOOSE_START = re.compile(r"<(Camera|Slingshot|Score)\b([^>]*?)/?\s*>")
 _LOOSE_END = re.compile(r"</(Camera|Slingshot|Score)\s*>")
-_OUR_NAMES = re.compile(r"\b(blocks|pigs|tnt|platforms)\[(\d+)\]")
+_OUR_NAMES = re.compile(r"\b(blocks|pigs|tnt|platforms|hills)\[(\d+)\]")
 _SB_TAGS = {"blocks": "GameObjects/Block", "pigs": "GameObjects/Pig", "tnt": "GameObjects/TNT",
-            "platforms": "GameObjects/Platform"}
-_SB_WHOLE = {"sling": "Slingshot", "birds": "Birds", "pigs": "GameObjects/Pig"}
+            "platforms": "GameObjects/Platform", "hills": "Arena/Hill"}
+_SB_WHOLE = {"sling": "Slingshot", "birds": "Birds", "pigs": "GameObjects/Pig", "stars": "Arena.stars"}
 
 
 def load_science_birds(path: str | Path) -> Level:
@@ -159,6 +178,7 @@ def parse_science_birds(data: bytes, source: str) -> Level:
     birds = tuple(r.choice(b, "type", f"Birds/Bird[{i}]", SB_BIRDS, "bird")
                   for i, b in enumerate(root.findall("Birds/Bird")))
 
+    arena = root.find("Arena")
     blocks, pigs, tnt, platforms = [], [], [], []
     materials = {m: m for m in MATERIALS}
     shapes = {name: name for name in BLOCKS}
@@ -176,15 +196,20 @@ def parse_science_birds(data: bytes, source: str) -> Level:
         elif e.tag == "TNT":
             tnt.append(Tnt(x, y, rotation))
         elif e.tag == "Platform":
+            if arena is not None and e.get("hill") is not None:
+                continue  # a stand-in for one of the Arena hills
             w = PLATFORM_SIZE * abs(r.number(e, "scaleX", where, 1.0))  # a negative scale mirrors
             h = PLATFORM_SIZE * abs(r.number(e, "scaleY", where, 1.0))
-            platforms.append(Platform(x, y, w, h, rotation))
+            platforms.append(Platform(x, y, round(w, 6), round(h, 6), rotation))
         else:
             raise r.fail(where, "unknown game object (Block, Pig, TNT or Platform)")
 
+    name, thresholds, hills = Path(source).stem, stars(len(pigs), len(birds)), ()
+    if arena is not None:
+        name, thresholds, hills = _arena(r, arena, name, thresholds)
     # The level in SB coordinates; the frame decides the shift into ours.
-    sb = Level(Path(source).stem, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, stars(len(pigs), len(birds)),
-               (), tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source)
+    sb = Level(name, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, thresholds,
+               hills, tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source)
     width, left, bottom = frame(sb, cam["x"], cam["y"], cam["maxWidth"])
     level = shifted(sb, width, -left, -bottom)
     try:
@@ -195,6 +220,26 @@ def parse_science_birds(data: bytes, source: str) -> Level:
         element = _SB_WHOLE.get(e.element) or sb_name(e.element)
         raise LevelError(source, element, sb_name(e.problem)) from None
     return level
+
+
+def _arena(r: _Elements, arena: ET.Element, name: str, thresholds: tuple[int, ...]):
+    """Name, stars and hills from our ``Arena`` extension element."""
+    name = arena.get("name", name)
+    if arena.get("stars") is not None:
+        try:
+            thresholds = tuple(int(v) for v in arena.get("stars").split())
+        except ValueError:
+            raise r.fail("Arena.stars", f"expected whole numbers, got {arena.get('stars')!r}") from None
+    hills = []
+    for i, h in enumerate(arena.findall("Hill")):
+        try:
+            points = tuple((float(x), float(y)) for x, y in (p.split(",") for p in (h.get("points") or "").split()))
+        except ValueError:
+            raise r.fail(f"Arena/Hill[{i}].points", f"expected 'x,y x,y ...', got {h.get('points')!r}") from None
+        if not all(math.isfinite(v) for p in points for v in p):
+            raise r.fail(f"Arena/Hill[{i}].points", "not finite numbers")
+        hills.append(Hill(points))
+    return name, thresholds, tuple(hills)
 
 
 def stars(pigs: int, birds: int) -> tuple[int, int, int]:
@@ -228,6 +273,97 @@ def shifted(sb: Level, width: float, dx: float, dy: float) -> Level:
         return replace(o, x=round(o.x + dx, 6), y=round(o.y + dy, 6))
 
     world = World(round(width, 6), round(width * SCREEN_HEIGHT / SCREEN_WIDTH, 6), round(SB_GROUND + dy, 6))
-    return replace(sb, world=world, sling=at(sb.sling),
+    hills = tuple(Hill(tuple((round(x + dx, 6), round(y + dy, 6)) for x, y in h.vertices)) for h in sb.hills)
+    return replace(sb, world=world, sling=at(sb.sling), hills=hills,
                    platforms=tuple(at(p) for p in sb.platforms), blocks=tuple(at(b) for b in sb.blocks),
                    pigs=tuple(at(p) for p in sb.pigs), tnt=tuple(at(t) for t in sb.tnt))
+
+
+# ---------------------------------------------------------------------------
+# export
+
+_SB_BIRD_NAMES = {ours: sb for sb, ours in SB_BIRDS.items()}
+_SB_PIG_NAMES = {ours: sb for sb, ours in SB_PIGS.items()}
+
+
+def _num(v: float) -> str:
+    """A coordinate as written: to 1e-6, the shortest text that reads back the same."""
+    return repr(round(v, 6) + 0.0)
+
+
+def hill_slices(hill: Hill, slice_height: float = HILL_SLICE) -> list[tuple[float, float, float, float]]:
+    """Rectangles (x centre, y centre, width, height) filling a hill slice by slice: each
+    horizontal slice becomes one rectangle per run of the polygon across its middle."""
+    pts = list(hill.vertices)
+    y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
+    n = max(1, math.ceil((y1 - y0) / slice_height - 1e-9))
+    h = (y1 - y0) / n
+    out = []
+    for k in range(n):
+        y = y0 + (k + 0.5) * h
+        xs = sorted(ax + (y - ay) * (bx - ax) / (by - ay)
+                    for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]) if (ay <= y) != (by <= y))
+        out += [((a + b) / 2, y, b - a, h) for a, b in zip(xs[::2], xs[1::2]) if b - a > 1e-6]
+    return out
+
+
+def round_trip_problems(level: Level) -> list[str]:
+    """Why importing ``to_science_birds(level)`` would not give back exactly ``level``."""
+    problems = []
+    w = level.world
+    if round(w.width * SCREEN_HEIGHT / SCREEN_WIDTH, 6) != w.height:
+        problems.append(f"the world is {w.width} x {w.height}, not 840:480: its height comes back as "
+                        f"{round(w.width * SCREEN_HEIGHT / SCREEN_WIDTH, 6)}")
+    boxes = [o.bounds() for o in level_objects(level) + terrain_objects(level)]
+    s = level.sling
+    boxes.append((s.x - SLING_WIDTH / 2, s.y, s.x + SLING_WIDTH / 2, s.y + SLING_HEIGHT))
+    x0, x1 = min(b[0] for b in boxes), max(b[2] for b in boxes)
+    y0, y1 = min(w.ground, *(b[1] for b in boxes)), max(w.ground, *(b[3] for b in boxes))
+    if x0 < MARGIN - 1e-6 or y0 < MARGIN - 1e-6 or x1 > w.width - MARGIN + 1e-6 or y1 > w.height - MARGIN + 1e-6:
+        problems.append(f"the content spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f}: closer than {MARGIN} "
+                        f"to the edges of the {w.width} x {w.height} world, so the frame moves")
+    numbers = [w.width, w.ground, s.x, s.y] + [v for h in level.hills for p in h.vertices for v in p]
+    numbers += [v for o in (*level.platforms, *level.blocks, *level.pigs, *level.tnt) for v in (o.x, o.y)]
+    numbers += [v for p in level.platforms for v in (p.width, p.height)]
+    if any(round(v, 6) != v for v in numbers):
+        problems.append("some numbers are not multiples of 1e-6: they come back rounded")
+    return problems
+
+
+def to_science_birds(level: Level) -> str:
+    """The level as a Science Birds XML document (see "Export" in the module docstring)."""
+    w = level.world
+    height = w.width * SCREEN_HEIGHT / SCREEN_WIDTH
+    dx, dy = w.width / 2, w.ground - SB_GROUND  # ours = SB + (dx, dy)
+    root = ET.Element("Level", width="2")
+    ET.SubElement(root, "Camera", x="0", y=repr(height / 2 - dy), minWidth=_num(w.width), maxWidth=_num(w.width))
+    birds = ET.SubElement(root, "Birds")
+    for b in level.birds:
+        ET.SubElement(birds, "Bird", type=_SB_BIRD_NAMES[b])
+    ET.SubElement(root, "Slingshot", x=_num(level.sling.x - dx), y=_num(level.sling.y - dy + SLING_DROP))
+    objects = ET.SubElement(root, "GameObjects")
+    for b in level.blocks:
+        ET.SubElement(objects, "Block", type=b.shape, material=b.material, x=_num(b.x - dx), y=_num(b.y - dy),
+                      rotation=_num(b.rotation))
+    for p in level.pigs:
+        ET.SubElement(objects, "Pig", type=_SB_PIG_NAMES[p.size], x=_num(p.x - dx), y=_num(p.y - dy), rotation="0")
+    for t in level.tnt:
+        ET.SubElement(objects, "TNT", type="", x=_num(t.x - dx), y=_num(t.y - dy), rotation=_num(t.rotation))
+    for p in level.platforms:
+        ET.SubElement(objects, "Platform", type="Platform", x=_num(p.x - dx), y=_num(p.y - dy),
+                      rotation=_num(p.rotation), scaleX=repr(p.width / PLATFORM_SIZE),
+                      scaleY=repr(p.height / PLATFORM_SIZE))
+    for i, hill in enumerate(level.hills):
+        for x, y, sw, sh in hill_slices(hill):
+            ET.SubElement(objects, "Platform", type="Platform", x=_num(x - dx), y=_num(y - dy), rotation="0",
+                          scaleX=repr(sw / PLATFORM_SIZE), scaleY=repr(sh / PLATFORM_SIZE), hill=str(i))
+    arena = ET.SubElement(root, "Arena", name=level.name, stars=" ".join(str(s) for s in level.stars))
+    for hill in level.hills:
+        ET.SubElement(arena, "Hill", points=" ".join(f"{_num(x - dx)},{_num(y - dy)}" for x, y in hill.vertices))
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def save_science_birds(level: Level, path: str | Path) -> None:
+    """Write ``to_science_birds(level)`` to ``path`` (UTF-8)."""
+    Path(path).write_text(to_science_birds(level), encoding="utf-8")

@@ -22,7 +22,7 @@ contacts are never re-read, which keeps the per-step cost of damage near zero
 
 from __future__ import annotations
 
-import copy
+import pickle
 import math
 from dataclasses import dataclass, field
 
@@ -212,9 +212,18 @@ class World:
 
         Between shots the copy plays on exactly like this world; taken in the middle of
         a shot it may differ slightly (pymunk does not copy its contact cache)."""
-        twin = copy.deepcopy(self)
-        twin._fresh_space()
-        return twin
+        return World.from_bytes(self.to_bytes())
+
+    def to_bytes(self) -> bytes:
+        """This world as bytes (a pickle), to keep many states cheaply; see ``from_bytes``."""
+        return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
+
+    @staticmethod
+    def from_bytes(data: bytes) -> "World":
+        """A world from ``to_bytes``: taken between shots, it plays on exactly like the original."""
+        world = pickle.loads(data)
+        world._fresh_space()
+        return world
 
     # -- shots ------------------------------------------------------------------------
 

@@ -59,7 +59,7 @@ def test_demo_plays_a_pack_and_writes_screenshots(tmp_path, capsys):
 
 def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):
     assert main(["serve", "birds", "--levels", str(tmp_path / "nowhere")]) == 1
-    assert "no level files" in capsys.readouterr().err
+    assert "no such level, pack or folder" in capsys.readouterr().err
     roster = tmp_path / "teams.txt"
     roster.write_text("28888  # the sample agent\n\nbanana\n")
     assert main(["serve", "birds", "--teams", str(roster), "--port", "0"]) == 1

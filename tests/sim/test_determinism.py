@@ -65,8 +65,9 @@ def test_a_snapshot_plays_on_exactly_like_the_original():
     world = World(from_dict(LEVEL), seed=3)
     ref = world.camera.reference_point
     world.shoot(Shot(ref[0], ref[1], *SHOTS[0][:2], 0, SHOTS[0][2]))
-    copy = world.snapshot()
+    copy, stored = world.snapshot(), World.from_bytes(world.to_bytes())
     shot = Shot(ref[0], ref[1], *SHOTS[1][:2], 0, SHOTS[1][2])
-    a, b = world.shoot(shot), copy.shoot(shot)
-    assert (a.score, a.outcome, a.destroyed) == (b.score, b.outcome, b.destroyed)
-    assert sorted((o.id, o.x, o.y) for o in world.objects()) == sorted((o.id, o.x, o.y) for o in copy.objects())
+    a, b, c = world.shoot(shot), copy.shoot(shot), stored.shoot(shot)
+    assert (a.score, a.outcome, a.destroyed) == (b.score, b.outcome, b.destroyed) == (c.score, c.outcome, c.destroyed)
+    final = sorted((o.id, o.x, o.y) for o in world.objects())
+    assert final == sorted((o.id, o.x, o.y) for o in copy.objects()) == sorted((o.id, o.x, o.y) for o in stored.objects())

@@ -228,6 +228,17 @@ def test_touching_stacked_blocks_are_not_an_overlap(tmp_path):
     assert [b.material for b in level.blocks] == ["wood", "stone", "ice", "wood"]
 
 
+@pytest.mark.parametrize("circle_first", [True, False])
+def test_a_circle_and_a_square_overlapping_in_either_order_are_caught(tmp_path, circle_first):
+    # a Circle (radius 0.4) on the ground at x = 15; a SquareSmall (0.43) whose left face is 0.2 inside it
+    circle = {"shape": "Circle", "material": "stone", "x": 15.0, "y": 1.4}
+    square = {"shape": "SquareSmall", "material": "wood", "x": 15.0 + 0.4 - 0.2 + 0.215, "y": 1.215}
+    d = doc(blocks=[circle, square] if circle_first else [square, circle])
+    with pytest.raises(LevelError) as info:
+        load(write(tmp_path, d))
+    assert "overlaps" in info.value.problem and info.value.element in ("blocks[0]", "blocks[1]")
+
+
 # ---------------------------------------------------------------------------
 # round trips
 

@@ -1,0 +1,152 @@
+"""``arena levels``: list, show, validate, verify, generate, export (run through its parser)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import cv2
+import pytest
+
+from arena.levels_cmd import add_parser, solution_path
+from sim.birds import LEVELS, bundled_levels, bundled_packs, load
+from sim.birds.science_birds import load_science_birds
+
+OPEN_PIG = {"version": 1, "name": "open pig", "world": {"width": 21, "height": 12, "ground": 1.0},
+            "sling": {"x": 3.0, "y": 1.0}, "birds": ["red", "red"], "stars": [1],
+            "pigs": [{"size": "medium", "x": 13.0, "y": 1.35}]}
+
+
+def run(*argv: str) -> int:
+    parser = argparse.ArgumentParser(prog="arena")
+    add_parser(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(["levels", *argv])
+    return args.run(args)
+
+
+def test_the_levels_group_registers_its_subcommands():
+    parser = argparse.ArgumentParser(prog="arena")
+    sub = parser.add_subparsers(dest="command")
+    levels = add_parser(sub)
+    for command in ("list", "show", "validate", "verify", "generate", "export"):
+        assert command in levels.format_help()
+    with pytest.raises(SystemExit):
+        parser.parse_args(["levels", "generate", "--seed", "1", "--difficulty", "6", "-o", "x"])
+
+
+def test_list_names_every_bundled_level(capsys):
+    assert run("list") == 0
+    out = capsys.readouterr().out
+    for pack in bundled_packs():
+        for path in bundled_levels(pack):
+            assert f"{pack}/{path.stem}" in out
+    assert "WON" in out
+
+
+def test_show_prints_a_summary_and_writes_the_screenshot(tmp_path, capsys):
+    out = tmp_path / "keep.png"
+    assert run("show", "episode-2/12-keep", "-o", str(out)) == 0
+    text = capsys.readouterr().out
+    level = load(LEVELS / "episode-2" / "12-keep.json")
+    assert level.name in text and "stone" in text and "solution: WON" in text
+    assert cv2.imread(str(out)).shape == (480, 840, 3)
+
+
+def test_validate_passes_the_bundled_packs_and_fails_a_bad_file(tmp_path, capsys):
+    assert run("validate", "tutorial", "episode-1", "episode-2") == 0
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({**OPEN_PIG, "birds": ["purple"]}))
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps(OPEN_PIG))
+    assert run("validate", str(good), str(bad)) == 1
+    captured = capsys.readouterr()
+    assert f"{bad}: birds[0]: unknown bird 'purple'" in captured.err and f"ok   {good}" in captured.out
+
+
+def test_validate_rest_catches_a_level_that_does_not_stand(tmp_path, capsys):
+    falling = tmp_path / "falling.json"
+    falling.write_text(json.dumps({**OPEN_PIG, "blocks": [
+        {"shape": "RectSmall", "material": "wood", "x": 9.0, "y": 4.0, "rotation": 0}]}))
+    assert run("validate", str(falling)) == 0
+    assert run("validate", "--rest", str(falling)) == 1
+    assert "at rest" in capsys.readouterr().err
+
+
+def test_verify_replay_of_the_bundled_solutions(capsys):
+    assert run("verify", "--replay", "episode-1", "episode-2") == 0
+    assert "42/42 recorded solutions replay to a win" in capsys.readouterr().out
+
+
+def test_verify_records_a_solution_calibrates_and_reports_what_it_cannot_win(tmp_path, capsys):
+    (tmp_path / "a-open.json").write_text(json.dumps(OPEN_PIG))
+    far = {**OPEN_PIG, "pigs": [{"size": "small", "x": 20.3, "y": 1.25}], "birds": ["red"]}
+    (tmp_path / "b-far.json").write_text(json.dumps(far))
+    assert run("verify", str(tmp_path), "--calibrate", "--workers", "1", "--budget", "300") == 1
+    captured = capsys.readouterr()
+    assert "1/2 levels won" in captured.out and "cannot win" in captured.err and "b-far" in captured.err
+    record = json.loads(solution_path(tmp_path / "a-open.json").read_text())
+    assert record["outcome"] == "WON" and record["level"] == "a-open" and len(record["shots"]) == 1
+    level = load(tmp_path / "a-open.json")
+    assert level.stars[0] == 5000 and level.stars[2] == round(0.9 * record["score"], -3)
+    assert not solution_path(tmp_path / "b-far.json").exists()
+    assert run("verify", "--replay", str(tmp_path / "a-open.json")) == 0
+
+
+def test_generate_is_deterministic_and_its_levels_validate_and_replay(tmp_path, capsys):
+    assert run("generate", "--seed", "5", "--difficulty", "2", "--count", "2", "-o", str(tmp_path / "a")) == 0
+    assert run("generate", "--seed", "6", "--difficulty", "2", "-o", str(tmp_path / "b"), "--workers", "1") == 0
+    name = "gen-d2-s6.json"
+    assert (tmp_path / "a" / name).read_text() == (tmp_path / "b" / name).read_text()
+    assert (tmp_path / "a" / "solutions" / name).read_text() == (tmp_path / "b" / "solutions" / name).read_text()
+    assert sorted(p.name for p in (tmp_path / "a").glob("*.json")) == ["gen-d2-s5.json", name]
+    capsys.readouterr()
+    assert run("validate", "--rest", str(tmp_path / "a")) == 0
+    assert run("verify", "--replay", str(tmp_path / "a")) == 0
+
+
+def test_export_to_science_birds_round_trips_every_bundled_episode_level(tmp_path, capsys):
+    assert run("export", "episode-1", "episode-2", "--format", "science-birds", "-o", str(tmp_path)) == 0
+    assert "warning" not in capsys.readouterr().err
+    for pack in ("episode-1", "episode-2"):
+        for path in bundled_levels(pack):
+            back = load_science_birds(tmp_path / f"{path.stem}.xml")
+            assert back == load(path), path.stem
+
+
+def test_export_one_level_to_a_file_and_back_to_json(tmp_path, capsys):
+    xml = tmp_path / "hills.xml"
+    assert run("export", "tutorial/07-hills", "-o", str(xml)) == 0
+    text = xml.read_text()
+    assert "<Arena" in text and 'hill="0"' in text and "BirdYellow" in text
+    assert run("export", str(xml), "--format", "json", "-o", str(tmp_path / "hills.json")) == 0
+    assert load(tmp_path / "hills.json") == load(LEVELS / "tutorial" / "07-hills.json")
+
+
+def test_export_warns_when_the_round_trip_is_not_exact(tmp_path, capsys):
+    # tutorial 02 has x = 17.200000000000003: it comes back rounded to 1e-6
+    assert run("export", "tutorial/02-blue-ice", "-o", str(tmp_path / "ice.xml")) == 0
+    assert "multiples of 1e-6" in capsys.readouterr().err
+    back = load_science_birds(tmp_path / "ice.xml")
+    assert back.blocks[7].x == 17.2
+
+
+def test_validate_reads_science_birds_files_and_names_bad_extension_elements(tmp_path, capsys):
+    assert run("export", "tutorial/07-hills", "-o", str(tmp_path / "good.xml")) == 0
+    text = (tmp_path / "good.xml").read_text()
+    (tmp_path / "stars.xml").write_text(text.replace('stars="10000 17000 20000"', 'stars="many"'))
+    (tmp_path / "hill.xml").write_text(text.replace('points="-2.5,-3.5 ', 'points="-2.5;-3.5 '))
+    assert run("validate", str(tmp_path / "good.xml")) == 0
+    assert run("validate", str(tmp_path / "stars.xml"), str(tmp_path / "hill.xml")) == 1
+    err = capsys.readouterr().err
+    assert "stars.xml: Arena.stars: expected whole numbers" in err
+    assert "hill.xml: Arena/Hill[0].points" in err
+
+
+def test_verify_keeps_a_better_recorded_solution(tmp_path, capsys):
+    level = tmp_path / "open.json"
+    level.write_text(json.dumps(OPEN_PIG))
+    assert run("verify", str(level), "--workers", "1") == 0
+    best = json.loads(solution_path(level).read_text())
+    # a weaker search (one coarse pass) must not overwrite the better recorded solution
+    assert run("verify", str(level), "--workers", "1", "--budget", "5", "--beams", "1") == 0
+    assert json.loads(solution_path(level).read_text())["score"] == best["score"]
