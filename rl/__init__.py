@@ -1,0 +1,22 @@
+"""arena's reinforcement-learning library: the thesis' algorithms and benchmark domains.
+
+Modules (each cites the thesis equations it implements):
+
+- ``rl.core``: Domain / Agent protocols, Transition, ``run_episode``.
+- ``rl.domains``: mountain car (thesis and Gymnasium variants), inverted pendulum,
+  Boyan's chain, puddle world, finite MDPs.
+- ``rl.features``: state aggregation, tile coding, Gaussian RBFs, state-action products.
+- ``rl.gym_adapters``: Domain <-> Gymnasium env, ``register_domains()``.
+- ``rl.dp``: value iteration (Sec. 1.4.1's epsilon bound), policy iteration.
+- ``rl.td``: TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda).
+- ``rl.lstd``: LSTD, LSTD-Q, LSPI, online LSPI.
+- ``rl.kernels``, ``rl.gptd``, ``rl.rvm``, ``rl.rvmtd``, ``rl.kernel_agents``: ALD
+  sparsification, GPTD (Alg. 2.1), the fast RVM, RVMTD (Alg. 2.2) and their agents.
+- ``rl.online_em``: model-based RL with online EM clustering (chapter 3).
+
+``rl`` imports none of the other arena packages.
+"""
+
+from rl.core import Agent, Domain, EpisodeResult, Step, Transition, run_episode
+
+__all__ = ["Agent", "Domain", "EpisodeResult", "Step", "Transition", "run_episode"]

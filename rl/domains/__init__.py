@@ -1,0 +1,13 @@
+"""The benchmark domains (constants per shared/spec/rl-domains.md)."""
+
+from rl.domains.boyan import BoyanChain, spike_features
+from rl.domains.mdp import FiniteMDP, random_mdp
+from rl.domains.mountain_car import GYMNASIUM, THESIS, MountainCar, MountainCarConfig
+from rl.domains.pendulum import InvertedPendulum, PendulumConfig, angular_acceleration
+from rl.domains.puddle import PuddleConfig, PuddleWorld, puddle_penalty
+
+__all__ = [
+    "BoyanChain", "spike_features", "FiniteMDP", "random_mdp", "MountainCar", "MountainCarConfig",
+    "THESIS", "GYMNASIUM", "InvertedPendulum", "PendulumConfig", "angular_acceleration",
+    "PuddleWorld", "PuddleConfig", "puddle_penalty",
+]

@@ -1,0 +1,164 @@
+"""Least-squares TD (Sec. 1.3.2), LSTD-Q and LSPI (Sec. 1.4.3), online LSPI (Busoniu et al.).
+
+LSTD solves the fixed point of the projected Bellman equation from a batch of
+transitions (Eqs. 1.3.7-1.3.9):
+
+    A = sum_i phi(s_i) (phi(s_i) - gamma phi(s'_i))^T,   b = sum_i phi(s_i) r_i,   w = A^-1 b
+
+with phi(s') = 0 when s' is absorbing. LSTD-Q does the same over phi(s, a) with the
+next action given by the evaluated policy (Eqs. 1.4.5-1.4.7); LSPI alternates LSTD-Q and
+greedy improvement on a fixed batch until the weights stop changing.
+
+    >>> from rl.core import rollout_transitions, uniform_policy
+    >>> from rl.domains import BoyanChain, spike_features
+    >>> from rl.features import Table
+    >>> data = rollout_transitions(BoyanChain(13), uniform_policy(2, seed=0), 200, seed=0)
+    >>> w = lstd(data, Table(spike_features(13, 4)), gamma=1.0)
+    >>> bool(np.allclose(w, [-24, -16, -8, 0], atol=1.0))
+    True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+from rl.core import State, Transition, argmax_random, epsilon_greedy
+from rl.features import FeatureMap, StateAction
+
+
+def lstd_system(phi: np.ndarray, phi_next: np.ndarray, rewards: np.ndarray, gamma: float,
+                weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """A and b of Eqs. 1.3.8-1.3.9 from stacked features (rows: samples), optionally weighted."""
+    w = np.ones(len(rewards)) if weights is None else np.asarray(weights, float)
+    A = (phi * w[:, None]).T @ (phi - gamma * phi_next)
+    b = (phi * w[:, None]).T @ rewards
+    return A, b
+
+
+def solve(A: np.ndarray, b: np.ndarray, reg: float = 0.0) -> np.ndarray:
+    """w = (A + reg I)^-1 b; a least-squares solution when A is singular."""
+    A = A + reg * np.eye(len(b))
+    try:
+        return np.linalg.solve(A, b)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(A, b, rcond=None)[0]
+
+
+def lstd(transitions: Sequence[Transition], features: FeatureMap, gamma: float, *, reg: float = 0.0,
+         weights: np.ndarray | None = None) -> np.ndarray:
+    """The LSTD weights w = A^-1 b (Eq. 1.3.8) of the policy that generated ``transitions``."""
+    phi = np.array([features(t.state) for t in transitions])
+    phi_next = np.array([np.zeros(features.dim) if t.terminated else features(t.next_state) for t in transitions])
+    rewards = np.array([t.reward for t in transitions], float)
+    return solve(*lstd_system(phi, phi_next, rewards, gamma, weights), reg)
+
+
+@dataclass
+class LSPIConfig:
+    gamma: float = 0.95
+    reg: float = 0.0  # ridge added to A (needed when some phi(s, a) never occur)
+    max_iterations: int = 20
+    tol: float = 1e-5  # stop when ||w_new - w|| < tol
+
+
+class _Batch:
+    """A batch stacked once: phi(s_i, a_i), phi(s'_i, a) for every a, rewards, absorbing flags."""
+
+    def __init__(self, transitions: Sequence[Transition], features: StateAction):
+        self.phi = np.array([features(t.state, t.action) for t in transitions])
+        self.phi_next_all = np.array([features.all_actions(t.next_state) for t in transitions])  # (n, A, k)
+        self.rewards = np.array([t.reward for t in transitions], float)
+        self.live = np.array([not t.terminated for t in transitions], float)
+
+
+def lstdq(transitions: Sequence[Transition], features: StateAction, policy: Callable[[State], int], gamma: float,
+          reg: float = 0.0, weights: np.ndarray | None = None) -> np.ndarray:
+    """LSTD-Q (Eqs. 1.4.5-1.4.7): the weights of Q^pi for the policy ``pi``."""
+    batch = _Batch(transitions, features)
+    actions = np.array([policy(t.next_state) for t in transitions])
+    return _lstdq_batch(batch, actions, gamma, reg, weights)
+
+
+def _lstdq_batch(batch: _Batch, next_actions: np.ndarray, gamma: float, reg: float,
+                 weights: np.ndarray | None = None) -> np.ndarray:
+    phi_next = batch.phi_next_all[np.arange(len(next_actions)), next_actions] * batch.live[:, None]
+    return solve(*lstd_system(batch.phi, phi_next, batch.rewards, gamma, weights), reg)
+
+
+@dataclass
+class LSPIResult:
+    w: np.ndarray
+    iterations: int
+    converged: bool
+
+
+def lspi(transitions: Sequence[Transition], features: StateAction, config: LSPIConfig = LSPIConfig(),
+         w0: np.ndarray | None = None) -> LSPIResult:
+    """Offline LSPI: LSTD-Q of the greedy policy of the last weights, until they settle."""
+    batch = _Batch(transitions, features)
+    w = np.zeros(features.dim) if w0 is None else np.asarray(w0, float)
+    for k in range(1, config.max_iterations + 1):
+        next_actions = (batch.phi_next_all @ w).argmax(axis=1)  # pi(s') = argmax_a Q(s', a)
+        w_new = _lstdq_batch(batch, next_actions, config.gamma, config.reg)
+        if np.linalg.norm(w_new - w) < config.tol:
+            return LSPIResult(w_new, k, True)
+        w = w_new
+    return LSPIResult(w, config.max_iterations, False)
+
+
+def greedy_policy(features: StateAction, w: np.ndarray) -> Callable[[State], int]:
+    """pi(s) = argmax_a phi(s, a)^T w (first maximiser on ties)."""
+    return lambda state: int(np.argmax(features.q_values(state, w)))
+
+
+@dataclass
+class OnlineLSPIConfig:
+    """Online LSPI (Busoniu et al. 2010): epsilon_t = epsilon0 epsilon_d^t, improve every k steps."""
+
+    gamma: float = 0.95
+    epsilon0: float = 1.0
+    epsilon_decay: float = 0.997  # epsilon_d
+    decay_per: str = "episode"  # t counts episodes ("episode") or steps ("step")
+    improve_every: int = 10  # k: policy improvement after every k transitions
+    reg: float = 1e-3  # ridge times the number of samples, keeps A invertible early on
+
+
+class OnlineLSPI:
+    """An Agent: LSTD-Q statistics of every transition under the policy current at that time."""
+
+    def __init__(self, features: StateAction, config: OnlineLSPIConfig = OnlineLSPIConfig(), seed: int | None = None):
+        self.phi, self.config = features, config
+        self.n_actions = features.n_actions
+        k = features.dim
+        self.A, self.b, self.w = np.zeros((k, k)), np.zeros(k), np.zeros(k)
+        self.steps = self.episodes = 0
+        self.rng = np.random.default_rng(seed)
+
+    @property
+    def epsilon(self) -> float:
+        c = self.config
+        t = self.episodes if c.decay_per == "episode" else self.steps
+        return c.epsilon0 * c.epsilon_decay**t
+
+    def q_values(self, state: State) -> np.ndarray:
+        return self.phi.q_values(state, self.w)
+
+    def greedy(self, state: State) -> int:
+        return argmax_random(self.q_values(state), self.rng)
+
+    def act(self, state: State) -> int:
+        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
+
+    def observe(self, t: Transition) -> None:
+        phi = self.phi(t.state, t.action)
+        phi_next = np.zeros_like(phi) if t.terminated else self.phi(t.next_state, int(np.argmax(self.q_values(t.next_state))))
+        self.A += np.outer(phi, phi - self.config.gamma * phi_next)  # Eq. 1.4.5, one sample
+        self.b += phi * t.reward  # Eq. 1.4.6
+        self.steps += 1
+        if self.steps % self.config.improve_every == 0:
+            self.w = solve(self.A, self.b, self.config.reg * self.steps)  # Eq. 1.4.7
+        if t.done:
+            self.episodes += 1

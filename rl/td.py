@@ -1,0 +1,201 @@
+"""Temporal-difference learning with linear function approximation (thesis Secs. 1.3.1, 1.4.2).
+
+Tabular methods are the special case ``OneHot`` features. Every class here is an
+``Agent``: ``act`` (behaviour), ``observe`` (one TD update), ``greedy``.
+
+- ``TDLambda``: policy evaluation, Eqs. 1.3.1, 1.3.4, 1.3.5, accumulating or
+  replacing eligibility traces.
+- ``SarsaLambda``: on-policy control with traces over phi(s, a).
+- ``QLearning``: off-policy control, the gradient-descent rule of Eq. 1.4.4.
+- ``WatkinsQLambda``: Q-learning with traces cut after exploratory actions.
+
+    >>> from rl.core import run_episode
+    >>> from rl.domains import BoyanChain
+    >>> from rl.features import OneHot
+    >>> chain = BoyanChain(13)
+    >>> td = TDLambda(OneHot(13), TDConfig(alpha=0.1, lam=0.5, gamma=1.0), seed=0)
+    >>> for _ in range(300):
+    ...     _ = run_episode(chain, td)
+    >>> bool(abs(td.value(12) + 24) < 3)
+    True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from rl.core import State, Transition, argmax_random, epsilon_greedy
+from rl.features import FeatureMap, StateAction
+
+
+@dataclass
+class TDConfig:
+    """Hyper-parameters of the TD family.
+
+    ``alpha`` is the learning rate eta of Eq. 1.3.2; with ``alpha_decay = N0`` it follows
+    Boyan's schedule eta_k = alpha (N0 + 1) / (N0 + k) over episodes k, which meets the
+    Robbins-Monro conditions (Eq. 1.3.3). ``lam`` is the trace decay lambda of Eq. 1.3.4.
+    """
+
+    alpha: float = 0.1
+    lam: float = 0.0
+    gamma: float = 0.99
+    trace: str = "accumulating"  # or "replacing"
+    alpha_decay: float | None = None
+    epsilon: float = 0.1  # control: epsilon-greedy exploration
+    epsilon_decay: float = 1.0  # control: epsilon <- epsilon * decay after every episode
+
+
+def decay_trace(e: np.ndarray, phi: np.ndarray, gamma_lambda: float, kind: str) -> np.ndarray:
+    """Eq. 1.3.4, e <- gamma lambda e + phi; replacing traces take max(gamma lambda e, phi) instead.
+
+    With binary features the replacing form sets the active components to 1.
+    """
+    if kind == "accumulating":
+        return gamma_lambda * e + phi
+    if kind == "replacing":
+        return np.maximum(gamma_lambda * e, phi)
+    raise ValueError(f"trace must be 'accumulating' or 'replacing', got {kind!r}")
+
+
+def td_error(reward: float, v: float, v_next: float, gamma: float, terminated: bool) -> float:
+    """Eq. 1.3.1: delta = r + gamma V(s') - V(s), with V(s') = 0 at an absorbing state."""
+    return reward + (0.0 if terminated else gamma * v_next) - v
+
+
+class _Linear:
+    """Shared bookkeeping: weights, trace, the learning-rate schedule, a generator."""
+
+    def __init__(self, dim: int, config: TDConfig, seed: int | None):
+        self.config = config
+        self.w = np.zeros(dim)
+        self.e = np.zeros(dim)
+        self.episodes = 0
+        self.rng = np.random.default_rng(seed)
+
+    @property
+    def alpha(self) -> float:
+        c = self.config
+        if c.alpha_decay is None:
+            return c.alpha
+        return c.alpha * (c.alpha_decay + 1) / (c.alpha_decay + self.episodes + 1)
+
+    def _end_of_transition(self, t: Transition) -> None:
+        if t.done:
+            self.e[:] = 0.0
+            self.episodes += 1
+
+
+class TDLambda(_Linear):
+    """TD(lambda) evaluation of ``policy`` (uniform over ``n_actions`` when not given)."""
+
+    def __init__(self, features: FeatureMap, config: TDConfig = TDConfig(), *, policy: Callable[[State], int] | None = None,
+                 n_actions: int = 2, seed: int | None = None):
+        super().__init__(features.dim, config, seed)
+        self.phi, self.n_actions = features, n_actions
+        self.policy = policy
+
+    def value(self, state: State) -> float:
+        """V(s) = phi(s)^T w (Eq. 1.2.6)."""
+        return float(self.phi(state) @ self.w)
+
+    def act(self, state: State) -> int:
+        return self.policy(state) if self.policy else int(self.rng.integers(self.n_actions))
+
+    greedy = act
+
+    def observe(self, t: Transition) -> None:
+        c = self.config
+        phi = self.phi(t.state)
+        delta = td_error(t.reward, phi @ self.w, self.phi(t.next_state) @ self.w, c.gamma, t.terminated)
+        self.e = decay_trace(self.e, phi, c.gamma * c.lam, c.trace)  # Eq. 1.3.4
+        self.w += self.alpha * delta * self.e  # Eq. 1.3.5
+        self._end_of_transition(t)
+
+
+class _LinearQ(_Linear):
+    """Q(s, a) = phi(s, a)^T w (Eq. 1.4.3) with epsilon-greedy behaviour."""
+
+    def __init__(self, features: StateAction, config: TDConfig, seed: int | None):
+        super().__init__(features.dim, config, seed)
+        self.phi = features
+        self.n_actions = features.n_actions
+        self.epsilon = config.epsilon
+        self._next_action: int | None = None
+
+    def q_values(self, state: State) -> np.ndarray:
+        return self.phi.q_values(state, self.w)
+
+    def greedy(self, state: State) -> int:
+        return argmax_random(self.q_values(state), self.rng)
+
+    def act(self, state: State) -> int:
+        """The action chosen for this state when the last transition was learned, else a fresh one."""
+        if self._next_action is not None:
+            action, self._next_action = self._next_action, None
+            return action
+        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
+
+    def _end_of_transition(self, t: Transition) -> None:
+        if t.done:
+            self._next_action = None
+            self.epsilon *= self.config.epsilon_decay
+        super()._end_of_transition(t)
+
+
+class SarsaLambda(_LinearQ):
+    """SARSA(lambda): delta = r + gamma Q(s', a') - Q(s, a) with a' the next behaviour action."""
+
+    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
+        super().__init__(features, config, seed)
+
+    def observe(self, t: Transition) -> None:
+        c = self.config
+        phi = self.phi(t.state, t.action)
+        q_next = 0.0
+        if not t.done:
+            q_next_all = self.q_values(t.next_state)
+            self._next_action = epsilon_greedy(q_next_all, self.epsilon, self.rng)
+            q_next = q_next_all[self._next_action]
+        elif t.truncated:  # bootstrap from the greedy value of the unfinished episode
+            q_next = self.q_values(t.next_state).max()
+        delta = td_error(t.reward, phi @ self.w, q_next, c.gamma, t.terminated)
+        self.e = decay_trace(self.e, phi, c.gamma * c.lam, c.trace)
+        self.w += self.alpha * delta * self.e
+        self._end_of_transition(t)
+
+
+class QLearning(_LinearQ):
+    """Q-learning, Eq. 1.4.4: w <- w + eta (r + gamma max_a Q(s', a) - Q(s, a)) phi(s, a)."""
+
+    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
+        super().__init__(features, config, seed)
+
+    def observe(self, t: Transition) -> None:
+        phi = self.phi(t.state, t.action)
+        delta = td_error(t.reward, phi @ self.w, self.q_values(t.next_state).max(), self.config.gamma, t.terminated)
+        self.w += self.alpha * delta * phi
+        self._end_of_transition(t)
+
+
+class WatkinsQLambda(_LinearQ):
+    """Watkins' Q(lambda): the Q-learning target, traces decayed while a' is greedy, cut otherwise."""
+
+    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
+        super().__init__(features, config, seed)
+
+    def observe(self, t: Transition) -> None:
+        c = self.config
+        phi = self.phi(t.state, t.action)
+        q_next_all = self.q_values(t.next_state)
+        delta = td_error(t.reward, phi @ self.w, q_next_all.max(), c.gamma, t.terminated)
+        self.e = decay_trace(self.e, phi, 1.0, c.trace)  # the decay (or cut) happened after the last step
+        self.w += self.alpha * delta * self.e
+        if not t.done:
+            self._next_action = epsilon_greedy(q_next_all, self.epsilon, self.rng)
+            greedy = q_next_all[self._next_action] == q_next_all.max()
+            self.e = c.gamma * c.lam * self.e if greedy else np.zeros_like(self.e)
+        self._end_of_transition(t)
