@@ -1,13 +1,14 @@
 """A headless Angry Birds simulator: levels, physics, scoring and rendering."""
 
-from importlib.resources import files
 from pathlib import Path
 
 from sim.birds.launch import Shot
 from sim.birds.level import Level, LevelError, from_dict, load, save, to_dict
 from sim.birds.world import LOST, PLAYING, WON, ShotResult, World
 
-LEVELS = Path(str(files("levels"))) / "birds"
+# the ``levels`` package (level files as package data) is installed beside ``sim``; found by
+# path, not by import, so a script named levels.py (benchmarks/levels.py) cannot shadow it
+LEVELS = Path(__file__).resolve().parents[2] / "levels" / "birds"
 
 
 def load_any(path: str | Path) -> Level:
