@@ -3,8 +3,9 @@
 Damage is measured in hit points. A collision deals ``DAMAGE_PER_IMPULSE * J * m`` to
 each body it involves, where J is the normal impulse (world units: mass x units/s) the
 solver applied in the step the contact began, and m the bird x material multiplier
-when one of the two bodies is a bird (1 otherwise). Hits below ``MIN_DAMAGE`` are
-ignored, so bodies resting on each other never wear down.
+when one of the two bodies is a bird (1 otherwise). Contacts that begin slower than
+``world.MIN_IMPACT_SPEED`` and hits below ``MIN_DAMAGE`` are ignored, so bodies resting
+on each other never wear down.
 
 Materials (densities relative to wood; hit points for a block of RectSmall's area,
 scaled by sqrt(area / area(RectSmall)) so big blocks last longer):
@@ -14,6 +15,12 @@ scaled by sqrt(area / area(RectSmall)) so big blocks last longer):
 | ice      | 0.8     | 0.30     | 0.10       | 18         |
 | wood     | 1.0     | 0.70     | 0.15       | 36         |
 | stone    | 2.6     | 0.80     | 0.05       | 90         |
+| pig      | 0.9     | 0.80     | 0.20       | small 10, medium 18, big 28 |
+| TNT      | 0.6     | 0.70     | 0.10       | explodes on a hit of 6 or more |
+| bird     | 4.0     | 0.60     | 0.30       | never damaged |
+
+At ``DAMAGE_PER_IMPULSE = 20`` a red bird at full speed deals about 40 to what it hits
+first; a small pig dies from a fall of about 1.5 units.
 
 Bird x material damage multipliers (rows: the bird that hits; explosions of the black
 bird use the "black blast" row, the white bird's egg the "egg blast" row):
@@ -28,6 +35,9 @@ bird use the "black blast" row, the white bird's egg the "egg blast" row):
 | black blast | 1.0  | 1.0 | 4.0   | 1.0 |
 | egg blast   | 1.0  | 1.0 | 1.5   | 1.0 |
 | tnt blast   | 1.0  | 1.0 | 1.0   | 1.0 |
+
+Blasts: impulse and damage fall off linearly to zero at the radius (world units):
+black bird radius 2.0, impulse 3.0, damage 120; egg 1.2, 1.2, 60; TNT 2.4, 3.5, 110.
 
 Scores (spec section 7, Science Birds conventions): a pig 5000; a destroyed block
 500 whatever its size (TNT scores nothing itself); a damaging hit that does not destroy
