@@ -19,7 +19,7 @@ scaled by sqrt(area / area(RectSmall)) so big blocks last longer):
 | TNT      | 0.6     | 0.70     | 0.10       | explodes on a hit of 6 or more |
 | bird     | 4.0     | 0.60     | 0.30       | never damaged |
 
-At ``DAMAGE_PER_IMPULSE = 20`` a red bird at full speed deals about 40 to what it hits
+At ``DAMAGE_PER_IMPULSE = 20`` a red bird at full speed deals about 50 to what it hits
 first; a small pig dies from a fall of about 1.5 units.
 
 Bird x material damage multipliers (rows: the bird that hits; explosions of the black
