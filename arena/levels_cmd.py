@@ -31,7 +31,7 @@ from pathlib import Path
 
 from arena.files import level_path, level_paths, write_png
 from arena.solver import Budget, Outcome, Solution, calibrated_stars, replay, solve
-from sim.birds import WON, Level, LevelError, bundled_packs, load, load_any, save
+from sim.birds import WON, Level, LevelError, bundled_packs, load_any, save
 from sim.birds.generator import generate, rest_problem
 
 def solution_path(level: Path) -> Path:
@@ -317,22 +317,3 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", required=True, help="a folder, or a file for a single level")
     p.set_defaults(run=cmd_export)
     return levels
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Run ``levels`` on its own (``python -m arena.levels_cmd ...``)."""
-    parser = argparse.ArgumentParser(prog="arena")
-    add_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(["levels", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return args.run(args)
-    except LevelError as e:
-        print(f"arena: bad level: {e}", file=sys.stderr)
-        return 1
-    except (OSError, ValueError) as e:
-        print(f"arena: {e}", file=sys.stderr)
-        return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -22,13 +22,12 @@ import logging
 import math
 import select
 import socket
-import socketserver
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from server import protocol as p
+from server.connection import GameServer, RecordedConnection, Scoreboard
 from server.game import BirdsGame
 from server.protocol import GameState, Msg
 
@@ -53,44 +52,14 @@ class ServerConfig:
     drop_after: float = 180.0  # s after the time is up until clients are dropped
 
 
-class Scoreboard:
-    """Each team's best score per level for the whole server run (thread-safe)."""
-
-    def __init__(self, levels: int):
-        self.levels = levels
-        self._best: dict[int, list[int]] = {}
-        self._lock = threading.Lock()
-
-    def record(self, team: int, level: int, score: int) -> int:
-        """Keep ``score`` for ``team`` on 1-based ``level`` if it beats the best; return the best."""
-        with self._lock:
-            row = self._best.setdefault(team, [0] * self.levels)
-            row[level - 1] = max(row[level - 1], score)
-            return row[level - 1]
-
-    def team(self, team: int | None) -> list[int]:
-        with self._lock:
-            return list(self._best.get(team, [0] * self.levels))
-
-    def best(self) -> list[int]:
-        with self._lock:
-            return [max([row[k] for row in self._best.values()], default=0) for k in range(self.levels)]
-
-
-class BirdsServer(socketserver.ThreadingTCPServer):
+class BirdsServer(GameServer):
     """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port."""
-
-    allow_reuse_address = True
-    daemon_threads = True
 
     def __init__(self, config: ServerConfig):
         if not config.levels:
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
-        self.started = time.monotonic()
-        self._connections = 0
-        self._lock = threading.Lock()
         super().__init__((config.host, config.port), Connection)
 
     @property
@@ -98,48 +67,24 @@ class BirdsServer(socketserver.ThreadingTCPServer):
         """Monotonic time when the round ends (None: no limit)."""
         return self.started + self.config.time_limit * 60 if self.config.time_limit > 0 else None
 
-    def next_connection(self) -> int:
-        with self._lock:
-            self._connections += 1
-            return self._connections
 
-    def handle_error(self, request, client_address) -> None:  # never crash on a connection
-        log.exception("connection %s failed", client_address)
-
-
-class Connection(socketserver.BaseRequestHandler):
+class Connection(RecordedConnection):
     """One client: its game, its record file, its request loop."""
 
     server: BirdsServer
 
     def setup(self) -> None:
         self.config = self.server.config
-        self.number = self.server.next_connection()
+        self.open_record(self.config.record_dir, "")
         self.team: int | None = None
         self.science_birds = False  # configured with a mode byte: 4-byte loadLevel
         self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime)
-        self.record_file = None
-        if self.config.record_dir is not None:
-            self.config.record_dir.mkdir(parents=True, exist_ok=True)
-            name = f"{time.strftime('%Y%m%d-%H%M%S')}-c{self.number:03d}.jsonl"
-            self.record_file = open(self.config.record_dir / name, "w", encoding="utf-8")
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
                     levels=[str(path) for path in self.config.levels], seed=self.config.seed)
-        self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
 
     def finish(self) -> None:
         self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
-        if self.record_file:
-            self.record_file.close()
-
-    # -- records and logs ---------------------------------------------------------
-
-    def record(self, event: str, **fields) -> None:
-        """One JSON line per event, flushed at once (a killed server loses nothing played)."""
-        if self.record_file:
-            line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
-            self.record_file.write(json.dumps(line) + "\n")
-            self.record_file.flush()
+        self.close_record()
 
     def reject(self, msg: int, why: str) -> None:
         log.warning("team %s (connection %d): %s rejected: %s", self.team, self.number, _name(msg), why)
@@ -193,33 +138,20 @@ class Connection(socketserver.BaseRequestHandler):
                 return None
             return data[0] if data else None
 
-    def _read_exactly(self, sock: socket.socket, n: int, deadline: float) -> bytes:
-        buf = bytearray()
-        while len(buf) < n:
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
-                raise TimeoutError(f"{len(buf)} of {n} bytes after {self.config.body_timeout} s")
-            sock.settimeout(remaining)
-            chunk = sock.recv(n - len(buf))
-            if not chunk:
-                raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
-            buf += chunk
-        return bytes(buf)
-
     def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
         """The request's body, read exactly within ``body_timeout``; None for an unknown id."""
         if msg not in p.BODY_LENGTH:
             return None
         deadline = time.monotonic() + self.config.body_timeout
-        body = self._read_exactly(sock, p.BODY_LENGTH[msg], deadline)
+        body = self.read_exactly(p.BODY_LENGTH[msg], deadline)
         if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
-            body += self._read_exactly(sock, body[0] * p.SHOT_BYTES, deadline)
+            body += self.read_exactly(body[0] * p.SHOT_BYTES, deadline)
         elif msg == Msg.CONFIGURE and select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
             peek = sock.recv(1, socket.MSG_PEEK)
             if peek and peek[0] in (0, 1):  # a Science Birds client's mode byte
-                body += self._read_exactly(sock, 1, deadline)
+                body += self.read_exactly(1, deadline)
         elif msg == Msg.LOAD_LEVEL and self.science_birds:
-            body += self._read_exactly(sock, 3, deadline)  # Science Birds sends a 4-byte level
+            body += self.read_exactly(3, deadline)  # Science Birds sends a 4-byte level
         return body
 
     # -- requests -----------------------------------------------------------------

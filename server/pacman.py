@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import json
 import logging
-import socket
-import socketserver
 import threading
 import time
 from dataclasses import dataclass
@@ -26,7 +24,7 @@ from pathlib import Path
 
 from server import protocol as p
 from server import pacman_protocol as pp
-from server.birds import Scoreboard
+from server.connection import GameServer, RecordedConnection, Scoreboard
 from server.pacman_protocol import PacMsg, TickResult
 from server.protocol import GameState
 from sim.pacman import load_maze
@@ -51,11 +49,8 @@ class PacmanConfig:
     body_timeout: float = 10.0
 
 
-class PacmanServer(socketserver.ThreadingTCPServer):
+class PacmanServer(GameServer):
     """``PacmanServer(config).serve_forever()``; ``server_address`` has the bound port."""
-
-    allow_reuse_address = True
-    daemon_threads = True
 
     def __init__(self, config: PacmanConfig):
         if not config.mazes:
@@ -63,44 +58,27 @@ class PacmanServer(socketserver.ThreadingTCPServer):
         self.config = config
         self.mazes = [load_maze(m) for m in config.mazes]  # validated once, before listening
         self.scoreboard = Scoreboard(len(self.mazes))
-        self.started = time.monotonic()
-        self._connections = 0
-        self._lock = threading.Lock()
         super().__init__((config.host, config.port), PacmanConnection)
 
-    def next_connection(self) -> int:
-        with self._lock:
-            self._connections += 1
-            return self._connections
 
-    def handle_error(self, request, client_address) -> None:
-        log.exception("connection %s failed", client_address)
-
-
-class PacmanConnection(socketserver.BaseRequestHandler):
+class PacmanConnection(RecordedConnection):
     """One client: its game, its record file, its request loop (and its clock in real time)."""
 
     server: PacmanServer
 
     def setup(self) -> None:
         self.config = self.server.config
-        self.number = self.server.next_connection()
+        self.open_record(self.config.record_dir, "pacman-")
         self.team: int | None = None
         self.lock = threading.Lock()
         self.games = 0
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer = None
-        self.record_file = None
-        if self.config.record_dir is not None:
-            self.config.record_dir.mkdir(parents=True, exist_ok=True)
-            name = f"{time.strftime('%Y%m%d-%H%M%S')}-pacman-c{self.number:03d}.jsonl"
-            self.record_file = open(self.config.record_dir / name, "w", encoding="utf-8")
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
                     mazes=[str(m) for m in self.config.mazes], rules=self.config.rules, ghosts=self.config.ghosts,
                     realtime=self.config.realtime)
         self.new_game(0)
-        self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.closed = threading.Event()
         if self.config.realtime:
             threading.Thread(target=self._clock, daemon=True).start()
@@ -110,14 +88,7 @@ class PacmanConnection(socketserver.BaseRequestHandler):
         with self.lock:
             self.end_game("disconnect")
         self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
-        if self.record_file:
-            self.record_file.close()
-
-    def record(self, event: str, **fields) -> None:
-        if self.record_file:
-            line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
-            self.record_file.write(json.dumps(line) + "\n")
-            self.record_file.flush()
+        self.close_record()
 
     # -- games --------------------------------------------------------------------
 
@@ -186,7 +157,7 @@ class PacmanConnection(socketserver.BaseRequestHandler):
                 reply = b"\x00"
             else:
                 try:
-                    body = self._read_exactly(sock, pp.BODY_LENGTH[msg])
+                    body = self.read_exactly(pp.BODY_LENGTH[msg], time.monotonic() + self.config.body_timeout)
                 except (TimeoutError, ConnectionError, OSError) as e:
                     log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
                     return
@@ -195,20 +166,6 @@ class PacmanConnection(socketserver.BaseRequestHandler):
                 sock.sendall(reply)
             except OSError:
                 return
-
-    def _read_exactly(self, sock: socket.socket, n: int) -> bytes:
-        deadline = time.monotonic() + self.config.body_timeout
-        buf = bytearray()
-        while len(buf) < n:
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
-                raise TimeoutError(f"{len(buf)} of {n} bytes after {self.config.body_timeout} s")
-            sock.settimeout(remaining)
-            chunk = sock.recv(n - len(buf))
-            if not chunk:
-                raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
-            buf += chunk
-        return bytes(buf)
 
     def dispatch(self, msg: int, body: bytes) -> bytes:
         n_mazes = len(self.server.mazes)

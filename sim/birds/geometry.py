@@ -7,7 +7,6 @@ become one dynamic body each with one or more convex shapes in body coordinates.
 
 from __future__ import annotations
 
-import math
 
 import pymunk
 import pymunk.autogeometry

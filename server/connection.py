@@ -1,0 +1,101 @@
+"""What the game servers share: a thread per connection, numbered connections that
+never crash the server, exact reads with a deadline, a JSON-lines record per
+connection, flushed per event (a killed server loses nothing already played), and
+the scoreboard of each team's best score per level."""
+
+from __future__ import annotations
+
+import json
+import logging
+import socket
+import socketserver
+import threading
+import time
+from pathlib import Path
+
+log = logging.getLogger("arena.server")
+
+
+class GameServer(socketserver.ThreadingTCPServer):
+    """``server_address`` has the bound port; ``started`` is the monotonic start time."""
+
+    allow_reuse_address = True
+    daemon_threads = True
+
+    def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler]):
+        self.started = time.monotonic()
+        self._connections = 0
+        self._lock = threading.Lock()
+        super().__init__(address, handler)
+
+    def next_connection(self) -> int:
+        with self._lock:
+            self._connections += 1
+            return self._connections
+
+    def handle_error(self, request, client_address) -> None:  # never crash on a connection
+        log.exception("connection %s failed", client_address)
+
+
+class RecordedConnection(socketserver.BaseRequestHandler):
+    """A connection with a number, exact reads and an optional record file."""
+
+    server: GameServer
+    record_file = None
+
+    def open_record(self, folder: Path | None, kind: str) -> None:
+        self.number = self.server.next_connection()
+        self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        if folder is not None:
+            folder.mkdir(parents=True, exist_ok=True)
+            name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
+            self.record_file = open(folder / name, "w", encoding="utf-8")
+
+    def record(self, event: str, **fields) -> None:
+        """One JSON line per event, flushed at once."""
+        if self.record_file:
+            line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
+            self.record_file.write(json.dumps(line) + "\n")
+            self.record_file.flush()
+
+    def close_record(self) -> None:
+        if self.record_file:
+            self.record_file.close()
+
+    def read_exactly(self, n: int, deadline: float) -> bytes:
+        """Exactly n bytes by the monotonic ``deadline``: TimeoutError or ConnectionError otherwise."""
+        sock, buf = self.request, bytearray()
+        while len(buf) < n:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError(f"{len(buf)} of {n} bytes in time")
+            sock.settimeout(remaining)
+            chunk = sock.recv(n - len(buf))
+            if not chunk:
+                raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
+            buf += chunk
+        return bytes(buf)
+
+
+class Scoreboard:
+    """Each team's best score per level for the whole server run (thread-safe)."""
+
+    def __init__(self, levels: int):
+        self.levels = levels
+        self._best: dict[int, list[int]] = {}
+        self._lock = threading.Lock()
+
+    def record(self, team: int, level: int, score: int) -> int:
+        """Keep ``score`` for ``team`` on 1-based ``level`` if it beats the best; return the best."""
+        with self._lock:
+            row = self._best.setdefault(team, [0] * self.levels)
+            row[level - 1] = max(row[level - 1], score)
+            return row[level - 1]
+
+    def team(self, team: int | None) -> list[int]:
+        with self._lock:
+            return list(self._best.get(team, [0] * self.levels))
+
+    def best(self) -> list[int]:
+        with self._lock:
+            return [max([row[k] for row in self._best.values()], default=0) for k in range(self.levels)]
