@@ -6,6 +6,7 @@
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
     arena replay RECORD.jsonl                   re-simulate a server's game record
     arena levels list|show|validate|verify|generate|export   level packs (arena levels --help)
+    arena vision IMAGE [--json] [--draw OUT.png]   what vision sees in a screenshot
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
     arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
 
@@ -21,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from arena import levels_cmd, pacman_cmd
+from arena import levels_cmd, pacman_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
 from sim.birds import LevelError, Shot, World, load_any
 
@@ -138,6 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     birds.set_defaults(run=cmd_serve_birds)
 
     levels_cmd.add_parser(sub)
+    vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game record of the server and compare the scores")

@@ -1,0 +1,319 @@
+"""The AIBIRDS trajectory planner: from a target point to a shot, and back (spec section 3).
+
+The model every original agent assumes, written out here from the spec: normalised
+coordinates ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s`` with ``s`` the sling
+scale and ``ref`` its reference point (spec section 2); the bird flies the parabola
+``y_n = a x_n^2 + b x_n``, ``a = -0.5 / ux^2``, ``b = uy / ux`` (unit gravity), where
+``(ux, uy) = v (cos phi, sin phi)``; the flight angle ``phi`` is the release angle (the
+drag direction) less a tabulated correction and ``v`` a tabulated, angle-dependent
+speed times the planner's speed factor (1.005, refitted from observed paths within
+10 %); a drag shorter than ``0.4 s`` gives proportionally less speed. One normalised
+time unit is 815 ms. Our simulator makes this model exact (``sim.birds.launch``).
+
+Better than the original where it is free to be: the release point is the integer
+drag (the wire's) whose own angle puts the path closest to the target, and
+:meth:`TrajectoryPlanner.first_hit` finds the first object of a :class:`Scene` the
+bird would touch, which is what the thesis' feasibility check (ch. 7.3.3) needs.
+
+>>> from vision.scene import Sling
+>>> sling = Sling((113, 382, 12, 57))          # scale 69, reference point (119, 389)
+>>> planner = TrajectoryPlanner()
+>>> low, high = planner.release_points(sling, (600, 420))
+>>> low.angle < high.angle, round(abs(planner.y_at(sling, low, 600) - 420), 1) <= 0.5
+(True, True)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from vision.scene import Scene, SceneObject, Shape, Sling
+
+Point = tuple[float, float]
+
+# spec section 3: release angles 10..70 degrees and the planner's tables (held constant beyond)
+RELEASE_DEG = np.arange(10.0, 71.0, 5.0)
+CORRECTION = np.array([0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025])
+SPEED = np.array([2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730])
+SPEED_FACTOR = 1.005
+FIRST_GUESS_SPEED = 2.79  # the constant speed of the first, closed-form estimate
+STRETCH = 0.4  # full speed at a drag of STRETCH * s pixels
+TIME_UNIT_MS = 815.0  # milliseconds per normalised time unit
+REFINE, REFINE_STEP = 0.1, 0.001  # search +-0.1 rad around the first estimate, in 0.001 rad steps
+HIGHEST = math.radians(75)  # the high solution only below 75 degrees
+REFIT_RANGE = 0.10  # the speed factor is refitted within +-10 % of SPEED_FACTOR
+MISS_PX = 2.0  # a best release angle whose path misses the target by more is no solution
+
+
+def correction(release_angle: float | np.ndarray) -> float | np.ndarray:
+    """The tabulated difference between release and flight angle (radians)."""
+    return np.interp(np.degrees(release_angle), RELEASE_DEG, CORRECTION)
+
+
+def flight_angle(release_angle: float) -> float:
+    """phi = theta_r - correction(theta_r) (radians)."""
+    return float(release_angle - correction(release_angle))
+
+
+def base_speed(release_angle: float | np.ndarray) -> float | np.ndarray:
+    """The tabulated normalised speed at a release angle (before the speed factor)."""
+    return np.interp(np.degrees(release_angle), RELEASE_DEG, SPEED)
+
+
+@dataclass(frozen=True)
+class Release:
+    """A release point: the integer drag ``(dx, dy)`` from the reference point (screen
+    pixels, as on the wire), its release angle, and the flight angle and normalised
+    launch speed (speed factor and stretch included) the model gives it."""
+
+    drag: tuple[int, int]
+    angle: float
+    flight_angle: float
+    speed: float
+
+    @property
+    def ux(self) -> float:
+        return self.speed * math.cos(self.flight_angle)
+
+    @property
+    def uy(self) -> float:
+        return self.speed * math.sin(self.flight_angle)
+
+    def point(self, sling: Sling) -> tuple[int, int]:
+        """The release point on the screen: reference point plus drag."""
+        rx, ry = sling.reference_point
+        return (rx + self.drag[0], ry + self.drag[1])
+
+    def shot(self, sling: Sling, tap_ms: int = 0) -> tuple[int, int, int, int, int, int]:
+        """``(fx, fy, dx, dy, t1, t2)`` for the wire: press at the reference point, drag, tap."""
+        rx, ry = sling.reference_point
+        return (rx, ry, self.drag[0], self.drag[1], 0, int(tap_ms))
+
+
+@dataclass(frozen=True)
+class Hit:
+    """The first object a predicted path touches, where (screen px), and after how many ms."""
+
+    object: SceneObject
+    point: Point
+    ms: float
+
+
+@dataclass(frozen=True)
+class TrajectoryPlanner:
+    """The planner of spec section 3 with its current ``speed_factor``; ``drag`` is the
+    length of the drag in sling-box heights (original agents drag 10 heights; any drag
+    of at least 0.4 s gives full speed)."""
+
+    speed_factor: float = SPEED_FACTOR
+    drag: float = 10.0
+
+    # -- the model ----------------------------------------------------------------------
+
+    def release(self, sling: Sling, dx: int, dy: int) -> Release:
+        """The model's view of a drag: its release angle, flight angle and speed."""
+        theta = math.atan2(dy, -dx)
+        stretch = min(1.0, math.hypot(dx, dy) / (STRETCH * sling.scale))
+        return Release((int(dx), int(dy)), theta, flight_angle(theta),
+                       float(base_speed(theta)) * self.speed_factor * stretch)
+
+    def y_at(self, sling: Sling, release: Release, x: float) -> float:
+        """Screen y of the predicted path at screen x."""
+        (rx, ry), s = sling.reference_point, sling.scale
+        xn = (x - rx) / s
+        return ry - s * (-0.5 / release.ux**2 * xn * xn + release.uy / release.ux * xn)
+
+    def path(self, sling: Sling, release: Release, x_max: float = 840.0, step: float = 1.0) -> list[Point]:
+        """Predicted screen points from the reference point to ``x_max``, every ``step`` px of x."""
+        rx = sling.reference_point[0]
+        xs = np.arange(rx, x_max + 1e-9, step)
+        return [(float(x), self.y_at(sling, release, float(x))) for x in xs]
+
+    def time_at_x(self, sling: Sling, release: Release, x: float) -> float:
+        """Milliseconds after release until the bird, leaving the reference point, reaches
+        screen x: ``(x_n / ux) * 815`` (how our simulator flies)."""
+        return (x - sling.reference_point[0]) / sling.scale / release.ux * TIME_UNIT_MS
+
+    def tap_time(self, sling: Sling, release: Release, target: Point, fraction: float) -> int:
+        """The original agents' tap time (ms) for a tap at ``fraction`` of the way from the
+        sling to the target (spec section 3):
+        ``tap_x = sling.x + p (target.x - sling.x)``, ``t = ((tap_x - ref.x + 0.4 s cos theta) / s) / ux * 815``."""
+        tap_x = sling.bbox[0] + fraction * (target[0] - sling.bbox[0])
+        return self.tap_time_at_x(sling, release, tap_x)
+
+    def tap_time_at_x(self, sling: Sling, release: Release, x: float) -> int:
+        """The spec's tap-time formula for a tap at screen x (theta is the release angle:
+        the original game's bird starts 0.4 s back along the drag)."""
+        s = sling.scale
+        d = x - sling.reference_point[0] + s * STRETCH * math.cos(release.angle)
+        return int(d / s / release.ux * TIME_UNIT_MS)
+
+    # -- aiming -------------------------------------------------------------------------
+
+    def release_angles(self, sling: Sling, target: Point) -> list[float]:
+        """The spec's low and high release angles (radians) for a target point (screen
+        px), before the drag is made whole pixels; [] when the target is out of reach.
+
+        First estimate from ``tan(theta) = (v^2 -+ sqrt(v^4 - (x^2 + 2 y v^2))) / x`` with
+        ``v = 2.79 * speed_factor`` (a flight angle, turned into a release angle through
+        the tables), then the release angle within +-0.1 rad (0.001 steps) whose own
+        flight angle and speed put the path nearest the target.
+        """
+        (rx, ry), s = sling.reference_point, sling.scale
+        x, y = (target[0] - rx) / s, -(target[1] - ry) / s
+        if x <= 0:
+            return []
+        v = FIRST_GUESS_SPEED * self.speed_factor
+        disc = v**4 - (x * x + 2 * y * v * v)
+        if disc < 0:
+            return []
+        out = []
+        for sign in (-1.0, 1.0):
+            theta = self._refine(x, y, self._release_angle(math.atan((v * v + sign * math.sqrt(disc)) / x)))
+            if theta is not None:
+                out.append(theta)
+        return out
+
+    def release_points(self, sling: Sling, target: Point) -> list[Release]:
+        """The low and the high release for a target point (screen px): the integer drags
+        nearest :meth:`release_angles` whose paths pass nearest the target; only the low
+        one when the high one is not below 75 degrees; none when the target is out of
+        reach (or the best path misses it by more than MISS_PX)."""
+        out: list[Release] = []
+        for k, theta in enumerate(self.release_angles(sling, target)):
+            r = self._integer_drag(sling, target, theta)
+            if abs(self.y_at(sling, r, target[0]) - target[1]) > MISS_PX:
+                continue
+            if k == 1 and (r.angle >= HIGHEST or (out and r.drag == out[0].drag)):
+                continue
+            out.append(r)
+        return out
+
+    def low(self, sling: Sling, target: Point) -> Release | None:
+        points = self.release_points(sling, target)
+        return points[0] if points else None
+
+    def high(self, sling: Sling, target: Point) -> Release | None:
+        points = self.release_points(sling, target)
+        return points[1] if len(points) > 1 else None
+
+    @staticmethod
+    def _release_angle(phi: float) -> float:
+        """The release angle whose flight angle is ``phi`` (the tables invert monotonically)."""
+        release = np.radians(RELEASE_DEG)
+        flight = release - CORRECTION
+        if phi < flight[0]:
+            return phi + CORRECTION[0]
+        if phi > flight[-1]:
+            return phi + CORRECTION[-1]
+        return float(np.interp(phi, flight, release))
+
+    def _refine(self, x: float, y: float, theta0: float) -> float | None:
+        thetas = theta0 + np.arange(-REFINE, REFINE + REFINE_STEP / 2, REFINE_STEP)
+        thetas = thetas[(thetas > 0) & (thetas < math.pi / 2)]
+        if not len(thetas):
+            return None
+        phi = thetas - correction(thetas)
+        v = base_speed(thetas) * self.speed_factor
+        ux, uy = v * np.cos(phi), v * np.sin(phi)
+        err = np.abs(-0.5 / ux**2 * x * x + uy / ux * x - y)
+        return float(thetas[int(err.argmin())])
+
+    def _integer_drag(self, sling: Sling, target: Point, theta: float) -> Release:
+        length = self.drag * sling.bbox[3]
+        fx, fy = -length * math.cos(theta), length * math.sin(theta)
+        candidates = [self.release(sling, dx, dy) for dx in (math.floor(fx), math.ceil(fx))
+                      for dy in (math.floor(fy), math.ceil(fy))]
+        return min(candidates, key=lambda r: abs(self.y_at(sling, r, target[0]) - target[1]))
+
+    # -- what the path meets ------------------------------------------------------------
+
+    def first_hit(self, scene: Scene, release: Release, radius: float | None = None,
+                  objects: Iterable[SceneObject] | None = None) -> Hit | None:
+        """The first object (of ``objects``, default the scene's objects and hills) the
+        bird, a disc of ``radius`` px (default: the sling bird's), touches on the predicted
+        path; None if the path reaches the ground or leaves the frame first."""
+        if scene.sling is None:
+            return None
+        sling = scene.sling
+        r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
+        ground = scene.ground if scene.ground is not None else 480
+        rx = sling.reference_point[0]
+        xs = np.arange(rx, 840.0, 0.5)
+        xn = (xs - rx) / sling.scale
+        ys = sling.reference_point[1] - sling.scale * (-0.5 / release.ux**2 * xn**2 + release.uy / release.ux * xn)
+        below = np.nonzero(ys + r >= ground)[0]
+        end = int(below[0]) + 1 if len(below) else len(xs)
+        pts = np.stack([xs[:end], ys[:end]], 1)
+        best: tuple[int, SceneObject] | None = None
+        for o in (objects if objects is not None else (*scene.objects, *scene.hills)):
+            i = _first_touch(pts, o, r)
+            if i is not None and (best is None or i < best[0]):
+                best = (i, o)
+        if best is None:
+            return None
+        i, o = best
+        x, y = float(pts[i, 0]), float(pts[i, 1])
+        return Hit(o, (x, y), self.time_at_x(sling, release, x))
+
+    # -- learning from what was seen ----------------------------------------------------
+
+    def refit(self, sling: Sling, release: Release, points: Sequence[Point]) -> "TrajectoryPlanner":
+        """A planner whose speed factor fits observed path points (e.g. the trajectory dots
+        of the last shot), by least squares on ``y_n - b x_n = -x_n^2 / (2 (v cos phi)^2) / f^2``
+        after dropping points more than 3 px off (bounces); clamped to +-10 %. Too few
+        points leave the factor as it is."""
+        (rx, ry), s = sling.reference_point, sling.scale
+        pts = np.array([p for p in points if p[0] > rx + 5], float).reshape(-1, 2)
+        if len(pts) < 3:
+            return self
+        xn, yn = (pts[:, 0] - rx) / s, -(pts[:, 1] - ry) / s
+        v = release.speed / self.speed_factor  # the speed without the factor
+        b = math.tan(release.flight_angle)
+        c = -0.5 * xn**2 / (v * math.cos(release.flight_angle)) ** 2
+        d = yn - b * xn
+        keep = np.ones(len(xn), bool)
+        k = 1.0 / self.speed_factor**2
+        for _ in range(3):
+            if keep.sum() < 3:
+                break
+            k = float((c[keep] * d[keep]).sum() / max((c[keep] ** 2).sum(), 1e-12))
+            keep = np.abs(c * k - d) * s <= 3.0
+        if k <= 0:
+            return self
+        lo, hi = SPEED_FACTOR * (1 - REFIT_RANGE), SPEED_FACTOR * (1 + REFIT_RANGE)
+        return dataclasses.replace(self, speed_factor=min(hi, max(lo, 1.0 / math.sqrt(k))))
+
+
+def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:
+    """Index of the first path point within ``r`` px of an object's outline (or inside it)."""
+    x0, y0, x1, y1 = o.extent
+    near = np.nonzero((pts[:, 0] >= x0 - r) & (pts[:, 0] <= x1 + r) & (pts[:, 1] >= y0 - r) & (pts[:, 1] <= y1 + r))[0]
+    if not len(near):
+        return None
+    p = pts[near]
+    if o.shape is Shape.CIRCLE:
+        d = np.hypot(p[:, 0] - o.centre[0], p[:, 1] - o.centre[1]) - o.radius
+    else:
+        d = _polygon_distance(p, np.asarray(o.vertices, float))
+    hit = np.nonzero(d <= r)[0]
+    return int(near[hit[0]]) if len(hit) else None
+
+
+def _polygon_distance(p: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Distance from points (m, 2) to a simple polygon (n, 2); 0 inside."""
+    a, b = v, np.roll(v, -1, 0)
+    ab = b - a
+    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(2) / np.maximum((ab * ab).sum(1), 1e-12)[None], 0, 1)
+    closest = a[None] + t[..., None] * ab[None]
+    d = np.hypot(*(p[:, None, :] - closest).transpose(2, 0, 1)).min(1)
+    ay, by = a[:, 1][None], b[:, 1][None]
+    py, px = p[:, 1][:, None], p[:, 0][:, None]
+    crosses = ((ay > py) != (by > py)) & (px < a[:, 0][None] + (py - ay) * ab[:, 0][None] / np.where(ab[:, 1] == 0, 1e-12, ab[:, 1])[None])
+    inside = crosses.sum(1) % 2 == 1
+    return np.where(inside, 0.0, d)

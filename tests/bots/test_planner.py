@@ -1,0 +1,238 @@
+"""The trajectory planner against the spec's formulas (section 3) and against the simulator.
+
+The spec's model is written out here independently (tables from shared/spec/aibirds.md,
+held constant beyond 10 and 70 degrees as the simulator holds them); numbers come from
+it, not from the planner.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
+from sim.birds import Shot, World, bundled_levels, load
+from sim.birds.render import screenshot
+from tests.sim.model import CORRECTION, RELEASE, SPEED
+from vision import segment
+from vision.scene import ABType, Scene, SceneObject, Shape, Sling
+
+def interp(deg, table):
+    """A table of spec section 3 at a release angle (degrees), linear, constant beyond 10..70."""
+    return float(np.interp(deg, RELEASE, table))
+
+
+SLING = Sling((113, 382, 12, 57))  # the bundled levels' sling box: scale 69, reference point (119, 389)
+S, (RX, RY) = 69, (119, 389)
+
+
+def spec_release(target, factor=1.005):
+    """Spec section 3, step by step: closed-form first guesses with v = 2.79 * factor, then the
+    release angle within +-0.1 rad (0.001 steps) whose own flight angle and speed hit best."""
+    x, y = (target[0] - RX) / S, -(target[1] - RY) / S
+    v = 2.79 * factor
+    disc = v**4 - (x * x + 2 * y * v * v)
+    if disc < 0:
+        return []
+    out = []
+    for sign in (-1, 1):
+        phi = math.atan((v * v + sign * math.sqrt(disc)) / x)
+        flight = [math.radians(d) - c for d, c in zip(RELEASE, CORRECTION)]
+        if phi < flight[0]:  # beyond the tables the correction is constant
+            theta0 = phi + CORRECTION[0]
+        elif phi > flight[-1]:
+            theta0 = phi + CORRECTION[-1]
+        else:
+            theta0 = float(np.interp(phi, flight, np.radians(RELEASE)))
+        best, best_err = None, 1e9
+        for k in range(-100, 101):
+            theta = theta0 + 0.001 * k
+            deg = math.degrees(theta)
+            ph = theta - interp(deg, CORRECTION)
+            vv = interp(deg, SPEED) * factor
+            ux, uy = vv * math.cos(ph), vv * math.sin(ph)
+            err = abs(-0.5 / ux**2 * x * x + uy / ux * x - y)
+            if err < best_err:
+                best, best_err = theta, err
+        out.append(best)
+    return out
+
+
+def spec_y(release_deg, x, factor=1.005):
+    ph = math.radians(release_deg) - interp(release_deg, CORRECTION)
+    v = interp(release_deg, SPEED) * factor
+    xn = (x - RX) / S
+    return RY - S * (-0.5 / (v * math.cos(ph)) ** 2 * xn * xn + math.tan(ph) * xn)
+
+
+TARGETS = [(600, 420), (450, 300), (650, 400), (350, 200), (520, 430), (560, 330), (250, 380)]
+
+
+@pytest.mark.parametrize("target", TARGETS)
+def test_release_angles_are_the_spec_s(target):
+    assert TrajectoryPlanner().release_angles(SLING, target) == pytest.approx(spec_release(target), abs=1e-9)
+
+
+@pytest.mark.parametrize("target", TARGETS)
+def test_release_points_are_whole_pixel_drags_through_the_target(target):
+    planner = TrajectoryPlanner()
+    releases = planner.release_points(SLING, target)
+    assert 1 <= len(releases) <= 2
+    for r, theta in zip(releases, spec_release(target)):
+        length = math.hypot(*r.drag)
+        assert length == pytest.approx(10 * SLING.bbox[3], abs=1.5)  # original agents drag 10 sling heights
+        assert r.angle == pytest.approx(math.atan2(r.drag[1], -r.drag[0]))
+        assert abs(r.angle - theta) <= math.sqrt(2) / length  # a whole-pixel neighbour of the spec's angle
+        assert abs(spec_y(math.degrees(r.angle), target[0]) - target[1]) < 1.0  # the path passes through
+
+
+def test_low_then_high_and_high_below_75_degrees():
+    planner = TrajectoryPlanner()
+    for target in TARGETS:
+        rs = planner.release_points(SLING, target)
+        if len(rs) == 2:
+            low, high = rs
+            assert low.angle < high.angle < HIGHEST
+            assert planner.low(SLING, target) == low and planner.high(SLING, target) == high
+
+
+@pytest.mark.parametrize("target", [(830, 430), (800, 100), (2000, 400), (100, 300), (RX, 300)])
+def test_out_of_reach_targets_give_nothing(target):
+    assert TrajectoryPlanner().release_points(SLING, target) == []
+
+
+def test_tap_time_formula():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    deg = math.degrees(r.angle)
+    ux = interp(deg, SPEED) * SPEED_FACTOR * math.cos(r.angle - interp(deg, CORRECTION))
+    for p in (0.0, 0.5, 0.65, 0.9):
+        tap_x = SLING.bbox[0] + p * (600 - SLING.bbox[0])  # spec: tap_x = sling.x + p (target.x - sling.x)
+        want = int(((tap_x - RX + S * 0.4 * math.cos(r.angle)) / S) / ux * 815)
+        assert planner.tap_time(SLING, r, (600, 420), p) == want
+        assert planner.tap_time_at_x(SLING, r, tap_x) == want
+
+
+def test_time_at_x_is_the_simulators_flight_time():
+    level = load(bundled_levels("tutorial")[0])
+    world = World(level)
+    sling = segment(screenshot(world)).sling
+    planner = TrajectoryPlanner()
+    r = planner.low(sling, (500, 300))
+    world.launch(Shot(*r.shot(sling)))
+    for _ in range(30):  # half a simulated second
+        world.step()
+    x, _ = world.camera.to_screen(*world.trajectory[-1])
+    assert planner.time_at_x(sling, r, x) == pytest.approx(500.0, abs=1000 / 60)
+
+
+def model_points(planner_factor, release, xs):
+    deg = math.degrees(release.angle)
+    return [(x, spec_y(deg, x, planner_factor)) for x in xs]
+
+
+def test_refit_recovers_the_speed_factor():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    for true in (0.95, 1.0, 1.03, 1.08):
+        pts = model_points(true, r, range(140, 560, 10))
+        assert planner.refit(SLING, r, pts).speed_factor == pytest.approx(true, abs=0.002)
+
+
+def test_refit_ignores_bounces_and_clamps_to_10_percent():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    pts = model_points(1.02, r, range(140, 500, 10)) + [(510, 300), (520, 320), (530, 250)]
+    assert planner.refit(SLING, r, pts).speed_factor == pytest.approx(1.02, abs=0.003)
+    assert planner.refit(SLING, r, model_points(1.5, r, range(140, 400, 10))).speed_factor == pytest.approx(1.005 * 1.1)
+    assert planner.refit(SLING, r, model_points(0.6, r, range(140, 400, 10))).speed_factor == pytest.approx(1.005 * 0.9)
+    assert planner.refit(SLING, r, pts[:2]) is planner
+
+
+def block(x, y, w=30.0, h=10.0, kind=ABType.WOOD):
+    return SceneObject(kind, Shape.RECT, (x, y), (w, h))
+
+
+def test_first_hit_finds_the_first_object_on_the_path():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    x1, x2 = 400.0, 520.0
+    y1, y2 = planner.y_at(SLING, r, x1), planner.y_at(SLING, r, x2)
+    on1, on2, below = block(x1, y1), block(x2, y2), block(x1, y1 + 30)
+    pig = SceneObject(ABType.PIG, Shape.CIRCLE, (x2 + 40, planner.y_at(SLING, r, x2 + 40)), (20.0, 20.0), radius=10.0)
+    scene = Scene(SLING, 440, objects=(below, on2, pig, on1))
+    hit = planner.first_hit(scene, r, radius=0.0)
+    assert hit.object is on1 and hit.point[0] == pytest.approx(x1 - 15, abs=1.0)
+    assert planner.first_hit(Scene(SLING, 440, objects=(below, pig, on2)), r, radius=0.0).object is on2
+    assert planner.first_hit(Scene(SLING, 440, objects=(pig,)), r, radius=0.0).object is pig
+    assert planner.first_hit(Scene(SLING, 440, objects=(below,)), r, radius=0.0) is None
+
+
+def test_first_hit_counts_the_birds_radius():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    x = 400.0
+    near = block(x, planner.y_at(SLING, r, x) + 5 + 8, w=4, h=16)  # top edge 5 px below the path
+    scene = Scene(SLING, 440, objects=(near,))
+    assert planner.first_hit(scene, r, radius=0.0) is None
+    assert planner.first_hit(scene, r, radius=8.0).object is near
+
+
+def test_first_hit_stops_at_the_ground():
+    planner = TrajectoryPlanner()
+    r = planner.low(SLING, (600, 420))
+    beyond = block(700, 430)  # on the ground past the landing point
+    assert planner.first_hit(Scene(SLING, 440, objects=(beyond,)), r, radius=0.0) is None
+
+
+def test_simulated_impacts_hit_unobstructed_targets():
+    """200 random unobstructed targets across the tutorial levels: the bird, shot with the
+    planner's release from the Scene vision sees, passes within 3 px of the target (>= 95 %)."""
+    rng = np.random.default_rng(5)
+    planner = TrajectoryPlanner()
+    levels = [load(p) for p in bundled_levels("tutorial")]
+    scenes = [segment(screenshot(World(lvl))) for lvl in levels]
+    errors = []
+    while len(errors) < 200:
+        k = int(rng.integers(len(levels)))
+        scene = scenes[k]
+        radius = scene.sling_bird.radius
+        tx = rng.uniform(scene.sling.reference_point[0] + 40, 830)
+        ty = rng.uniform(40, scene.ground - radius - 6)
+        r = planner.low(scene.sling, (tx, ty)) if rng.random() < 0.5 else planner.high(scene.sling, (tx, ty))
+        if r is None:
+            continue
+        hit = planner.first_hit(scene, r)
+        if hit is not None and hit.point[0] <= tx + 3:
+            continue  # obstructed
+        world = World(levels[k])
+        world.launch(Shot(*r.shot(scene.sling)))
+        cam = world.camera
+        while cam.to_screen(*world.trajectory[-1])[0] < tx and len(world.trajectory) < 2000:
+            n = len(world.trajectory)
+            world.step()
+            if len(world.trajectory) == n:  # the bird has hit something: the path ends
+                break
+        pts = np.array([cam.to_screen(*p) for p in world.trajectory])
+        i = int(np.searchsorted(pts[:, 0], tx))
+        if 0 < i < len(pts):
+            (x0, y0), (x1, y1) = pts[i - 1], pts[i]
+            errors.append(abs(y0 + (y1 - y0) * (tx - x0) / (x1 - x0) - ty))
+        else:
+            errors.append(math.inf)
+    errors = np.array(errors)
+    assert (errors <= 3.0).mean() >= 0.95, f"{(errors <= 3).mean():.1%} within 3 px"
+
+
+def test_refit_from_the_trajectory_dots_vision_sees():
+    """After a real shot the screenshot shows the path's dots; refitting on them finds the
+    simulator's speed factor (1.005) again, starting from a wrong one."""
+    level = load(bundled_levels("tutorial")[0])
+    world = World(level)
+    sling = segment(screenshot(world)).sling
+    wrong = TrajectoryPlanner(speed_factor=0.95)
+    r = TrajectoryPlanner().low(sling, (450, 250))
+    world.shoot(Shot(*r.shot(sling)))
+    dots = segment(screenshot(world)).trajectory
+    assert len(dots) >= 10
+    assert wrong.refit(sling, wrong.release(sling, *r.drag), dots).speed_factor == pytest.approx(SPEED_FACTOR, abs=0.004)

@@ -1,0 +1,158 @@
+"""Regions of a label image: the connected pieces objects are fitted to.
+
+A region is found as an OpenCV outer contour (``CHAIN_APPROX_NONE``, holes from the
+two-level hierarchy) of a mask of one or more classes. Contours are 8-connected, the
+renderer's separation of touching blocks is 4-connected (an outline pixel between two
+fills), so masks are first cut where two pixels touch only at a corner
+(:func:`cut_corners`), and where two classes of a union meet (:func:`cut_between`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import cv2
+import numpy as np
+
+from vision.fit import pixel_area
+
+_CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+
+
+@dataclass(frozen=True)
+class Region:
+    """One region: its outer contour, pixel area (holes included), largest hole's
+    pixel area, its class (the majority class for a union) and that class's share."""
+
+    contour: np.ndarray
+    area: float
+    hole: float
+    cls: int
+    share: float = 1.0
+
+
+def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
+    """uint8 0/1 mask of the pixels of any of ``classes``."""
+    mask = labels == classes[0]
+    for k in classes[1:]:
+        mask |= labels == k
+    return mask.view(np.uint8)
+
+
+def _box(mask: np.ndarray) -> tuple[slice, slice] | None:
+    """Slices of the bounding box of a mask's pixels, one pixel larger; None if empty."""
+    x, y, w, h = cv2.boundingRect(mask)
+    if w == 0:
+        return None
+    return slice(max(0, y - 1), y + h + 1), slice(max(0, x - 1), x + w + 1)
+
+
+def cut_corners(mask: np.ndarray) -> None:
+    """Where two mask pixels touch only at a corner, drop one (in place), so 8-connected
+    contours follow 4-connected regions."""
+    box = _box(mask)
+    if box is None:
+        return
+    m = mask[box].view(bool)
+    a, b, r, d = m[:-1, :-1], m[1:, 1:], m[:-1, 1:], m[1:, :-1]
+    diag = a & b & ~r & ~d
+    anti = r & d & ~a & ~b
+    a[diag] = False
+    r[anti] = False
+
+
+def cut_between(mask: np.ndarray, labels: np.ndarray) -> None:
+    """Drop mask pixels whose right or lower neighbour is a mask pixel of another class
+    (in place): regions of a union never mix classes."""
+    box = _box(mask)
+    if box is None:
+        return
+    m, labels = mask[box].view(bool), labels[box]
+    right = m[:, :-1] & m[:, 1:] & (labels[:, :-1] != labels[:, 1:])
+    m[:, :-1][right] = False
+    down = m[:-1] & m[1:] & (labels[:-1] != labels[1:])
+    m[:-1][down] = False
+
+
+def find_regions(labels: np.ndarray, classes: tuple[int, ...], min_area: float, body: tuple[int, ...] = (),
+                 close: int = 0, separate: bool = False) -> list[Region]:
+    """The regions of the union of ``classes`` with at least ``min_area`` pixels.
+
+    ``body``: the classes an object is made of (the others are features drawn on it,
+    a pig's snout, a bird's beak); a region's class is its majority body class, and a
+    region less than half body is dropped (a red bird's beak is no blue bird). Without
+    ``body`` every class is a body class and the region's class is read at one of its
+    pixels (``separate`` keeps classes apart). ``close`` > 0 closes gaps narrower than
+    that many pixels first.
+    """
+    mask = mask_of(labels, classes)  # a new array: cut in place
+    if separate:
+        cut_between(mask, labels)
+    if close:
+        x, y, w, h = cv2.boundingRect(mask)
+        if w:
+            box = (slice(max(0, y - close), y + h + close), slice(max(0, x - close), x + w + close))
+            kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
+            mask[box] = cv2.morphologyEx(mask[box], cv2.MORPH_CLOSE, kernel)
+    cut_corners(mask)
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
+    if hierarchy is None:
+        return []
+    h = hierarchy[0]
+    holes: dict[int, float] = {}
+    for i, c in enumerate(contours):
+        parent = h[i][3]
+        if parent >= 0:  # a hole's contour runs through the region's pixels around it
+            holes[parent] = max(holes.get(parent, 0.0), float(cv2.contourArea(c)) - len(c) / 2 + 1)
+    out = []
+    for i, c in enumerate(contours):
+        if h[i][3] >= 0:
+            continue
+        area = pixel_area(c)
+        if area < min_area:
+            continue
+        if body:
+            cls, share = _majority(labels, c, body)
+            if share < 0.5:
+                continue
+        else:
+            x, y = c[0, 0]
+            cls, share = int(labels[y, x]), 1.0
+        out.append(Region(c, area, holes.get(i, 0.0), cls, share))
+    return out
+
+
+def _majority(labels: np.ndarray, c: np.ndarray, body: tuple[int, ...]) -> tuple[int, float]:
+    """The most frequent ``body`` class inside a contour and its share of the pixels."""
+    x, y, w, h = cv2.boundingRect(c)
+    inside = np.zeros((h, w), np.uint8)
+    cv2.drawContours(inside, [c], -1, 1, -1, offset=(-x, -y))
+    values = labels[y:y + h, x:x + w][inside.view(bool)]
+    counts = np.bincount(values, minlength=256)
+    best = max(body, key=lambda k: counts[k])
+    return best, float(counts[best]) / max(1, len(values))
+
+
+def solid(r: Region, thickness: float = 2.0, solidity: float = 0.75) -> bool:
+    """At least ``thickness`` px thick on average (2 area / boundary length) and filling
+    its convex hull well: slivers along other objects' borders (colour mixtures) are
+    neither."""
+    if 2 * r.area / max(len(r.contour), 1) < thickness:
+        return False
+    return r.area >= solidity * pixel_area(cv2.convexHull(r.contour))
+
+
+def ring_luma(luma: np.ndarray, r: Region, width: int = 2, percentile: float = 25.0) -> float:
+    """A low percentile of the luma of the ring of pixels within ``width`` 4-steps outside a
+    region: the outline's, if the region is outlined (the outline is one of the ring's
+    two pixel layers)."""
+    x, y, w, h = cv2.boundingRect(r.contour)
+    H, W = luma.shape
+    x0, y0, x1, y1 = max(0, x - width), max(0, y - width), min(W, x + w + width), min(H, y + h + width)
+    inside = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x0, -y0))
+    ring = cv2.dilate(inside, _CROSS, iterations=width) > inside
+    values = luma[y0:y1, x0:x1][ring]
+    if not len(values):
+        return 0.0
+    k = int(percentile / 100 * (len(values) - 1))
+    return float(np.partition(values, k)[k])
