@@ -421,7 +421,7 @@ def _split_due(pending: list[tuple[float, Entity]], now: float) -> tuple[list[En
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
     a, b = arbiter.shapes
-    if _approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:
+    if _approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
     for s in (a, b):
         e = s.entity
@@ -436,7 +436,8 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
 
 def _approach_speed(arbiter: pymunk.Arbiter, a: pymunk.Body, b: pymunk.Body) -> float:
     """How fast the two bodies' centres close in along the contact normal as they start touching."""
-    return max(0.0, (a.velocity - b.velocity).dot(arbiter.normal))
+    va, vb, n = a.velocity, b.velocity, arbiter.normal
+    return (va.x - vb.x) * n.x + (va.y - vb.y) * n.y
 
 
 def _rolling_resistance(entity: Entity, space: pymunk.Space) -> list[pymunk.Constraint]:
