@@ -14,6 +14,8 @@ SPEED = [2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2
 
 
 def interp(deg, table):
+    """Linear between the tabulated release angles, held constant beyond 10 and 70 degrees."""
+    deg = min(max(deg, RELEASE[0]), RELEASE[-1])
     i = min(max(0, int((deg - 10) // 5)), len(table) - 2)
     f = (deg - RELEASE[i]) / 5
     return table[i] + f * (table[i + 1] - table[i])
