@@ -142,6 +142,26 @@ def run_episode(
             return EpisodeResult(steps, total, discounted, step.terminated)
 
 
+class EpsilonGreedy:
+    """Epsilon-greedy behaviour over ``self.q_values(state)`` (with ``self.epsilon`` and
+    ``self.rng``). ``act`` first returns an action already drawn for this state while the
+    last transition was learned (SARSA's a', kept in ``_next_action``)."""
+
+    epsilon: float
+    rng: np.random.Generator
+    q_values: Callable[[State], np.ndarray]  # defined by the agent
+    _next_action: int | None = None
+
+    def greedy(self, state: State) -> int:
+        return argmax_random(self.q_values(state), self.rng)
+
+    def act(self, state: State) -> int:
+        if self._next_action is not None:
+            action, self._next_action = self._next_action, None
+            return action
+        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
+
+
 def epsilon_greedy(values: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
     """With probability epsilon a uniform action, else the argmax (ties broken at random)."""
     if epsilon > 0.0 and rng.random() < epsilon:

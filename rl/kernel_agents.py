@@ -23,7 +23,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from rl.core import State, Transition, argmax_random, epsilon_greedy
+from rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
 from rl.kernels import as_point, sa_point
 
 
@@ -51,7 +51,7 @@ class KernelEvaluation:
             self.engine.end_truncated()
 
 
-class KernelSarsa:
+class KernelSarsa(EpsilonGreedy):
     """Control (Sec. 2.2.4): the engine learns Q over (s, a); epsilon-greedy behaviour.
 
     ``epsilon`` is multiplied by ``epsilon_decay`` after every episode ("slowly
@@ -68,15 +68,6 @@ class KernelSarsa:
 
     def q_values(self, state: State) -> np.ndarray:
         return np.array([self.engine.value(sa_point(state, a)) for a in range(self.n_actions)])
-
-    def greedy(self, state: State) -> int:
-        return argmax_random(self.q_values(state), self.rng)
-
-    def act(self, state: State) -> int:
-        if self._next_action is not None:
-            action, self._next_action = self._next_action, None
-            return action
-        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
 
     def observe(self, t: Transition) -> None:
         if not self.engine.in_episode:

@@ -25,7 +25,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from rl.core import State, Transition, argmax_random, epsilon_greedy
+from rl.core import EpsilonGreedy, State, Transition
 from rl.features import FeatureMap, StateAction
 
 
@@ -126,7 +126,7 @@ class OnlineLSPIConfig:
     reg: float = 1e-3  # ridge times the number of samples, keeps A invertible early on
 
 
-class OnlineLSPI:
+class OnlineLSPI(EpsilonGreedy):
     """An Agent: LSTD-Q statistics of every transition under the policy current at that time."""
 
     def __init__(self, features: StateAction, config: OnlineLSPIConfig = OnlineLSPIConfig(), seed: int | None = None):
@@ -145,12 +145,6 @@ class OnlineLSPI:
 
     def q_values(self, state: State) -> np.ndarray:
         return self.phi.q_values(state, self.w)
-
-    def greedy(self, state: State) -> int:
-        return argmax_random(self.q_values(state), self.rng)
-
-    def act(self, state: State) -> int:
-        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
 
     def observe(self, t: Transition) -> None:
         phi = self.phi(t.state, t.action)

@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from rl.core import State, Transition, argmax_random, epsilon_greedy
+from rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
 from rl.features import FeatureMap, StateAction
 
 
@@ -116,7 +116,7 @@ class TDLambda(_Linear):
         self._end_of_transition(t)
 
 
-class _LinearQ(_Linear):
+class _LinearQ(EpsilonGreedy, _Linear):
     """Q(s, a) = phi(s, a)^T w (Eq. 1.4.3) with epsilon-greedy behaviour."""
 
     def __init__(self, features: StateAction, config: TDConfig, seed: int | None):
@@ -128,16 +128,6 @@ class _LinearQ(_Linear):
 
     def q_values(self, state: State) -> np.ndarray:
         return self.phi.q_values(state, self.w)
-
-    def greedy(self, state: State) -> int:
-        return argmax_random(self.q_values(state), self.rng)
-
-    def act(self, state: State) -> int:
-        """The action chosen for this state when the last transition was learned, else a fresh one."""
-        if self._next_action is not None:
-            action, self._next_action = self._next_action, None
-            return action
-        return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
 
     def _end_of_transition(self, t: Transition) -> None:
         if t.done:
