@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from arena.solver import Budget, solve
@@ -26,6 +26,7 @@ class Play:
     level: str
     shots: tuple[Shot, ...]
     results: tuple[ShotResult, ...]
+    world: World = field(compare=False, repr=False)  # as the last shot left it
 
     @property
     def won(self) -> bool:
@@ -41,7 +42,7 @@ def play_greedy(level: Level, seed: int = 0, budget: Budget = Budget(beams=(1,))
     solution = solve(level, seed, budget)
     world = World(level, seed)
     results = tuple(world.shoot(s) for s in solution.shots)
-    return Play(level.name, solution.shots, results)
+    return Play(level.name, solution.shots, results, world)
 
 
 def stars(level, score: int, won: bool) -> int:
@@ -57,11 +58,8 @@ def play_level(path: Path, seed: int, out: str | None) -> dict:
         from arena.files import write_png
         from sim.birds.render import screenshot
 
-        world = World(level, seed)
-        write_png(Path(out) / f"{path.stem}-start.png", screenshot(world))
-        for shot in play.shots:
-            world.shoot(shot)
-        write_png(Path(out) / f"{path.stem}-end.png", screenshot(world))
+        write_png(Path(out) / f"{path.stem}-start.png", screenshot(World(level, seed)))
+        write_png(Path(out) / f"{path.stem}-end.png", screenshot(play.world))
     return {"level": path.stem, "name": level.name, "birds": len(level.birds), "shots": len(play.shots),
             "won": play.won, "score": play.score, "stars": stars(level, play.score, play.won), "wall": wall}
 
