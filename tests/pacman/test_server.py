@@ -3,7 +3,6 @@
 import json
 import socket
 import struct
-import threading
 import time
 
 import pytest
@@ -28,21 +27,12 @@ def test_golden_bytes():
 
 
 @pytest.fixture
-def start():
-    servers = []
-
+def start(serving):
     def _start(**overrides):
-        config = PacmanConfig(mazes=overrides.pop("mazes", bundled_maze_paths()), port=0, body_timeout=0.5,
-                              **overrides)
-        server = PacmanServer(config)
-        threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
-        servers.append(server)
-        return server.server_address[:2]
+        mazes = overrides.pop("mazes", bundled_maze_paths())
+        return serving(PacmanServer(PacmanConfig(mazes=mazes, port=0, body_timeout=0.5, **overrides)))
 
-    yield _start
-    for server in servers:
-        server.shutdown()
-        server.server_close()
+    return _start
 
 
 class Raw:

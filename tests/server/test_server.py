@@ -17,21 +17,14 @@ SOLUTION = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json")
 
 
 @pytest.fixture
-def start():
+def start(serving):
     """start(**config) -> (host, port) of a running server; all are shut down after the test."""
-    servers = []
 
     def _start(**overrides):
-        config = ServerConfig(levels=overrides.pop("levels", TUTORIAL), port=0, body_timeout=0.5, **overrides)
-        server = BirdsServer(config)
-        threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
-        servers.append(server)
-        return server.server_address[:2]
+        levels = overrides.pop("levels", TUTORIAL)
+        return serving(BirdsServer(ServerConfig(levels=levels, port=0, body_timeout=0.5, **overrides)))
 
-    yield _start
-    for server in servers:
-        server.shutdown()
-        server.server_close()
+    return _start
 
 
 class Raw:
