@@ -38,9 +38,9 @@ from dataclasses import dataclass, field
 import pymunk
 
 from sim.birds import PLAYING, WON, Level, Shot, ShotResult, World
-from sim.birds.launch import flight_angle, normalised_speed
 from sim.birds.shapes import BIRD_RADIUS
 from sim.birds.world import DT
+from vision import planner_model
 
 ANGLE_RANGE = (2.0, 80.0)  # release angles searched, degrees
 GRID_STEP = 1.5
@@ -223,8 +223,8 @@ class Flight:
     @classmethod
     def of(cls, world: World, release_angle: float, drag: float) -> "Flight":
         cam = world.camera
-        phi = flight_angle(release_angle)
-        v = cam.world_speed(normalised_speed(release_angle, drag, cam.scale))
+        phi = planner_model.flight_angle(release_angle)
+        v = cam.world_speed(planner_model.launch_speed(release_angle, drag, cam.scale))
         x0, y0 = cam.to_world(*cam.reference_point)
         return cls(x0, y0, v * math.cos(phi), v * math.sin(phi), cam.gravity)
 

@@ -1,19 +1,22 @@
 """The AIBIRDS trajectory planner: from a target point to a shot, and back (spec section 3).
 
-The model every original agent assumes, written out here from the spec: normalised
-coordinates ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s`` with ``s`` the sling
-scale and ``ref`` its reference point (spec section 2); the bird flies the parabola
-``y_n = a x_n^2 + b x_n``, ``a = -0.5 / ux^2``, ``b = uy / ux`` (unit gravity), where
-``(ux, uy) = v (cos phi, sin phi)``; the flight angle ``phi`` is the release angle (the
-drag direction) less a tabulated correction and ``v`` a tabulated, angle-dependent
-speed times the planner's speed factor (1.005, refitted from observed paths within
-10 %); a drag shorter than ``0.4 s`` gives proportionally less speed. One normalised
-time unit is 815 ms. Our simulator makes this model exact (``sim.birds.launch``).
+The model every original agent assumes is ``vision.planner_model`` (the 2014 planner's
+step tables, exactly; the simulator makes it true): normalised coordinates
+``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s`` with ``s`` the sling scale and
+``ref`` its reference point; the bird flies the parabola ``y_n = a x_n^2 + b x_n``
+(unit gravity) at the flight angle and speed the tables give the release angle, times
+the planner's speed factor (1.005, refitted from observed paths within 10 %); a drag
+shorter than ``0.4 s`` gives proportionally less speed. One time unit is 815 ms.
 
-Better than the original where it is free to be: the release point is the integer
-drag (the wire's) whose own angle puts the path closest to the target, and
-:meth:`TrajectoryPlanner.first_hit` finds the first object of a :class:`Scene` the
-bird would touch, which is what the thesis' feasibility check (ch. 7.3.3) needs.
+Better than the original where it is free to be. The 2014 launch search treats the
+angles it tries as flight angles, so where a corrected angle crosses a breakpoint the
+release angle it returns flies a few pixels off its own target. Here the 2014 angle is
+the start of a fine search of release angles through the model itself (what the bird
+will really fly), and the release point is the whole-pixel drag (the wire's) whose own
+angle puts the path nearest the target. ``TrajectoryPlanner(original=True)`` returns
+the 2014 planner's release points instead, to the pixel. :meth:`TrajectoryPlanner.first_hit`
+finds the first object of a :class:`Scene` the bird would touch, which is what the
+thesis' feasibility check (ch. 7.3.3) needs.
 
 >>> from vision.scene import Sling
 >>> sling = Sling((113, 382, 12, 57))          # scale 69, reference point (119, 389)
@@ -32,37 +35,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vision import planner_model as model
+from vision.planner_model import HIGHEST, SPEED_FACTOR, STRETCH, TIME_UNIT_MS
 from vision.scene import Scene, SceneObject, Shape, Sling
 
 Point = tuple[float, float]
 
-# spec section 3: release angles 10..70 degrees and the planner's tables (held constant beyond)
-RELEASE_DEG = np.arange(10.0, 71.0, 5.0)
-CORRECTION = np.array([0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025])
-SPEED = np.array([2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730])
-SPEED_FACTOR = 1.005
-FIRST_GUESS_SPEED = 2.79  # the constant speed of the first, closed-form estimate
-STRETCH = 0.4  # full speed at a drag of STRETCH * s pixels
-TIME_UNIT_MS = 815.0  # milliseconds per normalised time unit
-REFINE, REFINE_STEP = 0.1, 0.001  # search +-0.1 rad around the first estimate, in 0.001 rad steps
-HIGHEST = math.radians(75)  # the high solution only below 75 degrees
+AIM_BOUND, AIM_STEP = 0.03, 0.0005  # release angles tried around the 2014 angle, through the model
 REFIT_RANGE = 0.10  # the speed factor is refitted within +-10 % of SPEED_FACTOR
-MISS_PX = 2.0  # a best release angle whose path misses the target by more is no solution
-
-
-def correction(release_angle: float | np.ndarray) -> float | np.ndarray:
-    """The tabulated difference between release and flight angle (radians)."""
-    return np.interp(np.degrees(release_angle), RELEASE_DEG, CORRECTION)
-
-
-def flight_angle(release_angle: float) -> float:
-    """phi = theta_r - correction(theta_r) (radians)."""
-    return float(release_angle - correction(release_angle))
-
-
-def base_speed(release_angle: float | np.ndarray) -> float | np.ndarray:
-    """The tabulated normalised speed at a release angle (before the speed factor)."""
-    return np.interp(np.degrees(release_angle), RELEASE_DEG, SPEED)
+MISS_PX = 2.0  # a best release whose path misses the target by more is no solution
 
 
 @dataclass(frozen=True)
@@ -108,19 +89,21 @@ class Hit:
 class TrajectoryPlanner:
     """The planner of spec section 3 with its current ``speed_factor``; ``drag`` is the
     length of the drag in sling-box heights (original agents drag 10 heights; any drag
-    of at least 0.4 s gives full speed)."""
+    of at least 0.4 s gives full speed); ``original`` makes :meth:`release_points` the
+    2014 planner's, to the pixel."""
 
     speed_factor: float = SPEED_FACTOR
-    drag: float = 10.0
+    drag: float = model.DRAG_HEIGHTS
+    original: bool = False
 
     # -- the model ----------------------------------------------------------------------
 
     def release(self, sling: Sling, dx: int, dy: int) -> Release:
         """The model's view of a drag: its release angle, flight angle and speed."""
         theta = math.atan2(dy, -dx)
+        phi = model.flight_angle(theta)
         stretch = min(1.0, math.hypot(dx, dy) / (STRETCH * sling.scale))
-        return Release((int(dx), int(dy)), theta, flight_angle(theta),
-                       float(base_speed(theta)) * self.speed_factor * stretch)
+        return Release((int(dx), int(dy)), theta, phi, model.speed(phi, self.speed_factor) * stretch)
 
     def y_at(self, sling: Sling, release: Release, x: float) -> float:
         """Screen y of the predicted path at screen x."""
@@ -141,52 +124,44 @@ class TrajectoryPlanner:
 
     def tap_time(self, sling: Sling, release: Release, target: Point, fraction: float) -> int:
         """The original agents' tap time (ms) for a tap at ``fraction`` of the way from the
-        sling to the target (spec section 3):
-        ``tap_x = sling.x + p (target.x - sling.x)``, ``t = ((tap_x - ref.x + 0.4 s cos theta) / s) / ux * 815``."""
-        tap_x = sling.bbox[0] + fraction * (target[0] - sling.bbox[0])
-        return self.tap_time_at_x(sling, release, tap_x)
+        sling to the target (spec section 3): ``tap_x = sling.x + p (target.x - sling.x)``,
+        truncated to a pixel as the 2014 agent's ``Point`` truncates it."""
+        sx = sling.bbox[0]
+        return self.tap_time_at_x(sling, release, int((int(target[0]) - sx) * fraction + sx))
 
     def tap_time_at_x(self, sling: Sling, release: Release, x: float) -> int:
-        """The spec's tap-time formula for a tap at screen x (theta is the release angle:
-        the original game's bird starts 0.4 s back along the drag)."""
+        """The spec's tap time for a tap at screen x,
+        ``t = ((x - ref.x + 0.4 s cos phi) / s) / ux * 815`` with ``phi`` the flight angle
+        (the original game's bird starts 0.4 s back along its path)."""
         s = sling.scale
-        d = x - sling.reference_point[0] + s * STRETCH * math.cos(release.angle)
+        d = x - sling.reference_point[0] + s * STRETCH * math.cos(release.flight_angle)
         return int(d / s / release.ux * TIME_UNIT_MS)
 
     # -- aiming -------------------------------------------------------------------------
 
     def release_angles(self, sling: Sling, target: Point) -> list[float]:
-        """The spec's low and high release angles (radians) for a target point (screen
-        px), before the drag is made whole pixels; [] when the target is out of reach.
-
-        First estimate from ``tan(theta) = (v^2 -+ sqrt(v^4 - (x^2 + 2 y v^2))) / x`` with
-        ``v = 2.79 * speed_factor`` (a flight angle, turned into a release angle through
-        the tables), then the release angle within +-0.1 rad (0.001 steps) whose own
-        flight angle and speed put the path nearest the target.
-        """
+        """The 2014 planner's low and high release angles (radians) for a target point
+        (screen px): :func:`vision.planner_model.launch_angles`; [] out of reach."""
         (rx, ry), s = sling.reference_point, sling.scale
-        x, y = (target[0] - rx) / s, -(target[1] - ry) / s
-        if x <= 0:
-            return []
-        v = FIRST_GUESS_SPEED * self.speed_factor
-        disc = v**4 - (x * x + 2 * y * v * v)
-        if disc < 0:
-            return []
-        out = []
-        for sign in (-1.0, 1.0):
-            theta = self._refine(x, y, self._release_angle(math.atan((v * v + sign * math.sqrt(disc)) / x)))
-            if theta is not None:
-                out.append(theta)
-        return out
+        return model.launch_angles((target[0] - rx) / s, -(target[1] - ry) / s, self.speed_factor)
 
     def release_points(self, sling: Sling, target: Point) -> list[Release]:
-        """The low and the high release for a target point (screen px): the integer drags
-        nearest :meth:`release_angles` whose paths pass nearest the target; only the low
-        one when the high one is not below 75 degrees; none when the target is out of
-        reach (or the best path misses it by more than MISS_PX)."""
+        """The low and the high release for a target point (screen px), none when it is
+        out of reach; the high one only below 75 degrees and when it differs.
+
+        ``original``: the 2014 ``findReleasePoint`` of each 2014 angle (10 sling heights
+        back, truncated). Otherwise: the release angle within ``AIM_BOUND`` of the 2014
+        one whose path, through the model, passes nearest the target, then the whole-pixel
+        drag whose own path passes nearest; a release missing by more than ``MISS_PX`` is
+        dropped."""
+        angles = self.release_angles(sling, target)
+        if self.original:
+            rx, ry = sling.reference_point
+            drags = (model.release_point((rx, ry), sling.bbox[3], theta) for theta in angles)
+            return [self.release(sling, px - rx, py - ry) for px, py in drags]
         out: list[Release] = []
-        for k, theta in enumerate(self.release_angles(sling, target)):
-            r = self._integer_drag(sling, target, theta)
+        for k, theta in enumerate(angles):
+            r = self._integer_drag(sling, target, self._aim(sling, target, theta))
             if abs(self.y_at(sling, r, target[0]) - target[1]) > MISS_PX:
                 continue
             if k == 1 and (r.angle >= HIGHEST or (out and r.drag == out[0].drag)):
@@ -202,24 +177,13 @@ class TrajectoryPlanner:
         points = self.release_points(sling, target)
         return points[1] if len(points) > 1 else None
 
-    @staticmethod
-    def _release_angle(phi: float) -> float:
-        """The release angle whose flight angle is ``phi`` (the tables invert monotonically)."""
-        release = np.radians(RELEASE_DEG)
-        flight = release - CORRECTION
-        if phi < flight[0]:
-            return phi + CORRECTION[0]
-        if phi > flight[-1]:
-            return phi + CORRECTION[-1]
-        return float(np.interp(phi, flight, release))
-
-    def _refine(self, x: float, y: float, theta0: float) -> float | None:
-        thetas = theta0 + np.arange(-REFINE, REFINE + REFINE_STEP / 2, REFINE_STEP)
-        thetas = thetas[(thetas > 0) & (thetas < math.pi / 2)]
-        if not len(thetas):
-            return None
-        phi = thetas - correction(thetas)
-        v = base_speed(thetas) * self.speed_factor
+    def _aim(self, sling: Sling, target: Point, theta0: float) -> float:
+        """The release angle near ``theta0`` whose modelled path passes nearest the target."""
+        (rx, ry), s = sling.reference_point, sling.scale
+        x, y = (target[0] - rx) / s, -(target[1] - ry) / s
+        thetas = theta0 + np.arange(-AIM_BOUND, AIM_BOUND + AIM_STEP / 2, AIM_STEP)
+        phi = model.flight_angle(thetas)
+        v = model.speed(phi, self.speed_factor)
         ux, uy = v * np.cos(phi), v * np.sin(phi)
         err = np.abs(-0.5 / ux**2 * x * x + uy / ux * x - y)
         return float(thetas[int(err.argmin())])

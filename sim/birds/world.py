@@ -6,7 +6,7 @@
 ('PLAYING', 'red')
 
 A shot (``World.shoot``) launches the next bird the way the AIBIRDS planner assumes
-(``sim.birds.launch``) and steps the world until it has settled: every dynamic body
+(``vision.planner_model``) and steps the world until it has settled: every dynamic body
 slower than ``SETTLED_SPEED`` for ``SETTLED_CHECKS`` checks in a row (or asleep), or
 ``MAX_SHOT_SECONDS`` after release. A bird vanishes ``BIRD_LIFETIME`` seconds after its
 first impact, as in the game; when the shot is over the birds leave the scene and
@@ -32,12 +32,13 @@ import pymunk
 from sim.birds import abilities
 from sim.birds.camera import Camera
 from sim.birds.geometry import object_shapes, terrain_shapes
-from sim.birds.launch import Shot, flight_angle, normalised_speed
+from sim.birds.launch import Shot
 from sim.birds.level import Level
 from sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
                                  MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TERRAIN, TNT, TNT_TRIGGER,
                                  block_hit_points, damage_points)
 from sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
+from vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
 ITERATIONS = 12
@@ -279,8 +280,8 @@ class World:
         """
         cam = self.camera
         theta_r = shot.release_angle
-        phi = flight_angle(theta_r)
-        speed = cam.world_speed(normalised_speed(theta_r, shot.drag, cam.scale))
+        phi = planner_model.flight_angle(theta_r)
+        speed = cam.world_speed(planner_model.launch_speed(theta_r, shot.drag, cam.scale))
         velocity = (speed * math.cos(phi), speed * math.sin(phi) - cam.gravity * DT / 2)
         bird = self.waiting.pop(0)
         pos = cam.to_world(*cam.reference_point)

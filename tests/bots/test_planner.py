@@ -1,8 +1,7 @@
 """The trajectory planner against the spec's formulas (section 3) and against the simulator.
 
-The spec's model is written out here independently (tables from shared/spec/aibirds.md,
-held constant beyond 10 and 70 degrees as the simulator holds them); numbers come from
-it, not from the planner.
+The spec's model is written out independently in ``tests.sim.model`` (the step tables of
+shared/spec/aibirds.md); numbers come from it, not from the planner.
 """
 
 import math
@@ -13,54 +12,44 @@ import pytest
 from bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
 from sim.birds import Shot, World, bundled_levels, load
 from sim.birds.render import screenshot
-from tests.sim.model import CORRECTION, RELEASE, SPEED
+from tests.sim.model import flight_angle, release_angle, speed
 from vision import segment
 from vision.scene import ABType, Scene, SceneObject, Shape, Sling
-
-def interp(deg, table):
-    """A table of spec section 3 at a release angle (degrees), linear, constant beyond 10..70."""
-    return float(np.interp(deg, RELEASE, table))
-
 
 SLING = Sling((113, 382, 12, 57))  # the bundled levels' sling box: scale 69, reference point (119, 389)
 S, (RX, RY) = 69, (119, 389)
 
 
+def spec_search(x, y, t, factor):
+    """The spec's search: thetas from t - 0.1 to t + 0.1 by accumulated 0.001 steps, each
+    taken as a flight angle with the speed looked up by itself; the first least error wins."""
+    best, best_err, theta = None, 1000.0, t - 0.1
+    while theta <= t + 0.1:
+        v = speed(theta, factor)
+        ux, uy = v * math.cos(theta), v * math.sin(theta)
+        err = abs(-0.5 / ux**2 * x * x + uy / ux * x - y)
+        if err < best_err:
+            best, best_err = theta, err
+        theta += 0.001
+    return release_angle(best)
+
+
 def spec_release(target, factor=1.005):
-    """Spec section 3, step by step: closed-form first guesses with v = 2.79 * factor, then the
-    release angle within +-0.1 rad (0.001 steps) whose own flight angle and speed hit best."""
+    """Spec section 3, step by step: closed-form first guesses with v = 2.79 * factor, each
+    made a release angle, then the search; the high one only below 75 degrees and different."""
     x, y = (target[0] - RX) / S, -(target[1] - RY) / S
     v = 2.79 * factor
     disc = v**4 - (x * x + 2 * y * v * v)
-    if disc < 0:
+    if disc < 0 or x <= 0:
         return []
-    out = []
-    for sign in (-1, 1):
-        phi = math.atan((v * v + sign * math.sqrt(disc)) / x)
-        flight = [math.radians(d) - c for d, c in zip(RELEASE, CORRECTION)]
-        if phi < flight[0]:  # beyond the tables the correction is constant
-            theta0 = phi + CORRECTION[0]
-        elif phi > flight[-1]:
-            theta0 = phi + CORRECTION[-1]
-        else:
-            theta0 = float(np.interp(phi, flight, np.radians(RELEASE)))
-        best, best_err = None, 1e9
-        for k in range(-100, 101):
-            theta = theta0 + 0.001 * k
-            deg = math.degrees(theta)
-            ph = theta - interp(deg, CORRECTION)
-            vv = interp(deg, SPEED) * factor
-            ux, uy = vv * math.cos(ph), vv * math.sin(ph)
-            err = abs(-0.5 / ux**2 * x * x + uy / ux * x - y)
-            if err < best_err:
-                best, best_err = theta, err
-        out.append(best)
-    return out
+    low, high = (spec_search(x, y, release_angle(math.atan((v * v + sign * math.sqrt(disc)) / x)), factor)
+                 for sign in (-1, 1))
+    return [low, high] if high < math.radians(75) and high != low else [low]
 
 
-def spec_y(release_deg, x, factor=1.005):
-    ph = math.radians(release_deg) - interp(release_deg, CORRECTION)
-    v = interp(release_deg, SPEED) * factor
+def spec_y(release_rad, x, factor=1.005):
+    ph = flight_angle(release_rad)
+    v = speed(ph, factor)
     xn = (x - RX) / S
     return RY - S * (-0.5 / (v * math.cos(ph)) ** 2 * xn * xn + math.tan(ph) * xn)
 
@@ -74,6 +63,14 @@ def test_release_angles_are_the_spec_s(target):
 
 
 @pytest.mark.parametrize("target", TARGETS)
+def test_original_release_points_are_the_2014_planner_s(target):
+    """findReleasePoint: 10 sling heights back along each 2014 angle, truncated like Java's (int)."""
+    releases = TrajectoryPlanner(original=True).release_points(SLING, target)
+    want = [(int(RX - 570 * math.cos(t)), int(RY + 570 * math.sin(t))) for t in spec_release(target)]
+    assert [r.point(SLING) for r in releases] == want
+
+
+@pytest.mark.parametrize("target", TARGETS)
 def test_release_points_are_whole_pixel_drags_through_the_target(target):
     planner = TrajectoryPlanner()
     releases = planner.release_points(SLING, target)
@@ -82,8 +79,20 @@ def test_release_points_are_whole_pixel_drags_through_the_target(target):
         length = math.hypot(*r.drag)
         assert length == pytest.approx(10 * SLING.bbox[3], abs=1.5)  # original agents drag 10 sling heights
         assert r.angle == pytest.approx(math.atan2(r.drag[1], -r.drag[0]))
-        assert abs(r.angle - theta) <= math.sqrt(2) / length  # a whole-pixel neighbour of the spec's angle
-        assert abs(spec_y(math.degrees(r.angle), target[0]) - target[1]) < 1.0  # the path passes through
+        assert abs(r.angle - theta) <= 0.03 + math.sqrt(2) / length  # near the 2014 angle
+        assert abs(spec_y(r.angle, target[0]) - target[1]) < 1.0  # the spec's path passes through
+
+
+def test_ours_hit_where_the_2014_aim_misses():
+    """(350, 410) is a target where the 2014 search's release angle crosses a breakpoint:
+    its own path, through the spec's tables, misses by 6.1 px; ours passes within 1 px.
+    (575, 310) lies in a gap of the step tables: no release angle at all passes within
+    2 px (the nearest path at x = 575 is at y = 316), so we give none."""
+    theta = spec_release((350, 410))[0]
+    assert abs(spec_y(theta, 350) - 410) > 6.0
+    assert abs(spec_y(TrajectoryPlanner().low(SLING, (350, 410)).angle, 350) - 410) < 1.0
+    near = min(abs(spec_y(t, 575) - 310) for t in np.arange(0.0, math.pi / 2, 0.0005))
+    assert near > 2.0 and TrajectoryPlanner().release_points(SLING, (575, 310)) == []
 
 
 def test_low_then_high_and_high_below_75_degrees():
@@ -104,11 +113,11 @@ def test_out_of_reach_targets_give_nothing(target):
 def test_tap_time_formula():
     planner = TrajectoryPlanner()
     r = planner.low(SLING, (600, 420))
-    deg = math.degrees(r.angle)
-    ux = interp(deg, SPEED) * SPEED_FACTOR * math.cos(r.angle - interp(deg, CORRECTION))
+    phi = flight_angle(r.angle)
+    ux = speed(phi) * math.cos(phi)
     for p in (0.0, 0.5, 0.65, 0.9):
-        tap_x = SLING.bbox[0] + p * (600 - SLING.bbox[0])  # spec: tap_x = sling.x + p (target.x - sling.x)
-        want = int(((tap_x - RX + S * 0.4 * math.cos(r.angle)) / S) / ux * 815)
+        tap_x = int(SLING.bbox[0] + p * (600 - SLING.bbox[0]))  # spec: tap_x = sling.x + p (target.x - sling.x)
+        want = int(((tap_x - RX + S * 0.4 * math.cos(phi)) / S) / ux * 815)
         assert planner.tap_time(SLING, r, (600, 420), p) == want
         assert planner.tap_time_at_x(SLING, r, tap_x) == want
 
@@ -127,8 +136,7 @@ def test_time_at_x_is_the_simulators_flight_time():
 
 
 def model_points(planner_factor, release, xs):
-    deg = math.degrees(release.angle)
-    return [(x, spec_y(deg, x, planner_factor)) for x in xs]
+    return [(x, spec_y(release.angle, x, planner_factor)) for x in xs]
 
 
 def test_refit_recovers_the_speed_factor():

@@ -8,17 +8,36 @@ import math
 
 from sim.birds import from_dict
 
-RELEASE = list(range(10, 71, 5))
-CORRECTION = [0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025]
-SPEED = [2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730]
+# spec section 3: breakpoints L (rad), corrections C (rad), speeds V (normalised)
+L = [0.130, 0.215, 0.296, 0.381, 0.476, 0.567, 0.657, 0.741, 0.832, 0.924, 1.014, 1.106, 1.197]
+C = [0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025]
+V = [2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730]
 
 
-def interp(deg, table):
-    """Linear between the tabulated release angles, held constant beyond 10 and 70 degrees."""
-    deg = min(max(deg, RELEASE[0]), RELEASE[-1])
-    i = min(max(0, int((deg - 10) // 5)), len(table) - 2)
-    f = (deg - RELEASE[i]) / 5
-    return table[i] + f * (table[i + 1] - table[i])
+def flight_angle(theta_r):
+    """Release -> flight: minus C[i-1] for the first i >= 1 with L[i-1] < theta_r < L[i], else C[12]."""
+    for i in range(1, 13):
+        if L[i - 1] < theta_r < L[i]:
+            return theta_r - C[i - 1]
+    return theta_r - C[12]
+
+
+def release_angle(phi):
+    """Flight -> release: plus C[i-1] by the same search on the flight angle."""
+    for i in range(1, 13):
+        if L[i - 1] < phi < L[i]:
+            return phi + C[i - 1]
+    return phi + C[12]
+
+
+def speed(phi, factor=1.005):
+    """By the flight angle: V[0] below L[0], else V[i-1] for the first i >= 1 with phi < L[i], else V[12]."""
+    if phi < L[0]:
+        return V[0] * factor
+    for i in range(1, 13):
+        if phi < L[i]:
+            return V[i - 1] * factor
+    return V[12] * factor
 
 
 def sling(box):
@@ -28,9 +47,14 @@ def sling(box):
 
 
 def parabola(release_deg, stretch=1.0):
-    """(a, b) of y_n = a x_n^2 + b x_n for a release angle and drag / (0.4 s)."""
-    phi = math.radians(release_deg) - interp(release_deg, CORRECTION)
-    v = interp(release_deg, SPEED) * 1.005 * min(1.0, stretch)
+    """(a, b) of y_n = a x_n^2 + b x_n for a release angle (degrees) and drag / (0.4 s)."""
+    return parabola_rad(math.radians(release_deg), stretch)
+
+
+def parabola_rad(theta_r, stretch=1.0):
+    """(a, b) of y_n = a x_n^2 + b x_n for a release angle (radians) and drag / (0.4 s)."""
+    phi = flight_angle(theta_r)
+    v = speed(phi) * min(1.0, stretch)
     ux, uy = v * math.cos(phi), v * math.sin(phi)
     return -0.5 / ux**2, uy / ux
 
