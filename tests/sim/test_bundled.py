@@ -1,5 +1,6 @@
-"""Every bundled level is valid, stays at rest, and is won by its recorded solution;
-the two episodes have the make-up issue 4 asks for."""
+"""Every bundled level is valid, stays at rest, keeps every pig within the 2014
+planner's reach, and is won by its recorded solution; the two episodes have the
+make-up issue 4 asks for."""
 
 import json
 import math
@@ -9,6 +10,7 @@ from collections import Counter
 import pytest
 
 from sim.birds import Shot, World, bundled_levels, bundled_packs, load
+from sim.birds.reach import unreachable_pigs
 from sim.birds.shapes import BLOCKS
 from sim.birds.world import DT
 
@@ -31,6 +33,13 @@ def _solution(path) -> dict:
 def test_the_packs_ship_as_package_data():
     assert {"tutorial", *EPISODES} <= set(bundled_packs())
     assert [len(bundled_levels(p)) for p in EPISODES] == [21, 21]
+
+
+def test_every_pig_of_every_bundled_level_is_within_the_planners_full_speed_reach():
+    # otherwise a 2014 agent finds no release point for it and never shoots (spec section 3)
+    assert len(LEVELS) == 49
+    out = [f"{_id(path)}: {r.describe()}" for path in LEVELS for r in unreachable_pigs(load(path))]
+    assert out == []
 
 
 @pytest.mark.parametrize("path", LEVELS, ids=_id)
