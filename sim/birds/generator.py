@@ -14,7 +14,9 @@ slot of the range a bird can reach (so more structures need more shots), taller,
 heavier (stone bunkers) and more often raised on platforms or behind a hill as the
 difficulty grows; pigs in their rooms and on their roofs; TNT in a spare room or
 beside them; and a bird queue matched to the materials (ice: blue, wood: yellow,
-stone: black; spares drawn from all five), with fewer spare birds when harder. The same (seed, difficulty, attempt) always gives the same level.
+stone: black; spares drawn from all five), with fewer spare birds when harder; every
+pig within the 2014 planner's full-speed reach (a draw that misses one is redrawn).
+The same (seed, difficulty, attempt) always gives the same level.
 :func:`rest_problem` checks a level stands still at rest, the other half of the
 generator's acceptance test (the solver's winnability check lives in ``arena``).
 
@@ -27,9 +29,11 @@ from __future__ import annotations
 
 import math
 import random
+import re
 from dataclasses import dataclass, field
 
-from sim.birds.level import Block, Hill, Level, Pig, Platform, Sling, Tnt, World, validate
+from sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from sim.birds.reach import unreachable_pigs
 from sim.birds.shapes import BLOCKS, PIG_RADIUS, TNT_SIZE
 
 #: The world every generated level (and every bundled episode level) lives in: 840 x 480 px at 40 px per unit.
@@ -278,6 +282,9 @@ DIFFICULTY = {
     4: Difficulty((2, 3), ("tower", "tower", "box", "bunker", "pyramid"), 3, (3, 5), 1, 0.5, 0.4, 0.3, 0.35, 0.5),
     5: Difficulty((3, 3), ("tower", "tower", "bunker", "bunker", "box"), 3, (4, 6), 0, 0.6, 0.5, 0.35, 0.45, 0.6),
 }
+#: draws per (seed, difficulty, attempt) before giving up on one with every pig in reach
+REACH_RETRIES = 50
+GENERATED_NAME = re.compile(r"generated \d+ \(difficulty [1-5]\)")
 ROOFS = ("RectMedium", "RectBig")
 POSTS = ("RectSmall", "RectSmall", "RectFat", "RectMedium")  # stood upright
 WIDTH = {"shelter": None, "tower": None, "table": None, "box": 1.68, "bunker": 2.06, "pyramid": 1.72}
@@ -335,11 +342,30 @@ def _place_pigs(b: Builder, rng: random.Random, d: Difficulty, rooms: list[Room]
 
 def generate(seed: int, difficulty: int, attempt: int = 0) -> Level:
     """A level from ``seed`` at ``difficulty`` 1..5 (``attempt`` picks another one for the
-    same seed when a check rejects this one). Stars are placeholders until calibrated."""
+    same seed when a check rejects this one). Stars are placeholders until calibrated.
+
+    Every pig is within the 2014 planner's full-speed reach (:mod:`sim.birds.reach`): a
+    draw with a pig out of reach is rejected and the next draw of the same seed, difficulty
+    and attempt is taken, up to ``REACH_RETRIES`` draws."""
     if difficulty not in DIFFICULTY:
         raise ValueError(f"difficulty must be 1..5, got {difficulty}")
+    key = f"arena-birds:{seed}:{difficulty}:{attempt}"
+    for retry in range(REACH_RETRIES):
+        level = _draw(random.Random(f"{key}:{retry}" if retry else key), difficulty,
+                      f"generated {seed} (difficulty {difficulty})")
+        if not unreachable_pigs(level):
+            return level
+    raise LevelError(f"<{key}>", "pigs", f"a pig out of the planner's reach in each of {REACH_RETRIES} draws")
+
+
+def is_generated(level: Level) -> bool:
+    """Whether a level carries the name :func:`generate` gives it."""
+    return GENERATED_NAME.fullmatch(level.name) is not None
+
+
+def _draw(rng: random.Random, difficulty: int, name: str) -> Level:
+    """One level drawn from ``rng`` (see :func:`generate`)."""
     d = DIFFICULTY[difficulty]
-    rng = random.Random(f"arena-birds:{seed}:{difficulty}:{attempt}")
     b, ground = Builder(), WORLD.ground
     n = rng.randint(*d.structures)
     hill = rng.random() < d.hill
@@ -388,4 +414,4 @@ def generate(seed: int, difficulty: int, attempt: int = 0) -> Level:
         birds.append(rng.choice(("red", "red", "white", "yellow", "blue", "black")))
     if difficulty >= 3:
         rng.shuffle(birds)
-    return b.level(f"generated {seed} (difficulty {difficulty})", birds)
+    return b.level(name, birds)

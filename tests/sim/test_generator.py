@@ -1,14 +1,16 @@
 """The level generator and its structures: exact stacking, determinism, validity, rest,
-and the Science Birds round trip of what it builds."""
+every pig within the planner's reach, and the Science Birds round trip of what it builds."""
 
 from __future__ import annotations
 
 import math
+import random
 
 import pytest
 
 from sim.birds import World, from_dict, to_dict
-from sim.birds.generator import DIFFICULTY, REACH, Builder, generate, rest_problem
+from sim.birds.generator import DIFFICULTY, REACH, Builder, _draw, generate, is_generated, rest_problem
+from sim.birds.reach import unreachable_pigs
 from sim.birds.science_birds import parse_science_birds, round_trip_problems, to_science_birds
 from sim.birds.shapes import BLOCKS
 
@@ -76,6 +78,22 @@ def test_rest_problem_reports_falling_and_rolling():
 def test_the_same_seed_gives_the_same_level():
     assert generate(11, 3) == generate(11, 3)
     assert generate(11, 3) != generate(12, 3) and generate(11, 3) != generate(11, 3, attempt=1)
+
+
+def test_generated_levels_keep_every_pig_within_the_planners_reach():
+    rejected = 0
+    for difficulty in sorted(DIFFICULTY):
+        for seed in range(30):
+            level = generate(seed, difficulty)
+            assert unreachable_pigs(level) == [], (seed, difficulty)
+            assert is_generated(level) and generate(seed, difficulty) == level  # redrawn deterministically
+            first = _draw(random.Random(f"arena-birds:{seed}:{difficulty}:0"), difficulty, level.name)
+            if unreachable_pigs(first):
+                rejected += 1
+                assert first != level
+            else:
+                assert first == level  # a first draw in reach is kept as it was
+    assert rejected >= 10  # the check is exercised: high and far structures often miss the envelope
 
 
 def test_a_bad_difficulty_is_refused():
