@@ -2,7 +2,7 @@
 
     arena levels list [PACK...]                     the bundled packs and their levels
     arena levels show LEVEL [-o PNG]                a summary and the first screenshot
-    arena levels validate PATH...                   exit status 1 on a bad file
+    arena levels validate PATH... [--rest]          exit status 1 on a bad file
     arena levels verify PACK_OR_LEVEL... [--calibrate] [--replay]
     arena levels generate --seed N --difficulty 1..5 [--count K] -o DIR
     arena levels export LEVEL... --format science-birds -o OUT
@@ -13,7 +13,9 @@ for every level with :func:`arena.solver.solve`, records it in
 ``solutions/<level>.json`` next to the level (unless ``--no-record``; a recorded
 solution that replays to a better win is kept) and with ``--calibrate`` rewrites the
 stars of JSON levels from the best score (:func:`arena.solver.calibrated_stars`);
-``--replay`` only replays the recorded solutions. Levels run in parallel processes (``--workers``, default: all cores):
+``--replay`` only replays the recorded solutions. ``validate`` also reports every pig
+outside the full-speed envelope of the 2014 planner (:mod:`sim.birds.reach`): an error
+for bundled and generated levels, a warning for imported ones. Levels run in parallel processes (``--workers``, default: all cores):
 one level per process for packs, the candidate shots of one level otherwise.
 """
 
@@ -31,8 +33,9 @@ from pathlib import Path
 
 from arena.files import level_path, level_paths, write_png
 from arena.solver import Budget, Outcome, Solution, calibrated_stars, replay, solve
-from sim.birds import WON, Level, LevelError, bundled_packs, load_any, save
-from sim.birds.generator import generate, rest_problem
+from sim.birds import LEVELS, WON, Level, LevelError, bundled_packs, load_any, save
+from sim.birds.generator import generate, is_generated, rest_problem
+from sim.birds.reach import unreachable_pigs
 
 def solution_path(level: Path) -> Path:
     return level.parent / "solutions" / f"{level.stem}.json"
@@ -112,13 +115,25 @@ def cmd_validate(args: argparse.Namespace) -> int:
             bad += 1
             print(f"FAIL {e}", file=sys.stderr)
             continue
+        required = reach_is_required(path, level)
+        out_of_reach = unreachable_pigs(level)
+        for reach in out_of_reach:
+            print(f"{'FAIL' if required else 'warn'} {path} ({level.name}): {reach.describe()}", file=sys.stderr)
         problem = rest_problem(level) if args.rest else None
         if problem:
-            bad += 1
             print(f"FAIL {path}: at rest: {problem}", file=sys.stderr)
+        if problem or (required and out_of_reach):
+            bad += 1
         else:
             print(f"ok   {path}")
     return 1 if bad else 0
+
+
+def reach_is_required(path: Path, level: Level) -> bool:
+    """Whether a pig out of the planner's reach is an error (bundled pack levels and
+    generated levels) or only a warning (imported levels: Science Birds XML, other JSON)."""
+    bundled = path.suffix.lower() == ".json" and path.resolve().is_relative_to(LEVELS.resolve())
+    return bundled or is_generated(level)
 
 
 # ---------------------------------------------------------------------------
@@ -286,7 +301,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", help="PNG file to write (default: <level>.png)")
     p.set_defaults(run=cmd_show)
 
-    p = sub.add_parser("validate", help="check level files; exit status 1 if any is bad")
+    p = sub.add_parser("validate", help="check level files (and that every pig is in the planner's reach); exit status 1 if any is bad")
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
     p.add_argument("--rest", action="store_true", help="also check every level stays at rest for 10 s")
     p.set_defaults(run=cmd_validate)

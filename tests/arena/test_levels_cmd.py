@@ -72,6 +72,49 @@ def test_validate_rest_catches_a_level_that_does_not_stand(tmp_path, capsys):
     assert "at rest" in capsys.readouterr().err
 
 
+# a pig in reach, and one outside the 2014 planner's envelope: (16.5, 3.9) is (660, 324) px,
+# x_n = 541/69 = 7.8406, y_n = 65/69 = 0.9420, v^4 - (x_n^2 + 2 y_n v^2) = -14.4742 (v = 1.005 * 2.79)
+OUT_OF_REACH = {**OPEN_PIG, "name": "too far", "pigs": [*OPEN_PIG["pigs"], {"size": "small", "x": 16.5, "y": 3.9}]}
+REACH_NUMBERS = ("pigs[1] (small) at (16.5, 3.9) = (660, 324) px", "x_n 7.8406, y_n 0.9420", "= -14.4742")
+
+
+def test_validate_warns_of_a_pig_out_of_reach_in_an_imported_level(tmp_path, capsys):
+    json_file = tmp_path / "far.json"
+    json_file.write_text(json.dumps(OUT_OF_REACH))
+    assert run("export", str(json_file), "-o", str(tmp_path / "far.xml")) == 0
+    capsys.readouterr()
+    assert run("validate", str(json_file), str(tmp_path / "far.xml")) == 0
+    captured = capsys.readouterr()
+    for path in (json_file, tmp_path / "far.xml"):
+        line = next(t for t in captured.err.splitlines() if t.startswith(f"warn {path} "))
+        assert "too far" in line and all(part in line for part in REACH_NUMBERS), line
+        assert f"ok   {path}" in captured.out
+    assert "FAIL" not in captured.err
+
+
+def test_validate_fails_a_generated_level_with_a_pig_out_of_reach(tmp_path, capsys):
+    generated = tmp_path / "gen-d2-s3.json"
+    generated.write_text(json.dumps({**OUT_OF_REACH, "name": "generated 3 (difficulty 2)"}))
+    assert run("validate", str(generated)) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"FAIL {generated} (generated 3 (difficulty 2)): ") and all(p in err for p in REACH_NUMBERS)
+
+
+def test_validate_fails_a_bundled_level_with_a_pig_out_of_reach(tmp_path, monkeypatch, capsys):
+    import arena.levels_cmd
+
+    pack = tmp_path / "birds" / "pack"
+    pack.mkdir(parents=True)
+    (pack / "01-far.json").write_text(json.dumps(OUT_OF_REACH))
+    (pack / "02-near.json").write_text(json.dumps(OPEN_PIG))
+    monkeypatch.setattr(arena.levels_cmd, "LEVELS", tmp_path / "birds")  # this folder stands for levels/birds
+    assert run("validate", str(pack)) == 1
+    captured = capsys.readouterr()
+    assert captured.err.startswith(f"FAIL {pack / '01-far.json'} (too far): ")
+    assert all(part in captured.err for part in REACH_NUMBERS)
+    assert f"ok   {pack / '02-near.json'}" in captured.out and "01-far" not in captured.out
+
+
 def test_verify_replay_of_the_bundled_solutions(capsys):
     assert run("verify", "--replay", "episode-1", "episode-2") == 0
     assert "42/42 recorded solutions replay to a win" in capsys.readouterr().out
