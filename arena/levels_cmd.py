@@ -13,10 +13,13 @@ for every level with :func:`arena.solver.solve`, records it in
 ``solutions/<level>.json`` next to the level (unless ``--no-record``; a recorded
 solution that replays to a better win is kept) and with ``--calibrate`` rewrites the
 stars of JSON levels from the best score (:func:`arena.solver.calibrated_stars`);
-``--replay`` only replays the recorded solutions. ``validate`` also reports every pig
-outside the full-speed envelope of the 2014 planner (:mod:`sim.birds.reach`): an error
-for bundled and generated levels, a warning for imported ones. Levels run in parallel processes (``--workers``, default: all cores):
-one level per process for packs, the candidate shots of one level otherwise.
+``--replay`` only replays the recorded solutions. Levels run in parallel processes
+(``--workers``, default: all cores): one level per process for packs, the candidate
+shots of one level otherwise.
+
+``validate`` also names every pig outside the full-speed envelope of the 2014 planner
+(:mod:`sim.birds.reach`) with its numbers: an error for bundled and generated levels,
+a warning for imported ones (Science Birds XML, JSON outside the bundled packs).
 """
 
 from __future__ import annotations
@@ -301,7 +304,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", help="PNG file to write (default: <level>.png)")
     p.set_defaults(run=cmd_show)
 
-    p = sub.add_parser("validate", help="check level files (and that every pig is in the planner's reach); exit status 1 if any is bad")
+    p = sub.add_parser("validate", help="check level files and that every pig is in the planner's reach; "
+                                        "exit status 1 if any is bad")
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
     p.add_argument("--rest", action="store_true", help="also check every level stays at rest for 10 s")
     p.set_defaults(run=cmd_validate)
