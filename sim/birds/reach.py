@@ -24,16 +24,11 @@ from dataclasses import dataclass
 
 from sim.birds.camera import Camera
 from sim.birds.level import Level, Pig
+from vision import planner_model
+from vision.planner_model import discriminant
 
-#: The planner's constant speed of its first estimate, normalised units (spec section 3:
-#: ``v = 1.005 * V[6] = 1.005 * 2.79``). Kept here alone so that it can point at the shared
-#: planner-model constants once they live in one module.
-ENVELOPE_SPEED = 1.005 * 2.79
-
-
-def discriminant(x_n: float, y_n: float, v: float = ENVELOPE_SPEED) -> float:
-    """``v^4 - (x_n^2 + 2 y_n v^2)``: negative outside the full-speed envelope."""
-    return v**4 - (x_n**2 + 2 * y_n * v**2)
+#: The planner's constant speed of its first estimate, normalised units (``v = 1.005 * 2.79``).
+ENVELOPE_SPEED = planner_model.SPEED_FACTOR * planner_model.REACH_SPEED
 
 
 @dataclass(frozen=True)
@@ -49,7 +44,7 @@ class PigReach:
 
     @property
     def reachable(self) -> bool:
-        return self.x_n > 0 and self.discriminant >= 0
+        return planner_model.reachable(self.x_n, self.y_n)
 
     def describe(self) -> str:
         """One line naming the pig and the numbers, e.g. for ``arena levels validate``."""
