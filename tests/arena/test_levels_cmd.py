@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 
 import cv2
 import pytest
@@ -176,7 +177,8 @@ def test_export_warns_when_the_round_trip_is_not_exact(tmp_path, capsys):
 def test_validate_reads_science_birds_files_and_names_bad_extension_elements(tmp_path, capsys):
     assert run("export", "tutorial/07-hills", "-o", str(tmp_path / "good.xml")) == 0
     text = (tmp_path / "good.xml").read_text()
-    (tmp_path / "stars.xml").write_text(text.replace('stars="10000 17000 20000"', 'stars="many"'))
+    stars = re.search(r'stars="[0-9 ]+"', text).group(0)
+    (tmp_path / "stars.xml").write_text(text.replace(stars, 'stars="many"'))
     (tmp_path / "hill.xml").write_text(text.replace('points="-2.5,-3.5 ', 'points="-2.5;-3.5 '))
     assert run("validate", str(tmp_path / "good.xml")) == 0
     assert run("validate", str(tmp_path / "stars.xml"), str(tmp_path / "hill.xml")) == 1
