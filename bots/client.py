@@ -7,7 +7,7 @@ exactly, its first byte checked for the time-up signal.
     from bots.client import BirdsClient, GameState, TimeUp
 
     with BirdsClient("127.0.0.1", 2004) as client:
-        config = client.configure(28888)          # Configuration(round=1, time_limit=0, levels=21)
+        config = client.configure(28888)          # Configuration(round=1, time_limit=127, levels=21)
         client.load_level(1)
         image = client.screenshot()               # (480, 840, 3) uint8, RGB
         if client.state() is GameState.PLAYING:

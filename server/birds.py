@@ -7,6 +7,20 @@ level is kept for the whole run. Requests are read exactly (one id byte, then th
 body with a timeout); every reply has the size the protocol fixes, so a rejected
 request gets the reply's "no" form: ``[0]``, or zeros of the reply's size.
 
+Dialects: a connection whose first configure carries the Science Birds mode byte
+speaks that dialect (5-byte configure, 4-byte loadLevel) from then on; any other
+speaks the 2014 one. An id the connection's dialect does not define gets ``[0]``
+(``[-1]`` once the time is up) and the connection is closed, since its body's length
+is unknown. The team is set by the
+first accepted configure; a configure with another id is refused with ``[0][0][0]``.
+
+Configure replies ``[round][minutes][levels]``: with no time limit the minutes byte is
+127 (``protocol.NO_TIME_LIMIT``), not the original's 0, which agents take as no time
+left; a limit is rounded up to whole minutes and capped at 127. Score lists (13, 23)
+hold one i32 per level of the served pack, as the 2014 server does: an agent that
+expects 21 entries needs a 21-level pack. A won level's score goes on the scoreboard
+as soon as the winning shot has played out, whatever kind of shot it was.
+
 Timing: by default the world runs in simulated time. A safe shot (31-33) replies
 once the world has settled; a fast shot (41-43) replies at once and the shot is
 simulated before the next request is read, so every later request sees the settled
@@ -19,7 +33,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import select
 import socket
 import time
@@ -76,13 +89,13 @@ class Connection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         self.open_record(self.config.record_dir, "")
-        self.team: int | None = None
-        self.science_birds = False  # configured with a mode byte: 4-byte loadLevel
+        self.science_birds: bool | None = None  # the dialect, set by the first configure
         self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime)
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
                     levels=[str(path) for path in self.config.levels], seed=self.config.seed)
 
     def finish(self) -> None:
+        self.game.settle()  # a shot in flight still counts
         self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
         self.close_record()
 
@@ -103,13 +116,10 @@ class Connection(RecordedConnection):
                 log.warning("team %s (connection %d): dropped in the body of %s: %s", self.team, self.number,
                             _name(msg), e)
                 return
-            if self._time_up():
-                reply = p.TIME_UP
-            elif body is None:  # unknown id
-                self.reject(msg, "unknown message id")
-                reply = b"\x00"
-            else:
-                reply = self.dispatch(msg, body)
+            if body is None:
+                self.end_on_unknown_id(msg, p.TIME_UP if self._time_up() else b"\x00")
+                return
+            reply = p.TIME_UP if self._time_up() else self.dispatch(msg, body)
             try:
                 sock.sendall(reply)
             except OSError as e:
@@ -139,19 +149,17 @@ class Connection(RecordedConnection):
             return data[0] if data else None
 
     def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
-        """The request's body, read exactly within ``body_timeout``; None for an unknown id."""
-        if msg not in p.BODY_LENGTH:
+        """The request's body, read exactly within ``body_timeout`` by the connection's
+        dialect; None for an id the dialect does not define."""
+        lengths = p.SCIENCE_BIRDS_BODY_LENGTH if self.science_birds else p.BODY_LENGTH
+        if msg not in lengths:
             return None
         deadline = time.monotonic() + self.config.body_timeout
-        body = self.read_exactly(p.BODY_LENGTH[msg], deadline)
+        body = self.read_exactly(lengths[msg], deadline)
         if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
             body += self.read_exactly(body[0] * p.SHOT_BYTES, deadline)
-        elif msg == Msg.CONFIGURE and select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
-            peek = sock.recv(1, socket.MSG_PEEK)
-            if peek and peek[0] in (0, 1):  # a Science Birds client's mode byte
-                body += self.read_exactly(1, deadline)
-        elif msg == Msg.LOAD_LEVEL and self.science_birds:
-            body += self.read_exactly(3, deadline)  # Science Birds sends a 4-byte level
+        elif msg == Msg.CONFIGURE and self.science_birds is None and _mode_byte_follows(sock):
+            body += self.read_exactly(1, deadline)
         return body
 
     # -- requests -----------------------------------------------------------------
@@ -198,17 +206,19 @@ class Connection(RecordedConnection):
     def configure(self, body: bytes) -> bytes:
         team = p.read_i32s(body[:4])[0]
         mode = body[4] if len(body) == 5 else None
+        if self.science_birds is None:  # the stream's shape, even if the team is refused
+            self.science_birds = mode is not None
+        if not self.keeps_team(team):
+            return p.REFUSED_CONFIGURE
         if self.config.teams is not None and team not in self.config.teams:
             self.reject(Msg.CONFIGURE, f"team id {team} is not on the roster")
-            self.record("configure", team=team, accepted=False)
-            return b"\x00\x00\x00"
-        self.team, self.science_birds = team, mode is not None
+            self.record("configure", team=team, accepted=False, reason="not on the roster")
+            return p.REFUSED_CONFIGURE
+        self.team = team
         self.record("configure", team=team, accepted=True, mode=mode)
-        minutes = math.ceil(self.config.time_limit) if self.config.time_limit > 0 else 0
-        return p.configure_reply(self.config.round, minutes, len(self.config.levels))
+        return p.configure_reply(self.config.round, self.config.time_limit, len(self.config.levels))
 
     def load(self, level: int, restart: bool = False) -> int:
-        self.keep_score()
         level = level or self.game.level_number
         if not 1 <= level <= len(self.config.levels):
             self.reject(Msg.RESTART_LEVEL if restart else Msg.LOAD_LEVEL, f"no level {level} (1..{len(self.config.levels)})")
@@ -219,7 +229,7 @@ class Connection(RecordedConnection):
         return 1
 
     def keep_score(self) -> None:
-        """A won level's score goes on the scoreboard (safe shots, loadLevel, restartLevel)."""
+        """A won level's score goes on the scoreboard, once, as the winning shot ends."""
         if self.team is not None and self.game.state == GameState.WON and not self.game.score_kept:
             best = self.server.scoreboard.record(self.team, self.game.level_number, self.game.level_score())
             self.game.score_kept = True
@@ -239,8 +249,7 @@ class Connection(RecordedConnection):
             self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
                         t2=t2, accepted=True, score=result.score, outcome=result.outcome,
                         destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
-            if safe:
-                self.keep_score()
+            self.keep_score()
 
         self.game.shoot(fx, fy, dx, dy, t1, t2, safe, done)
         return 1
@@ -278,6 +287,15 @@ def _refusal(msg: int, body: bytes, levels: int) -> bytes:
     if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
         return bytes(body[0]) if body[0] <= p.MAX_SEQUENCE else b"\x00"
     return b"\x00"
+
+
+def _mode_byte_follows(sock: socket.socket) -> bool:
+    """Whether a Science Birds mode byte (0 or 1) follows a configure at once. A 2014
+    client sends nothing more before the reply, so a byte there belongs to configure."""
+    if not select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
+        return False
+    peek = sock.recv(1, socket.MSG_PEEK)
+    return bool(peek) and peek[0] in (0, 1)
 
 
 def _name(msg: int) -> str:

@@ -1,7 +1,16 @@
 """What the game servers share: a thread per connection, numbered connections that
 never crash the server, exact reads with a deadline, a JSON-lines record per
 connection, flushed per event (a killed server loses nothing already played), and
-the scoreboard of each team's best score per level."""
+the scoreboard of each team's best score per level.
+
+Two rules of the request stream hold for every game server:
+
+- An id the connection's dialect does not define has a body of unknown length, so no
+  byte after it can be read as a request: the connection answers ``[0]`` once, logs
+  and records the team id and the raw id, and closes (:meth:`end_on_unknown_id`).
+- A connection's team is fixed by its first accepted configure; a configure with
+  another team id is refused and logged (:meth:`keeps_team`).
+"""
 
 from __future__ import annotations
 
@@ -37,11 +46,15 @@ class GameServer(socketserver.ThreadingTCPServer):
         log.exception("connection %s failed", client_address)
 
 
+UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its client's unread bytes
+
+
 class RecordedConnection(socketserver.BaseRequestHandler):
-    """A connection with a number, exact reads and an optional record file."""
+    """A connection with a number, a team, exact reads and an optional record file."""
 
     server: GameServer
     record_file = None
+    team: int | None = None  # set by the first accepted configure
 
     def open_record(self, folder: Path | None, kind: str) -> None:
         self.number = self.server.next_connection()
@@ -75,6 +88,38 @@ class RecordedConnection(socketserver.BaseRequestHandler):
                 raise ConnectionError(f"closed after {len(buf)} of {n} bytes")
             buf += chunk
         return bytes(buf)
+
+    def end_on_unknown_id(self, msg: int, reply: bytes = b"\x00") -> None:
+        """Answer an unknown id ``msg`` with ``reply`` and end the stream; handle() must return.
+
+        Nothing after the id is interpreted: the unread bytes are discarded (for at most
+        UNKNOWN_ID_DRAIN s) so that the close is a clean end of stream after the reply,
+        not a reset that could destroy the reply on the way."""
+        log.warning("team %s (connection %d): unknown request id %d: answered %s and closed", self.team,
+                    self.number, msg, reply.hex())
+        self.record("unknown_id", team=self.team, id=msg)
+        sock = self.request
+        try:
+            sock.sendall(reply)
+            sock.shutdown(socket.SHUT_WR)
+            end = time.monotonic() + UNKNOWN_ID_DRAIN
+            while (left := end - time.monotonic()) > 0:
+                sock.settimeout(left)
+                if not sock.recv(65536):
+                    break
+        except OSError:  # the client is gone: the close follows all the same
+            pass
+
+    def keeps_team(self, team: int) -> bool:
+        """Whether a configure with ``team`` leaves the connection's team as it is (True for the
+        first configure and for a repeat of the same id). A configure that would change the
+        team is logged and recorded here; the caller answers it as a refused configure."""
+        if self.team is None or team == self.team:
+            return True
+        log.warning("team %s (connection %d): configure with team id %d refused: the team is set", self.team,
+                    self.number, team)
+        self.record("configure", team=team, accepted=False, reason=f"already configured as team {self.team}")
+        return False
 
 
 class Scoreboard:

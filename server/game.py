@@ -45,7 +45,9 @@ class BirdsGame:
         return self.world.score if self.world else 0
 
     def load(self, level: int) -> None:
-        """Start 1-based ``level`` afresh (loadLevel and restartLevel)."""
+        """Start 1-based ``level`` afresh (loadLevel and restartLevel). A real-time shot in
+        flight is first caught up to the wall clock, so a win it reached by now counts."""
+        self._catch_up()
         if level not in self._levels:
             self._levels[level] = load_any(self.paths[level - 1])
         self._pending, self._shot_clock = None, None
@@ -85,13 +87,16 @@ class BirdsGame:
 
     def finish_pending(self) -> None:
         """Play the shot in flight to its end (paced by the wall clock in real-time mode)."""
+        if not self.realtime:
+            self.settle()
+        while self._pending is not None:
+            self._catch_up()
+            if self._pending is not None:
+                time.sleep(REALTIME_TICK)
+
+    def settle(self) -> None:
+        """Play the shot in flight to its end at once, real time or not (the client is gone)."""
         if self._pending is None:
-            return
-        if self.realtime:
-            while self._pending is not None:
-                self._catch_up()
-                if self._pending is not None:
-                    time.sleep(REALTIME_TICK)
             return
         while not self.world.advance():
             pass

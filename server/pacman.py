@@ -4,7 +4,10 @@
 over the server's maze cycle; the best score of every team per starting maze is kept
 for the whole run. Robustness as the Angry Birds server: requests are read exactly
 (the id, then the body within ``body_timeout``), every reply has its fixed size, an
-unknown id gets ``[0]``, many clients are served at once, and ``record_dir`` gets one
+unknown id gets ``[0]`` and ends the connection (its body's length is unknown), the
+team is set once (a configure with another id gets ``[0][0][0]``), configure reports
+127 minutes (no time limit: ``protocol.NO_TIME_LIMIT``), score lists hold one entry
+per maze, many clients are served at once, and ``record_dir`` gets one
 JSON-lines record per connection (each game's seed, start maze and moves, enough to
 replay it with ``sim.pacman.Game``).
 
@@ -69,7 +72,6 @@ class PacmanConnection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         self.open_record(self.config.record_dir, "pacman-")
-        self.team: int | None = None
         self.lock = threading.Lock()
         self.games = 0
         self.latest_move = NOOP
@@ -153,15 +155,14 @@ class PacmanConnection(RecordedConnection):
                 return
             msg = data[0]
             if msg not in pp.BODY_LENGTH:
-                log.warning("connection %d: unknown message id %d", self.number, msg)
-                reply = b"\x00"
-            else:
-                try:
-                    body = self.read_exactly(pp.BODY_LENGTH[msg], time.monotonic() + self.config.body_timeout)
-                except (TimeoutError, ConnectionError, OSError) as e:
-                    log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
-                    return
-                reply = self.dispatch(msg, body)
+                self.end_on_unknown_id(msg)
+                return
+            try:
+                body = self.read_exactly(pp.BODY_LENGTH[msg], time.monotonic() + self.config.body_timeout)
+            except (TimeoutError, ConnectionError, OSError) as e:
+                log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
+                return
+            reply = self.dispatch(msg, body)
             try:
                 sock.sendall(reply)
             except OSError:
@@ -170,8 +171,11 @@ class PacmanConnection(RecordedConnection):
     def dispatch(self, msg: int, body: bytes) -> bytes:
         n_mazes = len(self.server.mazes)
         if msg == PacMsg.CONFIGURE:
-            self.team = p.read_i32s(body)[0]
-            self.record("configure", team=self.team)
+            team = p.read_i32s(body)[0]
+            if not self.keeps_team(team):
+                return p.REFUSED_CONFIGURE
+            self.team = team
+            self.record("configure", team=team, accepted=True)
             return p.configure_reply(self.config.round, 0, n_mazes)
         if msg == PacMsg.GET_BEST_SCORES:
             return p.scores_reply(self.server.scoreboard.best())

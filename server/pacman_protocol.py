@@ -27,7 +27,8 @@ life, 128 level timeout, 256 wall, 512 game timeout). Lock-step (default): a mov
 plays one tick, an advance plays n (``1 <= n <= MAX_ADVANCE``) keeping the direction.
 Real time: the game ticks 25 times a second with the latest move; a move only sets
 it, an advance waits n ticks; both reply with the events since the last tick reply.
-A rejected request gets zeros of its reply's size; an unknown id gets ``[0]``.
+A rejected request gets zeros of its reply's size; an unknown id (any other, the
+Angry Birds shots included) gets ``[0]`` and the connection is closed.
 
 >>> move(3).hex(), advance(10).hex()
 ('4703', '480000000a')

@@ -15,6 +15,7 @@ Configuration(round=1, time_limit=0, levels=21)
 from __future__ import annotations
 
 import json
+import math
 import struct
 from dataclasses import dataclass
 from enum import IntEnum
@@ -60,9 +61,11 @@ class GameState(IntEnum):
     LOST = 7
 
 
-#: Body bytes after the id, for every request of fixed length. SHOOT_SEQ(_FAST) is
-#: variable: ``[n:u8]`` then n x 25 bytes. CONFIGURE may carry a 5th (mode) byte and
-#: LOAD_LEVEL a 4-byte level from Science Birds clients (see the server).
+#: Body bytes after the id of every request a 2014 connection may send (and one not yet
+#: configured). SHOOT_SEQ(_FAST) is variable: ``[n:u8]`` then n x 25 bytes. The Science
+#: Birds additions (2, 15, 61, 65) are served on 2014 connections too: the spec's table says
+#: they collide with no 2014 id, so a 2014 agent never sends them by mistake, and our own
+#: bots use them. Any other id is unknown: its body length cannot be known.
 BODY_LENGTH: dict[int, int] = {
     Msg.CONFIGURE: 4, Msg.SET_SPEED: 4, Msg.SCREENSHOT: 0, Msg.GET_STATE: 0, Msg.GET_BEST_SCORES: 0,
     Msg.GET_CURRENT_LEVEL: 0, Msg.GET_LEVEL_COUNT: 0, Msg.GET_MY_SCORE: 0,
@@ -71,6 +74,10 @@ BODY_LENGTH: dict[int, int] = {
     Msg.FULLY_ZOOM_OUT: 0, Msg.FULLY_ZOOM_IN: 0, Msg.CLICK_IN_CENTRE: 0,
     Msg.LOAD_LEVEL: 1, Msg.RESTART_LEVEL: 0, Msg.GET_SYMBOLIC: 0, Msg.GET_LEVEL_SCORE: 0,
 }
+#: A connection whose first configure carried the mode byte speaks the Science Birds
+#: dialect: configure ``[id:i32][mode:u8]`` and loadLevel ``[level:i32]``; shots keep the
+#: 2014 six ints (shared/spec/science-birds.md section 9, item 1).
+SCIENCE_BIRDS_BODY_LENGTH: dict[int, int] = {**BODY_LENGTH, Msg.CONFIGURE: 5, Msg.LOAD_LEVEL: 4}
 SHOT_BYTES = 25  # one shot inside a sequence: [31 or 32] + 6 x i32
 MAX_SEQUENCE = 16
 TIME_UP = b"\xff"  # the reply to every request once the round's time is up
@@ -137,8 +144,6 @@ def set_speed(speed: int) -> bytes:
 def polar_to_drag(r: int, theta_hundredths: int) -> tuple[int, int]:
     """The original's polar shot: dx = -(int)(r cos theta), dy = (int)(r sin theta),
     keeping theta's hundredths (the 2014 server truncated to whole degrees)."""
-    import math
-
     theta = math.radians(theta_hundredths / 100)
     return -int(r * math.cos(theta)), int(r * math.sin(theta))
 
@@ -149,12 +154,24 @@ def polar_to_drag(r: int, theta_hundredths: int) -> tuple[int, int]:
 @dataclass(frozen=True)
 class Configuration:
     round: int
-    time_limit: int  # minutes
+    time_limit: int  # minutes; NO_TIME_LIMIT (127) from our servers when the round has none
     levels: int
 
 
-def configure_reply(round_: int, time_limit: int, levels: int) -> bytes:
-    return bytes([round_ & 0xFF, min(time_limit, 255), min(levels, 255)])
+#: The configure reply's time byte when the round has no time limit, and the most it ever
+#: says. The original server sends 0 for "no limit", which agents read as no time left.
+#: Java agents keep the reply in a signed ``byte[]``, where 128..255 read as negative
+#: (255 would be -1, also the time-up byte), so 127 is the largest value every client
+#: reads the same: 2 h 7 min, "plenty".
+NO_TIME_LIMIT = 127
+REFUSED_CONFIGURE = b"\x00\x00\x00"
+
+
+def configure_reply(round_: int, time_limit: float, levels: int) -> bytes:
+    """``[round][minutes][levels]``; ``time_limit`` in minutes (0: none), rounded up, at most
+    NO_TIME_LIMIT."""
+    minutes = NO_TIME_LIMIT if time_limit <= 0 else min(math.ceil(time_limit), NO_TIME_LIMIT)
+    return bytes([round_ & 0xFF, minutes, min(levels, 255)])
 
 
 def decode_configure(data: bytes) -> Configuration:

@@ -59,7 +59,7 @@ class Raw:
 
 def test_lock_step_game_matches_the_engine(start, tmp_path):
     client = Raw(start(record_dir=tmp_path, seed=5))
-    assert client.ask(b"\x01" + struct.pack(">i", 42), 3) == bytes([1, 0, 4])
+    assert client.ask(b"\x01" + struct.pack(">i", 42), 3) == bytes([1, 0x7F, 4])  # 127 min: no time limit
     assert client.ask(b"\x0c", 1) == b"\x05"  # playing
     reply = pp.decode_tick(client.ask(pp.move(WEST), 16))
     assert reply == pp.TickResult(1, 10, 3, PILL)  # pink: a pill west of the start
@@ -97,7 +97,6 @@ def test_lock_step_game_matches_the_engine(start, tmp_path):
 def test_robustness(start):
     address = start()
     client = Raw(address)
-    assert client.ask(b"\x63", 1) == b"\x00"  # unknown id
     assert client.ask(pp.move(3)[:1] + b"\x09", 16) == bytes(16)  # a bad direction: zeros of the reply
     assert client.ask(pp.advance(0), 16) == bytes(16)
     assert client.ask(pp.move(3), 16)[:4] == b"\x00\x00\x00\x01"  # still playing
@@ -111,6 +110,49 @@ def test_robustness(start):
     for c in (client, other):
         c.close()
     half.close()
+
+
+# 20 body bytes after an unknown id; read as requests they would hold a configure of team
+# 0x7c000000 = 2080374784: 01 7c 00 00 00
+UNKNOWN_BODY = bytes.fromhex("00 0c 0c 01 7c 00 00 00 0d 17 47 03 47 03 0c 0c 01 00 00 00")
+
+
+@pytest.mark.parametrize("unknown", [99, 31, 0, 255])  # 31: an Angry Birds shot, no Pac-Man id
+def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, unknown):
+    client = Raw(start(record_dir=tmp_path))
+    assert client.ask(b"\x01" + struct.pack(">i", 42), 3) == bytes([1, 0x7F, 4])
+    client.sock.sendall(bytes([unknown]) + UNKNOWN_BODY)
+    rest = b""
+    while chunk := client.sock.recv(4096):
+        rest += chunk
+    assert rest == b"\x00"  # exactly one [0], then the end of the stream
+    client.close()
+    time.sleep(0.2)
+    (record,) = tmp_path.iterdir()
+    events = [json.loads(line) for line in record.read_text().splitlines()]
+    assert [(e["team"], e["id"]) for e in events if e["event"] == "unknown_id"] == [(42, unknown)]
+    assert [e["team"] for e in events if e["event"] == "configure"] == [42]
+    assert events[-1]["event"] == "disconnect" and events[-1]["team"] == 42
+    assert any("team 42" in r.message and f"id {unknown}:" in r.message for r in caplog.records)
+
+
+def test_a_second_configure_keeps_the_team(start, tmp_path):
+    address = start(record_dir=tmp_path, mazes=bundled_maze_paths()[:1])
+    client = Raw(address)
+    assert client.ask(b"\x01" + struct.pack(">i", 1), 3) == bytes([1, 0x7F, 1])
+    assert client.ask(b"\x01" + struct.pack(">i", 2), 3) == b"\x00\x00\x00"  # as a refused configure
+    assert pp.decode_tick(client.ask(pp.advance(pp.MAX_ADVANCE), 16)).lives == 0  # the ghosts end the game
+    score = pp.decode_tick(client.ask(pp.advance(1), 16)).score
+    assert score > 0
+    client.close()
+    team_1, team_2 = Raw(address), Raw(address)
+    team_1.ask(b"\x01" + struct.pack(">i", 1), 3)
+    team_2.ask(b"\x01" + struct.pack(">i", 2), 3)
+    assert team_1.ask(b"\x17", 4) == struct.pack(">i", score)  # one entry: a one-maze cycle
+    assert team_2.ask(b"\x17", 4) == bytes(4)
+    assert team_1.ask(b"\x0c", 1) == b"\x05"  # and the stream is in step
+    for c in (team_1, team_2):
+        c.close()
 
 
 def test_realtime_ticks_with_the_latest_move(start):

@@ -175,16 +175,20 @@ def test_polar_to_drag_floating_point_like_java():
 
 
 def test_configure_reply():
-    assert p.configure_reply(1, 0, 21) == hx("01 00 15")
+    assert p.configure_reply(1, 0, 21) == hx("01 7f 15")  # no time limit: 127 minutes
     assert p.configure_reply(4, 30, 8) == hx("04 1e 08")
-    assert p.configure_reply(0, 0, 0) == hx("00 00 00")  # rejected
+    assert p.configure_reply(2, 0.1, 8) == hx("02 01 08")  # rounded up to whole minutes
+    assert p.REFUSED_CONFIGURE == hx("00 00 00")
     assert p.decode_configure(hx("01 00 15")) == Configuration(round=1, time_limit=0, levels=21)
     assert p.decode_configure(hx("03 1e 08")) == Configuration(round=3, time_limit=30, levels=8)
     assert p.decode_configure(hx("00 00 00")) == Configuration(0, 0, 0)
 
 
-def test_configure_reply_caps_at_a_byte():
-    assert p.configure_reply(2, 600, 300) == hx("02 ff ff")
+def test_configure_reply_time_byte_reads_the_same_signed_and_unsigned():
+    # Java agents hold the reply in a signed byte[]: 128..255 would read as negative
+    assert p.configure_reply(2, 127, 21) == hx("02 7f 15")
+    assert p.configure_reply(2, 128, 21) == hx("02 7f 15")
+    assert p.configure_reply(2, 600, 300) == hx("02 7f ff")
 
 
 # a 3 x 2 image: black but for pixel (x=1, y=0) = aabbcc and pixel (x=0, y=1) = 112233

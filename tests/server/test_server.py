@@ -66,7 +66,7 @@ def win_level_1(raw):
 
 def test_configure_state_level_and_screenshot(start):
     raw = Raw(start(round=2))
-    assert configure(raw) == bytes([2, 0, len(TUTORIAL)])  # [round][time limit][levels]
+    assert configure(raw) == bytes([2, 0x7F, len(TUTORIAL)])  # [round][127 min: no time limit][levels]
     assert raw.ask(b"\x0c", 1) == bytes([3])  # LEVEL_SELECTION before a level is loaded
     assert raw.ask(bytes([51, 2]), 1) == b"\x01"  # loadLevel 2
     assert raw.ask(b"\x0c", 1) == bytes([5])  # PLAYING
@@ -125,11 +125,126 @@ def test_a_shot_while_not_playing_and_bad_levels_are_rejected(start):
     raw.close()
 
 
-def test_unknown_ids_get_0_and_the_connection_stays(start):
+def read_to_end(raw) -> bytes:
+    """Everything the server still sends until it closes the connection."""
+    rest = b""
+    while chunk := raw.sock.recv(4096):
+        rest += chunk
+    return rest
+
+
+def record_events(folder):
+    time.sleep(0.2)  # the server writes the disconnect after the client has gone
+    (record,) = folder.glob("*.jsonl")
+    return [json.loads(line) for line in record.read_text().splitlines()]
+
+
+# 20 body bytes after an unknown id; read as requests they would hold a configure of team
+# 0x7c000000 = 2080374784: 01 7c 00 00 00
+UNKNOWN_BODY = bytes.fromhex("00 0c 0c 01 7c 00 00 00 0d 17 33 10 34 0b 0b 0c 01 00 00 00")
+
+
+@pytest.mark.parametrize("configure_request, unknown", [
+    (b"\x01" + i32(28888), 99),  # an id of no dialect
+    (b"\x01" + i32(28888), 62),  # Science Birds ground truth, not served: unknown to both dialects
+    (b"\x01" + i32(28888) + b"\x01", 53),  # Science Birds "load next level", not served
+    (b"\x01" + i32(28888), 0),
+    (b"\x01" + i32(28888), 255),
+], ids=["2014-99", "2014-62", "science-birds-53", "2014-0", "2014-255"])
+def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, configure_request,
+                                                                  unknown):
+    raw = Raw(start(record_dir=tmp_path))
+    assert raw.ask(configure_request, 3) == bytes([1, 0x7F, len(TUTORIAL)])
+    raw.sock.sendall(bytes([unknown]) + UNKNOWN_BODY)
+    assert read_to_end(raw) == b"\x00"  # exactly one [0], then the end of the stream
+    raw.close()
+    events = record_events(tmp_path)
+    assert [e["event"] for e in events] == ["connect", "configure", "unknown_id", "disconnect"]
+    assert events[2]["id"] == unknown and events[2]["team"] == 28888
+    assert events[-1]["team"] == 28888
+    assert any("team 28888" in r.message and f"id {unknown}:" in r.message for r in caplog.records)
+
+
+def test_an_unknown_id_before_configure_ends_the_connection_too(start):
+    address = start()
+    raw = Raw(address)
+    raw.sock.sendall(b"\x03" + UNKNOWN_BODY)
+    assert read_to_end(raw) == b"\x00"
+    raw.close()
+    assert configure(Raw(address))[2] == len(TUTORIAL)  # the server serves on
+
+
+def test_a_second_configure_keeps_the_team(start, tmp_path, caplog):
+    address = start(record_dir=tmp_path)
+    raw = Raw(address)
+    assert configure(raw, 1) == bytes([1, 0x7F, len(TUTORIAL)])
+    assert configure(raw, 2) == b"\x00\x00\x00"  # as a refused configure
+    assert configure(raw, 1) == bytes([1, 0x7F, len(TUTORIAL)])  # the same team again changes nothing
+    assert win_level_1(raw) == b"\x01"
+    raw.close()
+    events = record_events(tmp_path)
+    configures = [(e["team"], e["accepted"]) for e in events if e["event"] == "configure"]
+    assert configures == [(1, True), (2, False), (1, True)]
+    assert events[-1]["team"] == 1 and events[-1]["my_scores"][0] == SOLUTION["score"]
+    assert any("team 1 " in r.message and "team id 2 refused" in r.message for r in caplog.records)
+    n = len(TUTORIAL)
+    team_1, team_2 = Raw(address), Raw(address)
+    configure(team_1, 1)
+    configure(team_2, 2)
+    assert struct.unpack(f">{n}i", team_1.ask(bytes([23]), 4 * n))[0] == SOLUTION["score"]
+    assert team_2.ask(bytes([23]), 4 * n) == bytes(4 * n)  # team 2 never played
+    team_1.close()
+    team_2.close()
+
+
+def test_a_second_science_birds_configure_is_read_whole(start):
     raw = Raw(start())
-    for unknown in (0, 3, 99, 200, 255):
-        assert raw.ask(bytes([unknown]), 1) == b"\x00"
-    assert configure(raw)[2] == len(TUTORIAL)
+    assert raw.ask(b"\x01" + i32(7) + b"\x00", 3)[2] == len(TUTORIAL)
+    assert raw.ask(b"\x01" + i32(8) + b"\x01", 3) == b"\x00\x00\x00"  # the mode byte 01 is no configure
+    assert raw.ask(bytes([51]) + i32(2), 1) == b"\x01"  # in step
+    assert raw.ask(bytes([14]), 1) == bytes([2])
+    raw.close()
+
+
+def test_a_refused_science_birds_configure_still_sets_the_dialect(start):
+    raw = Raw(start(teams={28888}))
+    assert raw.ask(b"\x01" + i32(4242) + b"\x01", 3) == b"\x00\x00\x00"
+    assert raw.ask(bytes([51]) + i32(1), 1) == b"\x00"  # refused, and its 4-byte level read whole
+    assert raw.ask(b"\x01" + i32(28888) + b"\x01", 3) == bytes([1, 0x7F, len(TUTORIAL)])
+    assert raw.ask(bytes([51]) + i32(3), 1) == b"\x01"
+    assert raw.ask(bytes([14]), 1) == bytes([3])
+    raw.close()
+
+
+@pytest.mark.parametrize("realtime", [False, True])
+def test_a_win_by_a_fast_shot_is_scored_though_the_client_leaves_at_once(start, realtime):
+    address = start(realtime=realtime)
+    player = Raw(address)
+    configure(player, 5)
+    assert player.ask(bytes([51, 1]), 1) == b"\x01"
+    s = SOLUTION["shots"][0]
+    assert player.ask(bytes([41]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], 0, 0), 1) == b"\x01"
+    player.close()  # gone before the bird lands (in real time) or right after it has
+    n = len(TUTORIAL)
+    same_team = Raw(address)
+    configure(same_team, 5)
+    deadline = time.monotonic() + 5
+    while (mine := struct.unpack(f">{n}i", same_team.ask(bytes([23]), 4 * n)))[0] == 0:
+        assert time.monotonic() < deadline, "the win never reached the scoreboard"
+        time.sleep(0.05)
+    assert mine == (SOLUTION["score"],) + (0,) * (n - 1)
+    assert struct.unpack(f">{n}i", same_team.ask(bytes([13]), 4 * n))[0] == SOLUTION["score"]
+    same_team.close()
+
+
+def test_score_lists_have_one_entry_per_level_of_the_pack(start):
+    pack = TUTORIAL[:3]
+    raw = Raw(start(levels=pack))
+    assert configure(raw) == bytes([1, 0x7F, 3])
+    assert win_level_1(raw) == b"\x01"
+    for msg in (13, 23):  # 3 levels: 12 bytes, the next byte is the reply to the next request
+        assert raw.ask(bytes([msg]), 12) == i32(SOLUTION["score"], 0, 0)
+        assert raw.ask(b"\x0c", 1) == bytes([6])
     raw.close()
 
 
@@ -229,7 +344,7 @@ def test_the_team_roster(start):
     assert stranger.ask(b"\x0b", 8) == i32(0, 0)  # refused: an empty screenshot
     assert stranger.ask(bytes([13]), 4 * len(TUTORIAL)) == i32(*[0] * len(TUTORIAL))
     member = Raw(address)
-    assert configure(member, 28888) == bytes([1, 0, len(TUTORIAL)])
+    assert configure(member, 28888) == bytes([1, 0x7F, len(TUTORIAL)])
     assert member.ask(bytes([51, 1]), 1) == b"\x01"
     stranger.close()
     member.close()
