@@ -56,6 +56,7 @@ class Rejected(ValueError):
 
 
 MAX_JSON = 1 << 28  # a sanity bound on the length prefix of a symbolic reply
+MAX_LEVELS = 1 << 16  # and on the count prefix of a Science Birds score list
 
 
 class BirdsClient:
@@ -63,7 +64,7 @@ class BirdsClient:
         self.host, self.port, self.timeout = host, port, timeout
         self.sock: socket.socket | None = None
         self.configuration: Configuration | None = None
-        self.science_birds = False  # configured with a mode byte: loadLevel sends 4 bytes
+        self.science_birds = False  # configured with a mode byte: 4-byte loadLevel, i32 level, counted scores
         self._levels: int | None = None
         self.last_deadline: float | None = None  # of the request in flight
 
@@ -184,10 +185,18 @@ class BirdsClient:
         return self._scores(Msg.GET_BEST_SCORES)
 
     def my_scores(self) -> list[int]:
-        """Message 23: this team's best score per level."""
-        return self._scores(Msg.GET_MY_SCORE)
+        """Message 23: this team's best score per level ([n:i32] first in Science Birds)."""
+        if not self.science_birds:
+            return self._scores(Msg.GET_MY_SCORE)
+        n = p.decode_i32(self._simple(Msg.GET_MY_SCORE, 4))
+        if not 0 <= n <= MAX_LEVELS:
+            raise ValueError(f"implausible level count {n} in a score list")
+        return p.read_i32s(self._read_exactly(4 * n, "get_my_score", self.last_deadline))
 
     def current_level(self) -> int:
+        """Message 14: a byte, or an i32 in the Science Birds dialect."""
+        if self.science_birds:
+            return p.decode_i32(self._simple(Msg.GET_CURRENT_LEVEL, 4))
         return p.decode_u8(self._simple(Msg.GET_CURRENT_LEVEL, 1))
 
     def level_count(self) -> int:

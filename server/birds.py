@@ -8,8 +8,8 @@ body with a timeout); every reply has the size the protocol fixes, so a rejected
 request gets the reply's "no" form: ``[0]``, or zeros of the reply's size.
 
 Dialects: a connection whose first configure carries the Science Birds mode byte
-speaks that dialect (5-byte configure, 4-byte loadLevel) from then on; any other
-speaks the 2014 one. An id the connection's dialect does not define gets ``[0]``
+speaks that dialect (5-byte configure, 4-byte loadLevel, 14 answered with an i32, 23
+with ``[n:i32]`` before the n scores) from then on; any other speaks the 2014 one. An id the connection's dialect does not define gets ``[0]``
 (``[-1]`` once the time is up) and the connection is closed, since its body's length
 is unknown. The team is set by the
 first accepted configure; a configure with another id is refused with ``[0][0][0]``.
@@ -170,7 +170,7 @@ class Connection(RecordedConnection):
             return self.configure(body)
         if self.config.teams is not None and self.team is None:
             self.reject(msg, "not configured with a listed team id")
-            return _refusal(msg, body, len(self.config.levels))
+            return _refusal(msg, body, len(self.config.levels), bool(self.science_birds))
         if msg == Msg.SCREENSHOT:
             return game.screenshot()
         if msg == Msg.GET_STATE:
@@ -178,9 +178,9 @@ class Connection(RecordedConnection):
         if msg == Msg.GET_BEST_SCORES:
             return p.scores_reply(self.server.scoreboard.best())
         if msg == Msg.GET_MY_SCORE:
-            return p.scores_reply(self.server.scoreboard.team(self.team))
+            return p.my_scores_reply(self.server.scoreboard.team(self.team), bool(self.science_birds))
         if msg == Msg.GET_CURRENT_LEVEL:
-            return bytes([game.level_number])
+            return p.current_level_reply(game.level_number, bool(self.science_birds))
         if msg == Msg.GET_LEVEL_COUNT:
             return p.i32(len(self.config.levels))
         if msg in (Msg.FULLY_ZOOM_OUT, Msg.FULLY_ZOOM_IN, Msg.CLICK_IN_CENTRE):
@@ -274,12 +274,16 @@ class Connection(RecordedConnection):
         return bytes(replies)
 
 
-def _refusal(msg: int, body: bytes, levels: int) -> bytes:
+def _refusal(msg: int, body: bytes, levels: int, science_birds: bool) -> bytes:
     """The "no" form of a request's reply, of the size the client expects."""
     if msg == Msg.SCREENSHOT:
         return p.i32(0, 0)
-    if msg in (Msg.GET_BEST_SCORES, Msg.GET_MY_SCORE):
+    if msg == Msg.GET_BEST_SCORES:
         return p.scores_reply([0] * levels)
+    if msg == Msg.GET_MY_SCORE:
+        return p.my_scores_reply([0] * levels, science_birds)
+    if msg == Msg.GET_CURRENT_LEVEL:
+        return p.current_level_reply(0, science_birds)
     if msg in (Msg.GET_LEVEL_COUNT, Msg.GET_LEVEL_SCORE):
         return p.i32(0)
     if msg == Msg.GET_SYMBOLIC:

@@ -76,7 +76,8 @@ BODY_LENGTH: dict[int, int] = {
 }
 #: A connection whose first configure carried the mode byte speaks the Science Birds
 #: dialect: configure ``[id:i32][mode:u8]`` and loadLevel ``[level:i32]``; shots keep the
-#: 2014 six ints (shared/spec/science-birds.md section 9, item 1).
+#: 2014 six ints (shared/spec/science-birds.md section 9, item 1). Its replies differ in
+#: 14 and 23 (see current_level_reply, my_scores_reply).
 SCIENCE_BIRDS_BODY_LENGTH: dict[int, int] = {**BODY_LENGTH, Msg.CONFIGURE: 5, Msg.LOAD_LEVEL: 4}
 SHOT_BYTES = 25  # one shot inside a sequence: [31 or 32] + 6 x i32
 MAX_SEQUENCE = 16
@@ -204,7 +205,18 @@ def decode_screenshot(w: int, h: int, pixels: bytes) -> np.ndarray:
 
 
 def scores_reply(scores: list[int]) -> bytes:
+    """13 and 23 of the 2014 dialect: one i32 per level, no count."""
     return i32(*scores)
+
+
+def my_scores_reply(scores: list[int], science_birds: bool = False) -> bytes:
+    """23: one i32 per level; the Science Birds dialect puts the count ``[n:i32]`` first."""
+    return i32(len(scores), *scores) if science_birds else i32(*scores)
+
+
+def current_level_reply(level: int, science_birds: bool = False) -> bytes:
+    """14: the 1-based level as a byte, or as an i32 in the Science Birds dialect."""
+    return i32(level) if science_birds else bytes([level])
 
 
 def json_reply(text: str) -> bytes:

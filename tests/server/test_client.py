@@ -134,6 +134,10 @@ CALLS = [
     ("load_current", lambda c: c.load_level(), [("33 00", "00")], lambda r: r is False),
     ("load_level_science_birds", lambda c: (c.configure(28888, mode=0), c.load_level(3))[1],
      [("01 000070d8 00", "01 00 15"), ("33 00000003", "01")], lambda r: r is True),
+    ("my_scores_science_birds", lambda c: (c.configure(28888, mode=1), c.my_scores())[1],
+     [("01 000070d8 01", "01 7f 15"), ("17", "00000002 0000000a 00000014")], lambda r: r == [10, 20]),
+    ("current_level_science_birds", lambda c: (c.configure(28888, mode=1), c.current_level())[1],
+     [("01 000070d8 01", "01 7f 15"), ("0e", "00000107")], lambda r: r == 263),
     ("restart", lambda c: c.restart_level(), [("34", "01")], lambda r: r is True),
     ("set_speed", lambda c: c.set_speed(50), [("02 00000032", "01")], lambda r: r is True),
     ("symbolic", lambda c: c.symbolic_state(), [("3d", "00000007" + b'{"a":1}'.hex())],
@@ -190,7 +194,8 @@ def test_golden_request_and_reply(spy, name, call, steps, check):
 
 
 STATELESS = [c for c in CALLS if c[0] not in
-             ("configure_mode", "my_scores_unconfigured", "load_level_science_birds")]
+             ("configure_mode", "my_scores_unconfigured", "load_level_science_birds", "my_scores_science_birds",
+              "current_level_science_birds")]
 
 
 def test_many_requests_on_one_connection(spy):

@@ -202,7 +202,7 @@ def test_a_second_science_birds_configure_is_read_whole(start):
     assert raw.ask(b"\x01" + i32(7) + b"\x00", 3)[2] == len(TUTORIAL)
     assert raw.ask(b"\x01" + i32(8) + b"\x01", 3) == b"\x00\x00\x00"  # the mode byte 01 is no configure
     assert raw.ask(bytes([51]) + i32(2), 1) == b"\x01"  # in step
-    assert raw.ask(bytes([14]), 1) == bytes([2])
+    assert raw.ask(bytes([14]), 4) == i32(2)
     raw.close()
 
 
@@ -210,9 +210,11 @@ def test_a_refused_science_birds_configure_still_sets_the_dialect(start):
     raw = Raw(start(teams={28888}))
     assert raw.ask(b"\x01" + i32(4242) + b"\x01", 3) == b"\x00\x00\x00"
     assert raw.ask(bytes([51]) + i32(1), 1) == b"\x00"  # refused, and its 4-byte level read whole
+    assert raw.ask(bytes([23]), 4 + 4 * len(TUTORIAL)) == i32(len(TUTORIAL), *[0] * len(TUTORIAL))
+    assert raw.ask(bytes([14]), 4) == i32(0)  # refused: zeros of the dialect's reply size
     assert raw.ask(b"\x01" + i32(28888) + b"\x01", 3) == bytes([1, 0x7F, len(TUTORIAL)])
     assert raw.ask(bytes([51]) + i32(3), 1) == b"\x01"
-    assert raw.ask(bytes([14]), 1) == bytes([3])
+    assert raw.ask(bytes([14]), 4) == i32(3)
     raw.close()
 
 
@@ -354,8 +356,9 @@ def test_science_birds_additions(start):
     raw = Raw(start())
     assert raw.ask(b"\x01" + i32(7) + b"\x01", 3)[2] == len(TUTORIAL)  # with the mode byte
     assert raw.ask(bytes([51]) + i32(3), 1) == b"\x01"  # their loadLevel has a 4-byte level
-    assert raw.ask(bytes([14]), 1) == bytes([3])
+    assert raw.ask(bytes([14]), 4) == i32(3)  # their current level is an i32
     assert raw.ask(bytes([15]), 4) == i32(len(TUTORIAL))
+    assert raw.ask(bytes([23]), 4 + 4 * len(TUTORIAL)) == i32(len(TUTORIAL), *[0] * len(TUTORIAL))  # counted
     assert raw.ask(bytes([2]) + i32(2), 1) == b"\x01"
     n = struct.unpack(">i", raw.ask(bytes([61]), 4))[0]
     state = json.loads(raw.read(n))
