@@ -8,7 +8,8 @@ plays a full game over a cycle of mazes; ``bundled_mazes()`` are our four mazes
 from importlib.resources import files
 from pathlib import Path
 
-from sim.pacman.maze import Maze, MazeError, load_maze, parse_cs188, parse_maze
+from sim.pacman.maze import (Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file,
+                             read_maze_file)
 
 MAZES = Path(str(files("levels"))) / "pacman"
 MAZE_NAMES = ("pink", "light-blue", "orange", "dark-blue")
@@ -34,5 +35,5 @@ def resolve_maze(ref: str) -> Path:
     raise MazeError(f"{ref}: no such maze file or bundled maze ({', '.join(MAZE_NAMES)} or 1-4)")
 
 
-__all__ = ["Maze", "MazeError", "load_maze", "parse_maze", "parse_cs188", "MAZES", "MAZE_NAMES",
-           "bundled_maze_paths", "bundled_mazes", "resolve_maze"]
+__all__ = ["Maze", "MazeError", "load_maze", "parse_maze", "parse_cs188", "parse_maze_file", "read_maze_file",
+           "MAZES", "MAZE_NAMES", "bundled_maze_paths", "bundled_mazes", "resolve_maze"]

@@ -220,11 +220,20 @@ def _reachable(start: Tile, floor: set[Tile] | frozenset[Tile], width: int, heig
 
 def load_maze(path: str | Path) -> Maze:
     """A maze from a file: ``.lay`` files go through :func:`parse_cs188`, others through :func:`parse_maze`."""
-    path = Path(path)
+    return parse_maze_file(read_maze_file(path), path)
+
+
+def read_maze_file(path: str | Path) -> str:
+    """A maze file's text; a :class:`MazeError` if it cannot be read."""
     try:
-        text = path.read_text(encoding="utf-8")
+        return Path(path).read_text(encoding="utf-8")
     except OSError as e:
         raise MazeError(f"{path}: cannot read ({e.strerror})") from None
+
+
+def parse_maze_file(text: str, path: str | Path) -> Maze:
+    """The maze in ``text`` read from ``path``, whose suffix picks the format (``.lay``: CS188)."""
+    path = Path(path)
     if path.suffix.lower() == ".lay":
         return parse_cs188(text, name=path.stem, source=str(path))
     return parse_maze(text, source=str(path))
@@ -234,15 +243,27 @@ def parse_cs188(text: str, name: str = "cs188", source: str = "<cs188>") -> Maze
     """A Berkeley CS188 layout (spec section 5): ``%`` wall, ``.`` food, ``o`` capsule, ``P`` Pac-Man,
     ``G`` or ``1``-``4`` a ghost. CS188 has no ghost house: a ghost's lair is its start tile.
 
-    >>> m = parse_cs188("%%%%%\\n%P.G%\\n%%%%%")
-    >>> (m.start, m.ghost_homes, len(m.pills))
-    ((1, 1), ((3, 1),), 1)
+    Read as CS188 reads it: every line is stripped of surrounding whitespace, the first
+    row's length is the width, and each row is read up to that width, so characters
+    beyond it are ignored, and a shorter row (a blank line too) is an error, as it is
+    for CS188.
+
+    >>> m = parse_cs188("%%%%%\\n%P.G%  \\n%%%%%%")
+    >>> (m.width, m.start, m.ghost_homes, len(m.pills))
+    (5, (1, 1), ((3, 1),), 1)
     """
     table = {"%": WALL, ".": PILL, "o": POWER, "P": START, " ": FLOOR}
+    lines = [line.strip() for line in text.splitlines()]
+    if not lines or not lines[0]:
+        raise MazeError(f"{source} line 1: the first row is empty (CS188 takes the width from it)")
+    width = len(lines[0])
     rows = []
-    for r, line in enumerate(l for l in text.splitlines() if l.strip()):
+    for r, line in enumerate(lines):
+        if len(line) < width:
+            raise MazeError(f"{source} line {r + 1}: row {r} has {len(line)} tiles after stripping spaces, "
+                            f"fewer than the {width} of row 0 (CS188 reads every row to the first row's width)")
         out = []
-        for c, ch in enumerate(line.rstrip("\r\n")):
+        for c, ch in enumerate(line[:width]):
             if ch in "G1234":
                 out.append("G")
             elif ch in table:

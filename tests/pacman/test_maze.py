@@ -92,6 +92,40 @@ def test_cs188_import(tmp_path):
     assert len(m.pills) == 9 and m.power_pills == {(4, 1)}
 
 
+def test_cs188_trailing_spaces_are_stripped_as_cs188_does(tmp_path):
+    # the shape of minimaxClassic: spaces after the closing wall on some lines
+    path = tmp_path / "spaces.lay"
+    path.write_text("%%%%%%  \n%P..G%   \n% %% % \n%o...%\n%%%%%%\t\n")
+    m = load_maze(path)
+    assert (m.width, m.height) == (6, 5)
+    assert m.start == (1, 1) and m.ghost_homes == ((4, 1),)
+    assert m.floor >= {(1, 2), (4, 2)} and (2, 2) in m.walls
+    assert len(m.pills) == 5 and m.power_pills == {(1, 3)}
+
+
+def test_cs188_reads_each_row_to_the_first_rows_width(tmp_path):
+    # the shape of capsuleClassic: the last row one character longer than the first
+    path = tmp_path / "longer.lay"
+    path.write_text("%%%%%\n%P.o%\n%%%%%%\n")
+    m = load_maze(path)
+    assert (m.width, m.height) == (5, 3)
+    assert (5, 2) not in m.walls and len(m.walls) == 12
+    # whatever lies beyond the first row's width is not read at all (CS188 ignores it)
+    assert parse_cs188("%%%\n%P%.G\n%%%").width == 3
+
+
+@pytest.mark.parametrize("text, line, problem", [
+    ("%%%%%\n%P.%\n%%%%%", 2, "row 1 has 4 tiles after stripping spaces, fewer than the 5 of row 0"),
+    ("%%%%%\n%P.o%\n\n%%%%%", 3, "row 2 has 0 tiles"),  # CS188 makes a blank line an empty row
+    ("   %%%%%\n%P.o%\n %%%% ", 3, "row 2 has 4 tiles"),  # leading spaces are stripped too
+    ("\n%%%%%\n%P.o%\n%%%%%", 1, "the first row is empty"),
+])
+def test_cs188_rows_shorter_than_the_first_name_file_line_and_row(text, line, problem):
+    with pytest.raises(MazeError) as e:
+        parse_cs188(text, source="short.lay")
+    assert str(e.value).startswith(f"short.lay line {line}: ") and problem in str(e.value)
+
+
 def test_cs188_rejects_unknown_characters():
     with pytest.raises(MazeError, match="unknown CS188"):
         parse_cs188("%%%\n%P#\n%%%")
