@@ -24,6 +24,7 @@ from pathlib import Path
 
 from arena import levels_cmd, pacman_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
+from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
 
 
@@ -66,19 +67,6 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return run_demo(args.pack, args.out, args.seed, args.workers)
 
 
-def read_teams(path: str) -> set[int]:
-    """Team ids, one per line; '#' starts a comment."""
-    teams = set()
-    for number, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
-        text = line.split("#", 1)[0].strip()
-        if text:
-            try:
-                teams.add(int(text))
-            except ValueError:
-                raise OSError(f"{path}:{number}: not a team id: {text!r}") from None
-    return teams
-
-
 def cmd_serve_birds(args: argparse.Namespace) -> int:
     import logging
 
@@ -88,9 +76,8 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
     levels = level_paths([args.levels])
     for path in levels:  # a bad level is reported now, not when a client loads it
         load_any(path)
-    serve(ServerConfig(levels=levels, host=args.host, port=args.port, time_limit=args.time_limit, round=args.round,
-                       teams=read_teams(args.teams) if args.teams else None, realtime=args.realtime,
-                       record_dir=Path(args.record) if args.record else None, seed=args.seed))
+    serve(ServerConfig(levels=levels, host=args.host, port=args.port, realtime=args.realtime,
+                       record_dir=Path(args.record) if args.record else None, seed=args.seed, **round_settings(args)))
     return 0
 
 
@@ -130,9 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--host", default="127.0.0.1")
     birds.add_argument("--port", type=int, default=2004)
     birds.add_argument("--levels", default="episode-1", help="bundled pack name or a folder of levels (default: episode-1)")
-    birds.add_argument("--time-limit", type=float, default=0.0, metavar="MIN", help="round time in minutes (0: none)")
-    birds.add_argument("--round", type=int, default=1, choices=(1, 2, 3, 4))
-    birds.add_argument("--teams", metavar="FILE", help="accept only these team ids (one per line)")
+    add_round_options(birds)
     birds.add_argument("--realtime", action="store_true", help="run the world with the wall clock")
     birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
     birds.add_argument("--seed", type=int, default=0)

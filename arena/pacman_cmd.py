@@ -4,6 +4,7 @@
     arena pacman play --policy random -n 10      games with a simple agent, summary statistics
     arena pacman validate MAZE...                load and check mazes (ours or CS188 .lay)
     arena serve pacman [--port 2005] [--mazes ...] [--realtime] [--record DIR]
+                       [--time-limit MIN] [--round R] [--teams FILE]
 
 MAZE is a file or a bundled maze by name (pink, light-blue, orange, dark-blue) or number.
 """
@@ -19,6 +20,7 @@ import sys
 import time
 from pathlib import Path
 
+from arena.round_options import add_round_options, round_settings
 from sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
 
 
@@ -104,7 +106,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     try:
         config = PacmanConfig(mazes=_mazes(args.mazes), host=args.host, port=args.port, realtime=args.realtime,
                               record_dir=Path(args.record) if args.record else None, seed=args.seed,
-                              rules=args.rules, ghosts=args.ghosts)
+                              rules=args.rules, ghosts=args.ghosts, **round_settings(args))
         serve(config)
     except MazeError as e:
         print(f"error: {e}", file=sys.stderr)
@@ -149,6 +151,7 @@ def add_serve_parser(serve_subparsers) -> argparse.ArgumentParser:
     s.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
     s.add_argument("--realtime", action="store_true", help="25 ticks per second with the latest move")
     s.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
+    add_round_options(s)
     _game_options(s)
     s.set_defaults(run=cmd_serve)
     return s

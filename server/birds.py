@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import select
 import socket
 import time
@@ -30,10 +29,10 @@ from server import protocol as p
 from server.connection import GameServer, RecordedConnection, Scoreboard
 from server.game import BirdsGame
 from server.protocol import GameState, Msg
+from server.round import REFUSED
 
 log = logging.getLogger("arena.server")
 
-IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
 MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
 
 
@@ -42,9 +41,9 @@ class ServerConfig:
     levels: list[Path]
     host: str = "127.0.0.1"
     port: int = 2004
-    time_limit: float = 0.0  # minutes; 0 = no limit
+    time_limit: float = 0.0  # minutes (fractions allowed); 0 = no limit
     round: int = 1
-    teams: set[int] | None = None
+    teams: set[int] | None = None  # the roster; None = every team id
     realtime: bool = False
     record_dir: Path | None = None
     seed: int = 0
@@ -60,12 +59,7 @@ class BirdsServer(GameServer):
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
-        super().__init__((config.host, config.port), Connection)
-
-    @property
-    def time_up_at(self) -> float | None:
-        """Monotonic time when the round ends (None: no limit)."""
-        return self.started + self.config.time_limit * 60 if self.config.time_limit > 0 else None
+        super().__init__((config.host, config.port), Connection, config)
 
 
 class Connection(RecordedConnection):
@@ -76,7 +70,6 @@ class Connection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         self.open_record(self.config.record_dir, "")
-        self.team: int | None = None
         self.science_birds = False  # configured with a mode byte: 4-byte loadLevel
         self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime)
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
@@ -94,7 +87,7 @@ class Connection(RecordedConnection):
     def handle(self) -> None:
         sock = self.request
         while True:
-            msg = self._read_id(sock)
+            msg = self.read_id()
             if msg is None:
                 return
             try:
@@ -103,7 +96,7 @@ class Connection(RecordedConnection):
                 log.warning("team %s (connection %d): dropped in the body of %s: %s", self.team, self.number,
                             _name(msg), e)
                 return
-            if self._time_up():
+            if self.time_up():
                 reply = p.TIME_UP
             elif body is None:  # unknown id
                 self.reject(msg, "unknown message id")
@@ -117,26 +110,6 @@ class Connection(RecordedConnection):
                             _name(msg), e)
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
-
-    def _time_up(self) -> bool:
-        end = self.server.time_up_at
-        return end is not None and time.monotonic() >= end
-
-    def _read_id(self, sock: socket.socket) -> int | None:
-        """Wait for the next request's id; None when the client is gone or must be dropped."""
-        end = self.server.time_up_at
-        while True:
-            if end is not None and time.monotonic() >= end + self.config.drop_after:
-                log.info("team %s (connection %d): dropped, the round is over", self.team, self.number)
-                return None
-            sock.settimeout(IDLE_POLL)
-            try:
-                data = sock.recv(1)
-            except TimeoutError:
-                continue
-            except OSError:
-                return None
-            return data[0] if data else None
 
     def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
         """The request's body, read exactly within ``body_timeout``; None for an unknown id."""
@@ -160,7 +133,7 @@ class Connection(RecordedConnection):
         game = self.game
         if msg == Msg.CONFIGURE:
             return self.configure(body)
-        if self.config.teams is not None and self.team is None:
+        if not self.admitted:
             self.reject(msg, "not configured with a listed team id")
             return _refusal(msg, body, len(self.config.levels))
         if msg == Msg.SCREENSHOT:
@@ -198,14 +171,10 @@ class Connection(RecordedConnection):
     def configure(self, body: bytes) -> bytes:
         team = p.read_i32s(body[:4])[0]
         mode = body[4] if len(body) == 5 else None
-        if self.config.teams is not None and team not in self.config.teams:
-            self.reject(Msg.CONFIGURE, f"team id {team} is not on the roster")
-            self.record("configure", team=team, accepted=False)
-            return b"\x00\x00\x00"
-        self.team, self.science_birds = team, mode is not None
-        self.record("configure", team=team, accepted=True, mode=mode)
-        minutes = math.ceil(self.config.time_limit) if self.config.time_limit > 0 else 0
-        return p.configure_reply(self.config.round, minutes, len(self.config.levels))
+        if not self.admit(team, mode=mode):
+            return REFUSED
+        self.science_birds = mode is not None
+        return self.server.round.configure_reply(len(self.config.levels))
 
     def load(self, level: int, restart: bool = False) -> int:
         self.keep_score()

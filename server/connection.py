@@ -1,7 +1,8 @@
 """What the game servers share: a thread per connection, numbered connections that
 never crash the server, exact reads with a deadline, a JSON-lines record per
-connection, flushed per event (a killed server loses nothing already played), and
-the scoreboard of each team's best score per level."""
+connection, flushed per event (a killed server loses nothing already played), the
+round (its clock and roster, server/round.py) and the scoreboard of each team's
+best score per level."""
 
 from __future__ import annotations
 
@@ -13,17 +14,22 @@ import threading
 import time
 from pathlib import Path
 
+from server.round import Round
+
 log = logging.getLogger("arena.server")
+IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
 
 
 class GameServer(socketserver.ThreadingTCPServer):
-    """``server_address`` has the bound port; ``started`` is the monotonic start time."""
+    """``server_address`` has the bound port; ``started`` is the monotonic start time, when
+    the ``round`` of ``config`` (its ``round``, ``time_limit``, ``teams``, ``drop_after``) begins."""
 
     allow_reuse_address = True
     daemon_threads = True
 
-    def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler]):
+    def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler], config):
         self.started = time.monotonic()
+        self.round = Round.of(config, self.started)
         self._connections = 0
         self._lock = threading.Lock()
         super().__init__(address, handler)
@@ -38,10 +44,11 @@ class GameServer(socketserver.ThreadingTCPServer):
 
 
 class RecordedConnection(socketserver.BaseRequestHandler):
-    """A connection with a number, exact reads and an optional record file."""
+    """A connection with a number, a team, exact reads and an optional record file."""
 
     server: GameServer
     record_file = None
+    team: int | None = None
 
     def open_record(self, folder: Path | None, kind: str) -> None:
         self.number = self.server.next_connection()
@@ -50,17 +57,55 @@ class RecordedConnection(socketserver.BaseRequestHandler):
             folder.mkdir(parents=True, exist_ok=True)
             name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
             self.record_file = open(folder / name, "w", encoding="utf-8")
+            self._record_lock = threading.Lock()
 
     def record(self, event: str, **fields) -> None:
-        """One JSON line per event, flushed at once."""
+        """One JSON line per event, flushed at once (whole lines, from any thread)."""
         if self.record_file:
             line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
-            self.record_file.write(json.dumps(line) + "\n")
-            self.record_file.flush()
+            with self._record_lock:
+                self.record_file.write(json.dumps(line) + "\n")
+                self.record_file.flush()
 
     def close_record(self) -> None:
         if self.record_file:
             self.record_file.close()
+
+    # -- the round ----------------------------------------------------------------
+
+    def time_up(self) -> bool:
+        return self.server.round.time_up()
+
+    @property
+    def admitted(self) -> bool:
+        """Whether this connection may play: configured with a listed team, or no roster."""
+        return self.server.round.admits(self.team)
+
+    def admit(self, team: int, **fields) -> bool:
+        """configure: ``team`` becomes this connection's team if the roster lists it; recorded either way."""
+        if not self.server.round.admits(team):
+            log.warning("connection %d: team id %d is not on the roster", self.number, team)
+            self.record("configure", team=team, accepted=False)
+            return False
+        self.team = team
+        self.record("configure", team=team, accepted=True, **fields)
+        return True
+
+    def read_id(self) -> int | None:
+        """Wait for the next request's id; None when the client is gone or the round is over."""
+        sock = self.request
+        while True:
+            if self.server.round.over():
+                log.info("team %s (connection %d): dropped, the round is over", self.team, self.number)
+                return None
+            sock.settimeout(IDLE_POLL)
+            try:
+                data = sock.recv(1)
+            except TimeoutError:
+                continue
+            except OSError:
+                return None
+            return data[0] if data else None
 
     def read_exactly(self, n: int, deadline: float) -> bytes:
         """Exactly n bytes by the monotonic ``deadline``: TimeoutError or ConnectionError otherwise."""

@@ -5,8 +5,16 @@ over the server's maze cycle; the best score of every team per starting maze is 
 for the whole run. Robustness as the Angry Birds server: requests are read exactly
 (the id, then the body within ``body_timeout``), every reply has its fixed size, an
 unknown id gets ``[0]``, many clients are served at once, and ``record_dir`` gets one
-JSON-lines record per connection (each game's seed, start maze and moves, enough to
-replay it with ``sim.pacman.Game``).
+JSON-lines record per connection: the mazes (their text), the rules profile and the
+ghost policy, each game's seed and start maze, and every tick's move and result,
+enough for ``arena replay`` to re-simulate it with ``sim.pacman.Game``.
+
+The round is the Angry Birds server's (server/round.py): ``round``, ``time_limit``
+(minutes) and the roster ``teams``; configure replies ``[round][minutes][mazes]`` or
+``[0][0][0]`` for a team id not on the roster, whose connection then has every
+request refused; once the time is up every request gets ``[0xFF]``, the game in play
+ends (and is recorded, not scored unless over), and clients are dropped
+``drop_after`` seconds later.
 
 Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread
 plays 25 ticks per second with the agent's latest move (the Essex competition's
@@ -27,11 +35,11 @@ from server import pacman_protocol as pp
 from server.connection import GameServer, RecordedConnection, Scoreboard
 from server.pacman_protocol import PacMsg, TickResult
 from server.protocol import GameState
-from sim.pacman import load_maze
+from server.round import REFUSED
+from sim.pacman import parse_maze_file, read_maze_file
 from sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
 
 log = logging.getLogger("arena.server.pacman")
-IDLE_POLL = 1.0
 
 
 @dataclass
@@ -46,7 +54,10 @@ class PacmanConfig:
     rules: str = "thesis"
     ghosts: str = "thesis"
     round: int = 1
+    time_limit: float = 0.0  # minutes (fractions allowed); 0 = no limit
+    teams: set[int] | None = None  # the roster; None = every team id
     body_timeout: float = 10.0
+    drop_after: float = 180.0  # s after the time is up until clients are dropped
 
 
 class PacmanServer(GameServer):
@@ -56,9 +67,10 @@ class PacmanServer(GameServer):
         if not config.mazes:
             raise ValueError("the server needs at least one maze")
         self.config = config
-        self.mazes = [load_maze(m) for m in config.mazes]  # validated once, before listening
+        self.maze_texts = [read_maze_file(m) for m in config.mazes]
+        self.mazes = [parse_maze_file(text, m) for text, m in zip(self.maze_texts, config.mazes)]  # validated now
         self.scoreboard = Scoreboard(len(self.mazes))
-        super().__init__((config.host, config.port), PacmanConnection)
+        super().__init__((config.host, config.port), PacmanConnection, config)
 
 
 class PacmanConnection(RecordedConnection):
@@ -69,15 +81,14 @@ class PacmanConnection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         self.open_record(self.config.record_dir, "pacman-")
-        self.team: int | None = None
         self.lock = threading.Lock()
         self.games = 0
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer = None
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
-                    mazes=[str(m) for m in self.config.mazes], rules=self.config.rules, ghosts=self.config.ghosts,
-                    realtime=self.config.realtime)
+                    mazes=[str(m) for m in self.config.mazes], maze_texts=self.server.maze_texts,
+                    rules=self.config.rules, ghosts=self.config.ghosts, realtime=self.config.realtime)
         self.new_game(0)
         self.closed = threading.Event()
         if self.config.realtime:
@@ -99,6 +110,7 @@ class PacmanConnection(RecordedConnection):
         self.game = Game(self.server.mazes, rules=self.config.rules, ghosts=self.config.ghosts, seed=seed,
                          start_maze=start_maze)
         self.moves: list[int] = []
+        self.unrecorded: list[list[int]] = []  # [tick, move, score, lives, events] not yet in the record
         self.kept = False
         self.record("new_game", seed=seed, start_maze=start_maze + 1)
 
@@ -108,6 +120,7 @@ class PacmanConnection(RecordedConnection):
         if self.kept:
             return
         self.kept = True
+        self.record_ticks()
         best = None
         if game.game_over and self.team is not None:
             best = self.server.scoreboard.record(self.team, game.start_maze + 1, game.score)
@@ -121,9 +134,16 @@ class PacmanConnection(RecordedConnection):
             return 0
         self.moves.append(direction)
         ev = self.game.step(direction)
+        self.unrecorded.append([self.game.tick, direction, self.game.score, self.game.lives, ev])
         if ev & GAME_OVER:
             self.end_game("game_over")
         return ev
+
+    def record_ticks(self) -> None:
+        """The ticks played since the last call, as one ``ticks`` event (the lock is held)."""
+        if self.unrecorded:
+            self.record("ticks", ticks=self.unrecorded)
+            self.unrecorded = []
 
     def _clock(self) -> None:
         period = 1.0 / self.config.tick_rate
@@ -131,7 +151,11 @@ class PacmanConnection(RecordedConnection):
         while not self.closed.wait(max(0.0, next_at - time.monotonic())):
             next_at += period
             with self.lock:
+                if self.time_up():
+                    self.end_game("time_up")
+                    return
                 self.pending |= self.play(self.latest_move)
+                self.record_ticks()
 
     def tick_result(self, events: int) -> bytes:
         g = self.game
@@ -142,16 +166,9 @@ class PacmanConnection(RecordedConnection):
     def handle(self) -> None:
         sock = self.request
         while True:
-            try:
-                sock.settimeout(IDLE_POLL)
-                data = sock.recv(1)
-            except TimeoutError:
-                continue
-            except OSError:
+            msg = self.read_id()
+            if msg is None:
                 return
-            if not data:
-                return
-            msg = data[0]
             if msg not in pp.BODY_LENGTH:
                 log.warning("connection %d: unknown message id %d", self.number, msg)
                 reply = b"\x00"
@@ -161,7 +178,14 @@ class PacmanConnection(RecordedConnection):
                 except (TimeoutError, ConnectionError, OSError) as e:
                     log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
                     return
-                reply = self.dispatch(msg, body)
+                if self.time_up():
+                    with self.lock:
+                        self.end_game("time_up")
+                    reply = p.TIME_UP
+                else:
+                    reply = self.dispatch(msg, body)
+                    with self.lock:
+                        self.record_ticks()  # the ticks this request played, before the agent sees them
             try:
                 sock.sendall(reply)
             except OSError:
@@ -170,9 +194,10 @@ class PacmanConnection(RecordedConnection):
     def dispatch(self, msg: int, body: bytes) -> bytes:
         n_mazes = len(self.server.mazes)
         if msg == PacMsg.CONFIGURE:
-            self.team = p.read_i32s(body)[0]
-            self.record("configure", team=self.team)
-            return p.configure_reply(self.config.round, 0, n_mazes)
+            return self.server.round.configure_reply(n_mazes) if self.admit(p.read_i32s(body)[0]) else REFUSED
+        if not self.admitted:
+            log.warning("connection %d: id %d refused: not configured with a listed team id", self.number, msg)
+            return _refusal(msg, n_mazes)
         if msg == PacMsg.GET_BEST_SCORES:
             return p.scores_reply(self.server.scoreboard.best())
         if msg == PacMsg.GET_MY_SCORE:
@@ -247,3 +272,16 @@ def serve(config: PacmanConfig) -> None:
             server.serve_forever()
         except KeyboardInterrupt:
             pass
+
+
+def _refusal(msg: int, n_mazes: int) -> bytes:
+    """The "no" form of a request's reply, of the size the client expects."""
+    if msg == PacMsg.SCREENSHOT:
+        return p.i32(0, 0)
+    if msg in (PacMsg.GET_BEST_SCORES, PacMsg.GET_MY_SCORE):
+        return p.scores_reply([0] * n_mazes)
+    if msg in (PacMsg.GET_SYMBOLIC, PacMsg.GET_PACMAN_STATE):
+        return p.json_reply("{}")
+    if msg in (PacMsg.MOVE, PacMsg.ADVANCE):
+        return bytes(pp.TICK_REPLY_BYTES)
+    return b"\x00"

@@ -67,8 +67,15 @@ def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):
 
 
 def test_read_teams_skips_comments_and_blank_lines(tmp_path):
-    from arena.cli import read_teams
+    from arena.round_options import read_teams
 
     roster = tmp_path / "teams.txt"
     roster.write_text("# roster\n28888\n 42 # another\n\n")
     assert read_teams(str(roster)) == {28888, 42}
+
+
+def test_serve_pacman_takes_the_round_options(tmp_path, capsys):
+    roster = tmp_path / "teams.txt"
+    roster.write_text("7\nseven\n")
+    assert main(["serve", "pacman", "--teams", str(roster), "--time-limit", "0.5", "--round", "3", "--port", "0"]) == 1
+    assert "teams.txt:2: not a team id: 'seven'" in capsys.readouterr().err

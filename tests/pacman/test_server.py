@@ -119,3 +119,48 @@ def test_realtime_ticks_with_the_latest_move(start):
     reply = pp.decode_tick(client.ask(pp.advance(10), 16))
     assert reply.tick >= 10 and reply.score >= 10
     client.close()
+
+
+def test_the_team_roster_refuses_unlisted_teams(start):
+    address = start(teams={28888}, round=3)
+    stranger = Raw(address)
+    assert stranger.ask(b"\x01" + struct.pack(">i", 4242), 3) == b"\x00\x00\x00"
+    assert stranger.ask(pp.move(WEST), 16) == bytes(16)  # refused: zeros of the tick reply
+    assert stranger.ask(b"\x0b", 8) == bytes(8)  # an empty screenshot
+    assert stranger.ask(b"\x0d", 16) == bytes(16)  # four mazes, no scores
+    assert stranger.ask(bytes([51, 2]), 1) == b"\x00"
+    assert stranger.json() == {}
+    member = Raw(address)
+    assert member.ask(b"\x01" + struct.pack(">i", 28888), 3) == bytes([3, 0, 4])
+    assert pp.decode_tick(member.ask(pp.move(WEST), 16)) == pp.TickResult(1, 10, 3, PILL)
+    for c in (stranger, member):
+        c.close()
+
+
+def test_time_up_answers_ff_then_drops(start, tmp_path):
+    client = Raw(start(time_limit=0.3 / 60, drop_after=0.5, record_dir=tmp_path))  # a 0.3 s round
+    assert client.ask(b"\x01" + struct.pack(">i", 7), 3) == bytes([1, 1, 4])  # rounded up to whole minutes
+    assert pp.decode_tick(client.ask(pp.move(WEST), 16)).tick == 1
+    time.sleep(0.4)
+    assert client.ask(pp.move(WEST), 1) == b"\xff"
+    assert client.ask(b"\x0c", 1) == b"\xff"
+    client.sock.settimeout(5)
+    assert client.sock.recv(1) == b""  # dropped 0.5 s after the time is up
+    client.close()
+    time.sleep(0.2)
+    (record,) = tmp_path.glob("*.jsonl")
+    games = [e for e in map(json.loads, record.read_text().splitlines()) if e["event"] == "game"]
+    assert [(g["why"], g["ticks"], g["moves"]) for g in games] == [("time_up", 1, "1")]
+
+
+def test_realtime_play_stops_when_the_time_is_up(start, tmp_path):
+    client = Raw(start(realtime=True, tick_rate=100.0, time_limit=0.3 / 60, drop_after=5, record_dir=tmp_path))
+    client.ask(pp.move(WEST), 16)
+    time.sleep(0.7)
+    assert client.ask(b"\x0c", 1) == b"\xff"
+    client.close()
+    time.sleep(0.2)
+    (record,) = tmp_path.glob("*.jsonl")
+    (game,) = [e for e in map(json.loads, record.read_text().splitlines()) if e["event"] == "game"]
+    # 100 ticks/s for the 0.3 s of the round, not for the 0.7 s the client stayed
+    assert game["why"] == "time_up" and 0 < game["ticks"] <= 45
