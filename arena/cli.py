@@ -4,7 +4,7 @@
     arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
-    arena replay RECORD.jsonl                   re-simulate a server's game record
+    arena replay RECORD.jsonl                   re-simulate a server's game record (either game)
     arena levels list|show|validate|verify|generate|export   level packs (arena levels --help)
     arena vision IMAGE [--json] [--draw OUT.png]   what vision sees in a screenshot
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
@@ -127,8 +127,9 @@ def build_parser() -> argparse.ArgumentParser:
     vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
 
-    replay = sub.add_parser("replay", help="re-simulate a game record of the server and compare the scores")
-    replay.add_argument("record", help="a .jsonl record written by 'arena serve birds --record DIR'")
+    replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
+    replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "
+                                       "'arena serve pacman --record DIR' (told apart by its content)")
     replay.set_defaults(run=cmd_replay)
 
     render = sub.add_parser("render", help="write a level's first screenshot as PNG")

@@ -266,8 +266,9 @@ def serve(config: PacmanConfig) -> None:
     """Run the server until interrupted."""
     with PacmanServer(config) as server:
         host, port = server.server_address[:2]
-        log.info("arena pacman server on %s:%d, %d mazes, %s%s", host, port, len(config.mazes), config.rules,
-                 ", real time" if config.realtime else ", lock-step")
+        log.info("arena pacman server on %s:%d, %d mazes, %s, %s, round %d%s", host, port, len(config.mazes),
+                 config.rules, "real time" if config.realtime else "lock-step", config.round,
+                 f", {config.time_limit} min" if config.time_limit else "")
         try:
             server.serve_forever()
         except KeyboardInterrupt:

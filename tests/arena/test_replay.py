@@ -50,3 +50,83 @@ def test_a_torn_last_line_is_skipped_and_a_changed_score_is_caught(tmp_path, cap
     record.write_text("\n".join(lines) + "\n" + lines[-1][: len(lines[-1]) // 2])  # killed mid-write
     assert main(["replay", str(record)]) == 1
     assert "1 differ" in capsys.readouterr().out
+
+
+# -- Ms. Pac-Man ----------------------------------------------------------------
+
+PAC_MOVES = [1, 1, 4, 4, 3, 2, 0, 4, 1, 3] * 6
+
+
+def _play_pacman_and_record(tmp_path, serving, **config):
+    from server import pacman_protocol as pp
+    from server.pacman import PacmanConfig, PacmanServer
+    from sim.pacman import bundled_maze_paths
+    from tests.pacman.test_server import Raw as PacRaw
+
+    client = PacRaw(serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, record_dir=tmp_path,
+                                                      seed=11, **config))))
+    client.ask(b"\x01" + i32(7), 3)
+    replies = [pp.decode_tick(client.ask(pp.move(d), 16)) for d in PAC_MOVES]
+    replies.append(pp.decode_tick(client.ask(pp.advance(40), 16)))
+    client.ask(bytes([51, 3]), 1)  # a second game, from the orange maze
+    replies += [pp.decode_tick(client.ask(pp.move(d), 16)) for d in PAC_MOVES[:20]]
+    client.close()
+    time.sleep(0.3)
+    (record,) = tmp_path.glob("*.jsonl")
+    return record, replies
+
+
+def _ticks(record):
+    return [(n, e) for n, e in enumerate(map(json.loads, record.read_text().splitlines())) if e["event"] == "ticks"]
+
+
+def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
+    from arena.replay import record_kind, read_record, replay_pacman
+    from sim.pacman import bundled_mazes
+    from sim.pacman.engine import Game
+
+    record, replies = _play_pacman_and_record(tmp_path, serving, ghosts="essex", rules="essex")
+    assert record_kind(read_record(record)) == "pacman"
+    ticks = [t for _, e in _ticks(record) for t in e["ticks"]]
+    assert [t[0] for t in ticks] == list(range(1, 101)) + list(range(1, 21))  # every tick, numbered per game
+    # the record holds what the agent was told, and an independent game agrees with it
+    local = Game(bundled_mazes(), rules="essex", ghosts="essex", seed=11)
+    for k, d in enumerate(PAC_MOVES):
+        ev = local.step(d)
+        assert ticks[k] == [local.tick, d, local.score, local.lives, ev]
+        assert (replies[k].tick, replies[k].score, replies[k].lives, replies[k].events) == (local.tick, local.score,
+                                                                                                 local.lives, ev)
+    games = replay_pacman(record)
+    assert [(g.seed, g.start_maze, g.replayed_end[0]) for g in games] == [(11, 1, 100), (12, 3, 20)]
+    assert all(g.matches for g in games) and games[1].recorded_end == games[1].replayed_end
+    assert main(["replay", str(record)]) == 0
+    out = capsys.readouterr().out
+    assert "2 games replayed, 0 differ" in out and "DIFFERS" not in out
+
+
+def test_a_tampered_pacman_tick_is_reported_exactly(tmp_path, serving, capsys):
+    record, _ = _play_pacman_and_record(tmp_path, serving)
+    lines = record.read_text().splitlines()
+    (n, advance), = [(n, e) for n, e in _ticks(record) if len(e["ticks"]) == 40]  # ticks 61-100 of game 1
+    advance["ticks"][12][2] += 10  # tick 73: ten more points than were played
+    lines[n] = json.dumps(advance)
+    tampered = tmp_path / "tampered.jsonl"
+    tampered.write_text("\n".join(lines) + "\n")
+    assert main(["replay", str(tampered)]) == 1
+    out = capsys.readouterr().out
+    game_1, game_2, summary = out.splitlines()
+    assert "DIFFERS at tick 73 (move 4): recorded tick 73 score" in game_1
+    assert game_2.startswith("game  2") and game_2.endswith("ok")  # the second game still verifies
+    assert summary == "2 games replayed, 1 differ"
+    assert main(["replay", str(record)]) == 0  # the original still verifies
+
+
+def test_a_pacman_record_without_its_maze_files_still_replays(tmp_path, serving):
+    from arena.replay import replay_pacman
+
+    record, _ = _play_pacman_and_record(tmp_path, serving)
+    lines = [json.loads(line) for line in record.read_text().splitlines()]
+    lines[0]["mazes"] = [str(tmp_path / f"gone-{k}.txt") for k in range(4)]  # the texts are in the record
+    moved = tmp_path / "moved.jsonl"
+    moved.write_text("\n".join(map(json.dumps, lines)) + "\n")
+    assert all(g.matches for g in replay_pacman(moved))
