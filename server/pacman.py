@@ -134,7 +134,8 @@ class PacmanConnection(RecordedConnection):
             return 0
         self.moves.append(direction)
         ev = self.game.step(direction)
-        self.unrecorded.append([self.game.tick, direction, self.game.score, self.game.lives, ev])
+        if self.record_file:
+            self.unrecorded.append([self.game.tick, direction, self.game.score, self.game.lives, ev])
         if ev & GAME_OVER:
             self.end_game("game_over")
         return ev
