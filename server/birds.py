@@ -46,7 +46,6 @@ from server.protocol import GameState, Msg
 
 log = logging.getLogger("arena.server")
 
-IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
 MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
 
 
@@ -55,9 +54,9 @@ class ServerConfig:
     levels: list[Path]
     host: str = "127.0.0.1"
     port: int = 2004
-    time_limit: float = 0.0  # minutes; 0 = no limit
+    time_limit: float = 0.0  # minutes (fractions allowed); 0 = no limit
     round: int = 1
-    teams: set[int] | None = None
+    teams: set[int] | None = None  # the roster; None = every team id
     realtime: bool = False
     record_dir: Path | None = None
     seed: int = 0
@@ -73,12 +72,7 @@ class BirdsServer(GameServer):
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
-        super().__init__((config.host, config.port), Connection)
-
-    @property
-    def time_up_at(self) -> float | None:
-        """Monotonic time when the round ends (None: no limit)."""
-        return self.started + self.config.time_limit * 60 if self.config.time_limit > 0 else None
+        super().__init__((config.host, config.port), Connection, config)
 
 
 class Connection(RecordedConnection):
@@ -107,7 +101,7 @@ class Connection(RecordedConnection):
     def handle(self) -> None:
         sock = self.request
         while True:
-            msg = self._read_id(sock)
+            msg = self.read_id()
             if msg is None:
                 return
             try:
@@ -117,9 +111,9 @@ class Connection(RecordedConnection):
                             _name(msg), e)
                 return
             if body is None:
-                self.end_on_unknown_id(msg, p.TIME_UP if self._time_up() else b"\x00")
+                self.end_on_unknown_id(msg, p.TIME_UP if self.time_up() else b"\x00")
                 return
-            reply = p.TIME_UP if self._time_up() else self.dispatch(msg, body)
+            reply = p.TIME_UP if self.time_up() else self.dispatch(msg, body)
             try:
                 sock.sendall(reply)
             except OSError as e:
@@ -127,26 +121,6 @@ class Connection(RecordedConnection):
                             _name(msg), e)
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
-
-    def _time_up(self) -> bool:
-        end = self.server.time_up_at
-        return end is not None and time.monotonic() >= end
-
-    def _read_id(self, sock: socket.socket) -> int | None:
-        """Wait for the next request's id; None when the client is gone or must be dropped."""
-        end = self.server.time_up_at
-        while True:
-            if end is not None and time.monotonic() >= end + self.config.drop_after:
-                log.info("team %s (connection %d): dropped, the round is over", self.team, self.number)
-                return None
-            sock.settimeout(IDLE_POLL)
-            try:
-                data = sock.recv(1)
-            except TimeoutError:
-                continue
-            except OSError:
-                return None
-            return data[0] if data else None
 
     def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
         """The request's body, read exactly within ``body_timeout`` by the connection's
@@ -168,7 +142,7 @@ class Connection(RecordedConnection):
         game = self.game
         if msg == Msg.CONFIGURE:
             return self.configure(body)
-        if self.config.teams is not None and self.team is None:
+        if not self.admitted:
             self.reject(msg, "not configured with a listed team id")
             return _refusal(msg, body, len(self.config.levels), bool(self.science_birds))
         if msg == Msg.SCREENSHOT:
@@ -208,15 +182,9 @@ class Connection(RecordedConnection):
         mode = body[4] if len(body) == 5 else None
         if self.science_birds is None:  # the stream's shape, even if the team is refused
             self.science_birds = mode is not None
-        if not self.keeps_team(team):
+        if not (self.keeps_team(team) and self.admit(team, mode=mode)):
             return p.REFUSED_CONFIGURE
-        if self.config.teams is not None and team not in self.config.teams:
-            self.reject(Msg.CONFIGURE, f"team id {team} is not on the roster")
-            self.record("configure", team=team, accepted=False, reason="not on the roster")
-            return p.REFUSED_CONFIGURE
-        self.team = team
-        self.record("configure", team=team, accepted=True, mode=mode)
-        return p.configure_reply(self.config.round, self.config.time_limit, len(self.config.levels))
+        return self.server.round.configure_reply(len(self.config.levels))
 
     def load(self, level: int, restart: bool = False) -> int:
         level = level or self.game.level_number
