@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sim.birds import Level, Shot, World, bundled_levels, bundled_packs, load  # noqa: E402
 from sim.birds.level import World as LevelWorld, validate  # noqa: E402
-from sim.birds.render import queue_layout, screenshot  # noqa: E402
+from sim.birds.render import bird_radius_px, queue_layout, screenshot  # noqa: E402
 from sim.birds.objects import GameObject, terrain_objects  # noqa: E402
 from sim.birds.shapes import BLOCKS  # noqa: E402
 from vision import segment  # noqa: E402
@@ -99,7 +99,7 @@ def truth_of(world: World, name: str) -> Truth:
         elif o.kind == "tnt":
             things.append(Thing("tnt", "tnt", "rect", [cam.to_screen(x, y) for x, y in o.vertices], *_long_angle(o)))
         elif o.kind == "bird":
-            things.append(Thing("bird", o.type, "circle", circle(cx, cy, max(3.0, o.radius * cam.ppu))))
+            things.append(Thing("bird", o.type, "circle", circle(cx, cy, bird_radius_px(o.type, cam.ppu))))
     for colour, cx, cy, r in queue_layout(world.level, world.waiting, cam):
         things.append(Thing("bird", colour, "circle", circle(cx, cy, r)))
     for t in terrain_objects(world.level):

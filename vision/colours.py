@@ -38,13 +38,13 @@ CLASSES: tuple[tuple[str, palette.RGB], ...] = (
     ("red", palette.BIRD["red"]), ("blue", palette.BIRD["blue"]), ("yellow", palette.BIRD["yellow"]),
     ("white_bird", palette.BIRD["white"]), ("black", palette.BIRD["black"]), ("yellow_mark", palette.YELLOW_MARK),
     ("white_mark_a", palette.WHITE_MARK_A), ("white_mark_b", palette.WHITE_MARK_B), ("egg", palette.EGG),
-    ("trajectory", palette.TRAJECTORY),
+    ("trajectory", palette.TRAJECTORY), ("black_core", palette.BLACK_CORE), ("trajectory_rim", palette.TRAJECTORY_RIM),
 )
 NAMES = tuple(name for name, _ in CLASSES)
 COLOURS = np.array([rgb for _, rgb in CLASSES], np.float32)
 (SKY, GROUND, TERRAIN, TERRAIN_EDGE, SLING, SLING_MARK, WOOD, WOOD_EDGE, ICE, ICE_EDGE, STONE, STONE_EDGE, PIG,
  PIG_SNOUT, PIG_EDGE, PIG_EYE, TNT, TNT_RED, WHITE, BEAK, RED, BLUE, YELLOW, WHITE_BIRD, BLACK, YELLOW_MARK,
- WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY) = range(len(CLASSES))
+ WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY, BLACK_CORE, TRAJECTORY_RIM) = range(len(CLASSES))
 BIRD_CLASSES = {"red": RED, "blue": BLUE, "yellow": YELLOW, "white": WHITE_BIRD, "black": BLACK}
 MATERIAL_CLASSES = {"wood": WOOD, "ice": ICE, "stone": STONE}
 
@@ -68,7 +68,8 @@ def _tables() -> tuple[np.ndarray, np.ndarray]:
 TABLE, DISTANCE = _tables()
 REGION = np.zeros(256, bool)  # classes of objects and of the features drawn on them (not sky, ground, outlines)
 REGION[[TERRAIN, SLING, SLING_MARK, WOOD, ICE, STONE, PIG, PIG_SNOUT, PIG_EYE, TNT, TNT_RED, WHITE, BEAK, RED, BLUE,
-        YELLOW, WHITE_BIRD, BLACK, YELLOW_MARK, WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY]] = True
+        YELLOW, WHITE_BIRD, BLACK, YELLOW_MARK, WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY, BLACK_CORE,
+        TRAJECTORY_RIM]] = True
 _REGION_LUT = REGION.astype(np.uint8)
 NEAR = 32  # robust labelling: max colour distance of a core pixel
 GROW_STEPS = 2  # rows a region may grow back from its core

@@ -29,13 +29,16 @@ TERRAIN_EDGE: RGB = (40, 32, 24)  # code 72
 SLING: RGB = (160, 112, 48)  # code 345
 SLING_MARK: RGB = (48, 16, 8)  # code 64, the dark marker inside the sling box
 
-# blocks: body and 1-px outline (the outline keeps touching blocks apart)
+# blocks: body and 1-px outline. The outline keeps touching blocks apart: its MBR code is
+# none of the material's, and the real-shape vision's colour classifier puts it in its
+# background class (a grey outline would be stone, a blue one blue bird, which its ice
+# components absorb), so touching blocks are separate components there too.
 WOOD: RGB = (224, 144, 32)  # code 481
 WOOD_EDGE: RGB = (128, 64, 0)  # code 272
 ICE: RGB = (144, 216, 240)  # code 311
-ICE_EDGE: RGB = (64, 128, 160)  # code 165
+ICE_EDGE: RGB = (48, 96, 128)  # code 92
 STONE: RGB = (168, 168, 168)  # code 365
-STONE_EDGE: RGB = (96, 96, 96)  # code 219
+STONE_EDGE: RGB = (88, 88, 104)  # code 147
 BLOCK: dict[str, RGB] = {"wood": WOOD, "ice": ICE, "stone": STONE}
 BLOCK_EDGE: dict[str, RGB] = {"wood": WOOD_EDGE, "ice": ICE_EDGE, "stone": STONE_EDGE}
 
@@ -55,10 +58,15 @@ BEAK: RGB = (232, 176, 0)  # code 488: red, blue and black birds' beak / fuse
 BIRD: dict[str, RGB] = {
     "red": (208, 0, 40),  # code 385
     "blue": (112, 176, 208),  # code 238
-    "yellow": (240, 208, 48),  # code 497
-    "white": (240, 176, 80),  # code 490
+    "yellow": (240, 216, 32),  # code 497
+    "white": (248, 184, 72),  # code 490
     "black": (0, 0, 0),  # code 0
 }
+# The real-shape vision's classes of these colours: red, blue and yellow bird exactly as the
+# MBR codes say; white (248, 184, 72) is its white-bird training colour (a G below 180 would
+# be wood); code-0 black is its background, so the black bird has a core it classes as black.
+BLUE_BIRD_RADIUS_PX = 2.9  # the drawn blue bird: <= 28 body pixels (the real-shape vision keeps 2..30)
+BLACK_CORE: RGB = (64, 64, 64)  # code 146 (merged into the MBR black bird), real-shape black bird
 YELLOW_MARK: RGB = (144, 144, 16)  # code 288, inside the yellow bird
 WHITE_MARK_A: RGB = (240, 240, 144)  # code 508, inside the white bird
 WHITE_MARK_B: RGB = (240, 240, 208)  # code 510, inside the white bird
@@ -67,4 +75,7 @@ EGG: RGB = (248, 248, 232)  # code 511
 
 # overlays
 SCORE: RGB = (255, 255, 255)  # pure white digits, top right
+# Trajectory dots: a light rim, the real-shape vision's trajectory class (grey above 232),
+# around a core of code 438 for the MBR vision (which takes only 365, 366 and 438).
 TRAJECTORY: RGB = (208, 208, 208)  # code 438
+TRAJECTORY_RIM: RGB = (240, 240, 240)  # code 511

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from vision import colours as C
+from vision import colours as C, palette
 from vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
 from vision.regions import Region, find_regions, ring_luma, solid
 from vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
@@ -46,9 +46,10 @@ POST_HEIGHT = 1.1  # world units: the renderer's sling post (sim.birds.camera.SL
 DEFAULT_ZOOM = 40.0  # px per world unit when there is no sling to measure (the bundled levels')
 MATERIAL_OF = {C.WOOD: MATERIAL_TYPES["wood"], C.ICE: MATERIAL_TYPES["ice"], C.STONE: MATERIAL_TYPES["stone"]}
 BIRD_OF = {cls: BIRD_TYPES[colour] for colour, cls in C.BIRD_CLASSES.items()}
+BIRD_OF[C.BLACK_CORE] = BIRD_TYPES["black"]  # the black bird's core (for the real-shape vision)
 # features drawn on bird bodies; the black bird's fuse (beak colour) stands above its body, so it is kept apart
 BIRD_FEATURES = {(C.RED, C.BLUE, C.YELLOW, C.WHITE_BIRD): (C.BEAK, C.YELLOW_MARK, C.WHITE_MARK_A, C.WHITE_MARK_B),
-                 (C.BLACK,): (C.SLING_MARK,)}
+                 (C.BLACK, C.BLACK_CORE): (C.SLING_MARK,)}
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
 
@@ -234,14 +235,28 @@ def _tnt(f: _Frame) -> Iterator[SceneObject]:
 
 def _birds(f: _Frame) -> Iterator[SceneObject]:
     """Birds: round regions of a bird colour with the features drawn on it (beak, marks)."""
+    blue_area = f.min_area(8, 2 * palette.BLUE_BIRD_RADIUS_PX / f.ppu)  # blue birds are drawn tiny
+    min_area = f.min_area(8, 0.3)
     for bodies, features in BIRD_FEATURES.items():
-        for r in find_regions(f.labels, (*bodies, *features), f.min_area(8, 0.3), body=bodies):
+        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies):
+            if r.cls != C.BLUE and r.area < min_area:
+                continue
             if fill_ratios(r.contour)[1] < 0.4:  # the post may hide half of the sling bird
                 continue
             if not f.clean and (r.hole > 0.3 * r.area or not solid(r, 2.5, 0.8)):
                 continue
-            centre, radius = fit_circle(r.contour, inset=False)
+            centre, radius = fit_circle(_body_contour(f.labels, r, bodies), inset=False)
             yield SceneObject(BIRD_OF[r.cls], Shape.CIRCLE, centre, (2 * radius, 2 * radius), radius=radius)
+
+
+def _body_contour(labels: np.ndarray, r: Region, bodies: tuple[int, ...]) -> np.ndarray:
+    """The outline of a bird region's body pixels (the blue bird's beak sits outside its body)."""
+    x, y, w, h = cv2.boundingRect(r.contour)
+    inside = np.zeros((h, w), np.uint8)
+    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x, -y))
+    body = inside & np.isin(labels[y:y + h, x:x + w], bodies).view(np.uint8)
+    contours, _ = cv2.findContours(body, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x, y))
+    return max(contours, key=cv2.contourArea) if contours else r.contour
 
 
 def assign_birds(birds: list[SceneObject], sling: Sling | None
@@ -254,7 +269,7 @@ def assign_birds(birds: list[SceneObject], sling: Sling | None
     near = [b for b in birds if math.dist(b.centre, ref) <= max(b.radius, 4.0) + 2.0]
     on = min(near, key=lambda b: math.dist(b.centre, ref)) if near else None
     left = sling.drawn[0] if sling.drawn else sling.bbox[0]
-    top = on.centre[1] - on.radius if on else ref[1]
+    top = on.centre[1] - on.radius if on else ref[1] - sling.scale / 4  # the largest bird's top
     queue, flying = [], []
     for b in birds:
         if b is on:
@@ -266,9 +281,10 @@ def assign_birds(birds: list[SceneObject], sling: Sling | None
 
 
 def _trajectory(f: _Frame) -> Iterator[tuple[float, float]]:
-    """Centres of the trajectory dots: light-grey blobs of at most 6 x 6 px (vision contract)."""
-    contours, _ = cv2.findContours((f.labels == C.TRAJECTORY).view(np.uint8), cv2.RETR_EXTERNAL,
-                                   cv2.CHAIN_APPROX_NONE)
+    """Centres of the trajectory dots: light-grey blobs (a core and its lighter rim) of at
+    most 6 x 6 px (vision contract)."""
+    dots = (f.labels == C.TRAJECTORY) | (f.labels == C.TRAJECTORY_RIM)
+    contours, _ = cv2.findContours(dots.view(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     found = []
     for c in contours:
         x, y, w, h = cv2.boundingRect(c)

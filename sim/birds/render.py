@@ -52,7 +52,14 @@ Box = tuple[int, int, int, int]  # x0, y0, x1, y1 (exclusive), clipped to the fr
 
 TOP_LEFT = (190, 55)  # the original vision ignores what lies inside (0,0)-(190,55)
 SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive (spec section 2)
-DOT_SPACING = 10.0  # px between trajectory dots, so each dot stays a separate 3x3 blob
+DOT_SPACING = 8.0  # px between trajectory dots: separate 4x4 blobs, 2 per 16 px (the 2014 real-shape
+# vision follows the dots from its reference point only while each is within 30 px of the last)
+SLING_BIRD_TOP = 382  # lowest top row of the bird on the sling (lifted to it, at most LIFT_MAX px)
+LIFT_MAX = 5.0
+QUEUE_DROP = 3  # rows from the sling bird's top row to the queued birds' top row
+QUEUE_REACH = 52  # every queued bird reaches past column 50, where the 2014 real-shape vision's scan starts
+QUEUE_MIN_SHRINK = 0.6  # queued birds are drawn down to this share of their size to reach it ...
+QUEUE_MIN_RADIUS = 4.0  # ... but no smaller (the MBR black bird needs > 32 code-0 pixels)
 _ORDER = {"block": 0, "tnt": 1, "pig": 2, "bird": 3, "egg": 4}
 
 
@@ -212,12 +219,24 @@ def _fuse(r: float) -> float:
     return max(2.0, 0.4 * r)
 
 
+def bird_radius_px(colour: str, ppu: float) -> float:
+    """The drawn radius of a bird: its body's (at least 3 px), a blue bird's palette.BLUE_BIRD_RADIUS_PX."""
+    return palette.BLUE_BIRD_RADIUS_PX if colour == "blue" else max(3.0, BIRD_RADIUS[colour] * ppu)
+
+
+def _top_row(colour: str, cy: float, r: float) -> int:
+    """The first pixel row of a bird drawn at centre height ``cy`` (its fuse for a black bird)."""
+    return math.ceil(cy - r - (_fuse(r) if colour == "black" else 0.0) - 0.5)
+
+
 def _bird(img: np.ndarray, colour: str, cx: float, cy: float, r: float, angle: float = 0.0) -> None:
     """A bird of radius ``r`` px centred at (cx, cy) with the feature its colour needs."""
     _disc(img, cx, cy, r, palette.BIRD[colour])
-    if colour in ("red", "blue"):  # a 488 beak on its front, inside (so the body stays one segment)
+    if colour == "red":  # a 488 beak on its front, inside (so the body stays one segment)
         b = max(1.2, 0.32 * r)
         _disc(img, *_offset(cx, cy, angle, max(0.0, r - 1.5 - b), -0.1 * r), b, palette.BEAK)
+    elif colour == "blue":  # the tiny blue bird: a 1-2 px beak just in front (inside, it would blur to grey)
+        _disc(img, *_offset(cx, cy, angle, r + 0.5, 0.0), 0.75, palette.BEAK)
     elif colour == "yellow":  # a 288 mark inside
         _disc(img, *_offset(cx, cy, angle, 0.45 * r, 0.0), max(1.0, 0.25 * r), palette.YELLOW_MARK)
     elif colour == "white":  # 508 belly and 510 eye inside
@@ -227,12 +246,13 @@ def _bird(img: np.ndarray, colour: str, cx: float, cy: float, r: float, angle: f
         fw = max(1.0, 0.12 * r)
         _polygon(img, [(cx - fw, cy - r - _fuse(r)), (cx + fw, cy - r - _fuse(r)),
                       (cx + fw, cy - r + 2), (cx - fw, cy - r + 2)], palette.BEAK)
+        _disc(img, cx, cy, 0.55 * r, palette.BLACK_CORE)  # 30 % of the body: code 0 keeps the majority
         _disc(img, *_offset(cx, cy, angle, 0.38 * r, 0.15 * r), max(1.0, 0.15 * r), palette.BLACK_MARK)
 
 
 def _draw_bird(img: np.ndarray, cam: Camera, o: GameObject) -> None:
     cx, cy = cam.to_screen(o.x, o.y)
-    _bird(img, o.type, cx, cy, max(3.0, o.radius * cam.ppu), o.angle)
+    _bird(img, o.type, cx, cy, bird_radius_px(o.type, cam.ppu), o.angle)
 
 
 def _draw_egg(img: np.ndarray, cam: Camera, o: GameObject) -> None:
@@ -248,31 +268,49 @@ _DRAW = {"block": _draw_block, "tnt": _draw_tnt, "pig": _draw_pig, "bird": _draw
 def queue_layout(level: Level, waiting: Sequence[str], cam: Camera | None = None) -> list[tuple[str, float, float, float]]:
     """Where the waiting birds are drawn: ``(colour, cx, cy, r)`` in px, the sling bird first.
 
-    ``waiting[0]`` sits centred on the reference point; the others stand on the ground
-    left of the sling, nearest first, each lower than the sling bird's top by >= 3 px.
-    Spacing is ``max(6, 0.15 ppu)`` px (so the original vision never merges neighbours),
-    2 px when that does not fit; birds that would leave the frame or touch the
-    top-left rectangle are not drawn.
+    ``waiting[0]`` sits centred on the reference point, lifted (by at most LIFT_MAX px)
+    so that its top row is at most SLING_BIRD_TOP. The others wait in the air left of the
+    sling, nearest first, their top rows QUEUE_DROP below the sling bird's: so the sling
+    bird is the topmost bird, and the 2014 MBR vision, which drops a white bird whose box
+    (2 px above it) starts below row 385, sees every queued bird.
+    Spacing is ``max(6, 0.15 ppu)`` px (so the original vision never merges neighbours);
+    when the farthest bird would not reach column QUEUE_REACH, 2 px and the queued birds
+    shrunk (at most to QUEUE_MIN_SHRINK of their size); birds that still do not reach it
+    (or, left of a sling too near the frame's edge for that, would leave the frame) or
+    touch the top-left rectangle are not drawn.
     """
     if not waiting:
         return []
     cam = cam or Camera.of(level)
-    radius = [max(3.0, BIRD_RADIUS[c] * cam.ppu) for c in waiting]
+    radius = [bird_radius_px(c, cam.ppu) for c in waiting]
     rx, ry = cam.reference_point
-    out = [(waiting[0], rx, ry, radius[0])]
-    top0 = ry - radius[0] - (_fuse(radius[0]) if waiting[0] == "black" else 0.0)
-    ground = cam.to_screen(0.0, level.world.ground)[1]
+    cy0 = ry - min(LIFT_MAX, max(0, _top_row(waiting[0], ry, radius[0]) - SLING_BIRD_TOP))
+    out = [(waiting[0], rx, cy0, radius[0])]
+    top = _top_row(waiting[0], cy0, radius[0]) + QUEUE_DROP
     right = min(cam.sling_box[0], rx - radius[0])  # right end of the queue
-    gap = max(6.0, round(0.15 * cam.ppu))
-    if sum(2 * r + gap for r in radius[1:]) > right:
+
+    def sizes(shrink: float) -> list[float]:
+        return [r if c == "blue" else max(QUEUE_MIN_RADIUS, shrink * r) for c, r in zip(waiting[1:], radius[1:])]
+
+    def reach(rs: list[float], gap: float) -> float:  # right edge of the farthest bird
+        return right - sum(2 * r + gap for r in rs) + 2 * rs[-1] if rs else right
+
+    # a sling too near the frame's left edge leaves no room for that: keep sky left of each bird
+    goal = QUEUE_REACH if right - 2 - 2 * QUEUE_MIN_RADIUS >= QUEUE_REACH else 1.0
+    gap, queued = max(6.0, round(0.15 * cam.ppu)), sizes(1.0)
+    if reach(queued, gap) < goal:
         gap = 2.0
+        shrink = 1.0
+        while shrink > QUEUE_MIN_SHRINK and reach(sizes(shrink), gap) < goal:
+            shrink -= 0.02
+        queued = sizes(shrink)
     x = right - gap
-    for colour, r in zip(waiting[1:], radius[1:]):
+    for colour, r in zip(waiting[1:], queued):
         cx = x - r
-        if cx - r < 1:  # keep a pixel of sky between the frame edge and a bird
+        if cx + r < goal or cx - r < 1:
             break
         fuse = _fuse(r) if colour == "black" else 0.0
-        cy = min(max(ground - r, top0 + 3 + fuse + r), H - r)
+        cy = min(top + fuse + r, H - r)  # top row exactly ``top``
         x = cx - r - gap
         if cx - r < TOP_LEFT[0] and cy - r - fuse < TOP_LEFT[1]:
             continue
@@ -294,13 +332,16 @@ def _draw_sling(img: np.ndarray, cam: Camera) -> None:
 
 
 def _draw_trajectory(img: np.ndarray, cam: Camera, points: Iterable[Point]) -> None:
-    """3 x 3 dots, at least DOT_SPACING px apart, so each is a blob of at most 6 x 6 px."""
+    """4 x 4 dots at least DOT_SPACING px apart (blobs of at most 6 x 6 px): a TRAJECTORY_RIM
+    ring (the 2014 real-shape vision's trajectory class; 4-connected, 12 px) around a 2 x 2
+    TRAJECTORY core (the MBR vision's)."""
     last: Point | None = None
     for x, y in points:
         sx, sy = x * cam.ppu, H - y * cam.ppu  # cam.to_screen, inlined: trajectories are long
         if last is not None and (sx - last[0]) ** 2 + (sy - last[1]) ** 2 < DOT_SPACING**2:
             continue
-        _dot(img, sx, sy, palette.TRAJECTORY, 3)
+        _dot(img, sx, sy, palette.TRAJECTORY_RIM, 4)
+        _dot(img, sx, sy, palette.TRAJECTORY, 2)
         last = (sx, sy)
 
 

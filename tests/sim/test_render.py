@@ -221,7 +221,7 @@ def test_sling_bird_features(colour):
         assert 60 <= bbox(patch == 490)[1] + int(ry) - d - 2 <= 385
 
 
-def test_sling_bird_is_topmost_and_the_queue_waits_on_the_ground():
+def test_sling_bird_is_topmost_and_the_queue_waits_beside_it():
     level = make_level(sling={"x": 6, "y": 1})
     cam = Camera.of(level)
     waiting = ["red", "blue", "yellow", "white", "black"]
@@ -233,7 +233,7 @@ def test_sling_bird_is_topmost_and_the_queue_waits_on_the_ground():
     for colour in waiting[1:]:
         x0, y0, x1, y1 = bbox(c == BIRD_CODES[colour])
         assert y0 > top and x1 < cam.sling_box[0] and x0 > 0
-        assert y1 < cam.to_screen(0, 1.0)[1] + 1  # standing on the ground, not in it
+        assert y1 < cam.to_screen(0, 1.0)[1] + 1  # above the ground, not in it
         assert not (x0 < 190 and y0 < 55)
 
 
@@ -255,7 +255,7 @@ def test_queue_near_the_left_edge_stays_whole_inside_the_frame(x, at_least):
     assert at_least <= len(queued) <= 5
     for s in queued:
         assert s[cv2.CC_STAT_LEFT] > 0, "a bird is cut by the frame edge"
-        assert s[cv2.CC_STAT_AREA] > 0.6 * math.pi * r * r
+        assert s[cv2.CC_STAT_AREA] > 0.6 * math.pi * (0.6 * r) ** 2  # drawn at least 0.6 of its size, whole
     assert sling_region(img)[2] == cam.sling_drawn
 
 
