@@ -180,7 +180,10 @@ class Ensemble:
         if len(candidates) == 0:
             raise ValueError("no candidates to evaluate")
         regs = [self.regressor(c, b) for c, b, _ in candidates]
-        X = np.array([np.asarray(x, dtype=float) for _, _, x in candidates])
+        try:
+            X = np.array([np.asarray(x, dtype=float) for _, _, x in candidates])
+        except ValueError:
+            X = np.empty(0)
         if X.ndim != 2:
             raise ValueError(f"candidates' feature vectors must all have length {self.basis.D}")
         return regs, self.basis.phi(X)

@@ -141,6 +141,8 @@ def test_ensemble_has_35_regressors():
         ens.regressor("glass", "red")
     with pytest.raises(ValueError, match="unknown bird 'green'"):
         ens.update("pig", "green", np.zeros(1), 5000)
+    with pytest.raises(ValueError, match="must all have length 1"):
+        ens.ucb([("pig", "red", np.zeros(1)), ("pig", "red", np.zeros(2))])
 
 
 def test_ucb_arithmetic_by_hand():
