@@ -9,6 +9,7 @@
     arena vision IMAGE [--json] [--draw OUT.png]   what vision sees in a screenshot
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
     arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
+    arena play naive [--port 2004] [--levels 1-21]   an agent plays a running birds server
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -22,7 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-from arena import levels_cmd, pacman_cmd, vision_cmd
+from arena import levels_cmd, pacman_cmd, play_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -126,6 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     levels_cmd.add_parser(sub)
     vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
+    play_cmd.add_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "

@@ -1,0 +1,84 @@
+"""``arena play AGENT``: an agent plays a running Angry Birds server through the socket.
+
+    arena play naive --port 2004 --levels 1-21 --seed 3
+
+prints a line per shot and a summary table (bots/play.py does the playing). AGENTS maps
+each agent's name to a factory ``(seed, model) -> Agent``; a name whose factory is None
+is known but not built yet.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+
+from bots.agent import Agent
+
+Factory = Callable[[int, "str | None"], Agent]
+
+
+def _naive(seed: int, model: str | None) -> Agent:
+    from bots.naive import NaiveAgent
+
+    if model is not None:
+        raise ValueError("--model: the naive agent learns nothing and reads no model file")
+    return NaiveAgent(seed=seed)
+
+
+AGENTS: dict[str, Factory | None] = {"naive": _naive, "angryber1": None, "angryber2": None}
+
+
+def parse_levels(text: str) -> list[int]:
+    """Level numbers from "1-21", "3" or "1,4,7-9" (1-based, in order, no duplicates)."""
+    out: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        lo, sep, hi = part.partition("-")
+        try:
+            first, last = int(lo), int(hi) if sep else int(lo)
+        except ValueError:
+            raise ValueError(f"{text!r}: {part!r} is not a level number or a range like 7-9") from None
+        if first < 1 or last < first:
+            raise ValueError(f"{text!r}: {part!r} is not a range of levels from 1 up")
+        out += [n for n in range(first, last + 1) if n not in out]
+    return out
+
+
+def _levels_arg(text: str) -> list[int]:
+    try:
+        return parse_levels(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the ``play`` subcommand."""
+    from bots.play import RETRIES, TEAM
+
+    p = subparsers.add_parser("play", help="an agent plays a running Angry Birds server (arena serve birds)")
+    p.add_argument("agent", choices=sorted(AGENTS), help="which agent plays")
+    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--port", type=int, default=2004)
+    p.add_argument("--team", type=int, default=TEAM, help=f"team id (default {TEAM}, the sample agent's)")
+    p.add_argument("--model", metavar="FILE", help="the learned model a learning agent starts from")
+    p.add_argument("--levels", type=_levels_arg, metavar="LIST",
+                   help='levels to play, e.g. "1-21", "3" or "1,4,7-9" (default: all the server has)')
+    p.add_argument("--seed", type=int, default=0, help="the agent's random seed")
+    p.add_argument("--retries", type=int, default=RETRIES, metavar="N",
+                   help=f"restarts of a lost level before moving on (default {RETRIES})")
+    p.set_defaults(run=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Play until the levels are done or the round is over; print the summary."""
+    from bots.play import play, summary
+
+    factory = AGENTS[args.agent]
+    if factory is None:
+        raise ValueError(f"the agent {args.agent!r} is not available yet (available: "
+                         f"{', '.join(name for name, f in AGENTS.items() if f is not None)})")
+    agent = factory(args.seed, args.model)
+    results = play(agent, args.host, args.port, args.team, args.levels, retries=args.retries)
+    print(summary(results))
+    return 0

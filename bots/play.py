@@ -1,0 +1,171 @@
+"""The play driver: an agent plays levels through the AIBIRDS socket, screenshot in, shot out.
+
+For each requested level: load it, then shot after shot: screenshot, ``vision.segment``,
+``agent.act``, a safe shot, then the level's score (message 65) and the game state, told
+to the agent as an :class:`Outcome` (reward = the score gained). WON: the next level.
+LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
+is won, with such a cap). The agent never stalls: a screenshot without a sling (a bird
+still in flight, a zoom), a shot the agent declines (``act`` returns None) or the server
+rejects is retried ``patience`` times ``wait`` s apart, then the attempt counts as lost
+and the level restarts. So every level ends within ``(retries + 1) x (shots + patience)``
+decisions. Play stops cleanly when the server says the time is up or closes.
+
+    from bots.naive import NaiveAgent
+    from bots.play import play, summary
+    results = play(NaiveAgent(seed=0), "127.0.0.1", 2004, levels=[1, 2])
+    print(summary(results))
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from bots.agent import Agent, Observation, Outcome
+from bots.client import BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
+from vision import segment
+
+TEAM = 28888  # the sample agent's team id (spec section 6)
+RETRIES = 3  # restarts after a loss (spec section 6: up to 3)
+PATIENCE = 5  # fruitless screenshots before the level restarts
+WAIT = 0.2  # s between them
+MAX_SHOTS = 50  # shots in one attempt before it counts as lost (no level has so many birds)
+
+
+@dataclass
+class LevelResult:
+    """How one level went: the best score of a won attempt (0 if never won), shots and
+    attempts taken, and per shot the decision time (screenshot received to shot sent)
+    and vision's share of it, in ms."""
+
+    level: int
+    best_score: int = 0
+    won: bool = False
+    shots: int = 0
+    attempts: int = 0
+    stalls: int = 0  # attempts ended because no shot came
+    decision_ms: list[float] = field(default_factory=list)
+    vision_ms: list[float] = field(default_factory=list)
+
+
+class _Stop(Exception):
+    """The round is over (time up or connection gone): end play, keep the results."""
+
+
+def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TEAM,
+         levels: Iterable[int] | None = None, retries: int = RETRIES, patience: int = PATIENCE,
+         wait: float = WAIT, timeout: float | None = 60.0,
+         log: Callable[[str], None] | None = print) -> list[LevelResult]:
+    """Play ``levels`` (1-based; default every level the server has) and return a result
+    per level begun. ``log`` gets a line per shot (None: quiet)."""
+    if retries < 0 or patience < 1:
+        raise ValueError(f"retries must be >= 0 and patience >= 1 (got {retries}, {patience})")
+    say = log or (lambda line: None)
+    results: list[LevelResult] = []
+    client = BirdsClient(host, port, timeout)
+    try:
+        client.connect()
+    except OSError as e:
+        raise OSError(f"cannot reach the server at {host}:{port}: {e}") from e
+    with client:
+        try:
+            config = client.configure(team)
+            todo = list(levels) if levels is not None else list(range(1, config.levels + 1))
+            bad = [n for n in todo if not 1 <= n <= config.levels]
+            if bad:
+                raise ValueError(f"levels {bad} are not on the server (it has 1-{config.levels})")
+            for level in todo:
+                result = LevelResult(level)
+                results.append(result)
+                _play_level(client, agent, result, retries, patience, wait, say)
+        except TimeUp:
+            say("the round's time is up")
+        except (ConnectionClosed, ServerTimeout) as e:
+            say(f"the server is gone: {e}")
+        except _Stop as e:
+            say(str(e))
+    return results
+
+
+def _play_level(client: BirdsClient, agent: Agent, result: LevelResult, retries: int, patience: int,
+                wait: float, say: Callable[[str], None]) -> None:
+    level = result.level
+    if not client.load_level(level):
+        raise _Stop(f"the server refused to load level {level}")
+    while result.attempts <= retries and not result.won:
+        result.attempts += 1
+        if result.attempts > 1 and not client.restart_level():
+            raise _Stop(f"the server refused to restart level {level}")
+        agent.level_started(level)
+        state, score = _attempt(client, agent, result, patience, wait, say)
+        if state is GameState.WON:
+            result.won, result.best_score = True, max(result.best_score, score)
+        say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
+
+
+def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: int, wait: float,
+             say: Callable[[str], None]) -> tuple[GameState, int]:
+    """One attempt at the level, to WON, LOST or a stall; the final state and score."""
+    shots, score, fruitless = 0, 0, 0
+    state = client.state()
+    while shots < MAX_SHOTS:
+        if state in (GameState.WON, GameState.LOST):
+            return state, client.level_score()
+        if state is not GameState.PLAYING:  # a menu: the 2014 agent reloads the level
+            client.load_level(result.level)
+            agent.level_started(result.level)
+            shots, score = 0, 0
+        frame = client.screenshot()
+        seen = time.perf_counter()
+        scene = segment(frame)
+        vision_done = time.perf_counter()
+        decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
+        if decision is not None:
+            sent = time.perf_counter()
+            if client.shoot(*decision.shot):
+                fruitless = 0
+                shots += 1
+                result.shots += 1
+                result.decision_ms.append((sent - seen) * 1000)
+                result.vision_ms.append((vision_done - seen) * 1000)
+                new_score, state = client.level_score(), client.state()
+                agent.observe(Outcome(new_score - score, state, new_score))
+                say(f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
+                    f"+{new_score - score} = {new_score}, {state.name} "
+                    f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)")
+                score = new_score
+                continue
+        fruitless += 1
+        why = "no sling" if scene.sling is None else "no shot" if decision is None else "shot rejected"
+        if fruitless >= patience:
+            say(f"level {result.level} attempt {result.attempts}: {why} {fruitless} times, restarting")
+            result.stalls += 1
+            return GameState.LOST, score
+        time.sleep(wait)
+        state = client.state()  # a win may have come late
+    return GameState.LOST, score
+
+
+def summary(results: list[LevelResult]) -> str:
+    """A plain-text table: per level the best score, won, shots, attempts, median decision
+    and vision ms; then the totals."""
+    rows = [("level", "score", "won", "shots", "attempts", "decision ms", "vision ms")]
+    for r in results:
+        rows.append((str(r.level), str(r.best_score), "yes" if r.won else "no", str(r.shots), str(r.attempts),
+                     _median(r.decision_ms), _median(r.vision_ms)))
+    decisions = [t for r in results for t in r.decision_ms]
+    visions = [t for r in results for t in r.vision_ms]
+    rows.append(("total", str(sum(r.best_score for r in results)), f"{sum(r.won for r in results)}/{len(results)}",
+                 str(sum(r.shots for r in results)), str(sum(r.attempts for r in results)),
+                 _median(decisions), _median(visions)))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(cell.rjust(w) for cell, w in zip(row, widths)) for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines.insert(len(lines) - 1, lines[1])
+    return "\n".join(lines)
+
+
+def _median(values: list[float]) -> str:
+    return f"{statistics.median(values):.1f}" if values else "-"
