@@ -6,9 +6,10 @@ to the agent as an :class:`Outcome` (reward = the score gained). WON: the next l
 LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
 is won, with such a cap). The agent never stalls: a screenshot without a sling (a bird
 still in flight, a zoom), a shot the agent declines (``act`` returns None) or the server
-rejects is retried ``patience`` times ``wait`` s apart, then the attempt counts as lost
-and the level restarts. So every level ends within ``(retries + 1) x (shots + patience)``
-decisions. Play stops cleanly when the server says the time is up or closes.
+rejects is retried, ``wait`` s apart, until ``patience`` screenshots in a row gave no shot;
+then the attempt counts as lost and the level restarts. An attempt also ends after
+``MAX_SHOTS`` shots, so every level ends after at most ``retries + 1`` attempts of bounded
+length. Play stops cleanly when the server says the time is up or closes the connection.
 
     from bots.naive import NaiveAgent
     from bots.play import play, summary
