@@ -279,10 +279,12 @@ def targets(world: World) -> list[tuple[float, float]]:
 
 
 def tap_times(world: World, shot: Shot) -> list[int]:
-    """Tap times (ms after release) worth trying for the next bird, the default first."""
+    """Tap times (ms after release, the wire's clock: ``pullback_ms`` more than the flight
+    time from the reference point) worth trying for the next bird, the default first."""
     bird = world.waiting[0]
     if bird == "red":
         return [0]
+    pullback = planner_model.pullback_ms(planner_model.launch_speed(shot.release_angle, shot.drag, world.camera.scale))
     hit = first_hit(world, shot) or 2.0
     if bird == "white":  # the egg falls straight down: drop it above a target met before the hit
         flight = Flight.of(world, shot.release_angle, shot.drag)
@@ -290,7 +292,7 @@ def tap_times(world: World, shot: Shot) -> list[int]:
         times.append(hit - 0.1)
     else:  # black: 0 is no tap, its fuse lights on the impact
         times = [0.0 if d is None else hit + d for d in TAPS[bird]]
-    return list(dict.fromkeys(0 if t == 0.0 else max(50, round(t * 1000)) for t in times))
+    return list(dict.fromkeys(0 if t == 0.0 else max(50, round(t * 1000 + pullback)) for t in times))
 
 
 def candidates(world: World) -> list[tuple[Shot, list[int]]]:

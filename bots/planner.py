@@ -118,9 +118,13 @@ class TrajectoryPlanner:
         return [(float(x), self.y_at(sling, release, float(x))) for x in xs]
 
     def time_at_x(self, sling: Sling, release: Release, x: float) -> float:
-        """Milliseconds after release until the bird, leaving the reference point, reaches
-        screen x: ``(x_n / ux) * 815`` (how our simulator flies)."""
-        return (x - sling.reference_point[0]) / sling.scale / release.ux * TIME_UNIT_MS
+        """Milliseconds after release until the bird reaches screen x, the 2014 tap formula
+        ``((x - ref.x + 0.4 s cos phi) / s) / ux * 815`` (``phi`` the flight angle): the
+        bird starts 0.4 s back along its flight, ``pullback_ms`` before the reference point.
+        Our simulator taps by this clock."""
+        s = sling.scale
+        d = x - sling.reference_point[0] + s * STRETCH * math.cos(release.flight_angle)
+        return d / s / release.ux * TIME_UNIT_MS
 
     def tap_time(self, sling: Sling, release: Release, target: Point, fraction: float) -> int:
         """The original agents' tap time (ms) for a tap at ``fraction`` of the way from the
@@ -130,12 +134,8 @@ class TrajectoryPlanner:
         return self.tap_time_at_x(sling, release, int((int(target[0]) - sx) * fraction + sx))
 
     def tap_time_at_x(self, sling: Sling, release: Release, x: float) -> int:
-        """The spec's tap time for a tap at screen x,
-        ``t = ((x - ref.x + 0.4 s cos phi) / s) / ux * 815`` with ``phi`` the flight angle
-        (the original game's bird starts 0.4 s back along its path)."""
-        s = sling.scale
-        d = x - sling.reference_point[0] + s * STRETCH * math.cos(release.flight_angle)
-        return int(d / s / release.ux * TIME_UNIT_MS)
+        """:meth:`time_at_x` in whole milliseconds, as the 2014 planner returns it."""
+        return int(self.time_at_x(sling, release, x))
 
     # -- aiming -------------------------------------------------------------------------
 

@@ -7,7 +7,8 @@ never import sim.
 Normalised coordinates ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s`` (``s`` the
 sling scale, ``ref`` its reference point). A bird flies the parabola
 ``y_n = a x_n^2 + b x_n``, ``a = -0.5 / ux^2``, ``b = uy / ux``, with
-``(ux, uy) = v (cos phi, sin phi)``; one normalised time unit is 815 ms.
+``(ux, uy) = v (cos phi, sin phi)``; one normalised time unit is 815 ms. The tap clock
+starts at the release, :func:`pullback_ms` before the bird passes the reference point.
 
 The three tables are **step functions** over the radian breakpoints ``L``:
 
@@ -80,6 +81,14 @@ def launch_speed(release: float, drag: float, scale: float, factor: float = SPEE
     """Normalised speed of a shot: ``speed(flight_angle(release))``, scaled by
     ``drag / (STRETCH * scale)`` up to 1 (a full drag gives the planner's speed)."""
     return speed(flight_angle(release), factor) * min(1.0, drag / (STRETCH * scale))
+
+
+def pullback_ms(v: float) -> float:
+    """Milliseconds from release until the bird passes the reference point, as the 2014
+    tap formula ``t = ((x - ref.x + 0.4 s cos phi) / s) / ux * 815`` has it: the bird
+    starts ``0.4 s`` back along its flight, so it needs ``0.4 cos phi / ux = 0.4 / v``
+    time units to reach the reference point (117 ms at full speed, v = 2.79)."""
+    return STRETCH * TIME_UNIT_MS / v
 
 
 def parabola(flight: float, v: float) -> tuple[float, float]:

@@ -15,12 +15,8 @@ predicted path touches, :meth:`TrajectoryPlanner.first_hit`; the target point wh
 path touches nothing): ``tap_x = sling.x + u (hit.x - sling.x)``, ``u`` drawn uniformly
 from the bird's range with the caller's seeded generator.
 
-From tap x to milliseconds we use the planner's flight time from the reference point,
-:meth:`TrajectoryPlanner.time_at_x` (how our simulator flies), not the 2014 formula
-:meth:`TrajectoryPlanner.tap_time_at_x`, which assumes the original game's bird starts
-0.4 s back along its path and so taps ``0.4 s cos(phi)`` (about 20-28 px) later. In our
-simulator that would drop a white bird's egg some 28 px past the target's centre (as
-measured on a ground pig) and put a yellow bird's 95 % tap past its collision point.
+From tap x to milliseconds we use :meth:`TrajectoryPlanner.time_at_x`, the 2014 tap
+formula, by whose clock our simulator taps (the bird starts 0.4 s back along its flight).
 
 >>> import random
 >>> from bots.planner import TrajectoryPlanner

@@ -276,19 +276,24 @@ class World:
         The planner's path is the exact parabola from the reference point. pymunk moves
         a body with its velocity before adding gravity's, so after n steps it lies
         ``g * t * dt / 2`` above the parabola (t = n dt); launching with ``g * dt / 2``
-        less upward speed puts every step exactly on it.
+        less upward speed puts every step exactly on it. The tap ``t2`` counts from the
+        release, which the 2014 tap formula puts ``pullback_ms`` before the bird passes the
+        reference point (it starts 0.4 s back along its flight), so a 2014 agent's tap
+        fires where its planner meant it to.
         """
         cam = self.camera
         theta_r = shot.release_angle
         phi = planner_model.flight_angle(theta_r)
-        speed = cam.world_speed(planner_model.launch_speed(theta_r, shot.drag, cam.scale))
+        v = planner_model.launch_speed(theta_r, shot.drag, cam.scale)
+        speed = cam.world_speed(v)
         velocity = (speed * math.cos(phi), speed * math.sin(phi) - cam.gravity * DT / 2)
         bird = self.waiting.pop(0)
         pos = cam.to_world(*cam.reference_point)
         entity = self.add_bird(bird, pos, velocity)
         self.trajectory = [pos]
         self._flying = entity
-        self._tap_at = self.time + shot.t2 / 1000 if shot.t2 > 0 else None
+        pullback = planner_model.pullback_ms(v) if v > 0 else 0.0
+        self._tap_at = self.time + (shot.t2 - pullback) / 1000 if shot.t2 > 0 else None
         return entity
 
     def _calm(self) -> bool:

@@ -12,6 +12,7 @@ from arena.demo import play_greedy
 from arena.solver import (Budget, Evaluator, Flight, Solution, aim, calibrated_stars, candidates, first_hit,
                           replay, shot_at, solve, tap_times)
 from sim.birds import World, from_dict, load_bundled
+from tests.sim import model
 
 
 def level_doc(pigs, birds=("red",), blocks=(), **extra) -> dict:
@@ -62,15 +63,18 @@ def test_first_hit_is_when_the_bird_reaches_the_pig():
 
 def test_tap_times_by_bird():
     def taps(bird):
+        """The tap times, and the first hit on the wire's tap clock (ms after release: the
+        flight time plus the pull-back 0.4 * 815 / v of spec section 3's tap formula)."""
         world = World(from_dict(level_doc([{"size": "medium", "x": 13.0, "y": 1.35}], birds=(bird,))))
-        shot = shot_at(world, aim(world, (13.0, 1.35))[0])
-        return tap_times(world, shot), round(first_hit(world, shot) * 1000)
+        deg = aim(world, (13.0, 1.35))[0]
+        shot = shot_at(world, deg)
+        return tap_times(world, shot), first_hit(world, shot) * 1000 + model.pullback_ms(math.degrees(shot.release_angle))
 
     assert taps("red")[0] == [0]
     (blue, hit) = taps("blue")
-    assert blue[0] == hit - 300 and all(t < hit for t in blue)  # split before the impact
+    assert blue[0] == round(hit - 300) and all(t < hit for t in blue)  # split before the impact
     black, hit = taps("black")
-    assert black[0] == hit + 50 and 0 in black  # just after the impact, or the fuse
+    assert black[0] == round(hit + 50) and 0 in black  # just after the impact, or the fuse
     white, hit = taps("white")
     assert white[0] < hit  # the egg drops above the pig, before the bird reaches it
 

@@ -1,7 +1,8 @@
 """AngryBER's tap timing (thesis Sec. 7.3.5): the fraction of the way by bird, read back
-from the tap time with the planner model written out here (spec section 3: the bird
-leaves the reference point and covers x_n = ux t / 815), and the white bird's egg
-falling onto its target in the simulator."""
+from the tap time with the planner model written out here (spec section 3's tap formula:
+the bird starts 0.4 s back along its flight, so ``ms`` after release it is at
+x = ref.x - 0.4 s cos phi + s ux ms / 815), and the white bird's egg falling onto its
+target in the simulator."""
 
 import math
 import random
@@ -26,9 +27,9 @@ HIT = (560, 395)  # a first collision point short of the target
 
 
 def fraction_of_the_way(ms, release, hit_x):
-    """Where the bird is ``ms`` after release (x = ref.x + s ux ms / 815), as a fraction of
-    the x distance from the sling's left edge to the collision point."""
-    x = RX + S * release.ux * ms / 815
+    """Where the bird is ``ms`` after release, as a fraction of the x distance from the
+    sling's left edge to the collision point."""
+    x = RX - 0.4 * S * math.cos(release.flight_angle) + S * release.ux * ms / 815
     return (x - SX) / (hit_x - SX)
 
 
@@ -87,7 +88,8 @@ def test_the_draws_follow_the_seed():
 def test_white_taps_when_the_bird_is_at_the_targets_x(release):
     for target_x in (350.0, 480.0, 575.5):
         ms = tap_time("white", PLANNER, SLING, release, (target_x, 430.0), HIT, random.Random(0))
-        assert RX + S * release.ux * ms / 815 == pytest.approx(target_x, abs=0.3)
+        x = RX - 0.4 * S * math.cos(release.flight_angle) + S * release.ux * ms / 815
+        assert x == pytest.approx(target_x, abs=0.3)
 
 
 def test_an_unknown_bird_is_an_error():

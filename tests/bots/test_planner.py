@@ -122,17 +122,19 @@ def test_tap_time_formula():
         assert planner.tap_time_at_x(SLING, r, tap_x) == want
 
 
-def test_time_at_x_is_the_simulators_flight_time():
+def test_time_at_x_is_the_simulators_tap_clock():
+    """Half a simulated second after the bird leaves the reference point, the tap clock
+    reads 500 ms plus the pull-back, 0.4 * 815 / v ms (spec section 3's tap formula)."""
     level = load(bundled_levels("tutorial")[0])
     world = World(level)
     sling = segment(screenshot(world)).sling
     planner = TrajectoryPlanner()
     r = planner.low(sling, (500, 300))
     world.launch(Shot(*r.shot(sling)))
-    for _ in range(30):  # half a simulated second
+    for _ in range(30):
         world.step()
     x, _ = world.camera.to_screen(*world.trajectory[-1])
-    assert planner.time_at_x(sling, r, x) == pytest.approx(500.0, abs=1000 / 60)
+    assert planner.time_at_x(sling, r, x) == pytest.approx(500.0 + 0.4 * 815 / r.speed, abs=1e-6)
 
 
 def model_points(planner_factor, release, xs):

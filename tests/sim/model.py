@@ -59,6 +59,12 @@ def parabola_rad(theta_r, stretch=1.0):
     return -0.5 / ux**2, uy / ux
 
 
+def pullback_ms(release_deg, stretch=1.0):
+    """The tap clock's lead (spec section 3's tap formula): the bird starts 0.4 s back along
+    its flight, 0.4 cos(phi) / ux = 0.4 / v time units of 815 ms before the reference point."""
+    return 0.4 * 815 / (speed(flight_angle(math.radians(release_deg))) * min(1.0, stretch))
+
+
 def drag(release_deg, scale, stretch=1.0):
     """(dx, dy) of a shot with this release angle and drag length stretch * 0.4 s."""
     d = 0.4 * scale * stretch

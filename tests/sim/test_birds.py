@@ -12,10 +12,12 @@ from tests.sim import model
 
 
 def launched(world, release_deg, tap_ms=0, stretch=1.0):
+    """Launch with a tap ``tap_ms`` after the bird leaves the reference point (on the wire's
+    clock that is the pull-back later)."""
     cam = world.camera
     ref = cam.reference_point
-    bird = world.launch(Shot(ref[0], ref[1], *model.drag(release_deg, cam.scale, stretch), 0, tap_ms))
-    return bird
+    t2 = tap_ms + model.pullback_ms(release_deg, stretch) if tap_ms else 0
+    return world.launch(Shot(ref[0], ref[1], *model.drag(release_deg, cam.scale, stretch), 0, t2))
 
 
 def steps(world, seconds):

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.birds import Shot, World, from_dict
+from sim.birds import Shot, World, from_dict, to_dict
 from sim.birds.camera import Camera
 from sim.birds.world import DT
 from tests.sim.model import L, flight_angle, parabola_rad, speed
@@ -104,3 +104,26 @@ def test_flight_time_is_815_ms_per_normalised_unit():
         world.step()
     px, _ = cam.to_screen(*world.trajectory[-1])
     assert ((px - ref[0]) / s) / ux * 815 == pytest.approx(1000, abs=1.0)
+
+
+@pytest.mark.parametrize("release_deg", [20.0, 38.0, 55.0])
+def test_a_2014_tap_fires_where_its_planner_meant(release_deg):
+    """The 2014 tap formula t = ((tap_x - ref.x + 0.4 s cos phi) / s) / ux * 815 (spec
+    section 3): a blue bird tapped at that time splits with the bird at tap_x, to within
+    one step of flight."""
+    level = from_dict({**to_dict(open_level(21.0)), "birds": ["blue"]})
+    cam = Camera.of(level)
+    s, ref, h = cam.scale, cam.reference_point, cam.sling_box[3]
+    theta = math.radians(release_deg)
+    phi = flight_angle(theta)
+    ux = speed(phi) * math.cos(phi)
+    step_px = s * ux * DT / 0.815
+    for tap_x in (ref[0] + 150, ref[0] + 300):
+        t2 = int(((tap_x - ref[0] + s * 0.4 * math.cos(phi)) / s) / ux * 815)
+        world = World(level)
+        bird = world.launch(Shot(ref[0], ref[1], *drag_at(theta, 10 * h), 0, t2))
+        x_before = cam.to_screen(*bird.body.position)[0]
+        while sum(e.kind == "bird" for e in world.entities.values()) == 1:
+            x_before = cam.to_screen(*bird.body.position)[0]
+            world.step()
+        assert x_before - 1 <= tap_x <= x_before + step_px + 1
