@@ -1,0 +1,165 @@
+"""Which tree nodes can be targets (thesis Sec. 7.3.3), and with which shot.
+
+A node is feasible when a trajectory of the planner aimed at it touches it first:
+
+- The aim point is the node's centre (the centre of its extent). The low (direct) path
+  to it reaches a node's left face, the high one its top. A node wider than it is tall
+  is also aimed at a quarter of its width from its left end, at mid-height: a plank
+  whose middle carries posts is still open at its ends.
+- Low releases are tried first, to every aim point, and win when they work (the direct
+  shot has priority); then the high ones. "Touches it first" is :meth:`TrajectoryPlanner.first_hit`, the
+  bird a disc of the sling bird's radius, returning one of the node's member objects.
+- A pig is feasible behind material shelters: for pig nodes only the hills (terrain)
+  count as obstacles, so a pig is infeasible by a trajectory exactly when a hill is met
+  before the pig.
+- The white bird is tested with its egg instead: it is fed a path through the drop
+  point ``EGG_DROP_RADII`` bird radii above the node's top at its centre x, must reach
+  that x before touching anything, and the first outline below the drop point on the
+  vertical line through it (the egg's fall, straight down) must be the node's. For pigs,
+  again only hills obstruct, both the flight and the fall.
+- Nodes entirely right of the rightmost pig, rolling stone or rolling wood (their left
+  edge at or past its right edge) are infeasible whatever the paths.
+
+Speed: ``first_hit`` is asked once per path, about the node and the obstacles the path's
+disc may meet before it passes the node's right edge. A path is a parabola in x, so
+those obstacles follow at once (vectorised) from the path's y-range over each
+obstacle's x-range.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from bots.angryber.tree import Node, SceneTree
+from bots.planner import Release, TrajectoryPlanner
+from vision.scene import Point, Scene, SceneObject, Shape
+
+ROLLING_LIMIT = ("pig", "rolling_stone", "rolling_wood")  # nothing right of the rightmost of these
+EGG_DROP_RADII = 3.0  # the white bird passes this many of its radii above the node's top
+
+
+@dataclass(frozen=True)
+class Target:
+    """A feasible node and the shot that reaches it: ``trajectory`` 'low' or 'high',
+    ``aim`` the point the release is aimed at (the node's centre; with ``egg`` the white
+    bird's drop point above the node)."""
+
+    node: Node
+    release: Release
+    trajectory: str
+    aim: Point
+    egg: bool = False
+
+
+def feasible_targets(tree: SceneTree, scene: Scene, planner: TrajectoryPlanner | None = None,
+                     bird: str | None = None, radius: float | None = None) -> list[Target]:
+    """The feasible nodes of ``tree`` (built from ``scene.objects``) for ``bird`` (a colour,
+    default the sling bird's), in node order, each with its shot. ``radius`` is the bird's
+    (default the sling bird's). No sling, no targets."""
+    if scene.sling is None or not len(tree):
+        return []
+    planner = planner or TrajectoryPlanner()
+    bird = bird or (scene.sling_bird.colour if scene.sling_bird else "red")
+    r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
+    limit = max((n.extent[2] for n in tree if n.target_class in ROLLING_LIMIT), default=math.inf)
+    everything = (*scene.objects, *scene.hills)
+    out = []
+    for node in tree:
+        if node.extent[0] >= limit:
+            continue
+        obstacles = (*scene.hills, *node.members) if node.target_class == "pig" else everything
+        test = _egg_target if bird == "white" else _direct_target
+        target = test(planner, scene, node, obstacles, r)
+        if target is not None:
+            out.append(target)
+    return out
+
+
+def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
+                   r: float) -> Target | None:
+    x0, y0, x1, y1 = node.extent
+    aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
+    releases: dict[int, list[Release]] = {}
+    for k, kind in enumerate(("low", "high")):
+        for i, aim in enumerate(aims):
+            if i not in releases:
+                releases[i] = planner.release_points(scene.sling, aim)
+            if len(releases[i]) <= k:
+                continue
+            if _reaches(planner, scene, releases[i][k], node, obstacles, r):
+                return Target(node, releases[i][k], kind, aim)
+    return None
+
+
+def _reaches(planner: TrajectoryPlanner, scene: Scene, release: Release, node: Node,
+             obstacles: Sequence[SceneObject], r: float) -> bool:
+    """Whether the path touches one of the node's members before any other obstacle."""
+    members = node.members
+    before = [o for o in _on_the_way(planner, scene, release, obstacles, node.extent[2] + r, r)
+              if not any(o is m for m in members)]
+    hit = planner.first_hit(scene, release, r, (*before, *members))
+    return hit is not None and any(hit.object is m for m in members)
+
+
+def _egg_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
+                r: float) -> Target | None:
+    x = node.centre[0]
+    drop = (x, node.extent[1] - EGG_DROP_RADII * max(r, 1.0))
+    if not _egg_lands_on(node, obstacles, drop):
+        return None
+    for kind, release in zip(("low", "high"), planner.release_points(scene.sling, drop)):
+        hit = planner.first_hit(scene, release, r, _on_the_way(planner, scene, release, obstacles, x, r))
+        if hit is None or hit.point[0] >= x:
+            return Target(node, release, kind, drop, egg=True)
+    return None
+
+
+def _egg_lands_on(node: Node, obstacles: Sequence[SceneObject], drop: Point) -> bool:
+    """Whether the first outline below ``drop`` on the vertical through it is the node's."""
+    best, first = math.inf, None
+    for o in obstacles:
+        span = vertical_span(o, drop[0])
+        if span is not None and span[1] > drop[1] and max(span[0], drop[1]) < best:
+            best, first = max(span[0], drop[1]), o
+    return first is not None and any(first is m for m in node.members)
+
+
+def vertical_span(o: SceneObject, x: float) -> tuple[float, float] | None:
+    """(top, bottom) screen y where the vertical line at ``x`` crosses ``o``'s outline, None if it misses."""
+    if o.shape is Shape.CIRCLE:
+        dx = x - o.centre[0]
+        if abs(dx) > o.radius:
+            return None
+        h = math.sqrt(o.radius**2 - dx * dx)
+        return (o.centre[1] - h, o.centre[1] + h)
+    ys = []
+    v = o.vertices
+    for (ax, ay), (bx, by) in zip(v, v[1:] + v[:1]):
+        if min(ax, bx) <= x <= max(ax, bx) and ax != bx:
+            ys.append(ay + (x - ax) * (by - ay) / (bx - ax))
+    return (min(ys), max(ys)) if ys else None
+
+
+def _on_the_way(planner: TrajectoryPlanner, scene: Scene, release: Release, objects: Sequence[SceneObject],
+                x_limit: float, r: float) -> list[SceneObject]:
+    """The objects a path's disc of radius ``r`` may touch while its centre is left of
+    ``x_limit``: those whose extent, grown by ``r``, the path's y-range over the grown
+    extent's x-range (cut at ``x_limit``) meets."""
+    if not objects:
+        return []
+    ext = np.array([o.extent for o in objects], float)
+    x0, x1 = ext[:, 0] - r, np.minimum(ext[:, 2] + r, x_limit)
+    rx = scene.sling.reference_point[0]
+    x0 = np.maximum(x0, rx)
+    ya, yb = planner.y_at(scene.sling, release, x0), planner.y_at(scene.sling, release, x1)
+    s = scene.sling.scale
+    apex_x = rx + s * release.ux * release.uy  # where the path is highest: x_n = ux uy (unit gravity)
+    apex_y = planner.y_at(scene.sling, release, apex_x)
+    top = np.where((x0 <= apex_x) & (apex_x <= x1), apex_y, np.minimum(ya, yb))
+    bottom = np.maximum(ya, yb)
+    keep = (x0 <= x1) & (top <= ext[:, 3] + r) & (bottom >= ext[:, 1] - r)
+    return [o for o, k in zip(objects, keep) if k]
