@@ -1,29 +1,33 @@
 """Which tree nodes can be targets (thesis Sec. 7.3.3), and with which shot.
 
-A node is feasible when a trajectory of the planner aimed at it touches it first:
+A node is feasible when a trajectory of the planner aimed at it touches it first (or at
+the same moment as another object, at a corner where they meet):
 
 - The aim point is the node's centre (the centre of its extent). The low (direct) path
   to it reaches a node's left face, the high one its top. A node wider than it is tall
   is also aimed at a quarter of its width from its left end, at mid-height: a plank
   whose middle carries posts is still open at its ends.
 - Low releases are tried first, to every aim point, and win when they work (the direct
-  shot has priority); then the high ones. "Touches it first" is :meth:`TrajectoryPlanner.first_hit`, the
-  bird a disc of the sling bird's radius, returning one of the node's member objects.
+  shot has priority); then the high ones. "Touches it first" is what
+  :meth:`TrajectoryPlanner.first_hit` says, the bird a disc of the sling bird's radius:
+  it touches one of the node's member objects no later than any other obstacle.
 - A pig is feasible behind material shelters: for pig nodes only the hills (terrain)
   count as obstacles, so a pig is infeasible by a trajectory exactly when a hill is met
   before the pig.
-- The white bird is tested with its egg instead: it is fed a path through the drop
-  point ``EGG_DROP_RADII`` bird radii above the node's top at its centre x, must reach
-  that x before touching anything, and the first outline below the drop point on the
-  vertical line through it (the egg's fall, straight down) must be the node's. For pigs,
-  again only hills obstruct, both the flight and the fall.
+- The white bird is tested with its egg instead. The drop point is ``EGG_DROP_RADII``
+  bird radii (at least 1 px each) above the node's top, at its centre x; the bird, shot
+  through it (low release first, then high), must reach that x before touching
+  anything, and the first outline below the drop point on the vertical line through it
+  (the egg falls straight down) must be the node's. For pigs, again, only hills
+  obstruct, both the flight and the fall.
 - Nodes entirely right of the rightmost pig, rolling stone or rolling wood (their left
   edge at or past its right edge) are infeasible whatever the paths.
 
-Speed: ``first_hit`` is asked once per path, about the node and the obstacles the path's
-disc may meet before it passes the node's right edge. A path is a parabola in x, so
+Speed: ``first_hit`` is asked where the path meets the node, then only about the
+obstacles the path's disc may meet before that point. A path is a parabola in x, so
 those obstacles follow at once (vectorised) from the path's y-range over each
-obstacle's x-range.
+obstacle's x-range; they are asked about one at a time from the left, until the rest
+start right of the first touch found.
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bots.angryber.tree import Node, SceneTree
-from bots.planner import Release, TrajectoryPlanner
+from bots.planner import Hit, Release, TrajectoryPlanner
 from vision.scene import Point, Scene, SceneObject, Shape
 
 ROLLING_LIMIT = ("pig", "rolling_stone", "rolling_wood")  # nothing right of the rightmost of these
@@ -97,12 +101,31 @@ def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacl
 
 def _reaches(planner: TrajectoryPlanner, scene: Scene, release: Release, node: Node,
              obstacles: Sequence[SceneObject], r: float) -> bool:
-    """Whether the path touches one of the node's members before any other obstacle."""
-    members = node.members
-    before = [o for o in _on_the_way(planner, scene, release, obstacles, node.extent[2] + r, r)
-              if not any(o is m for m in members)]
-    hit = planner.first_hit(scene, release, r, (*before, *members))
-    return hit is not None and any(hit.object is m for m in members)
+    """Whether the path touches one of the node's members no later than any other obstacle
+    (a bird touching two objects at once, at a corner, touches the node)."""
+    own = _first_hit(planner, scene, release, node.members, r)
+    if own is None:
+        return False
+    others = [o for o in _on_the_way(planner, scene, release, obstacles, own.point[0], r)
+              if not any(o is m for m in node.members)]
+    first = _first_hit(planner, scene, release, others, r, until=own.point[0])
+    return first is None or first.point[0] >= own.point[0]
+
+
+def _first_hit(planner: TrajectoryPlanner, scene: Scene, release: Release, objects: Sequence[SceneObject],
+               r: float, until: float = math.inf) -> Hit | None:
+    """``planner.first_hit`` among ``objects`` (None: none of them is touched before the
+    bird's centre passes ``until``), asked one object at a time from the left: the disc
+    cannot touch an object before its centre is within ``r`` of the object's left edge,
+    so objects starting right of the first touch found need no asking."""
+    best = None
+    for o in sorted(objects, key=lambda o: o.extent[0]):
+        if o.extent[0] - r > min(until, best.point[0] if best else math.inf):
+            break
+        hit = planner.first_hit(scene, release, r, (o,))
+        if hit is not None and (best is None or hit.point[0] < best.point[0]):
+            best = hit
+    return best
 
 
 def _egg_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
@@ -112,7 +135,7 @@ def _egg_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles:
     if not _egg_lands_on(node, obstacles, drop):
         return None
     for kind, release in zip(("low", "high"), planner.release_points(scene.sling, drop)):
-        hit = planner.first_hit(scene, release, r, _on_the_way(planner, scene, release, obstacles, x, r))
+        hit = _first_hit(planner, scene, release, _on_the_way(planner, scene, release, obstacles, x, r), r, until=x)
         if hit is None or hit.point[0] >= x:
             return Target(node, release, kind, drop, egg=True)
     return None

@@ -123,11 +123,13 @@ def test_no_sling_no_targets():
 
 
 @pytest.mark.parametrize("name", ["episode-1/10-over-the-hill", "episode-1/21-grand-finale",
+                                  "episode-2/01-frost-line", "episode-2/05-floating-islands",
                                   "episode-2/19-glass-castle", "episode-2/21-poached-eggs"])
 def test_real_screenshots(name):
     """A bundled level as the agent sees it: the tree holds every block, pig and TNT once,
     every pig is a node of its own, some node is feasible, and every target's release,
-    checked against the whole scene, meets its node first (pigs: no hill first)."""
+    checked against the whole scene, meets its node first (pigs: no hill first), and the
+    shortcuts of the search lose no target."""
     episode, level = name.split("/")
     path = next(p for p in bundled_levels(episode) if p.stem == level)
     scene = segment(screenshot(World(load(path))))
@@ -139,8 +141,32 @@ def test_real_screenshots(name):
     found = feasible_targets(tree, scene, PLANNER)
     assert found
     for t in found:
-        if t.egg:
+        if not t.egg:
+            assert meets_first(scene, t.release, t.node), t.node.name
+    if scene.sling_bird.colour != "white":
+        assert [(t.node.id, t.release) for t in found] == slow_targets(tree, scene)
+
+
+def meets_first(scene, release, node):
+    """The path, asked of the whole scene (pigs: of the hills), touches the node no later
+    than anything else."""
+    objects = (*scene.hills, *node.members) if node.target_class == "pig" else None
+    first, own = PLANNER.first_hit(scene, release, objects=objects), PLANNER.first_hit(scene, release, objects=node.members)
+    return own is not None and first.point[0] == own.point[0]
+
+
+def slow_targets(tree, scene):
+    """The direct-shot rule asked of the whole scene for every path (no shortcuts)."""
+    limit = max(n.extent[2] for n in tree if n.target_class in ("pig", "rolling_stone", "rolling_wood"))
+    out = []
+    for node in tree:
+        if node.extent[0] >= limit:
             continue
-        objects = (*scene.hills, *t.node.members) if t.node.target_class == "pig" else None
-        hit = PLANNER.first_hit(scene, t.release, objects=objects)
-        assert any(hit.object is m for m in t.node.members), (t.node.name, hit.object.type)
+        x0, y0, x1, y1 = node.extent
+        aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
+        paths = [r for k in (0, 1) for a in aims for r in PLANNER.release_points(scene.sling, a)[k:k + 1]]
+        for release in paths:
+            if meets_first(scene, release, node):
+                out.append((node.id, release))
+                break
+    return out
