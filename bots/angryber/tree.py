@@ -40,8 +40,8 @@ Choices where the thesis is silent:
 ...     return SceneObject(ABType.WOOD, Shape.RECT, ((x0 + x1) / 2, (y0 + y1) / 2), (x1 - x0, y1 - y0))
 >>> posts_and_plank = [wood(0, 10, 4, 40), wood(26, 10, 30, 40), wood(0, 6, 30, 10)]
 >>> tree = build_tree(posts_and_plank)
->>> [(n.name, n.extent, tree[n.parents[0]].name if n.parents else None) for n in tree]
-[('s11', (0.0, 10.0, 4.0, 40.0), 's21'), ('s12', (26.0, 10.0, 30.0, 40.0), 's21'), ('s21', (0.0, 6.0, 30.0, 10.0), None)]
+>>> [(n.name, n.extent[0], [tree[p].name for p in n.parents]) for n in tree]
+[('s11', 0.0, ['s21']), ('s12', 26.0, ['s21']), ('s21', 0.0, [])]
 >>> build_tree([wood(0, 20, 10, 40), wood(0, 0, 10, 20)]).nodes[0].extent   # a stack merges
 (0.0, 0.0, 10.0, 40.0)
 """

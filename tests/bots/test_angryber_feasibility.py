@@ -151,7 +151,8 @@ def meets_first(scene, release, node):
     """The path, asked of the whole scene (pigs: of the hills), touches the node no later
     than anything else."""
     objects = (*scene.hills, *node.members) if node.target_class == "pig" else None
-    first, own = PLANNER.first_hit(scene, release, objects=objects), PLANNER.first_hit(scene, release, objects=node.members)
+    first = PLANNER.first_hit(scene, release, objects=objects)
+    own = PLANNER.first_hit(scene, release, objects=node.members)
     return own is not None and first.point[0] == own.point[0]
 
 

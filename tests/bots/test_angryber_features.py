@@ -95,5 +95,6 @@ def test_table_7_1_distances():
     assert [TABLE_7_1[n][5] for n in chain] == sorted(TABLE_7_1[n][5] for n in chain)
     assert np.all(np.diff([x[n][3] for n in chain]) > 0)
     others = {n: v[1] for n, v in x.items() if n != "s61"}
-    assert min(others, key=others.get) == "s52" == min((n for n in TABLE_7_1 if n != "s61"), key=lambda n: TABLE_7_1[n][3])
+    table = {n: v[3] for n, v in TABLE_7_1.items() if n != "s61"}
+    assert min(others, key=others.get) == "s52" == min(table, key=table.get)
     assert x["s61"][1] == 1.0

@@ -55,7 +55,7 @@ def test_materials_widths_and_gaps_keep_nodes_apart():
 
 def test_pigs_and_tnt_never_merge():
     pigs = [ball(ABType.PIG, 300, 430, 10), ball(ABType.PIG, 320, 430, 10)]
-    tnt = [box(ABType.TNT, 400, 420, 420, 440), box(ABType.TNT, 400, 400, 420, 420), box(ABType.TNT, 420, 420, 440, 440)]
+    tnt = [box(ABType.TNT, x0, y0, x0 + 20, y0 + 20) for x0, y0 in ((400, 420), (400, 400), (420, 420))]
     tree = build_tree(pigs + tnt)
     assert len(tree) == 5 and sorted(n.target_class for n in tree) == ["pig", "pig", "tnt", "tnt", "tnt"]
 
