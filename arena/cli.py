@@ -23,7 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-from arena import levels_cmd, pacman_cmd, play_cmd, vision_cmd
+from arena import angryber_cmd, levels_cmd, pacman_cmd, play_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -128,6 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
     play_cmd.add_parser(sub)
+    angryber_cmd.add_parsers(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "

@@ -25,7 +25,20 @@ def _naive(seed: int, model: str | None) -> Agent:
     return NaiveAgent(seed=seed)
 
 
-AGENTS: dict[str, Factory | None] = {"naive": _naive, "angryber1": None, "angryber2": None}
+def _angryber(variant: str) -> Factory:
+    def make(seed: int, model: str | None) -> Agent:
+        from bots.angryber.agent import AngryBER, shipped_model
+
+        agent = AngryBER.load(model or shipped_model(variant), seed=seed)
+        if agent.name != variant:
+            raise ValueError(f"--model {model}: an {agent.name} model, not {variant}")
+        return agent
+
+    return make
+
+
+AGENTS: dict[str, Factory | None] = {"naive": _naive, "angryber1": _angryber("angryber1"),
+                                     "angryber2": _angryber("angryber2")}
 
 
 def parse_levels(text: str) -> list[int]:

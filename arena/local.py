@@ -1,0 +1,32 @@
+"""A game server of our own in this process, on a free loopback port, for commands that
+play through the socket (training, benchmarks, tournaments).
+
+>>> from sim.birds import bundled_levels
+>>> from bots.client import BirdsClient
+>>> with local_birds_server(bundled_levels("tutorial")[:1]) as (host, port):
+...     with BirdsClient(host, port) as game:
+...         game.configure(28888).levels
+1
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from server.birds import BirdsServer, ServerConfig
+
+
+@contextmanager
+def local_birds_server(levels: list[Path], seed: int = 0, record_dir: Path | None = None) -> Iterator[tuple[str, int]]:
+    """``(host, port)`` of an Angry Birds server over ``levels`` (simulated time) while the
+    block runs; shut down after it."""
+    server = BirdsServer(ServerConfig(levels=list(levels), host="127.0.0.1", port=0, seed=seed, record_dir=record_dir))
+    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    try:
+        yield server.server_address[:2]
+    finally:
+        server.shutdown()
+        server.server_close()

@@ -1,0 +1,167 @@
+"""AngryBER, the thesis' Algorithm 7.2, as an agent that plays through the socket.
+
+For every bird on the sling:
+
+1. the scene's objects (our vision's :class:`~vision.scene.Scene` of the screenshot);
+2. the scene tree and its features (Alg. 7.1, Sec. 7.3.2: :mod:`bots.angryber.tree`,
+   :mod:`bots.angryber.features`), the variant's three columns;
+3. the feasible nodes, each with the shot that reaches it (Sec. 7.3.3,
+   :mod:`bots.angryber.feasibility`);
+4. the target by UCB over the feasible nodes' regressors (Eq. 7.3.10,
+   :meth:`Ensemble.choose`), the regressor being the node's (target class, bird);
+5. the tap time (Sec. 7.3.5, :mod:`bots.angryber.tap`);
+6. the shot, and the score it earned;
+7. online learning of the chosen regressor (Eqs. 7.3.14-7.3.15, :meth:`Ensemble.update`).
+
+When no node is feasible (everything sheltered behind hills, say) the agent shoots as
+the naive agent's fallback does (a reachable pig, else the farthest reachable point
+towards the pigs) and learns nothing from that shot.
+
+>>> from bots.angryber.basis import GaussianBasis
+>>> import numpy as np
+>>> agent = AngryBER.untrained("angryber2", GaussianBasis(np.zeros((1, 3)), np.ones((1, 3))))
+>>> agent.name, agent.ensemble.N
+('angryber2', 0)
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from bots.agent import Decision, Observation, Outcome
+from bots.angryber.basis import GaussianBasis
+from bots.angryber.ensemble import BIRDS, Ensemble
+from bots.angryber.feasibility import Target, feasible_targets
+from bots.angryber.features import VARIANTS, features, variant_features
+from bots.angryber.tap import tap_time
+from bots.angryber.tree import SceneTree, build_tree
+from bots.naive import farthest_reachable
+from bots.planner import TrajectoryPlanner
+from vision.scene import Scene
+
+DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
+
+
+def shipped_model(variant: str) -> Path:
+    """The trained model that ships with the package for ``variant``."""
+    return Path(str(resources.files("bots.angryber") / "models" / f"{variant}.npz"))
+
+
+@dataclass(frozen=True)
+class Deliberation:
+    """Everything one decision looked at: the tree, every node's four features, the
+    feasible targets with their regressor's predicted score, predictive variance and UCB
+    value (Eqs. 7.3.7-7.3.10), and the index of the chosen target (None: no target)."""
+
+    bird: str
+    tree: SceneTree
+    features: np.ndarray
+    targets: tuple[Target, ...]
+    mean: np.ndarray
+    variance: np.ndarray
+    ucb: np.ndarray
+    chosen: int | None
+
+
+class AngryBER:
+    """AngryBER1 (features x1, x2, x3) or AngryBER2 (x1, x2, x4) over a learned ensemble."""
+
+    def __init__(self, ensemble: Ensemble, seed: int | None = 0, planner: TrajectoryPlanner | None = None):
+        if ensemble.variant not in VARIANTS:
+            raise ValueError(f"the model is for {ensemble.variant!r}, not an AngryBER variant ({', '.join(VARIANTS)})")
+        if ensemble.basis.D != len(VARIANTS[ensemble.variant]):
+            raise ValueError(f"the model's basis has {ensemble.basis.D} features, {ensemble.variant} uses "
+                             f"{len(VARIANTS[ensemble.variant])}")
+        self.ensemble = ensemble
+        self.name = ensemble.variant
+        self.planner = planner or TrajectoryPlanner()
+        self.rng = random.Random(seed)
+        self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
+
+    @classmethod
+    def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
+        """A fresh agent: every regressor at its prior (Eq. 7.3.4)."""
+        return cls(Ensemble(basis, variant=variant), seed)
+
+    @classmethod
+    def load(cls, path: str | Path, seed: int | None = 0) -> AngryBER:
+        """An agent that goes on from a saved model (``save``)."""
+        return cls(Ensemble.load(path), seed)
+
+    def save(self, path: str | Path) -> None:
+        self.ensemble.save(path)
+
+    # -- Algorithm 7.2 ------------------------------------------------------------------
+
+    def deliberate(self, scene: Scene) -> Deliberation:
+        """Steps 1-5 of Algorithm 7.2 without shooting (also what ``arena angryber explain`` shows)."""
+        bird = scene.sling_bird.colour if scene.sling_bird and scene.sling_bird.colour in BIRDS else DEFAULT_BIRD
+        tree = build_tree(scene.objects)
+        x = features(tree)
+        targets = tuple(feasible_targets(tree, scene, self.planner, bird)) if scene.sling else ()
+        if not targets:
+            empty = np.zeros(0)
+            return Deliberation(bird, tree, x, (), empty, empty, empty, None)
+        xv = variant_features(x, self.name)
+        candidates = [(t.node.target_class, bird, xv[t.node.id]) for t in targets]
+        mean, variance = self.ensemble.predict(candidates)
+        return Deliberation(bird, tree, x, targets, mean, variance, self.ensemble.ucb(candidates),
+                            self.ensemble.choose(candidates))
+
+    def level_started(self, level: int) -> None:
+        self._pending = None
+
+    def act(self, observation: Observation) -> Decision | None:
+        scene = observation.scene
+        sling = scene.sling
+        if sling is None:
+            return None
+        d = self.deliberate(scene)
+        if d.chosen is None:
+            self._pending = None
+            return self._fallback(scene, d.bird)
+        target = d.targets[d.chosen]
+        release = target.release
+        hit = self.planner.first_hit(scene, release)
+        tap = tap_time(d.bird, self.planner, sling, release, target.aim, hit.point if hit else None, self.rng)
+        node = target.node
+        self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
+        note = (f"{node.name} {node.target_class} at ({target.aim[0]:.0f}, {target.aim[1]:.0f}), "
+                f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
+                f"UCB {d.ucb[d.chosen]:.0f} of {len(d.targets)} feasible")
+        return Decision(release.shot(sling, tap), target.aim, note)
+
+    def observe(self, outcome: Outcome) -> None:
+        """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score."""
+        if self._pending is not None:
+            self.ensemble.update(*self._pending, outcome.reward)
+            self._pending = None
+
+    def _fallback(self, scene: Scene, bird: str) -> Decision | None:
+        """No feasible node: a reachable pig (low), else the farthest reachable point towards
+        the pigs; a tap by the bird's rule at that point."""
+        sling, pigs = scene.sling, [p.centre for p in scene.pigs]
+        if not pigs:
+            return None
+        for pig in pigs:
+            releases = [r for r in self.planner.release_points(sling, pig) if r.drag[0] < 0]
+            if releases:
+                aim, what = pig, "pig (no feasible node)"
+                break
+        else:
+            centroid = (float(np.mean([p[0] for p in pigs])), float(np.mean([p[1] for p in pigs])))
+            far = farthest_reachable(self.planner, sling, centroid)
+            if far is None:
+                return None
+            aim, releases, what = far[0], [r for r in far[1] if r.drag[0] < 0], "farthest reachable point"
+            if not releases:
+                return None
+        release = releases[0]
+        hit = self.planner.first_hit(scene, release)
+        tap = tap_time(bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
+        return Decision(release.shot(sling, tap), aim, f"{what} at ({aim[0]:.0f}, {aim[1]:.0f}), low, {bird} tap {tap} ms")
