@@ -3,8 +3,8 @@
     arena play naive --port 2004 --levels 1-21 --seed 3
 
 prints a line per shot and a summary table (bots/play.py does the playing). AGENTS maps
-each agent's name to a factory ``(seed, model) -> Agent``; a name whose factory is None
-is known but not built yet.
+each agent's name to a factory ``(seed, model) -> Agent``; AngryBER starts from the
+model that ships with the package unless ``--model`` names another.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def _angryber(variant: str) -> Factory:
     return make
 
 
-AGENTS: dict[str, Factory | None] = {"naive": _naive, "angryber1": _angryber("angryber1"),
+AGENTS: dict[str, Factory] = {"naive": _naive, "angryber1": _angryber("angryber1"),
                                      "angryber2": _angryber("angryber2")}
 
 
@@ -79,6 +79,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--seed", type=int, default=0, help="the agent's random seed")
     p.add_argument("--retries", type=int, default=RETRIES, metavar="N",
                    help=f"restarts of a lost level before moving on (default {RETRIES})")
+    p.add_argument("--save", metavar="FILE", help="save what a learning agent learned while playing")
     p.set_defaults(run=run)
     return p
 
@@ -87,11 +88,12 @@ def run(args: argparse.Namespace) -> int:
     """Play until the levels are done or the round is over; print the summary."""
     from bots.play import play, summary
 
-    factory = AGENTS[args.agent]
-    if factory is None:
-        raise ValueError(f"the agent {args.agent!r} is not available yet (available: "
-                         f"{', '.join(name for name, f in AGENTS.items() if f is not None)})")
-    agent = factory(args.seed, args.model)
+    agent = AGENTS[args.agent](args.seed, args.model)
+    if args.save and not hasattr(agent, "save"):
+        raise ValueError(f"--save: the {args.agent} agent learns nothing")
     results = play(agent, args.host, args.port, args.team, args.levels, retries=args.retries)
     print(summary(results))
+    if args.save:
+        agent.save(args.save)
+        print(f"learned state saved to {args.save}")
     return 0

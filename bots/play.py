@@ -9,7 +9,8 @@ still in flight, a zoom), a shot the agent declines (``act`` returns None) or th
 rejects is retried, ``wait`` s apart, until ``patience`` screenshots in a row gave no shot;
 then the attempt counts as lost and the level restarts. An attempt also ends after
 ``MAX_SHOTS`` shots, so every level ends after at most ``retries + 1`` attempts of bounded
-length. Play stops cleanly when the server says the time is up or closes the connection.
+length; with a ``shot_budget`` (a competition's time per level, counted in shots) the
+level also ends once that many shots are spent. Play stops cleanly when the server says the time is up or closes the connection.
 
     from bots.naive import NaiveAgent
     from bots.play import play, summary
@@ -58,7 +59,7 @@ class _Stop(Exception):
 def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TEAM,
          levels: Iterable[int] | None = None, retries: int = RETRIES, patience: int = PATIENCE,
          wait: float = WAIT, timeout: float | None = 60.0,
-         log: Callable[[str], None] | None = print) -> list[LevelResult]:
+         log: Callable[[str], None] | None = print, shot_budget: int | None = None) -> list[LevelResult]:
     """Play ``levels`` (1-based; default every level the server has) and return a result
     per level begun. ``log`` gets a line per shot (None: quiet)."""
     if retries < 0 or patience < 1:
@@ -80,7 +81,7 @@ def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TE
             for level in todo:
                 result = LevelResult(level)
                 results.append(result)
-                _play_level(client, agent, result, retries, patience, wait, say)
+                _play_level(client, agent, result, retries, patience, wait, say, shot_budget)
         except TimeUp:
             say("the round's time is up")
         except (ConnectionClosed, ServerTimeout) as e:
@@ -91,27 +92,29 @@ def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TE
 
 
 def _play_level(client: BirdsClient, agent: Agent, result: LevelResult, retries: int, patience: int,
-                wait: float, say: Callable[[str], None]) -> None:
+                wait: float, say: Callable[[str], None], shot_budget: int | None = None) -> None:
     level = result.level
+    budget = MAX_SHOTS * (retries + 1) if shot_budget is None else shot_budget
     if not client.load_level(level):
         raise _Stop(f"the server refused to load level {level}")
-    while result.attempts <= retries and not result.won:
+    while result.attempts <= retries and not result.won and result.shots < budget:
         result.attempts += 1
         if result.attempts > 1 and not client.restart_level():
             raise _Stop(f"the server refused to restart level {level}")
         agent.level_started(level)
-        state, score = _attempt(client, agent, result, patience, wait, say)
+        state, score = _attempt(client, agent, result, patience, wait, say, budget)
         if state is GameState.WON:
             result.won, result.best_score = True, max(result.best_score, score)
         say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
 
 
 def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: int, wait: float,
-             say: Callable[[str], None]) -> tuple[GameState, int]:
-    """One attempt at the level, to WON, LOST or a stall; the final state and score."""
+             say: Callable[[str], None], budget: int) -> tuple[GameState, int]:
+    """One attempt at the level, to WON, LOST, a stall or the level's shot budget spent;
+    the final state and score."""
     shots, score, fruitless = 0, 0, 0
     state = client.state()
-    while shots < MAX_SHOTS:
+    while shots < MAX_SHOTS and result.shots < budget:
         if state in (GameState.WON, GameState.LOST):
             return state, client.level_score()
         if state is not GameState.PLAYING:  # a menu: the 2014 agent reloads the level
@@ -146,6 +149,8 @@ def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: i
             return GameState.LOST, score
         time.sleep(wait)
         state = client.state()  # a win may have come late
+    if state in (GameState.WON, GameState.LOST):  # the last shot the budget allowed ended it
+        return state, client.level_score()
     return GameState.LOST, score
 
 

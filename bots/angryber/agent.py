@@ -17,6 +17,14 @@ When no node is feasible (everything sheltered behind hills, say) the agent shoo
 the naive agent's fallback does (a reachable pig, else the farthest reachable point
 towards the pigs) and learns nothing from that shot.
 
+One departure, for our simulator's sake. The real game is noisy: the same shot played
+again lands differently, so an agent that stays on a level until it is won (Sec. 7.4)
+meets new outcomes on each retry. Our simulator is exact, and for red and black birds
+nothing in Algorithm 7.2 is random, so a lost attempt would be replayed shot for shot for
+ever. On a retry of a level (its second attempt on) the agent therefore moves its aim
+point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen node, drawn from
+its seeded generator.
+
 >>> from bots.angryber.basis import GaussianBasis
 >>> import numpy as np
 >>> agent = AngryBER.untrained("angryber2", GaussianBasis(np.zeros((1, 3)), np.ones((1, 3))))
@@ -45,6 +53,7 @@ from bots.planner import TrajectoryPlanner
 from vision.scene import Scene
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
+RETRY_JITTER_PX = 10.0  # on a retry, the aim moves this far at most (each axis, inside the node)
 
 
 def shipped_model(variant: str) -> Path:
@@ -82,6 +91,8 @@ class AngryBER:
         self.planner = planner or TrajectoryPlanner()
         self.rng = random.Random(seed)
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
+        self._level: int | None = None
+        self._attempt = 0  # of the current level, 1 for the first
 
     @classmethod
     def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
@@ -115,6 +126,8 @@ class AngryBER:
 
     def level_started(self, level: int) -> None:
         self._pending = None
+        self._attempt = self._attempt + 1 if level == self._level else 1
+        self._level = level
 
     def act(self, observation: Observation) -> Decision | None:
         scene = observation.scene
@@ -126,15 +139,28 @@ class AngryBER:
             self._pending = None
             return self._fallback(scene, d.bird)
         target = d.targets[d.chosen]
-        release = target.release
+        aim, release = self._jittered(sling, target) if self._attempt > 1 else (target.aim, target.release)
         hit = self.planner.first_hit(scene, release)
-        tap = tap_time(d.bird, self.planner, sling, release, target.aim, hit.point if hit else None, self.rng)
+        tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
         node = target.node
         self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
-        note = (f"{node.name} {node.target_class} at ({target.aim[0]:.0f}, {target.aim[1]:.0f}), "
+        note = (f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
                 f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
                 f"UCB {d.ucb[d.chosen]:.0f} of {len(d.targets)} feasible")
-        return Decision(release.shot(sling, tap), target.aim, note)
+        return Decision(release.shot(sling, tap), aim, note)
+
+    def _jittered(self, sling, target: Target):
+        """The target's aim moved by up to RETRY_JITTER_PX each way (inside the node's
+        extent), with the release of the same trajectory to it; the target's own if the
+        planner has none."""
+        x0, y0, x1, y1 = target.node.extent
+        ax, ay = target.aim
+        dx = self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX)
+        dy = 0.0 if target.egg else self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX)
+        aim = (min(max(ax + dx, x0), x1), ay + dy if target.egg else min(max(ay + dy, y0), y1))
+        releases = [r for r in self.planner.release_points(sling, aim) if r.drag[0] < 0]
+        k = 1 if target.trajectory == "high" else 0
+        return (aim, releases[k]) if len(releases) > k else (target.aim, target.release)
 
     def observe(self, outcome: Outcome) -> None:
         """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score."""

@@ -27,9 +27,12 @@ def test_the_agent_table_names_the_three_agents():
     assert set(AGENTS) == {"naive", "angryber1", "angryber2"}
 
 
-def test_an_agent_not_built_yet_is_a_clear_error(capsys):
-    assert main(["play", "angryber2"]) == 1
-    assert "the agent 'angryber2' is not available yet (available: naive)" in capsys.readouterr().err
+def test_a_missing_or_wrong_model_is_a_clear_error(capsys, tmp_path):
+    assert main(["play", "angryber2", "--model", str(tmp_path / "none.npz")]) == 1
+    assert "none.npz: no such file" in capsys.readouterr().err
+    (tmp_path / "bad.npz").write_bytes(b"not a model")
+    assert main(["play", "angryber1", "--model", str(tmp_path / "bad.npz")]) == 1
+    assert "bad.npz: not a readable .npz file" in capsys.readouterr().err
 
 
 def test_the_naive_agent_takes_no_model(capsys):
