@@ -1,4 +1,5 @@
-"""``arena angryber basis`` and ``arena train``: AngryBER's basis functions and its training.
+"""``arena angryber basis`` and ``arena train``: AngryBER's basis functions and its training
+(``arena angryber explain`` is :mod:`arena.explain_cmd`).
 
 ``arena angryber basis`` samples node features from many scenes of our levels (each level
 at rest and after a few random shots, seen through our vision exactly as the agent sees
@@ -22,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from arena import explain_cmd
 from bots.angryber.features import VARIANTS
 
 SHOTS_PER_LEVEL = 3  # random shots after the scene at rest, for the basis sample
@@ -122,7 +124,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def add_parsers(sub: argparse._SubParsersAction) -> None:
-    """Register ``arena angryber basis`` and ``arena train``."""
+    """Register ``arena angryber basis``, ``arena angryber explain`` and ``arena train``."""
     ab = sub.add_parser("angryber", help="AngryBER's basis functions and decisions")
     ab_sub = ab.add_subparsers(dest="angryber_command", required=True, metavar="COMMAND")
     b = ab_sub.add_parser("basis", help="cluster node features of our levels into the basis functions (Sec. 7.3.4)")
@@ -132,6 +134,7 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     b.add_argument("--size", type=int, default=BASIS_SIZE, help=f"M, the number of basis functions ({BASIS_SIZE})")
     b.add_argument("-o", "--out", metavar="DIR", help="folder for the basis files (default: the package's)")
     b.set_defaults(run=cmd_basis)
+    explain_cmd.add_parser(ab_sub)
 
     t = sub.add_parser("train", help="train AngryBER through the socket, the thesis' procedure (Sec. 7.4)")
     t.add_argument("variant", choices=sorted(VARIANTS))

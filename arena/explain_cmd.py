@@ -1,0 +1,240 @@
+"""``arena angryber explain SCREENSHOT``: what AngryBER sees and decides in one screenshot.
+
+Prints the scene tree like the thesis' Table 7.1 (node, level, type, x1..x4) with, per
+node, whether it is feasible and by which trajectory (low, high; "egg" for the white
+bird's drop), the plays ``n`` of its regressor, the regressor's predicted score (mean),
+predictive standard deviation and UCB value (Eq. 7.3.10), the chosen node marked; then
+the sling bird, N (total plays) and the shot the agent would send (drag, tap).
+
+``--draw OUT.png`` writes the screenshot with the tree over it, like the thesis' Fig. 7.7:
+each node's extent box with its name, the parent-child edges between node centres, the
+virtual root (a point above the roofs) with its edges, infeasible nodes and their edges
+faded (drawn at ``FADED`` opacity, dashed), and the chosen release's predicted path up to
+its first collision, with the aim point.
+
+``--json`` prints the same facts as one JSON object; an infinite UCB (an unplayed
+regressor: ``plays`` 0) is ``null`` there.
+
+Without ``--model`` the shipped model of ``--variant`` is used; while none ships, an
+untrained agent on the shipped basis (every regressor at its prior), and the output says
+so. Exit status: 0, or 2 when the screenshot has no sling (nothing to decide).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import cv2
+import numpy as np
+
+from bots.angryber.features import VARIANTS
+
+if TYPE_CHECKING:  # the agent is imported when a command runs, to keep ``arena`` quick to start
+    from bots.angryber.agent import AngryBER, Deliberation
+    from bots.planner import Release, TrajectoryPlanner
+    from vision.scene import Scene
+
+DEFAULT_VARIANT = "angryber2"
+FADED = 0.35  # opacity of infeasible nodes and their edges in the drawing
+ROOT_RISE_PX = 40  # the virtual root's height above the highest roof's top
+
+_COLOUR = {"wood": (255, 0, 255), "rolling_wood": (255, 0, 255), "ice": (0, 160, 255), "stone": (255, 255, 0),
+           "rolling_stone": (255, 255, 0), "pig": (255, 0, 0), "tnt": (0, 255, 0)}  # RGB, as vision.draw
+_EDGE, _PATH, _AIM = (40, 40, 40), (255, 230, 0), (255, 60, 0)
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register ``explain`` under ``arena angryber``."""
+    p = subparsers.add_parser("explain", help="print AngryBER's scene tree, feasibility and UCB for a screenshot "
+                                              "(thesis Table 7.1) and draw it")
+    p.add_argument("image", metavar="SCREENSHOT", help="a screenshot (PNG, ...), normally 840 x 480")
+    p.add_argument("--model", metavar="FILE", help="a learned model (default: the shipped one of --variant)")
+    p.add_argument("--variant", choices=sorted(VARIANTS), help=f"the agent (default: the model's, else {DEFAULT_VARIANT})")
+    p.add_argument("--draw", metavar="OUT.png", help="write the screenshot with the tree and the chosen path drawn")
+    p.add_argument("--json", action="store_true", help="print the facts as one JSON object")
+    p.set_defaults(run=run)
+
+
+def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
+    """The agent to explain and a line saying where its model came from."""
+    from arena.angryber_cmd import basis_path
+    from bots.angryber.agent import AngryBER, shipped_model
+    from bots.angryber.basis import GaussianBasis
+
+    if model is not None:
+        agent = AngryBER.load(model)
+        if variant is not None and agent.name != variant:
+            raise ValueError(f"--model {model} is an {agent.name} model, not {variant}")
+        return agent, f"model {model}"
+    variant = variant or DEFAULT_VARIANT
+    path = shipped_model(variant)
+    if path.exists():
+        return AngryBER.load(path), f"shipped model {path.name}"
+    basis = basis_path(variant)
+    return (AngryBER.untrained(variant, GaussianBasis.load(basis)),
+            f"UNTRAINED: no trained {variant} model ships yet ({path.name}); every regressor at its prior "
+            f"on the shipped basis {basis.name}")
+
+
+def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberation, dict]:
+    """The agent's deliberation over one screenshot and everything ``explain`` reports
+    about it as plain data (the ``--json`` object)."""
+    from bots.agent import Observation
+
+    d = agent.deliberate(scene)
+    seen = scene.sling_bird is not None and scene.sling_bird.colour == d.bird
+    facts: dict = {"variant": agent.name, "bird": d.bird, "bird_seen": seen, "N": agent.ensemble.N, "C": agent.ensemble.C,
+                   "sling": scene.sling is not None, "reason": scene.reason,
+                   "complete_size": d.tree.complete_size, "roofs": [d.tree[i].name for i in d.tree.roofs]}
+    slot = {t.node.id: k for k, t in enumerate(d.targets)}
+    nodes = []
+    for node in d.tree:
+        row = {"name": node.name, "level": node.level, "type": node.target_class,
+               "extent": [round(v, 1) for v in node.extent],
+               "parents": [d.tree[p].name for p in node.parents], "children": [d.tree[c].name for c in node.children],
+               **{f"x{j + 1}": round(float(d.features[node.id, j]), 3) for j in range(4)},
+               "feasible": node.id in slot, "chosen": d.chosen is not None and slot.get(node.id) == d.chosen}
+        if node.id in slot:
+            k, t = slot[node.id], d.targets[slot[node.id]]
+            row.update(trajectory=t.trajectory, egg=t.egg, aim=[round(v, 1) for v in t.aim], drag=list(t.release.drag),
+                       plays=agent.ensemble.regressor(node.target_class, d.bird).n,
+                       mean=float(d.mean[k]), std=math.sqrt(max(float(d.variance[k]), 0.0)),
+                       ucb=float(d.ucb[k]) if math.isfinite(d.ucb[k]) else None)
+        nodes.append(row)
+    facts["nodes"] = nodes
+    decision = agent.act(Observation(frame, scene, 1, 0)) if scene.sling is not None else None
+    facts["shot"] = None if decision is None else {
+        "node": d.targets[d.chosen].node.name if d.chosen is not None else None,
+        "drag": list(decision.shot[2:4]), "tap_ms": decision.shot[5],
+        "aim": [round(v, 1) for v in decision.target] if decision.target else None, "note": decision.note}
+    return d, facts
+
+
+def table(facts: dict) -> str:
+    """The nodes as the thesis' Table 7.1, with the decision's columns."""
+    head = (f"{'Node':6} {'Level':>5}  {'Type':13} {'x1':>7} {'x2':>6} {'x3':>7} {'x4':>6}  "
+            f"{'Feasible':8} {'Trajectory':10} {'n':>4} {'Mean':>8} {'Std':>7} {'UCB':>8}")
+    lines = [head, "-" * len(head)]
+    for r in facts["nodes"]:
+        cells = (f"{r['name']:6} {r['level']:>5}  {r['type']:13} {r['x1']:>7.0f} {r['x2']:>6.3f} {r['x3']:>7.0f} "
+                 f"{r['x4']:>6.3f}  ")
+        if r["feasible"]:
+            ucb = "inf" if r["ucb"] is None else f"{r['ucb']:.0f}"
+            path = r["trajectory"] + (" egg" if r["egg"] else "")
+            cells += f"{'yes':8} {path:10} {r['plays']:>4} {r['mean']:>8.0f} {r['std']:>7.0f} {ucb:>8}"
+            cells += "  <- chosen" if r["chosen"] else ""
+        else:
+            cells += f"{'no':8} {'-':10} {'-':>4} {'-':>8} {'-':>7} {'-':>8}"
+        lines.append(cells)
+    return "\n".join(lines)
+
+
+def describe(facts: dict, origin: str) -> str:
+    """The readable report: the agent, the table, the bird, N and the shot."""
+    out = [f"{facts['variant']}: {origin}"]
+    if not facts["sling"]:
+        out.append(f"no sling in the screenshot ({facts['reason'] or 'nothing found'}): nothing to decide")
+    nodes = facts["nodes"]
+    feasible = [r for r in nodes if r["feasible"]]
+    out.append(f"scene tree: {len(nodes)} nodes ({facts['complete_size']} before the reduction), virtual root "
+               f"over {', '.join(facts['roofs'])}; {len(feasible)} feasible" if nodes else "scene tree: empty")
+    if nodes:
+        out += ["", table(facts), ""]
+    if facts["sling"]:
+        bird = facts["bird"] + ("" if facts["bird_seen"] else " (no bird of a known colour seen: planned as one)")
+        out.append(f"sling bird: {bird}; N = {facts['N']} plays; C = {facts['C']:g}")
+    if any(r["ucb"] is None for r in feasible):
+        out.append("UCB inf: the node's regressor (type, bird) has never been played (n = 0), so Eq. 7.3.10's "
+                   "exploration term is infinite; ties go to the larger mean, then the first node")
+    shot = facts["shot"]
+    if shot is not None:
+        what = f"chosen: {shot['node']}" if shot["node"] else "no feasible node: the fallback shot"
+        out.append(f"{what}: drag ({shot['drag'][0]}, {shot['drag'][1]}), tap {shot['tap_ms']} ms ({shot['note']})")
+    elif facts["sling"]:
+        out.append("no shot: nothing to aim at (no feasible node and no pig)")
+    return "\n".join(out)
+
+
+def draw(frame: np.ndarray, scene: Scene, d: Deliberation, release: Release | None, aim: tuple | None,
+         planner: TrajectoryPlanner) -> np.ndarray:
+    """``frame`` (RGB) with the objects' outlines, the tree and the chosen path drawn over it."""
+    from vision.draw import draw as draw_scene
+
+    out = draw_scene(frame, scene, labels=False)
+    faded = out.copy()
+    feasible = {t.node.id for t in d.targets}
+    chosen = d.targets[d.chosen].node.id if d.chosen is not None else None
+    roofs = [d.tree[i] for i in d.tree.roofs]
+    root = None
+    if roofs:
+        top = min(n.extent[1] for n in roofs)
+        root = (round(float(np.mean([n.centre[0] for n in roofs]))), max(6, round(top - ROOT_RISE_PX)))
+    for node in d.tree:  # edges first, boxes over them
+        layer = out if node.id in feasible else faded
+        ends = [d.tree[p].centre for p in node.parents] or ([root] if root else [])
+        for p in ends:
+            _line(layer, p, node.centre, _EDGE, dashed=node.id not in feasible)
+    for node in d.tree:
+        layer = out if node.id in feasible else faded
+        x0, y0, x1, y1 = (round(v) for v in node.extent)
+        colour = _COLOUR.get(node.target_class, _EDGE)
+        if node.id in feasible:
+            cv2.rectangle(layer, (x0, y0), (x1, y1), colour, 2 if node.id == chosen else 1)
+        else:
+            for a, b in (((x0, y0), (x1, y0)), ((x1, y0), (x1, y1)), ((x1, y1), (x0, y1)), ((x0, y1), (x0, y0))):
+                _line(layer, a, b, colour, dashed=True)
+        cv2.putText(layer, node.name, (x0, max(8, y0 - 2)), cv2.FONT_HERSHEY_PLAIN, 0.7, colour, 1, cv2.LINE_AA)
+    out = cv2.addWeighted(faded, FADED, out, 1 - FADED, 0)
+    if root:
+        cv2.circle(out, root, 4, _EDGE, -1)
+        cv2.putText(out, "root", (root[0] + 6, root[1] + 4), cv2.FONT_HERSHEY_PLAIN, 0.8, _EDGE, 1, cv2.LINE_AA)
+    if release is not None and scene.sling is not None:
+        hit = planner.first_hit(scene, release)
+        x_end = hit.point[0] if hit else out.shape[1] - 1
+        pts = [(x, y) for x, y in planner.path(scene.sling, release, x_end) if 0 <= y < out.shape[0]]
+        if len(pts) > 1:
+            cv2.polylines(out, [np.round(np.array(pts)).astype(np.int32)], False, _PATH, 2, cv2.LINE_AA)
+        if aim is not None:
+            cv2.drawMarker(out, (round(aim[0]), round(aim[1])), _AIM, cv2.MARKER_TILTED_CROSS, 12, 2)
+    return out
+
+
+def _line(img: np.ndarray, a, b, colour, dashed: bool, dash: float = 4.0) -> None:
+    """A line from ``a`` to ``b``, dashed (``dash`` px on, ``dash`` off) or solid."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if not dashed:
+        cv2.line(img, tuple(np.round(a).astype(int)), tuple(np.round(b).astype(int)), colour, 1, cv2.LINE_AA)
+        return
+    length = float(np.hypot(*(b - a)))
+    for s in np.arange(0.0, length, 2 * dash):
+        p, q = a + (b - a) * s / length, a + (b - a) * min(s + dash, length) / length
+        cv2.line(img, tuple(np.round(p).astype(int)), tuple(np.round(q).astype(int)), colour, 1, cv2.LINE_AA)
+
+
+def run(args: argparse.Namespace) -> int:
+    from arena.files import write_png
+    from arena.vision_cmd import read_image
+    from vision import segment
+
+    if not Path(args.image).is_file():
+        raise OSError(f"no such screenshot: {args.image}")
+    frame = read_image(args.image)
+    agent, origin = load_agent(args.model, args.variant)
+    scene = segment(frame)
+    d, facts = explain(agent, scene, frame)
+    if args.json:
+        print(json.dumps({"image": str(args.image), "model": origin, **facts}))
+    else:
+        print(describe(facts, origin))
+    if args.draw:
+        shot = facts["shot"]
+        release = (d.targets[d.chosen].release if d.chosen is not None
+                   else agent.planner.release(scene.sling, *shot["drag"]) if shot else None)
+        write_png(args.draw, draw(frame, scene, d, release, shot["aim"] if shot else None, agent.planner))
+        if not args.json:
+            print(f"wrote {args.draw}")
+    return 0 if scene.sling is not None else 2
