@@ -9,7 +9,9 @@
     arena vision IMAGE [--json] [--draw OUT.png]   what vision sees in a screenshot
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
     arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
-    arena play naive [--port 2004] [--levels 1-21]   an agent plays a running birds server
+    arena play naive|angryber1|angryber2 [--port 2004] [--levels 1-21]   an agent plays a birds server
+    arena train angryber2 --levels episode-1 episode-2 -o model.npz   AngryBER's training (Sec. 7.4)
+    arena angryber basis | explain SCREENSHOT [--draw OUT.png]   its basis functions; one decision
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -17,11 +19,18 @@ LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level n
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
-import time
-from pathlib import Path
+import os
+
+# The matrices here are small (AngryBER's 150 x 150, vision's): one BLAS thread a process,
+# so that play, training and benchmark processes do not contend on a small machine.
+for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_threads, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 from arena import angryber_cmd, levels_cmd, pacman_cmd, play_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png

@@ -61,23 +61,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
     """The agent to explain and a line saying where its model came from."""
-    from arena.angryber_cmd import basis_path
     from bots.angryber.agent import AngryBER, shipped_model
-    from bots.angryber.basis import GaussianBasis
 
-    if model is not None:
-        agent = AngryBER.load(model)
-        if variant is not None and agent.name != variant:
-            raise ValueError(f"--model {model} is an {agent.name} model, not {variant}")
-        return agent, f"model {model}"
-    variant = variant or DEFAULT_VARIANT
-    path = shipped_model(variant)
-    if path.exists():
-        return AngryBER.load(path), f"shipped model {path.name}"
-    basis = basis_path(variant)
-    return (AngryBER.untrained(variant, GaussianBasis.load(basis)),
-            f"UNTRAINED: no trained {variant} model ships yet ({path.name}); every regressor at its prior "
-            f"on the shipped basis {basis.name}")
+    path = model or shipped_model(variant or DEFAULT_VARIANT)
+    agent = AngryBER.load(path)
+    if variant is not None and agent.name != variant:
+        raise ValueError(f"--model {model} is an {agent.name} model, not {variant}")
+    return agent, f"model {path}" if model else f"shipped model {path.name}"
 
 
 def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberation, dict]:

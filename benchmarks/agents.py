@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shlex
 import statistics
 import subprocess
@@ -32,7 +33,10 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
+for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # small matrices, many processes
+    os.environ.setdefault(_threads, "1")
+
+import numpy as np  # noqa: E402
 
 sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/levels.py would shadow levels
 

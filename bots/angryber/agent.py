@@ -21,9 +21,13 @@ One departure, for our simulator's sake. The real game is noisy: the same shot p
 again lands differently, so an agent that stays on a level until it is won (Sec. 7.4)
 meets new outcomes on each retry. Our simulator is exact, and for red and black birds
 nothing in Algorithm 7.2 is random, so a lost attempt would be replayed shot for shot for
-ever. On a retry of a level (its second attempt on) the agent therefore moves its aim
-point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen node, drawn from
-its seeded generator.
+ever. On a retry of a level (its second attempt on) the agent therefore
+
+- does not shoot, as its k-th shot, a node it shot as its k-th shot in an earlier attempt
+  of the level (a node within ``SAME_NODE_PX`` of it): it takes the feasible node of the
+  next largest UCB value instead, while there is one;
+- moves its aim point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen
+  node, drawn from its seeded generator.
 
 >>> from bots.angryber.basis import GaussianBasis
 >>> import numpy as np
@@ -34,6 +38,7 @@ its seeded generator.
 
 from __future__ import annotations
 
+import math
 import random
 from dataclasses import dataclass
 from importlib import resources
@@ -49,11 +54,12 @@ from bots.angryber.features import VARIANTS, features, variant_features
 from bots.angryber.tap import tap_time
 from bots.angryber.tree import SceneTree, build_tree
 from bots.naive import farthest_reachable
-from bots.planner import TrajectoryPlanner
-from vision.scene import Scene
+from bots.planner import Release, TrajectoryPlanner
+from vision.scene import Point, Scene, Sling
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
 RETRY_JITTER_PX = 10.0  # on a retry, the aim moves this far at most (each axis, inside the node)
+SAME_NODE_PX = 15.0  # a node whose centre is this near one shot before counts as the same node
 
 
 def shipped_model(variant: str) -> Path:
@@ -93,6 +99,7 @@ class AngryBER:
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
         self._level: int | None = None
         self._attempt = 0  # of the current level, 1 for the first
+        self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k-th shot -> centres of nodes shot so
 
     @classmethod
     def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
@@ -127,6 +134,8 @@ class AngryBER:
     def level_started(self, level: int) -> None:
         self._pending = None
         self._attempt = self._attempt + 1 if level == self._level else 1
+        if level != self._level:
+            self._shot_nodes = {}
         self._level = level
 
     def act(self, observation: Observation) -> Decision | None:
@@ -138,7 +147,8 @@ class AngryBER:
         if d.chosen is None:
             self._pending = None
             return self._fallback(scene, d.bird)
-        target = d.targets[d.chosen]
+        target = d.targets[self._untried(d, observation.shots)]
+        self._shot_nodes.setdefault(observation.shots, []).append(target.node.centre)
         aim, release = self._jittered(sling, target) if self._attempt > 1 else (target.aim, target.release)
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
@@ -149,15 +159,27 @@ class AngryBER:
                 f"UCB {d.ucb[d.chosen]:.0f} of {len(d.targets)} feasible")
         return Decision(release.shot(sling, tap), aim, note)
 
-    def _jittered(self, sling, target: Target):
+    def _untried(self, d: Deliberation, shot: int) -> int:
+        """The UCB choice, or on a retry the feasible target of the largest UCB value whose
+        node was not this attempt's ``shot``-th in an earlier attempt (the choice if all were)."""
+        tried = self._shot_nodes.get(shot, [])
+        if self._attempt == 1 or not tried:
+            return d.chosen
+        order = [d.chosen] + [i for i in np.lexsort((np.arange(len(d.ucb)), -d.mean, -d.ucb)) if i != d.chosen]
+        for i in order:
+            cx, cy = d.targets[i].node.centre
+            if all(math.hypot(cx - x, cy - y) > SAME_NODE_PX for x, y in tried):
+                return int(i)
+        return d.chosen
+
+    def _jittered(self, sling: Sling, target: Target) -> tuple[Point, Release]:
         """The target's aim moved by up to RETRY_JITTER_PX each way (inside the node's
         extent), with the release of the same trajectory to it; the target's own if the
         planner has none."""
         x0, y0, x1, y1 = target.node.extent
         ax, ay = target.aim
-        dx = self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX)
-        dy = 0.0 if target.egg else self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX)
-        aim = (min(max(ax + dx, x0), x1), ay + dy if target.egg else min(max(ay + dy, y0), y1))
+        dx, dy = (self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX) for _ in range(2))
+        aim = (min(max(ax + dx, x0), x1), ay if target.egg else min(max(ay + dy, y0), y1))  # an egg drops from ay
         releases = [r for r in self.planner.release_points(sling, aim) if r.drag[0] < 0]
         k = 1 if target.trajectory == "high" else 0
         return (aim, releases[k]) if len(releases) > k else (target.aim, target.release)
@@ -169,8 +191,8 @@ class AngryBER:
             self._pending = None
 
     def _fallback(self, scene: Scene, bird: str) -> Decision | None:
-        """No feasible node: a reachable pig (low), else the farthest reachable point towards
-        the pigs; a tap by the bird's rule at that point."""
+        """No feasible node: the low release to the first reachable pig, else to the farthest
+        reachable point towards the pigs; a tap by the bird's rule."""
         sling, pigs = scene.sling, [p.centre for p in scene.pigs]
         if not pigs:
             return None
@@ -182,11 +204,10 @@ class AngryBER:
         else:
             centroid = (float(np.mean([p[0] for p in pigs])), float(np.mean([p[1] for p in pigs])))
             far = farthest_reachable(self.planner, sling, centroid)
-            if far is None:
-                return None
-            aim, releases, what = far[0], [r for r in far[1] if r.drag[0] < 0], "farthest reachable point"
+            releases = [r for r in far[1] if r.drag[0] < 0] if far else []
             if not releases:
                 return None
+            aim, what = far[0], "farthest reachable point"
         release = releases[0]
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)

@@ -53,9 +53,16 @@ def trained(shots, tmp_path_factory):
     return path
 
 
-def deliberation(png, model=None):
-    agent = AngryBER.load(model) if model else AngryBER.untrained("angryber2", GaussianBasis.load(basis_path("angryber2")))
-    return agent.deliberate(segment(read_image(png)))
+@pytest.fixture(scope="module")
+def untrained(tmp_path_factory):
+    """An angryber2 model that has learned nothing: every regressor at its prior."""
+    path = tmp_path_factory.mktemp("model") / "untrained.npz"
+    AngryBER.untrained("angryber2", GaussianBasis.load(basis_path("angryber2"))).save(path)
+    return path
+
+
+def deliberation(png, model):
+    return AngryBER.load(model).deliberate(segment(read_image(png)))
 
 
 def table_rows(out: str) -> list[list[str]]:
@@ -67,13 +74,13 @@ def table_rows(out: str) -> list[list[str]]:
 
 
 @pytest.mark.parametrize("level", LEVELS)
-def test_the_table_has_a_row_per_node_and_marks_the_chosen_one(level, shots, capsys):
-    assert main(["angryber", "explain", str(shots[level])]) == 0
+def test_the_table_has_a_row_per_node_and_marks_the_chosen_one(level, shots, untrained, capsys):
+    assert main(["angryber", "explain", str(shots[level]), "--model", str(untrained)]) == 0
     out = capsys.readouterr().out
     header = next(line for line in out.splitlines() if line.startswith("Node")).split()
     assert header[:7] == ["Node", "Level", "Type", "x1", "x2", "x3", "x4"]
     assert {"Feasible", "Mean", "Std", "UCB"} <= set(header)
-    d = deliberation(shots[level])
+    d = deliberation(shots[level], untrained)
     rows = table_rows(out)
     assert [r[0] for r in rows] == [n.name for n in d.tree]
     feasible = {t.node.name for t in d.targets}
@@ -87,7 +94,7 @@ def test_the_table_has_a_row_per_node_and_marks_the_chosen_one(level, shots, cap
     chosen = [r[0] for r in rows if r[-1] == "chosen"]
     # all UCBs infinite and every mean 0 (the prior): the tie rule takes the first feasible node
     assert chosen == [d.targets[d.chosen].node.name] == [next(r[0] for r in rows if r[7] == "yes")]
-    assert "UNTRAINED" in out and "never been played" in out and "N = 0 plays" in out
+    assert "never been played" in out and "N = 0 plays" in out
 
 
 def test_with_a_trained_model_the_chosen_node_has_the_largest_ucb(shots, trained, capsys):
@@ -109,14 +116,14 @@ def test_with_a_trained_model_the_chosen_node_has_the_largest_ucb(shots, trained
     assert chosen == [d.targets[d.chosen].node.name]
     assert ucb[chosen[0]] == max(ucb.values())
     assert d.targets[d.chosen].node.target_class == "stone"  # the regressor that learned the big score
-    assert "N = 41 plays" in out and "UNTRAINED" not in out
+    assert "N = 41 plays" in out
 
 
-def test_json_gives_the_same_facts(shots, capsys):
+def test_json_gives_the_same_facts(shots, untrained, capsys):
     png = shots["tutorial/01-first-shot"]
-    assert main(["angryber", "explain", str(png), "--json"]) == 0
+    assert main(["angryber", "explain", str(png), "--json", "--model", str(untrained)]) == 0
     facts = json.loads(capsys.readouterr().out)
-    d = deliberation(png)
+    d = deliberation(png, untrained)
     assert [n["name"] for n in facts["nodes"]] == [n.name for n in d.tree]
     assert [n["name"] for n in facts["nodes"] if n["feasible"]] == [t.node.name for t in d.targets]
     assert all(n["ucb"] is None and n["plays"] == 0 for n in facts["nodes"] if n["feasible"])
@@ -127,13 +134,13 @@ def test_json_gives_the_same_facts(shots, capsys):
     assert facts["roofs"] == [d.tree[i].name for i in d.tree.roofs]
 
 
-def test_draw_puts_the_tree_over_the_screenshot(shots, tmp_path, capsys):
+def test_draw_puts_the_tree_over_the_screenshot(shots, untrained, tmp_path, capsys):
     png, out = shots["episode-1/19-three-materials"], tmp_path / "tree.png"
-    assert main(["angryber", "explain", str(png), "--draw", str(out)]) == 0
+    assert main(["angryber", "explain", str(png), "--draw", str(out), "--model", str(untrained)]) == 0
     before, after = read_image(png).astype(int), read_image(out).astype(int)
     assert after.shape == (480, 840, 3)
     changed = np.abs(after - before).sum(2) > 0
-    for node in deliberation(png).tree:  # every box's top edge is drawn over
+    for node in deliberation(png, untrained).tree:  # every box's top edge is drawn over
         x0, y0, x1, _ = (round(v) for v in node.extent)
         assert changed[y0, x0:x1 + 1].any(), node.name
     assert not changed[:150].any()  # the sky far above the structures (the root stays near the roofs)

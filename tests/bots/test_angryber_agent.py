@@ -1,0 +1,123 @@
+"""AngryBER as a whole (Algorithm 7.2): the shipped models load and play through a live
+server, the chosen target is Eq. 7.3.10's, online learning changes exactly the chosen
+regressor by the shot's score, the learned state saves and loads, and retries of a
+level explore instead of replaying a lost attempt."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bots.agent import Learner, Observation, Outcome
+from bots.angryber.agent import AngryBER, shipped_model
+from bots.angryber.basis import GaussianBasis
+from bots.angryber.ensemble import Ensemble
+from bots.angryber.features import variant_features
+from bots.play import play
+from server.birds import BirdsServer, ServerConfig
+from server.protocol import GameState
+from sim.birds import LEVELS, World, load_bundled
+from sim.birds.render import screenshot
+from vision import segment
+
+TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
+
+
+def observation(pack, name, shots=0):
+    frame = screenshot(World(load_bundled(pack, name)))
+    return Observation(frame, segment(frame), 1, shots)
+
+
+@pytest.mark.parametrize("variant", ["angryber1", "angryber2"])
+def test_the_shipped_model_is_trained_and_plays_a_live_server(variant, serving):
+    agent = AngryBER.load(shipped_model(variant))
+    assert isinstance(agent, Learner) and agent.name == variant
+    assert agent.ensemble.N > 1000  # ten passes over both episodes (Sec. 7.4)
+    host, port = serving(BirdsServer(ServerConfig(levels=TUTORIAL[:2], port=0)))
+    before = agent.ensemble.N
+    results = play(agent, host, port, levels=[1, 2], log=None)
+    assert [r.won for r in results] == [True, True]
+    assert agent.ensemble.N == before + sum(r.shots for r in results)  # one update a shot
+    assert max(t for r in results for t in r.decision_ms) < 1500  # the first builds vision's table
+
+
+def test_the_chosen_target_has_the_largest_ucb_value():
+    agent = AngryBER.load(shipped_model("angryber2"))
+    d = agent.deliberate(observation("episode-1", "19-three-materials").scene)
+    assert len(d.targets) >= 3 and d.chosen is not None
+    # Eq. 7.3.10 by hand from the regressors' means and plays
+    x = variant_features(d.features, "angryber2")
+    N = agent.ensemble.N
+    for k, t in enumerate(d.targets):
+        reg = agent.ensemble.regressor(t.node.target_class, d.bird)
+        mean = reg.mu @ agent.ensemble.basis.phi(x[t.node.id])
+        want = mean + 3000 * math.sqrt(2 * math.log(N) / reg.n) if reg.n else math.inf
+        assert d.ucb[k] == pytest.approx(want, rel=1e-9)
+    assert d.ucb[d.chosen] == max(d.ucb)
+
+
+def test_observe_teaches_the_chosen_regressor_the_shots_score():
+    agent = AngryBER.load(shipped_model("angryber2"))
+    obs = observation("tutorial", "03-yellow-wood")
+    decision = agent.act(obs)
+    assert decision is not None and decision.shot[2] < 0  # pulls left
+    d = agent.deliberate(obs.scene)
+    target = d.targets[d.chosen]
+    reg = agent.ensemble.regressor(target.node.target_class, d.bird)
+    others = {k: r.n for k, r in agent.ensemble.regressors.items() if r is not reg}
+    n, mu = reg.n, reg.mu.copy()
+    agent.observe(Outcome(12345, GameState.PLAYING, 12345))
+    assert reg.n == n + 1 and not np.allclose(reg.mu, mu)
+    assert {k: r.n for k, r in agent.ensemble.regressors.items() if r is not reg} == others
+    agent.observe(Outcome(999, GameState.PLAYING, 13344))  # no shot pending: nothing learned
+    assert reg.n == n + 1
+
+
+def test_the_learned_state_saves_and_loads(tmp_path):
+    agent = AngryBER.untrained("angryber1", GaussianBasis.load(shipped_model("angryber1").parent /
+                                                                "angryber1-basis.npz"))
+    obs = observation("tutorial", "01-first-shot")
+    for score in (5000, 7000):
+        agent.act(obs)
+        agent.observe(Outcome(score, GameState.PLAYING, score))
+    agent.save(tmp_path / "m.npz")
+    back = AngryBER.load(tmp_path / "m.npz")
+    assert back.name == "angryber1" and back.ensemble.N == 2
+    for key, reg in agent.ensemble.regressors.items():
+        assert np.array_equal(back.ensemble.regressors[key].mu, reg.mu)
+    assert back.deliberate(obs.scene).chosen == agent.deliberate(obs.scene).chosen
+
+
+def test_a_model_of_another_shape_is_refused():
+    basis = GaussianBasis(np.zeros((2, 4)), np.ones((2, 4)))  # four features: no variant has them
+    with pytest.raises(ValueError, match="4 features"):
+        AngryBER(Ensemble(basis, variant="angryber2"))
+    with pytest.raises(ValueError, match="not an AngryBER variant"):
+        AngryBER(Ensemble(GaussianBasis(np.zeros((2, 3)), np.ones((2, 3))), variant="naive"))
+
+
+def test_a_retry_does_not_shoot_the_same_node_first_again():
+    agent = AngryBER.load(shipped_model("angryber2"), seed=3)
+    obs = observation("episode-1", "19-three-materials")
+    agent.level_started(1)
+    first = agent.act(obs)
+    agent.observe(Outcome(100, GameState.LOST, 100))
+    agent.level_started(1)  # the same level again: a retry
+    second = agent.act(obs)
+    assert math.dist(first.target, second.target) > 15  # another node, not the same one jittered
+    agent.level_started(2)  # a new level forgets the tried nodes
+    agent.level_started(1)
+    assert agent.act(obs).target == first.target
+
+
+def test_with_no_feasible_node_it_still_shoots_at_a_pig():
+    """episode-2/10-valley's pig behind the second hill, alone: both paths to it meet the
+    hill first, so no node is feasible (Sec. 7.3.3); the agent shoots at the pig anyway."""
+    agent = AngryBER.load(shipped_model("angryber2"))
+    scene = observation("episode-2", "10-valley").scene
+    far_pig = max(scene.pigs, key=lambda p: p.centre[0])
+    lone = type(scene)(scene.sling, scene.ground, scene.hills, (far_pig,), scene.sling_bird, scene.queue)
+    assert agent.deliberate(lone).chosen is None
+    decision = agent.act(Observation(np.zeros((480, 840, 3), np.uint8), lone, 1, 0))
+    assert decision.shot[2] < 0 and decision.target == far_pig.centre
+    assert decision.note.startswith("pig (no feasible node)")
