@@ -105,9 +105,10 @@ def test_a_retry_does_not_shoot_the_same_node_first_again():
     agent.level_started(1)  # the same level again: a retry
     second = agent.act(obs)
     assert math.dist(first.target, second.target) > 15  # another node, not the same one jittered
-    agent.level_started(2)  # a new level forgets the tried nodes
+    agent.level_started(2)  # a new level forgets the tried nodes: the UCB choice, unmoved
     agent.level_started(1)
-    assert agent.act(obs).target == first.target
+    d = agent.deliberate(obs.scene)
+    assert agent.act(obs).target == d.targets[d.chosen].aim
 
 
 def test_with_no_feasible_node_it_still_shoots_at_a_pig():
