@@ -99,7 +99,7 @@ class AngryBER:
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
         self._level: int | None = None
         self._attempt = 0  # of the current level, 1 for the first
-        self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k-th shot -> centres of nodes shot so
+        self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k -> centres of the nodes shot k-th
 
     @classmethod
     def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
@@ -147,7 +147,8 @@ class AngryBER:
         if d.chosen is None:
             self._pending = None
             return self._fallback(scene, d.bird)
-        target = d.targets[self._untried(d, observation.shots)]
+        k = self._untried(d, observation.shots)
+        target = d.targets[k]
         self._shot_nodes.setdefault(observation.shots, []).append(target.node.centre)
         aim, release = self._jittered(sling, target) if self._attempt > 1 else (target.aim, target.release)
         hit = self.planner.first_hit(scene, release)
@@ -156,7 +157,7 @@ class AngryBER:
         self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
         note = (f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
                 f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
-                f"UCB {d.ucb[d.chosen]:.0f} of {len(d.targets)} feasible")
+                f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}")
         return Decision(release.shot(sling, tap), aim, note)
 
     def _untried(self, d: Deliberation, shot: int) -> int:
