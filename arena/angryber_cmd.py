@@ -123,8 +123,9 @@ def cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_parsers(sub: argparse._SubParsersAction) -> None:
-    """Register ``arena angryber basis``, ``arena angryber explain`` and ``arena train``."""
+def add_parsers(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
+    """Register ``arena angryber basis``, ``arena angryber explain`` and ``arena train``; returns
+    ``train``'s agent subcommands (other agents add theirs)."""
     ab = sub.add_parser("angryber", help="AngryBER's basis functions and decisions")
     ab_sub = ab.add_subparsers(dest="angryber_command", required=True, metavar="COMMAND")
     b = ab_sub.add_parser("basis", help="cluster node features of our levels into the basis functions (Sec. 7.3.4)")
@@ -136,13 +137,16 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     b.set_defaults(run=cmd_basis)
     explain_cmd.add_parser(ab_sub)
 
-    t = sub.add_parser("train", help="train AngryBER through the socket, the thesis' procedure (Sec. 7.4)")
-    t.add_argument("variant", choices=sorted(VARIANTS))
-    t.add_argument("--levels", nargs="+", default=["episode-1", "episode-2"], metavar="PACK_OR_LEVEL")
-    t.add_argument("--passes", type=int, default=10)
-    t.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
-    t.add_argument("--model", metavar="FILE", help="go on from this model instead of an untrained one")
-    t.add_argument("--basis", metavar="FILE", help="basis file of an untrained model (default: the package's)")
-    t.add_argument("--seed", type=int, default=0)
-    t.add_argument("-o", "--out", required=True, metavar="FILE", help="where the model is saved after every pass")
-    t.set_defaults(run=cmd_train)
+    t = sub.add_parser("train", help="train an agent: angryber1/angryber2 (Sec. 7.4), rl-pacman (Sec. 6.4)")
+    train_sub = t.add_subparsers(dest="variant", required=True, metavar="AGENT")
+    for variant in sorted(VARIANTS):
+        v = train_sub.add_parser(variant, help=f"train {variant} through the socket, the thesis' procedure (Sec. 7.4)")
+        v.add_argument("--levels", nargs="+", default=["episode-1", "episode-2"], metavar="PACK_OR_LEVEL")
+        v.add_argument("--passes", type=int, default=10)
+        v.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
+        v.add_argument("--model", metavar="FILE", help="go on from this model instead of an untrained one")
+        v.add_argument("--basis", metavar="FILE", help="basis file of an untrained model (default: the package's)")
+        v.add_argument("--seed", type=int, default=0)
+        v.add_argument("-o", "--out", required=True, metavar="FILE", help="where the model is saved after every pass")
+        v.set_defaults(run=cmd_train)
+    return train_sub

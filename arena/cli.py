@@ -12,6 +12,9 @@
     arena play naive|angryber1|angryber2 [--port 2004] [--levels 1-21]   an agent plays a birds server
     arena train angryber2 --levels episode-1 episode-2 -o model.npz   AngryBER's training (Sec. 7.4)
     arena angryber basis | explain SCREENSHOT [--draw OUT.png]   its basis functions; one decision
+    arena train rl-pacman -o qtable.npz          RL-PacMan's two training phases (Sec. 6.4)
+    arena eval rl-pacman [--markdown OUT] [--csv OUT]   Tables 6.3 and 6.4
+    arena play rl-pacman [--port 2005] [--realtime]     RL-PacMan plays a Ms. Pac-Man server
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -32,7 +35,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from arena import angryber_cmd, levels_cmd, pacman_cmd, play_cmd, vision_cmd
+from arena import angryber_cmd, levels_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -136,8 +139,9 @@ def build_parser() -> argparse.ArgumentParser:
     levels_cmd.add_parser(sub)
     vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
-    play_cmd.add_parser(sub)
-    angryber_cmd.add_parsers(sub)
+    rl_pacman_cmd.add_play_parser(play_cmd.add_parser(sub))
+    rl_pacman_cmd.add_train_parser(angryber_cmd.add_parsers(sub))
+    rl_pacman_cmd.add_eval_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "

@@ -64,24 +64,26 @@ def _levels_arg(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
-def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Register the ``play`` subcommand."""
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse._SubParsersAction:
+    """Register ``play`` with one subcommand per Angry Birds agent; returns them for other games' agents."""
     from bots.play import RETRIES, TEAM
 
-    p = subparsers.add_parser("play", help="an agent plays a running Angry Birds server (arena serve birds)")
-    p.add_argument("agent", choices=sorted(AGENTS), help="which agent plays")
-    p.add_argument("--host", default="127.0.0.1")
-    p.add_argument("--port", type=int, default=2004)
-    p.add_argument("--team", type=int, default=TEAM, help=f"team id (default {TEAM}, the sample agent's)")
-    p.add_argument("--model", metavar="FILE", help="the learned model a learning agent starts from")
-    p.add_argument("--levels", type=_levels_arg, metavar="LIST",
-                   help='levels to play, e.g. "1-21", "3" or "1,4,7-9" (default: all the server has)')
-    p.add_argument("--seed", type=int, default=0, help="the agent's random seed")
-    p.add_argument("--retries", type=int, default=RETRIES, metavar="N",
-                   help=f"restarts of a lost level before moving on (default {RETRIES})")
-    p.add_argument("--save", metavar="FILE", help="save what a learning agent learned while playing")
-    p.set_defaults(run=run)
-    return p
+    p = subparsers.add_parser("play", help="an agent plays a running game server (birds: AGENTS; pacman: rl-pacman)")
+    agents = p.add_subparsers(dest="agent", required=True, metavar="AGENT")
+    for name in sorted(AGENTS):
+        a = agents.add_parser(name, help=f"{name} plays a running Angry Birds server (arena serve birds)")
+        a.add_argument("--host", default="127.0.0.1")
+        a.add_argument("--port", type=int, default=2004)
+        a.add_argument("--team", type=int, default=TEAM, help=f"team id (default {TEAM}, the sample agent's)")
+        a.add_argument("--model", metavar="FILE", help="the learned model a learning agent starts from")
+        a.add_argument("--levels", type=_levels_arg, metavar="LIST",
+                       help='levels to play, e.g. "1-21", "3" or "1,4,7-9" (default: all the server has)')
+        a.add_argument("--seed", type=int, default=0, help="the agent's random seed")
+        a.add_argument("--retries", type=int, default=RETRIES, metavar="N",
+                       help=f"restarts of a lost level before moving on (default {RETRIES})")
+        a.add_argument("--save", metavar="FILE", help="save what a learning agent learned while playing")
+        a.set_defaults(run=run)
+    return agents
 
 
 def run(args: argparse.Namespace) -> int:

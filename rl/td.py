@@ -189,3 +189,69 @@ class WatkinsQLambda(_LinearQ):
             greedy = q_next_all[self._next_action] == q_next_all.max()
             self.e = c.gamma * c.lam * self.e if greedy else np.zeros_like(self.e)
         self._end_of_transition(t)
+
+
+class TabularSarsaLambda(EpsilonGreedy):
+    """Tabular SARSA(lambda), thesis Eqs. 6.3.2-6.3.5 and Algorithm 6.1.
+
+    Q is an ``(n_states, n_actions)`` table and e its eligibility trace. On each
+    transition (s, a, r, s'), with a' drawn epsilon-greedily from Q(s', .):
+
+    - delta = r + gamma Q(s', a') - Q(s, a) (Eq. 6.3.3; Q(s', a') = 0 when s' is absorbing),
+    - the trace (Eq. 6.3.5): e(s, a) = 1, e(s, b) = 0 for b != a, every other entry
+      decayed by gamma lambda (replacing traces with the other actions of s cleared,
+      Singh & Sutton 1996); ``trace="accumulating"`` adds 1 instead,
+    - Q <- Q + alpha delta e for all entries (Eqs. 6.3.2, 6.3.4),
+    - after the update every other entry's trace decays by gamma lambda for the next step.
+
+    A truncated episode bootstraps from max_a Q(s', a), as :class:`SarsaLambda` does.
+    The trace is cleared at the end of an episode.
+
+    >>> agent = TabularSarsaLambda(2, 2, TDConfig(alpha=0.5, gamma=1.0, lam=0.0, epsilon=0.0), seed=0)
+    >>> agent.observe(Transition(0, 1, 1.0, 1, terminated=True))
+    >>> agent.q.tolist()
+    [[0.0, 0.5], [0.0, 0.0]]
+    """
+
+    def __init__(self, n_states: int, n_actions: int, config: TDConfig = TDConfig(trace="replacing"),
+                 seed: int | None = None, q: np.ndarray | None = None):
+        if config.trace not in ("replacing", "accumulating"):
+            raise ValueError(f"trace must be 'accumulating' or 'replacing', got {config.trace!r}")
+        self.config = config
+        self.n_states, self.n_actions = n_states, n_actions
+        self.q = np.zeros((n_states, n_actions)) if q is None else np.array(q, dtype=float)
+        if self.q.shape != (n_states, n_actions):
+            raise ValueError(f"a Q-table of shape {self.q.shape}, expected {(n_states, n_actions)}")
+        self.e = np.zeros_like(self.q)
+        self.epsilon = config.epsilon
+        self.episodes = 0
+        self.rng = np.random.default_rng(seed)
+        self._next_action: int | None = None
+
+    def q_values(self, state: State) -> np.ndarray:
+        return self.q[int(state)]
+
+    def observe(self, t: Transition) -> None:
+        c = self.config
+        s, a = int(t.state), int(t.action)
+        q_next = 0.0
+        if not t.done:
+            q_next_all = self.q[int(t.next_state)]
+            self._next_action = epsilon_greedy(q_next_all, self.epsilon, self.rng)
+            q_next = q_next_all[self._next_action]
+        elif t.truncated:
+            q_next = self.q[int(t.next_state)].max()
+        delta = td_error(t.reward, self.q[s, a], q_next, c.gamma, t.terminated)  # Eq. 6.3.3
+        if c.trace == "replacing":  # Eq. 6.3.5
+            self.e[s] = 0.0
+            self.e[s, a] = 1.0
+        else:
+            self.e[s, a] += 1.0
+        self.q += (c.alpha * delta) * self.e  # Eqs. 6.3.2, 6.3.4
+        if t.done:
+            self.e[:] = 0.0
+            self._next_action = None
+            self.episodes += 1
+            self.epsilon *= c.epsilon_decay
+        else:
+            self.e *= c.gamma * c.lam

@@ -101,6 +101,7 @@ class Game:
         self.pills_left = len(self.maze.pills)
         self.power_left = len(self.maze.power_pills)
         self.level_tick = 0
+        self._layout = self.maze.floor_rows
         self.start_node = g.index[self.maze.start]
         self.exit_nodes = [g.index[t] for t in self.maze.ghost_exits]
         self._reset_positions()
@@ -261,7 +262,8 @@ class Game:
     # -- observation -------------------------------------------------------------
 
     def state(self) -> dict[str, Any]:
-        """The symbolic state (JSON-ready): positions as [col, row], directions by name."""
+        """The symbolic state (JSON-ready): positions as [col, row], directions by name; ``layout``
+        is the maze's walkable tiles (:attr:`Maze.floor_rows`)."""
         tiles = self.graph.tiles
         ghosts = []
         for k in range(self.n_ghosts):
@@ -276,7 +278,8 @@ class Game:
         power = [list(tiles[n]) for n, v in enumerate(self.pellet) if v == 2]
         return {
             "tick": self.tick, "level_tick": self.level_tick, "level": self.level,
-            "maze": self.maze.name, "maze_index": self.maze_index, "score": self.score, "lives": self.lives,
+            "maze": self.maze.name, "maze_index": self.maze_index, "layout": self._layout,
+            "score": self.score, "lives": self.lives,
             "game_over": self.game_over, "rules": self.rules.name,
             "pacman": {"pos": list(tiles[self.pac]), "dir": DIRECTIONS[self.pac_dir]},
             "ghosts": ghosts, "pills": pills, "power_pills": power,

@@ -74,6 +74,14 @@ class Maze:
         """Rows with a horizontal tunnel (shared/spec/pacman.md section 3, last column)."""
         return sorted({a[1] for a, b in self.tunnels if a[1] == b[1]})
 
+    @property
+    def floor_rows(self) -> list[str]:
+        """The walkable layout, one string per row: ``_`` floor (tunnels included), ``#`` anything
+        else (walls, door, lair). The symbolic state carries it so that an agent on the socket
+        knows the maze without the maze file."""
+        return ["".join("_" if (c, r) in self.floor else "#" for c in range(self.width))
+                for r in range(self.height)]
+
     def to_text(self) -> str:
         """The maze in our format (the inverse of :func:`parse_maze`)."""
         homes = {t: str(k + 1) for k, t in enumerate(self.ghost_homes) if t in self.lair}

@@ -1,0 +1,142 @@
+"""``arena train rl-pacman``, ``arena eval rl-pacman`` and ``arena play rl-pacman`` (issue 12).
+
+    arena train rl-pacman [--maze pink] [--episodes-phase1 1000] [--episodes-phase2 800] [--seed S] -o qtable.npz
+    arena eval rl-pacman [--model FILE] [--episodes 100] [--games 50] [--markdown OUT] [--csv OUT]
+    arena play rl-pacman [--port 2005] [--model FILE] [--games 1] [--maze 1] [--realtime]
+
+Training and evaluation run the engine in this process (arena/rl_pacman.py); play goes
+through the socket to a running ``arena serve pacman`` (bots/pacman/play.py). Without
+``--model`` the Q-table that ships with the package is used.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from sim.pacman import load_maze, resolve_maze
+
+EVAL_MAZES = ("pink", "light-blue", "orange")
+
+
+def _agent(model: str | None, seed: int):
+    from bots.pacman.agent import RLPacman, shipped_model
+
+    return RLPacman.load(model or shipped_model(), seed=seed)
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from arena.rl_pacman import train
+    from bots.pacman.agent import RLPacman, RLPacmanConfig
+
+    maze = load_maze(resolve_maze(args.maze))
+    config = RLPacmanConfig(alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon)
+    agent = RLPacman(config, seed=args.seed)
+    out = Path(args.out)
+    print(f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
+          f"{args.episodes_phase2} with -> {out}")
+    t0 = time.perf_counter()
+
+    def progress(phase: int, k: int, n: int, episodes) -> None:
+        if k % 20 and k != n:
+            return
+        last = episodes[-100:]
+        bar = "#" * (20 * k // n) + "." * (20 - 20 * k // n)
+        print(f"\rphase {phase} [{bar}] {k}/{n}  last {len(last)}: steps {statistics.fmean(e.steps for e in last):.0f}"
+              f", completion {100 * statistics.fmean(e.completion for e in last):.0f}%, "
+              f"wins {100 * statistics.fmean(e.won for e in last):.0f}%  ({time.perf_counter() - t0:.0f} s)",
+              end="\n" if k == n else "", file=sys.stderr, flush=True)
+
+    train(agent, maze, args.episodes_phase1, args.episodes_phase2, args.seed, progress)
+    agent.save(out)
+    wall = time.perf_counter() - t0
+    print(f"{agent.episodes} episodes in {wall:.1f} s ({agent.episodes / max(wall, 1e-9):.1f} episodes/s) -> {out}")
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from arena.rl_pacman import csv_rows, greedy_policy, markdown, table_6_3, table_6_4
+    from bots.pacman.agent import RLPacman
+    from sim.pacman import bundled_mazes
+
+    base = _agent(args.model, args.seed)
+    mazes = bundled_mazes()
+    names = [m.name for m in mazes]
+    rows = [names.index(n) for n in EVAL_MAZES]
+
+    def policy_for():
+        return greedy_policy(RLPacman(base.config, seed=args.seed, q=base.q))
+
+    t0 = time.perf_counter()
+    t63 = table_6_3(policy_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
+    t64 = table_6_4(policy_for, mazes, rows, args.games, args.seed) if args.games else []
+    text = markdown(t63, t64)
+    print(text, end="")
+    print(f"({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+    if args.markdown:
+        Path(args.markdown).write_text(text)
+    if args.csv:
+        with open(args.csv, "w", newline="") as f:
+            csv.writer(f).writerows(csv_rows(t63, t64))
+    return 0
+
+
+def cmd_play(args: argparse.Namespace) -> int:
+    from bots.pacman.play import play_games
+
+    agent = _agent(args.model, args.seed)
+    results = play_games(agent, args.host, args.port, args.games, args.team, args.maze, args.realtime,
+                         log=lambda line: print(line, flush=True))
+    times = sorted(t for r in results for t in r.decision_ms)
+    if times:
+        p99 = times[min(len(times) - 1, int(0.99 * len(times)))]
+        print(f"{len(results)} games, average score {statistics.fmean(r.score for r in results):.0f}, "
+              f"max {max(r.score for r in results)}; decision {statistics.median(times):.2f} ms median, "
+              f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if args.realtime else ""))
+    return 0
+
+
+def add_train_parser(train_sub: argparse._SubParsersAction) -> None:
+    t = train_sub.add_parser("rl-pacman", help="RL-PacMan's two training phases on the engine (Sec. 6.4)")
+    t.add_argument("--maze", default="pink", help="maze file or bundled maze (default pink)")
+    t.add_argument("--episodes-phase1", type=int, default=1000, metavar="N", help="without ghosts (default 1000)")
+    t.add_argument("--episodes-phase2", type=int, default=800, metavar="M", help="with ghosts (default 800)")
+    t.add_argument("--alpha", type=float, default=0.01)
+    t.add_argument("--gamma", type=float, default=0.99)
+    t.add_argument("--lam", type=float, default=0.8, help="trace decay lambda")
+    t.add_argument("--epsilon", type=float, default=0.05, help="epsilon-greedy exploration")
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("-o", "--out", required=True, metavar="FILE", help="the Q-table file (.npz) to write")
+    t.set_defaults(run=cmd_train)
+
+
+def add_eval_parser(sub: argparse._SubParsersAction) -> None:
+    e = sub.add_parser("eval", help="evaluate an agent with the thesis' tables")
+    e_sub = e.add_subparsers(dest="agent", required=True, metavar="AGENT")
+    r = e_sub.add_parser("rl-pacman", help="Tables 6.3 and 6.4 on pink, light blue and orange")
+    r.add_argument("--model", metavar="FILE", help="Q-table file (default: the one that ships)")
+    r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")
+    r.add_argument("--games", type=int, default=50, help="full games per maze (Table 6.4)")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
+    r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
+    r.set_defaults(run=cmd_eval)
+
+
+def add_play_parser(play_sub: argparse._SubParsersAction) -> None:
+    from bots.pacman.play import TEAM
+
+    p = play_sub.add_parser("rl-pacman", help="RL-PacMan plays a running Ms. Pac-Man server (arena serve pacman)")
+    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--port", type=int, default=2005)
+    p.add_argument("--team", type=int, default=TEAM)
+    p.add_argument("--model", metavar="FILE", help="Q-table file (default: the one that ships)")
+    p.add_argument("--games", type=int, default=1)
+    p.add_argument("--maze", type=int, default=1, help="1-based maze of the server's cycle each game starts on")
+    p.add_argument("--realtime", action="store_true", help="the server runs in real time (--realtime)")
+    p.add_argument("--seed", type=int, default=0, help="the agent's random seed (greedy ties)")
+    p.set_defaults(run=cmd_play)

@@ -1,0 +1,199 @@
+"""RL-PacMan's 10-feature state (thesis Sec. 6.3.1, Table 6.1), a pure function of a :class:`View`.
+
+    s1-s4   a wall to the north, west, south, east (1/0); all four 0 at a junction
+            (three or more ways out), as the thesis defines;
+    s5      the direction (0 N, 1 W, 2 S, 3 E) of the first step of a shortest path to the target:
+            - threatened (a threatening ghost exists): an escape, among the safe junctions and
+              the safe power pills, the one with the largest margin (the nearest dangerous
+              ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe):
+              the junction with the largest margin;
+            - else the nearest edible ghost at most ``EDIBLE_DISTANCE`` = 5 steps away;
+            - else the nearest pill or power pill among those she reaches first (see *safe*
+              below), or the nearest of all when she reaches none first;
+    s6-s9   1 for each direction (N, W, S, E) of a first step of her shortest path to a
+            threatening ghost (a ghost reachable both ways at equal length marks both);
+    s10     trapped: 1 when no junction is safe.
+
+Definitions (distances are shortest-path tile steps on the maze graph, tunnels included):
+
+- A ghost is *dangerous* when it is outside the lair and not edible.
+- A dangerous ghost is *threatening* ("moving towards her", thesis: "at least one ghost
+  with distance less than eight (8) steps is moving threateningly") when it is fewer than
+  ``THREAT_DISTANCE`` = 8 steps away and one of its ways on (ghosts never reverse, so every
+  way but back the way it came) brings it one step nearer to her.
+- A tile J other than her own (a junction, a power pill, a pill) is *safe* when she reaches
+  it strictly before every dangerous ghost could: dist(her, J) < dist(ghost, J) for each
+  dangerous ghost (the ghost's best case: full speed, free to reverse). Then no dangerous
+  ghost can reach any tile of her shortest path to J before she does (triangle
+  inequality), so that path is free. A *safe junction* is a safe tile with three or more
+  ways out.
+
+Where this departs from the thesis' words, on purpose (measured against our engine's
+ghosts, which chase by shortest path): the escape goes to the safe exit with the largest
+margin rather than the closest one, safe power pills count as exits, and the food target
+prefers pills she reaches first. The features themselves are the thesis' ten.
+
+The state index packs the features compactly into 0..2047 (4 x 2^9, Table 6.1):
+``s5 * 512 + (s1 s2 s3 s4 s6 s7 s8 s9 s10 read as a 9-bit binary number)``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from bots.pacman.graph import MazeGraph, maze_graph
+
+THREAT_DISTANCE = 8  # a ghost fewer than 8 steps away may threaten (Sec. 6.3.1)
+EDIBLE_DISTANCE = 5  # an edible ghost at most 5 steps away is the target (Sec. 6.3.1)
+N_STATES = 4 * 2 ** 9
+DIRECTION_NAMES = ("north", "west", "south", "east")
+
+
+class Ghost(NamedTuple):
+    node: int  # -1 in the lair
+    direction: int
+    edible: int  # ticks left edible; 0 = dangerous
+
+
+class View(NamedTuple):
+    """What the features read: the maze graph, her tile and direction, the ghosts, the pellets."""
+
+    graph: MazeGraph
+    pac: int
+    pac_dir: int
+    ghosts: tuple[Ghost, ...]
+    pellet: np.ndarray  # per node: 0 none, 1 pill, 2 power pill
+
+
+class Features(NamedTuple):
+    walls: tuple[int, int, int, int]  # s1-s4
+    target: int  # s5
+    threat: tuple[int, int, int, int]  # s6-s9
+    trapped: int  # s10
+
+    @property
+    def vector(self) -> tuple[int, ...]:
+        """(s1, ..., s10)."""
+        return (*self.walls, self.target, *self.threat, self.trapped)
+
+    @property
+    def index(self) -> int:
+        """The table row, 0..2047: s5 * 512 + the nine binary features as bits (s1 highest)."""
+        bits = 0
+        for b in (*self.walls, *self.threat, self.trapped):
+            bits = bits << 1 | b
+        return self.target * 512 + bits
+
+
+def dangerous(view: View) -> list[Ghost]:
+    """The ghosts outside the lair that are not edible."""
+    return [g for g in view.ghosts if g.node >= 0 and g.edible <= 0]
+
+
+def threatening(view: View) -> list[Ghost]:
+    """Dangerous ghosts fewer than 8 steps away with a way on that brings them nearer."""
+    g, pac = view.graph, view.pac
+    out = []
+    for ghost in dangerous(view):
+        d = g.dist[ghost.node, pac]
+        if d >= THREAT_DISTANCE:
+            continue
+        nbr = g.nbr[ghost.node]
+        if d == 0 or any(g.dist[nbr[w], pac] < d for w in g.forward[ghost.node][ghost.direction]):
+            out.append(ghost)
+    return out
+
+
+def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
+    """Those of ``nodes`` she reaches strictly before every dangerous ghost (her own tile excluded)."""
+    g = view.graph
+    mine = g.dist[view.pac, nodes]
+    ok = nodes != view.pac
+    for ghost in dangerous(view):
+        ok &= mine < g.dist[ghost.node, nodes]
+    return nodes[ok]
+
+
+def safe_junctions(view: View) -> np.ndarray:
+    """The junctions (node indices) she reaches strictly before every dangerous ghost."""
+    return reached_first(view, view.graph.junction_nodes)
+
+
+def _escape(view: View, safe: np.ndarray) -> int:
+    """The escape target among ``safe`` (or, trapped, among all junctions): the largest margin."""
+    g = view.graph
+    nodes = safe if len(safe) else g.junction_nodes[g.junction_nodes != view.pac]
+    if not len(nodes):
+        return view.pac
+    mine = g.dist[view.pac, nodes]
+    theirs = np.min([g.dist[gh.node, nodes] for gh in dangerous(view)], axis=0)
+    order = np.lexsort((mine, -(theirs - mine)))  # the largest margin first, then the nearest
+    return int(nodes[order[0]])
+
+
+def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | None = None) -> int:
+    """The node s5 points to (see the module docstring); her own tile when there is none."""
+    g, pac = view.graph, view.pac
+    threats = threatening(view) if threats is None else threats
+    if threats:
+        safe = safe_junctions(view) if safe is None else safe
+        power = reached_first(view, np.flatnonzero(view.pellet == 2))
+        if len(power):
+            safe = np.concatenate([safe, power])
+        return _escape(view, safe)
+    edible = [gh.node for gh in view.ghosts if gh.node >= 0 and gh.edible > 0
+              and g.dist[pac, gh.node] <= EDIBLE_DISTANCE]
+    if edible:
+        return min(edible, key=lambda n: (g.dist[pac, n], n))
+    food = np.flatnonzero(view.pellet)
+    if len(food):
+        safe_food = reached_first(view, food)
+        if len(safe_food):
+            food = safe_food
+    if len(food):
+        return int(food[np.argmin(g.dist[pac, food])])
+    return pac
+
+
+def features(view: View) -> Features:
+    """The thesis' state (s1, ..., s10) of ``view``."""
+    g, pac = view.graph, view.pac
+    nbr = g.nbr[pac]
+    walls = (0, 0, 0, 0) if g.junction[pac] else tuple(int(m < 0) for m in nbr)
+    threats = threatening(view)
+    threat = [0, 0, 0, 0]
+    for ghost in threats:
+        d = g.dist[pac, ghost.node]
+        for k, m in enumerate(nbr):
+            if m >= 0 and g.dist[m, ghost.node] < d:
+                threat[k] = 1
+    safe = safe_junctions(view)
+    goal = target(view, threats, safe)
+    default = view.pac_dir if nbr[view.pac_dir] >= 0 else next(k for k, m in enumerate(nbr) if m >= 0)
+    return Features(walls, g.first_step(pac, goal, default), tuple(threat), int(len(safe) == 0))
+
+
+def view_from_symbolic(state: dict[str, Any]) -> View:
+    """A :class:`View` of the server's symbolic state (``getPacmanState``, id 73).
+
+    Raises ValueError naming what is missing or off the maze."""
+    try:
+        g = maze_graph(tuple(state["layout"]))
+        tile = lambda pos: g.index[(int(pos[0]), int(pos[1]))]  # noqa: E731
+        pac = tile(state["pacman"]["pos"])
+        pac_dir = DIRECTION_NAMES.index(state["pacman"]["dir"])
+        ghosts = tuple(Ghost(-1 if gh["in_lair"] else tile(gh["pos"]), DIRECTION_NAMES.index(gh["dir"]),
+                             int(gh["edible_time"])) for gh in state["ghosts"])
+        pellet = np.zeros(g.n, np.uint8)
+        for kind, key in ((1, "pills"), (2, "power_pills")):
+            for pos in state[key]:
+                pellet[tile(pos)] = kind
+    except KeyError as e:
+        raise ValueError(f"symbolic state: missing {e} or a position off the maze") from None
+    return View(g, pac, pac_dir, ghosts, pellet)
+
+
+__all__ = ["EDIBLE_DISTANCE", "THREAT_DISTANCE", "N_STATES", "Features", "Ghost", "View",
+           "dangerous", "features", "safe_junctions", "target", "threatening", "view_from_symbolic"]
