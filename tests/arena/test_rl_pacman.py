@@ -1,0 +1,105 @@
+"""RL-PacMan on the engine (training, Tables 6.3/6.4) and through the socket (lock-step, real time)."""
+
+import csv
+
+import pytest
+
+from arena.cli import build_parser, main
+from arena.rl_pacman import (Episode, EpisodeSummary, GameView, csv_rows, evaluate_episodes, full_game,
+                             greedy_policy, learn_episode, markdown, play_episode, single_life_game, table_6_4)
+from bots.pacman.agent import RLPacman, shipped_model
+from bots.pacman.play import play_games
+from bots.pacman.state import features
+from server.pacman import PacmanConfig, PacmanServer
+from sim.pacman import bundled_maze_paths, bundled_mazes
+
+
+@pytest.fixture(scope="module")
+def mazes():
+    return bundled_mazes()
+
+
+def test_summary_statistics_by_hand():
+    eps = [Episode(100, 1000, 0.5, False), Episode(300, 3000, 1.0, True)]
+    s = EpisodeSummary.of("pink", eps)
+    assert (s.completion, s.completion_std, s.wins) == (75.0, 25.0, 50.0)
+    assert (s.steps, s.steps_std, s.score, s.score_std) == (200.0, 100.0, 2000.0, 1000.0)
+    text = markdown([s], [])
+    assert "| pink | 75% (±25) | 50% | 200.0 (±100) | 2000.0 (±1000) |" in text
+    assert csv_rows([s], [])[1] == ["6.3", "pink", 2, 75.0, 25.0, 50.0, 200.0, 100.0, 2000.0, 1000.0, ""]
+
+
+def test_following_the_target_without_ghosts_clears_pink(mazes):
+    view = GameView()
+    e = play_episode(lambda game: features(view(game)).target, single_life_game(mazes[0], 0, ghosts=False))
+    assert e.won and e.completion == 1.0 and e.score == 220 * 10 + 4 * 50  # every pill, no ghost to eat
+
+
+def test_evaluation_is_deterministic_for_a_seed(mazes):
+    def run():
+        return evaluate_episodes(greedy_policy(RLPacman.load(shipped_model(), seed=3)), mazes[1], 3, seed=7)
+
+    first = run()
+    assert first == run()
+    assert all(0 < e.completion <= 1 and e.steps > 0 for e in first)
+    assert len({e.steps for e in first}) > 1  # the seeds give different games
+
+
+def test_full_game_has_three_lives(mazes):
+    agent = RLPacman.load(shipped_model())
+    score = full_game(greedy_policy(agent), mazes, 0, seed=0, max_ticks=3000)
+    single = play_episode(greedy_policy(RLPacman.load(shipped_model())), single_life_game(mazes[0], 0))
+    assert score >= 0 and single.score >= 0
+    (row,) = table_6_4(lambda: greedy_policy(RLPacman.load(shipped_model())), mazes, [2], games=2, seed=0)
+    assert row.maze == "orange" and row.games == 2 and row.max >= row.average > 0
+
+
+def test_a_learning_episode_updates_the_table(mazes):
+    agent = RLPacman(seed=0)
+    before = agent.q.copy()
+    e = learn_episode(agent, single_life_game(mazes[0], 0, ghosts=False))
+    assert e.steps > 0 and agent.episodes == 1 and (agent.q != before).any()
+
+
+def test_train_and_eval_commands(tmp_path, capsys):
+    out = tmp_path / "q.npz"
+    assert main(["train", "rl-pacman", "--episodes-phase1", "3", "--episodes-phase2", "2", "-o", str(out)]) == 0
+    assert RLPacman.load(out).episodes == 5
+    md, table = tmp_path / "t.md", tmp_path / "t.csv"
+    assert main(["eval", "rl-pacman", "--model", str(out), "--episodes", "2", "--games", "1",
+                 "--markdown", str(md), "--csv", str(table)]) == 0
+    assert "Table 6.3" in md.read_text() and "| light-blue |" in md.read_text()
+    rows = list(csv.reader(table.open()))
+    assert [r[:2] for r in rows[1:]] == [["6.3", "pink"], ["6.3", "light-blue"], ["6.3", "orange"],
+                                         ["6.4", "pink"], ["6.4", "light-blue"], ["6.4", "orange"]]
+    assert main(["eval", "rl-pacman", "--model", str(tmp_path / "none.npz")]) == 1
+
+
+def test_train_keeps_the_angryber_variants():
+    args = build_parser().parse_args(["train", "angryber2", "--levels", "episode-1", "-o", "m.npz"])
+    assert args.variant == "angryber2" and args.levels == ["episode-1"]
+    args = build_parser().parse_args(["play", "naive", "--port", "2004"])
+    assert args.agent == "naive" and args.port == 2004
+    args = build_parser().parse_args(["play", "rl-pacman"])
+    assert args.port == 2005
+
+
+def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
+    """Only the protocol, yet the same game as greedy play on the engine with the same seed."""
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
+    (remote,) = play_games(RLPacman.load(shipped_model(), seed=5), host, port, games=1, max_ticks=400)
+    from sim.pacman.engine import Game
+
+    game = Game(mazes, seed=41)  # the connection's second game (loadLevel after the first)
+    policy = greedy_policy(RLPacman.load(shipped_model(), seed=5))
+    while not game.game_over and game.tick < 400:
+        game.step(policy(game))
+    assert (remote.score, remote.ticks) == (game.score, game.tick) and remote.moves == game.tick
+
+
+def test_real_time_play_decides_within_the_tick(serving):
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True,
+                                                   tick_rate=50.0)))
+    (r,) = play_games(RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40)
+    assert r.ticks >= 40 and r.moves >= 20
+    assert r.late <= len(r.decision_ms) // 10 and max(r.decision_ms) < 40

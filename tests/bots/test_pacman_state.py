@@ -1,0 +1,119 @@
+"""RL-PacMan's features (Sec. 6.3.1) on hand-built positions, and the maze graph against the engine's."""
+
+import numpy as np
+import pytest
+
+from bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
+from bots.pacman.state import Features, Ghost, View, features, safe_junctions, target, threatening
+
+# Two corridors joined at both ends and in the middle: junctions at (8, 1) and (8, 3) only.
+LADDER = ("#################",
+          "#_______________#",
+          "#_######_######_#",
+          "#_______________#",
+          "#################")
+G = maze_graph(LADDER)
+
+
+def at(c, r):
+    return G.index[(c, r)]
+
+
+def view(pac, ghosts=(), pills=(), power=(), pac_dir=WEST):
+    pellet = np.zeros(G.n, np.uint8)
+    for t in pills:
+        pellet[at(*t)] = 1
+    for t in power:
+        pellet[at(*t)] = 2
+    return View(G, at(*pac), pac_dir, tuple(Ghost(at(*t), d, e) for t, d, e in ghosts), pellet)
+
+
+def test_the_ladder_has_exactly_two_junctions():
+    assert [G.tiles[n] for n in G.junction_nodes] == [(8, 1), (8, 3)]
+
+
+@pytest.mark.parametrize("pac, walls", [
+    ((4, 1), (1, 0, 1, 0)),  # a horizontal corridor: walls north and south
+    ((1, 2), (0, 1, 0, 1)),  # a vertical one: walls west and east
+    ((1, 1), (1, 1, 0, 0)),  # the north-west corner
+    ((8, 1), (0, 0, 0, 0)),  # a junction: all four 0 although north is a wall (the thesis' definition)
+])
+def test_walls(pac, walls):
+    assert features(view(pac, pills=[(15, 3)])).walls == walls
+
+
+def test_threat_direction_and_distance():
+    # a ghost 7 steps east moving west threatens from the east (s9); at 8 steps it does not
+    assert features(view((2, 1), [((9, 1), WEST, 0)], pills=[(1, 3)])).threat == (0, 0, 0, 1)
+    assert features(view((2, 1), [((10, 1), WEST, 0)], pills=[(1, 3)])).threat == (0, 0, 0, 0)
+    # moving away (east) it cannot come nearer without reversing: no threat
+    assert features(view((2, 1), [((9, 1), EAST, 0)], pills=[(1, 3)])).threat == (0, 0, 0, 0)
+    # an edible ghost or one in the lair never threatens
+    assert threatening(view((2, 1), [((9, 1), WEST, 30)])) == []
+    lair = View(G, at(2, 1), WEST, (Ghost(-1, WEST, 0),), np.zeros(G.n, np.uint8))
+    assert threatening(lair) == []
+
+
+def test_an_edible_ghost_within_5_steps_is_the_target():
+    pill_west = [(3, 1)]
+    assert features(view((4, 1), [((9, 1), WEST, 20)], pills=pill_west)).target == EAST  # 5 steps: the ghost
+    assert features(view((4, 1), [((10, 1), WEST, 20)], pills=pill_west)).target == WEST  # 6 steps: the pill
+
+
+def test_the_nearest_pill_is_the_target_when_nothing_threatens():
+    assert features(view((8, 1), pills=[(8, 3), (13, 1)])).target == SOUTH  # 2 steps south, 5 east
+    assert target(view((8, 1), pills=[(8, 3), (13, 1)])) == at(8, 3)
+
+
+def test_escape_to_a_safe_junction_when_threatened():
+    # she is at (11, 1), a ghost 3 steps east comes west: (8, 1) is 3 steps for her, 6 for it
+    v = view((11, 1), [((14, 1), WEST, 0)], pills=[(15, 3)])
+    f = features(v)
+    assert f == Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0)
+    assert sorted(G.tiles[n] for n in safe_junctions(v)) == [(8, 1), (8, 3)]
+
+
+def test_safe_means_strictly_before_every_dangerous_ghost():
+    # (8, 1) is 3 steps from her; a ghost 3 steps from it (at (5, 1)) makes it unsafe, 4 steps (at (4, 1)) not
+    assert at(8, 1) not in safe_junctions(view((11, 1), [((5, 1), EAST, 0)]))
+    assert at(8, 1) in safe_junctions(view((11, 1), [((4, 1), EAST, 0)]))
+    # edible ghosts do not count
+    assert at(8, 1) in safe_junctions(view((11, 1), [((9, 1), EAST, 10)]))
+
+
+def test_trapped_between_two_ghosts():
+    v = view((11, 1), [((14, 1), WEST, 0), ((9, 1), EAST, 0)], pills=[(15, 3)])
+    f = features(v)
+    assert f.threat == (0, 1, 0, 1) and f.trapped == 1
+    assert len(safe_junctions(v)) == 0
+
+
+def test_state_index_packs_into_2048():
+    assert Features((0, 0, 0, 0), 0, (0, 0, 0, 0), 0).index == 0
+    assert Features((1, 1, 1, 1), 3, (1, 1, 1, 1), 1).index == 2047
+    assert Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0).index == 512 + 0b101000010
+    assert Features((0, 0, 0, 0), NORTH, (0, 0, 0, 0), 1).index == 1
+
+
+def test_graph_matches_the_engine_on_every_bundled_maze():
+    """Our BFS all-pairs table equals the engine's (scipy's Dijkstra), tunnels included."""
+    from sim.pacman import bundled_mazes
+    from sim.pacman.graph import graph
+
+    for maze in bundled_mazes():
+        ours, engine = maze_graph(tuple(maze.floor_rows)), graph(maze)
+        assert ours.tiles == engine.tiles and ours.nbr == engine.nbr and ours.junction == engine.junction
+        assert np.array_equal(ours.dist, np.array(engine.dist)), maze.name
+
+
+def test_first_step_follows_a_shortest_path_through_the_tunnel():
+    g = maze_graph(("#####", "_____", "#####"))  # a tunnel row: (0, 1) and (4, 1) are neighbours
+    assert g.dist[g.index[(0, 1)], g.index[(4, 1)]] == 1
+    assert g.first_step(g.index[(0, 1)], g.index[(4, 1)]) == WEST
+
+
+def test_bad_layouts_are_named():
+    with pytest.raises(ValueError, match="row 1 has 3 tiles"):
+        maze_graph(("####", "#_#"))
+    with pytest.raises(ValueError, match="characters other than"):
+        maze_graph(("#.#",))
