@@ -108,7 +108,7 @@ def add_train_parser(train_sub: argparse._SubParsersAction) -> None:
     t.add_argument("--alpha", type=float, default=0.01)
     t.add_argument("--gamma", type=float, default=0.99)
     t.add_argument("--lam", type=float, default=0.8, help="trace decay lambda")
-    t.add_argument("--epsilon", type=float, default=0.05, help="epsilon-greedy exploration")
+    t.add_argument("--epsilon", type=float, default=0.0, help="epsilon-greedy exploration (default 0)")
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("-o", "--out", required=True, metavar="FILE", help="the Q-table file (.npz) to write")
     t.set_defaults(run=cmd_train)

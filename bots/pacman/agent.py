@@ -10,6 +10,12 @@ the reward is Table 6.2, built from a tick's events (:func:`reward`).
     agent.observe(events, next_view, terminated, truncated)
     agent.save("qtable.npz")
 
+Measured on our engine (thesis ghosts): with epsilon 0.05 the second phase unlearns
+following s5 in threatened states (34 % pink completion, against 46 % with epsilon 0 and 52 %
+for the phase-1 table alone), so the default is epsilon 0: exploration then comes from the
+initial table's ties and from the ghosts' randomness. The shipped table is
+``arena train rl-pacman -o bots/pacman/models/rl-pacman.npz`` (defaults, seed 0).
+
 Model files are versioned ``.npz`` (``format`` "rl-pacman", version 1): the Q-table
 (2048 x 4), the hyper-parameters and the episodes learned.
 """
@@ -48,7 +54,7 @@ class RLPacmanConfig:
     alpha: float = 0.01
     gamma: float = 0.99
     lam: float = 0.8
-    epsilon: float = 0.05
+    epsilon: float = 0.0  # measured: 0.05 learns a worse table on our engine (see the module notes)
     epsilon_decay: float = 1.0
     reward_step: float = -0.5  # a move that ate nothing
     reward_lose: float = -35.0  # eaten by a non-scared ghost
