@@ -68,7 +68,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse._SubParsersAc
     """Register ``play`` with one subcommand per Angry Birds agent; returns them for other games' agents."""
     from bots.play import RETRIES, TEAM
 
-    p = subparsers.add_parser("play", help="an agent plays a running game server (birds: AGENTS; pacman: rl-pacman)")
+    p = subparsers.add_parser("play", help="an agent plays a running game server (Angry Birds: naive, angryber1, "
+                                           "angryber2; Ms. Pac-Man: rl-pacman)")
     agents = p.add_subparsers(dest="agent", required=True, metavar="AGENT")
     for name in sorted(AGENTS):
         a = agents.add_parser(name, help=f"{name} plays a running Angry Birds server (arena serve birds)")
