@@ -11,9 +11,10 @@ the same moment as another object, at a corner where they meet):
   shot has priority); then the high ones. "Touches it first" is what
   :meth:`TrajectoryPlanner.first_hit` says, the bird a disc of the sling bird's radius:
   it touches one of the node's member objects no later than any other obstacle.
-- A pig is feasible behind material shelters: for pig nodes only the hills (terrain)
-  count as obstacles, so a pig is infeasible by a trajectory exactly when a hill is met
-  before the pig.
+- A pig is feasible behind material shelters. A trajectory that reaches it with nothing
+  in the way is taken first (the low, then the high); when none does, only the hills
+  (terrain) count as obstacles, so a pig is infeasible exactly when a hill is met before
+  it on every trajectory.
 - The white bird is tested with its egg instead. The drop point is ``EGG_DROP_RADII``
   bird radii (at least 1 px each) above the node's top, at its centre x; the bird, shot
   through it (low release first, then high), must reach that x before touching
@@ -75,9 +76,10 @@ def feasible_targets(tree: SceneTree, scene: Scene, planner: TrajectoryPlanner |
     for node in tree:
         if node.extent[0] >= limit:
             continue
-        obstacles = (*scene.hills, *node.members) if node.target_class == "pig" else everything
         test = _egg_target if bird == "white" else _direct_target
-        target = test(planner, scene, node, obstacles, r)
+        target = test(planner, scene, node, everything, r)
+        if target is None and node.target_class == "pig":  # sheltered by blocks, not by hills: still a target
+            target = test(planner, scene, node, (*scene.hills, *node.members), r)
         if target is not None:
             out.append(target)
     return out

@@ -58,6 +58,17 @@ def test_a_sheltered_pig_stays_feasible():
     assert id(left) in found and id(roof) in found
 
 
+def test_a_pig_walled_in_front_but_open_above_takes_the_high_shot():
+    """A wall shelters the pig from the direct shot only: the high shot reaches it with
+    nothing in the way, so that one is taken (the shelter rule keeps a pig a target only
+    when no trajectory reaches it clear)."""
+    wall, pig = box(S, 440, 380, 450, 440), ball(ABType.PIG, 530, 430, 10)
+    found, scene = targets([wall, pig])
+    assert PLANNER.first_hit(scene, PLANNER.low(SLING, pig.centre)).object is wall
+    assert PLANNER.first_hit(scene, PLANNER.high(SLING, pig.centre)).object is pig
+    assert found[id(pig)].trajectory == "high"
+
+
 def test_a_block_behind_another_is_infeasible():
     """Wood behind a stone wall under a stone roof, with a pig further right."""
     wall, wood, roof = box(S, 470, 360, 480, 440), box(W, 490, 420, 510, 440), box(S, 465, 350, 530, 360)
