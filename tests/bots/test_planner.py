@@ -97,12 +97,15 @@ def test_ours_hit_where_the_2014_aim_misses():
 
 def test_low_then_high_and_high_below_75_degrees():
     planner = TrajectoryPlanner()
+    pairs = 0
     for target in TARGETS:
         rs = planner.release_points(SLING, target)
         if len(rs) == 2:
+            pairs += 1
             low, high = rs
             assert low.angle < high.angle < HIGHEST
             assert planner.low(SLING, target) == low and planner.high(SLING, target) == high
+    assert pairs >= 3  # most of these targets have both solutions
 
 
 @pytest.mark.parametrize("target", [(830, 430), (800, 100), (2000, 400), (100, 300), (RX, 300)])
