@@ -48,7 +48,7 @@ import numpy as np
 
 from bots.agent import Decision, Observation, Outcome
 from bots.angryber.basis import GaussianBasis
-from bots.angryber.ensemble import BIRDS, Ensemble
+from bots.angryber.ensemble import BIRDS, Ensemble, ranking
 from bots.angryber.feasibility import Target, feasible_targets
 from bots.angryber.features import VARIANTS, features, variant_features
 from bots.angryber.tap import tap_time
@@ -127,9 +127,7 @@ class AngryBER:
             return Deliberation(bird, tree, x, (), empty, empty, empty, None)
         xv = variant_features(x, self.name)
         candidates = [(t.node.target_class, bird, xv[t.node.id]) for t in targets]
-        mean, variance = self.ensemble.predict(candidates)
-        return Deliberation(bird, tree, x, targets, mean, variance, self.ensemble.ucb(candidates),
-                            self.ensemble.choose(candidates))
+        return Deliberation(bird, tree, x, targets, *self.ensemble.assess(candidates))
 
     def level_started(self, level: int) -> None:
         self._pending = None
@@ -166,8 +164,7 @@ class AngryBER:
         tried = self._shot_nodes.get(shot, [])
         if self._attempt == 1 or not tried:
             return d.chosen
-        order = [d.chosen] + [i for i in np.lexsort((np.arange(len(d.ucb)), -d.mean, -d.ucb)) if i != d.chosen]
-        for i in order:
+        for i in ranking(d.ucb, d.mean):  # the choice first
             cx, cy = d.targets[i].node.centre
             if all(math.hypot(cx - x, cy - y) > SAME_NODE_PX for x, y in tried):
                 return int(i)

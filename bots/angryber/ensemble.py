@@ -145,6 +145,11 @@ class BayesianRegressor:
         return out[0] if phi.ndim == 1 else out
 
 
+def ranking(value: np.ndarray, mean: np.ndarray) -> np.ndarray:
+    """Candidate indices from the largest UCB value down; ties: the larger mean, then the earlier."""
+    return np.lexsort((np.arange(len(value)), -mean, -value))
+
+
 def _check_key(target_class: str, bird: str) -> tuple[str, str]:
     if target_class not in TARGET_CLASSES:
         raise ValueError(f"unknown target class {target_class!r} (expected one of {', '.join(TARGET_CLASSES)})")
@@ -190,16 +195,27 @@ class Ensemble:
 
     def predict(self, candidates: Sequence[Candidate]) -> tuple[np.ndarray, np.ndarray]:
         """Each candidate's predicted score and predictive variance (Eqs. 7.3.7-7.3.9)."""
-        regs, Phi = self._evaluate(candidates)
-        mean = np.array([r.mean(p) for r, p in zip(regs, Phi)])
-        return mean, np.array([r.variance(p) for r, p in zip(regs, Phi)])
+        mean, variance, _, _ = self.assess(candidates)
+        return mean, variance
 
     def ucb(self, candidates: Sequence[Candidate]) -> np.ndarray:
         """Eq. 7.3.10's value of each candidate (inf for an unplayed regressor)."""
-        return self._ucb(candidates)[0]
+        return self._ucb(*self._evaluate(candidates))[0]
 
-    def _ucb(self, candidates: Sequence[Candidate]) -> tuple[np.ndarray, np.ndarray]:
+    def choose(self, candidates: Sequence[Candidate]) -> int:
+        """The index of the candidate Eq. 7.3.10 picks (ties: larger mean, then earlier)."""
+        value, mean = self._ucb(*self._evaluate(candidates))
+        return int(ranking(value, mean)[0])
+
+    def assess(self, candidates: Sequence[Candidate]) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """Everything a decision needs from one evaluation of the basis: each candidate's
+        predicted score, predictive variance and UCB value, and the index :meth:`choose` picks."""
         regs, Phi = self._evaluate(candidates)
+        value, mean = self._ucb(regs, Phi)
+        variance = np.array([r.variance(p) for r, p in zip(regs, Phi)])
+        return mean, variance, value, int(ranking(value, mean)[0])
+
+    def _ucb(self, regs: list[BayesianRegressor], Phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         mean = np.einsum("nm,nm->n", Phi, np.array([r.mu for r in regs]))
         plays = np.array([r.n for r in regs], dtype=float)
         bonus = np.full(len(regs), np.inf)
@@ -207,11 +223,6 @@ class Ensemble:
         if played.any():  # then N >= 1
             bonus[played] = self.C * np.sqrt(2.0 * math.log(self.N) / plays[played])
         return mean + bonus, mean
-
-    def choose(self, candidates: Sequence[Candidate]) -> int:
-        """The index of the candidate Eq. 7.3.10 picks (ties: larger mean, then earlier)."""
-        value, mean = self._ucb(candidates)
-        return int(np.lexsort((np.arange(len(value)), -mean, -value))[0])
 
     def update(self, target_class: str, bird: str, x: np.ndarray, score: float) -> None:
         """Online learning after a shot at a target with features ``x`` that earned ``score``
