@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import random
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 from bots.agent import Decision, Observation, Outcome
 from bots.planner import Release, TrajectoryPlanner
@@ -70,6 +70,29 @@ def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) 
         else:
             hi = mid
     return (at(lo), found) if found else None
+
+
+def pulling_left(releases: list[Release]) -> list[Release]:
+    """The release points whose drag pulls left (dx < 0), the only ones the agents shoot."""
+    return [r for r in releases if r.drag[0] < 0]
+
+
+def reachable_aim(planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point],
+                  pigs: Sequence[Point]) -> tuple[Point, list[Release], bool] | None:
+    """The first of ``aims`` (taken one at a time) with a release pulling left, else the
+    farthest reachable point towards the pigs' centroid (:func:`farthest_reachable`): the
+    point, its releases pulling left, and whether it is one of ``aims``; None if no pig."""
+    for aim in aims:
+        releases = pulling_left(planner.release_points(sling, aim))
+        if releases:
+            return aim, releases, True
+    if not pigs:
+        return None
+    centroid = (sum(p[0] for p in pigs) / len(pigs), sum(p[1] for p in pigs) / len(pigs))
+    far = farthest_reachable(planner, sling, centroid)
+    if far is None or not pulling_left(far[1]):
+        return None
+    return far[0], pulling_left(far[1]), False
 
 
 class NaiveAgent:
@@ -119,18 +142,11 @@ class NaiveAgent:
         else another reachable pig, else the farthest reachable point towards the pigs."""
         order = list(pigs)
         self.rng.shuffle(order)
-        for pig in order:
-            target = self._nudged(pig)
-            releases = self._left(self.planner.release_points(sling, target))
-            if releases:
-                return target, releases, "pig"
-        if not pigs:
+        found = reachable_aim(self.planner, sling, (self._nudged(p) for p in order), pigs)
+        if found is None:
             return None
-        centroid = (sum(p[0] for p in pigs) / len(pigs), sum(p[1] for p in pigs) / len(pigs))
-        far = farthest_reachable(self.planner, sling, centroid)
-        if far is None or not self._left(far[1]):
-            return None
-        return far[0], self._left(far[1]), "farthest reachable point towards the pigs"
+        target, releases, at_pig = found
+        return target, releases, "pig" if at_pig else "farthest reachable point towards the pigs"
 
     def _nudged(self, point: Point) -> Point:
         """The 2014 agent's nudge: within 10 px of the previous target, 10 px in a random
@@ -140,8 +156,3 @@ class NaiveAgent:
             return point
         a = self.rng.random() * 2 * math.pi
         return (point[0] + int(math.cos(a) * NUDGE_PX), point[1] + int(math.sin(a) * NUDGE_PX))
-
-    @staticmethod
-    def _left(releases: list[Release]) -> list[Release]:
-        """The release points whose drag pulls left (dx < 0), the only ones the agent shoots."""
-        return [r for r in releases if r.drag[0] < 0]

@@ -53,7 +53,7 @@ from bots.angryber.feasibility import Target, feasible_targets
 from bots.angryber.features import VARIANTS, features, variant_features
 from bots.angryber.tap import tap_time
 from bots.angryber.tree import SceneTree, build_tree
-from bots.naive import farthest_reachable
+from bots.naive import pulling_left, reachable_aim
 from bots.planner import Release, TrajectoryPlanner
 from vision.scene import Point, Scene, Sling
 
@@ -178,7 +178,7 @@ class AngryBER:
         ax, ay = target.aim
         dx, dy = (self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX) for _ in range(2))
         aim = (min(max(ax + dx, x0), x1), ay if target.egg else min(max(ay + dy, y0), y1))  # an egg drops from ay
-        releases = [r for r in self.planner.release_points(sling, aim) if r.drag[0] < 0]
+        releases = pulling_left(self.planner.release_points(sling, aim))
         k = 1 if target.trajectory == "high" else 0
         return (aim, releases[k]) if len(releases) > k else (target.aim, target.release)
 
@@ -192,20 +192,11 @@ class AngryBER:
         """No feasible node: the low release to the first reachable pig, else to the farthest
         reachable point towards the pigs; a tap by the bird's rule."""
         sling, pigs = scene.sling, [p.centre for p in scene.pigs]
-        if not pigs:
+        found = reachable_aim(self.planner, sling, pigs, pigs)
+        if found is None:
             return None
-        for pig in pigs:
-            releases = [r for r in self.planner.release_points(sling, pig) if r.drag[0] < 0]
-            if releases:
-                aim, what = pig, "pig (no feasible node)"
-                break
-        else:
-            centroid = (float(np.mean([p[0] for p in pigs])), float(np.mean([p[1] for p in pigs])))
-            far = farthest_reachable(self.planner, sling, centroid)
-            releases = [r for r in far[1] if r.drag[0] < 0] if far else []
-            if not releases:
-                return None
-            aim, what = far[0], "farthest reachable point"
+        aim, releases, at_pig = found
+        what = "pig (no feasible node)" if at_pig else "farthest reachable point"
         release = releases[0]
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
