@@ -32,7 +32,9 @@ from server import protocol as p
 from server.protocol import Configuration, GameState, Msg
 
 __all__ = ["BirdsClient", "Configuration", "GameState", "Msg",
-           "ConnectionClosed", "ServerTimeout", "TimeUp", "Rejected"]
+           "ConnectionClosed", "ServerTimeout", "TimeUp", "Rejected", "TEAM"]
+
+TEAM = 28888  # the sample agent's team id (spec section 6)
 
 
 class ConnectionClosed(ConnectionError):

@@ -26,10 +26,9 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 from bots.agent import Agent, Observation, Outcome
-from bots.client import BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
+from bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
 from vision import segment
 
-TEAM = 28888  # the sample agent's team id (spec section 6)
 RETRIES = 3  # restarts after a loss (spec section 6: up to 3)
 PATIENCE = 5  # fruitless screenshots before the level restarts
 WAIT = 0.2  # s between them

@@ -183,14 +183,18 @@ def build_tree(objects: Iterable[SceneObject], tolerance: float = MERGE_TOLERANC
         raise ValueError(f"merge tolerance must be >= 0 px, got {tolerance}")
     objs = tree_objects(objects)
     groups = [_Group(o.target_class, (o,), o.extent) for o in objs]
-    while True:
-        while _merge_one(groups, tolerance, vertical=True):
-            pass
-        if not _merge_one(groups, tolerance, vertical=False):
-            break  # the vertical merges are exhausted and no horizontal one is left
-        while _merge_one(groups, tolerance, vertical=False):
-            pass
-    return _assemble(groups, len(objs))
+    while True:  # vertical merges until none is left, then horizontal ones, until nothing merges
+        _merge_all(groups, tolerance, vertical=True)
+        if not _merge_all(groups, tolerance, vertical=False):
+            return _assemble(groups, len(objs))
+
+
+def _merge_all(groups: list[_Group], tol: float, vertical: bool) -> bool:
+    """Merge in one direction until no pair is left; whether anything merged."""
+    merged = False
+    while _merge_one(groups, tol, vertical):
+        merged = True
+    return merged
 
 
 def _merge_one(groups: list[_Group], tol: float, vertical: bool) -> bool:

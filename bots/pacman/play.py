@@ -17,13 +17,12 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
-from bots.client import BirdsClient
+from bots.client import TEAM, BirdsClient
+from bots.pacman.agent import GAME_OVER, LEVEL_CLEAR
 from bots.pacman.state import View, view_from_symbolic
 from server import pacman_protocol as pp
 from server.protocol import decode_json
 
-TEAM = 28888
-GAME_OVER = 32
 
 
 class Player(Protocol):
@@ -83,7 +82,7 @@ def play_game(player: Player, client: PacmanClient, realtime: bool = False, max_
         reply = client.move(action)
         result.moves += 1
         last_tick = state["tick"]
-        if log and reply.events & 16:
+        if log and reply.events & LEVEL_CLEAR:
             log(f"level cleared at tick {reply.tick}, score {reply.score}")
         if not realtime and reply.events & GAME_OVER:
             result.score, result.ticks = reply.score, reply.tick
