@@ -49,7 +49,7 @@ import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.spatial.distance import pdist
 
-from bots.angryber import modelfile
+from bots import modelfile
 
 FORMAT = "arena-angryber-basis"
 VERSION = 1

@@ -49,7 +49,7 @@ from typing import Iterable, Sequence
 import numpy as np
 from scipy.linalg import cho_solve, solve_triangular
 
-from bots.angryber import modelfile
+from bots import modelfile
 from bots.angryber.basis import GaussianBasis
 
 TARGET_CLASSES = ("ice", "wood", "stone", "rolling_stone", "rolling_wood", "pig", "tnt")

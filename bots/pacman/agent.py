@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bots.angryber import modelfile
-from bots.angryber.modelfile import ModelFileError
+from bots import modelfile
+from bots.modelfile import ModelFileError
 from bots.pacman.state import N_STATES, View, features
 from rl.core import Transition
 from rl.td import TabularSarsaLambda, TDConfig

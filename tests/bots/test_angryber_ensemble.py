@@ -9,7 +9,7 @@ import pytest
 
 from bots.angryber.basis import VARIANCE_FLOOR, GaussianBasis
 from bots.angryber.ensemble import BIRDS, TARGET_CLASSES, BayesianRegressor, Ensemble, batch_posterior
-from bots.angryber.modelfile import ModelFileError
+from bots.modelfile import ModelFileError
 
 
 @pytest.mark.parametrize("name", ["bots.angryber.basis", "bots.angryber.ensemble"])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bots.angryber.modelfile import ModelFileError
+from bots.modelfile import ModelFileError
 from bots.pacman import agent as ag
 from bots.pacman.agent import RLPacman, RLPacmanConfig, initial_q, reward, shipped_model
 

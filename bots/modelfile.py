@@ -1,4 +1,5 @@
-"""Versioned ``.npz`` files for AngryBER's learned state (the basis, the ensemble).
+"""Versioned ``.npz`` files for the agents' learned state (AngryBER's basis and ensemble,
+RL-PacMan's Q-table).
 
 Every file carries a ``format`` name and an integer ``version``; :func:`read` checks both
 and turns every way a file can be wrong (missing, not a zip, truncated, another kind of
