@@ -33,6 +33,17 @@ ghosts, which chase by shortest path): the escape goes to the safe exit with the
 margin rather than the closest one, safe power pills count as exits, and the food target
 prefers pills she reaches first. The features themselves are the thesis' ten.
 
+Tactics (Sec. 6.3.3: "which is the smallest distance between a ghost and the agent such
+as the ghost is not considered as threatening"): a :class:`Tactic` sets the two distances
+above and whether the food target prefers safe pills; ``THESIS`` (8, 5, safe food) is the
+default, and the tactic ensemble (bots/pacman/ensemble.py) trains one table for each of
+``TACTICS``:
+
+- ``survival``: every dangerous ghost moving towards her threatens, at any distance;
+- ``greedy``: food first: only a ghost within 2 steps threatens (one that can touch her
+  this tick or the next), and the food target is the nearest pill, safe or not;
+- ``hunter``: the nearest edible ghost is the target at any distance.
+
 The state index packs the features compactly into 0..2047 (4 x 2^9, Table 6.1):
 ``s5 * 512 + (s1 s2 s3 s4 s6 s7 s8 s9 s10 read as a 9-bit binary number)``.
 """
@@ -43,12 +54,35 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from bots.pacman.graph import MazeGraph, maze_graph
+from bots.pacman.graph import UNREACHABLE, MazeGraph, maze_graph
 
 THREAT_DISTANCE = 8  # a ghost fewer than 8 steps away may threaten (Sec. 6.3.1)
 EDIBLE_DISTANCE = 5  # an edible ghost at most 5 steps away is the target (Sec. 6.3.1)
 N_STATES = 4 * 2 ** 9
 DIRECTION_NAMES = ("north", "west", "south", "east")
+
+
+class Tactic(NamedTuple):
+    """How the features read danger and prey (see the module docstring)."""
+
+    name: str
+    threat_distance: int = THREAT_DISTANCE  # a dangerous ghost fewer than this many steps away may threaten
+    edible_distance: int = EDIBLE_DISTANCE  # an edible ghost at most this many steps away is the target
+    safe_food: bool = True  # the food target prefers pills she reaches first
+
+
+THESIS = Tactic("thesis")
+TACTICS = {t.name: t for t in (THESIS, Tactic("survival", threat_distance=UNREACHABLE),
+                               Tactic("greedy", threat_distance=3, safe_food=False),
+                               Tactic("hunter", edible_distance=UNREACHABLE))}
+
+
+def tactic_named(name: str) -> Tactic:
+    """A tactic of :data:`TACTICS` by name; ValueError naming the known ones otherwise."""
+    try:
+        return TACTICS[name]
+    except KeyError:
+        raise ValueError(f"unknown tactic {name!r} (one of {', '.join(TACTICS)})") from None
 
 
 class Ghost(NamedTuple):
@@ -92,13 +126,13 @@ def dangerous(view: View) -> list[Ghost]:
     return [g for g in view.ghosts if g.node >= 0 and g.edible <= 0]
 
 
-def threatening(view: View) -> list[Ghost]:
-    """Dangerous ghosts fewer than 8 steps away with a way on that brings them nearer."""
+def threatening(view: View, threat_distance: int = THREAT_DISTANCE) -> list[Ghost]:
+    """Dangerous ghosts fewer than ``threat_distance`` (8) steps away with a way on that brings them nearer."""
     g, pac = view.graph, view.pac
     out = []
     for ghost in dangerous(view):
         d = g.dist[ghost.node, pac]
-        if d >= THREAT_DISTANCE:
+        if d >= threat_distance:
             continue
         nbr = g.nbr[ghost.node]
         if d == 0 or any(g.dist[nbr[w], pac] < d for w in g.forward[ghost.node][ghost.direction]):
@@ -133,10 +167,11 @@ def _escape(view: View, safe: np.ndarray) -> int:
     return int(nodes[order[0]])
 
 
-def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | None = None) -> int:
-    """The node s5 points to (see the module docstring); her own tile when there is none."""
+def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | None = None,
+           tactic: Tactic = THESIS) -> int:
+    """The node s5 points to under ``tactic`` (see the module docstring); her own tile when there is none."""
     g, pac = view.graph, view.pac
-    threats = threatening(view) if threats is None else threats
+    threats = threatening(view, tactic.threat_distance) if threats is None else threats
     if threats:
         safe = safe_junctions(view) if safe is None else safe
         power = reached_first(view, np.flatnonzero(view.pellet == 2))
@@ -144,11 +179,11 @@ def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | No
             safe = np.concatenate([safe, power])
         return _escape(view, safe)
     edible = [gh.node for gh in view.ghosts if gh.node >= 0 and gh.edible > 0
-              and g.dist[pac, gh.node] <= EDIBLE_DISTANCE]
+              and g.dist[pac, gh.node] <= tactic.edible_distance]
     if edible:
         return min(edible, key=lambda n: (g.dist[pac, n], n))
     food = np.flatnonzero(view.pellet)
-    if len(food):
+    if len(food) and tactic.safe_food:
         safe_food = reached_first(view, food)
         if len(safe_food):
             food = safe_food
@@ -157,12 +192,12 @@ def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | No
     return pac
 
 
-def features(view: View) -> Features:
-    """The thesis' state (s1, ..., s10) of ``view``."""
+def features(view: View, tactic: Tactic = THESIS) -> Features:
+    """The thesis' state (s1, ..., s10) of ``view``, read with ``tactic``."""
     g, pac = view.graph, view.pac
     nbr = g.nbr[pac]
     walls = (0, 0, 0, 0) if g.junction[pac] else tuple(int(m < 0) for m in nbr)
-    threats = threatening(view)
+    threats = threatening(view, tactic.threat_distance)
     threat = [0, 0, 0, 0]
     for ghost in threats:
         d = g.dist[pac, ghost.node]
@@ -170,7 +205,7 @@ def features(view: View) -> Features:
             if m >= 0 and g.dist[m, ghost.node] < d:
                 threat[k] = 1
     safe = safe_junctions(view)
-    goal = target(view, threats, safe)
+    goal = target(view, threats, safe, tactic)
     default = view.pac_dir if nbr[view.pac_dir] >= 0 else next(k for k, m in enumerate(nbr) if m >= 0)
     return Features(walls, g.first_step(pac, goal, default), tuple(threat), int(len(safe) == 0))
 
@@ -195,5 +230,6 @@ def view_from_symbolic(state: dict[str, Any]) -> View:
     return View(g, pac, pac_dir, ghosts, pellet)
 
 
-__all__ = ["EDIBLE_DISTANCE", "THREAT_DISTANCE", "N_STATES", "Features", "Ghost", "View",
-           "dangerous", "features", "safe_junctions", "target", "threatening", "view_from_symbolic"]
+__all__ = ["EDIBLE_DISTANCE", "THREAT_DISTANCE", "N_STATES", "TACTICS", "THESIS", "Features", "Ghost", "Tactic",
+           "View", "dangerous", "features", "safe_junctions", "tactic_named", "target", "threatening",
+           "view_from_symbolic"]
