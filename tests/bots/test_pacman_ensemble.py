@@ -24,7 +24,7 @@ def test_greedy_ignores_a_ghost_three_steps_away():
     # and only a ghost within 2 steps threatens it
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
     assert features(v).threat == (0, 0, 0, 1) and features(v).trapped == 1
-    assert features(v, TACTICS["greedy"]).vector == (1, 0, 1, 0, EAST, 0, 0, 0, 0, 0)
+    assert features(v, TACTICS["greedy"]).vector == (1, 0, 1, 0, EAST, 0, 0, 0, 0, 1)  # s10 reads no tactic
     near = view((6, 1), [((8, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
     assert features(near, TACTICS["greedy"]).threat == (0, 0, 0, 1)
 
