@@ -15,6 +15,10 @@
     arena train rl-pacman -o qtable.npz          RL-PacMan's two training phases (Sec. 6.4)
     arena eval rl-pacman [--markdown OUT] [--csv OUT]   Tables 6.3 and 6.4
     arena play rl-pacman [--port 2005] [--realtime]     RL-PacMan plays a Ms. Pac-Man server
+    arena play mcts [--port 2005] [--budget-ms 40]      MCTS (s5's target by tree search) plays one
+    arena eval rl-pacman --agent mcts|ensemble          the tables for the agents beyond the thesis
+    arena train rl-pacman-ensemble -o ensemble.npz      one RL-PacMan table per tactic (the ensemble)
+    arena figure rl-pacman fig6.5|fig6.6 -o OUT.png     the thesis' learning curves
 
 LEVEL is a level file (our JSON, or Science Birds ``.xml``) or a bundled level named
 ``PACK/NAME``, e.g. ``tutorial/01-first-shot``.
@@ -35,7 +39,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from arena import angryber_cmd, levels_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, vision_cmd
+from arena import angryber_cmd, levels_cmd, pacman_agents_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, vision_cmd
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -139,9 +143,11 @@ def build_parser() -> argparse.ArgumentParser:
     levels_cmd.add_parser(sub)
     vision_cmd.add_parser(sub)
     pacman_cmd.add_parser(sub)
-    rl_pacman_cmd.add_play_parser(play_cmd.add_parser(sub))
-    rl_pacman_cmd.add_train_parser(angryber_cmd.add_parsers(sub))
+    play_sub, train_sub = play_cmd.add_parser(sub), angryber_cmd.add_parsers(sub)
+    rl_pacman_cmd.add_play_parser(play_sub)
+    rl_pacman_cmd.add_train_parser(train_sub)
     rl_pacman_cmd.add_eval_parser(sub)
+    pacman_agents_cmd.add_parsers(sub, train_sub, play_sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "

@@ -2,6 +2,7 @@
 
     arena train rl-pacman [--maze pink] [--episodes-phase1 1000] [--episodes-phase2 800] [--seed S] -o qtable.npz
     arena eval rl-pacman [--model FILE] [--episodes 100] [--games 50] [--markdown OUT] [--csv OUT]
+                         [--agent rl-pacman|mcts|ensemble] [--iterations 50] [--ensemble FILE]
     arena play rl-pacman [--port 2005] [--model FILE] [--games 1] [--maze 1] [--realtime]
 
 Training and evaluation run the engine in this process (arena/rl_pacman.py); play goes
@@ -18,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+from arena.pacman_agents_cmd import AGENTS, add_mcts_options
 from sim.pacman import load_maze, resolve_maze
 
 EVAL_MAZES = ("pink", "light-blue", "orange")
@@ -59,24 +61,31 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from arena.rl_pacman import csv_rows, greedy_policy, markdown, table_6_3, table_6_4
-    from bots.pacman.agent import RLPacman
+    from arena.pacman_agents_cmd import policy_factory
+    from arena.rl_pacman import csv_rows, markdown, table_6_3, table_6_4
     from sim.pacman import bundled_mazes
 
     base = _agent(args.model, args.seed)
     mazes = bundled_mazes()
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
-
-    def policy_for():
-        return greedy_policy(RLPacman(base.config, seed=args.seed, q=base.q))
+    policy_for = policy_factory(args, base)
 
     t0 = time.perf_counter()
     t63 = table_6_3(policy_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
     t64 = table_6_4(policy_for, mazes, rows, args.games, args.seed) if args.games else []
     text = markdown(t63, t64)
     print(text, end="")
-    print(f"({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+    print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+    if args.agent == "ensemble":
+        policy = policy_for.policy
+        policy.finish()
+        ens = policy.ensemble
+        print("ensemble lives per tactic: " + ", ".join(
+            f"{n} {c} (mean {s / max(c, 1):.2f})" for n, c, s in zip(ens.tactics, ens.counts, ens.sums)),
+            file=sys.stderr)
+        if args.save_ensemble:
+            ens.save(args.save_ensemble)
     if args.markdown:
         Path(args.markdown).write_text(text)
     if args.csv:
@@ -91,13 +100,18 @@ def cmd_play(args: argparse.Namespace) -> int:
     agent = _agent(args.model, args.seed)
     results = play_games(agent, args.host, args.port, args.games, args.team, args.maze, args.realtime,
                          log=lambda line: print(line, flush=True))
+    report_games(results, args.realtime)
+    return 0
+
+
+def report_games(results, realtime: bool) -> None:
+    """The games' scores and the decision times (median, p99; late decisions in real time)."""
     times = sorted(t for r in results for t in r.decision_ms)
     if times:
         p99 = times[min(len(times) - 1, int(0.99 * len(times)))]
         print(f"{len(results)} games, average score {statistics.fmean(r.score for r in results):.0f}, "
               f"max {max(r.score for r in results)}; decision {statistics.median(times):.2f} ms median, "
-              f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if args.realtime else ""))
-    return 0
+              f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if realtime else ""))
 
 
 def add_train_parser(train_sub: argparse._SubParsersAction) -> None:
@@ -124,6 +138,11 @@ def add_eval_parser(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
+    r.add_argument("--agent", choices=AGENTS, default="rl-pacman",
+                   help="rl-pacman (default), mcts (its target by tree search) or ensemble (tactics by UCB1)")
+    add_mcts_options(r, iterations=50)
+    r.add_argument("--ensemble", metavar="FILE", help="ensemble file (default: the one that ships)")
+    r.add_argument("--save-ensemble", metavar="FILE", help="write the ensemble with what its bandit learned")
     r.set_defaults(run=cmd_eval)
 
 

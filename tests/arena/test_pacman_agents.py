@@ -1,0 +1,96 @@
+"""MCTS and the tactic ensemble on the engine and through the socket; the learning-curve figures."""
+
+import numpy as np
+import pytest
+
+from arena.cli import main
+from arena.pacman_agents import EnsemblePolicy, mcts_policy
+from arena.rl_pacman import full_game, play_episode, single_life_game
+from arena.rl_pacman_figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
+from bots.pacman.agent import RLPacman, shipped_model
+from bots.pacman.ensemble import TacticEnsemble, TacticPacman
+from bots.pacman.mcts import MCTSConfig, MCTSPacman
+from bots.pacman.play import play_games
+from bots.pacman.state import TACTICS
+from server.pacman import PacmanConfig, PacmanServer
+from sim.pacman import bundled_maze_paths, bundled_mazes
+from sim.pacman.engine import Game
+
+PINK_PELLETS = 220 + 4
+
+
+@pytest.fixture(scope="module")
+def mazes():
+    return bundled_mazes()
+
+
+def test_mcts_plays_an_episode_deterministically(mazes):
+    def run():
+        return play_episode(mcts_policy(MCTSConfig(iterations=8), seed=2), single_life_game(mazes[0], 5))
+
+    first = run()
+    assert first == run() and first.steps > 0 and first.score > 0
+
+
+def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
+    (remote,) = play_games(MCTSPacman(MCTSConfig(iterations=6), seed=5), host, port, games=1, max_ticks=150)
+    game, policy = Game(mazes, seed=41), mcts_policy(MCTSConfig(iterations=6), seed=5)
+    while not game.game_over and game.tick < 150:
+        game.step(policy(game))
+    assert (remote.score, remote.ticks) == (game.score, game.tick)
+
+
+def test_ensemble_policy_rewards_each_life_with_its_score(mazes):
+    table = RLPacman.load(shipped_model()).q
+    ens = TacticEnsemble([TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())],
+                         score_scale=1e9)
+    policy = EnsemblePolicy(ens)
+    score = full_game(policy, mazes, 0, seed=3)
+    policy.finish()
+    lives = 3 + score // 10_000  # 3 lives and an extra one every 10,000 points
+    assert ens.counts.sum() == lives == len(policy.choices)
+    assert policy.choices[:2] == ["thesis", "survival"]  # UCB1 tries each member first
+    assert ens.sums.sum() * 1e9 == pytest.approx(score)  # the lives' scores add up to the game's
+
+
+def test_trailing_mean():
+    assert trailing_mean(np.array([1.0, 0.0, 1.0, 1.0]), 2).tolist() == [1.0, 0.5, 0.5, 1.0]
+    assert trailing_mean(np.array([3.0, 0.0, 0.0]), 100).tolist() == [3.0, 1.5, 1.0]
+
+
+def test_fig_6_5_curves(mazes):
+    c0, c8 = fig_6_5_curves(mazes[0], lams=(0.0, 0.8), runs=2, episodes=4, seed=1)
+    assert c0.runs.shape == c8.runs.shape == (2, 4) and c0.x.tolist() == [1, 2, 3, 4]
+    # a clear takes a step per pellet at least; an unfinished episode ends at the level's 1000 steps
+    assert c0.runs.min() >= PINK_PELLETS and c8.runs.max() <= 1000
+    assert not np.array_equal(c0.runs, c8.runs)  # same seeds: only lambda differs
+
+
+@pytest.mark.slow
+def test_fig_6_5_steps_fall_as_lambda_08_learns(mazes):
+    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=150, seed=0)
+    assert c8.mean[-30:].mean() < 0.8 * c8.mean[:30].mean()
+
+
+def test_fig_6_6_curves(mazes):
+    completion, wins = fig_6_6_curves(mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3)
+    assert completion.runs.shape == wins.runs.shape == (1, 6)
+    assert ((0 < completion.runs) & (completion.runs <= 100)).all() and ((0 <= wins.runs) & (wins.runs <= 100)).all()
+
+
+def test_line_chart_draws_each_curve():
+    x = np.arange(1, 11)
+    curves = [Curve("a", x, np.vstack([x, x + 2.0])), Curve("b", x, np.vstack([20 - x, 20 - x]))]
+    img = line_chart(curves, "t", "episode", "steps", size=(400, 300))
+    assert img.shape == (300, 400, 3) and img.dtype == np.uint8
+    for colour in ((31, 119, 180), (255, 127, 14)):
+        assert (img == colour).all(axis=2).sum() > 50
+
+
+def test_figure_and_eval_commands(tmp_path, capsys):
+    out = tmp_path / "f.png"
+    assert main(["figure", "rl-pacman", "fig6.5", "-o", str(out), "--runs", "1", "--episodes", "2"]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["eval", "rl-pacman", "--agent", "mcts", "--iterations", "4", "--episodes", "1", "--games", "0"]) == 0
+    assert "| orange |" in capsys.readouterr().out
