@@ -1,6 +1,7 @@
 """RL-PacMan's speed (issue 12): training episodes per second (both phases, one core; target:
 1000 + 800 episodes within 5 minutes) and the decision time per move, median and p99, on the
-engine (features + table lookup) and through the socket in lock-step.
+engine (features + table lookup) and through the socket in lock-step; MCTS's decision time
+with a fixed iteration count (the evaluation's 50) and with the 40 ms time budget.
 
     python benchmarks/rl_pacman.py [--episodes-phase1 1000] [--episodes-phase2 800] [--json]
 """
@@ -19,6 +20,7 @@ sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/server.p
 
 from arena.rl_pacman import GameView, single_life_game, train  # noqa: E402
 from bots.pacman.agent import RLPacman, shipped_model  # noqa: E402
+from bots.pacman.mcts import MCTSConfig, MCTSPacman  # noqa: E402
 from bots.pacman.play import play_games  # noqa: E402
 from server.pacman import PacmanConfig, PacmanServer  # noqa: E402
 from sim.pacman import bundled_maze_paths, bundled_mazes  # noqa: E402
@@ -40,8 +42,8 @@ def training(n1: int, n2: int) -> dict:
             "steps_per_s": round(steps / wall)}
 
 
-def engine_decisions(episodes: int = 30) -> dict:
-    agent, view, ms = RLPacman.load(shipped_model()), GameView(), []
+def engine_decisions(episodes: int = 30, agent=None) -> dict:
+    agent, view, ms = agent or RLPacman.load(shipped_model()), GameView(), []
     for k in range(episodes):
         game = single_life_game(bundled_mazes()[k % 3], k)
         while not game.game_over and game.level == 0:
@@ -73,9 +75,12 @@ def main() -> None:
     ap.add_argument("--episodes-phase1", type=int, default=1000)
     ap.add_argument("--episodes-phase2", type=int, default=800)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--mcts-episodes", type=int, default=3, help="single-life episodes timed per MCTS setting")
     args = ap.parse_args()
     report = {"training": training(args.episodes_phase1, args.episodes_phase2),
               "decision_engine": engine_decisions(), "decision_socket_lockstep": socket_decisions()}
+    for name, config in (("mcts_50_iterations", MCTSConfig(iterations=50)), ("mcts_40ms", MCTSConfig(budget_ms=40))):
+        report[f"decision_engine_{name}"] = engine_decisions(args.mcts_episodes, MCTSPacman(config))
     print(json.dumps(report) if args.json else json.dumps(report, indent=2))
 
 
