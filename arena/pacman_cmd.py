@@ -22,6 +22,7 @@ from pathlib import Path
 
 from arena.round_options import add_round_options, round_settings
 from sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
+from sim.pacman.ghosts import POLICIES
 
 
 def _mazes(refs: list[str] | None) -> list[Path]:
@@ -116,7 +117,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
 def _game_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="rules profile (spec section 2)")
-    p.add_argument("--ghosts", choices=["thesis", "random", "essex", "cs188"], default="thesis")
+    p.add_argument("--ghosts", choices=list(POLICIES), default="thesis", help="ghost policy (sim/pacman/ghosts.py)")
     p.add_argument("--seed", type=int, default=0)
 
 

@@ -6,8 +6,14 @@ corridor it follows the corridor. ``options`` are directions (0 north, 1 west,
 ``random.Random``, so a game is deterministic for a seed and an action sequence.
 
 * :class:`ThesisGhost` - the thesis (section 6.1): "ghosts moved randomly in 20% of
-  the time and straight towards Ms. Pac-Man in the remaining 80%", by shortest path.
-  Edible ghosts (the thesis is silent) flee by the same rule.
+  the time and straight towards Ms. Pac-Man in the remaining 80%". The thesis ran on
+  MASON's Pac-Man, whose ghosts go "straight towards" a target greedily: of the ways
+  forward, the one whose next tile is nearest the target in a straight line (squared
+  Euclidean distance on the tile grid, measured across a tunnel only when she is
+  within 4 tiles on the other side; the first way on a tie). Edible ghosts turn back
+  when the power pill is eaten and then wander at random (MASON's frightened ghosts).
+* :class:`ShortestPathGhost` - a harder chaser: the same 0.8 / 0.2 split, but towards
+  her by the maze's shortest path, and away from her by it when edible.
 * :class:`RandomGhost` - uniform at every junction.
 * :class:`EssexStarterGhost` - like the Essex competition's starter ghosts: flee when
   edible or when Ms. Pac-Man is within 4 tiles (15 nodes) of a power pill, else
@@ -49,10 +55,48 @@ def _by_distance(game: Game, node: int, options: tuple[int, ...], target: int, a
     return best
 
 
+TUNNEL_SIGHT = 4  # MASON measures across a tunnel only when the target is this close in x
+
+
+def straight_line(game: Game, node: int, options: tuple[int, ...], target: int) -> int:
+    """The option whose next tile is nearest ``target`` in a straight line; the first on a tie.
+
+    Squared Euclidean distance on the tile grid; the horizontal difference wraps through
+    the tunnel only when the wrapped one is at most ``TUNNEL_SIGHT`` tiles (MASON)."""
+    tiles, width = game.graph.tiles, game.maze.width
+    tc, tr = tiles[target]
+    c, r = tiles[node]
+    best, best_d = options[0], None
+    for d in options:
+        dx, dy = tc - c - DELTA[d][0], tr - r - DELTA[d][1]
+        wrapped = (dx + width // 2) % width - width // 2
+        if abs(wrapped) <= TUNNEL_SIGHT:
+            dx = wrapped
+        v = dx * dx + dy * dy
+        if best_d is None or v < best_d:
+            best, best_d = d, v
+    return best
+
+
 class ThesisGhost:
-    """Towards Ms. Pac-Man by shortest path with probability ``p_chase`` (0.8), else random."""
+    """Straight towards Ms. Pac-Man with probability ``p_chase`` (0.8), else random; edible: random."""
 
     name = "thesis"
+
+    def __init__(self, p_chase: float = 0.8):
+        self.p_chase = p_chase
+
+    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+        if game.edible[ghost] <= 0 and rng.random() < self.p_chase:
+            return straight_line(game, node, options, game.pac)
+        return options[int(rng.random() * len(options))]
+
+
+class ShortestPathGhost:
+    """Towards Ms. Pac-Man by shortest path with probability ``p_chase`` (0.8), else random;
+    edible ones flee by the same rule."""
+
+    name = "shortest-path"
 
     def __init__(self, p_chase: float = 0.8):
         self.p_chase = p_chase
@@ -112,7 +156,8 @@ class DirectionalGhost:
         return options[int(rng.random() * len(options))]
 
 
-POLICIES = {"thesis": ThesisGhost, "random": RandomGhost, "essex": EssexStarterGhost, "cs188": DirectionalGhost}
+POLICIES = {"thesis": ThesisGhost, "shortest-path": ShortestPathGhost, "random": RandomGhost,
+            "essex": EssexStarterGhost, "cs188": DirectionalGhost}
 
 
 def ghost_policies(spec: str | GhostPolicy | Sequence[str | GhostPolicy], n: int = 4) -> list[GhostPolicy]:

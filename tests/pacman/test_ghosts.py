@@ -4,9 +4,10 @@ import random
 
 import pytest
 
-from sim.pacman import bundled_mazes
+from sim.pacman import bundled_mazes, parse_cs188
 from sim.pacman.engine import Game
-from sim.pacman.ghosts import DirectionalGhost, EssexStarterGhost, RandomGhost, ThesisGhost, ghost_policies
+from sim.pacman.ghosts import (DirectionalGhost, EssexStarterGhost, RandomGhost, ShortestPathGhost, ThesisGhost,
+                               ghost_policies)
 from sim.pacman.graph import reverse
 
 N = 20_000
@@ -42,9 +43,9 @@ def frequency(policy, setup, edible=0, seed=7):
 TOL = 4 * (0.25 / N) ** 0.5  # four standard deviations at worst (p = 1/2)
 
 
-def test_thesis_policy_chases_with_probability_0_8(setup):
+def test_shortest_path_policy_chases_with_probability_0_8(setup):
     _, _, options, toward = setup
-    freq = frequency(ThesisGhost(), setup)
+    freq = frequency(ShortestPathGhost(), setup)
     # 0.8 by the shortest path plus a third of the 0.2 random part
     assert freq[toward] == pytest.approx(0.8 + 0.2 / 3, abs=TOL)
     for d in options:
@@ -52,10 +53,60 @@ def test_thesis_policy_chases_with_probability_0_8(setup):
             assert freq[d] == pytest.approx(0.2 / 3, abs=TOL)
 
 
-def test_thesis_policy_flees_when_edible(setup):
-    game, node, options, toward = setup
-    freq = frequency(ThesisGhost(), setup, edible=10)
-    assert freq[toward] == pytest.approx(0.2 / 3, abs=TOL)
+def test_shortest_path_policy_flees_when_edible(setup):
+    freq = frequency(ShortestPathGhost(), setup, edible=10)
+    assert freq[setup[3]] == pytest.approx(0.2 / 3, abs=TOL)
+
+
+def straight_setup(pac, node, arriving, maze=None):
+    """Ghost 0 on ``node`` arriving heading ``arriving``; Ms. Pac-Man on ``pac`` (tiles)."""
+    game = Game(maze or bundled_mazes()[0], seed=0)
+    g = game.graph
+    game.pac, n = g.index[pac], g.index[node]
+    game.ghost_node[0], game.ghost_dir[0] = n, arriving
+    return game, n, g.forward[n][arriving]
+
+
+def test_thesis_policy_goes_straight_towards_her_with_probability_0_8():
+    """At the pink junction (6, 5), arriving eastwards, the ways on are north, south and
+    east. She is at (12, 29): the next tiles north (6, 4), south (6, 6) and east (7, 5)
+    are 6^2 + 25^2 = 661, 6^2 + 23^2 = 565 and 5^2 + 24^2 = 601 away: south."""
+    game, node, options = straight_setup((12, 29), (6, 5), 3)
+    assert sorted(options) == [0, 2, 3]
+    freq = frequency(ThesisGhost(), (game, node, options, None))
+    assert freq[2] == pytest.approx(0.8 + 0.2 / 3, abs=TOL)
+    assert freq[0] == pytest.approx(0.2 / 3, abs=TOL) and freq[3] == pytest.approx(0.2 / 3, abs=TOL)
+
+
+def test_thesis_policy_wanders_when_edible():
+    game, node, options = straight_setup((12, 29), (6, 5), 3)
+    freq = frequency(ThesisGhost(), (game, node, options, None), edible=10)
+    assert all(f == pytest.approx(1 / 3, abs=TOL) for f in freq.values())
+
+
+TUNNEL = parse_cs188("""%%%%%%%%%%
+%........%
+%.%%%%%%.%
+..........
+%.%%%%%%.%
+%P...G...%
+%%%%%%%%%%""")
+
+
+def test_straight_line_looks_through_the_tunnel_only_when_she_is_near():
+    """A 10-wide maze with a tunnel on row 3; the ghost at the junction (1, 3) arriving
+    westwards may go north (1, 2), west (0, 3) or south (1, 4).
+
+    She at (8, 3) is 8 columns east of (0, 3) in the plain grid but 2 through the tunnel
+    (within MASON's 4): west is 2^2 = 4 away, north and south 3^2 + 1 = 10 (their 7
+    columns also wrap to 3). She at (5, 1) is 5 columns from (0, 3) either way, so no
+    wrapping: north (1, 2) is 4^2 + 1 = 17, west 5^2 + 2^2 = 29: north."""
+    from sim.pacman.ghosts import straight_line
+    game, node, options = straight_setup((8, 3), (1, 3), 1, TUNNEL)
+    assert options == (0, 1, 2)
+    assert straight_line(game, node, options, game.pac) == 1
+    game.pac = game.graph.index[(5, 1)]
+    assert straight_line(game, node, options, game.pac) == 0
 
 
 def test_random_policy_is_uniform(setup):
