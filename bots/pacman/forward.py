@@ -13,9 +13,11 @@ import sim), so they play out futures in this model, built from nothing but a
 - ghosts move at ``ghost_speed`` percent of her speed (edible ones at ``edible_speed``),
   by an accumulator that steps a ghost when it reaches 100 (the View does not carry the
   engine's accumulators: the model starts them at 0); in a corridor a ghost follows the
-  corridor, at a junction it goes towards her by shortest path with probability
-  ``p_chase`` = 0.8 (away from her when edible), else a uniformly random way that does
-  not reverse;
+  corridor; at a junction a dangerous ghost goes "straight towards" her with probability
+  ``p_chase`` = 0.8 (MASON's rule, the engine's thesis ghost: the way whose next tile is
+  nearest her tile in squared straight-line distance, across a tunnel only when she is
+  within ``TUNNEL_SIGHT`` = 4 columns on the other side; the first way on a tie), else,
+  and always when edible, a uniformly random way that does not reverse;
 - a touch is checked after her step and after the ghosts' steps: an edible ghost is
   eaten (it goes to the lair), any other touch is her death (the model stops there);
 - ghosts in the lair stay there (the View does not carry lair timers), eaten ones too.
@@ -30,7 +32,7 @@ import random
 from dataclasses import dataclass
 from functools import lru_cache
 
-from bots.pacman.graph import MazeGraph, reverse
+from bots.pacman.graph import DELTA, MazeGraph, reverse
 from bots.pacman.state import View
 
 
@@ -47,11 +49,16 @@ class ModelRules:
     ghost_score: int = 200
 
 
+TUNNEL_SIGHT = 4  # a ghost measures across a tunnel only when she is this close in x
+
+
 class ModelTables:
-    """One maze's graph as Python lists: neighbours, ghosts' ways on, distances, junctions."""
+    """One maze's graph as Python lists: neighbours, ghosts' ways on, distances, junctions, tiles."""
 
     def __init__(self, graph: MazeGraph):
         self.graph = graph
+        self.tiles = graph.tiles
+        self.width = graph.width
         self.nbr = [list(row) for row in graph.nbr]
         self.forward = [list(row) for row in graph.forward]
         self.dist = graph.dist.tolist()
@@ -130,9 +137,26 @@ class Sim:
             if ed[k] > 0:
                 ed[k] -= 1
 
+    def _straight_towards(self, node: int, options: list[int]) -> int:
+        """The way whose next tile is nearest her in a straight line (see the module docstring)."""
+        t = self.t
+        pc, pr = t.tiles[self.pac]
+        c, r = t.tiles[node]
+        width, half = t.width, t.width // 2
+        best, best_d = options[0], None
+        for o in options:
+            dx, dy = pc - c - DELTA[o][0], pr - r - DELTA[o][1]
+            wrapped = (dx + half) % width - half
+            if abs(wrapped) <= TUNNEL_SIGHT:
+                dx = wrapped
+            v = dx * dx + dy * dy
+            if best_d is None or v < best_d:
+                best, best_d = o, v
+        return best
+
     def _move_ghosts(self) -> None:
-        t, rules, rng, pac = self.t, self.rules, self.rng, self.pac
-        nbr, forward, dist = t.nbr, t.forward, t.dist
+        t, rules, rng = self.t, self.rules, self.rng
+        nbr, forward = t.nbr, t.forward
         for k, here in enumerate(self.gnode):
             if here < 0:
                 continue
@@ -144,15 +168,8 @@ class Sim:
             options = forward[here][self.gdir[k]]
             if len(options) == 1:
                 d = options[0]
-            elif rng.random() < rules.p_chase:
-                row = nbr[here]
-                d, best = options[0], None
-                for o in options:  # the first on a tie, as the engine's thesis ghost
-                    v = dist[row[o]][pac]
-                    if edible:
-                        v = -v
-                    if best is None or v < best:
-                        d, best = o, v
+            elif not edible and rng.random() < rules.p_chase:
+                d = self._straight_towards(here, options)
             else:
                 d = options[int(rng.random() * len(options))]
             self.gdir[k] = d

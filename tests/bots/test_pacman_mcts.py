@@ -48,7 +48,8 @@ def test_pills_and_a_power_pill_eaten_and_the_ghosts_turn():
 
 def test_a_ghost_at_a_junction_chases_80_percent_of_the_time():
     # the ghost came east into the junction (8, 1): its ways on are south and east (never back west);
-    # she is at (3, 3), so south is her side; chasing (0.8) always goes south, random (0.2) half the time
+    # she is at (3, 3): straight-line, (8, 2) is 5^2 + 1^2 = 26 from her, (9, 1) 6^2 + 2^2 = 40, so
+    # chasing (0.8) goes south, random (0.2) half the time; an edible ghost goes at random
     def first_move(p_chase, edible=0, seed=0):
         sim = Sim(view((3, 3), [((8, 1), EAST, edible)], pills=[(15, 3)]), ModelRules(ghost_speed=100, edible_speed=100,
                                                                         p_chase=p_chase), random.Random(seed))
@@ -56,9 +57,10 @@ def test_a_ghost_at_a_junction_chases_80_percent_of_the_time():
         return sim.gdir[0], G.tiles[sim.gnode[0]]
 
     assert first_move(1.0) == (SOUTH, (8, 2))
-    assert first_move(1.0, edible=20) == (EAST, (9, 1))  # an edible ghost flees
     south = sum(first_move(0.8, seed=s)[0] == SOUTH for s in range(2000)) / 2000
     assert south == pytest.approx(0.8 + 0.2 / 2, abs=0.03)
+    edible_south = sum(first_move(1.0, edible=20, seed=s)[0] == SOUTH for s in range(2000)) / 2000
+    assert edible_south == pytest.approx(0.5, abs=0.04)
 
 
 def test_death_on_contact_and_passing_through():
