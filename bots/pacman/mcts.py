@@ -28,6 +28,13 @@ is the chosen target's, the first step of the corridor to the junction MCTS pick
 - ``"direct"``: that direction is the move;
 - ``"table"``: RL-PacMan's Q-table on the state whose s5 is replaced by that direction.
 
+When no ghost outside the lair is within ``calm_distance`` (10) steps, there is nothing
+for the search to weigh but the food, which random playouts find badly once the pills
+near her are gone (measured: she survived but dawdled, whole levels ran into the time
+limit): then the target is s5's own (the nearest safe pill), without a search.
+The View carries no ghost speed accumulators, so each playout draws them at random
+(``random_phase``), rather than assuming that every ghost has just stepped.
+
 The budget is either a fixed number of iterations (``iterations``, deterministic for a
 seed: the evaluation and the tests) or a time per move (``budget_ms``, 40 ms in the Essex
 competition: real-time play), whichever the config sets.
@@ -58,6 +65,8 @@ class MCTSConfig:
     horizon: int = 40  # ticks from the root to the end of a playout
     c: float = 0.7  # UCB1's exploration constant (values lie in [0, 1])
     near: int = 8  # the playout steers away from dangerous ghosts fewer than this many steps away
+    calm_distance: int = 10  # no ghost out of the lair this near: s5's own target, no search (0: always search)
+    random_phase: bool = True  # each playout draws the ghosts' speed accumulators (the View has none)
     act: str = "direct"
     rules: ModelRules = field(default_factory=ModelRules)
 
@@ -154,7 +163,9 @@ class MCTS:
         """One iteration: selection, expansion, playout, back-propagation."""
         cfg = self.config
         sim = start.copy()
-        sim.rng = self.rng
+        sim.rng = rng = self.rng
+        if cfg.random_phase:
+            sim.gacc = [int(rng.random() * 100) for _ in sim.gacc]
         path, node, ticks = [root], root, cfg.horizon
         while ticks > 0 and not sim.dead and not sim.cleared:
             if node.untried:  # expansion
@@ -216,11 +227,17 @@ class MCTSPacman:
         self.search = MCTS(config, seed)
         self.table = table
 
+    def calm(self, view: View) -> bool:
+        """No ghost outside the lair is fewer than ``calm_distance`` steps away (and the setting is on)."""
+        d, near = view.graph.dist[view.pac], self.config.calm_distance
+        return near > 0 and all(g.node < 0 or d[g.node] >= near for g in view.ghosts)
+
     def greedy(self, view: View) -> int:
-        direction = self.search.best_direction(view)
+        f = features(view)
+        direction = f.target if self.calm(view) else self.search.best_direction(view)
         if self.config.act == "direct":
             return direction
-        row = self.table[features(view)._replace(target=direction).index]
+        row = self.table[f._replace(target=direction).index]
         return int(np.flatnonzero(row == row.max())[0])
 
 
