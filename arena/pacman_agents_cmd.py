@@ -15,10 +15,12 @@ import argparse
 import statistics
 import sys
 import time
-from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from sim.pacman import load_maze, resolve_maze
+
+if TYPE_CHECKING:
+    from arena.pacman_agents import EnsemblePolicy
 
 AGENTS = ("rl-pacman", "mcts", "ensemble")
 
@@ -37,6 +39,18 @@ def add_mcts_options(p: argparse.ArgumentParser, iterations: int) -> None:
                    help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
 
 
+class EnsembleRows:
+    """``policy_for()`` of the ensemble: the same policy for every row (its bandit goes on
+    learning), the last life of the previous row ended first."""
+
+    def __init__(self, policy: EnsemblePolicy):
+        self.policy = policy
+
+    def __call__(self) -> EnsemblePolicy:
+        self.policy.finish()
+        return self.policy
+
+
 def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
     """``policy_for()`` for ``arena eval rl-pacman --agent NAME``: a fresh policy per table row
     (MCTS, RL-PacMan); the ensemble's bandit goes on learning from row to row."""
@@ -50,13 +64,7 @@ def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
     if args.agent == "ensemble":
         from bots.pacman.ensemble import TacticEnsemble, shipped_ensemble
 
-        policy = EnsemblePolicy(TacticEnsemble.load(args.ensemble or shipped_ensemble(), seed=args.seed))
-
-        def next_row():
-            policy.finish()
-            return policy
-        next_row.policy = policy  # type: ignore[attr-defined]
-        return next_row
+        return EnsembleRows(EnsemblePolicy(TacticEnsemble.load(args.ensemble or shipped_ensemble(), seed=args.seed)))
     return lambda: greedy_policy(RLPacman(table.config, seed=args.seed, q=table.q))
 
 

@@ -9,7 +9,7 @@ from bots.modelfile import ModelFileError
 from bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from bots.pacman.graph import EAST, NORTH, WEST
 from bots.pacman.state import TACTICS, THESIS, features, tactic_named
-from tests.bots.test_pacman_mcts import at, view
+from tests.bots.test_pacman_mcts import view
 
 
 def test_survival_sees_a_far_ghost_as_a_threat():
@@ -98,4 +98,3 @@ def test_greedy_plays_the_current_members_table():
     ms[1].q[features(v, TACTICS["survival"]).index] = [5.0, 0.0, 0.0, 0.0]  # survival says north
     ens = TacticEnsemble(ms, counts=np.array([1, 0]), sums=np.array([0.1, 0.0]))
     assert ens.greedy(v) == NORTH and ens.tactics[ens.current] == "survival"
-    assert at(6, 1) == v.pac

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bots.pacman.forward import ModelRules, Sim
-from bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
+from bots.pacman.graph import EAST, SOUTH, WEST, maze_graph
 from bots.pacman.mcts import MCTS, MCTSConfig, MCTSPacman, follow_corridor, ucb1
 from bots.pacman.state import TACTICS, Ghost, View, features
 
@@ -137,3 +137,15 @@ def test_table_mode_replaces_s5_with_the_search_direction():
         MCTSPacman(MCTSConfig(act="table"))
     with pytest.raises(ValueError, match="act"):
         MCTSConfig(act="sideways")
+
+
+def test_calm_positions_follow_s5_without_a_search():
+    # the only ghost is 13 steps away (>= calm_distance 10): s5's own target, no iteration spent
+    v = view((2, 1), [((15, 1), WEST, 0)], pills=[(1, 3), (6, 1)])
+    agent = MCTSPacman(MCTSConfig(iterations=30), seed=0)
+    assert agent.calm(v) and agent.greedy(v) == features(v).target and agent.search.last_iterations == 0
+    close = view((2, 1), [((11, 1), WEST, 0)], pills=[(1, 3), (6, 1)])  # 9 steps: the search decides
+    assert not agent.calm(close)
+    agent.greedy(close)
+    assert agent.search.last_iterations == 30
+    assert not MCTSPacman(MCTSConfig(iterations=30, calm_distance=0)).calm(v)
