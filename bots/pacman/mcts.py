@@ -10,8 +10,9 @@ bots/pacman/forward.py built from the View:
 1. selection: from the root, the child with the largest UCB1 value
    ``mean + c * sqrt(ln N_parent / N_child)`` while the node has no untried way;
 2. expansion: one untried way of that node (in N, W, S, E order) becomes a child;
-3. playout: from there, random ways at junctions (never reversing) until ``horizon``
-   ticks from the root have passed, she dies, or the maze is clear;
+3. playout: from there, random ways at junctions (never reversing, and not closing in on
+   a dangerous ghost fewer than ``near`` = 8 steps away while another way does not) until
+   ``horizon`` = 40 ticks from the root have passed, she dies, or the maze is clear;
 4. back-propagation: the playout's value, in [0, 1], is added to every node on the path.
 
 A playout's value is 0 when she dies, 1 when she clears the maze, else
