@@ -1,5 +1,8 @@
 """The maze as the agent sees it: a graph of walkable tiles and its all-pairs shortest paths.
 
+A *junction* is a tile with three or more ways out; ``links`` join each junction to the
+junctions one corridor away (the features' "way on" from an escape junction).
+
 Built from the symbolic state's ``layout`` (one string per row, ``_`` walkable, ``#`` not),
 so an agent on the socket needs no maze file. Tiles are indexed in reading order (row by
 row, left to right), the engine's order, so a node index means the same tile on both
@@ -51,6 +54,7 @@ class MazeGraph:
     junction: tuple[bool, ...]  # three or more ways out
     junction_nodes: np.ndarray
     dist: np.ndarray  # (n, n) int32
+    links: tuple[tuple[tuple[int, int], ...], ...]  # per junction (junction_nodes order): (junction, length)
 
     @property
     def n(self) -> int:
@@ -106,5 +110,24 @@ def maze_graph(layout: tuple[str, ...]) -> MazeGraph:
     junction = tuple(sum(m >= 0 for m in row) >= 3 for row in nbr)
     n = len(tiles)
     dist = np.array([_bfs(nbr, s, n) for s in range(n)], dtype=np.int32)
-    return MazeGraph(width, height, tiles, index, nbr, tuple(forward), junction,
-                     np.flatnonzero(junction).astype(np.intp), dist)
+    junction_nodes = np.flatnonzero(junction).astype(np.intp)
+    links = tuple(_links(nbr, junction, int(j)) for j in junction_nodes)
+    return MazeGraph(width, height, tiles, index, nbr, tuple(forward), junction, junction_nodes, dist, links)
+
+
+def _links(nbr: Sequence[Sequence[int]], junction: Sequence[bool], j: int) -> tuple[tuple[int, int], ...]:
+    """The junctions one corridor away from junction ``j``, with the corridor's length in steps
+    (dead ends and corridors that come back to ``j`` lead nowhere and are left out)."""
+    out = []
+    for first in nbr[j]:
+        if first < 0:
+            continue
+        prev, here, length = j, first, 1
+        while not junction[here]:
+            ways = [m for m in nbr[here] if m >= 0 and m != prev]
+            if not ways:
+                break
+            prev, here, length = here, ways[0], length + 1
+        if junction[here] and here != j:
+            out.append((here, length))
+    return tuple(out)

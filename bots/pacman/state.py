@@ -6,7 +6,8 @@
             - threatened (a threatening ghost exists): an escape, among the safe junctions and
               the safe power pills, the one with the largest margin (the nearest dangerous
               ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe):
-              the junction with the largest margin;
+              the junction with the largest margin among those her shortest path to does not
+              start towards a threatening ghost (among all junctions if every way does);
             - else the nearest edible ghost at most ``EDIBLE_DISTANCE`` = 5 steps away;
             - else the nearest pill or power pill among those she reaches first (see *safe*
               below), or the nearest of all when she reaches none first;
@@ -21,17 +22,21 @@ Definitions (distances are shortest-path tile steps on the maze graph, tunnels i
   with distance less than eight (8) steps is moving threateningly") when it is fewer than
   ``THREAT_DISTANCE`` = 8 steps away and one of its ways on (ghosts never reverse, so every
   way but back the way it came) brings it one step nearer to her.
-- A tile J other than her own (a junction, a power pill, a pill) is *safe* when she reaches
-  it strictly before every dangerous ghost could: dist(her, J) < dist(ghost, J) for each
-  dangerous ghost (the ghost's best case: full speed, free to reverse). Then no dangerous
-  ghost can reach any tile of her shortest path to J before she does (triangle
-  inequality), so that path is free. A *safe junction* is a safe tile with three or more
-  ways out.
+- A tile J other than her own is *reached first* when she reaches it strictly before every
+  dangerous ghost could: dist(her, J) < dist(ghost, J) for each dangerous ghost (the
+  ghost's best case: full speed, free to reverse). Then no dangerous ghost can reach any
+  tile of her shortest path to J before she does (triangle inequality), so that path is free.
+- A *safe junction* (the thesis' "safe exit") is a junction J she reaches first and from
+  which she can go on: for some junction K one corridor away from J (``MazeGraph.links``),
+  dist(her, J) + corridor length < dist(ghost, K) for each dangerous ghost. Without the way
+  on, the junction next to her would always count as safe, and a cornered Ms. Pac-Man
+  steps onto it, finds nothing safe beyond and steps back, until she is caught.
 
-Where this departs from the thesis' words, on purpose (measured against our engine's
-ghosts, which chase by shortest path): the escape goes to the safe exit with the largest
-margin rather than the closest one, safe power pills count as exits, and the food target
-prefers pills she reaches first. The features themselves are the thesis' ten.
+Where this departs from the thesis' words, on purpose (measured on our engine): the escape
+goes to the safe exit with the largest margin rather than the closest one, safe power
+pills count as exits, a trapped Ms. Pac-Man does not run into a threat while another way
+is open, and the food target prefers pills she reaches first. The features themselves are
+the thesis' ten.
 
 The state index packs the features compactly into 0..2047 (4 x 2^9, Table 6.1):
 ``s5 * 512 + (s1 s2 s3 s4 s6 s7 s8 s9 s10 read as a 9-bit binary number)``.
@@ -117,17 +122,45 @@ def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
 
 
 def safe_junctions(view: View) -> np.ndarray:
-    """The junctions (node indices) she reaches strictly before every dangerous ghost."""
-    return reached_first(view, view.graph.junction_nodes)
+    """The junctions (node indices) she reaches first and can go on from (module docstring)."""
+    g, pac = view.graph, view.pac
+    nodes = g.junction_nodes
+    danger = dangerous(view)
+    if not danger:
+        return nodes[nodes != pac]
+    mine = g.dist[pac]
+    theirs = np.min([g.dist[gh.node] for gh in danger], axis=0)
+    safe = [j for j, links in zip(nodes, g.links)
+            if j != pac and mine[j] < theirs[j] and any(mine[j] + length < theirs[k] for k, length in links)]
+    return np.array(safe, dtype=np.intp)
 
 
-def _escape(view: View, safe: np.ndarray) -> int:
-    """The escape target among ``safe`` (or, trapped, among all junctions): the largest margin."""
-    g = view.graph
-    nodes = safe if len(safe) else g.junction_nodes[g.junction_nodes != view.pac]
+def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, int, int, int]:
+    """s6-s9: 1 for each first step of her shortest path to a threatening ghost."""
+    g, pac = view.graph, view.pac
+    nbr = g.nbr[pac]
+    out = [0, 0, 0, 0]
+    for ghost in threats:
+        d = g.dist[pac, ghost.node]
+        for k, m in enumerate(nbr):
+            if m >= 0 and g.dist[m, ghost.node] < d:
+                out[k] = 1
+    return tuple(out)
+
+
+def _escape(view: View, safe: np.ndarray, threat: tuple[int, int, int, int]) -> int:
+    """The escape target among ``safe``: the largest margin; trapped (``safe`` empty), the
+    same among the junctions whose way does not start towards a threat (all if none)."""
+    g, pac = view.graph, view.pac
+    nodes = safe
     if not len(nodes):
-        return view.pac
-    mine = g.dist[view.pac, nodes]
+        nodes = g.junction_nodes[g.junction_nodes != pac]
+        if not len(nodes):
+            return pac
+        away = np.array([not threat[g.first_step(pac, int(j))] for j in nodes], bool)
+        if away.any():
+            nodes = nodes[away]
+    mine = g.dist[pac, nodes]
     theirs = np.min([g.dist[gh.node, nodes] for gh in dangerous(view)], axis=0)
     order = np.lexsort((mine, -(theirs - mine)))  # the largest margin first, then the nearest
     return int(nodes[order[0]])
@@ -142,7 +175,7 @@ def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | No
         power = reached_first(view, np.flatnonzero(view.pellet == 2))
         if len(power):
             safe = np.concatenate([safe, power])
-        return _escape(view, safe)
+        return _escape(view, safe, threat_directions(view, threats))
     edible = [gh.node for gh in view.ghosts if gh.node >= 0 and gh.edible > 0
               and g.dist[pac, gh.node] <= EDIBLE_DISTANCE]
     if edible:
@@ -163,16 +196,10 @@ def features(view: View) -> Features:
     nbr = g.nbr[pac]
     walls = (0, 0, 0, 0) if g.junction[pac] else tuple(int(m < 0) for m in nbr)
     threats = threatening(view)
-    threat = [0, 0, 0, 0]
-    for ghost in threats:
-        d = g.dist[pac, ghost.node]
-        for k, m in enumerate(nbr):
-            if m >= 0 and g.dist[m, ghost.node] < d:
-                threat[k] = 1
     safe = safe_junctions(view)
     goal = target(view, threats, safe)
     default = view.pac_dir if nbr[view.pac_dir] >= 0 else next(k for k, m in enumerate(nbr) if m >= 0)
-    return Features(walls, g.first_step(pac, goal, default), tuple(threat), int(len(safe) == 0))
+    return Features(walls, g.first_step(pac, goal, default), threat_directions(view, threats), int(len(safe) == 0))
 
 
 def view_from_symbolic(state: dict[str, Any]) -> View:
@@ -196,4 +223,5 @@ def view_from_symbolic(state: dict[str, Any]) -> View:
 
 
 __all__ = ["EDIBLE_DISTANCE", "THREAT_DISTANCE", "N_STATES", "Features", "Ghost", "View",
-           "dangerous", "features", "safe_junctions", "target", "threatening", "view_from_symbolic"]
+           "dangerous", "features", "safe_junctions", "target", "threat_directions", "threatening",
+           "view_from_symbolic"]

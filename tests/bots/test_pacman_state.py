@@ -66,11 +66,29 @@ def test_the_nearest_pill_is_the_target_when_nothing_threatens():
 
 
 def test_escape_to_a_safe_junction_when_threatened():
-    # she is at (11, 1), a ghost 3 steps east comes west: (8, 1) is 3 steps for her, 6 for it
+    """She is at (11, 1), a ghost 3 steps east comes west. (8, 1) is 3 steps for her, 6 for
+    it, and from it she goes on to (8, 3) in 3 + 2 = 5 < 8 steps: safe. (8, 3) she also
+    reaches first (5 < 8), but every way on from it leads to (8, 1), which she would reach
+    at 5 + 2 = 7 (or 5 + 16 round a loop), the ghost at 6: not safe."""
     v = view((11, 1), [((14, 1), WEST, 0)], pills=[(15, 3)])
     f = features(v)
     assert f == Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0)
-    assert sorted(G.tiles[n] for n in safe_junctions(v)) == [(8, 1), (8, 3)]
+    assert sorted(G.tiles[n] for n in safe_junctions(v)) == [(8, 1)]
+
+
+def test_the_links_join_junctions_one_corridor_apart():
+    """(8, 1) and (8, 3) are joined by the middle rung (2 steps) and by each loop
+    (7 + 2 + 7 = 16 steps)."""
+    assert sorted((G.tiles[k], n) for k, n in G.links[0]) == [((8, 3), 2), ((8, 3), 16), ((8, 3), 16)]
+
+
+def test_a_junction_without_a_way_on_is_not_safe():
+    """A ghost at (10, 3) moving west: she (11, 1) reaches (8, 1) in 3 steps, the ghost in 4,
+    but the ghost is 2 steps from (8, 3), where every way on from (8, 1) leads: trapped."""
+    v = view((11, 1), [((10, 3), WEST, 0)], pills=[(15, 3)])
+    assert len(safe_junctions(v)) == 0
+    f = features(v)
+    assert f.trapped == 1 and f.threat == (0, 1, 0, 0)
 
 
 def test_safe_means_strictly_before_every_dangerous_ghost():
@@ -86,6 +104,31 @@ def test_trapped_between_two_ghosts():
     f = features(v)
     assert f.threat == (0, 1, 0, 1) and f.trapped == 1
     assert len(safe_junctions(v)) == 0
+
+
+def test_trapped_she_never_heads_into_a_threat_while_another_way_is_open():
+    """Brute force on the pink maze: in every trapped position with a threat, when some
+    junction's shortest path does not start towards a threat, s5 does not point at one."""
+    from bots.pacman.state import target, threat_directions
+    from sim.pacman import bundled_mazes
+
+    g = maze_graph(tuple(bundled_mazes()[0].floor_rows))
+    rng = np.random.default_rng(5)
+    pellet = np.ones(g.n, np.uint8)
+    checked = 0
+    for _ in range(3000):
+        pac = int(rng.integers(g.n))
+        nodes = rng.choice(np.flatnonzero(g.dist[pac] < 8), 3)  # three ghosts near her
+        v = View(g, pac, WEST, tuple(Ghost(n, int(rng.integers(4)), 0) for n in nodes), pellet)
+        f = features(v)
+        threat = threat_directions(v, threatening(v))
+        if not (f.trapped and any(threat)):
+            continue
+        open_ways = {g.first_step(pac, int(j)) for j in g.junction_nodes if j != pac} - {k for k in range(4) if threat[k]}
+        if open_ways:
+            checked += 1
+            assert not threat[g.first_step(pac, target(v))], (g.tiles[pac], [g.tiles[n] for n in nodes])
+    assert checked > 200
 
 
 def test_state_index_packs_into_2048():
