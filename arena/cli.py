@@ -90,7 +90,8 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
     for path in levels:  # a bad level is reported now, not when a client loads it
         load_any(path)
     serve(ServerConfig(levels=levels, host=args.host, port=args.port, realtime=args.realtime,
-                       record_dir=Path(args.record) if args.record else None, seed=args.seed, **round_settings(args)))
+                       record_dir=Path(args.record) if args.record else None, seed=args.seed,
+                       shot_noise=args.shot_noise, **round_settings(args)))
     return 0
 
 
@@ -134,6 +135,9 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--realtime", action="store_true", help="run the world with the wall clock")
     birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
     birds.add_argument("--seed", type=int, default=0)
+    birds.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
+                       help="std of a Gaussian error on each launch's angle, degrees (default 0: exact, "
+                            "every attempt the same game)")
     birds.set_defaults(run=cmd_serve_birds)
 
     levels_cmd.add_parser(sub)

@@ -21,11 +21,11 @@ from server.birds import BirdsServer, ServerConfig
 
 @contextmanager
 def local_birds_server(levels: list[Path], seed: int = 0, record_dir: Path | None = None,
-                       port: int = 0) -> Iterator[tuple[str, int]]:
+                       port: int = 0, shot_noise: float = 0.0) -> Iterator[tuple[str, int]]:
     """``(host, port)`` of an Angry Birds server over ``levels`` (simulated time) while the
     block runs (``port`` 0: a free one); shut down after it."""
     server = BirdsServer(ServerConfig(levels=list(levels), host="127.0.0.1", port=port, seed=seed,
-                                      record_dir=record_dir))
+                                      record_dir=record_dir, shot_noise=shot_noise))
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
     try:
         yield server.server_address[:2]

@@ -68,7 +68,8 @@ def replay(path: str | Path) -> list[Replayed]:
     for event in read_record(path):
         kind = event["event"]
         if kind in ("load_level", "restart"):
-            world, level = World(load_any(event["file"]), event["seed"]), event["level"]
+            world = World(load_any(event["file"]), event["seed"], event.get("shot_noise", 0.0))
+            level = event["level"]
         elif kind == "shot" and event["accepted"]:
             if world is None:
                 raise ValueError(f"{path}: a shot before any level was loaded")

@@ -15,7 +15,11 @@ of a level (its loads until it moves on) is a run: the first winning score, or 0
 may use ``{host}``, ``{port}`` and ``{team}``.
 
     python benchmarks/agents.py [--runs 30] [--packs episode-1 episode-2] [--generated 20]
-        [--external "java -cp ... ab.demo.MainEntry -nasc {host} {team}"] [--markdown OUT.md]
+        [--external "java -cp ... ab.demo.MainEntry -nasc {host} {team}"] [--shot-noise DEG] [--markdown OUT.md]
+
+``--shot-noise DEG`` plays on a server whose shots are not exactly repeatable (each launch's
+angle gets a Gaussian error of that std), so that the 30 runs are independent as in the
+real game, not only through the agents' own random choices.
 """
 
 from __future__ import annotations
@@ -70,13 +74,14 @@ def make_agent(name: str, seed: int, model: str | None):
     return FACTORIES[name](seed, model if name != "naive" else None)
 
 
-def level_runs(job: tuple[str, str, str | None, list[int], int]) -> tuple[str, str, Runs]:
-    """Every run of one agent on one level, against a server of its own."""
+def level_runs(job: tuple[str, str, str | None, list[int], int, float]) -> tuple[str, str, Runs]:
+    """Every run of one agent on one level, against a server of its own (with shot noise,
+    run k of every agent meets the same noise: its k-th connection's)."""
     from bots.play import play
 
-    name, path, model, seeds, shots = job
+    name, path, model, seeds, shots, shot_noise = job
     out = Runs()
-    with local_birds_server([Path(path)]) as (host, port):
+    with local_birds_server([Path(path)], shot_noise=shot_noise) as (host, port):
         for seed in seeds:
             agent = make_agent(name, seed, model)
             (result,) = play(agent, host, port, levels=[1], retries=shots, log=None, shot_budget=shots)
@@ -86,11 +91,12 @@ def level_runs(job: tuple[str, str, str | None, list[int], int]) -> tuple[str, s
     return name, path, out
 
 
-def external_runs(command: str, paths: list[Path], minutes: float, port: int) -> dict[str, Runs]:
+def external_runs(command: str, paths: list[Path], minutes: float, port: int,
+                  shot_noise: float = 0.0) -> dict[str, Runs]:
     """An external agent plays the pack for ``minutes``; its visits of each level, from the record."""
     out = {str(p): Runs() for p in paths}
     with tempfile.TemporaryDirectory() as folder:
-        with local_birds_server(paths, record_dir=Path(folder), port=port) as (host, bound):
+        with local_birds_server(paths, record_dir=Path(folder), port=port, shot_noise=shot_noise) as (host, bound):
             proc = subprocess.Popen(shlex.split(command.format(host=host, port=bound, team=28888)),
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             try:
@@ -181,6 +187,8 @@ def main() -> None:
     ap.add_argument("--external", metavar="CMD", help="an external agent's command line")
     ap.add_argument("--external-minutes", type=float, default=20.0, help="its play time per pack")
     ap.add_argument("--external-port", type=int, default=2004)
+    ap.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
+                    help="the server's launch-angle noise (std, degrees; default 0: exact)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--markdown", metavar="OUT.md", help="write the tables here too")
     args = ap.parse_args()
@@ -192,14 +200,15 @@ def main() -> None:
         if args.generated:
             sets.append((f"{args.generated} generated levels", generated_levels(args.generated, Path(gen_folder))))
         for title, paths in sets:
-            jobs = [(n, p, models.get(n), list(range(args.runs)), args.shots) for n in args.agents for p in paths]
+            jobs = [(n, p, models.get(n), list(range(args.runs)), args.shots, args.shot_noise)
+                    for n in args.agents for p in paths]
             results: dict[str, dict[str, Runs]] = {n: {} for n in args.agents}
             with ProcessPoolExecutor(args.workers) as pool:
                 for name, path, runs in pool.map(level_runs, jobs):
                     results[name][path] = runs
             if args.external and not title.endswith("generated levels"):
                 results["external"] = external_runs(args.external, [Path(p) for p in paths], args.external_minutes,
-                                                    args.external_port)
+                                                    args.external_port, args.shot_noise)
             names = list(results)
             sections.append(markdown(title, results, names, paths))
             report.append(f"## {title}")
@@ -213,7 +222,8 @@ def main() -> None:
     print(text)
     print()
     print("\n".join(report))
-    print(f"\n{time.perf_counter() - t0:.0f} s wall, {args.runs} runs per level and agent, {args.shots} shots a run")
+    print(f"\n{time.perf_counter() - t0:.0f} s wall, {args.runs} runs per level and agent, {args.shots} shots a run, "
+          f"shot noise {args.shot_noise:g} degrees")
     if args.markdown:
         Path(args.markdown).write_text(text + "\n\n" + "\n".join(report) + "\n")
 

@@ -60,6 +60,7 @@ class ServerConfig:
     realtime: bool = False
     record_dir: Path | None = None
     seed: int = 0
+    shot_noise: float = 0.0  # degrees: the std of each launch's flight-angle error (0: exact)
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
     drop_after: float = 180.0  # s after the time is up until clients are dropped
 
@@ -84,9 +85,11 @@ class Connection(RecordedConnection):
         self.config = self.server.config
         self.open_record(self.config.record_dir, "")
         self.science_birds: bool | None = None  # the dialect, set by the first configure
-        self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime)
+        self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime, self.config.shot_noise,
+                              stream=self.number)
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
-                    levels=[str(path) for path in self.config.levels], seed=self.config.seed)
+                    levels=[str(path) for path in self.config.levels], seed=self.config.seed,
+                    shot_noise=self.config.shot_noise)
 
     def finish(self) -> None:
         self.game.settle()  # a shot in flight still counts
@@ -193,7 +196,7 @@ class Connection(RecordedConnection):
             return 0
         self.game.load(level)
         self.record("restart" if restart else "load_level", level=level, file=str(self.config.levels[level - 1]),
-                    seed=self.config.seed)
+                    seed=self.game.world_seed, shot_noise=self.config.shot_noise)
         return 1
 
     def keep_score(self) -> None:

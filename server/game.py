@@ -6,6 +6,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
+
 from server import protocol as p
 from server.protocol import GameState
 from sim.birds import Level, Shot, ShotResult, World, load_any
@@ -19,10 +21,14 @@ REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progr
 class BirdsGame:
     """The game behind one connection. Shots run in simulated time unless ``realtime``."""
 
-    def __init__(self, levels: list[Path], seed: int = 0, realtime: bool = False):
+    def __init__(self, levels: list[Path], seed: int = 0, realtime: bool = False, shot_noise: float = 0.0,
+                 stream: int = 0):
         self.paths = levels
         self.seed = seed
         self.realtime = realtime
+        self.shot_noise = shot_noise
+        self.stream = stream  # with shot noise, each connection's loads draw their own seeds
+        self.world_seed = seed
         self.speed = 1  # simulation speed (Science Birds message 2), real-time mode only
         self.level_number = 1
         self.world: World | None = None
@@ -51,9 +57,18 @@ class BirdsGame:
         if level not in self._levels:
             self._levels[level] = load_any(self.paths[level - 1])
         self._pending, self._shot_clock = None, None
-        self.world = World(self._levels[level], self.seed)
+        self.world_seed = self._world_seed()
+        self.world = World(self._levels[level], self.world_seed, self.shot_noise)
         self.level_number, self.score_kept = level, False
         self._loads += 1
+
+    def _world_seed(self) -> int:
+        """The server's seed itself for exact play, so every attempt at a level is the same
+        game; with shot noise, a fresh seed per (connection, load) drawn from it, so
+        attempts and connections are independent yet the record replays them."""
+        if not self.shot_noise:
+            return self.seed
+        return int(np.random.SeedSequence([self.seed, self.stream, self._loads]).generate_state(1)[0])
 
     # -- shots ------------------------------------------------------------------
 

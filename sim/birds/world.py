@@ -92,12 +92,19 @@ class ShotResult:
 
 
 class World:
-    """The running game of one level (deterministic for a given level, seed and shots)."""
+    """The running game of one level (deterministic for a given level, seed and shots).
 
-    def __init__(self, level: Level, seed: int = 0):
+    ``shot_noise`` (degrees, default 0: exact) makes shots not quite repeatable, as the
+    real game's are: each launch turns the flight angle by a Gaussian error with that
+    standard deviation, drawn from the world's seeded generator."""
+
+    def __init__(self, level: Level, seed: int = 0, shot_noise: float = 0.0):
+        if not shot_noise >= 0:
+            raise ValueError(f"shot_noise must be a standard deviation >= 0 degrees, not {shot_noise}")
         self.level = level
         self.camera = Camera.of(level)
         self.rng = np.random.default_rng(seed)
+        self.shot_noise = shot_noise
         self.space = self._new_space()
         self.entities: dict[int, Entity] = {}
         for obj in level_objects(level):
@@ -279,11 +286,14 @@ class World:
         less upward speed puts every step exactly on it. The tap ``t2`` counts from the
         release, which the 2014 tap formula puts ``pullback_ms`` before the bird passes the
         reference point (it starts 0.4 s back along its flight), so a 2014 agent's tap
-        fires where its planner meant it to.
+        fires where its planner meant it to. With ``shot_noise`` the flight angle (not the
+        speed) carries the launch's Gaussian error.
         """
         cam = self.camera
         theta_r = shot.release_angle
         phi = planner_model.flight_angle(theta_r)
+        if self.shot_noise:
+            phi += math.radians(self.rng.normal(0.0, self.shot_noise))
         v = planner_model.launch_speed(theta_r, shot.drag, cam.scale)
         speed = cam.world_speed(v)
         velocity = (speed * math.cos(phi), speed * math.sin(phi) - cam.gravity * DT / 2)

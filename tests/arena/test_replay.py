@@ -13,8 +13,8 @@ from tests.server.test_server import Raw, configure, i32
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 
 
-def _play_and_record(tmp_path):
-    server = BirdsServer(ServerConfig(levels=TUTORIAL, port=0, record_dir=tmp_path, seed=5))
+def _play_and_record(tmp_path, shot_noise=0.0):
+    server = BirdsServer(ServerConfig(levels=TUTORIAL, port=0, record_dir=tmp_path, seed=5, shot_noise=shot_noise))
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
     raw = Raw(server.server_address[:2])
     configure(raw)
@@ -38,6 +38,20 @@ def test_replay_matches_the_record(tmp_path, capsys):
     assert len(results) == 3 and all(r.matches for r in results)
     assert main(["replay", str(record)]) == 0
     assert "3 shots replayed, 0 differ" in capsys.readouterr().out
+
+
+def test_a_noisy_server_record_replays_with_its_seeds(tmp_path):
+    """With shot noise every load draws its own world seed, which the record keeps: the
+    replay matches; the same record replayed as if exact differs."""
+    record = _play_and_record(tmp_path, shot_noise=1.0)
+    events = [json.loads(line) for line in record.read_text().splitlines()]
+    loads = [e for e in events if e["event"] in ("load_level", "restart")]
+    assert len(loads) == 2 and len({e["seed"] for e in loads}) == 2 and {e["shot_noise"] for e in loads} == {1.0}
+    assert all(r.matches for r in replay(record))
+    for e in events:
+        e.pop("shot_noise", None)
+    record.write_text("\n".join(json.dumps(e) for e in events) + "\n")
+    assert not all(r.matches for r in replay(record))
 
 
 def test_a_torn_last_line_is_skipped_and_a_changed_score_is_caught(tmp_path, capsys):
