@@ -174,12 +174,13 @@ def table_6_3(policy_for: Callable[[], Policy], mazes: Sequence[Maze], episodes:
 
 
 def table_6_4(policy_for: Callable[[], Policy], mazes: Sequence[Maze], rows: Sequence[int],
-              games: int = 50, seed: int = 0) -> list[GameSummary]:
-    """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``."""
+              games: int = 50, seed: int = 0, max_ticks: int = FULL_GAME_TICKS) -> list[GameSummary]:
+    """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``,
+    each ended after ``max_ticks`` ticks if it lasts that long."""
     out = []
     for i in rows:
         policy = policy_for()
-        scores = [full_game(policy, mazes, i, seed + k) for k in range(games)]
+        scores = [full_game(policy, mazes, i, seed + k, max_ticks) for k in range(games)]
         out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
     return out
 

@@ -62,7 +62,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 def cmd_eval(args: argparse.Namespace) -> int:
     from arena.pacman_agents_cmd import policy_factory
-    from arena.rl_pacman import csv_rows, markdown, table_6_3, table_6_4
+    from arena.rl_pacman import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
     from sim.pacman import bundled_mazes
 
     base = _agent(args.model, args.seed)
@@ -73,7 +73,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     t63 = table_6_3(policy_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
-    t64 = table_6_4(policy_for, mazes, rows, args.games, args.seed) if args.games else []
+    t64 = table_6_4(policy_for, mazes, rows, args.games, args.seed, args.max_ticks or FULL_GAME_TICKS) if args.games else []
     text = markdown(t63, t64)
     print(text, end="")
     print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
@@ -135,6 +135,8 @@ def add_eval_parser(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--model", metavar="FILE", help="Q-table file (default: the one that ships)")
     r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")
     r.add_argument("--games", type=int, default=50, help="full games per maze (Table 6.4)")
+    r.add_argument("--max-ticks", type=int, metavar="N",
+                   help="end a full game after N ticks (default 100,000: a strong agent's game can last for ever)")
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
