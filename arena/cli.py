@@ -15,7 +15,7 @@
     arena train rl-pacman -o qtable.npz          RL-PacMan's two training phases (Sec. 6.4)
     arena eval rl-pacman [--markdown OUT] [--csv OUT]   Tables 6.3 and 6.4
     arena play rl-pacman [--port 2005] [--realtime]     RL-PacMan plays a Ms. Pac-Man server
-    arena play mcts [--port 2005] [--budget-ms 40]      MCTS (s5's target by tree search) plays one
+    arena play mcts [--port 2005] [--budget-ms 30]      MCTS (s5's target by tree search) plays one
     arena eval rl-pacman --agent mcts|ensemble          the tables for the agents beyond the thesis
     arena train rl-pacman-ensemble -o ensemble.npz      one RL-PacMan table per tactic (the ensemble)
     arena figure rl-pacman fig6.5|fig6.6 -o OUT.png     the thesis' learning curves

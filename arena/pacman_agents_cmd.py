@@ -3,7 +3,7 @@
     arena figure rl-pacman fig6.5 -o fig65.png [--runs 20] [--episodes 300] [--seed S]
     arena figure rl-pacman fig6.6 -o fig66.png [--runs 1] [--episodes-phase1 1000] [--episodes 800]
     arena train rl-pacman-ensemble [--tactics thesis survival greedy hunter] -o ensemble.npz
-    arena play mcts [--port 2005] [--iterations N | --budget-ms 40] [--act direct|table] [--realtime]
+    arena play mcts [--port 2005] [--iterations N | --budget-ms 30] [--act direct|table] [--realtime]
 
 ``arena eval rl-pacman --agent mcts|ensemble`` (arena/rl_pacman_cmd.py) builds its
 policies with :func:`policy_factory`.
@@ -34,7 +34,9 @@ def _mcts_config(args: argparse.Namespace):
 def add_mcts_options(p: argparse.ArgumentParser, iterations: int) -> None:
     p.add_argument("--iterations", type=int, default=iterations,
                    help=f"MCTS: iterations per move (default {iterations}; 0: the time budget instead)")
-    p.add_argument("--budget-ms", type=float, default=40.0, help="MCTS: time per move when --iterations is 0")
+    p.add_argument("--budget-ms", type=float, default=30.0,
+                   help="MCTS: time per move when --iterations is 0 (default 30: the Essex competition's 40 ms "
+                        "tick less the state's trip through the socket)")
     p.add_argument("--act", choices=("direct", "table"), default="direct",
                    help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
 
