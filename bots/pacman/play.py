@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
-from bots.client import TEAM, BirdsClient
+from bots.client import TEAM, BirdsClient, TimeUp
 from bots.pacman.agent import GAME_OVER, LEVEL_CLEAR
 from bots.pacman.state import View, view_from_symbolic
 from server import pacman_protocol as pp
@@ -59,12 +59,23 @@ class GameResult:
     moves: int
     decision_ms: list[float] = field(default_factory=list)
     late: int = 0  # real time: decisions that took longer than a tick
+    time_up: bool = False  # the round's time ran out during this game
 
 
 def play_game(player: Player, client: PacmanClient, realtime: bool = False, max_ticks: int = 100_000,
               tick_seconds: float = 0.04, log: Callable[[str], None] | None = None) -> GameResult:
-    """Play the connection's current game until it is over (or ``max_ticks``)."""
+    """Play the connection's current game until it is over (or ``max_ticks``, or the round's
+    time is up: then the result so far, with ``time_up``)."""
     result = GameResult(0, 0, 0, 0)
+    try:
+        return _play(player, client, result, realtime, max_ticks, tick_seconds, log)
+    except TimeUp:
+        result.time_up = True
+        return result
+
+
+def _play(player: Player, client: PacmanClient, result: GameResult, realtime: bool, max_ticks: int,
+          tick_seconds: float, log: Callable[[str], None] | None) -> GameResult:
     last_tick = -1
     while True:
         state = client.pacman_state()
@@ -97,10 +108,17 @@ def play_games(player: Player, host: str, port: int, games: int = 1, team: int =
     with PacmanClient(host, port) as client:
         client.configure(team)
         for k in range(games):
-            if not client.load_level(maze):
+            try:
+                loaded = client.load_level(maze)
+            except TimeUp:
+                break
+            if not loaded:
                 raise ValueError(f"the server has no maze {maze}")
             out.append(play_game(player, client, realtime, max_ticks, log=log))
+            r = out[-1]
             if log:
-                r = out[-1]
-                log(f"game {k + 1}: score {r.score}, {r.ticks} ticks, level {r.level + 1}")
+                log(f"game {k + 1}: score {r.score}, {r.ticks} ticks, level {r.level + 1}"
+                    + (" (the round's time is up)" if r.time_up else ""))
+            if r.time_up:
+                break
     return out

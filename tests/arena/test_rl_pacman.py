@@ -103,3 +103,12 @@ def test_real_time_play_decides_within_the_tick(serving):
     (r,) = play_games(RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40)
     assert r.ticks >= 40 and r.moves >= 20
     assert r.late <= len(r.decision_ms) // 10 and max(r.decision_ms) < 40
+
+
+def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
+    """A 0.6 s round in real time: the game in play ends there with what it scored so far."""
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True,
+                                                   time_limit=0.01)))
+    results = play_games(RLPacman.load(shipped_model()), host, port, games=3, realtime=True)
+    assert len(results) == 1 and results[0].time_up
+    assert 0 < results[0].ticks < 100 and results[0].moves > 0
