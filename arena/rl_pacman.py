@@ -186,15 +186,18 @@ def table_6_4(policy_for: Callable[[], Policy], mazes: Sequence[Maze], rows: Seq
 
 
 def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> str:
-    """Both tables in the thesis' layout."""
-    lines = [f"Table 6.3: testing performance ({t63[0].episodes if t63 else 0} single-life episodes per maze)", "",
-             "| Maze | Level completion | Wins | # Steps | Score |", "|---|---|---|---|---|"]
-    for r in t63:
-        lines.append(f"| {r.maze} | {r.completion:.0f}% (±{r.completion_std:.0f}) | {r.wins:.0f}% | "
-                     f"{r.steps:.1f} (±{r.steps_std:.0f}) | {r.score:.1f} (±{r.score_std:.0f}) |")
-    lines += ["", f"Table 6.4: game score ({t64[0].games if t64 else 0} full games per maze)", "",
-              "| Maze | Average score | Max score |", "|---|---|---|"]
-    lines += [f"| {r.maze} | {r.average:.0f} | {r.max} |" for r in t64]
+    """Both tables in the thesis' layout (a table without rows is left out)."""
+    lines: list[str] = []
+    if t63:
+        lines += [f"Table 6.3: testing performance ({t63[0].episodes} single-life episodes per maze)", "",
+                  "| Maze | Level completion | Wins | # Steps | Score |", "|---|---|---|---|---|"]
+        for r in t63:
+            lines.append(f"| {r.maze} | {r.completion:.0f}% (±{r.completion_std:.0f}) | {r.wins:.0f}% | "
+                         f"{r.steps:.1f} (±{r.steps_std:.0f}) | {r.score:.1f} (±{r.score_std:.0f}) |")
+    if t64:
+        lines += ([""] if lines else []) + [f"Table 6.4: game score ({t64[0].games} full games per maze)", "",
+                                            "| Maze | Average score | Max score |", "|---|---|---|"]
+        lines += [f"| {r.maze} | {r.average:.0f} | {r.max} |" for r in t64]
     return "\n".join(lines) + "\n"
 
 

@@ -26,6 +26,7 @@ def test_summary_statistics_by_hand():
     assert (s.steps, s.steps_std, s.score, s.score_std) == (200.0, 100.0, 2000.0, 1000.0)
     text = markdown([s], [])
     assert "| pink | 75% (±25) | 50% | 200.0 (±100) | 2000.0 (±1000) |" in text
+    assert "Table 6.4" not in text  # no games, no table
     assert csv_rows([s], [])[1] == ["6.3", "pink", 2, 75.0, 25.0, 50.0, 200.0, 100.0, 2000.0, 1000.0, ""]
 
 
