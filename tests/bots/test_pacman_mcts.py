@@ -7,31 +7,12 @@ import numpy as np
 import pytest
 
 from bots.pacman.forward import ModelRules, Sim
-from bots.pacman.graph import EAST, SOUTH, WEST, maze_graph
+from bots.pacman.graph import EAST, SOUTH, WEST
 from bots.pacman.mcts import MCTS, MCTSConfig, MCTSPacman, follow_corridor, ucb1
-from bots.pacman.state import TACTICS, Ghost, View, features
+from bots.pacman.state import TACTICS, features
+from tests.bots.pacman_positions import G, at, view
 
-# Two corridors joined at both ends and in the middle: junctions at (8, 1) and (8, 3) only.
-LADDER = ("#################",
-          "#_______________#",
-          "#_######_######_#",
-          "#_______________#",
-          "#################")
-G = maze_graph(LADDER)
 FULL_SPEED = ModelRules(ghost_speed=100)
-
-
-def at(c, r):
-    return G.index[(c, r)]
-
-
-def view(pac, ghosts=(), pills=(), power=(), pac_dir=WEST):
-    pellet = np.zeros(G.n, np.uint8)
-    for t in pills:
-        pellet[at(*t)] = 1
-    for t in power:
-        pellet[at(*t)] = 2
-    return View(G, at(*pac), pac_dir, tuple(Ghost(at(*t) if t else -1, d, e) for t, d, e in ghosts), pellet)
 
 
 def test_pills_and_a_power_pill_eaten_and_the_ghosts_turn():

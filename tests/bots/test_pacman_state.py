@@ -5,27 +5,7 @@ import pytest
 
 from bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
 from bots.pacman.state import Features, Ghost, View, features, safe_junctions, target, threatening
-
-# Two corridors joined at both ends and in the middle: junctions at (8, 1) and (8, 3) only.
-LADDER = ("#################",
-          "#_______________#",
-          "#_######_######_#",
-          "#_______________#",
-          "#################")
-G = maze_graph(LADDER)
-
-
-def at(c, r):
-    return G.index[(c, r)]
-
-
-def view(pac, ghosts=(), pills=(), power=(), pac_dir=WEST):
-    pellet = np.zeros(G.n, np.uint8)
-    for t in pills:
-        pellet[at(*t)] = 1
-    for t in power:
-        pellet[at(*t)] = 2
-    return View(G, at(*pac), pac_dir, tuple(Ghost(at(*t), d, e) for t, d, e in ghosts), pellet)
+from tests.bots.pacman_positions import G, at, view
 
 
 def test_the_ladder_has_exactly_two_junctions():
