@@ -145,13 +145,20 @@ def threatening(view: View, threat_distance: int = THREAT_DISTANCE) -> list[Ghos
     return out
 
 
+def ghost_steps(view: View) -> np.ndarray | None:
+    """Per tile, the fewest steps any dangerous ghost needs to reach it; None without one."""
+    danger = dangerous(view)
+    if not danger:
+        return None
+    return np.min([view.graph.dist[gh.node] for gh in danger], axis=0)
+
+
 def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
     """Those of ``nodes`` she reaches strictly before every dangerous ghost (her own tile excluded)."""
-    g = view.graph
-    mine = g.dist[view.pac, nodes]
     ok = nodes != view.pac
-    for ghost in dangerous(view):
-        ok &= mine < g.dist[ghost.node, nodes]
+    theirs = ghost_steps(view)
+    if theirs is not None:
+        ok &= view.graph.dist[view.pac, nodes] < theirs[nodes]
     return nodes[ok]
 
 
@@ -159,11 +166,10 @@ def safe_junctions(view: View) -> np.ndarray:
     """The junctions (node indices) she reaches first and can go on from (module docstring)."""
     g, pac = view.graph, view.pac
     nodes = g.junction_nodes
-    danger = dangerous(view)
-    if not danger:
+    theirs = ghost_steps(view)
+    if theirs is None:
         return nodes[nodes != pac]
     mine = g.dist[pac]
-    theirs = np.min([g.dist[gh.node] for gh in danger], axis=0)
     safe = [j for j, links in zip(nodes, g.links)
             if j != pac and mine[j] < theirs[j] and any(mine[j] + length < theirs[k] for k, length in links)]
     return np.array(safe, dtype=np.intp)
@@ -195,7 +201,7 @@ def _escape(view: View, safe: np.ndarray, threat: tuple[int, int, int, int]) -> 
         if away.any():
             nodes = nodes[away]
     mine = g.dist[pac, nodes]
-    theirs = np.min([g.dist[gh.node, nodes] for gh in dangerous(view)], axis=0)
+    theirs = ghost_steps(view)[nodes]
     order = np.lexsort((mine, -(theirs - mine)))  # the largest margin first, then the nearest
     return int(nodes[order[0]])
 
