@@ -56,7 +56,6 @@ class ModelTables:
     """One maze's graph as Python lists: neighbours, ghosts' ways on, distances, junctions, tiles."""
 
     def __init__(self, graph: MazeGraph):
-        self.graph = graph
         self.tiles = graph.tiles
         self.width = graph.width
         self.nbr = [list(row) for row in graph.nbr]

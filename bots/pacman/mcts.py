@@ -163,8 +163,7 @@ class MCTS:
     def iterate(self, root: Node, start: Sim, food: list[int], d0: int) -> None:
         """One iteration: selection, expansion, playout, back-propagation."""
         cfg = self.config
-        sim = start.copy()
-        sim.rng = rng = self.rng
+        sim, rng = start.copy(), self.rng  # the copy draws from the search's generator, as ``start`` does
         if cfg.random_phase:
             sim.gacc = [int(rng.random() * 100) for _ in sim.gacc]
         path, node, ticks = [root], root, cfg.horizon
@@ -234,10 +233,13 @@ class MCTSPacman:
         return near > 0 and all(g.node < 0 or d[g.node] >= near for g in view.ghosts)
 
     def greedy(self, view: View) -> int:
+        calm = self.calm(view)
+        if self.config.act == "direct" and not calm:
+            return self.search.best_direction(view)  # the search alone: no features needed
         f = features(view)
-        direction = f.target if self.calm(view) else self.search.best_direction(view)
         if self.config.act == "direct":
-            return direction
+            return f.target
+        direction = f.target if calm else self.search.best_direction(view)
         row = self.table[f._replace(target=direction).index]
         return int(np.flatnonzero(row == row.max())[0])
 
