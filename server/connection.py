@@ -15,6 +15,7 @@ Two rules of the request stream hold for every game server:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import socket
@@ -143,7 +144,7 @@ class RecordedConnection(socketserver.BaseRequestHandler):
                     self.number, msg, reply.hex())
         self.record("unknown_id", team=self.team, id=msg)
         sock = self.request
-        try:
+        with contextlib.suppress(OSError):  # the client is gone: the close follows all the same
             sock.sendall(reply)
             sock.shutdown(socket.SHUT_WR)
             end = time.monotonic() + UNKNOWN_ID_DRAIN
@@ -151,8 +152,6 @@ class RecordedConnection(socketserver.BaseRequestHandler):
                 sock.settimeout(left)
                 if not sock.recv(65536):
                     break
-        except OSError:  # the client is gone: the close follows all the same
-            pass
 
     def keeps_team(self, team: int) -> bool:
         """Whether a configure with ``team`` leaves the connection's team as it is (True for the
