@@ -4,7 +4,7 @@
     arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
-    arena replay RECORD.jsonl                   re-simulate a server's game record (either game)
+    arena replay RECORD.jsonl [--verify] [--render OUT.gif|DIR]   re-simulate a game record, check, film it
     arena levels list|show|validate|verify|generate|export   level packs (arena levels --help)
     arena vision IMAGE [--json] [--draw OUT.png]   what vision sees in a screenshot
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
@@ -102,7 +102,7 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
 def cmd_replay(args: argparse.Namespace) -> int:
     from arena.replay import run_replay
 
-    return run_replay(args.record)
+    return run_replay(args.record, args.verify, args.render, args.fps)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -153,9 +153,16 @@ def build_parser() -> argparse.ArgumentParser:
     rl_pacman_cmd.add_eval_parser(sub)
     pacman_agents_cmd.add_parsers(sub, train_sub, play_sub)
 
-    replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
+    replay = sub.add_parser("replay", help="re-simulate a game server's record, list every shot and report what "
+                                           "differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "
                                        "'arena serve pacman --record DIR' (told apart by its content)")
+    replay.add_argument("--verify", action="store_true",
+                        help="print only the first shot (game, tick) that differs, or a one-line summary")
+    replay.add_argument("--render", metavar="OUT.gif|DIR",
+                        help="also film the Angry Birds game: an animated GIF, or PNG frames in a folder")
+    replay.add_argument("--fps", type=float, help="frames per second of the animation (default 10; a frame "
+                                                  "every 15 physics steps, 2.5 x the game's speed)")
     replay.set_defaults(run=cmd_replay)
 
     render = sub.add_parser("render", help="write a level's first screenshot as PNG")

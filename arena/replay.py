@@ -18,17 +18,26 @@ exit 1.
 from __future__ import annotations
 
 import json
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from sim.birds import Shot, World, load_any
+from sim.birds import Shot, ShotResult, World, level_sha256, load_any
 from sim.pacman import load_maze, parse_maze_file
 from sim.pacman.engine import Game, event_names
 
 
+class LevelChanged(ValueError):
+    """A record's level file is no longer the one that was played (its sha256 differs)."""
+
+
 @dataclass(frozen=True)
 class Replayed:
+    """One accepted shot of an Angry Birds record, re-simulated."""
+
     level: int
+    number: int  # the shot's number in its attempt at the level (1-based; a restart counts afresh)
     shot: Shot
     recorded: tuple[int, str]  # score, outcome
     simulated: tuple[int, str]
@@ -36,6 +45,15 @@ class Replayed:
     @property
     def matches(self) -> bool:
         return self.recorded == self.simulated
+
+    def describe(self) -> str:
+        return (f"level {self.level} shot {self.number}: recorded score {self.recorded[0]} {self.recorded[1]}, "
+                f"simulated {self.simulated[0]} {self.simulated[1]}")
+
+
+# ``watch(world, level, shot_number, step, over)``: called before each launch (step 0) and
+# after every physics step of the flight (``over`` on the last, once the world has settled)
+Watch = Callable[[World, int, int, int, bool], None]
 
 
 def read_record(path: str | Path) -> list[dict]:
@@ -62,21 +80,58 @@ def record_kind(events: list[dict]) -> str:
     return "birds"
 
 
-def replay(path: str | Path) -> list[Replayed]:
-    """Re-simulate every accepted shot of an Angry Birds record."""
-    world, level, out = None, 0, []
-    for event in read_record(path):
+def unhashed_levels(events: list[dict]) -> list[int]:
+    """The levels whose loads carry no sha256 (a record from before the server kept them)."""
+    return sorted({e["level"] for e in events if e["event"] in ("load_level", "restart") and "sha256" not in e})
+
+
+def check_level(event: dict) -> None:
+    """Refuse a load event whose level file has changed since it was recorded."""
+    recorded = event.get("sha256")
+    if recorded is None:
+        return
+    now = level_sha256(event["file"])
+    if now != recorded:
+        raise LevelChanged(f"level {event['level']} ({event['file']}) has changed since it was played: "
+                           f"the record has sha256 {recorded}, the file now {now}; refusing to replay")
+
+
+def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[Replayed]:
+    """Re-simulate every accepted shot of an Angry Birds record (a path, or its events).
+
+    Every load starts a fresh world from the level file and seed; a level whose file no
+    longer has the recorded sha256 raises ``LevelChanged``."""
+    events = read_record(record) if isinstance(record, (str, Path)) else record
+    world, level, number, out = None, 0, 0, []
+    for event in events:
         kind = event["event"]
         if kind in ("load_level", "restart"):
+            check_level(event)
             world = World(load_any(event["file"]), event["seed"], event.get("shot_noise", 0.0))
-            level = event["level"]
+            level, number = event["level"], 0
         elif kind == "shot" and event["accepted"]:
             if world is None:
-                raise ValueError(f"{path}: a shot before any level was loaded")
+                raise ValueError(f"{record if isinstance(record, (str, Path)) else 'the record'}: "
+                                 f"a shot before any level was loaded")
+            number += 1
             shot = Shot(event["fx"], event["fy"], event["dx"], event["dy"], event["t1"], event["t2"])
-            result = world.shoot(shot)
-            out.append(Replayed(level, shot, (event["score"], event["outcome"]), (result.score, result.outcome)))
+            result = _shoot(world, shot, watch, level, number)
+            out.append(Replayed(level, number, shot, (event["score"], event["outcome"]),
+                                (result.score, result.outcome)))
     return out
+
+
+def _shoot(world: World, shot: Shot, watch: Watch | None, level: int, number: int) -> ShotResult:
+    if watch is None:
+        return world.shoot(shot)
+    watch(world, level, number, 0, False)
+    world.begin_shot(shot)
+    step, over = 0, False
+    while not over:
+        over = world.advance()
+        step += 1
+        watch(world, level, number, step, over)
+    return world.last_result
 
 
 # -- Ms. Pac-Man ------------------------------------------------------------------
@@ -155,33 +210,66 @@ def replay_pacman(path: str | Path) -> list[ReplayedGame]:
     return games
 
 
-def run_replay(path: str) -> int:
-    if record_kind(read_record(path)) == "pacman":
-        return _run_pacman(path)
-    results = replay(path)
+def run_replay(path: str, verify: bool = False, render: str | None = None, fps: float | None = None) -> int:
+    """``arena replay``: re-simulate and check a record; 0 when every result matches, else 1.
+
+    By default every shot (game) is listed; ``verify`` prints only the first difference
+    or a one-line summary; ``render`` also writes the Angry Birds game as a GIF or PNGs."""
+    events = read_record(path)
+    if record_kind(events) == "pacman":
+        if render:
+            raise ValueError(f"{path}: --render draws Angry Birds records; this is a Ms. Pac-Man record")
+        return _run_pacman(path, verify)
+    unhashed = unhashed_levels(events)
+    if unhashed:
+        print(f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
+              f"the server kept them): replayed without checking that their files are unchanged", file=sys.stderr)
+    if render:
+        from arena.replay_render import FPS, film_record
+
+        film, results = film_record(events)
+        written = film.write(render, fps or FPS)
+        print(f"wrote {written} ({len(film.frames)} frames)")
+    else:
+        results = replay(events)
+    differing = [r for r in results if not r.matches]
+    levels = len({r.level for r in results})
+    if verify:
+        if differing:
+            print(f"{path}: DIFFERS at {differing[0].describe()}")
+        else:
+            print(f"{path}: verified, {len(results)} shots on {levels} level(s) replay to the recorded scores "
+                  f"and outcomes")
+        return 1 if differing else 0
     for r in results:
         mark = "ok" if r.matches else "DIFFERS"
-        print(f"level {r.level:>2}  shot dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
+        print(f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
               f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} {r.simulated[1]:<7} {mark}")
-    differ = sum(not r.matches for r in results)
-    print(f"{len(results)} shots replayed, {differ} differ")
-    return 1 if differ else 0
+    print(f"{len(results)} shots replayed, {len(differing)} differ")
+    return 1 if differing else 0
 
 
-def _run_pacman(path: str) -> int:
+def _run_pacman(path: str, verify: bool) -> int:
     games = replay_pacman(path)
+    differing = [g for g in games if not g.matches]
+    if verify:
+        if differing:
+            print(f"{path}: DIFFERS at {_game_difference(differing[0])}")
+        else:
+            print(f"{path}: verified, {len(games)} games replay tick for tick")
+        return 1 if differing else 0
     for g in games:
         ticks, score = g.replayed_end
         recorded = f"{g.recorded_end[1]:>6}" if g.recorded_end else "     -"
         line = (f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
                 f"replayed {score:>6}  ")
-        if g.difference is not None:
-            line += f"DIFFERS at {g.difference.describe()}"
-        elif not g.matches:
-            line += f"DIFFERS at the end: recorded {g.recorded_end[0]} ticks, score {g.recorded_end[1]}"
-        else:
-            line += "ok"
-        print(line)
-    differ = sum(not g.matches for g in games)
-    print(f"{len(games)} games replayed, {differ} differ")
-    return 1 if differ else 0
+        print(line + ("ok" if g.matches else f"DIFFERS at {_game_difference(g, game=False)}"))
+    print(f"{len(games)} games replayed, {len(differing)} differ")
+    return 1 if differing else 0
+
+
+def _game_difference(g: ReplayedGame, game: bool = True) -> str:
+    where = f"game {g.number} " if game else ""
+    if g.difference is not None:
+        return where + g.difference.describe()
+    return f"{where}the end: recorded {g.recorded_end[0]} ticks, score {g.recorded_end[1]}"

@@ -196,7 +196,7 @@ class Connection(RecordedConnection):
             return 0
         self.game.load(level)
         self.record("restart" if restart else "load_level", level=level, file=str(self.config.levels[level - 1]),
-                    seed=self.game.world_seed, shot_noise=self.config.shot_noise)
+                    sha256=self.game.level_sha256, seed=self.game.world_seed, shot_noise=self.config.shot_noise)
         return 1
 
     def keep_score(self) -> None:

@@ -10,7 +10,7 @@ import numpy as np
 
 from server import protocol as p
 from server.protocol import GameState
-from sim.birds import Level, Shot, ShotResult, World, load_any
+from sim.birds import Level, Shot, ShotResult, World, level_sha256, load_any
 from sim.birds.objects import GameObject, terrain_objects
 from sim.birds.render import menu_frame, screenshot
 
@@ -33,7 +33,7 @@ class BirdsGame:
         self.level_number = 1
         self.world: World | None = None
         self.score_kept = False  # the won level's score is on the scoreboard
-        self._levels: dict[int, Level] = {}
+        self._levels: dict[int, tuple[Level, str]] = {}  # level number -> (level, sha256 of its file)
         self._loads = 0
         self._frame: tuple[tuple, bytes] | None = None
         self._pending: Callable[[ShotResult], None] | None = None  # a fast shot still in flight
@@ -55,12 +55,18 @@ class BirdsGame:
         flight is first caught up to the wall clock, so a win it reached by now counts."""
         self._catch_up()
         if level not in self._levels:
-            self._levels[level] = load_any(self.paths[level - 1])
+            path = self.paths[level - 1]
+            self._levels[level] = (load_any(path), level_sha256(path))
         self._pending, self._shot_clock = None, None
         self.world_seed = self._world_seed()
-        self.world = World(self._levels[level], self.world_seed, self.shot_noise)
+        self.world = World(self._levels[level][0], self.world_seed, self.shot_noise)
         self.level_number, self.score_kept = level, False
         self._loads += 1
+
+    @property
+    def level_sha256(self) -> str:
+        """The sha256 of the current level's file, as it was when the level was first loaded."""
+        return self._levels[self.level_number][1]
 
     def _world_seed(self) -> int:
         """The server's seed itself for exact play, so every attempt at a level is the same

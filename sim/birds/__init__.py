@@ -1,5 +1,6 @@
 """A headless Angry Birds simulator: levels, physics, scoring and rendering."""
 
+import hashlib
 from pathlib import Path
 
 from sim.birds.launch import Shot
@@ -20,6 +21,12 @@ def load_any(path: str | Path) -> Level:
     return load(path)
 
 
+def level_sha256(path: str | Path) -> str:
+    """The hex sha256 of a level file's bytes: what a game record keeps to tell, on replay,
+    whether the file is still the one that was played."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def bundled_packs() -> list[str]:
     """Names of the level packs that ship with arena (``levels/birds/<pack>``)."""
     return sorted(p.name for p in LEVELS.iterdir() if p.is_dir())
@@ -36,4 +43,4 @@ def load_bundled(pack: str, name: str) -> Level:
 
 
 __all__ = ["Level", "LevelError", "from_dict", "load", "load_any", "save", "to_dict", "Shot", "World", "ShotResult",
-           "PLAYING", "WON", "LOST", "bundled_packs", "bundled_levels", "load_bundled", "LEVELS"]
+           "PLAYING", "WON", "LOST", "bundled_packs", "bundled_levels", "level_sha256", "load_bundled", "LEVELS"]

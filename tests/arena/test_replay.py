@@ -1,8 +1,15 @@
 """A server's game record re-simulates to the same scores, even when the server was killed."""
 
+import hashlib
 import json
+import math
+import shutil
 import threading
 import time
+
+import pytest
+
+from pathlib import Path
 
 from arena.cli import main
 from arena.replay import replay
@@ -13,8 +20,8 @@ from tests.server.test_server import Raw, configure, i32
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 
 
-def _play_and_record(tmp_path, shot_noise=0.0):
-    server = BirdsServer(ServerConfig(levels=TUTORIAL, port=0, record_dir=tmp_path, seed=5, shot_noise=shot_noise))
+def _play_and_record(tmp_path, shot_noise=0.0, levels=TUTORIAL):
+    server = BirdsServer(ServerConfig(levels=levels, port=0, record_dir=tmp_path, seed=5, shot_noise=shot_noise))
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
     raw = Raw(server.server_address[:2])
     configure(raw)
@@ -36,8 +43,79 @@ def test_replay_matches_the_record(tmp_path, capsys):
     record = _play_and_record(tmp_path)
     results = replay(record)
     assert len(results) == 3 and all(r.matches for r in results)
+    assert [(r.level, r.number) for r in results] == [(2, 1), (2, 2), (2, 1)]  # the restart counts afresh
     assert main(["replay", str(record)]) == 0
     assert "3 shots replayed, 0 differ" in capsys.readouterr().out
+    assert main(["replay", str(record), "--verify"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [f"{record}: verified, 3 shots on 1 level(s) replay to the recorded scores and outcomes"]
+
+
+def test_every_load_keeps_the_sha256_of_its_level_file(tmp_path):
+    events = [json.loads(line) for line in _play_and_record(tmp_path).read_text().splitlines()]
+    loads = [e for e in events if e["event"] in ("load_level", "restart")]
+    assert [e["level"] for e in loads] == [2, 2]
+    assert {e["sha256"] for e in loads} == {hashlib.sha256(TUTORIAL[1].read_bytes()).hexdigest()}
+
+
+def test_verify_names_the_first_shot_that_differs(tmp_path, capsys):
+    record = _play_and_record(tmp_path)
+    events = [json.loads(line) for line in record.read_text().splitlines()]
+    second = [e for e in events if e["event"] == "shot"][1]
+    score, outcome = second["score"], second["outcome"]
+    second["score"] += 10
+    record.write_text("\n".join(map(json.dumps, events)) + "\n")
+    assert main(["replay", str(record), "--verify"]) == 1
+    assert capsys.readouterr().out.splitlines() == [
+        f"{record}: DIFFERS at level 2 shot 2: recorded score {score + 10} {outcome}, simulated {score} {outcome}"]
+
+
+def test_a_changed_level_is_refused_and_an_unhashed_record_replays_with_a_note(tmp_path, capsys):
+    levels = tmp_path / "levels"
+    levels.mkdir()
+    copies = [Path(shutil.copy(path, levels)) for path in TUTORIAL]
+    records = tmp_path / "records"
+    records.mkdir()
+    record = _play_and_record(records, levels=copies)
+    played = hashlib.sha256(copies[1].read_bytes()).hexdigest()
+    copies[1].write_bytes(copies[1].read_bytes() + b"\n")  # the same level, another file
+    now = hashlib.sha256(copies[1].read_bytes()).hexdigest()
+    assert main(["replay", str(record), "--verify"]) == 1
+    err = capsys.readouterr().err
+    assert f"level 2 ({copies[1]}) has changed" in err and played in err and now in err and "refusing" in err
+    events = [json.loads(line) for line in record.read_text().splitlines()]
+    for e in events:
+        e.pop("sha256", None)
+    record.write_text("\n".join(map(json.dumps, events)) + "\n")
+    assert main(["replay", str(record), "--verify"]) == 0
+    assert "keeps no sha256 of level(s) 2" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("out", ["game.gif", "frames"])
+def test_render_films_every_shot(tmp_path, capsys, out):
+    """A shot of n physics steps gives ceil(n / 15) + 1 frames (before the launch, every
+    15 steps, the settled scene), at half the 840 x 480 screenshot; the GIF shows each
+    for 1000 / fps ms, the settled one for 800 ms."""
+    from PIL import Image
+
+    record = _play_and_record(tmp_path)
+    shots = [json.loads(line) for line in record.read_text().splitlines()]
+    steps = [round(e["sim_seconds"] * 60) for e in shots if e["event"] == "shot"]
+    frames = sum(math.ceil(n / 15) + 1 for n in steps)
+    assert main(["replay", str(record), "--render", str(tmp_path / out), "--fps", "20"]) == 0
+    assert f"({frames} frames)" in capsys.readouterr().out
+    if out == "frames":
+        pngs = sorted((tmp_path / out).glob("frame-*.png"))
+        assert len(pngs) == frames and pngs[-1].name == f"frame-{frames:05d}.png"
+        assert {Image.open(p).size for p in pngs} == {(420, 240)}
+        return
+    gif = Image.open(tmp_path / out)
+    assert gif.size == (420, 240) and gif.info["loop"] == 0
+    durations = []
+    for k in range(gif.n_frames):  # identical neighbours are merged, their durations added
+        gif.seek(k)
+        durations.append(gif.info["duration"])
+    assert gif.n_frames <= frames and sum(durations) == (frames - len(steps)) * 50 + len(steps) * 800
 
 
 def test_a_noisy_server_record_replays_with_its_seeds(tmp_path):
@@ -132,6 +210,8 @@ def test_a_tampered_pacman_tick_is_reported_exactly(tmp_path, serving, capsys):
     assert "DIFFERS at tick 73 (move 4): recorded tick 73 score" in game_1
     assert game_2.startswith("game  2") and game_2.endswith("ok")  # the second game still verifies
     assert summary == "2 games replayed, 1 differ"
+    assert main(["replay", str(tampered), "--verify"]) == 1
+    assert capsys.readouterr().out.startswith(f"{tampered}: DIFFERS at game 1 tick 73 (move 4): recorded tick 73")
     assert main(["replay", str(record)]) == 0  # the original still verifies
 
 
