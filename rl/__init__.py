@@ -6,7 +6,7 @@ Modules (each cites the thesis equations it implements):
 - ``rl.domains``: mountain car (thesis and Gymnasium variants), inverted pendulum,
   Boyan's chain, puddle world, finite MDPs.
 - ``rl.features``: state aggregation, tile coding, Gaussian RBFs, state-action products.
-- ``rl.gym_adapters``: Domain <-> Gymnasium env, ``register_domains()``.
+- ``rl.gym_adapters``: Domain <-> Gymnasium env, the domains' ids (``DOMAIN_IDS``; registered by ``arena.envs``).
 - ``rl.dp``: value iteration (Sec. 1.4.1's epsilon bound), policy iteration.
 - ``rl.td``: TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda).
 - ``rl.lstd``: LSTD, LSTD-Q, LSPI, online LSPI.

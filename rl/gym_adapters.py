@@ -2,12 +2,10 @@
 
 ``DomainEnv`` exposes a Domain as a ``gymnasium.Env`` (it passes
 ``gymnasium.utils.env_checker.check_env``), ``GymDomain`` wraps a Gymnasium env with a
-discrete action space as a Domain, and ``register_domains`` registers every bundled
-domain under the ``arena`` namespace:
+discrete action space as a Domain, and ``DOMAIN_IDS`` names every bundled domain's
+Gymnasium id (``arena.envs`` registers them with the project's other environments):
 
-    >>> import gymnasium
-    >>> register_domains()
-    >>> env = gymnasium.make("arena/BoyanChain13-v0")
+    >>> env = DomainEnv(factory=DOMAIN_IDS["arena/BoyanChain13-v0"])
     >>> env.reset(seed=0)[0]
     12
 """
@@ -104,10 +102,3 @@ class GymDomain:
         obs, reward, terminated, truncated, _ = self.env.step(action)
         return Step(self._state(obs), float(reward), bool(terminated), bool(truncated))
 
-
-def register_domains() -> None:
-    """Register every bundled domain with Gymnasium (idempotent)."""
-    for env_id, factory in DOMAIN_IDS.items():
-        if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point="rl.gym_adapters:DomainEnv", kwargs={"factory": factory},
-                               disable_env_checker=False)

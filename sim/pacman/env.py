@@ -1,4 +1,4 @@
-"""``arena/MsPacman-tile-v0``: the tile engine as a Gymnasium environment.
+"""``arena/MsPacman-tile-v0`` (registered by ``arena.envs``): the tile engine as a Gymnasium environment.
 
 Actions: Discrete(4), north, west, south, east (thesis 6.1: "the four directions");
 ``noop=True`` adds action 4, keep going. Reward: the score gained in the tick (the
@@ -16,7 +16,7 @@ death). It is truncated at the time limit: the level's with
 ``terminate_on_level_clear``, else the game's (``max_episode_ticks``).
 
 >>> import gymnasium as gym
->>> register()
+>>> import arena.envs  # registers it
 >>> env = gym.make("arena/MsPacman-tile-v0")
 >>> obs, info = env.reset(seed=1)
 >>> obs["maze"].shape, env.action_space
@@ -34,7 +34,6 @@ from gymnasium import spaces
 from sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
 from sim.pacman.maze import Maze
 
-ENV_ID = "arena/MsPacman-tile-v0"
 FLOOR, WALL, PILL, POWER, DOOR, LAIR = range(6)
 MAX_TIMER = 1 << 15
 
@@ -143,12 +142,3 @@ class MsPacmanTileEnv(gym.Env):
             self._renderer = Renderer(self.tile)
         return self._renderer.render(self.game)
 
-
-def register() -> None:
-    """Register ``arena/MsPacman-tile-v0`` with Gymnasium (idempotent)."""
-    if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="sim.pacman.env:MsPacmanTileEnv")
-
-
-register()  # importing this module makes gym.make("arena/MsPacman-tile-v0") work, as does
-# gym.make("sim.pacman.env:arena/MsPacman-tile-v0") without an import

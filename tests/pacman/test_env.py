@@ -6,7 +6,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from sim.pacman import parse_cs188
-from sim.pacman.env import ENV_ID, MsPacmanTileEnv, register
+import arena.envs  # noqa: F401  (registers arena/MsPacman-tile-v0)
+from sim.pacman.env import MsPacmanTileEnv
 
 
 @pytest.mark.parametrize("kwargs", [{}, {"noop": True, "observation": "rgb"}, {"terminate_on_level_clear": True}])
@@ -16,9 +17,7 @@ def test_check_env(kwargs):
 
 
 def test_registered_and_spaces():
-    register()
-    register()  # idempotent
-    env = gym.make(ENV_ID, noop=True)
+    env = gym.make("arena/MsPacman-tile-v0", noop=True)
     assert env.action_space == gym.spaces.Discrete(5)
     obs, info = env.reset(seed=0)
     assert obs["maze"].shape == (31, 28)

@@ -1,28 +1,14 @@
-"""Gymnasium adapters: every domain passes check_env; wrapping works both ways."""
-
-import warnings
+"""Gymnasium adapters: wrapping works both ways (every registered domain passes
+check_env in tests/arena/test_envs.py, with the project's other environments)."""
 
 import gymnasium
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
+import arena.envs  # noqa: F401  (registers the arena/... ids)
 from rl.core import Domain, run_episode, uniform_policy
 from rl.domains import BoyanChain, MountainCar, GYMNASIUM
-from rl.gym_adapters import DOMAIN_IDS, DomainEnv, GymDomain, register_domains
-
-register_domains()
-
-
-@pytest.mark.parametrize("env_id", sorted(DOMAIN_IDS))
-def test_every_registered_domain_passes_check_env(env_id):
-    env = gymnasium.make(env_id)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a warning of the checker fails the test too
-        check_env(env.unwrapped, skip_render_check=True)
-    obs, info = env.reset(seed=0)
-    assert env.observation_space.contains(obs)
-    env.close()
+from rl.gym_adapters import DomainEnv, GymDomain
 
 
 def test_arena_mountain_car_equals_gymnasiums_step_for_step():
