@@ -3,11 +3,14 @@ or ``arena serve pacman --record``; the kind of record is told from its content.
 
 A record is JSON lines, one per event. Both simulators are deterministic, so every
 re-simulated result must equal the recorded one; any difference makes the command
-exit 1.
+exit 1. The command lists every shot (game); ``--verify`` prints only the first
+difference or a one-line summary, for scripts.
 
-- Angry Birds: ``load_level`` / ``restart`` (level file and seed), ``shot`` (its
-  parameters, and for accepted shots the score and outcome the server saw).
-  Replaying starts a fresh world at every load and plays the accepted shots in order.
+- Angry Birds: ``load_level`` / ``restart`` (level file, its sha256 and the seed),
+  ``shot`` (its parameters, and for accepted shots the score and outcome the server
+  saw). Replaying refuses a level file whose sha256 has changed (older records carry
+  none, and replay unchecked), starts a fresh world at every load and plays the
+  accepted shots in order; ``arena.replay_render`` films them.
 - Ms. Pac-Man: ``connect`` (the mazes and their text, the rules profile, the ghost
   policy), ``new_game`` (seed, start maze), ``ticks`` (per tick ``[tick, move, score,
   lives, events]``) and ``game`` (the final tick count and score). Replaying plays
@@ -99,14 +102,16 @@ def check_level(event: dict) -> None:
 def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[Replayed]:
     """Re-simulate every accepted shot of an Angry Birds record (a path, or its events).
 
-    Every load starts a fresh world from the level file and seed; a level whose file no
-    longer has the recorded sha256 raises ``LevelChanged``."""
+    Every load starts a fresh world from the level file and seed. A level whose file no
+    longer has the recorded sha256 raises ``LevelChanged`` before any shot is played."""
     events = read_record(record) if isinstance(record, (str, Path)) else record
+    for event in events:  # every level is checked before any shot is played
+        if event["event"] in ("load_level", "restart"):
+            check_level(event)
     world, level, number, out = None, 0, 0, []
     for event in events:
         kind = event["event"]
         if kind in ("load_level", "restart"):
-            check_level(event)
             world = World(load_any(event["file"]), event["seed"], event.get("shot_noise", 0.0))
             level, number = event["level"], 0
         elif kind == "shot" and event["accepted"]:
