@@ -160,9 +160,9 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--verify", action="store_true",
                         help="print only the first shot (game, tick) that differs, or a one-line summary")
     replay.add_argument("--render", metavar="OUT.gif|DIR",
-                        help="also film the Angry Birds game: an animated GIF, or PNG frames in a folder")
-    replay.add_argument("--fps", type=float, help="frames per second of the animation (default 10; a frame "
-                                                  "every 15 physics steps, 2.5 x the game's speed)")
+                        help="also film the game: an animated GIF, or PNG frames in a folder")
+    replay.add_argument("--fps", type=float, help="frames per second of the animation (default 10; Angry Birds: "
+                                                  "a frame every 15 physics steps, 2.5 x the game's speed)")
     replay.set_defaults(run=cmd_replay)
 
     render = sub.add_parser("render", help="write a level's first screenshot as PNG")

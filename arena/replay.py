@@ -177,20 +177,22 @@ class ReplayedGame:
     def matches(self) -> bool:
         return self.difference is None and self.recorded_end in (None, self.replayed_end)
 
-    def play(self, ticks: list[list[int]]) -> None:
-        """Replay recorded ticks up to the first that differs."""
+    def play(self, ticks: list[list[int]], watch: Callable[[ReplayedGame], None] | None = None) -> None:
+        """Replay recorded ticks up to the first that differs (``watch`` sees each tick played)."""
         game = self.game
         for tick, move, score, lives, events in ticks:
             if self.difference is not None:
                 return
             ev = game.step(move)
+            if watch is not None:
+                watch(self)
             replayed = (game.tick, game.score, game.lives, ev)
             if replayed != (tick, score, lives, events):
                 self.difference = TickDifference(tick, move, (tick, score, lives, events), replayed)
 
 
-def replay_pacman(path: str | Path) -> list[ReplayedGame]:
-    """Re-simulate every game of a Ms. Pac-Man record."""
+def replay_pacman(path: str | Path, watch: Callable[[ReplayedGame], None] | None = None) -> list[ReplayedGame]:
+    """Re-simulate every game of a Ms. Pac-Man record (``watch`` sees every tick played)."""
     events = read_record(path)
     connect = next((e for e in events if e["event"] == "connect"), None)
     if connect is None or "mazes" not in connect:
@@ -209,7 +211,7 @@ def replay_pacman(path: str | Path) -> list[ReplayedGame]:
             if not games:
                 raise ValueError(f"{path}:{number}: a {kind} event before any new_game")
             if kind == "ticks":
-                games[-1].play(event["ticks"])
+                games[-1].play(event["ticks"], watch)
             else:
                 games[-1].recorded_end = (event["ticks"], event["score"])
     return games
@@ -222,9 +224,7 @@ def run_replay(path: str, verify: bool = False, render: str | None = None, fps: 
     or a one-line summary; ``render`` also writes the Angry Birds game as a GIF or PNGs."""
     events = read_record(path)
     if record_kind(events) == "pacman":
-        if render:
-            raise ValueError(f"{path}: --render draws Angry Birds records; this is a Ms. Pac-Man record")
-        return _run_pacman(path, verify)
+        return _run_pacman(path, verify, render, fps)
     unhashed = unhashed_levels(events)
     if unhashed:
         print(f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
@@ -254,8 +254,14 @@ def run_replay(path: str, verify: bool = False, render: str | None = None, fps: 
     return 1 if differing else 0
 
 
-def _run_pacman(path: str, verify: bool) -> int:
-    games = replay_pacman(path)
+def _run_pacman(path: str, verify: bool, render: str | None, fps: float | None) -> int:
+    if render:
+        from arena.replay_render import FPS, film_pacman
+
+        film, games = film_pacman(path)
+        print(f"wrote {film.write(render, fps or FPS)} ({len(film.frames)} frames)")
+    else:
+        games = replay_pacman(path)
     differing = [g for g in games if not g.matches]
     if verify:
         if differing:

@@ -1,4 +1,4 @@
-"""A replayed Angry Birds game as an animated GIF or PNG frames (``arena replay --render``).
+"""A replayed game as an animated GIF or PNG frames (``arena replay --render``).
 
 Each accepted shot of the record is re-simulated and filmed with the simulator's
 renderer (``sim.birds.render``): a frame before the launch, one every ``every`` physics
@@ -12,7 +12,8 @@ whole, made the same 21-level game 50 times larger).
 
 At the defaults (every 15 steps, i.e. 4 frames per simulated second, at 10 frames per
 second: 2.5 times the game's speed, half size) the 53 shots of a naive agent's game
-over the 21 levels of episode-1 give about 1,500 frames.
+over the 21 levels of episode-1 give about 1,500 frames. A Ms. Pac-Man record is
+filmed the same way (``film_pacman``): a frame every two ticks, the end of each game held.
 
 >>> from arena.replay_render import frames_of_shot
 >>> frames_of_shot(300, every=15), frames_of_shot(301, every=15)
@@ -25,9 +26,10 @@ import math
 from pathlib import Path
 
 import cv2
+import numpy as np
 from PIL import Image
 
-from arena.replay import Replayed, replay
+from arena.replay import Replayed, ReplayedGame, replay, replay_pacman
 from sim.birds import World
 from sim.birds.render import screenshot
 from vision import palette
@@ -56,9 +58,10 @@ def frames_of_shot(steps: int, every: int = EVERY) -> int:
 
 
 class Film:
-    """Collects the frames of a replay: pass ``film.watch`` to ``arena.replay.replay``."""
+    """Collects the frames of a replay: pass ``film.watch`` to ``arena.replay.replay``
+    (``birds=False``: frames of another game, given to ``add``)."""
 
-    def __init__(self, every: int = EVERY, scale: float = SCALE):
+    def __init__(self, every: int = EVERY, scale: float = SCALE, birds: bool = True):
         if every < 1:
             raise ValueError(f"every must be at least 1 physics step, not {every}")
         if not 0 < scale <= 1:
@@ -66,20 +69,25 @@ class Film:
         self.every, self.scale = every, scale
         self.frames: list[Image.Image] = []  # palette images, scaled, captioned
         self.held: list[bool] = []  # the settled frame of a shot (shown for HOLD_MS)
-        self._palette = _palette()
+        self._palette = _palette() if birds else None  # else each frame's own (a Ms. Pac-Man frame has < 64 colours)
 
     def watch(self, world: World, level: int, number: int, step: int, over: bool) -> None:
-        if step % self.every and not over:
-            return
-        image = screenshot(world)
+        """``arena.replay.Watch``: film a flight every ``every`` steps, and its end."""
+        if step % self.every == 0 or over:
+            self.add(screenshot(world), f"level {level}  shot {number}  score {world.score}", over)
+
+    def add(self, image: np.ndarray, caption: str, held: bool = False, colour: tuple = CAPTION) -> None:
+        """Scale an RGB frame, caption it (no antialiasing: its colours stay the frame's) and keep it."""
         if self.scale != 1:
             size = (round(image.shape[1] * self.scale), round(image.shape[0] * self.scale))
             image = cv2.resize(image, size, interpolation=cv2.INTER_NEAREST)
-        text = f"level {level}  shot {number}  score {world.score}"
-        cv2.putText(image, text, (6, 6 + round(28 * self.scale)), cv2.FONT_HERSHEY_SIMPLEX, 1.2 * self.scale,
-                    CAPTION, 1 if self.scale < 0.75 else 2, cv2.LINE_8)  # no antialiasing: palette colours only
-        self.frames.append(Image.fromarray(image).quantize(palette=self._palette, dither=Image.Dither.NONE))
-        self.held.append(over)
+        size = image.shape[1] / 840  # the caption's size follows the frame's width
+        cv2.putText(image, caption, (6, 6 + round(28 * size)), cv2.FONT_HERSHEY_SIMPLEX, 1.2 * size,
+                    colour, 1 if size < 0.75 else 2, cv2.LINE_8)
+        frame = Image.fromarray(image)
+        self.frames.append(frame.quantize(palette=self._palette, dither=Image.Dither.NONE) if self._palette
+                           else frame.quantize(colors=64, dither=Image.Dither.NONE))
+        self.held.append(held)
 
     def write(self, out: str | Path, fps: float = FPS) -> Path:
         """Write the frames: ``OUT.gif`` an animated GIF, anything else a folder of PNGs
@@ -113,3 +121,22 @@ def film_record(events: list[dict], every: int = EVERY, scale: float = SCALE) ->
     """Re-simulate and film a record at once: the film and the replayed shots (to verify)."""
     film = Film(every, scale)
     return film, replay(events, film.watch)
+
+
+PACMAN_EVERY = 2  # ticks between two frames of a Ms. Pac-Man game
+
+
+def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list[ReplayedGame]]:
+    """Re-simulate and film a Ms. Pac-Man record (``sim.pacman.render``, 8 px a tile): a
+    frame every ``every`` ticks and the last of each game, held. Returns the film and the games."""
+    from sim.pacman.render import Renderer
+
+    film, renderer = Film(every, 1.0, birds=False), Renderer()
+
+    def watch(g: ReplayedGame) -> None:
+        game = g.game
+        if game.tick % every == 0 or game.game_over:
+            film.add(renderer.render(game), f"game {g.number}  tick {game.tick}  score {game.score}", game.game_over,
+                     colour=(255, 255, 255))
+
+    return film, replay_pacman(path, watch)

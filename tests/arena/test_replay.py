@@ -210,8 +210,12 @@ def test_a_tampered_pacman_tick_is_reported_exactly(tmp_path, serving, capsys):
     assert "DIFFERS at tick 73 (move 4): recorded tick 73 score" in game_1
     assert game_2.startswith("game  2") and game_2.endswith("ok")  # the second game still verifies
     assert summary == "2 games replayed, 1 differ"
-    assert main(["replay", str(tampered), "--render", str(tmp_path / "pacman.gif")]) == 1
-    assert "--render draws Angry Birds records" in capsys.readouterr().err
+    assert main(["replay", str(record), "--render", str(tmp_path / "pacman.gif")]) == 0
+    # a frame every 2 ticks: 100 ticks of game 1 and 20 of game 2 (neither game is over)
+    assert "(60 frames)" in capsys.readouterr().out
+    from PIL import Image
+
+    assert Image.open(tmp_path / "pacman.gif").size == (224, 248)  # 28 x 31 tiles of 8 px
     assert main(["replay", str(tampered), "--verify"]) == 1
     assert capsys.readouterr().out.startswith(f"{tampered}: DIFFERS at game 1 tick 73 (move 4): recorded tick 73")
     assert main(["replay", str(record)]) == 0  # the original still verifies
