@@ -14,15 +14,10 @@ At the defaults (every 15 steps, i.e. 4 frames per simulated second, at 10 frame
 second: 2.5 times the game's speed, half size) the 53 shots of a naive agent's game
 over the 21 levels of episode-1 give about 1,500 frames. A Ms. Pac-Man record is
 filmed the same way (``film_pacman``): a frame every two ticks, the end of each game held.
-
->>> from arena.replay_render import frames_of_shot
->>> frames_of_shot(300, every=15), frames_of_shot(301, every=15)
-(21, 22)
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import cv2
@@ -50,11 +45,6 @@ def _palette() -> Image.Image:
     image = Image.new("P", (1, 1))
     image.putpalette(flat + flat[:3] * (256 - len(colours)))
     return image
-
-
-def frames_of_shot(steps: int, every: int = EVERY) -> int:
-    """Frames filmed of a shot whose flight lasts ``steps`` physics steps."""
-    return math.ceil(steps / every) + 1
 
 
 class Film:
