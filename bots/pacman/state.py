@@ -10,7 +10,9 @@
               start towards a threatening ghost (among all junctions if every way does);
             - else the nearest edible ghost at most ``EDIBLE_DISTANCE`` = 5 steps away;
             - else the nearest pill or power pill among those she reaches first (see *safe*
-              below), or the nearest of all when she reaches none first;
+              below), or the nearest of all when she reaches none first; when several are
+              equally near in different directions, the one whose way leads towards the
+              fewest pellets within ``THREAT_DISTANCE`` steps (:func:`_food_target`);
     s6-s9   1 for each direction (N, W, S, E) of a first step of her shortest path to a
             threatening ghost (a ghost reachable both ways at equal length marks both);
     s10     trapped: 1 when no junction is safe.
@@ -35,8 +37,8 @@ Definitions (distances are shortest-path tile steps on the maze graph, tunnels i
 Where this departs from the thesis' words, on purpose (measured on our engine): the escape
 goes to the safe exit with the largest margin rather than the closest one, safe power
 pills count as exits, a trapped Ms. Pac-Man does not run into a threat while another way
-is open, and the food target prefers pills she reaches first. The features themselves are
-the thesis' ten.
+is open, the food target prefers pills she reaches first, and among equally near pills it
+clears the stragglers before the crowd. The features themselves are the thesis' ten.
 
 Tactics (Sec. 6.3.3: "which is the smallest distance between a ghost and the agent such
 as the ghost is not considered as threatening"): a :class:`Tactic` sets the two distances
@@ -227,8 +229,30 @@ def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | No
         if len(safe_food):
             food = safe_food
     if len(food):
-        return int(food[np.argmin(g.dist[pac, food])])
+        return _food_target(view, food)
     return pac
+
+
+def _food_target(view: View, food: np.ndarray) -> int:
+    """The nearest of ``food``; on a tie between directions, the one whose first step brings her
+    nearer to the fewest pellets within ``THREAT_DISTANCE`` steps, then N, W, S, E order.
+
+    Without ghosts the policy is this walk. Taking the lowest tile index on a tie leaves single
+    pills behind that cost a long way back later: 349 steps to clear pink, against 301 with
+    this rule (the best tour of pink's pellets we found, by annealing, is 293)."""
+    g, pac = view.graph, view.pac
+    d = g.dist[pac, food]
+    nearest = food[d == d.min()]
+    if len(nearest) == 1:
+        return int(nearest[0])
+    pellets = np.flatnonzero(view.pellet)
+    close = pellets[g.dist[pac, pellets] <= THREAT_DISTANCE]
+
+    def crowd(node: int) -> tuple[int, int]:
+        way = g.first_step(pac, node)
+        return int(np.count_nonzero(g.dist[g.nbr[pac][way], close] < g.dist[pac, close])), way
+
+    return int(min(nearest, key=lambda n: crowd(int(n))))
 
 
 def features(view: View, tactic: Tactic = THESIS) -> Features:

@@ -45,6 +45,16 @@ def test_the_nearest_pill_is_the_target_when_nothing_threatens():
     assert target(view((8, 1), pills=[(8, 3), (13, 1)])) == at(8, 3)
 
 
+@pytest.mark.parametrize("pills, way", [
+    # from (4, 1): (2, 1) and (6, 1) are both 2 steps away; the rest decides
+    ([(2, 1), (6, 1), (7, 1), (9, 1)], WEST),  # west 1 pellet within 8 steps, east 3: the lone pill first
+    ([(2, 1), (1, 1), (1, 2), (6, 1)], EAST),  # west 3 ((1, 2) is 4 steps), east 1
+    ([(2, 1), (6, 1)], WEST),  # 1 and 1: north, west, south, east order
+])
+def test_among_equally_near_pills_the_stragglers_go_first(pills, way):
+    assert features(view((4, 1), pills=pills)).target == way
+
+
 def test_escape_to_a_safe_junction_when_threatened():
     """She is at (11, 1), a ghost 3 steps east comes west. (8, 1) is 3 steps for her, 6 for
     it, and from it she goes on to (8, 3) in 3 + 2 = 5 < 8 steps: safe. (8, 3) she also
