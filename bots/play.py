@@ -10,7 +10,10 @@ rejects is retried, ``wait`` s apart, until ``patience`` screenshots in a row ga
 then the attempt counts as lost and the level restarts. An attempt also ends after
 ``MAX_SHOTS`` shots, so every level ends after at most ``retries + 1`` attempts of bounded
 length; with a ``shot_budget`` (a competition's time per level, counted in shots) the
-level also ends once that many shots are spent. Play stops cleanly when the server says the time is up or closes the connection.
+level also ends once that many shots are spent, and with a ``clock`` (seconds of play so
+far, e.g. the simulated time the server has played) and ``level_seconds``, once that much
+of the clock has passed on the level. Play stops cleanly when the server says the time is
+up or closes the connection.
 
     from bots.naive import NaiveAgent
     from bots.play import play, summary
@@ -58,11 +61,14 @@ class _Stop(Exception):
 def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TEAM,
          levels: Iterable[int] | None = None, retries: int = RETRIES, patience: int = PATIENCE,
          wait: float = WAIT, timeout: float | None = 60.0,
-         log: Callable[[str], None] | None = print, shot_budget: int | None = None) -> list[LevelResult]:
+         log: Callable[[str], None] | None = print, shot_budget: int | None = None,
+         clock: Callable[[], float] | None = None, level_seconds: float | None = None) -> list[LevelResult]:
     """Play ``levels`` (1-based; default every level the server has) and return a result
     per level begun. ``log`` gets a line per shot (None: quiet)."""
     if retries < 0 or patience < 1:
         raise ValueError(f"retries must be >= 0 and patience >= 1 (got {retries}, {patience})")
+    if (clock is None) != (level_seconds is None):
+        raise ValueError("a level's time budget needs both a clock and level_seconds")
     say = log or (lambda line: None)
     results: list[LevelResult] = []
     client = BirdsClient(host, port, timeout)
@@ -80,7 +86,8 @@ def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TE
             for level in todo:
                 result = LevelResult(level)
                 results.append(result)
-                _play_level(client, agent, result, retries, patience, wait, say, shot_budget)
+                spent = _budget(result, shot_budget, retries, clock, level_seconds)
+                _play_level(client, agent, result, retries, patience, wait, say, spent)
         except TimeUp:
             say("the round's time is up")
         except (ConnectionClosed, ServerTimeout) as e:
@@ -90,30 +97,39 @@ def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TE
     return results
 
 
+def _budget(result: LevelResult, shot_budget: int | None, retries: int, clock: Callable[[], float] | None,
+            level_seconds: float | None) -> Callable[[], bool]:
+    """Whether the level's budget is spent: its shots, and its time on ``clock`` from now."""
+    shots = MAX_SHOTS * (retries + 1) if shot_budget is None else shot_budget
+    if clock is None:
+        return lambda: result.shots >= shots
+    start = clock()
+    return lambda: result.shots >= shots or clock() - start >= level_seconds
+
+
 def _play_level(client: BirdsClient, agent: Agent, result: LevelResult, retries: int, patience: int,
-                wait: float, say: Callable[[str], None], shot_budget: int | None = None) -> None:
+                wait: float, say: Callable[[str], None], spent: Callable[[], bool]) -> None:
     level = result.level
-    budget = MAX_SHOTS * (retries + 1) if shot_budget is None else shot_budget
     if not client.load_level(level):
         raise _Stop(f"the server refused to load level {level}")
-    while result.attempts <= retries and not result.won and result.shots < budget:
+    while result.attempts <= retries and not result.won and not spent():
         result.attempts += 1
         if result.attempts > 1 and not client.restart_level():
             raise _Stop(f"the server refused to restart level {level}")
         agent.level_started(level)
-        state, score = _attempt(client, agent, result, patience, wait, say, budget)
+        state, score = _attempt(client, agent, result, patience, wait, say, spent)
         if state is GameState.WON:
             result.won, result.best_score = True, max(result.best_score, score)
         say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
 
 
 def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: int, wait: float,
-             say: Callable[[str], None], budget: int) -> tuple[GameState, int]:
-    """One attempt at the level, to WON, LOST, a stall or the level's shot budget spent;
+             say: Callable[[str], None], spent: Callable[[], bool]) -> tuple[GameState, int]:
+    """One attempt at the level, to WON, LOST, a stall or the level's budget spent;
     the final state and score."""
     shots, score, fruitless = 0, 0, 0
     state = client.state()
-    while shots < MAX_SHOTS and result.shots < budget:
+    while shots < MAX_SHOTS and not spent():
         if state in (GameState.WON, GameState.LOST):
             return state, client.level_score()
         if state is not GameState.PLAYING:  # a menu: the 2014 agent reloads the level

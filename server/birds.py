@@ -35,6 +35,7 @@ import json
 import logging
 import select
 import socket
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,14 +67,29 @@ class ServerConfig:
 
 
 class BirdsServer(GameServer):
-    """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port."""
+    """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port;
+    :attr:`sim_seconds` the simulated time its shots have played, over every connection."""
 
     def __init__(self, config: ServerConfig):
         if not config.levels:
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
+        self._played = 0.0
+        self._played_lock = threading.Lock()
         super().__init__((config.host, config.port), Connection, config)
+
+    @property
+    def sim_seconds(self) -> float:
+        """Seconds of world time the accepted shots took, release to settled (each shot's
+        ``sim_seconds`` in the record), summed over the server's run."""
+        with self._played_lock:
+            return self._played
+
+    def played(self, seconds: float) -> None:
+        """A shot has played out in ``seconds`` of world time."""
+        with self._played_lock:
+            self._played += seconds
 
 
 class Connection(RecordedConnection):
@@ -220,6 +236,7 @@ class Connection(RecordedConnection):
             self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
                         t2=t2, accepted=True, score=result.score, outcome=result.outcome,
                         destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
+            self.server.played(result.sim_seconds)
             self.keep_score()
 
         self.game.shoot(fx, fy, dx, dy, t1, t2, safe, done)
