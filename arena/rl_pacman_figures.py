@@ -23,11 +23,11 @@ from typing import Sequence
 
 import numpy as np
 
+from arena.charts import COLOURS, ticks
 from arena.rl_pacman import GameView, learn_episode, single_life_game, train
 from bots.pacman.agent import RLPacman, RLPacmanConfig
 from sim.pacman import Maze
 
-COLOURS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40))  # RGB
 
 
 @dataclass(frozen=True)
@@ -97,16 +97,6 @@ def fig_6_6_curves(maze: Maze, runs: int = 1, episodes_phase1: int = 1000, episo
 # -- drawing ---------------------------------------------------------------------
 
 
-def _ticks(lo: float, hi: float, n: int = 5) -> np.ndarray:
-    span = max(hi - lo, 1e-9)
-    step = 10 ** np.floor(np.log10(span / n))
-    for m in (1, 2, 5, 10):
-        if span / (m * step) <= n:
-            step *= m
-            break
-    return np.arange(np.ceil(lo / step) * step, hi + step / 2, step)
-
-
 def line_chart(curves: Sequence[Curve], title: str, xlabel: str, ylabel: str, size: tuple[int, int] = (720, 420),
                ylim: tuple[float, float] | None = None) -> np.ndarray:
     """An RGB image (H x W x 3) of ``curves``: each mean as a line over a band of +- one std."""
@@ -129,11 +119,11 @@ def line_chart(curves: Sequence[Curve], title: str, xlabel: str, ylabel: str, si
         return np.stack([u, v], axis=-1).round().astype(np.int32)
 
     font, grey, black = cv2.FONT_HERSHEY_SIMPLEX, (200, 200, 200), (0, 0, 0)
-    for t in _ticks(y0, y1):
+    for t in ticks(y0, y1):
         (u, v), = px([x0], [t])
         cv2.line(img, (left, int(v)), (w - right, int(v)), grey, 1)
         cv2.putText(img, f"{t:g}", (5, int(v) + 4), font, 0.4, black, 1, cv2.LINE_AA)
-    for t in _ticks(x0, x1):
+    for t in ticks(x0, x1):
         (u, v), = px([t], [y0])
         cv2.line(img, (int(u), h - bottom), (int(u), h - bottom + 4), black, 1)
         cv2.putText(img, f"{t:g}", (int(u) - 10, h - bottom + 18), font, 0.4, black, 1, cv2.LINE_AA)
