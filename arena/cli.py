@@ -10,6 +10,7 @@
     arena pacman play --policy random           Ms. Pac-Man: play, render, validate mazes
     arena serve pacman [--port 2005]            the Ms. Pac-Man server (AIBIRDS framing)
     arena play naive|angryber1|angryber2 [--port 2004] [--levels 1-21]   an agent plays a birds server
+    arena tournament --bots naive,angryber2 --levels episode-1 --runs 30 -o DIR   bots over level packs
     arena train angryber2 --levels episode-1 episode-2 -o model.npz   AngryBER's training (Sec. 7.4)
     arena angryber basis | explain SCREENSHOT [--draw OUT.png]   its basis functions; one decision
     arena train rl-pacman -o qtable.npz          RL-PacMan's two training phases (Sec. 6.4)
@@ -39,7 +40,8 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from arena import angryber_cmd, levels_cmd, pacman_agents_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, vision_cmd
+from arena import (angryber_cmd, levels_cmd, pacman_agents_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, tournament_cmd,
+                   vision_cmd)
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -152,6 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     rl_pacman_cmd.add_train_parser(train_sub)
     rl_pacman_cmd.add_eval_parser(sub)
     pacman_agents_cmd.add_parsers(sub, train_sub, play_sub)
+    tournament_cmd.add_parser(sub)
 
     replay = sub.add_parser("replay", help="re-simulate a game server's record and report what differs (exit 1)")
     replay.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "

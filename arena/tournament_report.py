@@ -1,0 +1,159 @@
+"""A tournament's summary from its result lines: per level and bot the thesis' Table 7.2
+columns (3-star threshold, mean, std, median, IQR, min, max) and the win rate, as
+Markdown and CSV; the competition's ranking (the sum over levels of each bot's best
+score, spec section 7); PNG charts (per pack, the scores of each level as box plots per
+bot; the wins of each bot).
+
+The statistics of a level and bot are over its runs, a run's score being the level's
+best winning score in that run, 0 if it was not won (a competition counts only won
+levels). The std is the sample standard deviation (n - 1; 0 for one run), the IQR
+``Q3 - Q1`` with numpy's linear percentiles.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from arena.charts import bar_chart, box_plot
+from arena.files import write_png
+from sim.birds import load_any
+
+COLUMNS = ("pack", "level", "name", "three_stars", "bot", "runs", "mean", "std", "median", "iqr", "min", "max",
+           "win_rate")
+
+
+@dataclass(frozen=True)
+class LevelStats:
+    """One row of Table 7.2: a bot's scores on one level over its runs."""
+
+    pack: str
+    level: int
+    name: str
+    three_stars: int | None
+    bot: str
+    runs: int
+    mean: float
+    std: float
+    median: float
+    iqr: float
+    min: float
+    max: float
+    win_rate: float
+
+    @classmethod
+    def of(cls, pack: str, level: int, name: str, three_stars: int | None, bot: str, lines: list[dict]) -> LevelStats:
+        s = np.array([line["score"] for line in lines], float)
+        q1, q3 = np.percentile(s, [25, 75])
+        return cls(pack, level, name, three_stars, bot, len(s), float(s.mean()),
+                   float(s.std(ddof=1)) if len(s) > 1 else 0.0, float(np.median(s)), float(q3 - q1),
+                   float(s.min()), float(s.max()), float(np.mean([line["won"] for line in lines])))
+
+
+@dataclass(frozen=True)
+class Standing:
+    """A bot's place: the sum over levels of its best score, the levels it won at least once,
+    the mean and std of its runs' totals (a run's total: its scores over one pack each, summed)."""
+
+    bot: str
+    best_total: int
+    levels_won: int
+    levels: int
+    mean_run_total: float
+    std_run_total: float
+
+
+@dataclass
+class Summary:
+    """What a tournament gives: its rows, its ranking and the files written."""
+
+    rows: list[LevelStats]
+    ranking: list[Standing]
+    bots: list[str]
+    runs_played: int = 0
+    runs_skipped: int = 0
+    files: list[Path] = field(default_factory=list)
+
+    def markdown(self) -> str:
+        """Table 7.2's layout: a row per level and bot; then the ranking."""
+        out = ["| level | 3 stars | bot | mean | std | median | IQR | min | max | won |",
+               "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+        last = None
+        for r in self.rows:
+            first = (r.pack, r.level) != last
+            last = (r.pack, r.level)
+            out.append(f"| {f'{r.pack}/{r.level:02d} {r.name}' if first else ''} | "
+                       f"{(r.three_stars if r.three_stars is not None else '-') if first else ''} | {r.bot} | "
+                       f"{r.mean:.0f} | ±{r.std:.0f} | {r.median:.0f} | {r.iqr:.0f} | {r.min:.0f} | {r.max:.0f} | "
+                       f"{r.win_rate:.0%} |")
+        out += ["", "| rank | bot | sum of best scores | levels won | mean run total | std |",
+                "|---:|---|---:|---:|---:|---:|"]
+        for k, s in enumerate(self.ranking, 1):
+            out.append(f"| {k} | {s.bot} | {s.best_total} | {s.levels_won}/{s.levels} | {s.mean_run_total:.0f} | "
+                       f"±{s.std_run_total:.0f} |")
+        return "\n".join(out)
+
+    def csv(self) -> str:
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        for r in self.rows:
+            writer.writerow({k: round(v, 4) if isinstance(v, float) else v for k, v in asdict(r).items()})
+        return buf.getvalue()
+
+
+def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]]) -> Summary:
+    """The summary of ``lines``; ``levels`` maps each pack to its level files (for the 3-star
+    thresholds and names), ``bots`` gives the bots' order."""
+    by: dict[tuple, list[dict]] = {}
+    for line in lines:
+        by.setdefault((line["pack"], line["level"], line["bot"]), []).append(line)
+    rows = []
+    for pack, paths in levels.items():
+        for number, path in enumerate(paths, 1):
+            stars = load_any(path).stars
+            three = stars[2] if len(stars) >= 3 else None
+            rows += [LevelStats.of(pack, number, path.stem, three, bot, by[(pack, number, bot)])
+                     for bot in bots if (pack, number, bot) in by]
+    ranking = []
+    n_levels = sum(len(p) for p in levels.values())
+    for bot in bots:
+        mine = [line for line in lines if line["bot"] == bot]
+        best: dict[tuple, int] = {}
+        totals: dict[int, int] = {}
+        for line in mine:
+            key = (line["pack"], line["level"])
+            best[key] = max(best.get(key, 0), line["score"])
+            totals[line["run"]] = totals.get(line["run"], 0) + line["score"]
+        t = np.array(list(totals.values()) or [0], float)
+        won = len({(line["pack"], line["level"]) for line in mine if line["won"]})
+        ranking.append(Standing(bot, sum(best.values()), won, n_levels, float(t.mean()),
+                                float(t.std(ddof=1)) if len(t) > 1 else 0.0))
+    ranking.sort(key=lambda s: -s.best_total)
+    return Summary(rows, ranking, bots)
+
+
+def write_summary(summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path) -> None:
+    """``summary.md``, ``summary.csv`` and the charts under ``plots/``; their paths go to ``summary.files``."""
+    md, table = out_dir / "summary.md", out_dir / "summary.csv"
+    md.write_text(summary.markdown() + "\n", encoding="utf-8")
+    table.write_text(summary.csv(), encoding="utf-8")
+    summary.files += [md, table]
+    for pack, paths in levels.items():
+        series = {bot: [[line["score"] for line in lines if line["bot"] == bot and line["pack"] == pack
+                         and line["level"] == n] for n in range(1, len(paths) + 1)] for bot in summary.bots}
+        image = box_plot([f"{n:02d}" for n in range(1, len(paths) + 1)], series,
+                         f"{pack}: score per level over the runs", "score")
+        path = out_dir / "plots" / f"scores-{pack}.png"
+        write_png(path, image)
+        summary.files.append(path)
+    wins = [sum(line["won"] for line in lines if line["bot"] == bot) for bot in summary.bots]
+    plays = [sum(line["bot"] == bot for line in lines) for bot in summary.bots]
+    path = out_dir / "plots" / "wins.png"
+    write_png(path, bar_chart(summary.bots, wins, f"levels won (of {max(plays, default=0)} level plays a bot)",
+                              "wins"))
+    summary.files.append(path)
