@@ -422,12 +422,14 @@ def _backend(config: TournamentConfig):
 
 
 def local_runs(todo: list[Run], workers: int):
-    """Each run's lines as it completes: in this process for one worker, else in ``workers`` processes."""
+    """Each run's lines as it completes: in this process for one worker, else in ``workers``
+    forked processes (forked, not spawned: a worker starts at once, with nothing to import,
+    and a caller's script needs no ``if __name__ == "__main__"`` guard)."""
     if workers == 1 or len(todo) <= 1:
         for run in todo:
             yield play_run(run)
         return
-    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+    with ProcessPoolExecutor(workers, mp_context=get_context("fork")) as pool:
         pending = {pool.submit(play_run, run) for run in todo}
         while pending:
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)

@@ -11,7 +11,7 @@ of the run scores (the thesis' Table 7.2 columns), as Markdown; then the targets
 ``--external CMD`` also plays an external program, e.g. the 2014 Java naive agent run
 unmodified (it dials port 2004: keep ``--external-port 2004``). For each pack the server
 serves the whole pack, the program plays it for ``--external-minutes``, and every visit
-of a level (its loads until it moves on) is a run: the first winning score, or 0. CMD
+of a level (its loads until it moves on) is a run: its best winning score, or 0. CMD
 may use ``{host}``, ``{port}`` and ``{team}``.
 
     python benchmarks/agents.py [--runs 30] [--packs episode-1 episode-2] [--generated 20]
@@ -46,6 +46,7 @@ sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/levels.p
 
 from arena.files import level_paths  # noqa: E402
 from arena.local import local_birds_server  # noqa: E402
+from arena.tournament import folder_visits  # noqa: E402
 
 AGENTS = ("naive", "angryber1", "angryber2")
 SHOTS = 18  # 3 minutes of play at about 10 s a shot
@@ -104,20 +105,9 @@ def external_runs(command: str, paths: list[Path], minutes: float, port: int,
             except subprocess.TimeoutExpired:
                 proc.kill()
                 proc.wait()
-        for record in Path(folder).glob("*.jsonl"):
-            visit: tuple[int, int] | None = None  # (level, first winning score or 0)
-            for line in record.read_text().splitlines():
-                try:
-                    e = json.loads(line)
-                except json.JSONDecodeError:
-                    continue  # a torn last line
-                if e["event"] == "load_level" and (visit is None or e["level"] != visit[0]):
-                    if visit is not None:
-                        out[str(paths[visit[0] - 1])].scores.append(visit[1])
-                    visit = (e["level"], 0)
-                elif e["event"] == "shot" and visit is not None and e.get("outcome") == "WON" and not visit[1]:
-                    visit = (visit[0], e["score"])
-            # the visit in progress when time ran out is left out: it had no fair chance
+        for visit in folder_visits(Path(folder)):
+            if visit.finished:  # the visit in progress when time ran out had no fair chance
+                out[str(paths[visit.level - 1])].scores.append(visit.score)
     return out
 
 
