@@ -15,8 +15,10 @@ and the bot's thinking cost no simulated time, so a run's results depend on its 
 never on the machine's speed, the worker count or the order runs are done in. Our bots
 restart a lost level until it is won or its time is spent, then go on to the next level.
 An external bot manages its own time, as in the competition: it gets the pack's total
-(levels x ``level_minutes``) and is stopped once that is spent, once it has played every
-level (left each one at least once), or after the same total of wall-clock time.
+(levels x ``level_minutes``) as the round's time, counted by its server in simulated
+seconds of shots (once spent, every request is answered 0xFF, the AIBIRDS "time is up");
+it is stopped then, once it has left every level at least once, or after the same total
+of wall-clock time.
 
 **Seeds.** A run's seed is drawn from (``seed``, bot name, pack, run number) by numpy's
 SeedSequence; the bot and the server (its shot noise) are seeded with it.
@@ -173,8 +175,9 @@ def run_seed(seed: int, bot: str, pack: str, run: int) -> int:
 
 
 def pack_label(pack: str) -> str:
-    """A pack's name in results and folder names: a bundled name, or a folder's last part."""
-    return Path(pack).name or pack
+    """A pack's name in results and folder names: a bundled name, a folder's last part, a file's stem."""
+    path = Path(pack)
+    return (path.stem if path.is_file() else path.name) or pack
 
 
 def plan(config: TournamentConfig, out_dir: Path) -> list[Run]:
@@ -288,7 +291,7 @@ def _play_external(run: Run, paths: list[Path], folder: Path, port: int) -> None
     budget = run.level_seconds * len(paths)
     with ExitStack() as stack:
         try:
-            server = stack.enter_context(birds_server(paths, run.seed, folder, port=port, shot_noise=run.shot_noise))
+            server = stack.enter_context(birds_server(paths, run.seed, folder, port, run.shot_noise, budget))
         except OSError as e:
             raise OSError(f"{run.bot.name}: cannot serve on port {port}: {e}") from e
         host, bound = server.server_address[:2]
@@ -302,7 +305,7 @@ def _play_external(run: Run, paths: list[Path], folder: Path, port: int) -> None
             raise OSError(f"{run.bot.name}: cannot start {argv[0]!r}: {e}") from e
         deadline = time.monotonic() + budget
         try:
-            while proc.poll() is None and time.monotonic() < deadline and server.sim_seconds < budget:
+            while proc.poll() is None and time.monotonic() < deadline and not server.play_time_spent:
                 if len({v.level for v in folder_visits(folder) if v.finished}) == len(paths):
                     break
                 time.sleep(POLL)

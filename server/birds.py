@@ -62,6 +62,7 @@ class ServerConfig:
     record_dir: Path | None = None
     seed: int = 0
     shot_noise: float = 0.0  # degrees: the std of each launch's flight-angle error (0: exact)
+    play_seconds: float = 0.0  # simulated seconds of shots after which the time is up, as at time_limit (0: none)
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
     drop_after: float = 180.0  # s after the time is up until clients are dropped
 
@@ -91,6 +92,11 @@ class BirdsServer(GameServer):
         with self._played_lock:
             self._played += seconds
 
+    @property
+    def play_time_spent(self) -> bool:
+        """Whether the shots have played ``config.play_seconds`` (a round counted in simulated time)."""
+        return 0 < self.config.play_seconds <= self.sim_seconds
+
 
 class Connection(RecordedConnection):
     """One client: its game, its record file, its request loop."""
@@ -111,6 +117,10 @@ class Connection(RecordedConnection):
         self.game.settle()  # a shot in flight still counts
         self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
         self.close_record()
+
+    def time_up(self) -> bool:
+        """The round's time is up, by the wall clock or by the simulated play time."""
+        return super().time_up() or self.server.play_time_spent
 
     def reject(self, msg: int, why: str) -> None:
         log.warning("team %s (connection %d): %s rejected: %s", self.team, self.number, _name(msg), why)

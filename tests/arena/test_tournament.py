@@ -140,6 +140,21 @@ def test_an_external_bot_plays_the_pack_through_the_socket(pack, tmp_path, monke
     assert "level 2" in (tmp_path / "out/records/ext/0/two/agent.log").read_text()
 
 
+def test_an_external_bot_is_stopped_when_its_simulated_time_is_spent(tmp_path, monkeypatch):
+    """The naive agent never wins 05-white-eggs; told to restart it 100 times it would play on,
+    but once the pack's 12 s of simulated time are spent the server says the time is up
+    (the shot that crossed them plays out: at most one more, under 12 s)."""
+    monkeypatch.setenv("PYTHONPATH", str(ROOT))
+    command = (f'{sys.executable} -c "from arena.cli import main; main()" play naive --retries 100 '
+               "--host {host} --port {port}")
+    config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[4]),), runs=1,
+                              level_minutes=0.2)
+    run_tournament(config, tmp_path / "out")
+    (line,) = _lines(tmp_path / "out")
+    assert not line["won"] and 12 <= line["sim_seconds"] < 24
+    assert "the round's time is up" in (tmp_path / "out/records/ext/0/05-white-eggs/agent.log").read_text()
+
+
 def test_bot_lists():
     bots = parse_bots("naive,cmd:java -cp a.jar,b.jar Agent {host},x=cmd:./bot --port {port}")
     assert [(b.name, b.command, b.fixed_port) for b in bots] == [
