@@ -35,6 +35,7 @@ import json
 import logging
 import select
 import socket
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -61,19 +62,40 @@ class ServerConfig:
     record_dir: Path | None = None
     seed: int = 0
     shot_noise: float = 0.0  # degrees: the std of each launch's flight-angle error (0: exact)
+    play_seconds: float = 0.0  # simulated seconds of shots after which the time is up, as at time_limit (0: none)
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
     drop_after: float = 180.0  # s after the time is up until clients are dropped
 
 
 class BirdsServer(GameServer):
-    """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port."""
+    """``BirdsServer(config).serve_forever()``; ``server_address`` has the bound port;
+    :attr:`sim_seconds` the simulated time its shots have played, over every connection."""
 
     def __init__(self, config: ServerConfig):
         if not config.levels:
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
+        self._played = 0.0
+        self._played_lock = threading.Lock()
         super().__init__((config.host, config.port), Connection, config)
+
+    @property
+    def sim_seconds(self) -> float:
+        """Seconds of world time the accepted shots took, release to settled (each shot's
+        ``sim_seconds`` in the record), summed over the server's run."""
+        with self._played_lock:
+            return self._played
+
+    def played(self, seconds: float) -> None:
+        """A shot has played out in ``seconds`` of world time."""
+        with self._played_lock:
+            self._played += seconds
+
+    @property
+    def play_time_spent(self) -> bool:
+        """Whether the shots have played ``config.play_seconds`` (a round counted in simulated time)."""
+        return 0 < self.config.play_seconds <= self.sim_seconds
 
 
 class Connection(RecordedConnection):
@@ -95,6 +117,10 @@ class Connection(RecordedConnection):
         self.game.settle()  # a shot in flight still counts
         self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
         self.close_record()
+
+    def time_up(self) -> bool:
+        """The round's time is up, by the wall clock or by the simulated play time."""
+        return super().time_up() or self.server.play_time_spent
 
     def reject(self, msg: int, why: str) -> None:
         log.warning("team %s (connection %d): %s rejected: %s", self.team, self.number, _name(msg), why)
@@ -220,6 +246,7 @@ class Connection(RecordedConnection):
             self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
                         t2=t2, accepted=True, score=result.score, outcome=result.outcome,
                         destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
+            self.server.played(result.sim_seconds)
             self.keep_score()
 
         self.game.shoot(fx, fy, dx, dy, t1, t2, safe, done)
