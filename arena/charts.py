@@ -93,7 +93,8 @@ def box_plot(groups: Sequence[str], series: dict[str, Sequence[Sequence[float]]]
             mid = (a + b) // 2
             cv2.line(img, (mid, v(inside.min())), (mid, v(inside.max())), colour, 1)
             cv2.rectangle(img, (a, v(q3)), (b, v(q1)), colour, -1)
-            cv2.line(img, (a, v(med)), (b, v(med)), BLACK, 2)
+            flat = q3 == q1  # one run, or all alike: the median alone, in the series' colour
+            cv2.line(img, (a, v(med)), (b, v(med)), colour if flat else BLACK, 3 if flat else 2)
             for x in data[(data < inside.min()) | (data > inside.max())]:
                 cv2.circle(img, (mid, v(x)), 2, colour, -1)
     _legend(img, names, right, 34)

@@ -54,7 +54,7 @@ import numpy as np
 
 from arena.files import level_paths
 from arena.local import birds_server
-from arena.play_cmd import AGENTS
+from arena.play_cmd import AGENTS, parse_levels
 from arena.tournament_results import append_run, open_results
 from arena.tournament_report import Summary, summarise, write_summary
 
@@ -133,13 +133,13 @@ class TournamentConfig:
         if not self.packs:
             raise ValueError("--levels: no pack named")
         for pack in self.packs:
-            level_paths([pack])  # an unknown pack is an error now, not in a worker
+            pack_levels(pack)  # an unknown pack is an error now, not in a worker
         labels = [pack_label(pack) for pack in self.packs]
         if len(set(labels)) < len(labels):
             raise ValueError(f"--levels: two packs are called alike ({', '.join(self.packs)})")
 
     def levels(self, pack: str) -> list[Path]:
-        return level_paths([pack])
+        return pack_levels(pack)
 
     def settings(self) -> dict:
         """Everything the results depend on, as stored in ``tournament.json``: bots, packs
@@ -172,6 +172,19 @@ def run_seed(seed: int, bot: str, pack: str, run: int) -> int:
     """The run's seed from the tournament's, the bot's name, the pack and the run number."""
     words = [seed, zlib.crc32(bot.encode()), zlib.crc32(pack.encode()), run]
     return int(np.random.SeedSequence(words).generate_state(1)[0])
+
+
+def pack_levels(pack: str) -> list[Path]:
+    """The level files of ``pack``: a bundled pack, a folder or a level file, optionally
+    followed by the levels to play, ``episode-1:1-5`` or ``episode-1:7``."""
+    ref, sep, which = pack.rpartition(":")
+    if not (sep and ref and which[:1].isdigit()):
+        return level_paths([pack])
+    paths = level_paths([ref])
+    numbers = parse_levels(which)
+    if max(numbers) > len(paths):
+        raise ValueError(f"--levels {pack}: {ref} has {len(paths)} levels")
+    return [paths[n - 1] for n in numbers]
 
 
 def pack_label(pack: str) -> str:

@@ -51,7 +51,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     t.add_argument("--bots", required=True, metavar="LIST",
                    help='naive, angryber1, angryber2, cmd:"COMMAND" or LABEL=cmd:"COMMAND", comma-separated '
                         "(COMMAND may use {host}, {port}, {team}; without {port} it gets port 2004)")
-    t.add_argument("--levels", required=True, metavar="PACK[,PACK...]", help="bundled packs or level folders")
+    t.add_argument("--levels", required=True, metavar="PACK[,PACK...]",
+                   help="bundled packs, level folders or files; a pack may name its levels: episode-1:1-5")
     t.add_argument("--runs", type=int, default=30, help="runs of each bot on each pack (default 30)")
     t.add_argument("--workers", type=int, default=1, help="runs played at once (processes or Ray tasks)")
     t.add_argument("--backend", choices=("local", "ray"), default="local")

@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 from arena.cli import main
-from arena.tournament import Bot, TournamentConfig, parse_bots, play_run, plan, run_seed, run_tournament
+from arena.tournament import (Bot, TournamentConfig, pack_label, pack_levels, parse_bots, play_run, plan, run_seed,
+                              run_tournament)
 from arena.tournament_report import summarise
 from sim.birds import LEVELS
 
@@ -192,6 +193,18 @@ def test_bad_input_gets_a_clear_error(pack, tmp_path, capsys):
     (Path(pack) / "02-blue-ice.json").write_text((Path(pack) / "01-first-shot.json").read_text())
     with pytest.raises(ValueError, match="packs differ"):  # a level file changed
         run_tournament(config, out)
+
+
+def test_a_pack_may_name_the_levels_to_play(pack):
+    episode = sorted((LEVELS / "episode-1").glob("*.json"))
+    assert pack_levels("episode-1:2-4") == episode[1:4]
+    assert pack_levels("episode-1:21") == episode[20:]
+    assert [p.name for p in pack_levels(f"{pack}:2")] == [TUTORIAL[1].name]
+    assert pack_label("episode-1:2-4") == "episode-1:2-4"
+    with pytest.raises(ValueError, match="episode-1 has 21 levels"):
+        pack_levels("episode-1:20-22")
+    with pytest.raises(ValueError, match="not a range of levels"):
+        pack_levels("episode-1:0-3")
 
 
 def test_run_seeds_depend_on_seed_bot_pack_and_run_only():
