@@ -1,6 +1,6 @@
 """The ``arena`` command line: simulate, render and demo the Angry Birds simulator.
 
-    arena demo                                  play the bundled tutorial levels
+    arena demo                                  naive and AngryBER2 play a few levels through the socket
     arena sim shot LEVEL --dx -300 --dy 200     simulate one shot, print the outcome
     arena render LEVEL -o first.png             the level's first screenshot
     arena serve birds [--port 2004]             the AIBIRDS-compatible game server
@@ -42,6 +42,7 @@ from pathlib import Path  # noqa: E402
 
 from arena import (angryber_cmd, levels_cmd, pacman_agents_cmd, pacman_cmd, play_cmd, rl_pacman_cmd, tournament_cmd,
                    vision_cmd)
+from arena.demo import LEVELS, QUICK_LEVELS
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
 from sim.birds import LevelError, Shot, World, load_any
@@ -83,7 +84,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from arena.demo import run_demo
 
-    return run_demo(args.pack, args.out, args.seed, args.workers)
+    return run_demo(args.levels, args.out, args.seed, args.quick)
 
 
 def cmd_serve_birds(args: argparse.Namespace) -> int:
@@ -112,11 +113,12 @@ def build_parser() -> argparse.ArgumentParser:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    demo = sub.add_parser("demo", help="play the bundled levels with a simulator-side search")
-    demo.add_argument("--pack", default="tutorial", help="bundled pack name or a folder of levels (default: tutorial)")
-    demo.add_argument("--out", help="write before/after screenshots of each level to this folder")
+    demo = sub.add_parser("demo", help="the naive agent and AngryBER2 play a few bundled levels through the socket")
+    demo.add_argument("--levels", default=LEVELS, metavar="PACK[:LEVELS]",
+                      help=f"a pack and the levels to play (default {LEVELS})")
+    demo.add_argument("--out", metavar="DIR", help="where the results, records and GIF go (default: a new temporary folder)")
     demo.add_argument("--seed", type=int, default=0)
-    demo.add_argument("--workers", type=int, help="processes (default: one per core)")
+    demo.add_argument("--quick", action="store_true", help=f"two tutorial levels ({QUICK_LEVELS}) and a coarser GIF")
     demo.set_defaults(run=cmd_demo)
 
     sim = sub.add_parser("sim", help="run the simulator directly")

@@ -1,87 +1,77 @@
-"""``arena demo``: play a bundled level pack in the simulator and report the scores.
+"""``arena demo``: the naive agent and AngryBER2 play a few bundled levels through the socket.
 
-Each level is played with the greedy pass of the solver in ``arena.solver`` (beam
-width 1: for each bird the best of its candidate shots; it knows the simulator, so
-it is a reference player, not an agent). Levels run in parallel processes (all
-cores unless ``workers`` says otherwise); with ``--out`` the first and the last
-screenshot of each level are written as PNG files.
+The demo is a small tournament (``arena.tournament``): each bot, the competition's naive
+agent and AngryBER2 with the model that ships, plays the levels in order against a
+local AIBIRDS server of its own on a free port, screenshot in, shot out, with the
+competition's 3 minutes of simulated play a level. It prints the levels side by side
+(score, shots, the 3-star threshold), writes the tournament's files (results, the
+Table 7.2 summary, charts, every game's record) and one replay GIF, AngryBER2's game,
+re-simulated from its record (``arena.replay_render``), and says where they are.
+
+No network (loopback only), no display, no simulator inside the agents.
 """
 
 from __future__ import annotations
 
-import os
+import json
+import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from arena.solver import Budget, solve
-from sim.birds import WON, Level, Shot, ShotResult, World, bundled_levels, bundled_packs, load
+BOTS = ("naive", "angryber2")
+LEVELS = "episode-1:1-6"
+QUICK_LEVELS = "tutorial:1-2"
 
 
-@dataclass(frozen=True)
-class Play:
-    """One level played: the shots taken and what each did."""
+def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick: bool = False) -> int:
+    """Play ``levels`` (a pack, optionally with the levels to play: ``episode-1:1-6``) with
+    naive and AngryBER2; ``quick``: the first two tutorial levels and a coarser GIF."""
+    from arena.replay import read_record
+    from arena.replay_render import EVERY, render_record
+    from arena.tournament import Bot, TournamentConfig, pack_label, run_tournament
 
-    level: str
-    shots: tuple[Shot, ...]
-    results: tuple[ShotResult, ...]
-    world: World = field(compare=False, repr=False)  # as the last shot left it
-
-    @property
-    def won(self) -> bool:
-        return bool(self.results) and self.results[-1].outcome == WON
-
-    @property
-    def score(self) -> int:
-        return self.results[-1].score if self.results else 0
-
-
-def play_greedy(level: Level, seed: int = 0, budget: Budget = Budget(beams=(1,))) -> Play:
-    """Play a level with the solver's greedy pass (beam width 1) and replay its shots."""
-    solution = solve(level, seed, budget)
-    world = World(level, seed)
-    results = tuple(world.shoot(s) for s in solution.shots)
-    return Play(level.name, solution.shots, results, world)
-
-
-def stars(level, score: int, won: bool) -> int:
-    return sum(score >= t for t in level.stars) if won else 0
-
-
-def play_level(path: Path, seed: int, out: str | None) -> dict:
-    level = load(path)
+    if quick and levels == LEVELS:
+        levels = QUICK_LEVELS
+    out_dir = Path(out) if out else Path(tempfile.mkdtemp(prefix="arena-demo-"))
+    config = TournamentConfig(tuple(Bot(b) for b in BOTS), (levels,), runs=1, seed=seed, workers=len(BOTS))
+    print(f"arena demo: naive and AngryBER2 (its shipped model) play {levels} through the AIBIRDS socket,\n"
+          f"each against a local server of its own, {config.level_minutes:g} minutes of simulated play a level\n")
     start = time.perf_counter()
-    play = play_greedy(level, seed)
-    wall = time.perf_counter() - start
-    if out:
-        from arena.files import write_png
-        from sim.birds.render import screenshot
+    summary = run_tournament(config, out_dir)
+    lines = [json.loads(line) for line in (out_dir / "results.jsonl").read_text().splitlines()]
+    print(side_by_side(lines, summary.rows))
+    print(f"\n{time.perf_counter() - start:.1f} s wall")
 
-        write_png(Path(out) / f"{path.stem}-start.png", screenshot(World(level, seed)))
-        write_png(Path(out) / f"{path.stem}-end.png", screenshot(play.world))
-    return {"level": path.stem, "name": level.name, "birds": len(level.birds), "shots": len(play.shots),
-            "won": play.won, "score": play.score, "stars": stars(level, play.score, play.won), "wall": wall}
-
-
-def run_demo(pack: str, out: str | None, seed: int, workers: int | None = None) -> int:
-    """Play every level of ``pack`` (a bundled pack name or a folder of level files)."""
-    paths = sorted(Path(pack).glob("*.json")) if Path(pack).is_dir() else bundled_levels(pack)
-    if not paths:
-        print(f"arena demo: no levels in {pack!r} (bundled packs: {', '.join(bundled_packs())})")
-        return 1
-    print(f"arena demo: playing the {len(paths)} levels of the '{pack}' pack (greedy search on the simulator)\n")
-    print(f"{'level':<22} {'name':<18} {'birds':>5} {'shots':>5} {'result':>6} {'score':>7} {'stars':>5} {'time':>6}")
-    start = time.perf_counter()
-    workers = min(len(paths), workers or os.cpu_count() or 1)
-    with ProcessPoolExecutor(workers) as pool:
-        rows = list(pool.map(play_level, paths, [seed] * len(paths), [out] * len(paths)))
-    for r in rows:
-        print(f"{r['level']:<22} {r['name'][:18]:<18} {r['birds']:>5} {r['shots']:>5} {'WON' if r['won'] else 'LOST':>6} "
-              f"{r['score']:>7} {'*' * r['stars']:>5} {r['wall']:>5.1f}s")
-    won = sum(r["won"] for r in rows)
-    print(f"\n{won}/{len(rows)} levels won, total score {sum(r['score'] for r in rows)}, "
-          f"{time.perf_counter() - start:.1f} s wall on {workers} process(es)")
-    if out:
-        print(f"screenshots in {out}/")
+    label = pack_label(levels)
+    record = next((out_dir / "records" / "angryber2" / "0").glob("*/*.jsonl"))
+    gif = out_dir / "angryber2.gif"
+    render_record(read_record(record), gif, every=EVERY * (4 if quick else 1))
+    print(f"\nfiles in {out_dir}/:\n"
+          f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"
+          f"  plots/                   score per level, levels won\n"
+          f"  records/                 every game, for 'arena replay RECORD [--render OUT.gif]'\n"
+          f"  {gif.name:<24} AngryBER2's game on {label}, replayed")
     return 0
+
+
+def side_by_side(lines: list[dict], rows) -> str:
+    """One line per level: its 3-star threshold, then each bot's score (WON/lost) and shots."""
+    three = {r.level: r.three_stars for r in rows}
+    by = {(line["bot"], line["level"]): line for line in lines}
+    levels = sorted({line["level"]: line["name"] for line in lines}.items())
+    head = f"{'level':<24} {'3 stars':>7}" + "".join(f"   {bot:>10} {'':>4} {'shots':>5}" for bot in BOTS)
+    out = [head, "-" * len(head)]
+    for number, name in levels:
+        row = f"{name[:24]:<24} {three.get(number) or '-':>7}"
+        for bot in BOTS:
+            line = by.get((bot, number))
+            row += (f"   {line['score']:>10,} {'WON' if line['won'] else 'lost':>4} {line['shots']:>5}" if line
+                    else f"   {'-':>10} {'':>4} {'':>5}")
+        out.append(row)
+    total = f"{'total':<24} {'':>7}"
+    for bot in BOTS:
+        mine = [line for line in lines if line["bot"] == bot]
+        won = sum(line["won"] for line in mine)
+        total += f"   {sum(line['score'] for line in mine):>10,} {f'{won}/{len(mine)}':>4} " \
+                 f"{sum(line['shots'] for line in mine):>5}"
+    return "\n".join([*out, "-" * len(head), total])

@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import cv2
+from PIL import Image
 
 from arena.cli import main
 from sim.birds import LEVELS, World, load_bundled
@@ -45,16 +46,22 @@ def test_a_bad_level_is_reported_with_exit_status_1(tmp_path, capsys):
     assert main(["render", str(tmp_path / "missing.json"), "-o", str(tmp_path / "x.png")]) == 1
 
 
-def test_demo_plays_a_pack_and_writes_screenshots(tmp_path, capsys):
-    pack = tmp_path / "pack"
-    pack.mkdir()
-    for name in ("01-first-shot", "06-tnt"):
-        (pack / f"{name}.json").write_text((LEVELS / "tutorial" / f"{name}.json").read_text())
-    assert main(["demo", "--pack", str(pack), "--out", str(tmp_path / "shots")]) == 0
+def test_demo_plays_naive_and_angryber2_through_the_socket(tmp_path, capsys):
+    assert main(["demo", "--quick", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "2/2 levels won" in out
-    assert sorted(p.name for p in (tmp_path / "shots").iterdir()) == [
-        "01-first-shot-end.png", "01-first-shot-start.png", "06-tnt-end.png", "06-tnt-start.png"]
+    lines = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
+    assert sorted((line["bot"], line["name"]) for line in lines) == [
+        (bot, name) for bot in ("angryber2", "naive") for name in ("01-first-shot", "02-blue-ice")]
+    for line in lines:  # the printed table has each bot's score of each level
+        assert f"{line['score']:,}" in out
+    for bot in ("naive", "angryber2"):  # every shot the table counts went through the server
+        (record,) = (tmp_path / "records" / bot / "0").glob("*/*.jsonl")
+        events = [json.loads(e) for e in record.read_text().splitlines()]
+        assert sum(e["event"] == "shot" and e["accepted"] for e in events) == sum(
+            line["shots"] for line in lines if line["bot"] == bot)
+    with Image.open(tmp_path / "angryber2.gif") as gif:
+        assert gif.size == (420, 240) and gif.n_frames > 1
+    assert f"files in {tmp_path}/" in out
 
 
 def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):

@@ -8,8 +8,7 @@ import math
 
 import pytest
 
-from arena.demo import play_greedy
-from arena.solver import (Budget, Evaluator, Flight, Solution, aim, calibrated_stars, candidates, first_hit,
+from arena.solver import (Budget, Evaluator, Flight, Outcome, Solution, aim, calibrated_stars, candidates, first_hit,
                           replay, shot_at, solve, tap_times)
 from sim.birds import World, from_dict, load_bundled
 from tests.sim import model
@@ -119,9 +118,10 @@ def test_parallel_evaluation_matches_serial():
         assert ev.run(jobs) == serial
 
 
-def test_play_greedy_wins_the_first_tutorial_level():
-    play = play_greedy(load_bundled("tutorial", "01-first-shot"))
-    assert play.won and play.score == play.results[-1].score and len(play.shots) == len(play.results)
+def test_the_greedy_pass_wins_the_first_tutorial_level_and_replays():
+    level = load_bundled("tutorial", "01-first-shot")
+    solution = solve(level, 0, Budget(beams=(1,)))
+    assert solution.won and replay(level, solution) == Outcome(solution.score, 0, "WON")
 
 
 @pytest.mark.slow
