@@ -2,7 +2,7 @@
 
     arena levels list [PACK...]                     the bundled packs and their levels
     arena levels show LEVEL [-o PNG]                a summary and the first screenshot
-    arena levels validate PATH... [--rest]          exit status 1 on a bad file
+    arena levels validate PATH... [--strict] [--rest]  exit status 1 on a bad file
     arena levels verify PACK_OR_LEVEL... [--calibrate] [--replay]
     arena levels generate --seed N --difficulty 1..5 [--count K] -o DIR
     arena levels export LEVEL... --format science-birds -o OUT
@@ -20,6 +20,10 @@ shots of one level otherwise.
 ``validate`` also names every pig outside the full-speed envelope of the 2014 planner
 (:mod:`sim.birds.reach`) with its numbers: an error for bundled and generated levels,
 a warning for imported ones (Science Birds XML, JSON outside the bundled packs).
+Science Birds XML is checked as it loads for play: sunk bodies lifted, the level
+settled (:mod:`sim.birds.settle`); ``--strict`` takes it exactly as written and
+fails on any start overlap, as our own JSON always does (our packs and the
+generator's levels must pass it).
 """
 
 from __future__ import annotations
@@ -113,7 +117,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     bad = 0
     for path in level_paths(args.paths):
         try:
-            level = load_any(path)
+            level = load_any(path, strict=args.strict)
         except LevelError as e:
             bad += 1
             print(f"FAIL {e}", file=sys.stderr)
@@ -307,6 +311,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check level files and that every pig is in the planner's reach; "
                                         "exit status 1 if any is bad")
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
+    p.add_argument("--strict", action="store_true",
+                   help="take Science Birds XML exactly as written: any start overlap fails (no settling)")
     p.add_argument("--rest", action="store_true", help="also check every level stays at rest for 10 s")
     p.set_defaults(run=cmd_validate)
 

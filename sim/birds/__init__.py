@@ -12,12 +12,15 @@ from sim.birds.world import LOST, PLAYING, WON, ShotResult, World
 LEVELS = Path(__file__).resolve().parents[2] / "levels" / "birds"
 
 
-def load_any(path: str | Path) -> Level:
-    """Load a level file: our JSON, or Science Birds XML (by the ``.xml`` suffix)."""
+def load_any(path: str | Path, strict: bool = False) -> Level:
+    """Load a level file: our JSON, or Science Birds XML (by the ``.xml`` suffix).
+
+    Our JSON is always checked strictly (no start overlaps); Science Birds XML is
+    settled on import unless ``strict`` (see ``sim.birds.science_birds``)."""
     if Path(path).suffix.lower() == ".xml":
         from sim.birds.science_birds import load_science_birds
 
-        return load_science_birds(path)
+        return load_science_birds(path, strict)
     return load(path)
 
 

@@ -104,8 +104,8 @@ def _describe(level: Level, index: int) -> str:
     return f"tnt[{index - nb - np_}]"
 
 
-def check_layout(level: Level) -> None:
-    """Objects inside the world, no overlaps at the start, the sling usable."""
+def check_layout(level: Level, strict: bool = True) -> None:
+    """Objects inside the world, the sling usable and (``strict``) no overlaps at the start."""
     from sim.birds.camera import Camera  # camera imports level; keep the cycle out of import time
 
     src, w = level.source, level.world
@@ -128,15 +128,20 @@ def check_layout(level: Level) -> None:
         if problem:
             raise LevelError(src, f"hills[{i}]", f"not a simple polygon: {problem}")
 
-    objects = level_objects(level)
-    for obj in objects + terrain_objects(level):
+    for obj in level_objects(level) + terrain_objects(level):
         x0, y0, x1, y1 = obj.bounds()
         if x0 < -1e-9 or y0 < -1e-9 or x1 > w.width + 1e-9 or y1 > w.height + 1e-9:
             name = _describe(level, obj.id) if obj.id >= 0 else (
                 f"hills[{-1 - obj.id}]" if obj.kind == "hill" else f"platforms[{-1 - obj.id - len(level.hills)}]")
             raise LevelError(src, name, f"outside the world: spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f} "
                              f"of {w.width} x {w.height}")
+    if strict:
+        check_overlaps(level)
 
+
+def check_overlaps(level: Level) -> None:
+    """No body penetrates another body or the terrain by more than ``OVERLAP_TOLERANCE``."""
+    src, objects = level.source, level_objects(level)
     space = pymunk.Space()
     space.add(*terrain_shapes(level, space.static_body))
     for obj in objects:

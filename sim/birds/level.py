@@ -306,8 +306,13 @@ def save(level: Level, path: str | Path) -> None:
 # checks
 
 
-def validate(level: Level) -> None:
-    """Check a level completely; raise LevelError on the first problem found."""
+def validate(level: Level, strict: bool = True) -> None:
+    """Check a level completely; raise LevelError on the first problem found.
+
+    ``strict`` (the default, and always for our own format) also refuses bodies that
+    overlap each other or the terrain at the start (``geometry.check_layout``); an
+    imported level whose overlaps are resolved by settling (``sim.birds.settle``) is
+    checked without it."""
     from sim.birds import geometry  # pymunk-backed checks, imported late to keep this module light
 
     src = level.source
@@ -328,4 +333,4 @@ def validate(level: Level) -> None:
     for i, p in enumerate(level.platforms):
         if p.width <= 0 or p.height <= 0:
             raise LevelError(src, f"platforms[{i}]", f"size must be positive, got {p.width} x {p.height}")
-    geometry.check_layout(level)
+    geometry.check_layout(level, strict)

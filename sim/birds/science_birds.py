@@ -76,6 +76,7 @@ from xml.parsers.expat import ErrorString
 from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
 from sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
 from sim.birds.objects import level_objects, terrain_objects
+from sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle
 from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 
 SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (spec)
@@ -85,6 +86,8 @@ PLATFORM_SIZE = 0.62  # world units per unit of scaleX / scaleY (ours)
 SLING_DROP = 1.0  # sling sprite centre to foot (world units)
 HILL_SLICE = 0.25  # height of the platforms standing in for a hill in an export
 
+NOVELTY = re.compile(r"novel_object", re.I)  # Phy-Q's novelty objects: novel_object_0, ...
+ANNOTATIONS = ("Trigger", "Horizontal")  # bodiless notes of a level generator's fork, skipped
 _DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
 _LOOSE_START = re.compile(r"<(Camera|Slingshot|Score)\b([^>]*?)/?\s*>")
 _LOOSE_END = re.compile(r"</(Camera|Slingshot|Score)\s*>")
@@ -94,14 +97,14 @@ _SB_TAGS = {"blocks": "GameObjects/Block", "pigs": "GameObjects/Pig", "tnt": "Ga
 _SB_WHOLE = {"sling": "Slingshot", "birds": "Birds", "pigs": "GameObjects/Pig", "stars": "Arena.stars"}
 
 
-def load_science_birds(path: str | Path) -> Level:
-    """Read and import a Science Birds XML level file."""
+def load_science_birds(path: str | Path, strict: bool = False) -> Level:
+    """Read and import a Science Birds XML level file (``strict``: see :func:`parse_science_birds`)."""
     path = Path(path)
     try:
         data = path.read_bytes()
     except OSError as e:
         raise LevelError(str(path), "file", f"cannot read: {e.strerror or e}") from e
-    return parse_science_birds(data, str(path))
+    return parse_science_birds(data, str(path), strict)
 
 
 def repair(data: bytes, source: str) -> str:
@@ -147,6 +150,8 @@ class _Elements:
     def choice(self, e: ET.Element, name: str, where: str, table: dict[str, str], what: str,
                fold: bool = False) -> str:
         raw = e.get(name)
+        if raw is not None and NOVELTY.match(raw):
+            raise self.fail(f"{where}.{name}", f"{what} {raw!r} is a novelty object: novelty objects are not supported")
         if fold and raw is not None:
             raw = raw.lower()
         if raw not in table:
@@ -154,8 +159,14 @@ class _Elements:
         return table[raw]
 
 
-def parse_science_birds(data: bytes, source: str) -> Level:
-    """Import Science Birds XML ``data``; ``source`` names the file in errors and gives the level name."""
+def parse_science_birds(data: bytes, source: str, strict: bool = False,
+                        settle_seconds: float = SETTLE_SECONDS) -> Level:
+    """Import Science Birds XML ``data``; ``source`` names the file in errors and gives the level name.
+
+    Bodies sunk into the ground are lifted onto it and the level settles for at most
+    ``settle_seconds`` (module docstring, "Settling"), unless ``strict`` or the file
+    carries our ``Arena`` extension: then it is taken exactly as written and any
+    overlap is an error."""
     try:
         root = ET.fromstring(repair(data, source))
     except ET.ParseError as e:
@@ -186,9 +197,12 @@ def parse_science_birds(data: bytes, source: str) -> Level:
     for e in root.findall("GameObjects/*"):
         i = counts[e.tag] = counts.get(e.tag, -1) + 1
         where = f"GameObjects/{e.tag}[{i}]"
+        if e.tag in ANNOTATIONS:
+            continue
         x, y = r.number(e, "x", where), r.number(e, "y", where)
         rotation = r.number(e, "rotation", where, 0.0)
         if e.tag == "Block":
+            r.number(e, "scaleX", where, 1.0), r.number(e, "scaleY", where, 1.0)  # read, unused (as in SB)
             material = r.choice(e, "material", where, materials, "material", fold=True)
             blocks.append(Block(r.choice(e, "type", where, shapes, "block type"), material, x, y, rotation))
         elif e.tag == "Pig":
@@ -210,10 +224,16 @@ def parse_science_birds(data: bytes, source: str) -> Level:
     # The level in SB coordinates; the frame decides the shift into ours.
     sb = Level(name, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, thresholds,
                hills, tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source)
+    exact = strict or arena is not None
+    if not exact:
+        sb = lift_out_of_ground(sb, SB_GROUND)
     width, left, bottom = frame(sb, cam["x"], cam["y"], cam["maxWidth"])
     level = shifted(sb, width, -left, -bottom)
     try:
-        validate(level)
+        validate(level, strict=exact)
+        if not exact and settle_seconds > 0:
+            level = settle(level, settle_seconds)
+            validate(level, strict=False)
     except LevelError as e:
         def sb_name(text: str) -> str:
             return _OUR_NAMES.sub(lambda m: f"{_SB_TAGS[m[1]]}[{m[2]}]", text)

@@ -335,6 +335,21 @@ class World:
 
     # -- stepping ---------------------------------------------------------------------
 
+    def settle(self, max_seconds: float) -> float:
+        """Let the bodies come to rest with damage off, as a level does while it loads.
+
+        Steps the physics alone (no damage, abilities, removals or score) until
+        ``SETTLED_CHECKS`` calm checks in a row or ``max_seconds``; the game clock does
+        not run. Returns the simulated seconds it took."""
+        steps = calm = 0
+        while steps * DT < max_seconds - 1e-9 and calm < SETTLED_CHECKS:
+            self.space.step(DT)
+            self._contacts.clear()
+            steps += 1
+            if steps % CHECK_EVERY == 0:
+                calm = calm + 1 if self._calm() else 0
+        return steps * DT
+
     def step(self) -> None:
         """Advance one step of DT: physics, then damage, abilities, explosions, removals."""
         self.space.step(DT)

@@ -57,12 +57,14 @@ MALFORMED = """<?xml version="1.0" encoding="utf-16"?>
 
 
 def parse(text: str, source: str = "pack/level-01.xml"):
-    return parse_science_birds(text.encode("ascii"), source)
+    """The level exactly as written (strict: no settling), so the mapping shows as it is."""
+    return parse_science_birds(text.encode("ascii"), source, strict=True)
 
 
-def refused(data: bytes | str, element: str, *words: str, source: str = "pack/bad.xml") -> LevelError:
+def refused(data: bytes | str, element: str, *words: str, source: str = "pack/bad.xml",
+            strict: bool = False) -> LevelError:
     with pytest.raises(LevelError) as info:
-        parse_science_birds(data.encode("ascii") if isinstance(data, str) else data, source)
+        parse_science_birds(data.encode("ascii") if isinstance(data, str) else data, source, strict)
     err = info.value
     assert err.element == element, str(err)
     assert err.source == source and source in str(err)
@@ -133,7 +135,7 @@ def test_malformed_with_crlf_and_closing_tags():
 ])
 def test_real_utf16_and_boms(encode):
     text = WELL_FORMED.replace('encoding="utf-8"', 'encoding="utf-16"')
-    assert parse_science_birds(encode(text), "pack/level-01.xml") == parse(WELL_FORMED)
+    assert parse_science_birds(encode(text), "pack/level-01.xml", strict=True) == parse(WELL_FORMED)
 
 
 def test_without_camera_the_frame_is_20_wide():
@@ -235,8 +237,9 @@ def test_no_pig_no_bird():
 
 def test_layout_errors_use_science_birds_names():
     text = WELL_FORMED.replace('x="3" y="-3.075" rotation="90"', 'x="5" y="-3.075" rotation="90"')  # into RectFat
-    refused(text, "GameObjects/Block[1]", "overlaps GameObjects/Block[0]")
-    refused(WELL_FORMED.replace('x="1" y="-3.225"', 'x="1" y="-3.4"'), "GameObjects/TNT[0]", "overlaps the ground")
+    refused(text, "GameObjects/Block[1]", "overlaps GameObjects/Block[0]", strict=True)
+    refused(WELL_FORMED.replace('x="1" y="-3.225"', 'x="1" y="-3.4"'), "GameObjects/TNT[0]", "overlaps the ground",
+            strict=True)
 
 
 @pytest.mark.parametrize("data", [
