@@ -340,14 +340,17 @@ class World:
 
         Steps the physics alone (no damage, abilities, removals or score) until
         ``SETTLED_CHECKS`` calm checks in a row or ``max_seconds``; the game clock does
-        not run. Returns the simulated seconds it took."""
+        not run. Bodies do not fall asleep meanwhile: a sleeping body would keep what is
+        left of its start penetration. Returns the simulated seconds it took."""
         steps = calm = 0
+        self.space.sleep_time_threshold = math.inf
         while steps * DT < max_seconds - 1e-9 and calm < SETTLED_CHECKS:
             self.space.step(DT)
             self._contacts.clear()
             steps += 1
             if steps % CHECK_EVERY == 0:
                 calm = calm + 1 if self._calm() else 0
+        self.space.sleep_time_threshold = SLEEP_TIME
         return steps * DT
 
     def step(self) -> None:
