@@ -27,11 +27,28 @@ Coordinates are rounded to 1e-6.
 Elements. The ``Slingshot`` (x, y) is the sling sprite's centre; our sling stands
 with its foot at (x, max(ground, y - 1.0)). A ``Platform`` is a static rectangle of
 ``PLATFORM_SIZE`` (0.62, ours) times ``|scaleX|`` x ``|scaleY|``. Materials are
-case-insensitive, type names are exact. A pig's ``rotation``, the Level's
-``width``, the Camera's ``minWidth`` and ``Score`` are ignored. Errors name the
+case-insensitive, type names are exact. Pig types are ``BasicSmall``,
+``BasicMedium``, ``BasicBig``. A pig's ``rotation`` and ``material`` (real files write
+``material=""`` or ``"None"`` on pigs and platforms), the Level's ``width`` (also
+written ``width ="2"``), the Camera's ``minWidth`` and ``Score highScore`` are ignored;
+so are a block's ``scaleX`` / ``scaleY``, which must be numbers but which Science
+Birds' loader never reads. ``Trigger`` and ``Horizontal`` elements (bodiless notes a
+level generator's fork writes: a point and a flag) are skipped. A Phy-Q novelty
+object (``novel_object_N`` as a block, pig or bird type) is refused: novelty objects
+are not supported. Errors name the
 element by its 0-based index among the elements of its tag, e.g.
 ``GameObjects/Block[3].material`` (the same index as ``blocks[3]`` in our format;
 layout errors from :func:`validate` are renamed so).
+
+Settling. Real files start with bodies 0.010-0.169 units into each other or into
+platforms, and some 0.25-0.78 units into the ground; Science Birds' physics pushes
+them apart as the level loads. So does the import (:mod:`sim.birds.settle`): bodies
+sunk into the ground are lifted onto it, then the level settles with damage off (no
+body destroyed, nothing scored) until calm or for at most 5 simulated seconds, and
+the bodies' rest positions become the level's (overlaps are not an error). With
+``strict``, or for a file with our ``Arena`` extension (an export of a level that is
+already overlap-free), the level is taken exactly as written and a start overlap
+deeper than 0.01 is an error (``arena levels validate --strict``).
 
 Stars. SB files have no thresholds; with P pigs and B birds they are 5000 P,
 5000 P + 10000 floor((B - 1) / 2) and 5000 P + 10000 (B - 1), each raised to at

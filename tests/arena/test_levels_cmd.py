@@ -11,6 +11,8 @@ import pytest
 
 from arena.levels_cmd import add_parser, solution_path
 from sim.birds import LEVELS, bundled_levels, bundled_packs, load
+from sim.birds.camera import Camera
+from sim.birds.generator import rest_problem
 from sim.birds.science_birds import load_science_birds
 
 OPEN_PIG = {"version": 1, "name": "open pig", "world": {"width": 21, "height": 12, "ground": 1.0},
@@ -195,3 +197,38 @@ def test_verify_keeps_a_better_recorded_solution(tmp_path, capsys):
     # a weaker search (one coarse pass) must not overwrite the better recorded solution
     assert run("verify", str(level), "--workers", "1", "--budget", "5", "--beams", "1") == 0
     assert json.loads(solution_path(level).read_text())["score"] == best["score"]
+
+
+def test_validate_strict_refuses_a_start_overlap_that_a_plain_validate_settles(tmp_path, capsys):
+    # a real-pack shape: a pig 0.025 units into the block it stands on (RectSmall top at -3.28)
+    xml = tmp_path / "overlap.xml"
+    xml.write_text('<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
+                   '<Slingshot x="-7" y="-2.5"/><GameObjects>'
+                   '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0"/>'
+                   '<Pig type="BasicSmall" x="2" y="-3.055"/></GameObjects></Level>', encoding="ascii")
+    assert run("validate", str(xml)) == 0
+    assert run("validate", "--strict", str(xml)) == 1
+    err = capsys.readouterr().err
+    assert f"{xml}: GameObjects/Pig[0]: overlaps GameObjects/Block[0] by 0.025" in err
+
+
+def test_our_packs_and_their_science_birds_exports_are_strict_clean(tmp_path, capsys):
+    assert run("export", "tutorial", "-o", str(tmp_path)) == 0
+    assert run("validate", "--strict", "tutorial", "episode-1", "episode-2", str(tmp_path)) == 0
+
+
+def test_an_export_without_our_extension_loads_as_science_birds_would_and_stands(tmp_path, capsys):
+    # Science Birds ignores what follows </GameObjects>; without the Arena element the
+    # file is a plain SB level: it settles on import and must stay where our level has it.
+    assert run("export", "episode-1/08-pyramid-scheme", "-o", str(tmp_path / "pyramid.xml")) == 0
+    text = (tmp_path / "pyramid.xml").read_text()
+    assert "<Arena" in text
+    plain = tmp_path / "plain.xml"
+    plain.write_text(re.sub(r"<Arena\b[^>]*/>|<Arena\b.*?</Arena>", "", text, flags=re.S), encoding="utf-8")
+    assert "<Arena" not in plain.read_text()
+    ours, settled = load(LEVELS / "episode-1" / "08-pyramid-scheme.json"), load_science_birds(plain)
+    assert settled.blocks != ours.blocks  # it did settle (by the solver's slop) ...
+    ppu = Camera.of(ours).ppu
+    for a, b in zip(ours.blocks + ours.pigs, settled.blocks + settled.pigs):
+        assert abs(a.x - b.x) * ppu < 2 and abs(a.y - b.y) * ppu < 2, (a, b)  # ... by under 2 px
+    assert rest_problem(settled, seconds=10, tolerance_px=2) is None
