@@ -98,7 +98,7 @@ def cmd_serve_birds(args: argparse.Namespace) -> int:
         load_any(path)
     serve(ServerConfig(levels=levels, host=args.host, port=args.port, realtime=args.realtime,
                        record_dir=Path(args.record) if args.record else None, seed=args.seed,
-                       shot_noise=args.shot_noise, **round_settings(args)))
+                       shot_noise=args.shot_noise, dev=args.dev, **round_settings(args)))
     return 0
 
 
@@ -146,6 +146,9 @@ def build_parser() -> argparse.ArgumentParser:
     birds.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
                        help="std of a Gaussian error on each launch's angle, degrees (default 0: exact, "
                             "every attempt the same game)")
+    birds.add_argument("--dev", action="store_true",
+                       help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
+                            "currentLife, and exact (not noisy) 61 and 62")
     birds.set_defaults(run=cmd_serve_birds)
 
     levels_cmd.add_parser(sub)

@@ -55,6 +55,14 @@ def start_server(levels: Path, port: int) -> subprocess.Popen:
     raise RuntimeError("the server did not start")
 
 
+def reference_point(client: BirdsClient) -> tuple[int, int]:
+    """The sling's reference point from the ground truth's Slingshot box (x + 0.5 w, y + 0.65 w)."""
+    truth, _ = client.ground_truth()
+    (sling,) = [f for f in truth[0]["features"] if f["properties"]["label"] == "Slingshot"]
+    (x, y), _, (x2, _) = sling["geometry"]["coordinates"][0][:3]
+    return int(x + 0.5 * (x2 - x)), int(y + 0.65 * (x2 - x))
+
+
 def rss_mb(pid: int) -> float:
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():
         if line.startswith("VmRSS:"):
@@ -88,7 +96,7 @@ def fast_shot_latency(port: int, level: int, n: int = 5) -> None:
         c.configure(2)
         for k in range(n):
             c.load_level(level)
-            ref = c.symbolic_state()["reference_point"]
+            ref = reference_point(c)
             t0 = time.perf_counter()
             c.shoot(ref[0], ref[1], -400 + 20 * k, 300, 0, 0, fast=True)
             replies.append(time.perf_counter() - t0)
@@ -110,7 +118,7 @@ def many_clients(port: int, pid: int, levels: int, clients: int = 64) -> None:
                 c.screenshot()
                 barrier.wait()  # every game is live now
                 barrier.wait()  # memory measured
-                ref = c.symbolic_state()["reference_point"]
+                ref = reference_point(c)
                 shots = 0
                 while c.state() == GameState.PLAYING:
                     c.shoot(ref[0], ref[1], -350 - 7 * (k + shots), 250 + 11 * shots, 0, 0)

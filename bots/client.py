@@ -29,6 +29,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from server import protocol as p
+from server import sb_protocol as sb
 from server.protocol import Configuration, GameState, Msg
 
 __all__ = ["BirdsClient", "Configuration", "GameState", "Msg",
@@ -57,7 +58,7 @@ class Rejected(ValueError):
     """The server rejected the team id (configure answered ``[0][0][0]``)."""
 
 
-MAX_JSON = 1 << 28  # a sanity bound on the length prefix of a symbolic reply
+MAX_JSON = 1 << 28  # a sanity bound on the length prefix of a ground truth
 MAX_LEVELS = 1 << 16  # and on the count prefix of a Science Birds score list
 
 
@@ -210,6 +211,8 @@ class BirdsClient:
         return n
 
     def _shot(self, msg: Msg, a: int, b: int, c: int, d: int, t1: int, t2: int) -> bool:
+        if self.science_birds:
+            raise ValueError("a Science Birds connection shoots by release point, not by the 2014 drag")
         return p.decode_ack(self._request(p.shoot(msg, a, b, c, d, t1, t2), 1, msg.name.lower()))
 
     def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int = 0, t2: int = 0,
@@ -254,13 +257,16 @@ class BirdsClient:
         """Message 2 (Science Birds): simulation speed."""
         return p.decode_ack(self._request(p.set_speed(speed), 1, "set_speed"))
 
-    def symbolic_state(self) -> dict[str, Any]:
-        """Message 61 (Science Birds): the ground truth, ``[len:i32][json]``, decoded."""
-        head = self._simple(Msg.GET_SYMBOLIC, 4)
-        n = p.decode_i32(head)
-        if not 0 <= n <= MAX_JSON:
-            raise ValueError(f"implausible JSON length {n}")
-        return p.decode_json(head + self._read_exactly(n, "get_symbolic", self.last_deadline))
+    def ground_truth(self) -> tuple[list[dict[str, Any]], np.ndarray]:
+        """Message 61 (Science Birds): the ground-truth FeatureCollection (``[len:u32]``,
+        JSON, a 5-character trailer) and the screenshot after it."""
+        n = p.decode_i32(self._simple(Msg.GET_SYMBOLIC, 4))
+        if not 5 <= n <= MAX_JSON:
+            raise ValueError(f"implausible ground-truth length {n}")
+        truth = sb.decode_gt_payload(self._read_exactly(n, "get_symbolic", self.last_deadline))
+        w, h = p.decode_screenshot_header(self._read_exactly(8, "get_symbolic", self.last_deadline))
+        pixels = self._read_exactly(w * h * 3, "get_symbolic", self.last_deadline)
+        return truth, np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3)
 
     def level_score(self) -> int:
         """Message 65 (Science Birds): the score of the level being played."""

@@ -7,12 +7,14 @@ level is kept for the whole run. Requests are read exactly (one id byte, then th
 body with a timeout); every reply has the size the protocol fixes, so a rejected
 request gets the reply's "no" form: ``[0]``, or zeros of the reply's size.
 
-Dialects: a connection whose first configure carries the Science Birds mode byte
-speaks that dialect (5-byte configure, 4-byte loadLevel, 14 answered with an i32, 23
-with ``[n:i32]`` before the n scores) from then on; any other speaks the 2014 one. An id the connection's dialect does not define gets ``[0]``
-(``[-1]`` once the time is up) and the connection is closed, since its body's length
-is unknown. The team is set by the
-first accepted configure; a configure with another id is refused with ``[0][0][0]``.
+Dialects (server/dialects.py, one table each): a connection whose first configure
+carries the Science Birds mode byte speaks that dialect from then on (release-point
+shots, 4-byte levels and counts, the ground truth of server/ground_truth.py, ids 38,
+53, 62-69); any other speaks the 2014 one. Each request's row names its body, its
+handler below and its reply; the game logic is shared. An id the connection's dialect
+does not define gets ``[0]`` (``[-1]`` once the time is up) and the connection is
+closed, since its body's length is unknown. The team is set by the first accepted
+configure; a configure with another id is refused with ``[0][0][0]``.
 
 Configure replies ``[round][minutes][levels]``: with no time limit the minutes byte is
 127 (``protocol.NO_TIME_LIMIT``), not the original's 0, which agents take as no time
@@ -31,8 +33,8 @@ fast shot the agent sees the bird fly.
 
 from __future__ import annotations
 
-import json
 import logging
+import math
 import select
 import socket
 import threading
@@ -42,6 +44,7 @@ from pathlib import Path
 
 from server import protocol as p
 from server.connection import GameServer, RecordedConnection, Scoreboard
+from server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, Request
 from server.game import BirdsGame
 from server.protocol import GameState, Msg
 
@@ -64,6 +67,7 @@ class ServerConfig:
     shot_noise: float = 0.0  # degrees: the std of each launch's flight-angle error (0: exact)
     play_seconds: float = 0.0  # simulated seconds of shots after which the time is up, as at time_limit (0: none)
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
+    dev: bool = False  # Science Birds --dev: sprite-name labels and currentLife, exact 61 and 62
     drop_after: float = 180.0  # s after the time is up until clients are dropped
 
 
@@ -127,22 +131,32 @@ class Connection(RecordedConnection):
 
     # -- the request loop ---------------------------------------------------------
 
+    @property
+    def dialect(self) -> dict[int, Request]:
+        """The connection's table (the 2014 one until a configure with a mode byte)."""
+        return SCIENCE_BIRDS if self.science_birds else AIBIRDS_2014
+
     def handle(self) -> None:
         sock = self.request
         while True:
             msg = self.read_id()
             if msg is None:
                 return
+            row = self.dialect.get(msg)
+            if row is None:
+                self.end_on_unknown_id(msg, p.TIME_UP if self.time_up() else b"\x00")
+                return
             try:
-                body = self._read_body(sock, msg)
+                fields = self._read_fields(sock, row)
             except (TimeoutError, ConnectionError) as e:
                 log.warning("team %s (connection %d): dropped in the body of %s: %s", self.team, self.number,
                             _name(msg), e)
                 return
-            if body is None:
-                self.end_on_unknown_id(msg, p.TIME_UP if self.time_up() else b"\x00")
+            except BadBody as e:
+                log.warning("team %s (connection %d): %s: %s", self.team, self.number, _name(msg), e)
+                self.end_on_unknown_id(msg)
                 return
-            reply = p.TIME_UP if self.time_up() else self.dispatch(msg, body)
+            reply = p.TIME_UP if self.time_up() else self.dispatch(row, fields)
             try:
                 sock.sendall(reply)
             except OSError as e:
@@ -151,69 +165,129 @@ class Connection(RecordedConnection):
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
 
-    def _read_body(self, sock: socket.socket, msg: int) -> bytes | None:
-        """The request's body, read exactly within ``body_timeout`` by the connection's
-        dialect; None for an id the dialect does not define."""
-        lengths = p.SCIENCE_BIRDS_BODY_LENGTH if self.science_birds else p.BODY_LENGTH
-        if msg not in lengths:
-            return None
+    def _read_fields(self, sock: socket.socket, row: Request) -> tuple:
+        """The request's body fields, read exactly within ``body_timeout`` by the row's layout.
+        A first configure followed at once by a mode byte gets it as a second field."""
         deadline = time.monotonic() + self.config.body_timeout
-        body = self.read_exactly(lengths[msg], deadline)
-        if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
-            body += self.read_exactly(body[0] * p.SHOT_BYTES, deadline)
-        elif msg == Msg.CONFIGURE and self.science_birds is None and _mode_byte_follows(sock):
-            body += self.read_exactly(1, deadline)
-        return body
+        fields = row.body.read(lambda n: self.read_exactly(n, deadline))
+        if row.id == Msg.CONFIGURE and self.science_birds is None and _mode_byte_follows(sock):
+            fields += (self.read_exactly(1, deadline)[0],)
+        return fields
 
-    # -- requests -----------------------------------------------------------------
+    def dispatch(self, row: Request, fields: tuple) -> bytes:
+        """The reply to a request: its handler's value in the row's reply layout, or the
+        layout's refusal for a connection without an admitted team."""
+        if row.id != Msg.CONFIGURE and not self.admitted:
+            self.reject(row.id, "not configured with a listed team id")
+            return row.reply.refusal(len(self.config.levels), fields)
+        return row.reply.encode(getattr(self, row.handler)(row.id, *fields))
 
-    def dispatch(self, msg: int, body: bytes) -> bytes:
-        game = self.game
-        if msg == Msg.CONFIGURE:
-            return self.configure(body)
-        if not self.admitted:
-            self.reject(msg, "not configured with a listed team id")
-            return _refusal(msg, body, len(self.config.levels), bool(self.science_birds))
-        if msg == Msg.SCREENSHOT:
-            return game.screenshot()
-        if msg == Msg.GET_STATE:
-            return bytes([game.state])
-        if msg == Msg.GET_BEST_SCORES:
-            return p.scores_reply(self.server.scoreboard.best())
-        if msg == Msg.GET_MY_SCORE:
-            return p.my_scores_reply(self.server.scoreboard.team(self.team), bool(self.science_birds))
-        if msg == Msg.GET_CURRENT_LEVEL:
-            return p.current_level_reply(game.level_number, bool(self.science_birds))
-        if msg == Msg.GET_LEVEL_COUNT:
-            return p.i32(len(self.config.levels))
-        if msg in (Msg.FULLY_ZOOM_OUT, Msg.FULLY_ZOOM_IN, Msg.CLICK_IN_CENTRE):
-            return b"\x01"  # accepted; the picture does not change
-        if msg == Msg.SET_SPEED:
-            game.speed = max(1, p.read_i32s(body)[0])
-            return b"\x01"
-        if msg in p.CARTESIAN_SHOTS + p.POLAR_SHOTS:
-            return bytes([self.shot(msg, p.read_i32s(body), safe=msg in p.SAFE_SHOTS)])
-        if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
-            return self.sequence(msg, body)
-        if msg == Msg.LOAD_LEVEL:
-            level = body[0] if len(body) == 1 else p.read_i32s(body)[0]
-            return bytes([self.load(level)])
-        if msg == Msg.RESTART_LEVEL:
-            return bytes([self.load(game.level_number, restart=True)])
-        if msg == Msg.GET_SYMBOLIC:
-            return p.json_reply(json.dumps(game.symbolic()))
-        if msg == Msg.GET_LEVEL_SCORE:
-            return p.i32(game.level_score())
-        raise AssertionError(f"no handler for {msg}")
+    # -- requests of both dialects --------------------------------------------------
 
-    def configure(self, body: bytes) -> bytes:
-        team = p.read_i32s(body[:4])[0]
-        mode = body[4] if len(body) == 5 else None
+    def configure(self, msg: int, team: int, mode: int | None = None) -> tuple[int, ...]:
         if self.science_birds is None:  # the stream's shape, even if the team is refused
             self.science_birds = mode is not None
         if not (self.keeps_team(team) and self.admit(team, mode=mode)):
-            return p.REFUSED_CONFIGURE
-        return self.server.round.configure_reply(len(self.config.levels))
+            return tuple(p.REFUSED_CONFIGURE)
+        return tuple(self.server.round.configure_reply(len(self.config.levels)))
+
+    def set_speed(self, msg: int, speed: int) -> int:
+        self.game.speed = max(1, speed)
+        return 1
+
+    def screenshot(self, msg: int) -> bytes:
+        return self.game.screenshot()
+
+    def state(self, msg: int) -> int:
+        return self.game.state
+
+    def best_scores(self, msg: int) -> list[int]:
+        return self.server.scoreboard.best()
+
+    def my_scores(self, msg: int) -> list[int]:
+        return self.server.scoreboard.team(self.team)
+
+    def current_level(self, msg: int) -> int:
+        return self.game.level_number
+
+    def level_count(self, msg: int) -> int:
+        return len(self.config.levels)
+
+    def level_score(self, msg: int) -> int:
+        return self.game.level_score()
+
+    def zoom_or_click(self, msg: int) -> int:
+        return 1  # accepted; the picture does not change
+
+    def load_level(self, msg: int, level: int) -> int:
+        return self.load(level)
+
+    def restart_level(self, msg: int) -> int:
+        return self.load(self.game.level_number, restart=True)
+
+    def ground_truth(self, msg: int) -> tuple[list[dict], bytes]:
+        """61-64: 63 and 64 are noisy; so are 61 and 62 unless the server runs with ``dev``."""
+        noisy = msg in (63, 64) or not self.config.dev
+        return self.game.ground_truth(self.config.dev, noisy), self.game.screenshot()
+
+    # -- the 2014 dialect: a shot is the drag from a focus point ----------------------
+
+    def drag_shot(self, msg: int, fx: int, fy: int, a: int, b: int, t1: int, t2: int) -> int:
+        dx, dy = p.polar_to_drag(a, b) if msg in p.POLAR_SHOTS else (a, b)
+        return self.shot(msg, fx, fy, dx, dy, t1, t2)
+
+    def drag_sequence(self, msg: int, shots: list[tuple[int, ...]]) -> list[int]:
+        return self.sequence(msg, shots, self.drag_shot)
+
+    # -- the Science Birds dialect: a shot is the release point ----------------------
+
+    def release_drag(self, msg: int, x: int, y: int) -> tuple[int, int, int, int]:
+        """(fx, fy, dx, dy): from the sling's reference point to the release point (31, 41),
+        or polar (32, 42: x is theta in hundredths of a degree, y is r in px, spec section 10)."""
+        fx, fy = self.game.reference_point
+        dx, dy = p.polar_to_drag(y, x) if msg in p.POLAR_SHOTS else (x - fx, y - fy)
+        return fx, fy, dx, dy
+
+    def release_shot(self, msg: int, x: int, y: int, t1: int, t2: int) -> int:
+        return self.shot(msg, *self.release_drag(msg, x, y), t1, t2)
+
+    def release_sequence(self, msg: int, shots: list[tuple[int, ...]]) -> list[int]:
+        return self.sequence(msg, shots, self.release_shot)
+
+    def record_shot(self, msg: int, x: int, y: int, t1: int, t2: int, every: int) -> list[list[dict]]:
+        """38: the shot and a ground truth every ``every`` steps; none if it is not executed."""
+        fx, fy, dx, dy = self.release_drag(Msg.CSHOOT, x, y)
+        why = f"a ground truth every {every} frames" if every < 1 else self.game.shot_problem(fx, fy, dx, dy)
+        if why:
+            self._refuse_shot(msg, fx, fy, dx, dy, t1, t2, why)
+            return []
+        return self.game.record_shot(fx, fy, dx, dy, t1, t2, every, self.config.dev, not self.config.dev,
+                                     self._shot_done(msg, fx, fy, dx, dy, t1, t2))
+
+    def load_next_level(self, msg: int) -> int:
+        """53: the level after the current one (level 1 if none is loaded); 0 past the last."""
+        level = self.game.level_number + 1 if self.game.world is not None else 1
+        return level if level <= len(self.config.levels) and self.load(level) else 0
+
+    def novelty_likelihood(self, msg: int, novel: float, not_novel: float, ids: list[int], level: int,
+                           description: str) -> int:
+        self.record("novelty_likelihood", novel=novel, not_novel=not_novel, ids=ids, novelty_level=level,
+                    description=description)
+        return 1
+
+    def novelty_description(self, msg: int, description: str) -> int:
+        self.record("novelty_description", description=description)
+        return 1
+
+    def ready_for_new_set(self, msg: int) -> tuple[int, ...]:
+        """68 without an evaluation harness (spec section 10): the round's time limit in
+        seconds, the pack's size, training mode, a set, no novelty information."""
+        return (math.ceil(self.config.time_limit * 60), 0, len(self.config.levels), 0, 0, 0, 0)
+
+    def novelty_info(self, msg: int) -> int:
+        return 0  # no novelty yet
+
+    # -- the game logic both dialects share ------------------------------------------
 
     def load(self, level: int, restart: bool = False) -> int:
         level = level or self.game.level_number
@@ -232,63 +306,45 @@ class Connection(RecordedConnection):
             self.game.score_kept = True
             self.record("score", level=self.game.level_number, score=self.game.level_score(), best=best)
 
-    def shot(self, msg: int, fields: list[int], safe: bool) -> int:
-        fx, fy, a, b, t1, t2 = fields
-        dx, dy = p.polar_to_drag(a, b) if msg in p.POLAR_SHOTS else (a, b)
-        why = self.game.shot_problem(fx, fy, dx, dy)
-        if why:
-            self.reject(msg, why)
-            self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
-                        t2=t2, accepted=False, reason=why)
-            return 0
+    def _refuse_shot(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, why: str) -> int:
+        self.reject(msg, why)
+        self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
+                    t2=t2, accepted=False, reason=why)
+        return 0
 
+    def _shot_done(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int):
+        """What happens once an accepted shot has played out: record, play time, score."""
         def done(result) -> None:
             self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
                         t2=t2, accepted=True, score=result.score, outcome=result.outcome,
                         destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
             self.server.played(result.sim_seconds)
             self.keep_score()
+        return done
 
-        self.game.shoot(fx, fy, dx, dy, t1, t2, safe, done)
+    def shot(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int) -> int:
+        """A shot from (fx, fy) dragged by (dx, dy): 1 if valid and started (a safe one
+        played out before this returns), 0 if refused."""
+        why = self.game.shot_problem(fx, fy, dx, dy)
+        if why:
+            return self._refuse_shot(msg, fx, fy, dx, dy, t1, t2, why)
+        self.game.shoot(fx, fy, dx, dy, t1, t2, msg in p.SAFE_SHOTS, self._shot_done(msg, fx, fy, dx, dy, t1, t2))
         return 1
 
-    def sequence(self, msg: int, body: bytes) -> bytes:
-        n = body[0]
-        if n > p.MAX_SEQUENCE:
-            self.reject(msg, f"{n} shots in a sequence (at most {p.MAX_SEQUENCE})")
-            return b"\x00"
-        replies = []
-        for k in range(n):
-            part = body[1 + k * p.SHOT_BYTES: 1 + (k + 1) * p.SHOT_BYTES]
-            inner = part[0]
+    def sequence(self, msg: int, shots: list[tuple[int, ...]], single) -> list[int]:
+        """33/43: each shot (``single`` of the dialect) from the settled world, one ack each."""
+        if len(shots) > p.MAX_SEQUENCE:
+            self.reject(msg, f"{len(shots)} shots in a sequence (at most {p.MAX_SEQUENCE})")
+            return [0]
+        fast, acks = msg == Msg.SHOOT_SEQ_FAST, []
+        for k, (inner, *ints) in enumerate(shots):
             if inner not in (Msg.CSHOOT, Msg.PSHOOT):
                 self.reject(msg, f"shot {k + 1} of the sequence has id {inner} (31 or 32 expected)")
-                replies.append(0)
+                acks.append(0)
                 continue
-            fast = msg == Msg.SHOOT_SEQ_FAST
-            inner_msg = (Msg.CFAST_SHOOT if inner == Msg.CSHOOT else Msg.PFAST_SHOOT) if fast else inner
             self.game.finish_pending()  # each shot starts from the settled world
-            replies.append(self.shot(inner_msg, p.read_i32s(part[1:]), safe=not fast))
-        return bytes(replies)
-
-
-def _refusal(msg: int, body: bytes, levels: int, science_birds: bool) -> bytes:
-    """The "no" form of a request's reply, of the size the client expects."""
-    if msg == Msg.SCREENSHOT:
-        return p.i32(0, 0)
-    if msg == Msg.GET_BEST_SCORES:
-        return p.scores_reply([0] * levels)
-    if msg == Msg.GET_MY_SCORE:
-        return p.my_scores_reply([0] * levels, science_birds)
-    if msg == Msg.GET_CURRENT_LEVEL:
-        return p.current_level_reply(0, science_birds)
-    if msg in (Msg.GET_LEVEL_COUNT, Msg.GET_LEVEL_SCORE):
-        return p.i32(0)
-    if msg == Msg.GET_SYMBOLIC:
-        return p.json_reply("{}")
-    if msg in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST):
-        return bytes(body[0]) if body[0] <= p.MAX_SEQUENCE else b"\x00"
-    return b"\x00"
+            acks.append(single(inner + 10 if fast else inner, *ints))  # 31 -> 41, 32 -> 42
+        return acks
 
 
 def _mode_byte_follows(sock: socket.socket) -> bool:

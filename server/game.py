@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from server import protocol as p
+from server.ground_truth import ground_truth
 from server.protocol import GameState
+from server.sb_protocol import MAX_GT_FRAMES
 from sim.birds import Level, Shot, ShotResult, World, level_sha256, load_any
-from sim.birds.objects import GameObject, terrain_objects
 from sim.birds.render import menu_frame, screenshot
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
@@ -38,6 +39,8 @@ class BirdsGame:
         self._frame: tuple[tuple, bytes] | None = None
         self._pending: Callable[[ShotResult], None] | None = None  # a fast shot still in flight
         self._shot_clock: tuple[float, float] | None = None  # (wall, sim) time at a real-time release
+        self._level_birds: dict[int, int] = {}  # world id of a launched bird -> its index in the level's birds
+        self._noise = np.random.default_rng([seed, stream])  # the noisy ground truths' generator
 
     # -- state ------------------------------------------------------------------
 
@@ -45,6 +48,11 @@ class BirdsGame:
     def state(self) -> GameState:
         self._catch_up()
         return GameState.LEVEL_SELECTION if self.world is None else STATES[self.world.state]
+
+    @property
+    def reference_point(self) -> tuple[int, int]:
+        """Where the bird leaves the sling, in screenshot pixels ((0, 0) before a level is loaded)."""
+        return self.world.camera.reference_point if self.world else (0, 0)
 
     def level_score(self) -> int:
         self._catch_up()
@@ -61,6 +69,7 @@ class BirdsGame:
         self.world_seed = self._world_seed()
         self.world = World(self._levels[level][0], self.world_seed, self.shot_noise)
         self.level_number, self.score_kept = level, False
+        self._level_birds = {}
         self._loads += 1
 
     @property
@@ -94,7 +103,8 @@ class BirdsGame:
     def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, safe: bool,
               done: Callable[[ShotResult], None]) -> None:
         """Start a valid shot; a safe one is finished before returning, ``done`` gets its result."""
-        self.world.begin_shot(Shot(fx, fy, dx, dy, t1, t2))
+        bird = self.world.begin_shot(Shot(fx, fy, dx, dy, t1, t2))
+        self._level_birds[bird.id] = len(self.world.level.birds) - len(self.world.waiting) - 1
         self._pending = done
         if self.realtime:
             self._shot_clock = (time.monotonic(), self.world.time)
@@ -149,27 +159,24 @@ class BirdsGame:
             self._frame = (key, p.screenshot_reply(image))
         return self._frame[1]
 
-    def symbolic(self) -> dict:
-        """Ground truth in screenshot pixels (Science Birds message 61)."""
+    def ground_truth(self, dev: bool = False, noisy: bool = False) -> list[dict]:
+        """The Science Birds ground truth now (server/ground_truth.py); ``noisy`` draws the
+        noise from the connection's seeded generator."""
         self._catch_up()
-        if self.world is None:
-            return {"state": self.state.name, "level": self.level_number, "objects": []}
-        w = self.world
-        cam = w.camera
-        x, y, bw, bh = cam.sling_box
-        return {
-            "state": self.state.name, "level": self.level_number, "score": w.score,
-            "sling": {"x": x, "y": y, "w": bw, "h": bh}, "scale": cam.scale,
-            "reference_point": list(cam.reference_point), "birds": list(w.waiting),
-            "objects": [_pixels(o, cam) for o in w.objects()],
-            "terrain": [_pixels(o, cam) for o in terrain_objects(w.level)],
-            "ground": cam.to_screen(0, w.level.world.ground)[1],
-        }
+        return ground_truth(self.world, self._level_birds, dev, self._noise if noisy else None)
 
-
-def _pixels(obj: GameObject, cam) -> dict:
-    px, py = cam.to_screen(obj.x, obj.y)
-    return {"id": obj.id, "kind": obj.kind, "type": obj.type, "shape": obj.shape,
-            "x": round(px, 2), "y": round(py, 2), "angle": round(obj.angle, 4),
-            "radius": round(obj.radius * cam.ppu, 2),
-            "vertices": [[round(c, 2) for c in cam.to_screen(*v)] for v in obj.vertices]}
+    def record_shot(self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, every: int, dev: bool, noisy: bool,
+                    done: Callable[[ShotResult], None]) -> list[list[dict]]:
+        """A valid shot played to its end at once, with a ground truth after every ``every``
+        simulation steps from the release (at most MAX_GT_FRAMES)."""
+        self.shoot(fx, fy, dx, dy, t1, t2, False, done)
+        self._shot_clock = None  # played at once, real time or not
+        frames, steps = [], 0
+        while self._pending is not None:
+            over = self.world.advance()
+            steps += 1
+            if steps % every == 0 and len(frames) < MAX_GT_FRAMES:
+                frames.append(ground_truth(self.world, self._level_birds, dev, self._noise if noisy else None))
+            if over:
+                self._shot_over()
+        return frames

@@ -61,11 +61,10 @@ class GameState(IntEnum):
     LOST = 7
 
 
-#: Body bytes after the id of every request a 2014 connection may send (and one not yet
-#: configured). SHOOT_SEQ(_FAST) is variable: ``[n:u8]`` then n x 25 bytes. The Science
-#: Birds additions (2, 15, 61, 65) are served on 2014 connections too: the spec's table says
-#: they collide with no 2014 id, so a 2014 agent never sends them by mistake, and our own
-#: bots use them. Any other id is unknown: its body length cannot be known.
+#: Body bytes after the id of every request of the 2014 dialect, as our client sends them
+#: (the server reads by server/dialects.py, whose 2014 table agrees: tests/server). SHOOT_SEQ(_FAST)
+#: is variable: ``[n:u8]`` then n x 25 bytes. The Science Birds additions 2, 15, 61 and 65
+#: collide with no 2014 id, so a 2014 agent never sends them by mistake, and our own bots use them.
 BODY_LENGTH: dict[int, int] = {
     Msg.CONFIGURE: 4, Msg.SET_SPEED: 4, Msg.SCREENSHOT: 0, Msg.GET_STATE: 0, Msg.GET_BEST_SCORES: 0,
     Msg.GET_CURRENT_LEVEL: 0, Msg.GET_LEVEL_COUNT: 0, Msg.GET_MY_SCORE: 0,
@@ -74,12 +73,6 @@ BODY_LENGTH: dict[int, int] = {
     Msg.FULLY_ZOOM_OUT: 0, Msg.FULLY_ZOOM_IN: 0, Msg.CLICK_IN_CENTRE: 0,
     Msg.LOAD_LEVEL: 1, Msg.RESTART_LEVEL: 0, Msg.GET_SYMBOLIC: 0, Msg.GET_LEVEL_SCORE: 0,
 }
-#: A connection whose first configure carried the mode byte speaks the Science Birds
-#: dialect: configure ``[id:i32][mode:u8]`` and loadLevel ``[level:i32]``; shots keep the
-#: 2014 six ints (shared/spec/science-birds.md section 9, item 1). Its replies differ in
-#: 14 and 23 (see current_level_reply, my_scores_reply).
-SCIENCE_BIRDS_BODY_LENGTH: dict[int, int] = {**BODY_LENGTH, Msg.CONFIGURE: 5, Msg.LOAD_LEVEL: 4}
-SHOT_BYTES = 25  # one shot inside a sequence: [31 or 32] + 6 x i32
 MAX_SEQUENCE = 16
 TIME_UP = b"\xff"  # the reply to every request once the round's time is up
 CARTESIAN_SHOTS = (Msg.CSHOOT, Msg.CFAST_SHOOT)
@@ -205,18 +198,8 @@ def decode_screenshot(w: int, h: int, pixels: bytes) -> np.ndarray:
 
 
 def scores_reply(scores: list[int]) -> bytes:
-    """13 and 23 of the 2014 dialect: one i32 per level, no count."""
+    """13 and 23 of the 2014 dialect (and the Ms. Pac-Man server's): one i32 per level, no count."""
     return i32(*scores)
-
-
-def my_scores_reply(scores: list[int], science_birds: bool = False) -> bytes:
-    """23: one i32 per level; the Science Birds dialect puts the count ``[n:i32]`` first."""
-    return i32(len(scores), *scores) if science_birds else i32(*scores)
-
-
-def current_level_reply(level: int, science_birds: bool = False) -> bytes:
-    """14: the 1-based level as a byte, or as an i32 in the Science Birds dialect."""
-    return i32(level) if science_birds else bytes([level])
 
 
 def json_reply(text: str) -> bytes:

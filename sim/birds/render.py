@@ -331,18 +331,22 @@ def _draw_sling(img: np.ndarray, cam: Camera) -> None:
     img[max(0, by):max(0, by + max(2, h // 12)), max(0, x + bx):max(0, x + w - bx)] = _packed(palette.SLING_MARK)
 
 
-def _draw_trajectory(img: np.ndarray, cam: Camera, points: Iterable[Point]) -> None:
-    """4 x 4 dots at least DOT_SPACING px apart (blobs of at most 6 x 6 px): a TRAJECTORY_RIM
-    ring (the 2014 real-shape vision's trajectory class; 4-connected, 12 px) around a 2 x 2
-    TRAJECTORY core (the MBR vision's)."""
-    last: Point | None = None
+def trajectory_dots(cam: Camera, points: Iterable[Point]) -> list[Point]:
+    """The screen points of a trajectory's dots: world ``points`` at least DOT_SPACING px apart."""
+    dots: list[Point] = []
     for x, y in points:
         sx, sy = x * cam.ppu, H - y * cam.ppu  # cam.to_screen, inlined: trajectories are long
-        if last is not None and (sx - last[0]) ** 2 + (sy - last[1]) ** 2 < DOT_SPACING**2:
-            continue
+        if not dots or (sx - dots[-1][0]) ** 2 + (sy - dots[-1][1]) ** 2 >= DOT_SPACING**2:
+            dots.append((sx, sy))
+    return dots
+
+
+def _draw_trajectory(img: np.ndarray, cam: Camera, points: Iterable[Point]) -> None:
+    """4 x 4 dots (blobs of at most 6 x 6 px): a TRAJECTORY_RIM ring (the 2014 real-shape
+    vision's trajectory class; 4-connected, 12 px) around a 2 x 2 TRAJECTORY core (the MBR vision's)."""
+    for sx, sy in trajectory_dots(cam, points):
         _dot(img, sx, sy, palette.TRAJECTORY_RIM, 4)
         _dot(img, sx, sy, palette.TRAJECTORY, 2)
-        last = (sx, sy)
 
 
 # Seven-segment digits, 13 x 24 px, strokes 3 px: segments as (x0, y0, x1, y1) boxes.
@@ -393,6 +397,22 @@ def render(level: Level, objects: Iterable[GameObject], waiting: Sequence[str], 
     _draw_sling(img, cam)
     _draw_score(img, score)
     return cv2.cvtColor(img.view(np.uint8).reshape(H, W, 4), cv2.COLOR_RGBA2RGB)
+
+
+def colour_shares(obj: GameObject, cam: Camera) -> list[tuple[RGB, float]]:
+    """The colours ``obj`` is drawn in, each with its share of the object's pixels, largest
+    first: the object drawn alone (terrain in its terrain colours), as a sprite's colour map."""
+    blank = 0xFF000000  # no palette colour has this alpha byte
+    img = np.full((H, W), blank, "<u4")
+    if obj.kind in _DRAW:
+        _DRAW[obj.kind](img, cam, obj)
+    else:
+        _polygon(img, [cam.to_screen(x, y) for x, y in obj.vertices], palette.TERRAIN, palette.TERRAIN_EDGE,
+                 convex=obj.kind == "platform")
+    values, counts = np.unique(img[img != blank], return_counts=True)
+    total = counts.sum()
+    return [((int(v) & 0xFF, int(v) >> 8 & 0xFF, int(v) >> 16 & 0xFF), float(c / total))
+            for c, v in sorted(zip(counts, values), reverse=True)]
 
 
 def screenshot(world) -> np.ndarray:

@@ -242,16 +242,17 @@ class World:
             pass
         return self.last_result
 
-    def begin_shot(self, shot: Shot) -> None:
-        """Start a shot: wait ``t1`` ms, launch the bird. Then call ``advance`` until it is over."""
+    def begin_shot(self, shot: Shot) -> Entity:
+        """Start a shot: wait ``t1`` ms, launch the bird (returned). Then call ``advance`` until it is over."""
         if self.state != PLAYING or not self.waiting or self.shot_in_progress:
             raise RuntimeError(f"cannot shoot: the game is {self.state}"
                                + (" and a shot is in progress" if self.shot_in_progress else ""))
         self._shot_start = (self.score, len(self.destroyed))
         for _ in range(round(shot.t1 / 1000 / DT)):
             self.step()
-        self.launch(shot)
+        bird = self.launch(shot)
         self._release_time, self._calm_checks = self.time, 0
+        return bird
 
     @property
     def shot_in_progress(self) -> bool:

@@ -140,8 +140,8 @@ CALLS = [
      [("01 000070d8 01", "01 7f 15"), ("0e", "00000107")], lambda r: r == 263),
     ("restart", lambda c: c.restart_level(), [("34", "01")], lambda r: r is True),
     ("set_speed", lambda c: c.set_speed(50), [("02 00000032", "01")], lambda r: r is True),
-    ("symbolic", lambda c: c.symbolic_state(), [("3d", "00000007" + b'{"a":1}'.hex())],
-     lambda r: r == {"a": 1}),
+    ("ground_truth", lambda c: c.ground_truth(), [("3d", "00000009" + b'[{}]     '.hex() + SCREEN_3x2)],
+     lambda r: r[0] == [{}] and screen_3x2_ok(r[1])),
     ("level_score", lambda c: c.level_score(), [("41", "0001e240")], lambda r: r == 123456),
 ]
 IDS = [name for name, *_ in CALLS]

@@ -73,7 +73,7 @@ def test_body_lengths():
         assert p.BODY_LENGTH[msg] == 24
     assert p.BODY_LENGTH[Msg.SHOOT_SEQ] == p.BODY_LENGTH[Msg.SHOOT_SEQ_FAST] == 1
     assert p.BODY_LENGTH[Msg.LOAD_LEVEL] == 1
-    assert p.SHOT_BYTES == 25 and p.MAX_SEQUENCE == 16
+    assert p.MAX_SEQUENCE == 16
 
 
 def test_cshoot_negative_dx():
@@ -184,18 +184,10 @@ def test_configure_reply():
     assert p.decode_configure(hx("00 00 00")) == Configuration(0, 0, 0)
 
 
-def test_replies_that_differ_by_dialect():
-    assert p.my_scores_reply([10, 0x10000]) == hx("0000000a 00010000")  # 2014: no count
-    assert p.my_scores_reply([10, 0x10000], science_birds=True) == hx("00000002 0000000a 00010000")
-    assert p.current_level_reply(7) == hx("07")
-    assert p.current_level_reply(7, science_birds=True) == hx("00000007")
-
-
-def test_body_lengths_by_dialect():
-    sb = p.SCIENCE_BIRDS_BODY_LENGTH
-    assert sb[Msg.CONFIGURE] == 5 and sb[Msg.LOAD_LEVEL] == 4  # [id:i32][mode:u8]; [level:i32]
-    assert {k: v for k, v in sb.items() if k not in (Msg.CONFIGURE, Msg.LOAD_LEVEL)} == \
-        {k: v for k, v in p.BODY_LENGTH.items() if k not in (Msg.CONFIGURE, Msg.LOAD_LEVEL)}
+def test_the_2014_table_reads_the_bodies_our_client_sends():
+    from server.dialects import AIBIRDS_2014, Fixed
+    sizes = {msg: row.body.size for msg, row in AIBIRDS_2014.items() if isinstance(row.body, Fixed)}
+    assert sizes == {msg: n for msg, n in p.BODY_LENGTH.items() if msg not in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST)}
 
 
 def test_configure_reply_time_byte_reads_the_same_signed_and_unsigned():

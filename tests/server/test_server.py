@@ -146,11 +146,12 @@ UNKNOWN_BODY = bytes.fromhex("00 0c 0c 01 7c 00 00 00 0d 17 33 10 34 0b 0b 0c 01
 
 @pytest.mark.parametrize("configure_request, unknown", [
     (b"\x01" + i32(28888), 99),  # an id of no dialect
-    (b"\x01" + i32(28888), 62),  # Science Birds ground truth, not served: unknown to both dialects
-    (b"\x01" + i32(28888) + b"\x01", 53),  # Science Birds "load next level", not served
+    (b"\x01" + i32(28888), 62),  # Science Birds ground truth without screenshot: not a 2014 id
+    (b"\x01" + i32(28888) + b"\x01", 13),  # best scores: removed from the Science Birds dialect
+    (b"\x01" + i32(28888) + b"\x01", 70),  # batch ground truth (v0.5.1+), not served
     (b"\x01" + i32(28888), 0),
     (b"\x01" + i32(28888), 255),
-], ids=["2014-99", "2014-62", "science-birds-53", "2014-0", "2014-255"])
+], ids=["2014-99", "2014-62", "science-birds-13", "science-birds-70", "2014-0", "2014-255"])
 def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, configure_request,
                                                                   unknown):
     raw = Raw(start(record_dir=tmp_path))
@@ -350,22 +351,6 @@ def test_the_team_roster(start):
     assert member.ask(bytes([51, 1]), 1) == b"\x01"
     stranger.close()
     member.close()
-
-
-def test_science_birds_additions(start):
-    raw = Raw(start())
-    assert raw.ask(b"\x01" + i32(7) + b"\x01", 3)[2] == len(TUTORIAL)  # with the mode byte
-    assert raw.ask(bytes([51]) + i32(3), 1) == b"\x01"  # their loadLevel has a 4-byte level
-    assert raw.ask(bytes([14]), 4) == i32(3)  # their current level is an i32
-    assert raw.ask(bytes([15]), 4) == i32(len(TUTORIAL))
-    assert raw.ask(bytes([23]), 4 + 4 * len(TUTORIAL)) == i32(len(TUTORIAL), *[0] * len(TUTORIAL))  # counted
-    assert raw.ask(bytes([2]) + i32(2), 1) == b"\x01"
-    n = struct.unpack(">i", raw.ask(bytes([61]), 4))[0]
-    state = json.loads(raw.read(n))
-    assert state["state"] == "PLAYING" and state["level"] == 3
-    assert {o["kind"] for o in state["objects"]} >= {"block", "pig"}
-    assert raw.ask(bytes([65]), 4) == i32(0)
-    raw.close()
 
 
 def test_every_connection_writes_a_record_a_replay_can_use(start, tmp_path):

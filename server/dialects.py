@@ -1,0 +1,256 @@
+"""The two dialects of the Angry Birds server as data: request id -> body, handler, reply.
+
+A dialect is one table of :class:`Request` rows. A row names the request's body layout
+(what follows the id byte, read exactly), the connection method that serves it
+(``handler``, called with the id and the body's fields), and the reply layout (how the
+handler's value is written, and the "no" form a refused request gets, of the same
+size). The game logic is the same for both dialects; only the rows differ.
+
+- :data:`AIBIRDS_2014`: the 2014 ABServer (shared/spec/aibirds.md section 1), plus the
+  Science Birds ids 2, 15, 61 and 65, which collide with no 2014 id.
+- :data:`SCIENCE_BIRDS`: the Science Birds / Phy-Q dialect, every id of
+  shared/spec/science-birds.md section 2 that Phy-Q uses, with its exact layouts.
+
+A connection speaks the 2014 dialect until its first configure; a configure followed at
+once by a mode byte fixes the Science Birds dialect, any other the 2014 one.
+
+>>> SCIENCE_BIRDS[31].body.size, AIBIRDS_2014[31].body.size
+(16, 24)
+>>> SCIENCE_BIRDS[68].reply.refusal(3, ()).hex()
+'00000000000000000000000000000000000000'
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from server import protocol as p
+from server import sb_protocol as sb
+
+Read = Callable[[int], bytes]  # read exactly n bytes of the body (or raise)
+MAX_NOVELTY_IDS = 1 << 16  # sanity bounds on the counts inside a novelty report
+MAX_TEXT = 1 << 20
+
+
+class BadBody(ValueError):
+    """A body whose counts make the rest of the stream unreadable (the connection ends)."""
+
+
+# -- bodies --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Fixed:
+    """A body of fixed layout: struct codes after the big-endian ``>`` ("" for none)."""
+
+    fmt: str
+
+    @property
+    def size(self) -> int:
+        return struct.calcsize(">" + self.fmt)
+
+    def read(self, read: Read) -> tuple:
+        return struct.unpack(">" + self.fmt, read(self.size)) if self.fmt else ()
+
+
+@dataclass(frozen=True)
+class ShotSequence:
+    """``[u8 n]`` then n shots ``[u8 id][ints]``; fields: one list of (id, *ints)."""
+
+    ints: int  # ints per shot: 6 in 2014, 4 in Science Birds
+
+    def read(self, read: Read) -> tuple:
+        n = read(1)[0]
+        data = read(n * (1 + 4 * self.ints))
+        step = 1 + 4 * self.ints
+        return ([(data[k], *struct.unpack(f">{self.ints}i", data[k + 1:k + step])) for k in range(0, len(data), step)],)
+
+
+@dataclass(frozen=True)
+class NoveltyReport:
+    """66: ``[f32 novel][f32 not novel][i32 n][n x i32 ids][i32 level][i32 len][len bytes]``."""
+
+    def read(self, read: Read) -> tuple:
+        novel, not_novel, n = struct.unpack(">ffi", read(12))
+        if not 0 <= n <= MAX_NOVELTY_IDS:
+            raise BadBody(f"a novelty report of {n} object ids")
+        ids = list(struct.unpack(f">{n}i", read(4 * n)))
+        level, length = struct.unpack(">ii", read(8))
+        if not 0 <= length <= MAX_TEXT:
+            raise BadBody(f"a novelty description of {length} bytes")
+        return novel, not_novel, ids, level, _text(read(length))
+
+
+@dataclass(frozen=True)
+class Text:
+    """67: ``[u32 len][len bytes of UTF-8]``."""
+
+    def read(self, read: Read) -> tuple:
+        (length,) = struct.unpack(">I", read(4))
+        if length > MAX_TEXT:
+            raise BadBody(f"a novelty description of {length} bytes")
+        return (_text(read(length)),)
+
+
+def _text(data: bytes) -> str:
+    return data.decode("utf-8", errors="replace")
+
+
+NONE = Fixed("")
+
+# -- replies -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Pack:
+    """A fixed reply: struct codes (e.g. "B" an acknowledgement, "I" a count); refused: zeros."""
+
+    fmt: str
+
+    def encode(self, value: Any) -> bytes:
+        values = value if isinstance(value, tuple) else (value,)
+        return struct.pack(">" + self.fmt, *values)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return bytes(struct.calcsize(">" + self.fmt))
+
+
+@dataclass(frozen=True)
+class Screenshot:
+    """``[w][h]`` + RGB, the handler's encoded frame as it is; refused: a 0 x 0 frame."""
+
+    def encode(self, value: bytes) -> bytes:
+        return value
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return p.i32(0, 0)
+
+
+@dataclass(frozen=True)
+class Scores:
+    """One score per level; ``counted`` puts ``[n:u32]`` first (Science Birds). Refused: zeros."""
+
+    counted: bool
+
+    def encode(self, scores: list[int]) -> bytes:
+        return (sb.u32(len(scores)) if self.counted else b"") + p.i32(*scores)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return self.encode([0] * levels)
+
+
+@dataclass(frozen=True)
+class Acks:
+    """One ``u8`` per shot of a sequence; refused: zeros (one, if the sequence was too long)."""
+
+    def encode(self, acks: list[int]) -> bytes:
+        return bytes(acks)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        n = len(fields[0])
+        return bytes(n) if n <= p.MAX_SEQUENCE else b"\x00"
+
+
+@dataclass(frozen=True)
+class GroundTruth:
+    """A ground-truth block, then the screenshot if ``screenshot``; the handler gives
+    (ground truth, encoded frame). Refused: the empty FeatureCollection (and a 0 x 0 frame)."""
+
+    screenshot: bool
+
+    def encode(self, value: tuple[Any, bytes]) -> bytes:
+        truth, frame = value
+        return sb.gt_block(truth) + (frame if self.screenshot else b"")
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return self.encode((sb.EMPTY_GROUND_TRUTH, p.i32(0, 0)))
+
+
+@dataclass(frozen=True)
+class GroundTruthBatch:
+    """38: ``[u32 count]`` then count ground-truth blocks; refused: count 0."""
+
+    def encode(self, truths: list[Any]) -> bytes:
+        return sb.u32(len(truths)) + b"".join(sb.gt_block(t) for t in truths)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return sb.u32(0)
+
+
+ACK = Pack("B")
+
+# -- the tables ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Request:
+    """One row: the id, what the connection calls, the body after the id, the reply."""
+
+    id: int
+    handler: str
+    body: Fixed | ShotSequence | NoveltyReport | Text
+    reply: Pack | Screenshot | Scores | Acks | GroundTruth | GroundTruthBatch
+
+
+def table(*rows: Request) -> dict[int, Request]:
+    return {row.id: row for row in rows}
+
+
+AIBIRDS_2014 = table(
+    Request(1, "configure", Fixed("i"), Pack("BBB")),
+    Request(2, "set_speed", Fixed("i"), ACK),
+    Request(11, "screenshot", NONE, Screenshot()),
+    Request(12, "state", NONE, Pack("B")),
+    Request(13, "best_scores", NONE, Scores(counted=False)),
+    Request(14, "current_level", NONE, Pack("B")),
+    Request(15, "level_count", NONE, Pack("i")),
+    Request(23, "my_scores", NONE, Scores(counted=False)),
+    Request(31, "drag_shot", Fixed("6i"), ACK),
+    Request(32, "drag_shot", Fixed("6i"), ACK),
+    Request(33, "drag_sequence", ShotSequence(6), Acks()),
+    Request(34, "zoom_or_click", NONE, ACK),
+    Request(35, "zoom_or_click", NONE, ACK),
+    Request(36, "zoom_or_click", NONE, ACK),
+    Request(41, "drag_shot", Fixed("6i"), ACK),
+    Request(42, "drag_shot", Fixed("6i"), ACK),
+    Request(43, "drag_sequence", ShotSequence(6), Acks()),
+    Request(51, "load_level", Fixed("B"), ACK),
+    Request(52, "restart_level", NONE, ACK),
+    Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
+    Request(65, "level_score", NONE, Pack("i")),
+)
+
+SCIENCE_BIRDS = table(
+    Request(1, "configure", Fixed("IB"), Pack("BBB")),
+    Request(2, "set_speed", Fixed("I"), ACK),
+    Request(11, "screenshot", NONE, Screenshot()),
+    Request(12, "state", NONE, Pack("B")),
+    Request(14, "current_level", NONE, Pack("I")),
+    Request(15, "level_count", NONE, Pack("I")),
+    Request(23, "my_scores", NONE, Scores(counted=True)),
+    Request(31, "release_shot", Fixed("4i"), ACK),
+    Request(32, "release_shot", Fixed("4i"), ACK),
+    Request(33, "release_sequence", ShotSequence(4), Acks()),
+    Request(34, "zoom_or_click", NONE, ACK),
+    Request(35, "zoom_or_click", NONE, ACK),
+    Request(36, "zoom_or_click", NONE, ACK),
+    Request(38, "record_shot", Fixed("5i"), GroundTruthBatch()),
+    Request(41, "release_shot", Fixed("4i"), ACK),
+    Request(42, "release_shot", Fixed("4i"), ACK),
+    Request(43, "release_sequence", ShotSequence(4), Acks()),
+    Request(51, "load_level", Fixed("I"), ACK),
+    Request(52, "restart_level", NONE, ACK),
+    Request(53, "load_next_level", NONE, Pack("I")),
+    Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
+    Request(62, "ground_truth", NONE, GroundTruth(screenshot=False)),
+    Request(63, "ground_truth", NONE, GroundTruth(screenshot=True)),
+    Request(64, "ground_truth", NONE, GroundTruth(screenshot=False)),
+    Request(65, "level_score", NONE, Pack("I")),
+    Request(66, "novelty_likelihood", NoveltyReport(), ACK),
+    Request(67, "novelty_description", Text(), ACK),
+    Request(68, "ready_for_new_set", NONE, Pack("IIIIBBB")),
+    Request(69, "novelty_info", NONE, Pack("i")),
+)
