@@ -46,7 +46,7 @@ class Msg(IntEnum):
     SHOOT_SEQ_FAST = 43
     LOAD_LEVEL = 51
     RESTART_LEVEL = 52
-    GET_SYMBOLIC = 61  # Science Birds: ground truth as JSON
+    GET_SYMBOLIC = 61  # Science Birds: ground truth and screenshot (server/sb_protocol.py)
     GET_LEVEL_SCORE = 65  # Science Birds
 
 

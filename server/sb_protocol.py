@@ -121,13 +121,6 @@ def decode_state(data: bytes) -> State:
     return State(data[0])
 
 
-def decode_u32s(data: bytes) -> list[int]:
-    """Unsigned 32-bit ints (levels, counts, scores)."""
-    if len(data) % 4:
-        raise ValueError(f"{len(data)} bytes is not a whole number of u32")
-    return list(struct.unpack(f">{len(data) // 4}I", data))
-
-
 def decode_new_set(data: bytes) -> tuple[int, int, int, int, int, int, int]:
     """The 19-byte reply to 68: time limit, interaction limit, levels, attempts per level
     (u32 each), then mode, set or sequence, novelty info allowed (u8 each)."""

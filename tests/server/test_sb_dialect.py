@@ -234,6 +234,15 @@ def test_novelty_reports_are_read_whole(phyq):
     c.close()
 
 
+def test_a_novelty_report_of_absurd_counts_ends_the_connection(phyq):
+    c = phyq()
+    c.ask("01 00000b48 01", 3)
+    c.send(hx("42 3e800000 3f400000 7fffffff"))  # 2^31 - 1 object ids: the rest cannot be read
+    assert c.read(1) == b"\x00"
+    assert c.sock.recv(1) == b""  # then the end of the stream
+    c.close()
+
+
 def test_dev_labels_life_and_noise(phyq):
     c = phyq(dev=True)
     c.ask("01 00000b48 01", 3)

@@ -101,7 +101,7 @@ def test_the_dialect_body_readers_return_or_raise_bad_body(msg, data):
 @settings(max_examples=200, deadline=None)
 @given(data=st.binary(max_size=64))
 def test_the_dialect_reply_decoders_return_or_raise_value_error(data):
-    for decode in (sb.decode_state, sb.decode_u32s, sb.decode_new_set, sb.decode_gt_payload):
+    for decode in (sb.decode_state, sb.decode_new_set, sb.decode_gt_payload):
         try:
             decode(data)
         except ValueError:
