@@ -177,6 +177,10 @@ def test_the_phyq_environment_flow(phyq):
     frames = [c.gt() for _ in range(count)]
     assert 1 <= count <= sb.MAX_GT_FRAMES
     assert all(len(features(f, "Trajectory")) == 1 for f in frames)
+    # the level's first bird keeps its id from the sling into the flight; the pigs keep theirs
+    ids_before = {f["properties"]["id"] for f in features(truth)}
+    assert "-1000" in ids_before and "-1000" in {f["properties"]["id"] for f in features(frames[0])}
+    assert {f["properties"]["id"] for f in features(frames[0])} - {"-3"} <= ids_before
     assert c.ask("0c", 1) == b"\x06" and c.u32("41") == SOLUTION["score"]
     c.close()
 
