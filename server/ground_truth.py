@@ -55,7 +55,7 @@ def colour_code(rgb: tuple[int, int, int]) -> int:
     """8-bit RRRGGGBB: 3 bits of red, 3 of green, 2 of blue.
 
     >>> colour_code((255, 255, 255)), colour_code((224, 144, 32)), colour_code((0, 0, 255))
-    (255, 224, 3)
+    (255, 240, 3)
     """
     r, g, b = rgb
     return (r >> 5) << 5 | (g >> 5) << 2 | b >> 6

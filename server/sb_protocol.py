@@ -9,7 +9,7 @@ Nothing here does I/O.
 >>> release_shot(31, 120, 400, 0, 0).hex()
 '1f00000078000001900000000000000000'
 >>> gt_block([{"type": "FeatureCollection", "features": []}])[:4].hex()
-'0000002f'
+'00000031'
 """
 
 from __future__ import annotations
