@@ -11,11 +11,13 @@ seconds no body destroyed, 0 points, and no point of any body moved by more than
 ``--tolerance`` (default 2) pixels. "settle moved" counts the loaded levels in which
 some body moved more than that tolerance while settling (from the file's positions,
 sunk bodies already lifted): where our physics does not hold what Science Birds
-holds, or the file's bodies start apart. Percentages of loaded levels are of files
+holds, or the file's bodies start apart. "settle fell" counts those in which some
+body moved more than ``--fall`` (default 24) pixels, about a world unit: a collapse
+rather than start overlaps pushed apart (those move a body a few pixels). Percentages of loaded levels are of files
 that are neither novelty nor pigless. It prints one row per source, the shapes seen,
 and the reasons for failures (numbers and indices folded, most frequent first).
 
-    python benchmarks/sb_levels.py FOLDER [--seconds 10] [--tolerance 2] [--show 8]
+    python benchmarks/sb_levels.py FOLDER [--seconds 10] [--tolerance 2] [--fall 24] [--show 8]
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ import sys
 import time
 from collections import Counter, defaultdict
 from pathlib import Path
+
+sys.path[0] = str(Path(__file__).resolve().parent.parent)  # measure this checkout (benchmarks/levels.py would shadow levels)
 
 from sim.birds.camera import Camera
 from sim.birds.generator import rest_problem
@@ -88,6 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("folder", type=Path)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds of the rest check")
     parser.add_argument("--tolerance", type=float, default=2.0, help="pixels a body may move at rest")
+    parser.add_argument("--fall", type=float, default=24.0, help="pixels a body moves while settling to count as fallen")
     parser.add_argument("--show", type=int, default=8, help="failure reasons listed per kind")
     args = parser.parse_args(argv)
     files = sorted(args.folder.rglob("*.xml"), key=str)
@@ -108,6 +113,8 @@ def main(argv: list[str] | None = None) -> int:
         rows[source][outcome] += 1
         if shift is not None and shift > args.tolerance:
             rows[source]["shifted"] += 1
+        if shift is not None and shift > args.fall:
+            rows[source]["fell"] += 1
         if reason:
             reasons[outcome][reason] += 1
     elapsed = time.perf_counter() - start
@@ -116,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         return f"{100 * a / b:5.1f} %" if b else "    -  "
 
     print(f"{'source':<26} {'files':>5} {'novelty':>7} {'no pig':>6} {'loaded':>16} {'at rest':>16} "
-          f"{'settle moved':>16}")
+          f"{'settle moved':>16} {'settle fell':>16}")
     total: Counter = Counter()
     for source in sorted(rows) + ["all"]:
         c = rows[source] if source != "all" else total
@@ -126,8 +133,10 @@ def main(argv: list[str] | None = None) -> int:
         if source != "all":
             total.update(c)
         print(f"{source:<26} {n:>5} {c['novelty']:>7} {c['no pig']:>6} {loaded:>5}/{levels:<4}{pct(loaded, levels)} "
-              f"{rest:>5}/{loaded:<4}{pct(rest, loaded)} {c['shifted']:>5}/{loaded:<4}{pct(c['shifted'], loaded)}")
-    print(f"\n{len(files)} files in {elapsed:.1f} s (rest check {args.seconds:g} s simulated, {args.tolerance:g} px)")
+              f"{rest:>5}/{loaded:<4}{pct(rest, loaded)} {c['shifted']:>5}/{loaded:<4}{pct(c['shifted'], loaded)} "
+              f"{c['fell']:>5}/{loaded:<4}{pct(c['fell'], loaded)}")
+    print(f"\n{len(files)} files in {elapsed:.1f} s (rest check {args.seconds:g} s simulated, {args.tolerance:g} px; "
+          f"fell: more than {args.fall:g} px)")
     print("\nshapes (files of each source written so):")
     print(f"{'source':<26} " + " ".join(f"{name:>{max(7, len(name))}}" for name in SHAPES))
     for source in sorted(shapes):
