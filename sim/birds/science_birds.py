@@ -26,7 +26,10 @@ Coordinates are rounded to 1e-6.
 
 Elements. The ``Slingshot`` (x, y) is the sling sprite's centre; our sling stands
 with its foot at (x, max(ground, y - 1.0)). A ``Platform`` is a static rectangle of
-``PLATFORM_SIZE`` (0.62, ours) times ``|scaleX|`` x ``|scaleY|``. Materials are
+``PLATFORM_SIZE`` times ``|scaleX|`` x ``|scaleY|``, turned by ``rotation`` after
+scaling (Unity's order); 0.64 is the side of Science Birds' platform collider (a
+0.64 box its loader scales; with 0.62, which some level generators assume, bodies
+Science Birds sets near a platform's end fall off it here). Materials are
 case-insensitive, type names are exact. Pig types are ``BasicSmall``,
 ``BasicMedium``, ``BasicBig``. A pig's ``rotation`` and ``material`` (real files write
 ``material=""`` or ``"None"`` on pigs and platforms), the Level's ``width`` (also
@@ -99,7 +102,7 @@ from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (spec)
 DEFAULT_CAMERA = {"x": 0.0, "y": -1.0, "maxWidth": 20.0}
 MARGIN = 0.5  # world units everything keeps from the frame's edges
-PLATFORM_SIZE = 0.62  # world units per unit of scaleX / scaleY (ours)
+PLATFORM_SIZE = 0.64  # world units per unit of scaleX / scaleY: Science Birds' platform collider
 SLING_DROP = 1.0  # sling sprite centre to foot (world units)
 HILL_SLICE = 0.25  # height of the platforms standing in for a hill in an export
 

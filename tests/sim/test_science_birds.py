@@ -95,10 +95,10 @@ def test_well_formed_mapping():
     assert rect_fat.y - 0.43 / 2 == pytest.approx(level.world.ground)
     # the sling: x mapped, foot at max(ground, -2.5 - 1 mapped) = max(2.5, 2.5)
     assert level.sling.x == pytest.approx(-5 + 8.75) and level.sling.y == pytest.approx(2.5)
-    # the platform: 0.62 x 0.62 times scaleX 2, scaleY 1, centred at (0, 0) mapped
+    # the platform: Science Birds' 0.64 x 0.64 collider times scaleX 2, scaleY 1, centred at (0, 0) mapped
     (platform,) = level.platforms
     assert (platform.x, platform.y) == (pytest.approx(8.75), pytest.approx(6.0))
-    assert (platform.width, platform.height) == (pytest.approx(1.24), pytest.approx(0.62))
+    assert (platform.width, platform.height) == (pytest.approx(1.28), pytest.approx(0.64))
     assert level.tnt[0].x == pytest.approx(9.75) and level.tnt[0].y == pytest.approx(2.775)
     assert (level.pigs[1].x, level.pigs[1].y) == (pytest.approx(8.75), pytest.approx(6.66))
 
@@ -179,10 +179,10 @@ def test_tall_content_widens_the_frame_for_the_height():
                              '<Pig type="BasicBig" x="5.25" y="-2.8" rotation="0"/>\n'
                              '<Platform type="Platform" x="2" y="7" scaleX="1" scaleY="1"/>')
     level = parse(text)
-    # content y: ground -3.5 .. platform top 7.31 -> H = 10.81 + 1, W = H * 840 / 480
-    h = 7.31 - -3.5 + 2 * 0.5
+    # content y: ground -3.5 .. platform top 7 + 0.64 / 2 = 7.32 -> H = 10.82 + 1, W = H * 840 / 480
+    h = 7.32 - -3.5 + 2 * 0.5
     assert level.world.height == pytest.approx(h) and level.world.width == pytest.approx(h * 840 / 480)
-    assert level.platforms[0].y + 0.31 == pytest.approx(h - 0.5)
+    assert level.platforms[0].y + 0.32 == pytest.approx(h - 0.5)
 
 
 def test_load_from_a_file_and_save_as_json(tmp_path):

@@ -73,15 +73,31 @@ def test_a_block_stacked_into_another_loads_settles_apart_and_stands(overlap):
 
 
 def test_a_pig_overlapping_a_rotated_scaled_platform_settles_on_it():
-    # Platform 0.62 * 3 wide, 0.62 * 0.5 high, turned half a turn (the same box); top at 0 + 0.155.
+    # Platform 0.64 * 3 wide, 0.64 * 0.5 high, turned half a turn (the same box); top at 0 + 0.16.
     platform = '<Platform type="Platform" material="" x="4" y="0" rotation="180" scaleX="3" scaleY="0.5"/>'
-    pig = f'<Pig type="BasicMedium" material="" x="4" y="{0.155 + PIG_RADIUS["medium"] - 0.169:.4f}" rotation="0"/>'
+    pig = f'<Pig type="BasicMedium" material="" x="4" y="{0.16 + PIG_RADIUS["medium"] - 0.169:.4f}" rotation="0"/>'
     pigs = '<Pig type="BasicSmall" x="7" y="-3.25"/>'
     assert "overlaps GameObjects/Platform[0] by 0.169" in strict_refusal(platform + pig + pigs).problem
     level = load(platform + pig + pigs)
     (p,) = level.platforms
-    assert (p.width, p.height, p.rotation) == (round(0.62 * 3, 6), round(0.62 * 0.5, 6), 180.0)
-    assert abs(level.pigs[0].y - (0.155 + PIG_RADIUS["medium"] + H / 2 + 1)) < SLACK
+    assert (p.width, p.height, p.rotation) == (round(0.64 * 3, 6), round(0.64 * 0.5, 6), 180.0)
+    assert abs(level.pigs[0].y - (0.16 + PIG_RADIUS["medium"] + H / 2 + 1)) < SLACK
+    assert rest_problem(level, seconds=10, tolerance_px=2) is None
+
+
+def test_a_ball_near_the_end_of_a_turned_platform_stays_on_it():
+    # Science Birds' platform collider is 0.64 a side: scaleX 1, scaleY 10 turned a quarter
+    # turn is a bar 6.4 long and 0.64 thick, its ends at x = +-3.2, its top at 0.32. A
+    # CircleSmall (radius 0.225) set on it 0.08 from the end has its centre over the bar
+    # (with 0.62 a side the end would be at 3.1, left of the centre: it would roll off).
+    platform = '<Platform type="Platform" material="" x="0" y="0" rotation="90" scaleX="1" scaleY="10"/>'
+    ball = '<Block type="CircleSmall" material="stone" x="3.12" y="0.545" rotation="0"/>'
+    pig = '<Pig type="BasicSmall" x="5" y="-3.25"/>'
+    level = load(platform + ball + pig)
+    (bar,) = level.platforms
+    assert (bar.width, bar.height, bar.rotation) == (0.64, 6.4, 90.0)
+    (settled,) = level.blocks
+    assert abs(settled.x - (3.12 + 10)) < SLACK and abs(settled.y - (0.545 + H / 2 + 1)) < SLACK
     assert rest_problem(level, seconds=10, tolerance_px=2) is None
 
 
@@ -135,7 +151,7 @@ def test_every_attribute_variant_of_real_files_is_read():
     assert [p.size for p in big.pigs] == ["big", "medium", "small"]
     turned = load(plain + '<Platform type="Platform" material="" x="6" y="1" rotation="275.89" scaleX="2" scaleY="-1"/>')
     assert turned.platforms[0].rotation == 275.89
-    assert (turned.platforms[0].width, turned.platforms[0].height) == (1.24, 0.62)  # a negative scale mirrors
+    assert (turned.platforms[0].width, turned.platforms[0].height) == (1.28, 0.64)  # a negative scale mirrors
 
 
 @pytest.mark.parametrize("where, objects, birds", [
