@@ -1,6 +1,6 @@
 """Commands for the agents beyond the thesis and the learning-curve figures (issue 12).
 
-    arena figure rl-pacman fig6.5 -o fig65.png [--runs 20] [--episodes 300] [--seed S]
+    arena figure rl-pacman fig6.5 -o fig65.png [--runs 20] [--episodes 500] [--seed S]
     arena figure rl-pacman fig6.6 -o fig66.png [--runs 1] [--episodes-phase1 1000] [--episodes 800]
     arena train rl-pacman-ensemble [--tactics thesis survival greedy hunter] -o ensemble.npz
     arena play mcts [--port 2005] [--iterations N | --budget-ms 30] [--act direct|table] [--realtime]
@@ -77,7 +77,7 @@ def cmd_figure(args: argparse.Namespace) -> int:
     maze = load_maze(resolve_maze(args.maze))
     t0 = time.perf_counter()
     if args.figure == "fig6.5":
-        curves = fig_6_5_curves(maze, runs=args.runs or 20, episodes=args.episodes or 300, seed=args.seed)
+        curves = fig_6_5_curves(maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed)
         image = fig_6_5_image(curves, maze.name)
         summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)
     else:
@@ -138,7 +138,7 @@ def add_parsers(sub: argparse._SubParsersAction, train_sub: argparse._SubParsers
     r.add_argument("-o", "--out", required=True, metavar="PNG")
     r.add_argument("--maze", default="pink")
     r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
-    r.add_argument("--episodes", type=int, help="episodes plotted (default 300 for fig6.5, phase 2's 800 for fig6.6)")
+    r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
     r.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before (default 1000)")
     r.add_argument("--seed", type=int, default=0)
     r.set_defaults(run=cmd_figure)

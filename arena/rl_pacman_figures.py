@@ -6,7 +6,18 @@
   such an episode counts 1000. The thesis starts from an arbitrary Q0 and explores
   epsilon-greedily; so does the figure by default (Q0 = 0, ``prior`` 0, epsilon 0.05):
   with the shipped agent's s5 prior and epsilon 0 there is nothing to learn without
-  ghosts (she follows s5 from the first episode, 349 steps on pink, in every run alike).
+  ghosts (she follows s5 from the first episode, 301 steps on pink, in every run alike).
+
+  Measured (20 runs, 500 episodes, 3047 s): lambda = 0 and 0.2 find the s5 walk within
+  five episodes, lose it after 70-100, and relearn it only slowly (694 and 563 steps at
+  episode 500); lambda = 0.8 stays at the limit for about 100 episodes, then settles by
+  episode 220 at about 330 steps (exploration included) and stays there. The thesis'
+  choice of lambda = 0.8 holds; its "faster" does not. The loss: SARSA learns the value
+  of the epsilon-greedy policy itself, and with epsilon 0.05 it walks into a wall (-100)
+  every forty steps or so, so every value falls for hundreds of episodes from Q0 = 0.
+  The pairs played most (s, s5) fall fastest, and a rarely tried action overtakes them
+  until its own value has fallen too. The long traces of lambda = 0.8 spread each fall
+  over the pairs before it, so the values fall together and the order of actions holds.
 - :func:`fig_6_6_curves`: phase 2 (with ghosts, from phase 1's table, the shipped agent's
   settings): level completion (%) and wins (%) over the last ``window`` = 100 episodes
   after each episode, the mean over ``runs`` runs.
@@ -47,7 +58,7 @@ class Curve:
         return self.runs.std(axis=0)
 
 
-def fig_6_5_curves(maze: Maze, lams: Sequence[float] = (0.0, 0.2, 0.8), runs: int = 20, episodes: int = 300,
+def fig_6_5_curves(maze: Maze, lams: Sequence[float] = (0.0, 0.2, 0.8), runs: int = 20, episodes: int = 500,
                    seed: int = 0, prior: float = 0.0, epsilon: float = 0.05) -> list[Curve]:
     """Steps per phase-1 episode, one :class:`Curve` per lambda (run r's agent and games seeded from
     ``seed`` and r alike for every lambda, so the lambdas differ only in lambda)."""
