@@ -172,15 +172,16 @@ def _label(o: GameObject, hp: float) -> str:
 def _colour_map(o: GameObject, cam: Camera, level: Level) -> list[tuple[int, float]]:
     if o.kind in ("hill", "platform"):
         return _terrain_colours(level, o.id)
-    return _sprite_colours(o.kind, o.type, o.shape, cam.ppu)
+    return _sprite_colours(o.kind, o.type, o.shape, cam.ppu, level.physics)
 
 
 @lru_cache(maxsize=256)
-def _sprite_colours(kind: str, type_: str, shape: str, ppu: float) -> list[tuple[int, float]]:
-    """The colour map of a kind of body: one drawn alone, unrotated, mid-frame."""
+def _sprite_colours(kind: str, type_: str, shape: str, ppu: float, physics: str) -> list[tuple[int, float]]:
+    """The colour map of a kind of body: one drawn alone, unrotated, mid-frame (as ``physics`` builds it)."""
     cam = Camera(ppu, (0, 0, 0, 0), (0, 0, 0, 0))
     x, y = cam.to_world(420, 240)
-    make = {"block": lambda: block_object(0, shape, type_, x, y, 0.0), "pig": lambda: pig_object(0, type_, x, y),
+    make = {"block": lambda: block_object(0, shape, type_, x, y, 0.0, physics),
+            "pig": lambda: pig_object(0, type_, x, y, 0.0, physics),
             "tnt": lambda: tnt_object(0, x, y, 0.0), "bird": lambda: bird_object(0, type_, x, y),
             "egg": lambda: egg_object(0, x, y)}[kind]
     return _codes(colour_shares(make(), cam))

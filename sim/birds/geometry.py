@@ -13,7 +13,8 @@ import pymunk.autogeometry
 
 from sim.birds.level import Level, LevelError
 from sim.birds.objects import GameObject, level_objects, terrain_objects
-from sim.birds.shapes import BLOCKS, TNT_SIZE
+from sim.birds.physics import ARENA, PHYSICS
+from sim.birds.shapes import TNT_SIZE
 
 #: A penetration deeper than this between two bodies at the start is an overlap (world units).
 OVERLAP_TOLERANCE = 0.01
@@ -83,13 +84,16 @@ def terrain_shapes(level: Level, body: pymunk.Body) -> list[pymunk.Shape]:
     return shapes
 
 
-def object_shapes(obj: GameObject, body: pymunk.Body) -> list[pymunk.Shape]:
-    """The shapes of one movable object, in body coordinates (the body carries position and angle)."""
-    if obj.kind == "block":
-        spec = BLOCKS[obj.shape]
-        if spec.kind == "circle":
+def object_shapes(obj: GameObject, body: pymunk.Body, physics: str = ARENA) -> list[pymunk.Shape]:
+    """The shapes of one movable object as the ``physics`` profile builds it, in body
+    coordinates (the body carries position and angle)."""
+    if obj.kind in ("block", "pig"):
+        profile = PHYSICS[physics]
+        spec = profile.blocks[obj.shape] if obj.kind == "block" else profile.pigs[obj.type]
+        pieces = spec.pieces()
+        if not pieces:  # a disc
             return [pymunk.Circle(body, spec.radius)]
-        return [pymunk.Poly(body, list(piece), radius=0.0) for piece in spec.pieces()]
+        return [pymunk.Poly(body, list(piece), radius=0.0) for piece in pieces]
     if obj.kind == "tnt":
         return [pymunk.Poly.create_box(body, (TNT_SIZE, TNT_SIZE))]
     return [pymunk.Circle(body, obj.radius)]
@@ -147,7 +151,7 @@ def check_overlaps(level: Level) -> None:
     for obj in objects:
         body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         body.position, body.angle = (obj.x, obj.y), obj.angle
-        shapes = object_shapes(obj, body)
+        shapes = object_shapes(obj, body, level.physics)
         for s in shapes:
             s.owner = _describe(level, obj.id)
         for s in shapes:

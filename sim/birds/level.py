@@ -16,6 +16,13 @@ A level file looks like this (``version`` is the format version)::
      "pigs": [{"size": "small", "x": 15, "y": 1.47}],
      "tnt": [{"x": 12, "y": 1.275, "rotation": 0}]}
 
+``physics`` (optional, default ``"arena"``) names the physics profile the level is
+played with (:mod:`sim.birds.physics`): ``"arena"``, ours, for the levels made here,
+or ``"science-birds"``, Science Birds' body shapes and friction, which a level
+imported from a plain Science Birds file gets; it is written only when it is not
+``"arena"``. A pig may have a ``rotation`` too (default 0, written only when not 0):
+the flat-sided pigs of the ``science-birds`` profile rest turned on slopes.
+
 Every check raises :class:`LevelError`, which names the file, the element
 (``blocks[7].material``) and the problem.
 """
@@ -28,6 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sim.birds.physics import ARENA, PHYSICS
 from sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
 
 FORMAT = "arena-birds-level"
@@ -98,6 +106,7 @@ class Pig:
     size: str
     x: float
     y: float
+    rotation: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -125,6 +134,7 @@ class Level:
     pigs: tuple[Pig, ...] = ()
     tnt: tuple[Tnt, ...] = ()
     source: str = field(default="<level>", compare=False)
+    physics: str = ARENA  # the physics profile (sim.birds.physics)
 
 
 # ---------------------------------------------------------------------------
@@ -190,6 +200,9 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str):
         raise r.fail("name", f"expected a string, got {name!r}")
+    physics = data.get("physics", ARENA)
+    if physics not in PHYSICS:
+        raise r.fail("physics", f"unknown physics profile {physics!r} (one of {', '.join(PHYSICS)})")
 
     w = r.obj(r.key(data, "world", ""), "world")
     world = World(r.number(w, "width", "world"), r.number(w, "height", "world"), r.number(w, "ground", "world"))
@@ -240,7 +253,8 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
     for i, o in enumerate(r.items(data, "pigs")):
         p = f"pigs[{i}]"
         o = r.obj(o, p)
-        pigs.append(Pig(r.choice(o, "size", p, PIG_SIZES, "pig size"), r.number(o, "x", p), r.number(o, "y", p)))
+        pigs.append(Pig(r.choice(o, "size", p, PIG_SIZES, "pig size"), r.number(o, "x", p), r.number(o, "y", p),
+                        r.number(o, "rotation", p, 0.0, signed=True)))
     tnt = []
     for i, o in enumerate(r.items(data, "tnt")):
         p = f"tnt[{i}]"
@@ -248,7 +262,7 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
         tnt.append(Tnt(r.number(o, "x", p), r.number(o, "y", p), r.number(o, "rotation", p, 0.0, signed=True)))
 
     level = Level(name, world, sling, tuple(birds), tuple(stars), tuple(hills), tuple(platforms),
-                  tuple(blocks), tuple(pigs), tuple(tnt), source)
+                  tuple(blocks), tuple(pigs), tuple(tnt), source, physics)
     validate(level)
     return level
 
@@ -279,10 +293,12 @@ def to_dict(level: Level) -> dict:
     def rot(d: dict, r: float) -> dict:
         return {**d, "rotation": r}
 
+    profile = {} if level.physics == ARENA else {"physics": level.physics}
     return {
         "format": FORMAT,
         "version": VERSION,
         "name": level.name,
+        **profile,
         "world": {"width": level.world.width, "height": level.world.height, "ground": level.world.ground},
         "sling": {"x": level.sling.x, "y": level.sling.y},
         "birds": list(level.birds),
@@ -292,7 +308,8 @@ def to_dict(level: Level) -> dict:
                       for p in level.platforms],
         "blocks": [rot({"shape": b.shape, "material": b.material, "x": b.x, "y": b.y}, b.rotation)
                    for b in level.blocks],
-        "pigs": [{"size": p.size, "x": p.x, "y": p.y} for p in level.pigs],
+        "pigs": [rot({"size": p.size, "x": p.x, "y": p.y}, p.rotation) if p.rotation else
+                 {"size": p.size, "x": p.x, "y": p.y} for p in level.pigs],
         "tnt": [rot({"x": t.x, "y": t.y}, t.rotation) for t in level.tnt],
     }
 
@@ -317,6 +334,8 @@ def validate(level: Level, strict: bool = True) -> None:
 
     src = level.source
     w = level.world
+    if level.physics not in PHYSICS:
+        raise LevelError(src, "physics", f"unknown physics profile {level.physics!r} (one of {', '.join(PHYSICS)})")
     if w.width <= 0 or w.height <= 0:
         raise LevelError(src, "world", f"size must be positive, got {w.width} x {w.height}")
     if not 0 <= w.ground < w.height:

@@ -11,7 +11,8 @@ import math
 from dataclasses import dataclass
 
 from sim.birds.level import Level
-from sim.birds.shapes import BIRD_RADIUS, BLOCKS, EGG_RADIUS, PIG_RADIUS, TNT_SIZE, transform
+from sim.birds.physics import ARENA, PHYSICS
+from sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS, TNT_SIZE, transform
 
 Point = tuple[float, float]
 
@@ -24,9 +25,11 @@ class GameObject:
 
     ``kind`` is one of KINDS; ``type`` is the material of a block (wood / ice / stone),
     the size of a pig, the colour of a bird, "" otherwise; ``shape`` is the Science
-    Birds block shape for blocks and the kind for the others. Circles have a
+    Birds block shape for blocks and the kind for the others. Discs have a
     ``radius`` and no vertices; polygons have their world ``vertices`` (outline,
-    counter-clockwise). ``hole`` is the diameter of a hollow block's hole.
+    counter-clockwise); a flat-sided round body (``sim.birds.physics``) has both: the
+    radius it is drawn with and its collider's vertices. ``hole`` is the diameter of
+    a hollow block's hole.
     """
 
     id: int
@@ -41,8 +44,8 @@ class GameObject:
     hole: float = 0.0
 
     def bounds(self) -> tuple[float, float, float, float]:
-        """(xmin, ymin, xmax, ymax) in world units."""
-        if self.radius:
+        """(xmin, ymin, xmax, ymax) of the collider in world units."""
+        if not self.vertices:
             r = self.radius
             return (self.x - r, self.y - r, self.x + r, self.y + r)
         xs = [v[0] for v in self.vertices]
@@ -56,14 +59,18 @@ class GameObject:
         return (sum(v[0] for v in self.vertices) / n, sum(v[1] for v in self.vertices) / n)
 
 
-def block_object(oid: int, shape: str, material: str, x: float, y: float, angle: float) -> GameObject:
-    s = BLOCKS[shape]
+def block_object(oid: int, shape: str, material: str, x: float, y: float, angle: float,
+                 physics: str = ARENA) -> GameObject:
+    """A block of ``shape`` as the ``physics`` profile builds it."""
+    s = PHYSICS[physics].blocks[shape]
     return GameObject(oid, "block", material, shape, x, y, angle, s.radius,
                       transform(s.outline(), x, y, angle), s.hole)
 
 
-def pig_object(oid: int, size: str, x: float, y: float, angle: float = 0.0) -> GameObject:
-    return GameObject(oid, "pig", size, "pig", x, y, angle, PIG_RADIUS[size])
+def pig_object(oid: int, size: str, x: float, y: float, angle: float = 0.0, physics: str = ARENA) -> GameObject:
+    """A pig of ``size`` as the ``physics`` profile builds it."""
+    s = PHYSICS[physics].pigs[size]
+    return GameObject(oid, "pig", size, "pig", x, y, angle, s.radius, transform(s.outline(), x, y, angle))
 
 
 def tnt_object(oid: int, x: float, y: float, angle: float) -> GameObject:
@@ -98,9 +105,9 @@ def level_objects(level: Level) -> list[GameObject]:
     """The movable objects of a level at the start, ids 0.. in file order: blocks, pigs, TNT."""
     out: list[GameObject] = []
     for b in level.blocks:
-        out.append(block_object(len(out), b.shape, b.material, b.x, b.y, math.radians(b.rotation)))
+        out.append(block_object(len(out), b.shape, b.material, b.x, b.y, math.radians(b.rotation), level.physics))
     for p in level.pigs:
-        out.append(pig_object(len(out), p.size, p.x, p.y))
+        out.append(pig_object(len(out), p.size, p.x, p.y, math.radians(p.rotation), level.physics))
     for t in level.tnt:
         out.append(tnt_object(len(out), t.x, t.y, math.radians(t.rotation)))
     return out

@@ -172,7 +172,7 @@ def _offset(cx: float, cy: float, angle: float, dx: float, dy: float) -> Point:
 def _draw_block(img: np.ndarray, cam: Camera, o: GameObject) -> None:
     """Material fill, 1-px material edge; the hole of a hollow block in sky colour."""
     fill, edge = palette.BLOCK[o.type], palette.BLOCK_EDGE[o.type]
-    if not o.vertices:
+    if o.radius:  # round: a disc, also over a flat-sided collider (sim.birds.physics)
         cx, cy = cam.to_screen(o.x, o.y)
         _disc(img, cx, cy, o.radius * cam.ppu, fill, edge)
         return

@@ -31,7 +31,8 @@ scaling (Unity's order); 0.64 is the side of Science Birds' platform collider (a
 0.64 box its loader scales; with 0.62, which some level generators assume, bodies
 Science Birds sets near a platform's end fall off it here). Materials are
 case-insensitive, type names are exact. Pig types are ``BasicSmall``,
-``BasicMedium``, ``BasicBig``. A pig's ``rotation`` and ``material`` (real files write
+``BasicMedium``, ``BasicBig``; a pig's ``rotation`` is read like a block's. A pig's
+``material`` (real files write
 ``material=""`` or ``"None"`` on pigs and platforms), the Level's ``width`` (also
 written ``width ="2"``), the Camera's ``minWidth`` and ``Score highScore`` are ignored;
 so are a block's ``scaleX`` / ``scaleY``, which must be numbers but which Science
@@ -53,6 +54,12 @@ the bodies' rest positions become the level's (overlaps are not an error). With
 already overlap-free), the level is taken exactly as written and a start overlap
 deeper than 0.01 is an error (``arena levels validate --strict``).
 
+Physics. A level imported from a plain file is played with the ``science-birds``
+physics profile (:mod:`sim.birds.physics`: Science Birds' TriangleHole, flat-sided
+round blocks and pigs, its friction); one with our ``Arena`` extension with the
+profile the extension names (``physics="..."``, default ``arena``), so our own
+levels exported and read back play as they were made.
+
 Stars. SB files have no thresholds; with P pigs and B birds they are 5000 P,
 5000 P + 10000 floor((B - 1) / 2) and 5000 P + 10000 (B - 1), each raised to at
 least 1000 above the previous one.
@@ -60,7 +67,7 @@ least 1000 above the previous one.
 Our extensions. Science Birds has no hills, level names or star thresholds, and its
 loader stops reading at ``</GameObjects>``. What it lacks is written after that, in
 ``<Arena name="..." stars="10000 20000 30000"><Hill points="x,y x,y ..."/></Arena>``
-(SB coordinates); when an ``Arena`` element is present its name, stars and hills are
+(SB coordinates; ``physics="science-birds"`` when that is the level's profile); when an ``Arena`` element is present its name, stars and hills are
 used, and ``Platform`` elements carrying a ``hill`` attribute (the export's stand-ins
 for a hill, so Science Birds shows something there) are skipped. Platform sizes are
 rounded to 1e-6 like the coordinates.
@@ -78,10 +85,10 @@ everything - objects, terrain, the sling post and the ground line - keeps
 >>> xml = b'''<?xml version="1.0" encoding="utf-16"?><Level>
 ... <Camera x="0" y="-1" minWidth="15" maxWidth="17.5">
 ... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-5" y="-2.5">
-... <GameObjects><Pig type="BasicSmall" x="5" y="-3.25"/></GameObjects></Level>'''
->>> level = parse_science_birds(xml, "demo.xml")
->>> level.name, level.world, level.sling, level.pigs[0], level.stars
-('demo', World(width=17.5, height=10.0, ground=2.5), Sling(x=3.75, y=2.5), Pig(size='small', x=13.75, y=2.75), (5000, 6000, 7000))
+... <GameObjects><Pig type="BasicSmall" x="5" y="-3.275"/></GameObjects></Level>'''
+>>> level = parse_science_birds(xml, "demo.xml", strict=True)  # as written, not settled
+>>> level.name, level.world, level.sling, level.pigs[0], level.stars, level.physics
+('demo', World(width=17.5, height=10.0, ground=2.5), Sling(x=3.75, y=2.5), Pig(size='small', x=13.75, y=2.725, rotation=0.0), (5000, 6000, 7000), 'science-birds')
 """
 
 from __future__ import annotations
@@ -96,6 +103,7 @@ from xml.parsers.expat import ErrorString
 from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
 from sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
 from sim.birds.objects import level_objects, terrain_objects
+from sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle
 from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 
@@ -226,7 +234,7 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
             material = r.choice(e, "material", where, materials, "material", fold=True)
             blocks.append(Block(r.choice(e, "type", where, shapes, "block type"), material, x, y, rotation))
         elif e.tag == "Pig":
-            pigs.append(Pig(r.choice(e, "type", where, SB_PIGS, "pig type"), x, y))
+            pigs.append(Pig(r.choice(e, "type", where, SB_PIGS, "pig type"), x, y, rotation))
         elif e.tag == "TNT":
             tnt.append(Tnt(x, y, rotation))
         elif e.tag == "Platform":
@@ -238,12 +246,12 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
         else:
             raise r.fail(where, "unknown game object (Block, Pig, TNT or Platform)")
 
-    name, thresholds, hills = Path(source).stem, stars(len(pigs), len(birds)), ()
+    name, thresholds, hills, physics = Path(source).stem, stars(len(pigs), len(birds)), (), SCIENCE_BIRDS
     if arena is not None:
-        name, thresholds, hills = _arena(r, arena, name, thresholds)
+        name, thresholds, hills, physics = _arena(r, arena, name, thresholds)
     # The level in SB coordinates; the frame decides the shift into ours.
     sb = Level(name, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, thresholds,
-               hills, tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source)
+               hills, tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source, physics)
     exact = strict or arena is not None
     if not exact:
         sb = lift_out_of_ground(sb, SB_GROUND)
@@ -263,8 +271,11 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
 
 
 def _arena(r: _Elements, arena: ET.Element, name: str, thresholds: tuple[int, ...]):
-    """Name, stars and hills from our ``Arena`` extension element."""
+    """Name, stars, hills and physics profile from our ``Arena`` extension element."""
     name = arena.get("name", name)
+    physics = arena.get("physics", ARENA)
+    if physics not in PHYSICS:
+        raise r.fail("Arena.physics", f"unknown physics profile {physics!r} (one of {', '.join(PHYSICS)})")
     if arena.get("stars") is not None:
         try:
             thresholds = tuple(int(v) for v in arena.get("stars").split())
@@ -279,7 +290,7 @@ def _arena(r: _Elements, arena: ET.Element, name: str, thresholds: tuple[int, ..
         if not all(math.isfinite(v) for p in points for v in p):
             raise r.fail(f"Arena/Hill[{i}].points", "not finite numbers")
         hills.append(Hill(points))
-    return name, thresholds, tuple(hills)
+    return name, thresholds, tuple(hills), physics
 
 
 def stars(pigs: int, birds: int) -> tuple[int, int, int]:
@@ -386,7 +397,8 @@ def to_science_birds(level: Level) -> str:
         ET.SubElement(objects, "Block", type=b.shape, material=b.material, x=_num(b.x - dx), y=_num(b.y - dy),
                       rotation=_num(b.rotation))
     for p in level.pigs:
-        ET.SubElement(objects, "Pig", type=_SB_PIG_NAMES[p.size], x=_num(p.x - dx), y=_num(p.y - dy), rotation="0")
+        ET.SubElement(objects, "Pig", type=_SB_PIG_NAMES[p.size], x=_num(p.x - dx), y=_num(p.y - dy),
+                      rotation=_num(p.rotation) if p.rotation else "0")
     for t in level.tnt:
         ET.SubElement(objects, "TNT", type="", x=_num(t.x - dx), y=_num(t.y - dy), rotation=_num(t.rotation))
     for p in level.platforms:
@@ -397,7 +409,8 @@ def to_science_birds(level: Level) -> str:
         for x, y, sw, sh in hill_slices(hill):
             ET.SubElement(objects, "Platform", type="Platform", x=_num(x - dx), y=_num(y - dy), rotation="0",
                           scaleX=repr(sw / PLATFORM_SIZE), scaleY=repr(sh / PLATFORM_SIZE), hill=str(i))
-    arena = ET.SubElement(root, "Arena", name=level.name, stars=" ".join(str(s) for s in level.stars))
+    profile = {} if level.physics == ARENA else {"physics": level.physics}
+    arena = ET.SubElement(root, "Arena", name=level.name, stars=" ".join(str(s) for s in level.stars), **profile)
     for hill in level.hills:
         ET.SubElement(arena, "Hill", points=" ".join(f"{_num(x - dx)},{_num(y - dy)}" for x, y in hill.vertices))
     ET.indent(root)

@@ -42,7 +42,7 @@ were never checked in a physics engine).
 ... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-6" y="-2.5"/><GameObjects>
 ... <Pig type="BasicSmall" x="4" y="-3.6"/></GameObjects></Level>'''
 >>> level = parse_science_birds(sunk, "sunk.xml")  # its centre 0.1 below the ground top
->>> abs(level.pigs[0].y - level.world.ground - 0.25) < 0.005  # now it rests on the ground
+>>> abs(level.pigs[0].y - level.world.ground - 0.45 / 2) < 0.005  # now it rests on the ground (0.45 high)
 True
 """
 
@@ -78,14 +78,13 @@ def settle(level: Level, max_seconds: float = SETTLE_SECONDS) -> Level:
     world.settle(max_seconds)
     bodies = sorted(world.entities.values(), key=lambda e: e.id)  # ids follow level_objects: blocks, pigs, TNT
 
-    def at(item, entity, turns: bool = True):
+    def at(item, entity):
         (x, y), angle = entity.body.position, entity.body.angle
-        moved = replace(item, x=round(x, 6), y=round(y, 6))
-        return replace(moved, rotation=round(math.degrees(angle), 6)) if turns else moved
+        return replace(item, x=round(x, 6), y=round(y, 6), rotation=round(math.degrees(angle), 6))
 
     nb, np_ = len(level.blocks), len(level.pigs)
     return replace(level,
                    blocks=tuple(at(b, bodies[i]) for i, b in enumerate(level.blocks)),
-                   pigs=tuple(at(p, bodies[nb + i], turns=False) for i, p in enumerate(level.pigs)),
+                   pigs=tuple(at(p, bodies[nb + i]) for i, p in enumerate(level.pigs)),
                    tnt=tuple(at(t, bodies[nb + np_ + i]) for i, t in enumerate(level.tnt)))
 

@@ -6,7 +6,11 @@ Sizes marked "ours" are not confirmed by the spec and are chosen here.
 Every block shape has an *outline* (its outer boundary, used for drawing, overlap
 checks and the ground truth) and one or more convex *pieces* (what pymunk simulates).
 The two hollow shapes are simulated as a frame of convex bars around their hole;
-the hole itself is drawn as a circle.
+the hole itself is drawn as a circle. A round shape is a disc, or (``chamfer`` > 0)
+a flat-sided one: its collider is its ``width`` x ``height`` box with the corners cut
+off ``chamfer`` along each side (an octagon), while it is still drawn as the disc of
+``radius`` (half its smaller side) - the way Science Birds draws round sprites over
+polygon colliders. Pigs' bodies are described by the same class (``sim.birds.physics``).
 
 >>> BLOCKS["RectSmall"].width, BLOCKS["RectSmall"].height
 (0.85, 0.22)
@@ -35,20 +39,26 @@ class BlockShape:
     height: float
     kind: str  # "rect", "circle" or "triangle"
     hole: float = 0.0  # diameter of the drawn hole, 0 for solid blocks
+    apex: float = -1.0  # triangles: x of the top corner in half-widths (-1: over the base's left end, 0: its middle)
+    chamfer: float = 0.0  # round shapes: 0 a disc, else the corner cut of the flat-sided collider
 
     @property
     def radius(self) -> float:
-        """Radius of a circle block (0 for the others)."""
-        return self.width / 2 if self.kind == "circle" else 0.0
+        """Radius of a round shape as drawn (0 for the others)."""
+        return min(self.width, self.height) / 2 if self.kind == "circle" else 0.0
 
     def outline(self) -> tuple[Point, ...]:
-        """Outer boundary, counter-clockwise, in body coordinates (empty for circles)."""
+        """Outer boundary, counter-clockwise, in body coordinates (empty for discs)."""
         w, h = self.width / 2, self.height / 2
         if self.kind == "rect":
             return ((-w, -h), (w, -h), (w, h), (-w, h))
         if self.kind == "triangle":
-            # right isosceles triangle, the right angle bottom-left (ours)
-            return ((-w, -h), (w, -h), (-w, h))
+            # apex -1: a right triangle, the right angle bottom-left; apex 0: isosceles, apex on top
+            return ((-w, -h), (w, -h), (self.apex * w, h))
+        if self.chamfer:
+            c = self.chamfer
+            return ((-w + c, -h), (w - c, -h), (w, -h + c), (w, h - c), (w - c, h), (-w + c, h), (-w, h - c),
+                    (-w, -h + c))
         return ()
 
     def pieces(self) -> tuple[tuple[Point, ...], ...]:
@@ -61,14 +71,14 @@ class BlockShape:
                 ((-w, -h + t), (-w + t, -h + t), (-w + t, h - t), (-w, h - t)),  # left
                 ((w - t, -h + t), (w, -h + t), (w, h - t), (w - t, h - t)),  # right
             )
-        if self.kind == "circle":
+        if self.kind == "circle" and not self.chamfer:
             return ()
         return (self.outline(),)
 
     @property
     def area(self) -> float:
         """Simulated area (world units squared): what the mass is computed from."""
-        if self.kind == "circle":
+        if self.kind == "circle" and not self.chamfer:
             return math.pi * self.radius**2
         return sum(polygon_area(p) for p in self.pieces())
 

@@ -35,9 +35,10 @@ from sim.birds.geometry import object_shapes, terrain_shapes
 from sim.birds.launch import Shot
 from sim.birds.level import Level
 from sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
-                                 MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TERRAIN, TNT, TNT_TRIGGER,
+                                 MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TNT, TNT_TRIGGER,
                                  block_hit_points, damage_points)
 from sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
+from sim.birds.physics import PHYSICS, Physics
 from vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
@@ -68,7 +69,7 @@ class Entity:
         self.hit_points = hit_points
         self.alive = True
         self.collided = False  # birds: has it hit anything yet
-        self.rolls = obj.radius > 0  # round: gets rolling resistance
+        self.rolls = all(isinstance(s, pymunk.Circle) for s in shapes)  # a disc: gets rolling resistance
         for s in shapes:
             s.entity = self
 
@@ -130,6 +131,11 @@ class World:
 
     # -- building -------------------------------------------------------------------
 
+    @property
+    def physics(self) -> Physics:
+        """The level's physics profile (``sim.birds.physics``)."""
+        return PHYSICS[self.level.physics]
+
     def _new_space(self) -> pymunk.Space:
         """An empty pymunk space with the level's terrain and our solver settings."""
         space = pymunk.Space()
@@ -138,8 +144,9 @@ class World:
         space.collision_slop = 0.002
         space.sleep_time_threshold = SLEEP_TIME
         space.idle_speed_threshold = SETTLED_SPEED
+        physics = self.physics
         for s in terrain_shapes(self.level, space.static_body):
-            s.friction, s.elasticity, s.entity = TERRAIN.friction, TERRAIN.elasticity, None
+            s.friction, s.elasticity, s.entity = physics.friction["terrain"], physics.elasticity["terrain"], None
             s.filter = pymunk.ShapeFilter(categories=_TERRAIN)
             space.add(s)
         space.on_collision(begin=_on_begin, data=self)
@@ -161,18 +168,19 @@ class World:
 
     def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
         if obj.kind == "block":
-            mat, hp = MATERIALS[obj.type], block_hit_points(obj.shape, obj.type)
+            mat, hp, surface = MATERIALS[obj.type], block_hit_points(obj.shape, obj.type), obj.type
         elif obj.kind == "pig":
-            mat, hp = PIG, PIG_HIT_POINTS[obj.type]
+            mat, hp, surface = PIG, PIG_HIT_POINTS[obj.type], "pig"
         elif obj.kind == "tnt":
-            mat, hp = TNT, TNT_TRIGGER
+            mat, hp, surface = TNT, TNT_TRIGGER, "tnt"
         else:
-            mat, hp = BIRD, math.inf
+            mat, hp, surface = BIRD, math.inf, "bird"
         body = pymunk.Body()
         body.position, body.angle, body.velocity = (obj.x, obj.y), obj.angle, velocity
-        shapes = object_shapes(obj, body)
+        shapes = object_shapes(obj, body, self.physics.name)
+        friction, elasticity = self.physics.friction[surface], self.physics.elasticity[surface]
         for s in shapes:
-            s.density, s.friction, s.elasticity = mat.density, mat.friction, mat.elasticity
+            s.density, s.friction, s.elasticity = mat.density, friction, elasticity
             if obj.kind in ("bird", "egg"):
                 s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
         entity = Entity(obj, body, shapes, hp)
@@ -200,9 +208,9 @@ class World:
         for e in self.entities.values():
             (x, y), a = e.body.position, e.body.angle
             if e.kind == "block":
-                out.append(block_object(e.id, e.shape, e.type, x, y, a))
+                out.append(block_object(e.id, e.shape, e.type, x, y, a, self.physics.name))
             elif e.kind == "pig":
-                out.append(pig_object(e.id, e.type, x, y, a))
+                out.append(pig_object(e.id, e.type, x, y, a, self.physics.name))
             elif e.kind == "tnt":
                 out.append(tnt_object(e.id, x, y, a))
             elif e.kind == "bird":

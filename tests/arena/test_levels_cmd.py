@@ -200,12 +200,13 @@ def test_verify_keeps_a_better_recorded_solution(tmp_path, capsys):
 
 
 def test_validate_strict_refuses_a_start_overlap_that_a_plain_validate_settles(tmp_path, capsys):
-    # a real-pack shape: a pig 0.025 units into the block it stands on (RectSmall top at -3.28)
+    # a real-pack shape: a pig 0.025 units into the block it stands on (RectSmall top at -3.28;
+    # Science Birds' BasicSmall, which an imported level plays with, is 0.45 high)
     xml = tmp_path / "overlap.xml"
     xml.write_text('<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
                    '<Slingshot x="-7" y="-2.5"/><GameObjects>'
                    '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0"/>'
-                   '<Pig type="BasicSmall" x="2" y="-3.055"/></GameObjects></Level>', encoding="ascii")
+                   '<Pig type="BasicSmall" x="2" y="-3.08"/></GameObjects></Level>', encoding="ascii")
     assert run("validate", str(xml)) == 0
     assert run("validate", "--strict", str(xml)) == 1
     err = capsys.readouterr().err

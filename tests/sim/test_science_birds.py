@@ -14,7 +14,9 @@ from sim.birds.level import LevelError, save, load
 from sim.birds.science_birds import load_science_birds, parse_science_birds
 
 # Camera (0, -1), maxWidth 17.5: W = 17.5, H = 10, so x = x_sb + 8.75 and y = y_sb + 6,
-# the ground at -3.5 + 6 = 2.5. Objects stand exactly on the ground / on each other.
+# the ground at -3.5 + 6 = 2.5. Objects stand exactly on the ground / on each other at
+# Science Birds' body sizes (sim.birds.physics): the Circle is 0.75 high, a BasicSmall 0.45,
+# a BasicMedium 0.76.
 WELL_FORMED = """<?xml version="1.0" encoding="utf-8"?>
 <Level width="2">
   <Camera x="0" y="-1" minWidth="15" maxWidth="17.5"/>
@@ -28,11 +30,11 @@ WELL_FORMED = """<?xml version="1.0" encoding="utf-8"?>
   <GameObjects>
     <Block type="RectFat" material="wood" x="5" y="-3.285" rotation="0"/>
     <Block type="RectSmall" material="Ice" x="3" y="-3.075" rotation="90"/>
-    <Block type="Circle" material="STONE" x="7" y="-3.1" rotation="0"/>
-    <Pig type="BasicSmall" x="5" y="-2.82" rotation="0"/>
+    <Block type="Circle" material="STONE" x="7" y="-3.125" rotation="0"/>
+    <Pig type="BasicSmall" x="5" y="-2.845" rotation="0"/>
     <TNT type="" x="1" y="-3.225" rotation="0"/>
     <Platform type="Platform" x="0" y="0" scaleX="2" scaleY="1"/>
-    <Pig type="BasicMedium" x="0" y="0.66" rotation="0"/>
+    <Pig type="BasicMedium" x="0" y="0.70" rotation="0"/>
     <Block type="Triangle" material="wood" x="-1.5" y="-3.09" rotation="0"/>
   </GameObjects>
 </Level>
@@ -100,7 +102,8 @@ def test_well_formed_mapping():
     assert (platform.x, platform.y) == (pytest.approx(8.75), pytest.approx(6.0))
     assert (platform.width, platform.height) == (pytest.approx(1.28), pytest.approx(0.64))
     assert level.tnt[0].x == pytest.approx(9.75) and level.tnt[0].y == pytest.approx(2.775)
-    assert (level.pigs[1].x, level.pigs[1].y) == (pytest.approx(8.75), pytest.approx(6.66))
+    assert (level.pigs[1].x, level.pigs[1].y) == (pytest.approx(8.75), pytest.approx(6.70))
+    assert level.pigs[1].y - 0.76 / 2 == pytest.approx(platform.y + platform.height / 2)  # on the platform
 
 
 def test_stars_from_pigs_and_birds():
