@@ -22,7 +22,7 @@ import pymunk
 from sim.birds import Shot, World, from_dict
 from sim.birds.geometry import object_shapes, terrain_shapes
 from sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
-from sim.birds.world import DT, ITERATIONS, SLEEP_TIME, SETTLED_SPEED
+from sim.birds.world import DT, SLEEP_TIME, SETTLED_SPEED
 
 ANGLES = (15, 25, 35, 45, 60)
 
@@ -50,7 +50,7 @@ def bare_space(world: World, bird_velocity) -> pymunk.Space:
     """The same bodies in a plain pymunk space: no handlers, no game logic."""
     space = pymunk.Space()
     space.gravity = world.space.gravity
-    space.iterations = ITERATIONS
+    space.iterations = world.space.iterations
     space.collision_slop = world.space.collision_slop
     space.sleep_time_threshold = SLEEP_TIME
     space.idle_speed_threshold = SETTLED_SPEED

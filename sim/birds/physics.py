@@ -19,6 +19,7 @@ differ from ours, so that what stands there stands here.
 | friction            | ice 0.3, wood 0.7, stone 0.8, pig 0.8, TNT 0.7, bird 0.6, terrain 0.9 | wood 4, stone 4, ice 0.74, everything else 0.4 |
 | friction of a pair  | a * b (pymunk's rule)              | sqrt(a * b) (Box2D's, which Unity uses)  |
 | elasticity          | 0.05-0.3 (``materials``), a * b    | 0 everywhere                             |
+| solver iterations   | 12                                 | 30 (ours, see below)                     |
 
 Science Birds' sizes are the bounding boxes of its colliders and the widths of their
 flat bottoms (what a body stands on); the flat-sided outlines between are ours, an
@@ -29,6 +30,12 @@ the two shapes' frictions, so a shape gets the square root of its coefficient an
 pair gets sqrt(a) sqrt(b) = sqrt(a b). Round bodies of the ``science-birds`` profile
 are drawn (and seen by vision) as discs of half their height, as Science Birds draws
 round sprites; the ground truth reports their flat-sided colliders.
+
+Science Birds solves contacts far stiffer than we do (Box2D with 100 velocity and 100
+position iterations, ``ProjectSettings/Physics2DSettings``); pymunk's one iteration
+count is not the same quantity. Measured on 517 real files (``benchmarks/sb_levels.py``),
+30 iterations keep 493 at rest after the import's settle against 478 with our 12 and
+497 with 100, at about twice the cost of a step with 12 (100: five times).
 
 Hit points stay those of ``materials`` by block type in both profiles (an area ratio
 of our shapes); mass follows the collider's area.
@@ -58,13 +65,14 @@ SURFACES = ("wood", "ice", "stone", "pig", "tnt", "bird", "terrain")
 class Physics:
     """The constants of one profile: every block type's and pig size's body, and the
     friction and elasticity each pymunk shape of a surface gets (pymunk multiplies a
-    pair's)."""
+    pair's), and the solver's iterations per step."""
 
     name: str
     blocks: dict[str, BlockShape]
     pigs: dict[str, BlockShape]
     friction: dict[str, float]
     elasticity: dict[str, float]
+    iterations: int
 
 
 def _arena() -> Physics:
@@ -72,7 +80,7 @@ def _arena() -> Physics:
            "terrain": TERRAIN}
     pigs = {size: BlockShape(size, 2 * r, 2 * r, "circle") for size, r in PIG_RADIUS.items()}
     return Physics(ARENA, dict(BLOCKS), pigs, {k: own[k].friction for k in SURFACES},
-                   {k: own[k].elasticity for k in SURFACES})
+                   {k: own[k].elasticity for k in SURFACES}, iterations=12)
 
 
 def _flat_sided(name: str, width: float, height: float, bottom: float) -> BlockShape:
@@ -90,7 +98,7 @@ def _science_birds() -> Physics:
     pigs = {"small": _flat_sided("small", 0.47, 0.45, 0.38), "medium": _flat_sided("medium", 0.78, 0.76, 0.40),
             "big": _flat_sided("big", 0.99, 0.97, 0.49)}
     return Physics(SCIENCE_BIRDS, blocks, pigs, {k: math.sqrt(friction.get(k, 0.4)) for k in SURFACES},
-                   {k: 0.0 for k in SURFACES})
+                   {k: 0.0 for k in SURFACES}, iterations=30)
 
 
 #: The profiles by name.

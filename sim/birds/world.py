@@ -42,7 +42,6 @@ from sim.birds.physics import PHYSICS, Physics
 from vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
-ITERATIONS = 12
 SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
@@ -140,7 +139,7 @@ class World:
         """An empty pymunk space with the level's terrain and our solver settings."""
         space = pymunk.Space()
         space.gravity = (0.0, -self.camera.gravity)
-        space.iterations = ITERATIONS
+        space.iterations = self.physics.iterations
         space.collision_slop = 0.002
         space.sleep_time_threshold = SLEEP_TIME
         space.idle_speed_threshold = SETTLED_SPEED
