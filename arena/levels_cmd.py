@@ -72,7 +72,7 @@ def summary(level: Level) -> dict:
     return {"name": level.name, "birds": list(level.birds), "pigs": dict(Counter(p.size for p in level.pigs)),
             "blocks": dict(Counter(b.material for b in level.blocks)), "shapes": dict(Counter(b.shape for b in level.blocks)),
             "tnt": len(level.tnt), "hills": len(level.hills), "platforms": len(level.platforms),
-            "stars": list(level.stars)}
+            "stars": list(level.stars), "physics": level.physics}
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -98,7 +98,8 @@ def cmd_show(args: argparse.Namespace) -> int:
     s = summary(level)
     w = level.world
     print(f"{s['name']}  ({path})")
-    print(f"  world {w.width} x {w.height}, ground at {w.ground}, sling at ({level.sling.x}, {level.sling.y})")
+    print(f"  world {w.width} x {w.height}, ground at {w.ground}, sling at ({level.sling.x}, {level.sling.y}), "
+          f"{s['physics']} physics")
     print(f"  birds  {', '.join(s['birds'])}")
     print(f"  pigs   {len(level.pigs)}: " + ", ".join(f"{n} {k}" for k, n in s["pigs"].items()))
     print(f"  blocks {len(level.blocks)}: " + ", ".join(f"{n} {k}" for k, n in s["blocks"].items())

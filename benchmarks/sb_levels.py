@@ -14,7 +14,8 @@ sunk bodies already lifted): where our physics does not hold what Science Birds
 holds, or the file's bodies start apart. "settle fell" counts those in which some
 body moved more than ``--fall`` (default 24) pixels, about a world unit: a collapse
 rather than start overlaps pushed apart (those move a body a few pixels). Percentages of loaded levels are of files
-that are neither novelty nor pigless. It prints one row per source, the shapes seen,
+that are neither novelty nor pigless. Imported levels play with the ``science-birds``
+physics profile (``sim/birds/physics.py``). It prints one row per source, the shapes seen,
 and the reasons for failures (numbers and indices folded, most frequent first).
 
     python benchmarks/sb_levels.py FOLDER [--seconds 10] [--tolerance 2] [--fall 24] [--show 8]

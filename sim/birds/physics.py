@@ -36,6 +36,8 @@ position iterations, ``ProjectSettings/Physics2DSettings``); pymunk's one iterat
 count is not the same quantity. Measured on 517 real files (``benchmarks/sb_levels.py``),
 30 iterations keep 493 at rest after the import's settle against 478 with our 12 and
 497 with 100, at about twice the cost of a step with 12 (100: five times).
+Science Birds' TNT is 0.66 a side; ours (0.55) stays in both profiles: with 0.66, 158 of those
+files move while settling against 124, and 489 stand at rest against 493.
 
 Hit points stay those of ``materials`` by block type in both profiles (an area ratio
 of our shapes); mass follows the collider's area.

@@ -16,25 +16,18 @@ level does the same here, in two steps:
 
 A level that was already at rest comes back within the solver's slop of where it was.
 
-What still moves while settling (``benchmarks/sb_levels.py``, "settle moved" and
-"settle fell") is mostly where our bodies differ from Science Birds' (its prefabs and
-physics materials, github.com/lucasnfe/science-birds), in play physics the import
-cannot change without changing our own packs:
-
-- its TriangleHole is isosceles (ours a right triangle, centre of mass off the
-  middle: set on a column it tips over) - most falls of the Science Birds 0.3.8 levels;
-- its Circle and CircleSmall are flat-sided polygons and its pigs flat-bottomed ones
-  (ours discs, which roll off the edges and narrow tops they are set on); a BasicSmall
-  is 0.45 high (ours 0.5 across: the common 0.025 start overlaps);
-- its friction is far higher: wood and stone 4, ice 0.74, everything else 0.4, mixed
-  as sqrt(a b) (ours 0.3-0.9, mixed as a b: ice on ice 0.09 against 0.74), so ice
-  slides off slopes and columns splay where Science Birds' hold;
-- its TNT is 0.66 a side (ours 0.55).
-
-Some files also write bodies deeper into each other than settling can resolve
-calmly (Phy-Q templates stand RectBigs upright in gaps 0.16 shorter than they are),
-and a third of the GAN-generated structures fall whatever the bodies are like (they
-were never checked in a physics engine).
+An imported level is played with the ``science-birds`` physics profile
+(:mod:`sim.birds.physics`): Science Birds' isosceles TriangleHole, flat-sided round
+blocks and pigs (a BasicSmall 0.45 high: the common 0.025 start overlaps of our 0.5
+disc are gone), its friction (wood and stone 4, ice 0.74, the rest 0.4, mixed as
+sqrt(a b)), no bounce and a stiffer solver. What still moves while settling
+(``benchmarks/sb_levels.py``, "settle moved" and "settle fell": 124 and 50 of 517
+files, against 150 and 72 with our own physics) is mostly elsewhere: some files write
+bodies deeper into each other than settling can resolve calmly (Phy-Q templates stand
+RectBigs upright in gaps 0.16 shorter than they are), a third of the GAN-generated
+structures fall whatever the bodies are like (they were never checked in a physics
+engine), and Science Birds' TNT is 0.66 a side (ours 0.55 in both profiles: with 0.66
+more files move while settling, 158 against 124, and fewer stand at rest, 489 against 493).
 
 >>> from sim.birds.level import Block, Pig
 >>> from sim.birds.science_birds import parse_science_birds

@@ -51,8 +51,17 @@ def test_show_prints_a_summary_and_writes_the_screenshot(tmp_path, capsys):
     assert run("show", "episode-2/12-keep", "-o", str(out)) == 0
     text = capsys.readouterr().out
     level = load(LEVELS / "episode-2" / "12-keep.json")
-    assert level.name in text and "stone" in text and "solution: WON" in text
+    assert level.name in text and "stone" in text and "solution: WON" in text and "arena physics" in text
     assert cv2.imread(str(out)).shape == (480, 840, 3)
+
+
+def test_show_names_the_science_birds_physics_of_an_imported_file(tmp_path, capsys):
+    xml = tmp_path / "plain.xml"
+    xml.write_text('<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
+                   '<Slingshot x="-7" y="-2.5"/><GameObjects><Pig type="BasicSmall" x="2" y="-3.275"/></GameObjects>'
+                   '</Level>', encoding="ascii")
+    assert run("show", str(xml), "-o", str(tmp_path / "plain.png")) == 0
+    assert "science-birds physics" in capsys.readouterr().out
 
 
 def test_validate_passes_the_bundled_packs_and_fails_a_bad_file(tmp_path, capsys):

@@ -11,6 +11,8 @@ a BasicSmall 0.45 high, a CircleSmall 0.41 high with a flat bottom 0.17 wide.
 
 from __future__ import annotations
 
+import doctest
+import importlib
 import math
 from dataclasses import replace
 
@@ -217,3 +219,9 @@ def test_the_ground_truth_reports_the_flat_sided_colliders():
     (ours,) = ground_truth(World(replace(level, physics=ARENA)), {})
     (pig,) = [f for f in ours["features"] if f["properties"]["id"] == "1"]
     assert len(pig["geometry"]["coordinates"][0]) == 16  # our disc: a CIRCLE_VERTICES-gon
+
+
+@pytest.mark.parametrize("module", ["sim.birds.physics", "sim.birds.shapes", "sim.birds.settle",
+                                    "sim.birds.science_birds", "sim.birds.world"])
+def test_doctests(module):
+    assert doctest.testmod(importlib.import_module(module)).failed == 0
