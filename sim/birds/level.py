@@ -200,9 +200,7 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str):
         raise r.fail("name", f"expected a string, got {name!r}")
-    physics = data.get("physics", ARENA)
-    if physics not in PHYSICS:
-        raise r.fail("physics", f"unknown physics profile {physics!r} (one of {', '.join(PHYSICS)})")
+    physics = data.get("physics", ARENA)  # checked by validate
 
     w = r.obj(r.key(data, "world", ""), "world")
     world = World(r.number(w, "width", "world"), r.number(w, "height", "world"), r.number(w, "ground", "world"))
@@ -334,7 +332,7 @@ def validate(level: Level, strict: bool = True) -> None:
 
     src = level.source
     w = level.world
-    if level.physics not in PHYSICS:
+    if not isinstance(level.physics, str) or level.physics not in PHYSICS:
         raise LevelError(src, "physics", f"unknown physics profile {level.physics!r} (one of {', '.join(PHYSICS)})")
     if w.width <= 0 or w.height <= 0:
         raise LevelError(src, "world", f"size must be positive, got {w.width} x {w.height}")

@@ -16,7 +16,7 @@ differ from ours, so that what stands there stands here.
 | pig small           | disc, 0.50 across                  | flat-sided, 0.47 x 0.45, a 0.38 flat bottom |
 | pig medium          | disc, 0.70 across                  | flat-sided, 0.78 x 0.76, a 0.40 flat bottom |
 | pig big             | disc, 0.96 across                  | flat-sided, 0.99 x 0.97, a 0.49 flat bottom |
-| friction            | ice 0.3, wood 0.7, stone 0.8, pig 0.8, TNT 0.7, bird 0.6, terrain 0.9 | wood 4, stone 4, ice 0.74, everything else 0.4 |
+| friction            | 0.3 (ice) - 0.9 (terrain), ``materials`` | wood 4, stone 4, ice 0.74, the rest 0.4 |
 | friction of a pair  | a * b (pymunk's rule)              | sqrt(a * b) (Box2D's, which Unity uses)  |
 | elasticity          | 0.05-0.3 (``materials``), a * b    | 0 everywhere                             |
 | solver iterations   | 12                                 | 30 (ours, see below)                     |

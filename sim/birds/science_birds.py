@@ -32,9 +32,9 @@ scaling (Unity's order); 0.64 is the side of Science Birds' platform collider (a
 Science Birds sets near a platform's end fall off it here). Materials are
 case-insensitive, type names are exact. Pig types are ``BasicSmall``,
 ``BasicMedium``, ``BasicBig``; a pig's ``rotation`` is read like a block's. A pig's
-``material`` (real files write
-``material=""`` or ``"None"`` on pigs and platforms), the Level's ``width`` (also
-written ``width ="2"``), the Camera's ``minWidth`` and ``Score highScore`` are ignored;
+``material`` (real files write ``material=""`` or ``"None"`` on pigs and platforms),
+the Level's ``width`` (also written ``width ="2"``), the Camera's ``minWidth`` and
+``Score highScore`` are ignored;
 so are a block's ``scaleX`` / ``scaleY``, which must be numbers but which Science
 Birds' loader never reads. ``Trigger`` and ``Horizontal`` elements (bodiless notes a
 level generator's fork writes: a point and a flag) are skipped. A Phy-Q novelty
@@ -67,9 +67,10 @@ least 1000 above the previous one.
 Our extensions. Science Birds has no hills, level names or star thresholds, and its
 loader stops reading at ``</GameObjects>``. What it lacks is written after that, in
 ``<Arena name="..." stars="10000 20000 30000"><Hill points="x,y x,y ..."/></Arena>``
-(SB coordinates; ``physics="science-birds"`` when that is the level's profile); when an ``Arena`` element is present its name, stars and hills are
-used, and ``Platform`` elements carrying a ``hill`` attribute (the export's stand-ins
-for a hill, so Science Birds shows something there) are skipped. Platform sizes are
+(SB coordinates; ``physics="science-birds"`` when that is the level's profile); when
+an ``Arena`` element is present its name, stars, hills and profile are used, and
+``Platform`` elements carrying a ``hill`` attribute (the export's stand-ins for a
+hill, so Science Birds shows something there) are skipped. Platform sizes are
 rounded to 1e-6 like the coordinates.
 
 Export (:func:`to_science_birds`). The camera is our whole world: ``maxWidth`` =

@@ -81,7 +81,7 @@ def test_an_ice_block_holds_on_a_slope_under_science_birds_friction_and_slides_u
     distance, turn = moved(level, 0, 2.0)
     assert distance < 0.01 and turn < 0.5
     distance, _ = moved(replace(level, physics=ARENA), 0, 2.0)
-    assert distance > 0.5  # accelerating down at g (sin a - 0.27 cos a)
+    assert distance > 0.5  # accelerating down at g (sin a - 0.27 cos a) = 0.5 units/s^2 (g = 2.6): 1.0 in 2 s
 
 
 # --- shapes -----------------------------------------------------------------------------------
@@ -129,7 +129,9 @@ def test_a_triangle_hole_on_a_column_stands_when_isosceles(physics, stands):
 
 
 def test_science_birds_round_bodies_are_octagons_of_its_collider_boxes():
-    for shape, (w, h, bottom) in ((SB.blocks["Circle"], (0.76, 0.75, 0.34)), (SB.blocks["CircleSmall"], (0.41, 0.41, 0.17)),
+    # Science Birds' collider boxes and flat bottoms (width, height, bottom)
+    for shape, (w, h, bottom) in ((SB.blocks["Circle"], (0.76, 0.75, 0.34)),
+                                  (SB.blocks["CircleSmall"], (0.41, 0.41, 0.17)),
                                   (SB.pigs["small"], (0.47, 0.45, 0.38)), (SB.pigs["big"], (0.99, 0.97, 0.49))):
         outline = shape.outline()
         xs, ys = [v[0] for v in outline], [v[1] for v in outline]
@@ -165,7 +167,8 @@ def test_an_export_of_our_level_reads_back_with_our_physics():
 def test_the_profile_survives_our_json_and_our_science_birds_export():
     level = parse_science_birds(sb_file('<Block type="Circle" material="wood" x="0" y="-3.125" rotation="0"/>'),
                                 "imported.xml", strict=True)
-    level = replace(level, pigs=(replace(level.pigs[0], y=level.pigs[0].y + 0.1, rotation=12.5),))  # clear of the ground
+    turned = replace(level.pigs[0], y=level.pigs[0].y + 0.1, rotation=12.5)  # lifted clear of the ground
+    level = replace(level, pigs=(turned,))
     data = to_dict(level)
     assert data["physics"] == SCIENCE_BIRDS and data["pigs"][0]["rotation"] == 12.5
     assert from_dict(data) == level
@@ -178,6 +181,9 @@ def test_an_unknown_profile_is_a_clear_error():
     with pytest.raises(LevelError) as info:
         from_dict({**data, "physics": "box2d"}, "odd.json")
     assert info.value.element == "physics" and "unknown physics profile 'box2d'" in info.value.problem
+    with pytest.raises(LevelError) as info:
+        from_dict({**data, "physics": ["arena"]}, "odd.json")
+    assert info.value.element == "physics" and info.value.source == "odd.json"
     xml = to_science_birds(load(bundled_levels("tutorial")[0])).replace("<Arena ", '<Arena physics="box2d" ')
     with pytest.raises(LevelError) as info:
         parse_science_birds(xml.encode(), "odd.xml")
