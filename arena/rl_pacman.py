@@ -25,7 +25,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from bots.pacman.agent import RLPacman
-from bots.pacman.graph import maze_graph
+from bots.pacman.graph import MazeGraph, maze_graph
 from bots.pacman.state import Ghost, View
 from sim.pacman import Maze
 from sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
@@ -39,16 +39,15 @@ class GameView:
     """The agent's :class:`View` of an engine game (node indices shared, checked once per maze)."""
 
     def __init__(self) -> None:
-        self._graphs: dict[int, object] = {}
+        self._graphs: dict[int, tuple[Maze, MazeGraph]] = {}  # id(maze) -> (the maze, kept alive: its id stays its own)
 
     def __call__(self, game: Game) -> View:
-        key = id(game.maze)
-        g = self._graphs.get(key)
-        if g is None:
+        maze, g = self._graphs.get(id(game.maze), (None, None))
+        if maze is not game.maze:
             g = maze_graph(tuple(game.maze.floor_rows))
             if g.tiles != game.graph.tiles:
                 raise AssertionError(f"{game.maze.name}: the agent's graph numbers the tiles differently")
-            self._graphs[key] = g
+            self._graphs[id(game.maze)] = (game.maze, g)
         ghosts = tuple(Ghost(n, d, e) for n, d, e in zip(game.ghost_node, game.ghost_dir, game.edible))
         return View(g, game.pac, game.pac_dir, ghosts, np.frombuffer(game.pellet, np.uint8))
 

@@ -113,3 +113,15 @@ def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
     results = play_games(RLPacman.load(shipped_model()), host, port, games=3, realtime=True)
     assert len(results) == 1 and results[0].time_up
     assert 0 < results[0].ticks < 100 and results[0].moves > 0
+
+
+def test_the_game_view_follows_fresh_maze_objects_of_other_layouts():
+    """Mazes loaded afresh and dropped: CPython gives a new maze the address (id) of a freed
+    one, so a cache keyed by id alone served pink's graph to a light-blue game."""
+    from sim.pacman import load_maze
+
+    view, paths = GameView(), bundled_maze_paths()
+    for k in range(40):
+        game = single_life_game(load_maze(paths[k % 2]), k)
+        assert view(game).graph.tiles == game.graph.tiles, f"game {k} on {game.maze.name}"
+        del game
