@@ -25,9 +25,15 @@ Choices the thesis leaves open, made here:
   ``VARIANCE_FLOOR`` (1 %) of the sample's variance along r, i.e. its width at least a
   tenth of the sample's standard deviation. Singletons and clusters of identical
   points (common: x2 and x4 are clipped to [0, 1]) would otherwise give a zero
-  variance and a basis function that is 0 everywhere but at one point. For M = 150 in
-  three dimensions a typical cluster is about std / 150^(1/3) ~ std / 5 wide, so the
-  floor binds only on such degenerate clusters.
+  variance and a basis function that is 0 everywhere but at one point. On our levels
+  the floor binds on most clusters, not only on those: block sizes repeat exactly, so
+  the sample (``arena angryber basis``: 4993 node feature vectors, 2653 distinct) is
+  made of tight clumps, and even the largest cluster (854 vectors) is narrower than a
+  tenth of the sample's spread in every dimension. In the shipped basis files 90 %
+  (angryber1) and 65 % (angryber2) of the 150 functions sit on the floor in every
+  dimension, and at a function's centre the largest other function is about 0 (median
+  0.003 and 0.000): the regressors learn almost a table of the node kinds seen in
+  training, and a node unlike all of them is predicted near the prior mean, 0.
 - **Fewer than M:** the hierarchy cannot be cut into more clusters than the sample has
   distinct points (identical points merge at distance 0), so a sample with k < M
   distinct points gives k basis functions; tied merge heights at the cut can also
