@@ -3,13 +3,23 @@
 A sample of feature vectors (one row per feasible node of many scenes) is clustered by
 hierarchical agglomerative clustering under the standardised Euclidean distance, the
 hierarchy is cut into M clusters, and each cluster's mean m_j and per-dimension
-variance sigma_j^2 make one basis function
+variance sigma_j^2 make one Gaussian, Eq. 7.3.2's
 
-    phi_j(x) = exp(-sum_r (x_r - m_jr)^2 / (2 sigma_jr^2))            (Eq. 7.3.2)
+    g_j(x) = exp(-sum_r (x_r - m_jr)^2 / (2 sigma_jr^2))              (Eq. 7.3.2)
 
-The thesis calls these "normalized Gaussian kernels": each dimension is normalised by
-the cluster's own variance, exactly as Eq. 7.3.2 writes it; there is no division by
-the sum over j (phi_j(m_j) = 1).
+and the thesis calls the basis functions "normalized Gaussian kernels": the Gaussians
+divided by their sum at x, as in a normalised RBF network,
+
+    phi_j(x) = g_j(x) / sum_k g_k(x),        so sum_j phi_j(x) = 1 everywhere.
+
+(The agents' 2014 source normalises likewise.) This matters here: our Gaussians barely
+overlap (the variance floor below), so without the division a node unlike every
+sampled one has phi about 0 and is predicted the prior's 0 by every regressor, however
+much was learned about its kind; on episode-2/12-keep the black bird's pigs were all
+predicted 0 and never shot, while a shot at the lowest one earns about 26,000. With the
+division such a node takes the weights of the Gaussians nearest to it (each in its own
+standardised distance). Far from every centre the g_j underflow to 0, so phi is
+computed with the largest exponent taken out first (a softmax of the exponents).
 
 Choices the thesis leaves open, made here:
 
@@ -41,9 +51,12 @@ Choices the thesis leaves open, made here:
 
 The fit is deterministic: the same sample (same row order) gives the same basis.
 
->>> basis = GaussianBasis(means=np.array([[0.0, 0.0]]), variances=np.array([[1.0, 4.0]]))
->>> round(float(basis.phi(np.array([1.0, 2.0]))[0]), 6) == round(float(np.exp(-0.5 - 0.5)), 6)
-True
+Two Gaussians, at 0 and at 2 with unit variances: at x = 1 they are equal, so each is 1/2;
+at x = 0 they are 1 and e^-2, so phi_1(0) = 1 / (1 + e^-2).
+
+>>> basis = GaussianBasis(means=np.array([[0.0], [2.0]]), variances=np.array([[1.0], [1.0]]))
+>>> basis.phi(np.array([1.0])).tolist(), bool(np.isclose(basis.phi(np.array([0.0]))[0], 1 / (1 + np.exp(-2))))
+([0.5, 0.5], True)
 """
 
 from __future__ import annotations
@@ -97,13 +110,16 @@ class GaussianBasis:
         return self.means.shape[1]
 
     def phi(self, x: np.ndarray) -> np.ndarray:
-        """Eq. 7.3.2 at one feature vector (D -> M) or at each row of many (n x D -> n x M)."""
+        """The normalised Gaussians (Eq. 7.3.2 over their sum) at one feature vector
+        (D -> M) or at each row of many (n x D -> n x M); each row sums to 1."""
         x = np.asarray(x, dtype=float)
         if x.ndim not in (1, 2) or x.shape[-1] != self.D:
             raise ValueError(f"phi: expected feature vectors of length {self.D}, got shape {x.shape}")
         rows = np.atleast_2d(x)
         d2 = (rows[:, None, :] - self.means[None, :, :]) ** 2
-        out = np.exp(-np.einsum("nmd,md->nm", d2, self._half_precision))
+        exponent = -np.einsum("nmd,md->nm", d2, self._half_precision)
+        g = np.exp(exponent - exponent.max(axis=1, keepdims=True))
+        out = g / g.sum(axis=1, keepdims=True)
         return out[0] if x.ndim == 1 else out
 
     @classmethod

@@ -6,18 +6,19 @@ eps ~ N(0, 1/beta) (Eq. 7.3.1) and the prior w ~ N(0, alpha^-1 I) (Eq. 7.3.4); o
 regressor per (target class, bird) pair, all sharing one :class:`GaussianBasis`.
 
 **Hyperparameters** (the thesis gives no values; ours follow from the score scale of our
-levels, spec section 7: a pig 5000, a destroyed block 500, 10,000 per unused bird at
-the end of a won level, so one shot earns from 0 to about 60,000):
+levels, spec section 7: a pig 5000, a destroyed block 500; a shot earns from 0 to about
+30,000, the 10,000 per unused bird of a won level not counted, see ``bots.angryber.agent``):
 
 - ``BETA = 1 / 5000^2``: the noise standard deviation is one pig. Two shots at the
   same node with the same bird differ mostly by whether a pig falls (the physics is
   chaotic), so a pig's score is the typical spread of a shot's score around its mean.
 - ``ALPHA = 1 / 10000^2``: a weight's prior standard deviation is 10,000, the score of
-  two pigs. A basis function is 1 at its centre, so the prior lets one shot's value
-  range over the whole typical scale of shot scores, yet stays proper. The posterior
-  mean depends only on alpha / beta = 0.25: the prior weighs as a quarter of one
-  observation at a basis centre, so one shot at a fresh node moves its prediction to
-  80 % of the score seen (learning is fast, as a 3-minute level needs).
+  two pigs. The basis values sum to 1 (1 at a centre far from the others), so the
+  prior lets one shot's value range over the whole typical scale of shot scores, yet
+  stays proper. The posterior mean depends only on alpha / beta = 0.25: the prior
+  weighs as a quarter of one observation at a basis centre, so one shot at a fresh
+  node moves its prediction to 80 % of the score seen (learning is fast, as a 3-minute
+  level needs).
 - ``C = 3000`` (Eq. 7.3.10, the thesis' value): on the same score scale, the
   exploration bonus of an arm played 30 times in 1000 plays is about 2000.
 

@@ -19,18 +19,24 @@ def test_docstring_examples(name):
 
 # --- the basis (Eq. 7.3.2) ---------------------------------------------------------------
 
-def test_phi_is_eq_7_3_2():
+def test_phi_is_eq_7_3_2_normalised():
+    """Eq. 7.3.2's Gaussians g_j divided by their sum (the thesis' "normalized Gaussian kernels")."""
     means = np.array([[0.0, 0.0], [1.0, -2.0]])
     variances = np.array([[1.0, 4.0], [0.25, 1.0]])
     basis = GaussianBasis(means, variances)
     x = np.array([[1.0, 2.0], [0.5, -1.0]])
-    expected = np.array([
+    g = np.array([
         [math.exp(-(1 / 2 + 4 / 8)), math.exp(-(0 / 0.5 + 16 / 2))],
         [math.exp(-(0.25 / 2 + 1 / 8)), math.exp(-(0.25 / 0.5 + 1 / 2))],
     ])
+    expected = g / g.sum(axis=1, keepdims=True)
     np.testing.assert_allclose(basis.phi(x), expected, rtol=1e-12)
     np.testing.assert_allclose(basis.phi(x[1]), expected[1], rtol=1e-12)
-    assert basis.phi(means)[0, 0] == 1.0 and basis.phi(means)[1, 1] == 1.0
+    # at m_1 the other Gaussian is exp(-(1/0.5 + 4/2)) = e^-4, so phi_1(m_1) = 1 / (1 + e^-4)
+    assert basis.phi(means[0])[0] == pytest.approx(1 / (1 + math.exp(-4)), rel=1e-12)
+    # far from both, where both Gaussians underflow to 0: the one nearer in its own
+    # standardised distance (100^2/2 + 100^2/8 = 6250 against 99^2/0.5 + 102^2/2 = 24804) takes all
+    np.testing.assert_array_equal(basis.phi(np.array([100.0, 100.0])), [1.0, 0.0])
     with pytest.raises(ValueError, match="length 2"):
         basis.phi(np.zeros(3))
 
@@ -129,7 +135,7 @@ def test_predictive_mean_and_variance_by_hand():
 # --- the ensemble and UCB (Eq. 7.3.10) ----------------------------------------------------
 
 def one_basis() -> GaussianBasis:
-    """One basis function phi(x) = exp(-x^2 / 2) over one feature."""
+    """One basis function over one feature: normalised, phi(x) = 1 at every x."""
     return GaussianBasis(np.zeros((1, 1)), np.ones((1, 1)))
 
 
@@ -155,12 +161,13 @@ def test_ucb_arithmetic_by_hand():
     mu_wood = 500 / (1 + 0.25)
     candidates = [("wood", "red", np.array([0.0])), ("pig", "red", np.array([1.0])),
                   ("pig", "red", np.array([0.0]))]
-    expected = [mu_wood * 1 + 3000 * math.sqrt(2 * math.log(4) / 1),
-                mu_pig * math.exp(-0.5) + 3000 * math.sqrt(2 * math.log(4) / 3),
-                mu_pig * 1 + 3000 * math.sqrt(2 * math.log(4) / 3)]
+    expected = [mu_wood + 3000 * math.sqrt(2 * math.log(4) / 1),
+                mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3),
+                mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3)]
     np.testing.assert_allclose(ens.ucb(candidates), expected, rtol=1e-12)
-    # 5394.7, 5683.4, 7499.4: the pig at x = 1 beats the wood despite the wood's larger bonus
-    assert ens.choose(candidates[:2]) == 1 and ens.choose(candidates) == 2
+    # 5395.3, 7499.4, 7499.4: the pig beats the wood despite the wood's larger bonus; the
+    # two pigs tie (one basis function is 1 everywhere) and the earlier one is chosen
+    assert ens.choose(candidates[:2]) == 1 and ens.choose(candidates) == 1
     mean, var = ens.predict(candidates[:1])
     assert mean[0] == pytest.approx(mu_wood) and var[0] == pytest.approx(5000**2 * (1 + 1 / 1.25))
 
