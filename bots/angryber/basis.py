@@ -40,10 +40,10 @@ Choices the thesis leaves open, made here:
   the sample (``arena angryber basis``: 4993 node feature vectors, 2653 distinct) is
   made of tight clumps, and even the largest cluster (854 vectors) is narrower than a
   tenth of the sample's spread in every dimension. In the shipped basis files 90 %
-  (angryber1) and 65 % (angryber2) of the 150 functions sit on the floor in every
-  dimension, and at a function's centre the largest other function is about 0 (median
+  (angryber1) and 65 % (angryber2) of the 150 Gaussians sit on the floor in every
+  dimension, and at a Gaussian's centre the largest other Gaussian is about 0 (median
   0.003 and 0.000): the regressors learn almost a table of the node kinds seen in
-  training, and a node unlike all of them is predicted near the prior mean, 0.
+  training, which the normalisation above extends to the nearest kind.
 - **Fewer than M:** the hierarchy cannot be cut into more clusters than the sample has
   distinct points (identical points merge at distance 0), so a sample with k < M
   distinct points gives k basis functions; tied merge heights at the cut can also
