@@ -17,16 +17,6 @@ When no node is feasible (everything sheltered behind hills, say) the agent shoo
 the naive agent's fallback does (a reachable pig, else the farthest reachable point
 towards the pigs) and learns nothing from that shot.
 
-**What a regressor learns** (Sec. 7.3.4, Eq. 7.3.1): the score t of the shot at the
-target, modelled as a function of the target node's features. The level score gained by
-a winning shot also holds the game's 10,000 for each bird left unused (spec section 7);
-that part is no function of the node (it is 10,000 times the birds in the queue, and it
-comes only with the shot that happens to kill the last pig), so it is taken off:
-:func:`shot_score`. Learned as part of t it credited a node with up to 40,000 (8 noise
-standard deviations, 1/sqrt(beta) = 5000) just for being shot last; on
-episode-1/09-high-shelf the (pig, red) regressor came to predict 10,435 for a shot that
-earns 5,800 while the other pig stands, and so shot that pig first.
-
 One departure, for our simulator's sake. The real game is noisy: the same shot played
 again lands differently, so an agent that stays on a level until it is won (Sec. 7.4)
 meets new outcomes on each retry. Our simulator is exact, and for red and black birds
@@ -65,24 +55,11 @@ from bots.angryber.tap import tap_time
 from bots.angryber.tree import SceneTree, build_tree
 from bots.naive import pulling_left, reachable_aim
 from bots.planner import Release, TrajectoryPlanner
-from server.protocol import GameState
 from vision.scene import Point, Scene, Sling
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
 RETRY_JITTER_PX = 10.0  # on a retry, the aim moves this far at most (each axis, inside the node)
 SAME_NODE_PX = 15.0  # a node whose centre is this near one shot before counts as the same node
-UNUSED_BIRD_SCORE = 10_000  # the game's score for each bird left when the level is won (spec section 7)
-
-
-def shot_score(outcome: Outcome, birds_left: int) -> int:
-    """The score the shot itself earned (the thesis' t): the level score it gained, less
-    the ``UNUSED_BIRD_SCORE`` for each of the ``birds_left`` birds (the queue when it was
-    shot) that the game adds when the shot wins the level.
-
-    >>> shot_score(Outcome(26590, GameState.WON, 26590), 2), shot_score(Outcome(6590, GameState.PLAYING, 6590), 2)
-    (6590, 6590)
-    """
-    return outcome.reward - (UNUSED_BIRD_SCORE * birds_left if outcome.state is GameState.WON else 0)
 
 
 def shipped_model(variant: str) -> Path:
@@ -119,7 +96,7 @@ class AngryBER:
         self.name = ensemble.variant
         self.planner = planner or TrajectoryPlanner()
         self.rng = random.Random(seed)
-        self._pending: tuple[str, str, np.ndarray, int] | None = None  # the last shot's regressor, features, queue
+        self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
         self._level: int | None = None
         self._attempt = 0  # of the current level, 1 for the first
         self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k -> centres of the nodes shot k-th
@@ -175,7 +152,7 @@ class AngryBER:
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
         node = target.node
-        self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id], len(scene.queue))
+        self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
         note = (f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
                 f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
                 f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}")
@@ -206,10 +183,9 @@ class AngryBER:
         return (aim, releases[k]) if len(releases) > k else (target.aim, target.release)
 
     def observe(self, outcome: Outcome) -> None:
-        """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score (:func:`shot_score`)."""
+        """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score."""
         if self._pending is not None:
-            target_class, bird, x, birds_left = self._pending
-            self.ensemble.update(target_class, bird, x, shot_score(outcome, birds_left))
+            self.ensemble.update(*self._pending, outcome.reward)
             self._pending = None
 
     def _fallback(self, scene: Scene, bird: str) -> Decision | None:

@@ -1,6 +1,6 @@
 """AngryBER as a whole (Algorithm 7.2): the shipped models load and play through a live
 server, the chosen target is Eq. 7.3.10's, online learning changes exactly the chosen
-regressor by the shot's score (without a win's unused-bird bonus), the learned state saves and loads, and retries of a
+regressor by the shot's score, the learned state saves and loads, and retries of a
 level explore instead of replaying a lost attempt."""
 
 import math
@@ -71,23 +71,6 @@ def test_observe_teaches_the_chosen_regressor_the_shots_score():
     assert {k: r.n for k, r in agent.ensemble.regressors.items() if r is not reg} == others
     agent.observe(Outcome(999, GameState.PLAYING, 13344))  # no shot pending: nothing learned
     assert reg.n == n + 1
-
-
-def test_a_winning_shot_teaches_its_score_without_the_unused_birds():
-    """Sec. 7.3.4's t is the score of the shot: the 10,000 a won level adds for each unused
-    bird (spec section 7) is not the target's. With one basis function that is 1 at every
-    node (a variance of 1e15), one score t gives the weight mu = beta t / (alpha + beta)
-    = 0.8 t (Eq. 7.3.6, alpha / beta = 1/4): 4000 for the 5000 a win with two birds in the
-    queue earned above its 20,000 bonus, as for 5000 earned without a win."""
-    basis = GaussianBasis(np.zeros((1, 3)), np.full((1, 3), 1e15))
-    obs = observation("tutorial", "01-first-shot")  # three red birds: two in the queue
-    assert len(obs.scene.queue) == 2
-    for outcome in (Outcome(25_000, GameState.WON, 25_000), Outcome(5_000, GameState.PLAYING, 5_000)):
-        agent = AngryBER.untrained("angryber2", basis)
-        agent.act(obs)
-        agent.observe(outcome)
-        (reg,) = [r for r in agent.ensemble.regressors.values() if r.n]
-        assert reg.mu[0] == pytest.approx(4000, rel=1e-5)
 
 
 def test_the_learned_state_saves_and_loads(tmp_path):
