@@ -7,7 +7,7 @@ regressor per (target class, bird) pair, all sharing one :class:`GaussianBasis`.
 
 **Hyperparameters** (the thesis gives no values; ours follow from the score scale of our
 levels, spec section 7: a pig 5000, a destroyed block 500; a shot earns from 0 to about
-30,000, the 10,000 per unused bird of a won level not counted, see ``bots.angryber.agent``):
+30,000, plus 10,000 per unused bird on the shot that wins the level):
 
 - ``BETA = 1 / 5000^2``: the noise standard deviation is one pig. Two shots at the
   same node with the same bird differ mostly by whether a pig falls (the physics is
