@@ -4,7 +4,8 @@ and for AngryBER2, and the speed-up from 1 to 2 workers, measured in one run.
 Each bot plays ``--runs`` runs of the pack (default episode-1, 21 levels, 3 simulated
 minutes a level) through the socket with ``arena.tournament.run_tournament``, once with one
 worker (in this process) and once with two (two processes, their start-up included), in
-fresh folders. A level play is a result line; per core is per worker. Target: at least
+fresh folders, after an untimed run of each bot (the two-worker measure's forked processes
+inherit what this process has loaded). A level play is a result line; per core is per worker. Target: at least
 60 level plays per minute per core for the naive agent (the real competition allows 3
 minutes a level: 0.33 a minute).
 
@@ -49,6 +50,8 @@ def main() -> None:
     ap.add_argument("--pack", default="episode-1")
     ap.add_argument("--json", metavar="OUT.json", help="write the figures here too")
     args = ap.parse_args()
+    for bot in ("naive", "angryber2"):  # untimed: imports, models and level files loaded once, as the
+        measure(bot, args.pack, 1, 1)     # forked workers inherit them from this process
     rows = [measure(bot, args.pack, args.runs, workers) for bot in ("naive", "angryber2") for workers in (1, 2)]
     print(f"{'bot':10} {'workers':>7} {'plays':>6} {'wall s':>7} {'plays/min':>10} {'per core':>9}")
     for r in rows:
