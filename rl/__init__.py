@@ -13,6 +13,9 @@ Modules (each cites the thesis equations it implements):
 - ``rl.kernels``, ``rl.gptd``, ``rl.rvm``, ``rl.rvmtd``, ``rl.kernel_agents``: ALD
   sparsification, GPTD (Alg. 2.1), the fast RVM, RVMTD (Alg. 2.2) and their agents.
 - ``rl.online_em``: model-based RL with online EM clustering (chapter 3).
+- ``rl.bayes``: conjugate Bayesian multivariate linear regression (matrix-normal /
+  inverse-Wishart, Eqs. 4.2.1-4.2.7): closed-form updates, the predictive Student-t,
+  posterior sampling; the dynamics model of LBRL and CTBRL.
 
 ``rl`` imports none of the other arena packages.
 """
