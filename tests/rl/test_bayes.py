@@ -159,3 +159,26 @@ def test_defaults_of_the_prior():
 def test_bad_input_is_rejected_with_a_clear_message(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_ill_conditioned_inputs_match_a_qr_solution_and_keep_the_scale_above_the_prior():
+    # With M = 0 and C = c I the posterior is ridge regression: M' solves the stacked least
+    # squares [X^T; sqrt(c) I] A^T = [Y^T; 0] and W' = W + its residual's outer product,
+    # computed here by QR (lstsq), which is stable. Inputs x = [s, 1] with s in 1e4 +- 1 make
+    # C' nearly singular; the subtractive form W + Y Y^T + M C M^T - M' C' M'^T comes out
+    # indefinite here, while W' - W is a sum of outer products and must stay PSD.
+    rng = np.random.default_rng(10)
+    s = 1e4 + rng.uniform(-1, 1, 20000)
+    X = np.vstack([s, np.ones_like(s)])
+    Y = np.array([[1.0, 2.0], [0.5, -1.0]]) @ X + 1e-4 * rng.standard_normal((2, 20000))
+    prior = LinearGaussianPrior(n_inputs=2, n_outputs=2, precision=1e-3, scale=1e-3).model()
+    model = prior
+    for i in range(0, 20000, 100):
+        model = model.update(X[:, i:i + 100], Y[:, i:i + 100])
+    stacked = np.vstack([X.T, np.sqrt(1e-3) * np.eye(2)])
+    target = np.vstack([Y.T, np.zeros((2, 2))])
+    M_qr = np.linalg.lstsq(stacked, target, rcond=None)[0].T
+    residual = target - stacked @ M_qr.T
+    np.testing.assert_allclose(model.M, M_qr, atol=2e-3)
+    np.testing.assert_allclose(model.W, 1e-3 * np.eye(2) + residual.T @ residual, rtol=1e-3)
+    assert np.linalg.eigvalsh(model.W - prior.W).min() > -1e-12
