@@ -13,7 +13,8 @@ conjugate prior is matrix-normal on A given V and inverse-Wishart on V (Eqs. 4.2
     p(A | V) ~ exp(-1/2 tr[(A - M)^T V^-1 (A - M) C])     row covariance V, column covariance C^-1
     p(V)     ~ |V|^-(n + m + 1)/2 exp(-1/2 tr(V^-1 W))     inverse-Wishart with scale W, n degrees
 
-so C (k x k) is a precision on the input side. Eq. 4.2.7 as printed omits the
+so C (k x k) is a precision on the input side (the thesis calls it the prior output
+covariance, but in Eq. 4.2.6 it multiplies the k x k matrix (A - M)^T V^-1 (A - M)). Eq. 4.2.7 as printed omits the
 |V|^-(m + 1)/2 factor of the inverse-Wishart density; the standard density (the one
 scipy.stats.invwishart uses) is meant and used. After observations X (k x N), Y (m x N)
 the posterior has the same form with (DeGroot 1970, Sec. 11.10; Minka, "Bayesian linear
@@ -32,9 +33,10 @@ W' is updated by the PSD sum above.
 The predictive distribution of y at x (Sec. 5.2.3's marginal) is multivariate Student-t
 with nu = n - m + 1 degrees of freedom, location M x and scale matrix
 W (1 + x^T C^-1 x) / nu; note 1 + x^T C^-1 x = 1 / z with the thesis' z = 1 - x^T (C + x x^T)^-1 x.
-(The thesis writes Student(M, W / z, 1 + n); its degrees of freedom count follows the
-authors' code's Wishart convention; the form here is the one that integrates the model
-above, which the tests check against Monte Carlo and the closed-form evidence.)
+(The thesis writes Student(M, W / z, 1 + n), leaving the scale unnormalised and counting
+the degrees of freedom differently; the form here is derived from the model above, since
+y | V ~ N(M x, V / z) and V ~ inverse-Wishart(W, n), and the tests check it against Monte
+Carlo and against the closed-form evidence.)
 
 Posterior sampling (Sec. 4.2.3, Sec. 5.2.4): V from the inverse-Wishart by the Bartlett
 decomposition of V^-1 ~ Wishart(W^-1, n), then A from the matrix-normal given V.
@@ -97,7 +99,7 @@ class LinearGaussianPrior:
         return BayesianLinearRegression(np.zeros((m, k)), self.precision * np.eye(k), self.scale * np.eye(m), n)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StudentT:
     """Multivariate Student-t with location ``mean``, scale matrix ``scale`` and ``dof`` degrees of freedom."""
 
@@ -159,7 +161,7 @@ class BayesianLinearRegression:
         return self.M.shape[0]
 
     def update(self, X: np.ndarray, Y: np.ndarray) -> BayesianLinearRegression:
-        """The posterior after observing inputs X (k x N, or a single k-vector) and outputs Y (m x N, or an m-vector)."""
+        """The posterior after inputs X (k x N, or one k-vector) and outputs Y (m x N, or one m-vector)."""
         X, Y = np.asarray(X, float), np.asarray(Y, float)
         if X.ndim == 1:
             X = X[:, None]
