@@ -108,7 +108,9 @@ class TileCoding:
 class RBFGrid:
     """Gaussian RBFs phi_i(s) = exp(-sum_d (s_d - c_id)^2 / (2 sigma_d^2)) (Eq. 1.2.7).
 
-    ``sigma`` is one width or one per dimension; ``constant`` prepends a feature 1.
+    ``centres`` is an (n_centres x n_dims) array; ``sigma`` is one width or one per
+    dimension; ``constant`` prepends a feature 1. A state is a vector of ``n_dims``
+    numbers, or, when ``n_dims`` is 1, also a scalar (e.g. an integer state).
     """
 
     def __init__(self, centres: np.ndarray, sigma: float | Sequence[float], constant: bool = False):
@@ -123,8 +125,26 @@ class RBFGrid:
         axes = [np.linspace(lo, hi, n) for (lo, hi), n in zip(ranges, counts)]
         return cls(np.array(list(itertools.product(*axes))), sigma, constant)
 
+    def point(self, state) -> np.ndarray:
+        """``state`` as a 1-d float vector of the centres' dimension.
+
+        A scalar (a Python or numpy integer or float, or a 0-d array) is a one-dimensional
+        state, so the integer states of finite domains such as Boyan's chain need no wrapper.
+        """
+        s = np.asarray(state)
+        if not (np.issubdtype(s.dtype, np.integer) or np.issubdtype(s.dtype, np.floating)):
+            raise TypeError(f"RBFGrid: a state must be a number or a vector of numbers, got {state!r}")
+        shape = s.shape
+        s = s.astype(float).reshape(-1) if s.ndim == 0 else s.astype(float)
+        n_dims = self.centres.shape[1]
+        if s.ndim != 1 or len(s) != n_dims:
+            expected = "a scalar or shape (1,)" if n_dims == 1 else f"shape ({n_dims},)"
+            raise ValueError(f"RBFGrid: the centres have {n_dims} dimension(s), so a state must be {expected}; "
+                             f"got {state!r} of shape {shape}")
+        return s
+
     def __call__(self, state) -> np.ndarray:
-        d = (np.asarray(state, float)[None, :] - self.centres) / self.sigma
+        d = (self.point(state)[None, :] - self.centres) / self.sigma
         phi = np.exp(-0.5 * np.einsum("ij,ij->i", d, d))
         return np.concatenate([[1.0], phi]) if self.constant else phi
 

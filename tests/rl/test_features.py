@@ -5,7 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from rl.core import Transition
+from rl.domains import BoyanChain
 from rl.features import OneHot, RBFGrid, StateAction, StateAggregation, TileCoding, pendulum_features
+from rl.lstd import lstd
 
 
 def test_state_aggregation_cells():
@@ -45,3 +48,45 @@ def test_state_action_blocks_and_pendulum_basis():
     upright = phi(np.zeros(2), 1)
     assert upright[10] == 1.0 and upright[10 + 5] == 1.0  # constant, and the centre RBF (0, 0)
     assert upright[:10].sum() == 0 and upright[20:].sum() == 0
+
+
+def test_rbf_takes_the_integer_states_of_boyans_chain():
+    """Boyan's chain yields Python ints; a scalar, a numpy integer, a 0-d or 1-d integer array all work."""
+    rbf = RBFGrid.grid([(0.0, 12.0)], [4], sigma=2.0, constant=True)  # centres 0, 4, 8, 12
+    expected = [1.0] + [math.exp(-((5 - c) ** 2) / 8.0) for c in (0, 4, 8, 12)]
+    for state in (5, np.int64(5), np.array(5), np.array([5]), np.array([5], dtype=np.int32), 5.0):
+        assert rbf(state) == pytest.approx(expected, rel=1e-12)
+    chain = BoyanChain(13)
+    state = chain.reset()
+    assert isinstance(state, int) and rbf(state)[-1] == 1.0  # the start state 12 is the last centre
+    assert isinstance(chain.step(0).state, int)
+
+
+def test_lstd_with_one_rbf_per_state_is_exact_on_boyans_chain():
+    """12 Gaussians centred on the non-terminal states 1..12 span every function on them (the Gram
+    matrix of a Gaussian kernel is positive definite), so the TD fixed point is V(s) = -2 s exactly."""
+    chain = BoyanChain(13)
+    rbf = RBFGrid(np.arange(1.0, 13.0)[:, None], sigma=1.0)
+    transitions = []
+    for s in range(1, 13):
+        for a in range(2):
+            s2, r = chain.successor(s, a)
+            transitions.append(Transition(s, a, r, s2, s2 == 0))
+    w = lstd(transitions, rbf, gamma=1.0)
+    V = np.array([rbf(s) @ w for s in range(1, 13)])
+    assert V == pytest.approx(-2.0 * np.arange(1, 13), abs=1e-6)
+
+
+def test_rbf_rejects_a_state_of_the_wrong_dimension():
+    one_d = RBFGrid.grid([(0.0, 12.0)], [4], sigma=2.0)
+    with pytest.raises(ValueError, match=r"1 dimension\(s\).*scalar or shape \(1,\).*shape \(2,\)"):
+        one_d(np.array([3, 4]))
+    with pytest.raises(ValueError, match=r"shape \(1, 1\)"):
+        one_d(np.array([[3]]))
+    two_d = RBFGrid(np.array([[0.0, 0.0], [1.0, 2.0]]), sigma=1.0)
+    with pytest.raises(ValueError, match=r"2 dimension\(s\).*shape \(2,\); got 3 of shape \(\)"):
+        two_d(3)
+    with pytest.raises(ValueError, match=r"shape \(1,\)"):
+        two_d(np.array([3]))  # would have broadcast silently against both coordinates
+    with pytest.raises(TypeError, match="number"):
+        one_d("3")
