@@ -25,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dpotrf, dpotri
 
 
 @dataclass
@@ -60,10 +61,20 @@ class RVMConfig:
 
 
 def _posterior(PhiTPhi_aa: np.ndarray, PhiTy_a: np.ndarray, xi_a: np.ndarray, beta: float):
-    """Sigma = (beta Phi^T Phi + Xi)^-1, mu = beta Sigma Phi^T y (Eqs. 2.2.28-2.2.29)."""
-    L = np.linalg.cholesky(beta * PhiTPhi_aa + np.diag(xi_a))
-    L_inv = np.linalg.solve(L, np.eye(len(xi_a)))
-    Sigma = L_inv.T @ L_inv
+    """Sigma = (beta Phi^T Phi + Xi)^-1, mu = beta Sigma Phi^T y (Eqs. 2.2.28-2.2.29).
+
+    The inverse comes from the Cholesky factor (LAPACK potrf / potri, called directly: at
+    the sizes of an ALD dictionary the wrappers' checks cost more than the arithmetic).
+    """
+    A = beta * PhiTPhi_aa
+    A.flat[:: len(xi_a) + 1] += xi_a
+    factor, info = dpotrf(A, lower=True, clean=True, overwrite_a=True)  # clean: zero upper triangle
+    if info == 0:
+        Sigma, info = dpotri(factor, lower=True, overwrite_c=True)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"fast_rvm: beta Phi^T Phi + Xi is not positive definite (LAPACK info {info})")
+    Sigma = Sigma + Sigma.T  # potri fills the lower triangle; the upper one is zero
+    Sigma.flat[:: len(xi_a) + 1] *= 0.5
     return Sigma, beta * Sigma @ PhiTy_a
 
 
@@ -87,7 +98,7 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         act = np.flatnonzero(np.isfinite(xi))
         Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
         B = PhiTPhi[:, act]
-        S = beta * diag - beta**2 * np.einsum("ij,jk,ik->i", B, Sigma, B)
+        S = beta * diag - beta**2 * np.einsum("ij,ij->i", B @ Sigma, B)  # diag(B Sigma B^T) by BLAS
         Q = beta * PhiTy - beta * B @ mu
         # for the active set, the same quantities without cancellation (from Sigma^-1 = Xi + beta Phi^T Phi):
         # S_i = xi_i - xi_i^2 Sigma_ii, Q_i = xi_i mu_i, s_i = 1 / Sigma_ii - xi_i, q_i = mu_i / Sigma_ii
