@@ -95,11 +95,12 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         xi[i] = diag[i] / max(quality - 1.0 / beta, 1e-12 * diag[i])
     converged = False
     for it in range(1, config.max_iterations + 1):
-        act = np.flatnonzero(np.isfinite(xi))
-        Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
+        in_model = np.isfinite(xi)
+        act = np.flatnonzero(in_model)
         B = PhiTPhi[:, act]
+        Sigma, mu = _posterior(B[act], PhiTy[act], xi[act], beta)
         S = beta * diag - beta**2 * np.einsum("ij,ij->i", B @ Sigma, B)  # diag(B Sigma B^T) by BLAS
-        Q = beta * PhiTy - beta * B @ mu
+        Q = beta * PhiTy - beta * (B @ mu)
         # for the active set, the same quantities without cancellation (from Sigma^-1 = Xi + beta Phi^T Phi):
         # S_i = xi_i - xi_i^2 Sigma_ii, Q_i = xi_i mu_i, s_i = 1 / Sigma_ii - xi_i, q_i = mu_i / Sigma_ii
         xa, d = xi[act], np.diag(Sigma)
@@ -107,20 +108,21 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         s, q = S.copy(), Q.copy()
         s[act], q[act] = 1.0 / d - xa, mu / d
         theta = q * q - s
+        positive = theta > 0
+        xi_new = np.full(M, np.inf)
+        xi_new[positive] = s[positive] * s[positive] / theta[positive]
         gain = np.full(M, -np.inf)
-        in_model = np.isfinite(xi)
-        re = in_model & (theta > 0)
-        xi_new = np.where(theta > 0, s * s / np.where(theta > 0, theta, 1.0), np.inf)
+        re = np.flatnonzero(in_model & positive)
         d_inv = 1.0 / xi_new[re] - 1.0 / xi[re]
         gain[re] = 0.5 * (Q[re] ** 2 * d_inv / (S[re] * d_inv + 1.0) - np.log1p(S[re] * d_inv))
-        delete = in_model & (theta <= 0) & (len(act) > 1)
+        delete = np.flatnonzero(in_model & ~positive) if len(act) > 1 else act[:0]
         gain[delete] = 0.5 * (Q[delete] ** 2 / (S[delete] - xi[delete]) - np.log1p(-S[delete] / xi[delete]))
-        add = ~in_model & (theta > 0)
+        add = np.flatnonzero(~in_model & positive)
         gain[add] = 0.5 * ((Q[add] ** 2 - S[add]) / S[add] + np.log(S[add] / Q[add] ** 2))
         gain[~np.isfinite(gain)] = -np.inf
-        structural = (add | delete) & (gain > config.min_gain)
-        small_steps = np.all(np.abs(np.log(xi_new[re] / xi[re])) < config.tol) if re.any() else True
-        if not structural.any() and small_steps:
+        structural = (gain[add] > config.min_gain).any() or (gain[delete] > config.min_gain).any()
+        small_steps = bool(np.all(np.abs(np.log(xi_new[re] / xi[re])) < config.tol))
+        if not structural and small_steps:
             converged = True
             break
         j = int(np.argmax(gain))
@@ -131,7 +133,8 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
             resid = y - Phi[:, act] @ mu
             gamma_sum = float(np.sum(1.0 - xa * d))  # sum of gamma_i = 1 - xi_i Sigma_ii
             beta = min(max(N - gamma_sum, 1e-12) / max(resid @ resid, 1e-300), beta_cap)
-        xi[j] = xi_new[j] if (re[j] or add[j]) else np.inf
-    act = np.flatnonzero(np.isfinite(xi))
-    Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
+        xi[j] = xi_new[j]  # inf for a deletion: theta_j <= 0 (Eq. 2.2.36)
+    if not converged:  # xi and beta changed after the last posterior
+        act = np.flatnonzero(np.isfinite(xi))
+        Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
     return RVMResult(act, xi, mu, Sigma, beta, it, converged)
