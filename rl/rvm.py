@@ -79,11 +79,18 @@ def _posterior(PhiTPhi_aa: np.ndarray, PhiTy_a: np.ndarray, xi_a: np.ndarray, be
 
 
 def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *, xi0: np.ndarray | None = None,
-             beta0: float | None = None) -> RVMResult:
-    """Fit the sparse Bayesian model; ``xi0`` / ``beta0`` warm-start from an earlier fit."""
+             beta0: float | None = None, gram: np.ndarray | None = None) -> RVMResult:
+    """Fit the sparse Bayesian model; ``xi0`` / ``beta0`` warm-start from an earlier fit.
+
+    ``gram`` is Phi^T Phi when the caller keeps it (O(N M^2) to form, and a repeated fit on a
+    slowly growing basis, as RVMTD's, can grow it by its border instead).
+    """
     Phi, y = np.asarray(Phi, float), np.asarray(y, float)
     N, M = Phi.shape
-    PhiTPhi, PhiTy = Phi.T @ Phi, Phi.T @ y
+    PhiTPhi = Phi.T @ Phi if gram is None else np.asarray(gram, float)
+    if PhiTPhi.shape != (M, M):
+        raise ValueError(f"fast_rvm: gram must be Phi^T Phi, shape {(M, M)}, got {PhiTPhi.shape}")
+    PhiTy = Phi.T @ y
     diag = np.maximum(np.diag(PhiTPhi).copy(), 1e-300)
     var_y = max(float(np.var(y)), 1e-12)
     beta_cap = config.beta_max / var_y

@@ -84,6 +84,7 @@ class RVMTD:
         self.fit: RVMResult | None = None
         self._weights = np.zeros(0)
         self._since_fit = 0
+        self._gram = np.zeros((0, 0))  # K~^T K~ as of the last fit
 
     @property
     def in_episode(self) -> bool:
@@ -143,10 +144,26 @@ class RVMTD:
         if self.fit is not None:
             xi0 = np.concatenate([self.fit.xi, np.full(n - len(self.fit.xi), np.inf)])
             beta0 = self.fit.beta
-        self.fit = fast_rvm(self.dictionary.K, self.y, self.config.rvm, xi0=xi0, beta0=beta0)
+        self.fit = fast_rvm(self.dictionary.K, self.y, self.config.rvm, xi0=xi0, beta0=beta0, gram=self._grown_gram())
         self._weights = self.fit.weights
         self._since_fit = 0
         return self.fit
+
+    def _grown_gram(self) -> np.ndarray:
+        """K~^T K~, the RVM's Phi^T Phi, grown by the border of the points added since the last fit.
+
+        With K~ = [[K_o, B], [B^T, K_n]] (the m old points first), K~^T K~ = K~ K~ has the old block
+        K_o K_o + B B^T and the new columns K~ [B; K_n]: O(|D|^2) per added point, not O(|D|^3) per fit.
+        """
+        K, G = self.dictionary.K, self._gram
+        n, m = len(K), len(G)
+        if m < n:
+            grown = np.empty((n, n))
+            grown[:m, :m] = G + K[m:, :m].T @ K[m:, :m]
+            grown[:, m:] = K.T @ K[:, m:]
+            grown[m:, :m] = grown[:m, m:].T
+            self._gram = grown
+        return self._gram
 
     @property
     def weights(self) -> np.ndarray:

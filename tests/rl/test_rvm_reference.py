@@ -128,3 +128,11 @@ def test_rvmtd_on_mountain_car_refits_as_the_reference_does():
 
     result = run_episode(MountainCar(THESIS), Refitting(), seed=0, max_steps=200)
     assert result.steps == 200 and refits == 40 and engine.dictionary.size > 20
+    K = engine.dictionary.K  # the Gram matrix grown by borders is K~^T K~
+    assert engine._grown_gram() == pytest.approx(K.T @ K, rel=1e-12, abs=1e-12)
+
+
+def test_fast_rvm_checks_the_shape_of_a_given_gram_matrix():
+    Phi = np.eye(3)
+    with pytest.raises(ValueError, match=r"gram must be Phi\^T Phi, shape \(3, 3\), got \(2, 2\)"):
+        fast_rvm(Phi, np.ones(3), gram=np.eye(2))
