@@ -6,10 +6,12 @@
    matrix work dominates the Python overhead (Sec. 2.2.1's bound). RVMTD's RVM re-fit
    (warm-started, at most ``RVMConfig.max_iterations`` add/re-estimate/delete steps,
    Sec. 2.2.2) is timed apart.
-2. Tabular and linear TD methods (TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda),
+2. Kernel SARSA on mountain car with the thesis' settings (Sec. 2.3): milliseconds per
+   environment step with everything included, RVMTD re-fitting its RVM every 5 transitions.
+3. Tabular and linear TD methods (TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda),
    online LSPI): environment steps per second including the domain's own step.
 
-    python benchmarks/rl_kernel.py [--steps 300] [--sizes 50,100,200,400,800]
+    python benchmarks/rl_kernel.py [--steps 300] [--sizes 50,100,200,400,800] [--kernel-episodes 30]
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ from rl.core import run_episode, uniform_policy
 from rl.domains import THESIS, BoyanChain, MountainCar
 from rl.features import OneHot, StateAction, TileCoding
 from rl.gptd import GPTD, GPTDConfig
-from rl.kernels import GaussianKernel
+from rl.kernel_agents import KernelSarsa
+from rl.kernels import GaussianKernel, StateActionKernel, action_kernel
 from rl.lstd import OnlineLSPI, OnlineLSPIConfig
 from rl.rvmtd import RVMTD, RVMTDConfig
 from rl.td import QLearning, SarsaLambda, TDConfig, TDLambda, WatkinsQLambda
@@ -68,12 +71,32 @@ def kernel_table(sizes: list[int], steps: int) -> None:
             ratio = f"{t / prev[name]:7.2f}" if name in prev else f"{'':7}"
             row += [f"{t * 1e6:10.1f}", ratio]
             prev[name] = t
+        engine.refit()  # the first fit starts cold; online, every later one is warm-started
         for _ in range(5):  # as online: a few transitions, then the warm-started re-fit
             engine.transition(-1.0, grid_points(size, 3.0)[rng.integers(size)])
         t0 = time.perf_counter()
         fit = engine.refit()
         row.append(f"{(time.perf_counter() - t0) * 1e3:10.1f} {fit.iterations:5d} {len(fit.active):5d}")
         print(" ".join(row))
+
+
+def kernel_sarsa_table(episodes: int) -> None:
+    """Sec. 2.3's mountain-car control as run: SARSA over (s, a), RVMTD re-fitting every 5 transitions."""
+    car = MountainCar(THESIS)
+    engines = {
+        "GPTD": GPTD(StateActionKernel(GaussianKernel([0.04, 0.0004]), action_kernel(3)), GPTDConfig(nu=0.1, gamma=0.99)),
+        "RVMTD": RVMTD(StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)),
+                       RVMTDConfig(nu=0.1, gamma=0.99)),
+    }
+    print(f"\nKernel SARSA on mountain car, {episodes} episodes (seed 0), learning and re-fits included")
+    print(f"{'engine':8} {'ms/step':>8} {'steps':>7} {'|D|':>5}")
+    for name, engine in engines.items():
+        agent = KernelSarsa(engine, 3, epsilon=0.1, epsilon_decay=0.99, seed=0)
+        car.reset(seed=0)
+        steps, t0 = 0, time.perf_counter()
+        for _ in range(episodes):
+            steps += run_episode(car, agent).steps
+        print(f"{name:8} {(time.perf_counter() - t0) / steps * 1e3:8.3f} {steps:7d} {engine.dictionary.size:5d}")
 
 
 def steps_per_second(agent, make_domain, episodes: int, seed: int = 0) -> tuple[float, int]:
@@ -116,8 +139,10 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=300, help="timed updates per dictionary size")
     parser.add_argument("--sizes", default="50,100,200,400,800")
     parser.add_argument("--car-episodes", type=int, default=20)
+    parser.add_argument("--kernel-episodes", type=int, default=30, help="kernel SARSA episodes on mountain car")
     args = parser.parse_args()
     kernel_table([int(s) for s in args.sizes.split(",")], args.steps)
+    kernel_sarsa_table(args.kernel_episodes)
     td_table(args.car_episodes)
 
 

@@ -14,6 +14,12 @@ formed: S and Q come from the posterior of the active set through the matrix
 inversion lemma (App. A.2). The posterior is Eqs. 2.2.28-2.2.29, beta follows Eq.
 2.2.31, and predictions Eq. 2.2.32.
 
+Cost: beta is re-estimated at every iteration (Eq. 2.2.31), and a new beta changes every
+entry of Sigma = (beta Phi^T Phi + Xi)^-1 (Eq. 2.2.29) and so every S_i, Q_i. Each
+iteration therefore factorises Sigma afresh and forms S and Q for all M candidates:
+O(|A|^3 + M |A|^2) for an active set A (Tipping & Faul's O(M |A|) rank-one updates of
+Sigma, S, Q hold only while beta stays fixed).
+
     >>> x = np.linspace(0, 10, 21)
     >>> fit = fast_rvm(np.column_stack([x, np.ones_like(x)]), x + 5)
     >>> np.round(fit.weights, 6).tolist()

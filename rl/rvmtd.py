@@ -14,6 +14,11 @@ P, K~^-1 and v follow the recursions of Alg. 2.2 at a cost of O(|D|^2) per step:
 - x_t joins it (case 2): K~^-1 by Eq. 2.2.15, P grown by Eq. 2.2.20,
   h~ = (alpha_{t-1}, -gamma) (Eq. 2.2.18), v <- (v, 0) + h~ r (Eq. 2.2.21).
 
+The RVM re-fit every ``fit_every`` transitions comes on top of that bound: up to
+``max_iterations`` iterations of O(|A|^3 + |D| |A|^2) each (see ``rl.rvm``), about 10
+iterations per step amortised with the defaults (50 / 5). K~^T K~, which the fit needs,
+is kept and grown by its border (O(|D|^2) per new dictionary point).
+
 (Eq. 2.2.18 is printed with +gamma; H~_t = H_t A_t has -gamma there, and Eq. 2.2.20 is
 the inverse of Eq. 2.2.19 only with -gamma.)
 
