@@ -14,6 +14,12 @@ formed: S and Q come from the posterior of the active set through the matrix
 inversion lemma (App. A.2). The posterior is Eqs. 2.2.28-2.2.29, beta follows Eq.
 2.2.31, and predictions Eq. 2.2.32.
 
+Cost: beta is re-estimated at every iteration (Eq. 2.2.31), and a new beta changes every
+entry of Sigma = (beta Phi^T Phi + Xi)^-1 (Eq. 2.2.29) and so every S_i, Q_i. Each
+iteration therefore factorises Sigma afresh and forms S and Q for all M candidates:
+O(|A|^3 + M |A|^2) for an active set A (Tipping & Faul's O(M |A|) rank-one updates of
+Sigma, S, Q hold only while beta stays fixed).
+
     >>> x = np.linspace(0, 10, 21)
     >>> fit = fast_rvm(np.column_stack([x, np.ones_like(x)]), x + 5)
     >>> np.round(fit.weights, 6).tolist()
@@ -25,6 +31,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dpotrf, dpotri
 
 
 @dataclass
@@ -60,19 +67,36 @@ class RVMConfig:
 
 
 def _posterior(PhiTPhi_aa: np.ndarray, PhiTy_a: np.ndarray, xi_a: np.ndarray, beta: float):
-    """Sigma = (beta Phi^T Phi + Xi)^-1, mu = beta Sigma Phi^T y (Eqs. 2.2.28-2.2.29)."""
-    L = np.linalg.cholesky(beta * PhiTPhi_aa + np.diag(xi_a))
-    L_inv = np.linalg.solve(L, np.eye(len(xi_a)))
-    Sigma = L_inv.T @ L_inv
+    """Sigma = (beta Phi^T Phi + Xi)^-1, mu = beta Sigma Phi^T y (Eqs. 2.2.28-2.2.29).
+
+    The inverse comes from the Cholesky factor (LAPACK potrf / potri, called directly: at
+    the sizes of an ALD dictionary the wrappers' checks cost more than the arithmetic).
+    """
+    A = beta * PhiTPhi_aa
+    A.flat[:: len(xi_a) + 1] += xi_a
+    factor, info = dpotrf(A, lower=True, clean=True, overwrite_a=True)  # clean: zero upper triangle
+    if info == 0:
+        Sigma, info = dpotri(factor, lower=True, overwrite_c=True)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"fast_rvm: beta Phi^T Phi + Xi is not positive definite (LAPACK info {info})")
+    Sigma = Sigma + Sigma.T  # potri fills the lower triangle; the upper one is zero
+    Sigma.flat[:: len(xi_a) + 1] *= 0.5
     return Sigma, beta * Sigma @ PhiTy_a
 
 
 def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *, xi0: np.ndarray | None = None,
-             beta0: float | None = None) -> RVMResult:
-    """Fit the sparse Bayesian model; ``xi0`` / ``beta0`` warm-start from an earlier fit."""
+             beta0: float | None = None, gram: np.ndarray | None = None) -> RVMResult:
+    """Fit the sparse Bayesian model; ``xi0`` / ``beta0`` warm-start from an earlier fit.
+
+    ``gram`` is Phi^T Phi when the caller keeps it (O(N M^2) to form, and a repeated fit on a
+    slowly growing basis, as RVMTD's, can grow it by its border instead).
+    """
     Phi, y = np.asarray(Phi, float), np.asarray(y, float)
     N, M = Phi.shape
-    PhiTPhi, PhiTy = Phi.T @ Phi, Phi.T @ y
+    PhiTPhi = Phi.T @ Phi if gram is None else np.asarray(gram, float)
+    if PhiTPhi.shape != (M, M):
+        raise ValueError(f"fast_rvm: gram must be Phi^T Phi, shape {(M, M)}, got {PhiTPhi.shape}")
+    PhiTy = Phi.T @ y
     diag = np.maximum(np.diag(PhiTPhi).copy(), 1e-300)
     var_y = max(float(np.var(y)), 1e-12)
     beta_cap = config.beta_max / var_y
@@ -84,11 +108,12 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         xi[i] = diag[i] / max(quality - 1.0 / beta, 1e-12 * diag[i])
     converged = False
     for it in range(1, config.max_iterations + 1):
-        act = np.flatnonzero(np.isfinite(xi))
-        Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
+        in_model = np.isfinite(xi)
+        act = np.flatnonzero(in_model)
         B = PhiTPhi[:, act]
-        S = beta * diag - beta**2 * np.einsum("ij,jk,ik->i", B, Sigma, B)
-        Q = beta * PhiTy - beta * B @ mu
+        Sigma, mu = _posterior(B[act], PhiTy[act], xi[act], beta)
+        S = beta * diag - beta**2 * np.einsum("ij,ij->i", B @ Sigma, B)  # diag(B Sigma B^T) by BLAS
+        Q = beta * PhiTy - beta * (B @ mu)
         # for the active set, the same quantities without cancellation (from Sigma^-1 = Xi + beta Phi^T Phi):
         # S_i = xi_i - xi_i^2 Sigma_ii, Q_i = xi_i mu_i, s_i = 1 / Sigma_ii - xi_i, q_i = mu_i / Sigma_ii
         xa, d = xi[act], np.diag(Sigma)
@@ -96,20 +121,21 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         s, q = S.copy(), Q.copy()
         s[act], q[act] = 1.0 / d - xa, mu / d
         theta = q * q - s
+        positive = theta > 0
+        xi_new = np.full(M, np.inf)
+        xi_new[positive] = s[positive] * s[positive] / theta[positive]
         gain = np.full(M, -np.inf)
-        in_model = np.isfinite(xi)
-        re = in_model & (theta > 0)
-        xi_new = np.where(theta > 0, s * s / np.where(theta > 0, theta, 1.0), np.inf)
+        re = np.flatnonzero(in_model & positive)
         d_inv = 1.0 / xi_new[re] - 1.0 / xi[re]
         gain[re] = 0.5 * (Q[re] ** 2 * d_inv / (S[re] * d_inv + 1.0) - np.log1p(S[re] * d_inv))
-        delete = in_model & (theta <= 0) & (len(act) > 1)
+        delete = np.flatnonzero(in_model & ~positive) if len(act) > 1 else act[:0]
         gain[delete] = 0.5 * (Q[delete] ** 2 / (S[delete] - xi[delete]) - np.log1p(-S[delete] / xi[delete]))
-        add = ~in_model & (theta > 0)
+        add = np.flatnonzero(~in_model & positive)
         gain[add] = 0.5 * ((Q[add] ** 2 - S[add]) / S[add] + np.log(S[add] / Q[add] ** 2))
         gain[~np.isfinite(gain)] = -np.inf
-        structural = (add | delete) & (gain > config.min_gain)
-        small_steps = np.all(np.abs(np.log(xi_new[re] / xi[re])) < config.tol) if re.any() else True
-        if not structural.any() and small_steps:
+        structural = (gain[add] > config.min_gain).any() or (gain[delete] > config.min_gain).any()
+        small_steps = bool(np.all(np.abs(np.log(xi_new[re] / xi[re])) < config.tol))
+        if not structural and small_steps:
             converged = True
             break
         j = int(np.argmax(gain))
@@ -120,7 +146,8 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
             resid = y - Phi[:, act] @ mu
             gamma_sum = float(np.sum(1.0 - xa * d))  # sum of gamma_i = 1 - xi_i Sigma_ii
             beta = min(max(N - gamma_sum, 1e-12) / max(resid @ resid, 1e-300), beta_cap)
-        xi[j] = xi_new[j] if (re[j] or add[j]) else np.inf
-    act = np.flatnonzero(np.isfinite(xi))
-    Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
+        xi[j] = xi_new[j]  # inf for a deletion: theta_j <= 0 (Eq. 2.2.36)
+    if not converged:  # xi and beta changed after the last posterior
+        act = np.flatnonzero(np.isfinite(xi))
+        Sigma, mu = _posterior(PhiTPhi[np.ix_(act, act)], PhiTy[act], xi[act], beta)
     return RVMResult(act, xi, mu, Sigma, beta, it, converged)
