@@ -16,6 +16,8 @@ Modules (each cites the thesis equations it implements):
 - ``rl.bayes``: conjugate Bayesian multivariate linear regression (matrix-normal /
   inverse-Wishart, Eqs. 4.2.1-4.2.7): closed-form updates, the predictive Student-t,
   posterior sampling; the dynamics model of LBRL and CTBRL.
+- ``rl.lbrl``: linear Bayesian RL (Alg. 4.1): Thompson-sampled per-action linear models,
+  API with LSTD or FVI on the sampled MDP, offline and online.
 
 ``rl`` imports none of the other arena packages.
 """

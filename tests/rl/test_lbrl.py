@@ -84,8 +84,8 @@ def test_online_lbrl_acts_and_replans_every_episode():
                       seed=0, box=PENDULUM_BOX)
     first = run_episode(env, agent, seed=0)
     assert agent.policy is not None and agent.posterior.models[0].n > 4
-    policies = {id(agent.policy)}
+    policies = [agent.policy]
     for _ in range(3):
         run_episode(env, agent)
-        policies.add(id(agent.policy))
-    assert len(policies) == 4 and first.steps < 3000
+        policies.append(agent.policy)
+    assert len({id(p) for p in policies}) == 4 and first.steps < 3000  # the list keeps all four alive
