@@ -1,7 +1,5 @@
 """rl.lbrl (thesis Alg. 4.1): the per-action posteriors, Thompson samples, the pendulum."""
 
-import math
-import time
 
 import numpy as np
 import pytest
@@ -89,3 +87,14 @@ def test_online_lbrl_acts_and_replans_every_episode():
         run_episode(env, agent)
         policies.append(agent.policy)
     assert len({id(p) for p in policies}) == 4 and first.steps < 3000  # the list keeps all four alive
+
+
+@pytest.mark.slow
+def test_online_lbrl_balances_the_pendulum_within_ten_episodes():
+    # measured: seeds 0, 1, 2 balance from episodes 2, 3 and 5 on (about 6 s per seed)
+    for seed in range(3):
+        env = InvertedPendulum()
+        agent = LBRLAgent(2, 3, pendulum_outcome, pendulum_value_features(), LBRLConfig(gamma=0.95),
+                          seed=seed, box=PENDULUM_BOX)
+        steps = [run_episode(env, agent, seed=100 * seed + k).steps for k in range(10)]
+        assert steps[-1] == 3000, (seed, steps)
