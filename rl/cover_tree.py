@@ -12,16 +12,18 @@ D_t = {z_1, ..., z_t} in *levels* n; G_n is the set of points at level n. The th
 The *explicit* (reduced) representation stores only the top-most node of each point:
 its ``level`` is the highest n with the point in G_n, and its parent is a node whose
 level is above it (the node that covers it at level ``level + 1``). The *depth* d(i)
-of a node is its number of ancestors in the reduced tree, 0 for the root. A node
-covers the ball B_i = {z : psi(z_i, z) <= zeta^(level_i + 1)}, the radius within which
-a new point may become its child (the thesis writes the radius as zeta^{d(i)}, d
-indexing the scale on which i was attached); the root covers everything, its level is
-raised whenever a point falls outside it.
+of a node is its number of ancestors in the reduced tree, 0 for the root. The thesis
+defines the neighbourhood of node i as B_i = {z : psi(z_i, z) <= zeta^{d(i)}} and the
+contexts of z as the nodes whose neighbourhood holds z, "a path in the tree". Read with
+d(i) as a depth the radii would grow downwards; here the radius is indexed by the
+level: a new point may become a child of i when it lies within zeta^(level_i + 1) of
+it. The root covers everything: its level is raised whenever a point falls outside it.
 
-``path(z)`` is the chain of nodes from the root to the deepest node that would hold z:
-the node z is stored in if it is already in the tree, else the parent ``insert`` would
-give it. It is what CTBRL's context tree walks (Alg. 5.1, lines 10-11): inserting z
-appends its new node to exactly this path, and every node on it covers z.
+``path(z)`` is that path made exact: the chain of nodes from the root to the deepest
+node that would hold z, i.e. the node z is stored in if it is already in the tree,
+else the parent ``insert`` would give it. It is what CTBRL's context tree walks
+(Alg. 5.1, lines 10-11): inserting z appends its new node to exactly this path. Every
+non-root node i on it has psi(z_i, z) <= zeta^(level_i + 1) max(1, 1/(zeta - 1)).
 
     >>> tree = CoverTree()
     >>> for x in (0.0, 8.0, 2.0, 3.0):

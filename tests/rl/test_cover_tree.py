@@ -66,10 +66,19 @@ def test_hand_built_tree_on_the_line():
     assert [float(n.point[0]) for n in tree.path([5.0])] == [0.0, 8.0]
     node, dist = tree.nearest([2.6])
     assert float(node.point[0]) == 3.0 and dist == pytest.approx(0.4)
+    # 40 is outside every ball but the root's (whose level would rise): only the root holds it
+    assert tree.path([40.0]) == [tree.root]
     # a point farther than 2^3 from the root raises the root's level: 20 is 20 <= 2^5 away
     far = tree.insert([20.0])
     assert tree.root.level == 5 and far.parent is tree.root and far.level == 4
     assert_invariants(tree)
+
+
+def test_a_lone_root_answers_every_query():
+    tree = CoverTree()
+    root = tree.insert([1.0, -1.0])
+    assert tree.path([5.0, 5.0]) == [root]
+    assert tree.nearest([2.0, 2.0]) == (root, 4.0)
 
 
 def test_duplicates_share_a_node_and_count():
