@@ -133,7 +133,7 @@ class CoverTree:
             self.root.count += 1
             return self.root
         needed = self._level_covering(d_root)
-        if not self.nodes[1:]:
+        if len(self.nodes) == 1:
             self.root.level = needed  # a lone root takes exactly the level that covers z
         elif needed > self.root.level:
             self.root.level = needed
@@ -151,7 +151,7 @@ class CoverTree:
         if self.root is None:
             return []
         d_root = self.metric(z, self.root.point)
-        if d_root == 0.0 or not self.nodes[1:]:
+        if d_root == 0.0 or len(self.nodes) == 1:
             return [self.root]
         top = max(self.root.level, self._level_covering(d_root))
         node, _ = self._descend(z, top)
