@@ -5,8 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from rl.core import run_episode, uniform_policy
+from rl.core import Transition, run_episode, uniform_policy
 from rl.domains import BoyanChain, PuddleWorld
+from rl.features import RBFGrid
+from rl.lstd import lstd
 from rl.online_em import ClusterModel, OnlineEMAgent, OnlineEMConfig, OnlineMixture
 
 
@@ -120,3 +122,51 @@ def test_control_on_boyans_chain():
     for _ in range(200):
         run_episode(BoyanChain(13), agent)
     assert run_episode(BoyanChain(13), agent, learn=False).total_reward == -18.0
+
+
+def chain_transitions(n_states: int, episodes: int, seed: int) -> list[Transition]:
+    """The transitions of ``episodes`` episodes of the uniform policy (input action 0: evaluation)."""
+    chain, policy, transitions = BoyanChain(n_states), uniform_policy(2, seed=seed), []
+    for episode in range(episodes):
+        s, terminated = chain.reset(seed=episode), False
+        while not terminated:
+            step = chain.step(policy(s))
+            transitions.append(Transition(s, 0, step.reward, step.state, step.terminated, step.truncated))
+            s, terminated = step.state, step.terminated
+    return transitions
+
+
+def certainty_equivalent_values(transitions: list[Transition], n_states: int) -> np.ndarray:
+    """V of the empirical chain: P(s'|s) and R(s) from the counts, then (I - P) V = R (gamma = 1)."""
+    counts, rewards, visits = np.zeros((n_states, n_states)), np.zeros(n_states), np.zeros(n_states)
+    for t in transitions:
+        visits[t.state] += 1
+        rewards[t.state] += t.reward
+        if not t.terminated:
+            counts[t.state, t.next_state] += 1
+    live = np.arange(1, n_states)  # every non-terminal state is visited on the chain
+    P = counts[np.ix_(live, live)] / visits[live, None]
+    return np.linalg.solve(np.eye(len(live)) - P, rewards[live] / visits[live])
+
+
+@pytest.mark.parametrize("winner", ["posterior", "kernel"])
+def test_one_cluster_per_state_is_the_empirical_chain_and_lstd(winner):
+    """With clusters narrower than the state spacing every state gets its own cluster, each
+    transition is a segment, and Eqs. 3.2.1-3.2.4 become the empirical (certainty-equivalent)
+    chain. LSTD with N width-1 RBFs (a full-rank basis on the N states) gives that same
+    solution, so on this chain online EM can equal LSTD but not beat it (Fig. 3.2's claim)."""
+    n = 13
+    transitions = chain_transitions(n, 30, seed=3)
+    config = OnlineEMConfig(gamma=1.0, initial_var=0.1, min_var=0.01, reg=1e-10, solve_every=10**9, winner=winner)
+    agent = OnlineEMAgent(1, 2, config, policy=uniform_policy(2, seed=3))
+    for t in transitions:
+        agent.observe(t)
+    agent.solve()
+    assert agent.mixture.size == n - 1
+    assert np.sort(agent.mixture.mu.ravel()) == pytest.approx(np.arange(1, n), abs=1e-3)
+    expected = certainty_equivalent_values(transitions, n)
+    assert np.abs(expected + 2.0 * np.arange(1, n)).max() > 0.1  # 30 episodes: not yet the true values
+    assert [agent.value(s) for s in range(1, n)] == pytest.approx(expected, abs=1e-3)
+    rbf = RBFGrid(np.arange(n)[:, None], 1.0)
+    w = lstd(transitions, rbf, 1.0)
+    assert [rbf(s) @ w for s in range(1, n)] == pytest.approx(expected, abs=1e-6)
