@@ -12,7 +12,14 @@ over s times a multinomial over a (Eqs. 3.1.3-3.1.6) is fitted online (Sec. 3.1.
    form: u_j += lambda (z_j - u_j), mu_j += lambda z_j (s - mu_j),
    Sigma_j += lambda z_j ((s - mu_j)(s - mu_j)^T - Sigma_j), rho_j from the counts
    n_ja += z_j [a = i]. (Eqs. 3.1.11-3.1.12 are printed as mu_j + lambda z s and without
-   the -Sigma_j term; neither is a running average, the forms here are.)
+   the -Sigma_j term; neither is a running average, the forms here are. Measured on the
+   13-state chain: the printed mean update leaves the state space, mu 13.2 > 12 after one
+   episode and growing; the printed covariance update only widens, giving 137-198
+   clusters with the posterior winner and RMSE 52-82 with the kernel winner.)
+
+With clusters narrower than the state spacing (initial_var 0.1 on Boyan's chain) every
+state gets one cluster and the model below is the empirical chain, which LSTD with one
+width-1 RBF per state solves identically; online EM can then equal LSTD but not beat it.
 
 Per cluster the model keeps (Sec. 3.2), over the segments of a trajectory during which
 the winner stays the same: the number of transitions n_jj' to the next winner (or to
@@ -124,6 +131,11 @@ class OnlineMixture:
         posterior winner is often a heavy cluster far from x although another one fits it
         (k close to 1); the threshold test then creates duplicate after duplicate. The
         kernel winner (the default) compares the degrees of belongingness directly.
+        Measured, the evidence is split: on puddle world (initial_var 0.04, min_var 0.01)
+        the kernel winner has 484 clusters after 40 episodes, the posterior one 1,585; on
+        the 98-state chain (initial_var 0.05, 4 runs) the posterior winner matches LSTD
+        (RMSE 0.34 after 300 episodes) while the kernel winner diverges in 2 of the 4 runs
+        (375-390 clusters, RMSE 88).
         """
         if self.config.winner == "posterior":
             return int(np.argmax(self.responsibilities(s, a)))
