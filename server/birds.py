@@ -226,9 +226,11 @@ class Connection(RecordedConnection):
         return self.load(self.game.level_number, restart=True)
 
     def ground_truth(self, msg: int) -> tuple[list[dict], bytes]:
-        """61-64: 63 and 64 are noisy; so are 61 and 62 unless the server runs with ``dev``."""
+        """61-64: 63 and 64 are noisy; so are 61 and 62 unless the server runs with ``dev``.
+        The screenshot is rendered only for the ids whose reply carries it (61, 63)."""
         noisy = msg in (63, 64) or not self.config.dev
-        return self.game.ground_truth(self.config.dev, noisy), self.game.screenshot()
+        frame = self.game.screenshot() if self.dialect[msg].reply.screenshot else b""
+        return self.game.ground_truth(self.config.dev, noisy), frame
 
     # -- the 2014 dialect: a shot is the drag from a focus point ----------------------
 
