@@ -1,6 +1,7 @@
 """Random byte streams at a live server, in both dialects: it neither crashes nor hangs, and keeps
 serving; and the Science Birds dialect's body readers and reply decoders on random bytes."""
 
+import contextlib
 import socket
 import threading
 
@@ -33,6 +34,14 @@ streams = st.one_of(st.binary(max_size=300),
                     st.tuples(st.sampled_from(REQUEST_IDS), st.binary(max_size=120)).map(lambda t: bytes([t[0]]) + t[1]))
 
 
+def _drain(sock: socket.socket, timeout: float) -> None:
+    """End our side and read until the server closes: it answers what it can, then drops us."""
+    sock.shutdown(socket.SHUT_WR)
+    sock.settimeout(timeout)
+    while sock.recv(1 << 20):
+        continue
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stream=streams, close_early=st.booleans())
 def test_random_streams_never_break_the_server(stream, close_early):
@@ -41,10 +50,7 @@ def test_random_streams_never_break_the_server(stream, close_early):
         sock.sendall(stream)
         if close_early:
             return
-        sock.shutdown(socket.SHUT_WR)
-        sock.settimeout(3)
-        while sock.recv(65536):  # the server answers what it can, then drops us at the stream's end
-            pass
+        _drain(sock, 3)
     finally:
         sock.close()
     raw = Raw(_address(), timeout=5)  # and it still serves a well-behaved client
@@ -64,10 +70,7 @@ def test_random_science_birds_streams_never_break_the_server(stream):
     sock = socket.create_connection(_address(), timeout=5)
     try:
         sock.sendall(stream)
-        sock.shutdown(socket.SHUT_WR)
-        sock.settimeout(5)
-        while sock.recv(1 << 20):
-            pass
+        _drain(sock, 5)
     finally:
         sock.close()
     raw = Raw(_address(), timeout=5)
@@ -102,10 +105,8 @@ def test_the_dialect_body_readers_return_or_raise_bad_body(msg, data):
 @given(data=st.binary(max_size=64))
 def test_the_dialect_reply_decoders_return_or_raise_value_error(data):
     for decode in (sb.decode_state, sb.decode_new_set, sb.decode_gt_payload):
-        try:
+        with contextlib.suppress(ValueError):
             decode(data)
-        except ValueError:
-            pass
 
 
 def test_a_deep_ground_truth_is_a_value_error():
