@@ -5,7 +5,6 @@ flow test drives a live server with a small client of its own, written from the 
 the way the Phy-Q environment does."""
 
 import json
-import socket
 import struct
 
 import pytest
@@ -14,6 +13,7 @@ from server import sb_protocol as sb
 from server.birds import BirdsServer, ServerConfig
 from server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, Fixed, Pack
 from sim.birds import LEVELS
+from tests.server.test_server import Raw
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 SOLUTION = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json").read_text())
@@ -86,27 +86,14 @@ def test_golden_replies_decode():
 # -- a Phy-Q client of our own, from the spec -----------------------------------------
 
 
-class PhyQ:
+class PhyQ(Raw):
     """The requests of the Phy-Q agent client, byte for byte from spec section 2."""
-
-    def __init__(self, address):
-        self.sock = socket.create_connection(address, timeout=10)
 
     def send(self, data: bytes) -> None:
         self.sock.sendall(data)
 
-    def read(self, n: int) -> bytes:
-        data = b""
-        while len(data) < n:
-            chunk = self.sock.recv(n - len(data))
-            if not chunk:
-                raise ConnectionError(f"closed after {len(data)} of {n} bytes")
-            data += chunk
-        return data
-
     def ask(self, request: str, reply: int) -> bytes:
-        self.send(hx(request))
-        return self.read(reply)
+        return super().ask(hx(request), reply)
 
     def u32(self, request: str) -> int:
         return struct.unpack(">I", self.ask(request, 4))[0]
@@ -121,9 +108,6 @@ class PhyQ:
         w, h = struct.unpack(">II", self.read(8))
         self.read(w * h * 3)
         return w, h
-
-    def close(self):
-        self.sock.close()
 
 
 @pytest.fixture
