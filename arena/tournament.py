@@ -34,7 +34,6 @@ the run is played again from scratch. A DIR made with other settings is refused.
 from __future__ import annotations
 
 import fcntl
-import json
 import os
 import shlex
 import shutil
@@ -55,6 +54,7 @@ import numpy as np
 from arena.files import level_paths
 from arena.local import birds_server
 from arena.play_cmd import AGENTS, parse_levels
+from arena.replay import read_record
 from arena.tournament_results import append_run, open_results
 from arena.tournament_report import Summary, summarise, write_summary
 
@@ -232,11 +232,7 @@ class Visit:
 def record_visits(path: Path) -> list[Visit]:
     """The visits of one server record (a torn last line is ignored)."""
     visits: list[Visit] = []
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            e = json.loads(line)
-        except json.JSONDecodeError:
-            continue
+    for e in read_record(path):
         if visits:
             visits[-1].end = e["t"]
         if e["event"] == "load_level" and (not visits or e["level"] != visits[-1].level):
