@@ -137,13 +137,13 @@ class World:
 
     def _new_space(self) -> pymunk.Space:
         """An empty pymunk space with the level's terrain and our solver settings."""
+        physics = self.physics
         space = pymunk.Space()
         space.gravity = (0.0, -self.camera.gravity)
-        space.iterations = self.physics.iterations
+        space.iterations = physics.iterations
         space.collision_slop = 0.002
         space.sleep_time_threshold = SLEEP_TIME
         space.idle_speed_threshold = SETTLED_SPEED
-        physics = self.physics
         for s in terrain_shapes(self.level, space.static_body):
             s.friction, s.elasticity, s.entity = physics.friction["terrain"], physics.elasticity["terrain"], None
             s.filter = pymunk.ShapeFilter(categories=_TERRAIN)
@@ -176,8 +176,9 @@ class World:
             mat, hp, surface = BIRD, math.inf, "bird"
         body = pymunk.Body()
         body.position, body.angle, body.velocity = (obj.x, obj.y), obj.angle, velocity
-        shapes = object_shapes(obj, body, self.physics.name)
-        friction, elasticity = self.physics.friction[surface], self.physics.elasticity[surface]
+        physics = self.physics
+        shapes = object_shapes(obj, body, physics.name)
+        friction, elasticity = physics.friction[surface], physics.elasticity[surface]
         for s in shapes:
             s.density, s.friction, s.elasticity = mat.density, friction, elasticity
             if obj.kind in ("bird", "egg"):
