@@ -105,14 +105,15 @@ def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[
     Every load starts a fresh world from the level file and seed. A level whose file no
     longer has the recorded sha256 raises ``LevelChanged`` before any shot is played."""
     events = read_record(record) if isinstance(record, (str, Path)) else record
-    for event in events:  # every level is checked before any shot is played
-        if event["event"] in ("load_level", "restart"):
-            check_level(event)
+    loads = [e for e in events if e["event"] in ("load_level", "restart")]
+    for event in {(e["file"], e.get("sha256")): e for e in loads}.values():  # every level checked before any shot
+        check_level(event)
+    levels = {file: load_any(file) for file in dict.fromkeys(e["file"] for e in loads)}  # each file read once
     world, level, number, out = None, 0, 0, []
     for event in events:
         kind = event["event"]
         if kind in ("load_level", "restart"):
-            world = World(load_any(event["file"]), event["seed"], event.get("shot_noise", 0.0))
+            world = World(levels[event["file"]], event["seed"], event.get("shot_noise", 0.0))
             level, number = event["level"], 0
         elif kind == "shot" and event["accepted"]:
             if world is None:
