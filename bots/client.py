@@ -172,8 +172,12 @@ class BirdsClient:
 
     def screenshot(self) -> np.ndarray:
         """Message 11: an (h, w, 3) uint8 RGB image, origin top-left."""
-        w, h = p.decode_screenshot_header(self._simple(Msg.SCREENSHOT, 8))
-        pixels = self._read_exactly(w * h * 3, "screenshot", self.last_deadline)
+        return self._image(self._simple(Msg.SCREENSHOT, 8), "screenshot")
+
+    def _image(self, header: bytes, what: str) -> np.ndarray:
+        """The pixels after a screenshot's ``[w][h]`` header, as (h, w, 3) uint8 RGB."""
+        w, h = p.decode_screenshot_header(header)
+        pixels = self._read_exactly(w * h * 3, what, self.last_deadline)
         return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3)  # writable, no copy
 
     def state(self) -> GameState:
@@ -264,9 +268,7 @@ class BirdsClient:
         if not 5 <= n <= MAX_JSON:
             raise ValueError(f"implausible ground-truth length {n}")
         truth = sb.decode_gt_payload(self._read_exactly(n, "get_symbolic", self.last_deadline))
-        w, h = p.decode_screenshot_header(self._read_exactly(8, "get_symbolic", self.last_deadline))
-        pixels = self._read_exactly(w * h * 3, "get_symbolic", self.last_deadline)
-        return truth, np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3)
+        return truth, self._image(self._read_exactly(8, "get_symbolic", self.last_deadline), "get_symbolic")
 
     def level_score(self) -> int:
         """Message 65 (Science Birds): the score of the level being played."""
