@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from arena import explain_cmd
-from bots.angryber.features import VARIANTS
+from arena.bots.angryber.features import VARIANTS
 
 SHOTS_PER_LEVEL = 3  # random shots after the scene at rest, for the basis sample
 SAMPLE_SEEDS = 4  # passes over the levels, each with its own random shots
@@ -34,7 +34,7 @@ TRAIN_RETRIES = 10  # restarts of a lost level before training moves on
 
 def basis_path(variant: str, folder: Path | None = None) -> Path:
     """Where the basis of ``variant`` lives (default: the package's models folder)."""
-    from bots.angryber.agent import shipped_model
+    from arena.bots.angryber.agent import shipped_model
 
     return (folder or shipped_model(variant).parent) / f"{variant}-basis.npz"
 
@@ -43,11 +43,11 @@ def sample_features(paths: list[Path], seeds: int = SAMPLE_SEEDS, shots: int = S
     """Every tree node's (x1, x2, x3, x4) in the scenes our vision sees of ``paths``: each
     level at rest, then after each of ``shots`` random full-drag shots (release angle
     uniform in 5..70 degrees), for ``seeds`` seeds."""
-    from bots.angryber.features import features
-    from bots.angryber.tree import build_tree
-    from sim.birds import PLAYING, Shot, World, load_any
-    from sim.birds.render import screenshot
-    from vision import segment
+    from arena.bots.angryber.features import features
+    from arena.bots.angryber.tree import build_tree
+    from arena.sim.birds import PLAYING, Shot, World, load_any
+    from arena.sim.birds.render import screenshot
+    from arena.vision import segment
 
     rows = []
     for seed in range(seeds):
@@ -67,8 +67,8 @@ def sample_features(paths: list[Path], seeds: int = SAMPLE_SEEDS, shots: int = S
 
 def cmd_basis(args: argparse.Namespace) -> int:
     from arena.files import level_paths
-    from bots.angryber.basis import GaussianBasis
-    from bots.angryber.features import variant_features
+    from arena.bots.angryber.basis import GaussianBasis
+    from arena.bots.angryber.features import variant_features
 
     paths = level_paths(args.levels)
     t0 = time.perf_counter()
@@ -89,9 +89,9 @@ def cmd_basis(args: argparse.Namespace) -> int:
 def cmd_train(args: argparse.Namespace) -> int:
     from arena.files import level_paths
     from arena.local import local_birds_server
-    from bots.angryber.agent import AngryBER
-    from bots.angryber.basis import GaussianBasis
-    from bots.play import play
+    from arena.bots.angryber.agent import AngryBER
+    from arena.bots.angryber.basis import GaussianBasis
+    from arena.bots.play import play
 
     paths = level_paths(args.levels)
     if args.model:

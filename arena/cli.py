@@ -47,7 +47,7 @@ from arena.demo import LEVELS, QUICK_LEVELS
 from arena.experiments import cmd as experiments_cmd
 from arena.files import level_paths, load_level, write_png
 from arena.round_options import add_round_options, round_settings
-from sim.birds import LevelError, Shot, World, load_any
+from arena.sim.birds import LevelError, Shot, World, load_any
 
 
 def cmd_sim_shot(args: argparse.Namespace) -> int:
@@ -76,7 +76,7 @@ def cmd_sim_shot(args: argparse.Namespace) -> int:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from sim.birds.render import screenshot
+    from arena.sim.birds.render import screenshot
 
     write_png(args.output, screenshot(World(load_level(args.level))))
     print(f"wrote {args.output}")
@@ -92,7 +92,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def cmd_serve_birds(args: argparse.Namespace) -> int:
     import logging
 
-    from server.birds import ServerConfig, serve
+    from arena.server.birds import ServerConfig, serve
 
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
     levels = level_paths([args.levels])

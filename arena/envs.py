@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from rl.gym_adapters import DOMAIN_IDS
+from arena.rl.gym_adapters import DOMAIN_IDS
 
 # id -> (entry point, keyword arguments)
 ENV_IDS: dict[str, tuple[str, dict]] = {
-    "arena/AngryBirds-v0": ("sim.birds.env:AngryBirdsEnv", {}),
-    "arena/MsPacman-tile-v0": ("sim.pacman.env:MsPacmanTileEnv", {}),
-    **{env_id: ("rl.gym_adapters:DomainEnv", {"factory": factory}) for env_id, factory in DOMAIN_IDS.items()},
+    "arena/AngryBirds-v0": ("arena.sim.birds.env:AngryBirdsEnv", {}),
+    "arena/MsPacman-tile-v0": ("arena.sim.pacman.env:MsPacmanTileEnv", {}),
+    **{env_id: ("arena.rl.gym_adapters:DomainEnv", {"factory": factory}) for env_id, factory in DOMAIN_IDS.items()},
 }
 
 

@@ -31,12 +31,12 @@ from typing import TYPE_CHECKING
 import cv2
 import numpy as np
 
-from bots.angryber.features import VARIANTS
+from arena.bots.angryber.features import VARIANTS
 
 if TYPE_CHECKING:  # the agent is imported when a command runs, to keep ``arena`` quick to start
-    from bots.angryber.agent import AngryBER, Deliberation
-    from bots.planner import Release, TrajectoryPlanner
-    from vision.scene import Scene
+    from arena.bots.angryber.agent import AngryBER, Deliberation
+    from arena.bots.planner import Release, TrajectoryPlanner
+    from arena.vision.scene import Scene
 
 DEFAULT_VARIANT = "angryber2"
 FADED = 0.35  # opacity of infeasible nodes and their edges in the drawing
@@ -61,7 +61,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
     """The agent to explain and a line saying where its model came from."""
-    from bots.angryber.agent import AngryBER, shipped_model
+    from arena.bots.angryber.agent import AngryBER, shipped_model
 
     path = model or shipped_model(variant or DEFAULT_VARIANT)
     agent = AngryBER.load(path)
@@ -73,7 +73,7 @@ def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
 def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberation, dict]:
     """The agent's deliberation over one screenshot and everything ``explain`` reports
     about it as plain data (the ``--json`` object)."""
-    from bots.agent import Observation
+    from arena.bots.agent import Observation
 
     d = agent.deliberate(scene)
     seen = scene.sling_bird is not None and scene.sling_bird.colour == d.bird
@@ -152,7 +152,7 @@ def describe(facts: dict, origin: str) -> str:
 def draw(frame: np.ndarray, scene: Scene, d: Deliberation, release: Release | None, aim: tuple | None,
          planner: TrajectoryPlanner) -> np.ndarray:
     """``frame`` (RGB) with the objects' outlines, the tree and the chosen path drawn over it."""
-    from vision.draw import draw as draw_scene
+    from arena.vision.draw import draw as draw_scene
 
     out = draw_scene(frame, scene, labels=False)
     faded = out.copy()
@@ -208,7 +208,7 @@ def _line(img: np.ndarray, a, b, colour, dashed: bool, dash: float = 4.0) -> Non
 def run(args: argparse.Namespace) -> int:
     from arena.files import write_png
     from arena.vision_cmd import read_image
-    from vision import segment
+    from arena.vision import segment
 
     if not Path(args.image).is_file():
         raise OSError(f"no such screenshot: {args.image}")

@@ -7,7 +7,7 @@ import json
 import os
 from pathlib import Path
 
-from sim.birds import LEVELS, Level, bundled_packs, load_any
+from arena.sim.birds import LEVELS, Level, bundled_packs, load_any
 
 LEVEL_SUFFIXES = (".json", ".xml")
 

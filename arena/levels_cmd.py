@@ -40,9 +40,9 @@ from pathlib import Path
 
 from arena.files import level_path, level_paths, write_png
 from arena.solver import Budget, Outcome, Solution, calibrated_stars, replay, solve
-from sim.birds import LEVELS, WON, Level, LevelError, bundled_packs, load_any, save
-from sim.birds.generator import generate, is_generated, rest_problem
-from sim.birds.reach import unreachable_pigs
+from arena.sim.birds import LEVELS, WON, Level, LevelError, bundled_packs, load_any, save
+from arena.sim.birds.generator import generate, is_generated, rest_problem
+from arena.sim.birds.reach import unreachable_pigs
 
 def solution_path(level: Path) -> Path:
     return level.parent / "solutions" / f"{level.stem}.json"
@@ -90,8 +90,8 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    from sim.birds import World
-    from sim.birds.render import screenshot
+    from arena.sim.birds import World
+    from arena.sim.birds.render import screenshot
 
     path = level_path(args.level)
     level = load_any(path)
@@ -265,7 +265,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from sim.birds.science_birds import round_trip_problems, to_science_birds
+    from arena.sim.birds.science_birds import round_trip_problems, to_science_birds
 
     paths = level_paths(args.levels)
     out = Path(args.output)

@@ -1,8 +1,8 @@
 """A game server of our own in this process, on a free loopback port, for commands that
 play through the socket (training, benchmarks, tournaments).
 
->>> from sim.birds import bundled_levels
->>> from bots.client import BirdsClient
+>>> from arena.sim.birds import bundled_levels
+>>> from arena.bots.client import BirdsClient
 >>> with local_birds_server(bundled_levels("tutorial")[:1]) as (host, port):
 ...     with BirdsClient(host, port) as game:
 ...         game.configure(28888).levels
@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from server.birds import BirdsServer, ServerConfig
+from arena.server.birds import BirdsServer, ServerConfig
 
 
 @contextmanager

@@ -15,11 +15,11 @@ from typing import Callable, Sequence
 import numpy as np
 
 from arena.rl_pacman import GameView, Policy, train
-from bots.pacman.ensemble import TacticEnsemble, TacticPacman
-from bots.pacman.mcts import MCTSConfig, MCTSPacman
-from bots.pacman.state import tactic_named
-from sim.pacman import Maze
-from sim.pacman.engine import Game
+from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
+from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
+from arena.bots.pacman.state import tactic_named
+from arena.sim.pacman import Maze
+from arena.sim.pacman.engine import Game
 
 
 def mcts_policy(config: MCTSConfig, seed: int = 0, table: np.ndarray | None = None) -> Policy:

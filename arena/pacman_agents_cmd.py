@@ -17,7 +17,7 @@ import sys
 import time
 from typing import TYPE_CHECKING, Callable
 
-from sim.pacman import load_maze, resolve_maze
+from arena.sim.pacman import load_maze, resolve_maze
 
 if TYPE_CHECKING:
     from arena.pacman_agents import EnsemblePolicy
@@ -26,7 +26,7 @@ AGENTS = ("rl-pacman", "mcts", "ensemble")
 
 
 def _mcts_config(args: argparse.Namespace):
-    from bots.pacman.mcts import MCTSConfig
+    from arena.bots.pacman.mcts import MCTSConfig
 
     return MCTSConfig(iterations=args.iterations, budget_ms=args.budget_ms, act=args.act)
 
@@ -58,13 +58,13 @@ def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
     (MCTS, RL-PacMan); the ensemble's bandit goes on learning from row to row."""
     from arena.pacman_agents import EnsemblePolicy, mcts_policy
     from arena.rl_pacman import greedy_policy
-    from bots.pacman.agent import RLPacman
+    from arena.bots.pacman.agent import RLPacman
 
     if args.agent == "mcts":
         config = _mcts_config(args)
         return lambda: mcts_policy(config, args.seed, table.q)
     if args.agent == "ensemble":
-        from bots.pacman.ensemble import TacticEnsemble, shipped_ensemble
+        from arena.bots.pacman.ensemble import TacticEnsemble, shipped_ensemble
 
         return EnsembleRows(EnsemblePolicy(TacticEnsemble.load(args.ensemble or shipped_ensemble(), seed=args.seed)))
     return lambda: greedy_policy(RLPacman(table.config, seed=args.seed, q=table.q))
@@ -113,9 +113,9 @@ def cmd_train_ensemble(args: argparse.Namespace) -> int:
 
 def cmd_play_mcts(args: argparse.Namespace) -> int:
     from arena.rl_pacman_cmd import report_games
-    from bots.pacman.agent import RLPacman, shipped_model
-    from bots.pacman.mcts import MCTSPacman
-    from bots.pacman.play import play_games
+    from arena.bots.pacman.agent import RLPacman, shipped_model
+    from arena.bots.pacman.mcts import MCTSPacman
+    from arena.bots.pacman.play import play_games
 
     table = RLPacman.load(args.model or shipped_model()).q if args.act == "table" else None
     agent = MCTSPacman(_mcts_config(args), args.seed, table)
@@ -127,9 +127,9 @@ def cmd_play_mcts(args: argparse.Namespace) -> int:
 
 def add_parsers(sub: argparse._SubParsersAction, train_sub: argparse._SubParsersAction,
                 play_sub: argparse._SubParsersAction) -> None:
-    from bots.pacman.ensemble import DEFAULT_TACTICS
-    from bots.pacman.play import TEAM
-    from bots.pacman.state import TACTICS
+    from arena.bots.pacman.ensemble import DEFAULT_TACTICS
+    from arena.bots.pacman.play import TEAM
+    from arena.bots.pacman.state import TACTICS
 
     f = sub.add_parser("figure", help="draw a figure of the thesis")
     f_sub = f.add_subparsers(dest="agent", required=True, metavar="AGENT")

@@ -21,8 +21,8 @@ import time
 from pathlib import Path
 
 from arena.round_options import add_round_options, round_settings
-from sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
-from sim.pacman.ghosts import POLICIES
+from arena.sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
+from arena.sim.pacman.ghosts import POLICIES
 
 
 def _mazes(refs: list[str] | None) -> list[Path]:
@@ -30,8 +30,8 @@ def _mazes(refs: list[str] | None) -> list[Path]:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from sim.pacman.engine import Game
-    from sim.pacman.render import Renderer, write_png
+    from arena.sim.pacman.engine import Game
+    from arena.sim.pacman.render import Renderer, write_png
 
     try:
         maze = load_maze(resolve_maze(args.maze))
@@ -45,7 +45,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from sim.pacman.graph import graph
+    from arena.sim.pacman.graph import graph
 
     failed = 0
     for ref in args.maze:
@@ -62,8 +62,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_play(args: argparse.Namespace) -> int:
-    from sim.pacman.engine import Game
-    from sim.pacman.graph import reverse
+    from arena.sim.pacman.engine import Game
+    from arena.sim.pacman.graph import reverse
 
     try:
         mazes = [load_maze(p) for p in _mazes(args.mazes)]
@@ -101,7 +101,7 @@ def cmd_play(args: argparse.Namespace) -> int:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    from server.pacman import PacmanConfig, serve
+    from arena.server.pacman import PacmanConfig, serve
 
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
     try:

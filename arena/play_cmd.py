@@ -12,13 +12,13 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
-from bots.agent import Agent
+from arena.bots.agent import Agent
 
 Factory = Callable[[int, "str | None"], Agent]
 
 
 def _naive(seed: int, model: str | None) -> Agent:
-    from bots.naive import NaiveAgent
+    from arena.bots.naive import NaiveAgent
 
     if model is not None:
         raise ValueError("--model: the naive agent learns nothing and reads no model file")
@@ -27,7 +27,7 @@ def _naive(seed: int, model: str | None) -> Agent:
 
 def _angryber(variant: str) -> Factory:
     def make(seed: int, model: str | None) -> Agent:
-        from bots.angryber.agent import AngryBER, shipped_model
+        from arena.bots.angryber.agent import AngryBER, shipped_model
 
         agent = AngryBER.load(model or shipped_model(variant), seed=seed)
         if agent.name != variant:
@@ -66,7 +66,7 @@ def _levels_arg(text: str) -> list[int]:
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse._SubParsersAction:
     """Register ``play`` with one subcommand per Angry Birds agent; returns them for other games' agents."""
-    from bots.play import RETRIES, TEAM
+    from arena.bots.play import RETRIES, TEAM
 
     p = subparsers.add_parser("play", help="an agent plays a running game server (Angry Birds: naive, angryber1, "
                                            "angryber2; Ms. Pac-Man: rl-pacman)")
@@ -89,7 +89,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse._SubParsersAc
 
 def run(args: argparse.Namespace) -> int:
     """Play until the levels are done or the round is over; print the summary."""
-    from bots.play import play, summary
+    from arena.bots.play import play, summary
 
     agent = AGENTS[args.agent](args.seed, args.model)
     if args.save and not hasattr(agent, "save"):

@@ -26,9 +26,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from sim.birds import Shot, ShotResult, World, level_sha256, load_any
-from sim.pacman import load_maze, parse_maze_file
-from sim.pacman.engine import Game, event_names
+from arena.sim.birds import Shot, ShotResult, World, level_sha256, load_any
+from arena.sim.pacman import load_maze, parse_maze_file
+from arena.sim.pacman.engine import Game, event_names
 
 
 class LevelChanged(ValueError):

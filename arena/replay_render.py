@@ -25,9 +25,9 @@ import numpy as np
 from PIL import Image
 
 from arena.replay import Replayed, ReplayedGame, replay, replay_pacman
-from sim.birds import World
-from sim.birds.render import screenshot
-from vision import palette
+from arena.sim.birds import World
+from arena.sim.birds.render import screenshot
+from arena.vision import palette
 
 EVERY = 15  # physics steps (of 1/60 s) between two frames of a flight
 FPS = 10.0  # frames per second of the animation
@@ -119,7 +119,7 @@ PACMAN_EVERY = 2  # ticks between two frames of a Ms. Pac-Man game
 def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list[ReplayedGame]]:
     """Re-simulate and film a Ms. Pac-Man record (``sim.pacman.render``, 8 px a tile): a
     frame every ``every`` ticks and the last of each game, held. Returns the film and the games."""
-    from sim.pacman.render import Renderer
+    from arena.sim.pacman.render import Renderer
 
     film, renderer = Film(every, 1.0, birds=False), Renderer()
 

@@ -24,11 +24,11 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from bots.pacman.agent import RLPacman
-from bots.pacman.graph import MazeGraph, maze_graph
-from bots.pacman.state import Ghost, View
-from sim.pacman import Maze
-from sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
+from arena.bots.pacman.agent import RLPacman
+from arena.bots.pacman.graph import MazeGraph, maze_graph
+from arena.bots.pacman.state import Ghost, View
+from arena.sim.pacman import Maze
+from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
 
 Policy = Callable[[Game], int]
 NEVER = 10 ** 9  # lair time of ghosts kept out of phase 1

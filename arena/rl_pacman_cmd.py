@@ -20,20 +20,20 @@ import time
 from pathlib import Path
 
 from arena.pacman_agents_cmd import AGENTS, add_mcts_options
-from sim.pacman import load_maze, resolve_maze
+from arena.sim.pacman import load_maze, resolve_maze
 
 EVAL_MAZES = ("pink", "light-blue", "orange")
 
 
 def _agent(model: str | None, seed: int):
-    from bots.pacman.agent import RLPacman, shipped_model
+    from arena.bots.pacman.agent import RLPacman, shipped_model
 
     return RLPacman.load(model or shipped_model(), seed=seed)
 
 
 def cmd_train(args: argparse.Namespace) -> int:
     from arena.rl_pacman import train
-    from bots.pacman.agent import RLPacman, RLPacmanConfig
+    from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 
     maze = load_maze(resolve_maze(args.maze))
     config = RLPacmanConfig(alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon)
@@ -63,7 +63,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 def cmd_eval(args: argparse.Namespace) -> int:
     from arena.pacman_agents_cmd import policy_factory
     from arena.rl_pacman import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
-    from sim.pacman import bundled_mazes
+    from arena.sim.pacman import bundled_mazes
 
     base = _agent(args.model, args.seed)
     mazes = bundled_mazes()
@@ -95,7 +95,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 
 def cmd_play(args: argparse.Namespace) -> int:
-    from bots.pacman.play import play_games
+    from arena.bots.pacman.play import play_games
 
     agent = _agent(args.model, args.seed)
     results = play_games(agent, args.host, args.port, args.games, args.team, args.maze, args.realtime,
@@ -149,7 +149,7 @@ def add_eval_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def add_play_parser(play_sub: argparse._SubParsersAction) -> None:
-    from bots.pacman.play import TEAM
+    from arena.bots.pacman.play import TEAM
 
     p = play_sub.add_parser("rl-pacman", help="RL-PacMan plays a running Ms. Pac-Man server (arena serve pacman)")
     p.add_argument("--host", default="127.0.0.1")

@@ -36,8 +36,8 @@ import numpy as np
 
 from arena.charts import COLOURS, ticks
 from arena.rl_pacman import GameView, learn_episode, single_life_game, train
-from bots.pacman.agent import RLPacman, RLPacmanConfig
-from sim.pacman import Maze
+from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
+from arena.sim.pacman import Maze
 
 
 

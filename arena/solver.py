@@ -37,10 +37,10 @@ from dataclasses import dataclass, field
 
 import pymunk
 
-from sim.birds import PLAYING, WON, Level, Shot, ShotResult, World
-from sim.birds.shapes import BIRD_RADIUS
-from sim.birds.world import DT
-from vision import planner_model
+from arena.sim.birds import PLAYING, WON, Level, Shot, ShotResult, World
+from arena.sim.birds.shapes import BIRD_RADIUS
+from arena.sim.birds.world import DT
+from arena.vision import planner_model
 
 ANGLE_RANGE = (2.0, 80.0)  # release angles searched, degrees
 GRID_STEP = 1.5

@@ -260,7 +260,7 @@ def play_run(run: Run) -> list[dict]:
     folder.mkdir(parents=True)
     paths = [Path(p) for p in run.levels]
     if run.bot.command is None:
-        from bots.play import play
+        from arena.bots.play import play
 
         with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise) as server:
             agent = AGENTS[run.bot.name](run.seed, None)

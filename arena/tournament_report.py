@@ -21,7 +21,7 @@ import numpy as np
 
 from arena.charts import bar_chart, box_plot
 from arena.files import write_png
-from sim.birds import load_any
+from arena.sim.birds import load_any
 
 COLUMNS = ("pack", "level", "name", "three_stars", "bot", "runs", "mean", "std", "median", "iqr", "min", "max",
            "win_rate")

@@ -42,8 +42,8 @@ def read_image(path: str | Path) -> np.ndarray:
 
 def run(args: argparse.Namespace) -> int:
     """Segment ``args.image``; exit code 0 if a sling was found, 2 if the scene is empty."""
-    from vision import segment
-    from vision.draw import draw
+    from arena.vision import segment
+    from arena.vision.draw import draw
 
     if args.threads is not None:
         cv2.setNumThreads(args.threads)

@@ -30,7 +30,6 @@ import os
 import shlex
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -40,13 +39,12 @@ from pathlib import Path
 for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # small matrices, many processes
     os.environ.setdefault(_threads, "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/levels.py would shadow levels
 
-from arena.files import level_paths  # noqa: E402
-from arena.local import local_birds_server  # noqa: E402
-from arena.tournament import folder_visits  # noqa: E402
+from arena.files import level_paths
+from arena.local import local_birds_server
+from arena.tournament import folder_visits
 
 AGENTS = ("naive", "angryber1", "angryber2")
 SHOTS = 18  # 3 minutes of play at about 10 s a shot
@@ -78,7 +76,7 @@ def make_agent(name: str, seed: int, model: str | None):
 def level_runs(job: tuple[str, str, str | None, list[int], int, float]) -> tuple[str, str, Runs]:
     """Every run of one agent on one level, against a server of its own (with shot noise,
     run k of every agent meets the same noise: its k-th connection's)."""
-    from bots.play import play
+    from arena.bots.play import play
 
     name, path, model, seeds, shots, shot_noise = job
     out = Runs()
@@ -154,7 +152,7 @@ def targets(results: dict[str, dict[str, Runs]], paths: list[str]) -> list[str]:
 def generated_levels(count: int, folder: Path) -> list[str]:
     """``count`` generated levels (seeds 1000.., difficulties 1..5 in turn), never trained on."""
     from arena.levels_cmd import generate_verified
-    from sim.birds import save
+    from arena.sim.birds import save
 
     paths = []
     for k in range(count):

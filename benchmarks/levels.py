@@ -18,18 +18,12 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import time
-from pathlib import Path
 
-# This file shares its name with the ``levels`` package (the level files): keep its own
-# folder off the import path, and the project's on it.
-_HERE = Path(__file__).resolve().parent
-sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE] + [str(_HERE.parent)]
 
-from arena.levels_cmd import generate_verified, verify  # noqa: E402
-from arena.solver import solve  # noqa: E402
-from sim.birds import bundled_levels, load  # noqa: E402
+from arena.levels_cmd import generate_verified, verify
+from arena.solver import solve
+from arena.sim.birds import bundled_levels, load
 
 EPISODES = ("episode-1", "episode-2")
 

@@ -19,10 +19,10 @@ from __future__ import annotations
 import argparse
 import time
 
-from rl.core import rollout_transitions, run_episode, uniform_policy
-from rl.domains import InvertedPendulum
-from rl.features import pendulum_features
-from rl.lstd import LSPIConfig, greedy_policy, lspi
+from arena.rl.core import rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains import InvertedPendulum
+from arena.rl.features import pendulum_features
+from arena.rl.lstd import LSPIConfig, greedy_policy, lspi
 
 HORIZON = 40
 

@@ -10,18 +10,14 @@ import argparse
 import json
 import random
 import socket
-import sys
 import threading
 import time
-from pathlib import Path
 
-# run as a script, sys.path[0] is benchmarks/, whose server.py would shadow the server package
-sys.path[0] = str(Path(__file__).resolve().parent.parent)
 
-from server import pacman_protocol as pp  # noqa: E402
-from server.pacman import PacmanConfig, PacmanServer  # noqa: E402
-from sim.pacman import bundled_maze_paths, bundled_mazes  # noqa: E402
-from sim.pacman.engine import Game  # noqa: E402
+from arena.server import pacman_protocol as pp
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.sim.pacman import bundled_maze_paths, bundled_mazes
+from arena.sim.pacman.engine import Game
 
 
 def engine_ticks(seconds: float) -> dict:

@@ -23,13 +23,14 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/levels.py would shadow levels
+from arena.bots.planner import TrajectoryPlanner
+from arena.sim.birds import Shot, World
+from arena.sim.birds.camera import Camera
+from arena.vision.scene import Sling
 
-from bots.planner import TrajectoryPlanner  # noqa: E402
-from sim.birds import Shot, World  # noqa: E402
-from sim.birds.camera import Camera  # noqa: E402
+# the spec's parabola as the tests write it out, independently of the code (tests/sim/model.py)
+sys.path.append(str(Path(__file__).resolve().parents[1]))
 from tests.sim.test_flight import SWEEP, deviation, drag_at, open_level  # noqa: E402
-from vision.scene import Sling  # noqa: E402
 
 
 def sweep(half: bool) -> dict:

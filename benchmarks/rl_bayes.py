@@ -29,11 +29,11 @@ import time
 
 import numpy as np
 
-from rl.core import Transition
-from rl.cover_tree import CoverTree
-from rl.ctbrl import ContextTree, CTBRLConfig, SampledPiecewiseMDP
-from rl.gprl import SparseGP, cross_kernel
-from rl.lbrl import DynamicsPosterior, LBRLConfig, pendulum_outcome, pendulum_value_features, plan
+from arena.rl.core import Transition
+from arena.rl.cover_tree import CoverTree
+from arena.rl.ctbrl import ContextTree, CTBRLConfig, SampledPiecewiseMDP
+from arena.rl.gprl import SparseGP, cross_kernel
+from arena.rl.lbrl import DynamicsPosterior, LBRLConfig, pendulum_outcome, pendulum_value_features, plan
 
 A_TRUE = np.array([[0.9, 0.2], [-0.3, 0.8]])
 B_TRUE = np.array([0.05, -0.02])

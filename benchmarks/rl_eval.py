@@ -22,11 +22,11 @@ import time
 
 import numpy as np
 
-from rl.core import evaluate_batch, rollout_transitions, run_episode, uniform_policy
-from rl.domains import InvertedPendulum, PendulumConfig
-from rl.features import pendulum_features
-from rl.lbrl import PENDULUM_BOX, LBRLConfig, offline_policy, pendulum_outcome, pendulum_value_features
-from rl.lstd import LSPIConfig, greedy_policy, lspi
+from arena.rl.core import evaluate_batch, rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains import InvertedPendulum, PendulumConfig
+from arena.rl.features import pendulum_features
+from arena.rl.lbrl import PENDULUM_BOX, LBRLConfig, offline_policy, pendulum_outcome, pendulum_value_features
+from arena.rl.lstd import LSPIConfig, greedy_policy, lspi
 
 
 def policies(seed: int):

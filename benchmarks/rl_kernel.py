@@ -21,15 +21,15 @@ import time
 
 import numpy as np
 
-from rl.core import run_episode, uniform_policy
-from rl.domains import THESIS, BoyanChain, MountainCar
-from rl.features import OneHot, StateAction, TileCoding
-from rl.gptd import GPTD, GPTDConfig
-from rl.kernel_agents import KernelSarsa
-from rl.kernels import GaussianKernel, StateActionKernel, action_kernel
-from rl.lstd import OnlineLSPI, OnlineLSPIConfig
-from rl.rvmtd import RVMTD, RVMTDConfig
-from rl.td import QLearning, SarsaLambda, TDConfig, TDLambda, WatkinsQLambda
+from arena.rl.core import run_episode, uniform_policy
+from arena.rl.domains import THESIS, BoyanChain, MountainCar
+from arena.rl.features import OneHot, StateAction, TileCoding
+from arena.rl.gptd import GPTD, GPTDConfig
+from arena.rl.kernel_agents import KernelSarsa
+from arena.rl.kernels import GaussianKernel, StateActionKernel, action_kernel
+from arena.rl.lstd import OnlineLSPI, OnlineLSPIConfig
+from arena.rl.rvmtd import RVMTD, RVMTDConfig
+from arena.rl.td import QLearning, SarsaLambda, TDConfig, TDLambda, WatkinsQLambda
 
 
 def grid_points(n: int, spacing: float) -> np.ndarray:

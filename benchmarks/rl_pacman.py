@@ -11,19 +11,16 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import sys
 import threading
 import time
-from pathlib import Path
 
-sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/server.py would shadow the package
 
-from arena.rl_pacman import GameView, single_life_game, train  # noqa: E402
-from bots.pacman.agent import RLPacman, shipped_model  # noqa: E402
-from bots.pacman.mcts import MCTSConfig, MCTSPacman  # noqa: E402
-from bots.pacman.play import play_games  # noqa: E402
-from server.pacman import PacmanConfig, PacmanServer  # noqa: E402
-from sim.pacman import bundled_maze_paths, bundled_mazes  # noqa: E402
+from arena.rl_pacman import GameView, single_life_game, train
+from arena.bots.pacman.agent import RLPacman, shipped_model
+from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
+from arena.bots.pacman.play import play_games
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
 
 def percentiles(ms: list[float]) -> dict:

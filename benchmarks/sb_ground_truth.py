@@ -13,28 +13,21 @@ the reply of a shot-and-record (38) with a ground truth every frame.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import socket
 import statistics
 import struct
-import sys
 import tempfile
 import threading
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-# benchmarks/server.py would shadow the ``server`` package: look past this folder
-sys.path[:] = [entry for entry in sys.path if Path(entry or ".").resolve() != HERE]
 
-from server import sb_protocol as sb  # noqa: E402
-from server.birds import BirdsServer, ServerConfig  # noqa: E402
-from server.game import BirdsGame  # noqa: E402
+from arena.server import sb_protocol as sb
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.game import BirdsGame
 
-_spec = importlib.util.spec_from_file_location("sim_birds_benchmark", HERE / "sim_birds.py")
-_sim_birds = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(_sim_birds)
+from sim_birds import tower_level  # benchmarks/sim_birds.py
 
 
 def read(sock: socket.socket, n: int) -> bytes:
@@ -71,7 +64,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--requests", type=int, default=200)
     args = parser.parse_args()
-    doc = _sim_birds.tower_level(6, 3)
+    doc = tower_level(6, 3)
     print(f"level {doc['name']}: {len(doc['blocks'])} blocks, {len(doc['pigs'])} pigs, {len(doc['birds'])} birds")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "towers.json"

@@ -31,13 +31,12 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
-sys.path[0] = str(Path(__file__).resolve().parent.parent)  # measure this checkout (benchmarks/levels.py would shadow levels)
 
-from sim.birds.camera import Camera
-from sim.birds.generator import rest_problem
-from sim.birds.level import LevelError
-from sim.birds.objects import level_objects
-from sim.birds.science_birds import parse_science_birds
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.generator import rest_problem
+from arena.sim.birds.level import LevelError
+from arena.sim.birds.objects import level_objects
+from arena.sim.birds.science_birds import parse_science_birds
 
 #: The written shapes counted in the table: name -> pattern over the file's text.
 SHAPES = {

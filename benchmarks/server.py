@@ -17,7 +17,6 @@ Starts ``arena serve birds`` in a child process (so its memory is its own), then
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import statistics
 import subprocess
@@ -27,17 +26,10 @@ import threading
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-# this file's name shadows the ``server`` package when run as a script: look past its folder
-sys.path[:] = [entry for entry in sys.path if Path(entry or ".").resolve() != HERE]
+from arena.bots.client import BirdsClient
+from arena.server.protocol import GameState
 
-from bots.client import BirdsClient  # noqa: E402
-from server.protocol import GameState  # noqa: E402
-
-_spec = importlib.util.spec_from_file_location("sim_birds_benchmark", HERE / "sim_birds.py")
-_sim_birds = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(_sim_birds)
-tower_level = _sim_birds.tower_level
+from sim_birds import tower_level  # benchmarks/sim_birds.py
 
 
 def start_server(levels: Path, port: int) -> subprocess.Popen:

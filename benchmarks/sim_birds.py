@@ -19,10 +19,10 @@ import time
 
 import pymunk
 
-from sim.birds import Shot, World, from_dict
-from sim.birds.geometry import object_shapes, terrain_shapes
-from sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
-from sim.birds.world import DT, SLEEP_TIME, SETTLED_SPEED
+from arena.sim.birds import Shot, World, from_dict
+from arena.sim.birds.geometry import object_shapes, terrain_shapes
+from arena.sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
+from arena.sim.birds.world import DT, SLEEP_TIME, SETTLED_SPEED
 
 ANGLES = (15, 25, 35, 45, 60)
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -25,9 +24,8 @@ from pathlib import Path
 for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_threads, "1")
 
-sys.path[0] = str(Path(__file__).resolve().parent.parent)  # benchmarks/levels.py would shadow levels
 
-from arena.tournament import Bot, TournamentConfig, run_tournament  # noqa: E402
+from arena.tournament import Bot, TournamentConfig, run_tournament
 
 TARGET = 60.0  # level plays per minute per core, naive agent
 

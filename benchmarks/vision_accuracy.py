@@ -31,16 +31,15 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sim.birds import Level, Shot, World, bundled_levels, bundled_packs, load  # noqa: E402
-from sim.birds.level import World as LevelWorld, validate  # noqa: E402
-from sim.birds.render import bird_radius_px, queue_layout, screenshot  # noqa: E402
-from sim.birds.objects import GameObject, terrain_objects  # noqa: E402
-from sim.birds.shapes import BLOCKS  # noqa: E402
-from vision import segment  # noqa: E402
-from vision.perturb import PERTURBATIONS  # noqa: E402
-from vision.scene import Scene, Shape  # noqa: E402
+from arena.sim.birds import Level, Shot, World, bundled_levels, bundled_packs, load
+from arena.sim.birds.level import World as LevelWorld, validate
+from arena.sim.birds.render import bird_radius_px, queue_layout, screenshot
+from arena.sim.birds.objects import GameObject, terrain_objects
+from arena.sim.birds.shapes import BLOCKS
+from arena.vision import segment
+from arena.vision.perturb import PERTURBATIONS
+from arena.vision.scene import Scene, Shape
 
 IOU = 0.7
 ZOOMS = (30.0, 24.0)  # px per world unit of the zoomed-out variants (the bundled levels are at 40)

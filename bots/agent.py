@@ -24,8 +24,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from server.protocol import GameState
-from vision.scene import Point, Scene
+from arena.server.protocol import GameState
+from arena.vision.scene import Point, Scene
 
 
 @dataclass(frozen=True)

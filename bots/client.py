@@ -4,7 +4,7 @@ All our bots talk to a server (ours or an original ABServer) only through
 :class:`BirdsClient`. Every request goes out in one ``sendall``; every reply is read
 exactly, its first byte checked for the time-up signal.
 
-    from bots.client import BirdsClient, GameState, TimeUp
+    from arena.bots.client import BirdsClient, GameState, TimeUp
 
     with BirdsClient("127.0.0.1", 2004) as client:
         config = client.configure(28888)          # Configuration(round=1, time_limit=127, levels=21)
@@ -28,9 +28,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from server import protocol as p
-from server import sb_protocol as sb
-from server.protocol import Configuration, GameState, Msg
+from arena.server import protocol as p
+from arena.server import sb_protocol as sb
+from arena.server.protocol import Configuration, GameState, Msg
 
 __all__ = ["BirdsClient", "Configuration", "GameState", "Msg",
            "ConnectionClosed", "ServerTimeout", "TimeUp", "Rejected", "TEAM"]

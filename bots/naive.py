@@ -26,9 +26,9 @@ import math
 import random
 from collections.abc import Iterable, Sequence
 
-from bots.agent import Decision, Observation, Outcome
-from bots.planner import Release, TrajectoryPlanner
-from vision.scene import Point, Sling
+from arena.bots.agent import Decision, Observation, Outcome
+from arena.bots.planner import Release, TrajectoryPlanner
+from arena.vision.scene import Point, Sling
 
 TAP_PERCENT = {"red": (0, 0), "yellow": (65, 89), "white": (50, 69), "black": (0, 0), "blue": (65, 84)}
 OTHER_PERCENT = 60  # a bird of no known colour (e.g. none seen on the sling)

@@ -18,7 +18,7 @@ the 2014 planner's release points instead, to the pixel. :meth:`TrajectoryPlanne
 finds the first object of a :class:`Scene` the bird would touch, which is what the
 thesis' feasibility check (ch. 7.3.3) needs.
 
->>> from vision.scene import Sling
+>>> from arena.vision.scene import Sling
 >>> sling = Sling((113, 382, 12, 57))          # scale 69, reference point (119, 389)
 >>> planner = TrajectoryPlanner()
 >>> low, high = planner.release_points(sling, (600, 420))
@@ -35,9 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vision import planner_model as model
-from vision.planner_model import HIGHEST, SPEED_FACTOR, STRETCH, TIME_UNIT_MS
-from vision.scene import Scene, SceneObject, Shape, Sling
+from arena.vision import planner_model as model
+from arena.vision.planner_model import HIGHEST, SPEED_FACTOR, STRETCH, TIME_UNIT_MS
+from arena.vision.scene import Scene, SceneObject, Shape, Sling
 
 Point = tuple[float, float]
 

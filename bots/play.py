@@ -15,8 +15,8 @@ far, e.g. the simulated time the server has played) and ``level_seconds``, once 
 of the clock has passed on the level. Play stops cleanly when the server says the time is
 up or closes the connection.
 
-    from bots.naive import NaiveAgent
-    from bots.play import play, summary
+    from arena.bots.naive import NaiveAgent
+    from arena.bots.play import play, summary
     results = play(NaiveAgent(seed=0), "127.0.0.1", 2004, levels=[1, 2])
     print(summary(results))
 """
@@ -28,9 +28,9 @@ import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-from bots.agent import Agent, Observation, Outcome
-from bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
-from vision import segment
+from arena.bots.agent import Agent, Observation, Outcome
+from arena.bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
+from arena.vision import segment
 
 RETRIES = 3  # restarts after a loss (spec section 6: up to 3)
 PATIENCE = 5  # fruitless screenshots before the level restarts

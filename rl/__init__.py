@@ -31,6 +31,6 @@ Modules (each cites the thesis equations it implements):
 ``rl`` imports none of the other arena packages.
 """
 
-from rl.core import Agent, Domain, EpisodeResult, Step, Transition, run_episode
+from arena.rl.core import Agent, Domain, EpisodeResult, Step, Transition, run_episode
 
 __all__ = ["Agent", "Domain", "EpisodeResult", "Step", "Transition", "run_episode"]

@@ -4,7 +4,7 @@ A *domain* is an episodic MDP with a finite action set (thesis Sec. 1.2: the tup
 {S, A, P, R, gamma}). Like a Gymnasium environment it has ``reset`` and ``step``, but
 nothing else is required: no spaces objects, no render, no info dicts.
 
-    >>> from rl.domains import BoyanChain
+    >>> from arena.rl.domains import BoyanChain
     >>> chain = BoyanChain(13)
     >>> chain.reset(seed=0)
     12

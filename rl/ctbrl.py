@@ -42,11 +42,11 @@ from typing import Sequence
 
 import numpy as np
 
-from rl.bayes import BayesianLinearRegression, LinearGaussianPrior
-from rl.core import Transition
-from rl.cover_tree import CoverTree, CoverTreeNode, Metric, l1_distance
-from rl.features import RBFGrid
-from rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, dynamics_input, learn_offline
+from arena.rl.bayes import BayesianLinearRegression, LinearGaussianPrior
+from arena.rl.core import Transition
+from arena.rl.cover_tree import CoverTree, CoverTreeNode, Metric, l1_distance
+from arena.rl.features import RBFGrid
+from arena.rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, dynamics_input, learn_offline
 
 _LOG2 = math.log(2.0)
 

@@ -3,7 +3,7 @@
 ``mdp`` is anything with tables ``P[a, s, s']``, ``R[s, a]``, a discount ``gamma`` and
 optionally a set ``terminal`` of absorbing states whose value is 0 (``FiniteMDP``).
 
-    >>> from rl.domains import BoyanChain
+    >>> from arena.rl.domains import BoyanChain
     >>> V, policy, _ = policy_iteration(BoyanChain(13).to_mdp())
     >>> float(V[12]), int(policy[12])    # always step two states down: six steps of -3
     (-18.0, 1)

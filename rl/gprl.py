@@ -42,10 +42,10 @@ from typing import Sequence
 
 import numpy as np
 
-from rl.core import Transition
-from rl.features import RBFGrid
-from rl.kernels import Dictionary, GaussianKernel
-from rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, learn_offline
+from arena.rl.core import Transition
+from arena.rl.features import RBFGrid
+from arena.rl.kernels import Dictionary, GaussianKernel
+from arena.rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, learn_offline
 
 
 def cross_kernel(inv_variances: np.ndarray, X: np.ndarray, Y: np.ndarray) -> np.ndarray:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl.kernels import Dictionary, Kernel, as_point
+from arena.rl.kernels import Dictionary, Kernel, as_point
 
 
 @dataclass

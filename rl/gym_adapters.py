@@ -18,16 +18,16 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from rl.core import Step
+from arena.rl.core import Step
 
 # id -> factory 'module:callable'; every domain applies its own time limit (truncation)
 DOMAIN_IDS: dict[str, str] = {
-    "arena/MountainCarThesis-v0": "rl.domains.mountain_car:thesis_car",
-    "arena/MountainCar-v0": "rl.domains.mountain_car:gymnasium_car",
-    "arena/InvertedPendulum-v0": "rl.domains.pendulum:InvertedPendulum",
-    "arena/BoyanChain13-v0": "rl.domains.boyan:chain13",
-    "arena/BoyanChain98-v0": "rl.domains.boyan:chain98",
-    "arena/PuddleWorld-v0": "rl.domains.puddle:PuddleWorld",
+    "arena/MountainCarThesis-v0": "arena.rl.domains.mountain_car:thesis_car",
+    "arena/MountainCar-v0": "arena.rl.domains.mountain_car:gymnasium_car",
+    "arena/InvertedPendulum-v0": "arena.rl.domains.pendulum:InvertedPendulum",
+    "arena/BoyanChain13-v0": "arena.rl.domains.boyan:chain13",
+    "arena/BoyanChain98-v0": "arena.rl.domains.boyan:chain98",
+    "arena/PuddleWorld-v0": "arena.rl.domains.puddle:PuddleWorld",
 }
 
 

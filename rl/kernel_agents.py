@@ -6,10 +6,10 @@ fixed policy (value of V^pi); ``KernelSarsa`` feeds it state-action points
 (s, a) and acts epsilon-greedily on Q(s, a) = value((s, a)) (Sec. 2.2.4): on-policy, the
 transitions are between consecutive state-action pairs.
 
-    >>> from rl.core import run_episode
-    >>> from rl.domains import BoyanChain
-    >>> from rl.kernels import DeltaKernel
-    >>> from rl.gptd import GPTD, GPTDConfig
+    >>> from arena.rl.core import run_episode
+    >>> from arena.rl.domains import BoyanChain
+    >>> from arena.rl.kernels import DeltaKernel
+    >>> from arena.rl.gptd import GPTD, GPTDConfig
     >>> agent = KernelEvaluation(GPTD(DeltaKernel(), GPTDConfig(nu=0.1, sigma2=0.1, gamma=1.0)), n_actions=2, seed=0)
     >>> for _ in range(200):
     ...     _ = run_episode(BoyanChain(13), agent)
@@ -23,8 +23,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
-from rl.kernels import as_point, sa_point
+from arena.rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
+from arena.rl.kernels import as_point, sa_point
 
 
 class KernelEvaluation:

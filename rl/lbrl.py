@@ -40,10 +40,10 @@ from typing import Callable, Protocol, Sequence
 
 import numpy as np
 
-from rl.bayes import BayesianLinearRegression, LinearGaussianPrior
-from rl.core import State, Transition
-from rl.features import RBFGrid
-from rl.lstd import lstd_system, solve
+from arena.rl.bayes import BayesianLinearRegression, LinearGaussianPrior
+from arena.rl.core import State, Transition
+from arena.rl.features import RBFGrid
+from arena.rl.lstd import lstd_system, solve
 
 # outcome(next_states (N x d)) -> (rewards (N,), absorbing (N,) bool): the known reward rho
 Outcome = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]

@@ -9,9 +9,9 @@ with phi(s') = 0 when s' is absorbing. LSTD-Q does the same over phi(s, a) with 
 next action given by the evaluated policy (Eqs. 1.4.5-1.4.7); LSPI alternates LSTD-Q and
 greedy improvement on a fixed batch until the weights stop changing.
 
-    >>> from rl.core import rollout_transitions, uniform_policy
-    >>> from rl.domains import BoyanChain, spike_features
-    >>> from rl.features import Table
+    >>> from arena.rl.core import rollout_transitions, uniform_policy
+    >>> from arena.rl.domains import BoyanChain, spike_features
+    >>> from arena.rl.features import Table
     >>> data = rollout_transitions(BoyanChain(13), uniform_policy(2, seed=0), 200, seed=0)
     >>> w = lstd(data, Table(spike_features(13, 4)), gamma=1.0)
     >>> bool(np.allclose(w, [-24, -16, -8, 0], atol=1.0))
@@ -25,8 +25,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from rl.core import EpsilonGreedy, State, Transition
-from rl.features import FeatureMap, StateAction
+from arena.rl.core import EpsilonGreedy, State, Transition
+from arena.rl.features import FeatureMap, StateAction
 
 
 def lstd_system(phi: np.ndarray, phi_next: np.ndarray, rewards: np.ndarray, gamma: float,

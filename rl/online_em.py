@@ -39,8 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl.core import State, Transition, argmax_random, epsilon_greedy
-from rl.kernels import as_point
+from arena.rl.core import State, Transition, argmax_random, epsilon_greedy
+from arena.rl.kernels import as_point
 
 
 @dataclass

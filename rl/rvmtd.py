@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rl.kernels import Dictionary, Kernel, as_point
-from rl.rvm import RVMConfig, RVMResult, fast_rvm
+from arena.rl.kernels import Dictionary, Kernel, as_point
+from arena.rl.rvm import RVMConfig, RVMResult, fast_rvm
 
 
 @dataclass

@@ -9,9 +9,9 @@ Tabular methods are the special case ``OneHot`` features. Every class here is an
 - ``QLearning``: off-policy control, the gradient-descent rule of Eq. 1.4.4.
 - ``WatkinsQLambda``: Q-learning with traces cut after exploratory actions.
 
-    >>> from rl.core import run_episode
-    >>> from rl.domains import BoyanChain
-    >>> from rl.features import OneHot
+    >>> from arena.rl.core import run_episode
+    >>> from arena.rl.domains import BoyanChain
+    >>> from arena.rl.features import OneHot
     >>> chain = BoyanChain(13)
     >>> td = TDLambda(OneHot(13), TDConfig(alpha=0.1, lam=0.5, gamma=1.0), seed=0)
     >>> for _ in range(300):
@@ -27,8 +27,8 @@ from typing import Callable
 
 import numpy as np
 
-from rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
-from rl.features import FeatureMap, StateAction
+from arena.rl.core import EpsilonGreedy, State, Transition, epsilon_greedy
+from arena.rl.features import FeatureMap, StateAction
 
 
 @dataclass

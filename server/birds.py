@@ -42,11 +42,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from server import protocol as p
-from server.connection import GameServer, RecordedConnection, Scoreboard
-from server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, Request
-from server.game import BirdsGame
-from server.protocol import GameState, Msg
+from arena.server import protocol as p
+from arena.server.connection import GameServer, RecordedConnection, Scoreboard
+from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, Request
+from arena.server.game import BirdsGame
+from arena.server.protocol import GameState, Msg
 
 log = logging.getLogger("arena.server")
 

@@ -24,7 +24,7 @@ import threading
 import time
 from pathlib import Path
 
-from server.round import Round
+from arena.server.round import Round
 
 log = logging.getLogger("arena.server")
 IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock

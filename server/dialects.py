@@ -28,8 +28,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from server import protocol as p
-from server import sb_protocol as sb
+from arena.server import protocol as p
+from arena.server import sb_protocol as sb
 
 Read = Callable[[int], bytes]  # read exactly n bytes of the body (or raise)
 MAX_NOVELTY_IDS = 1 << 16  # sanity bounds on the counts inside a novelty report

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
-from server import protocol as p
-from server.ground_truth import ground_truth
-from server.protocol import GameState
-from server.sb_protocol import MAX_GT_FRAMES
-from sim.birds import Level, Shot, ShotResult, World, level_sha256, load_any
-from sim.birds.render import menu_frame, screenshot
+from arena.server import protocol as p
+from arena.server.ground_truth import ground_truth
+from arena.server.protocol import GameState
+from arena.server.sb_protocol import MAX_GT_FRAMES
+from arena.sim.birds import Level, Shot, ShotResult, World, level_sha256, load_any
+from arena.sim.birds.render import menu_frame, screenshot
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
 REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progress

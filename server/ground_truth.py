@@ -33,13 +33,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from sim.birds.camera import SCREEN_WIDTH, Camera
-from sim.birds.level import Level
-from sim.birds.materials import PIG_HIT_POINTS, block_hit_points
-from sim.birds.objects import GameObject, bird_object, block_object, egg_object, pig_object, terrain_objects, tnt_object
-from sim.birds.render import colour_shares, queue_layout, trajectory_dots
-from sim.birds.shapes import BLOCKS
-from sim.birds.world import World
+from arena.sim.birds.camera import SCREEN_WIDTH, Camera
+from arena.sim.birds.level import Level
+from arena.sim.birds.materials import PIG_HIT_POINTS, block_hit_points
+from arena.sim.birds.objects import GameObject, bird_object, block_object, egg_object, pig_object, terrain_objects, tnt_object
+from arena.sim.birds.render import colour_shares, queue_layout, trajectory_dots
+from arena.sim.birds.shapes import BLOCKS
+from arena.sim.birds.world import World
 
 CIRCLE_VERTICES = 16
 UNBREAKABLE = 3.402823e38  # C#'s float.MaxValue as the game prints it

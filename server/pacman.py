@@ -32,13 +32,13 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from server import protocol as p
-from server import pacman_protocol as pp
-from server.connection import GameServer, RecordedConnection, Scoreboard
-from server.pacman_protocol import PacMsg, TickResult
-from server.protocol import GameState
-from sim.pacman import parse_maze_file, read_maze_file
-from sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
+from arena.server import protocol as p
+from arena.server import pacman_protocol as pp
+from arena.server.connection import GameServer, RecordedConnection, Scoreboard
+from arena.server.pacman_protocol import PacMsg, TickResult
+from arena.server.protocol import GameState
+from arena.sim.pacman import parse_maze_file, read_maze_file
+from arena.sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
 
 log = logging.getLogger("arena.server.pacman")
 
@@ -212,7 +212,7 @@ class PacmanConnection(RecordedConnection):
             game = self.game
             if msg == PacMsg.SCREENSHOT:
                 if self.renderer is None:
-                    from sim.pacman.render import Renderer
+                    from arena.sim.pacman.render import Renderer
 
                     self.renderer = Renderer()
                 return p.screenshot_reply(self.renderer.render(game))

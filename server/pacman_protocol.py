@@ -41,7 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import IntEnum
 
-from server.protocol import i32, read_i32s
+from arena.server.protocol import i32, read_i32s
 
 
 class PacMsg(IntEnum):

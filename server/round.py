@@ -20,7 +20,7 @@ import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from server.protocol import configure_reply
+from arena.server.protocol import configure_reply
 
 
 @dataclass(frozen=True)

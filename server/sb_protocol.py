@@ -19,7 +19,7 @@ import struct
 from enum import IntEnum
 from typing import Any
 
-from server.protocol import i32
+from arena.server.protocol import i32
 
 TRAILER = b"     "  # the 5 characters after each ground-truth JSON (spec section 10: five spaces)
 EMPTY_GROUND_TRUTH: list[dict] = [{"type": "FeatureCollection", "features": []}]

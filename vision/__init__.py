@@ -1,6 +1,6 @@
 """Vision: from an 840 x 480 screenshot to a :class:`Scene` of typed objects.
 
->>> from vision import segment
+>>> from arena.vision import segment
 >>> import numpy as np
 >>> segment(np.zeros((480, 840, 3), np.uint8)).empty
 True
@@ -14,9 +14,9 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-_EXPORTS = {"segment": "vision.segmentation", "ABType": "vision.scene", "Scene": "vision.scene",
-            "SceneObject": "vision.scene", "Shape": "vision.scene", "Sling": "vision.scene",
-            "mbr_sling_box": "vision.scene"}
+_EXPORTS = {"segment": "arena.vision.segmentation", "ABType": "arena.vision.scene", "Scene": "arena.vision.scene",
+            "SceneObject": "arena.vision.scene", "Shape": "arena.vision.scene", "Sling": "arena.vision.scene",
+            "mbr_sling_box": "arena.vision.scene"}
 __all__ = sorted(_EXPORTS)
 
 

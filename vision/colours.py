@@ -12,7 +12,7 @@ can be nearest to a third class (a blurred ice outline is the blue bird's colour
 their neighbours, and grows regions back by *unmixing* their border pixels into the
 region's colour, its outline colour and the colour beyond.
 
->>> from vision import palette
+>>> from arena.vision import palette
 >>> int(label_image(np.array([[palette.WOOD, palette.SKY]], np.uint8))[0, 0]) == WOOD
 True
 """
@@ -25,7 +25,7 @@ from functools import cache
 import cv2
 import numpy as np
 
-from vision import palette
+from arena.vision import palette
 
 # class ids (uint8 labels); SKY first so an all-zero label image is empty sky
 CLASSES: tuple[tuple[str, palette.RGB], ...] = (

@@ -4,7 +4,7 @@ Outlines in a colour per kind (blocks by material), the sling's MBR box and refe
 point, the ground line, the trajectory dots, and a short label at each object.
 
 >>> import numpy as np
->>> from vision.scene import Scene
+>>> from arena.vision.scene import Scene
 >>> draw(np.zeros((48, 84, 3), np.uint8), Scene()).shape
 (48, 84, 3)
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from vision.scene import Scene, SceneObject
+from arena.vision.scene import Scene, SceneObject
 
 _COLOUR = {"wood": (255, 0, 255), "ice": (0, 0, 255), "stone": (255, 255, 0), "pig": (255, 0, 0), "tnt": (0, 255, 0),
            "bird": (255, 128, 0), "hill": (255, 255, 255)}

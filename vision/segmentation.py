@@ -35,11 +35,11 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from vision import colours as C, palette
-from vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
-from vision.regions import Region, find_regions, ring_luma, solid
-from vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
-from vision.sling import find_sling
+from arena.vision import colours as C, palette
+from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
+from arena.vision.regions import Region, find_regions, ring_luma, solid
+from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
+from arena.vision.sling import find_sling
 
 SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive: the score digits (spec section 2)
 POST_HEIGHT = 1.1  # world units: the renderer's sling post (sim.birds.camera.SLING_HEIGHT)

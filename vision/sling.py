@@ -15,8 +15,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from vision import colours, palette
-from vision.scene import Box, Sling, mbr_sling_box
+from arena.vision import colours, palette
+from arena.vision.scene import Box, Sling, mbr_sling_box
 
 MIN_WIDTH, MIN_HEIGHT = 6, 8  # vision contract: at least 6 x 8 px
 _SLING = np.array(palette.SLING, np.float32)

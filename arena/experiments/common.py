@@ -14,12 +14,12 @@ from typing import Any, Callable
 
 import numpy as np
 
-from rl.core import batched, evaluate_batch, rollout_transitions, run_episode, uniform_policy
-from rl.domains import THESIS, InvertedPendulum, MountainCar, PendulumConfig
-from rl.features import StateAction
-from rl.lbrl import (PENDULUM_BOX, mountain_car_outcome, mountain_car_value_features, pendulum_outcome,
+from arena.rl.core import batched, evaluate_batch, rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains import THESIS, InvertedPendulum, MountainCar, PendulumConfig
+from arena.rl.features import StateAction
+from arena.rl.lbrl import (PENDULUM_BOX, mountain_car_outcome, mountain_car_value_features, pendulum_outcome,
                      pendulum_value_features)
-from rl.lstd import LSPIConfig, OnlineLSPI, OnlineLSPIConfig, greedy_policy, lspi
+from arena.rl.lstd import LSPIConfig, OnlineLSPI, OnlineLSPIConfig, greedy_policy, lspi
 
 DOMAINS = ("mountain car", "pendulum")
 

@@ -22,12 +22,12 @@ from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.fig4_2 import optimal_share_after
 from arena.experiments.runner import Unit
-from rl.core import run_episode
-from rl.domains import THESIS, InvertedPendulum, MountainCar, PendulumConfig
-from rl.gptd import GPTD, GPTDConfig
-from rl.kernel_agents import KernelSarsa
-from rl.kernels import GaussianKernel, StateActionKernel, action_kernel
-from rl.rvmtd import RVMTD, RVMTDConfig
+from arena.rl.core import run_episode
+from arena.rl.domains import THESIS, InvertedPendulum, MountainCar, PendulumConfig
+from arena.rl.gptd import GPTD, GPTDConfig
+from arena.rl.kernel_agents import KernelSarsa
+from arena.rl.kernels import GaussianKernel, StateActionKernel, action_kernel
+from arena.rl.rvmtd import RVMTD, RVMTDConfig
 
 NAME = "fig2.1"
 TITLE = "Fig. 2.1: RVMTD and GPTD (kernel SARSA)"

@@ -29,11 +29,11 @@ import numpy as np
 from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.runner import Unit
-from rl.core import run_episode, uniform_policy
-from rl.domains import BoyanChain
-from rl.features import RBFGrid, StateAction
-from rl.lstd import OnlineLSPI, OnlineLSPIConfig, lstd_system, solve
-from rl.online_em import OnlineEMAgent, OnlineEMConfig
+from arena.rl.core import run_episode, uniform_policy
+from arena.rl.domains import BoyanChain
+from arena.rl.features import RBFGrid, StateAction
+from arena.rl.lstd import OnlineLSPI, OnlineLSPIConfig, lstd_system, solve
+from arena.rl.online_em import OnlineEMAgent, OnlineEMConfig
 
 NAME = "fig3.2"
 TITLE = "Fig. 3.2: online EM, LSTD and online LSPI on Boyan's chains"

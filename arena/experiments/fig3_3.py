@@ -24,11 +24,11 @@ from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.fig3_2 import trailing_mean
 from arena.experiments.runner import Unit
-from rl.core import run_episode
-from rl.domains import PuddleConfig, PuddleWorld
-from rl.features import RBFGrid, StateAction
-from rl.lstd import OnlineLSPI, OnlineLSPIConfig
-from rl.online_em import OnlineEMAgent, OnlineEMConfig
+from arena.rl.core import run_episode
+from arena.rl.domains import PuddleConfig, PuddleWorld
+from arena.rl.features import RBFGrid, StateAction
+from arena.rl.lstd import OnlineLSPI, OnlineLSPIConfig
+from arena.rl.online_em import OnlineEMAgent, OnlineEMConfig
 
 NAME = "fig3.3"
 TITLE = "Fig. 3.3: online EM and online LSPI on puddle world"

@@ -21,7 +21,7 @@ from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.common import DOMAINS, evaluate, offline_data, offline_lspi, setup
 from arena.experiments.runner import Unit
-from rl.lbrl import LBRLConfig, offline_policy
+from arena.rl.lbrl import LBRLConfig, offline_policy
 
 NAME = "fig4.1"
 TITLE = "Fig. 4.1: offline LBRL-FVI, LBRL-LSTD and LSPI"

@@ -20,7 +20,7 @@ from arena.experiments.chart import Panel
 from arena.experiments.common import DOMAINS, learning_curve, online_lspi, setup
 from arena.experiments.fig4_1 import ylabel
 from arena.experiments.runner import Unit
-from rl.lbrl import LBRLAgent, LBRLConfig
+from arena.rl.lbrl import LBRLAgent, LBRLConfig
 
 NAME = "fig4.2"
 TITLE = "Fig. 4.2: online LBRL-LSTD and online LSPI"

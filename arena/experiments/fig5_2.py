@@ -59,8 +59,8 @@ def run_unit(p: Protocol, unit: Unit):
     grid = np.linspace(p.low, p.high, p.grid)
     if unit.method == "sin s":
         return list(zip(grid, np.sin(grid))), {}
-    from rl.bayes import LinearGaussianPrior
-    from rl.ctbrl import ContextTree
+    from arena.rl.bayes import LinearGaussianPrior
+    from arena.rl.ctbrl import ContextTree
 
     s, s_next = data(p, unit.data_seed)
     tree = ContextTree(1, LinearGaussianPrior(2, 1, precision=p.prior, scale=p.prior), p.zeta)

@@ -24,9 +24,9 @@ from arena.experiments.chart import Panel
 from arena.experiments.common import DOMAINS, evaluate, learning_curve, offline_data, offline_lspi, online_lspi, setup
 from arena.experiments.fig4_1 import band_width, ylabel
 from arena.experiments.runner import Unit
-from rl.ctbrl import CTBRLAgent, CTBRLConfig
-from rl.gprl import GPRLAgent, GPRLConfig
-from rl.lbrl import LBRLAgent, LBRLConfig, learn_offline
+from arena.rl.ctbrl import CTBRLAgent, CTBRLConfig
+from arena.rl.gprl import GPRLAgent, GPRLConfig
+from arena.rl.lbrl import LBRLAgent, LBRLConfig, learn_offline
 
 NAME = "fig5.3"
 TITLE = "Fig. 5.3: CTBRL, LBRL, GP-RL and LSPI"

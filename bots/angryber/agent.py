@@ -29,7 +29,7 @@ ever. On a retry of a level (its second attempt on) the agent therefore
 - moves its aim point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen
   node, drawn from its seeded generator.
 
->>> from bots.angryber.basis import GaussianBasis
+>>> from arena.bots.angryber.basis import GaussianBasis
 >>> import numpy as np
 >>> agent = AngryBER.untrained("angryber2", GaussianBasis(np.zeros((1, 3)), np.ones((1, 3))))
 >>> agent.name, agent.ensemble.N
@@ -46,16 +46,16 @@ from pathlib import Path
 
 import numpy as np
 
-from bots.agent import Decision, Observation, Outcome
-from bots.angryber.basis import GaussianBasis
-from bots.angryber.ensemble import BIRDS, Ensemble, ranking
-from bots.angryber.feasibility import Target, feasible_targets
-from bots.angryber.features import VARIANTS, features, variant_features
-from bots.angryber.tap import tap_time
-from bots.angryber.tree import SceneTree, build_tree
-from bots.naive import pulling_left, reachable_aim
-from bots.planner import Release, TrajectoryPlanner
-from vision.scene import Point, Scene, Sling
+from arena.bots.agent import Decision, Observation, Outcome
+from arena.bots.angryber.basis import GaussianBasis
+from arena.bots.angryber.ensemble import BIRDS, Ensemble, ranking
+from arena.bots.angryber.feasibility import Target, feasible_targets
+from arena.bots.angryber.features import VARIANTS, features, variant_features
+from arena.bots.angryber.tap import tap_time
+from arena.bots.angryber.tree import SceneTree, build_tree
+from arena.bots.naive import pulling_left, reachable_aim
+from arena.bots.planner import Release, TrajectoryPlanner
+from arena.vision.scene import Point, Scene, Sling
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
 RETRY_JITTER_PX = 10.0  # on a retry, the aim moves this far at most (each axis, inside the node)
@@ -64,7 +64,7 @@ SAME_NODE_PX = 15.0  # a node whose centre is this near one shot before counts a
 
 def shipped_model(variant: str) -> Path:
     """The trained model that ships with the package for ``variant``."""
-    return Path(str(resources.files("bots.angryber") / "models" / f"{variant}.npz"))
+    return Path(str(resources.files("arena.bots.angryber") / "models" / f"{variant}.npz"))
 
 
 @dataclass(frozen=True)

@@ -68,7 +68,7 @@ import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.spatial.distance import pdist
 
-from bots import modelfile
+from arena.bots import modelfile
 
 FORMAT = "arena-angryber-basis"
 VERSION = 1

@@ -50,8 +50,8 @@ from typing import Iterable, Sequence
 import numpy as np
 from scipy.linalg import cho_solve, solve_triangular
 
-from bots import modelfile
-from bots.angryber.basis import GaussianBasis
+from arena.bots import modelfile
+from arena.bots.angryber.basis import GaussianBasis
 
 TARGET_CLASSES = ("ice", "wood", "stone", "rolling_stone", "rolling_wood", "pig", "tnt")
 BIRDS = ("red", "blue", "yellow", "black", "white")

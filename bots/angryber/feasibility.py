@@ -39,9 +39,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bots.angryber.tree import Node, SceneTree
-from bots.planner import Hit, Release, TrajectoryPlanner
-from vision.scene import Point, Scene, SceneObject, Shape
+from arena.bots.angryber.tree import Node, SceneTree
+from arena.bots.planner import Hit, Release, TrajectoryPlanner
+from arena.vision.scene import Point, Scene, SceneObject, Shape
 
 ROLLING_LIMIT = ("pig", "rolling_stone", "rolling_wood")  # nothing right of the rightmost of these
 EGG_DROP_RADII = 3.0  # the white bird passes this many of its radii above the node's top

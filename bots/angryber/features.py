@@ -17,8 +17,8 @@ Distances are between node centres (extent centres): Table 7.1's s52, the small 
 directly under the pig, has x2 = 0.082, which a distance between extents (0 for touching
 nodes) cannot give.
 
->>> from vision.scene import ABType, SceneObject, Shape
->>> from bots.angryber.tree import build_tree
+>>> from arena.vision.scene import ABType, SceneObject, Shape
+>>> from arena.bots.angryber.tree import build_tree
 >>> plank = SceneObject(ABType.WOOD, Shape.RECT, (100.0, 95.0), (40.0, 10.0))
 >>> pig = SceneObject(ABType.PIG, Shape.CIRCLE, (100.0, 80.0), (10.0, 10.0), radius=5.0)
 >>> x = features(build_tree([plank, pig]))
@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from bots.angryber.tree import SceneTree
+from arena.bots.angryber.tree import SceneTree
 
 WEIGHT_FACTOR = {"pig": 10.0, "tnt": 10.0}  # c_s; 1 for every other material
 PIG_DISTANCE_PX = 100.0  # x2's normalising threshold

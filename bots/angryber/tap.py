@@ -19,8 +19,8 @@ From tap x to milliseconds we use :meth:`TrajectoryPlanner.time_at_x`, the 2014 
 formula, by whose clock our simulator taps (the bird starts 0.4 s back along its flight).
 
 >>> import random
->>> from bots.planner import TrajectoryPlanner
->>> from vision.scene import Sling
+>>> from arena.bots.planner import TrajectoryPlanner
+>>> from arena.vision.scene import Sling
 >>> sling, planner = Sling((113, 382, 12, 57)), TrajectoryPlanner()
 >>> release = planner.low(sling, (600, 420))
 >>> tap_time("red", planner, sling, release, (600, 420), (590, 410), random.Random(0))
@@ -32,8 +32,8 @@ from __future__ import annotations
 import math
 from typing import Protocol
 
-from bots.planner import Release, TrajectoryPlanner
-from vision.scene import Point, Sling
+from arena.bots.planner import Release, TrajectoryPlanner
+from arena.vision.scene import Point, Sling
 
 BLUE = (0.65, 0.80)
 YELLOW_HIGH = (0.90, 0.95)  # release angle above HIGH_SHOT

@@ -35,7 +35,7 @@ Choices where the thesis is silent:
   that overlaps the x-range A and B share: the nearest above. This is what reproduces
   the cumulative weights of the thesis' Table 7.1 (see ``bots.angryber.features``).
 
->>> from vision.scene import ABType, SceneObject, Shape
+>>> from arena.vision.scene import ABType, SceneObject, Shape
 >>> def wood(x0, y0, x1, y1):
 ...     return SceneObject(ABType.WOOD, Shape.RECT, ((x0 + x1) / 2, (y0 + y1) / 2), (x1 - x0, y1 - y0))
 >>> posts_and_plank = [wood(0, 10, 4, 40), wood(26, 10, 30, 40), wood(0, 6, 30, 10)]
@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vision.scene import Point, SceneObject
+from arena.vision.scene import Point, SceneObject
 
 Extent = tuple[float, float, float, float]  # xmin, ymin, xmax, ymax (screen px, y down)
 

@@ -28,11 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bots import modelfile
-from bots.modelfile import ModelFileError
-from bots.pacman.state import N_STATES, View, features
-from rl.core import Transition
-from rl.td import TabularSarsaLambda, TDConfig
+from arena.bots import modelfile
+from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman.state import N_STATES, View, features
+from arena.rl.core import Transition
+from arena.rl.td import TabularSarsaLambda, TDConfig
 
 # The wire protocol's event bits (server/pacman_protocol.py, the engine's mask).
 PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL = (

@@ -22,11 +22,11 @@ from typing import Sequence
 
 import numpy as np
 
-from bots import modelfile
-from bots.modelfile import ModelFileError
-from bots.pacman.agent import N_ACTIONS, RLPacman, RLPacmanConfig
-from bots.pacman.mcts import ucb1
-from bots.pacman.state import N_STATES, THESIS, Tactic, View, features, tactic_named
+from arena.bots import modelfile
+from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman.agent import N_ACTIONS, RLPacman, RLPacmanConfig
+from arena.bots.pacman.mcts import ucb1
+from arena.bots.pacman.state import N_STATES, THESIS, Tactic, View, features, tactic_named
 
 ENSEMBLE_FORMAT, ENSEMBLE_VERSION = "rl-pacman-ensemble", 1
 DEFAULT_TACTICS = ("thesis", "survival", "greedy", "hunter")

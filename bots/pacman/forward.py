@@ -32,8 +32,8 @@ import random
 from dataclasses import dataclass
 from functools import lru_cache
 
-from bots.pacman.graph import DELTA, MazeGraph, reverse
-from bots.pacman.state import View
+from arena.bots.pacman.graph import DELTA, MazeGraph, reverse
+from arena.bots.pacman.state import View
 
 
 @dataclass(frozen=True)

@@ -50,9 +50,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bots.pacman.forward import ModelRules, Sim
-from bots.pacman.graph import reverse
-from bots.pacman.state import View, features
+from arena.bots.pacman.forward import ModelRules, Sim
+from arena.bots.pacman.graph import reverse
+from arena.bots.pacman.state import View, features
 
 ACTS = ("direct", "table")
 

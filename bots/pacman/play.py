@@ -17,11 +17,11 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
-from bots.client import TEAM, BirdsClient, TimeUp
-from bots.pacman.agent import GAME_OVER, LEVEL_CLEAR
-from bots.pacman.state import View, view_from_symbolic
-from server import pacman_protocol as pp
-from server.protocol import decode_json
+from arena.bots.client import TEAM, BirdsClient, TimeUp
+from arena.bots.pacman.agent import GAME_OVER, LEVEL_CLEAR
+from arena.bots.pacman.state import View, view_from_symbolic
+from arena.server import pacman_protocol as pp
+from arena.server.protocol import decode_json
 
 
 

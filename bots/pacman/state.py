@@ -61,7 +61,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from bots.pacman.graph import UNREACHABLE, MazeGraph, maze_graph
+from arena.bots.pacman.graph import UNREACHABLE, MazeGraph, maze_graph
 
 THREAT_DISTANCE = 8  # a ghost fewer than 8 steps away may threaten (Sec. 6.3.1)
 EDIBLE_DISTANCE = 5  # an edible ghost at most 5 steps away is the target (Sec. 6.3.1)

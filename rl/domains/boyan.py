@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rl.core import EpisodeMixin, Step
-from rl.domains.mdp import FiniteMDP
+from arena.rl.core import EpisodeMixin, Step
+from arena.rl.domains.mdp import FiniteMDP
 
 
 class BoyanChain(EpisodeMixin):

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rl.core import EpisodeMixin, Step
+from arena.rl.core import EpisodeMixin, Step
 
 
 @dataclass

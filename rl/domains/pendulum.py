@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl.core import EpisodeMixin, Step, check_batch
-from rl.domains.ops import SCALAR
+from arena.rl.core import EpisodeMixin, Step, check_batch
+from arena.rl.domains.ops import SCALAR
 
 MAX_THETA_DOT = 30.0
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl.core import EpisodeMixin, Step
+from arena.rl.core import EpisodeMixin, Step
 
 MOVES = np.array([[0.0, 1.0], [0.0, -1.0], [1.0, 0.0], [-1.0, 0.0]])  # up, down, right, left
 

@@ -3,9 +3,9 @@
 import hashlib
 from pathlib import Path
 
-from sim.birds.launch import Shot
-from sim.birds.level import Level, LevelError, from_dict, load, save, to_dict
-from sim.birds.world import LOST, PLAYING, WON, ShotResult, World
+from arena.sim.birds.launch import Shot
+from arena.sim.birds.level import Level, LevelError, from_dict, load, save, to_dict
+from arena.sim.birds.world import LOST, PLAYING, WON, ShotResult, World
 
 # the ``levels`` package (level files as package data) is installed beside ``sim``; found by
 # path, not by import, so a script named levels.py (benchmarks/levels.py) cannot shadow it
@@ -18,7 +18,7 @@ def load_any(path: str | Path, strict: bool = False) -> Level:
     Our JSON is always checked strictly (no start overlaps); Science Birds XML is
     settled on import unless ``strict`` (see ``sim.birds.science_birds``)."""
     if Path(path).suffix.lower() == ".xml":
-        from sim.birds.science_birds import load_science_birds
+        from arena.sim.birds.science_birds import load_science_birds
 
         return load_science_birds(path, strict)
     return load(path)

@@ -24,11 +24,11 @@ from typing import TYPE_CHECKING
 
 import pymunk
 
-from sim.birds.materials import BLASTS, DAMAGE_MULTIPLIER
-from sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS
+from arena.sim.birds.materials import BLASTS, DAMAGE_MULTIPLIER
+from arena.sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS
 
 if TYPE_CHECKING:
-    from sim.birds.world import Entity, World
+    from arena.sim.birds.world import Entity, World
 
 BLACK_FUSE = (1.8, 2.2)  # seconds after the first impact
 BLUE_SPREAD_DEG = (10.0, 15.0)

@@ -16,7 +16,7 @@ constants that make the planner's model true (spec section 3): gravity
 ``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s. Because an original
 agent computes exactly this box, its planner's model is exact for our world.
 
->>> from sim.birds.level import World, Sling
+>>> from arena.sim.birds.level import World, Sling
 >>> cam = Camera.fit(World(21.0, 12.0, 1.0), Sling(3.0, 1.0))
 >>> cam.ppu, cam.sling_drawn
 (40.0, (114, 396, 12, 44))
@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.birds.level import Level, Sling, World
+from arena.sim.birds.level import Level, Sling, World
 
 SCREEN_WIDTH, SCREEN_HEIGHT = 840, 480
 SLING_WIDTH, SLING_HEIGHT = 0.3, 1.1  # world units (ours)

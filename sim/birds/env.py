@@ -41,11 +41,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from sim.birds import Level, Shot, World, bundled_levels, load_any
-from sim.birds.camera import SCREEN_HEIGHT, SCREEN_WIDTH
-from sim.birds.render import screenshot
-from sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
-from vision import planner_model
+from arena.sim.birds import Level, Shot, World, bundled_levels, load_any
+from arena.sim.birds.camera import SCREEN_HEIGHT, SCREEN_WIDTH
+from arena.sim.birds.render import screenshot
+from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
+from arena.vision import planner_model
 
 KINDS = ("block", "pig", "tnt", "bird", "egg")
 TYPES = ("wood", "ice", "stone", *PIG_RADIUS, *BIRD_RADIUS)

@@ -32,9 +32,9 @@ import random
 import re
 from dataclasses import dataclass, field
 
-from sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
-from sim.birds.reach import unreachable_pigs
-from sim.birds.shapes import BLOCKS, PIG_RADIUS, TNT_SIZE
+from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from arena.sim.birds.reach import unreachable_pigs
+from arena.sim.birds.shapes import BLOCKS, PIG_RADIUS, TNT_SIZE
 
 #: The world every generated level (and every bundled episode level) lives in: 840 x 480 px at 40 px per unit.
 WORLD = World(21.0, 12.0, 1.0)
@@ -230,7 +230,7 @@ def rest_problem(level: Level, seconds: float = 10.0, tolerance_px: float = 1.0)
     At rest means: nothing destroyed, no score, and no point of any body (polygon
     vertices, a circle's centre and rim point) moved more than ``tolerance_px`` pixels.
     """
-    from sim.birds.world import DT, World
+    from arena.sim.birds.world import DT, World
 
     world = World(level)
 

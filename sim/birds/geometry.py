@@ -11,10 +11,10 @@ from __future__ import annotations
 import pymunk
 import pymunk.autogeometry
 
-from sim.birds.level import Level, LevelError
-from sim.birds.objects import GameObject, level_objects, terrain_objects
-from sim.birds.physics import ARENA, PHYSICS
-from sim.birds.shapes import TNT_SIZE
+from arena.sim.birds.level import Level, LevelError
+from arena.sim.birds.objects import GameObject, level_objects, terrain_objects
+from arena.sim.birds.physics import ARENA, PHYSICS
+from arena.sim.birds.shapes import TNT_SIZE
 
 #: A penetration deeper than this between two bodies at the start is an overlap (world units).
 OVERLAP_TOLERANCE = 0.01
@@ -110,7 +110,7 @@ def _describe(level: Level, index: int) -> str:
 
 def check_layout(level: Level, strict: bool = True) -> None:
     """Objects inside the world, the sling usable and (``strict``) no overlaps at the start."""
-    from sim.birds.camera import Camera  # camera imports level; keep the cycle out of import time
+    from arena.sim.birds.camera import Camera  # camera imports level; keep the cycle out of import time
 
     src, w = level.source, level.world
     if not (0 <= level.sling.x <= w.width and w.ground - 1e-9 <= level.sling.y <= w.height):

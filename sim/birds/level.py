@@ -35,8 +35,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sim.birds.physics import ARENA, PHYSICS
-from sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
+from arena.sim.birds.physics import ARENA, PHYSICS
+from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
 
 FORMAT = "arena-birds-level"
 VERSION = 1
@@ -328,7 +328,7 @@ def validate(level: Level, strict: bool = True) -> None:
     overlap each other or the terrain at the start (``geometry.check_layout``); an
     imported level whose overlaps are resolved by settling (``sim.birds.settle``) is
     checked without it."""
-    from sim.birds import geometry  # pymunk-backed checks, imported late to keep this module light
+    from arena.sim.birds import geometry  # pymunk-backed checks, imported late to keep this module light
 
     src = level.source
     w = level.world

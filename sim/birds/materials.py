@@ -48,7 +48,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.birds.shapes import BLOCKS
+from arena.sim.birds.shapes import BLOCKS
 
 
 @dataclass(frozen=True)

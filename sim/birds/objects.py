@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sim.birds.level import Level
-from sim.birds.physics import ARENA, PHYSICS
-from sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS, TNT_SIZE, transform
+from arena.sim.birds.level import Level
+from arena.sim.birds.physics import ARENA, PHYSICS
+from arena.sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS, TNT_SIZE, transform
 
 Point = tuple[float, float]
 

@@ -53,8 +53,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
-from sim.birds.shapes import BLOCKS, PIG_RADIUS, BlockShape
+from arena.sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
+from arena.sim.birds.shapes import BLOCKS, PIG_RADIUS, BlockShape
 
 ARENA = "arena"
 SCIENCE_BIRDS = "science-birds"

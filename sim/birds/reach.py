@@ -10,8 +10,8 @@ Its first, closed-form estimate of the launch angle,
 Point Found" and never shoots. A target at ``x_n <= 0`` (at or behind the sling) has no
 forward shot either. So a level with such a pig stalls every 2014 agent.
 
->>> from sim.birds.level import Pig, Sling, World
->>> from sim.birds.camera import Camera
+>>> from arena.sim.birds.level import Pig, Sling, World
+>>> from arena.sim.birds.camera import Camera
 >>> cam = Camera.fit(World(21.0, 12.0, 1.0), Sling(3.0, 1.0))   # s = 69, ref = (119, 389)
 >>> r = pig_reach(0, Pig("small", 9.95, 2.775), cam)           # centre at (398, 369) px
 >>> round(r.x_n, 4), round(r.y_n, 4), r.reachable
@@ -22,10 +22,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.birds.camera import Camera
-from sim.birds.level import Level, Pig
-from vision import planner_model
-from vision.planner_model import discriminant
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.level import Level, Pig
+from arena.vision import planner_model
+from arena.vision.planner_model import discriminant
 
 #: The planner's constant speed of its first estimate, normalised units (``v = 1.005 * 2.79``).
 ENVELOPE_SPEED = planner_model.SPEED_FACTOR * planner_model.REACH_SPEED

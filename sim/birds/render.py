@@ -16,7 +16,7 @@ eggs, the waiting birds, the sling post, the score. The post comes after the bir
 because the bird on the sling, centred on the reference point, overlaps the post's
 top rows: drawn last, the post's pixels are always exactly ``camera.sling_drawn``.
 
->>> from sim.birds.level import from_dict
+>>> from arena.sim.birds.level import from_dict
 >>> level = from_dict({"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0},
 ...     "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [1],
 ...     "pigs": [{"size": "small", "x": 15, "y": 1.25}]})
@@ -40,11 +40,11 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sim.birds.camera import SCREEN_HEIGHT as H, SCREEN_WIDTH as W, Camera  # noqa: E402
-from sim.birds.level import Level  # noqa: E402
-from sim.birds.objects import GameObject, terrain_objects  # noqa: E402
-from sim.birds.shapes import BIRD_RADIUS  # noqa: E402
-from vision import palette  # noqa: E402
+from arena.sim.birds.camera import SCREEN_HEIGHT as H, SCREEN_WIDTH as W, Camera  # noqa: E402
+from arena.sim.birds.level import Level  # noqa: E402
+from arena.sim.birds.objects import GameObject, terrain_objects  # noqa: E402
+from arena.sim.birds.shapes import BIRD_RADIUS  # noqa: E402
+from arena.vision import palette  # noqa: E402
 
 RGB = palette.RGB
 Point = tuple[float, float]

@@ -101,12 +101,12 @@ from dataclasses import replace
 from pathlib import Path
 from xml.parsers.expat import ErrorString
 
-from sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
-from sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
-from sim.birds.objects import level_objects, terrain_objects
-from sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
-from sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle
-from sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
+from arena.sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
+from arena.sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from arena.sim.birds.objects import level_objects, terrain_objects
+from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
+from arena.sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle
+from arena.sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 
 SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (spec)
 DEFAULT_CAMERA = {"x": 0.0, "y": -1.0, "maxWidth": 20.0}

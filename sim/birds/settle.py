@@ -29,8 +29,8 @@ structures fall whatever the bodies are like (they were never checked in a physi
 engine), and Science Birds' TNT is 0.66 a side (ours 0.55 in both profiles: with 0.66
 more files move while settling, 158 against 124, and fewer stand at rest, 489 against 493).
 
->>> from sim.birds.level import Block, Pig
->>> from sim.birds.science_birds import parse_science_birds
+>>> from arena.sim.birds.level import Block, Pig
+>>> from arena.sim.birds.science_birds import parse_science_birds
 >>> sunk = b'''<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/>
 ... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-6" y="-2.5"/><GameObjects>
 ... <Pig type="BasicSmall" x="4" y="-3.6"/></GameObjects></Level>'''
@@ -44,9 +44,9 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from sim.birds.geometry import OVERLAP_TOLERANCE
-from sim.birds.level import Level
-from sim.birds.objects import level_objects
+from arena.sim.birds.geometry import OVERLAP_TOLERANCE
+from arena.sim.birds.level import Level
+from arena.sim.birds.objects import level_objects
 
 SETTLE_SECONDS = 5.0  # at most this long (simulated) to settle an imported level
 
@@ -65,7 +65,7 @@ def lift_out_of_ground(level: Level, ground: float) -> Level:
 
 def settle(level: Level, max_seconds: float = SETTLE_SECONDS) -> Level:
     """``level`` with its bodies where they come to rest, damage off (step 2)."""
-    from sim.birds.world import World  # the world imports the level modules: keep this one light
+    from arena.sim.birds.world import World  # the world imports the level modules: keep this one light
 
     world = World(level)
     world.settle(max_seconds)

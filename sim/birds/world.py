@@ -1,6 +1,6 @@
 """One game of one level: the pymunk world, shots, damage, explosions and the score.
 
->>> from sim.birds import load_bundled
+>>> from arena.sim.birds import load_bundled
 >>> world = World(load_bundled("tutorial", "01-first-shot"), seed=0)
 >>> world.state, world.waiting[0]
 ('PLAYING', 'red')
@@ -29,17 +29,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import pymunk
 
-from sim.birds import abilities
-from sim.birds.camera import Camera
-from sim.birds.geometry import object_shapes, terrain_shapes
-from sim.birds.launch import Shot
-from sim.birds.level import Level
-from sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
+from arena.sim.birds import abilities
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.geometry import object_shapes, terrain_shapes
+from arena.sim.birds.launch import Shot
+from arena.sim.birds.level import Level
+from arena.sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
                                  MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TNT, TNT_TRIGGER,
                                  block_hit_points, damage_points)
-from sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
-from sim.birds.physics import PHYSICS, Physics
-from vision import planner_model
+from arena.sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
+from arena.sim.birds.physics import PHYSICS, Physics
+from arena.vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
 SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)

@@ -8,7 +8,7 @@ plays a full game over a cycle of mazes; ``bundled_mazes()`` are our four mazes
 from importlib.resources import files
 from pathlib import Path
 
-from sim.pacman.maze import (Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file,
+from arena.sim.pacman.maze import (Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file,
                              read_maze_file)
 
 MAZES = Path(str(files("levels"))) / "pacman"

@@ -28,10 +28,10 @@ from __future__ import annotations
 import random
 from typing import Any, Sequence
 
-from sim.pacman.ghosts import GhostPolicy, ghost_policies
-from sim.pacman.graph import DIRECTIONS, WEST, graph, reverse
-from sim.pacman.maze import Maze
-from sim.pacman.rules import Rules, rules_profile
+from arena.sim.pacman.ghosts import GhostPolicy, ghost_policies
+from arena.sim.pacman.graph import DIRECTIONS, WEST, graph, reverse
+from arena.sim.pacman.maze import Maze
+from arena.sim.pacman.rules import Rules, rules_profile
 
 PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL, GAME_TIMEOUT = (
     1 << k for k in range(10))

@@ -31,8 +31,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
-from sim.pacman.maze import Maze
+from arena.sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
+from arena.sim.pacman.maze import Maze
 
 FLOOR, WALL, PILL, POWER, DOOR, LAIR = range(6)
 MAX_TIMER = 1 << 15
@@ -48,7 +48,7 @@ class MsPacmanTileEnv(gym.Env):
                  terminate_on_level_clear: bool = False, max_episode_ticks: int | None = 20_000,
                  render_mode: str | None = None, tile: int = 8, **rules_overrides: Any):
         if mazes is None:
-            from sim.pacman import bundled_mazes
+            from arena.sim.pacman import bundled_mazes
 
             mazes = bundled_mazes()
         mazes = list(mazes)
@@ -137,7 +137,7 @@ class MsPacmanTileEnv(gym.Env):
 
     def render(self):
         if self._renderer is None:
-            from sim.pacman.render import Renderer
+            from arena.sim.pacman.render import Renderer
 
             self._renderer = Renderer(self.tile)
         return self._renderer.render(self.game)

@@ -28,10 +28,10 @@ from __future__ import annotations
 import random
 from typing import TYPE_CHECKING, Protocol, Sequence
 
-from sim.pacman.graph import DELTA
+from arena.sim.pacman.graph import DELTA
 
 if TYPE_CHECKING:
-    from sim.pacman.engine import Game
+    from arena.sim.pacman.engine import Game
 
 
 class GhostPolicy(Protocol):

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
-from sim.pacman.maze import Maze, Tile
+from arena.sim.pacman.maze import Maze, Tile
 
 NORTH, WEST, SOUTH, EAST = 0, 1, 2, 3
 DIRECTIONS = ("north", "west", "south", "east")

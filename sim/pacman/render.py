@@ -17,8 +17,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
-from sim.pacman.engine import Game  # noqa: E402
-from sim.pacman.maze import Maze  # noqa: E402
+from arena.sim.pacman.engine import Game  # noqa: E402
+from arena.sim.pacman.maze import Maze  # noqa: E402
 
 TILE = 8
 BACKGROUND = (0, 0, 0)

@@ -8,7 +8,7 @@ import cv2
 from PIL import Image
 
 from arena.cli import main
-from sim.birds import World, load_bundled
+from arena.sim.birds import World, load_bundled
 
 
 def test_help_lists_the_subcommands():

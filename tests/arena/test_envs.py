@@ -13,10 +13,10 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import arena.envs
-from rl.gym_adapters import DOMAIN_IDS
-from sim.birds import LEVELS
-from sim.birds.env import AngryBirdsEnv
-from sim.birds.shapes import BLOCKS
+from arena.rl.gym_adapters import DOMAIN_IDS
+from arena.sim.birds import LEVELS
+from arena.sim.birds.env import AngryBirdsEnv
+from arena.sim.birds.shapes import BLOCKS
 
 EVERY_ENV = [("arena/AngryBirds-v0", {}), ("arena/AngryBirds-v0", {"observation": "symbolic"}),
              ("arena/MsPacman-tile-v0", {})] + [(env_id, {}) for env_id in sorted(DOMAIN_IDS)]
@@ -42,7 +42,7 @@ def test_every_registered_environment_passes_check_env(env_id, kwargs):
     env.close()
 
 
-@pytest.mark.parametrize("module", ["arena.envs", "sim.birds.env", "sim.pacman.env", "rl.gym_adapters",
+@pytest.mark.parametrize("module", ["arena.envs", "arena.sim.birds.env", "arena.sim.pacman.env", "arena.rl.gym_adapters",
                                     "arena.replay_render"])
 def test_doctests(module):
     assert doctest.testmod(importlib.import_module(module)).failed == 0
@@ -84,7 +84,7 @@ def test_rewards_add_up_to_the_score_and_a_lost_level_terminates():
 def test_the_tap_is_a_fraction_of_the_flight_and_bad_levels_are_named():
     """Flight time to the reference height: 2 v sin(phi) units of 815 ms; the tap clock
     starts pullback_ms = 0.4 * 815 / v before the reference point (spec section 3)."""
-    from vision import planner_model as pm
+    from arena.vision import planner_model as pm
 
     env = AngryBirdsEnv()
     theta = math.radians(45)

@@ -11,12 +11,12 @@ from arena.angryber_cmd import basis_path
 from arena.cli import main
 from arena.files import write_png
 from arena.vision_cmd import read_image
-from bots.angryber.agent import AngryBER
-from bots.angryber.basis import GaussianBasis
-from bots.angryber.ensemble import BIRDS, TARGET_CLASSES
-from sim.birds import World, load_bundled
-from sim.birds.render import screenshot
-from vision import segment
+from arena.bots.angryber.agent import AngryBER
+from arena.bots.angryber.basis import GaussianBasis
+from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES
+from arena.sim.birds import World, load_bundled
+from arena.sim.birds.render import screenshot
+from arena.vision import segment
 
 LEVELS = ("tutorial/01-first-shot", "episode-1/19-three-materials")  # the second: ice, wood, stone, pigs, TNT
 TRAINED_SCORES = {c: 1000.0 * (k + 1) for k, c in enumerate(TARGET_CLASSES)}

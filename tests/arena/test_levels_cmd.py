@@ -10,10 +10,10 @@ import cv2
 import pytest
 
 from arena.levels_cmd import add_parser, solution_path
-from sim.birds import LEVELS, bundled_levels, bundled_packs, load
-from sim.birds.camera import Camera
-from sim.birds.generator import rest_problem
-from sim.birds.science_birds import load_science_birds
+from arena.sim.birds import LEVELS, bundled_levels, bundled_packs, load
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.generator import rest_problem
+from arena.sim.birds.science_birds import load_science_birds
 
 OPEN_PIG = {"version": 1, "name": "open pig", "world": {"width": 21, "height": 12, "ground": 1.0},
             "sling": {"x": 3.0, "y": 1.0}, "birds": ["red", "red"], "stars": [1],

@@ -7,14 +7,14 @@ from arena.cli import main
 from arena.pacman_agents import EnsemblePolicy, mcts_policy
 from arena.rl_pacman import full_game, play_episode, single_life_game
 from arena.rl_pacman_figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
-from bots.pacman.agent import RLPacman, shipped_model
-from bots.pacman.ensemble import TacticEnsemble, TacticPacman
-from bots.pacman.mcts import MCTSConfig, MCTSPacman
-from bots.pacman.play import play_games
-from bots.pacman.state import TACTICS
-from server.pacman import PacmanConfig, PacmanServer
-from sim.pacman import bundled_maze_paths, bundled_mazes
-from sim.pacman.engine import Game
+from arena.bots.pacman.agent import RLPacman, shipped_model
+from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
+from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
+from arena.bots.pacman.play import play_games
+from arena.bots.pacman.state import TACTICS
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.sim.pacman import bundled_maze_paths, bundled_mazes
+from arena.sim.pacman.engine import Game
 
 PINK_PELLETS = 220 + 4
 

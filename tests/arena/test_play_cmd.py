@@ -4,8 +4,8 @@ import pytest
 
 from arena.cli import main
 from arena.play_cmd import AGENTS, parse_levels
-from server.birds import BirdsServer, ServerConfig
-from sim.birds import LEVELS
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.sim.birds import LEVELS
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from arena.cli import main
 from arena.replay import replay
-from server.birds import BirdsServer, ServerConfig
-from sim.birds import LEVELS
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.sim.birds import LEVELS
 from tests.server.test_server import Raw, configure, i32
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
@@ -150,9 +150,9 @@ PAC_MOVES = [1, 1, 4, 4, 3, 2, 0, 4, 1, 3] * 6
 
 
 def _play_pacman_and_record(tmp_path, serving, **config):
-    from server import pacman_protocol as pp
-    from server.pacman import PacmanConfig, PacmanServer
-    from sim.pacman import bundled_maze_paths
+    from arena.server import pacman_protocol as pp
+    from arena.server.pacman import PacmanConfig, PacmanServer
+    from arena.sim.pacman import bundled_maze_paths
     from tests.pacman.test_server import Raw as PacRaw
 
     client = PacRaw(serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, record_dir=tmp_path,
@@ -174,8 +174,8 @@ def _ticks(record):
 
 def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
     from arena.replay import record_kind, read_record, replay_pacman
-    from sim.pacman import bundled_mazes
-    from sim.pacman.engine import Game
+    from arena.sim.pacman import bundled_mazes
+    from arena.sim.pacman.engine import Game
 
     record, replies = _play_pacman_and_record(tmp_path, serving, ghosts="essex", rules="essex")
     assert record_kind(read_record(record)) == "pacman"

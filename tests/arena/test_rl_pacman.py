@@ -7,11 +7,11 @@ import pytest
 from arena.cli import build_parser, main
 from arena.rl_pacman import (Episode, EpisodeSummary, GameView, csv_rows, evaluate_episodes, full_game,
                              greedy_policy, learn_episode, markdown, play_episode, single_life_game, table_6_4)
-from bots.pacman.agent import RLPacman, shipped_model
-from bots.pacman.play import play_games
-from bots.pacman.state import features
-from server.pacman import PacmanConfig, PacmanServer
-from sim.pacman import bundled_maze_paths, bundled_mazes
+from arena.bots.pacman.agent import RLPacman, shipped_model
+from arena.bots.pacman.play import play_games
+from arena.bots.pacman.state import features
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
 
 @pytest.fixture(scope="module")
@@ -89,7 +89,7 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
     """Only the protocol, yet the same game as greedy play on the engine with the same seed."""
     host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
     (remote,) = play_games(RLPacman.load(shipped_model(), seed=5), host, port, games=1, max_ticks=400)
-    from sim.pacman.engine import Game
+    from arena.sim.pacman.engine import Game
 
     game = Game(mazes, seed=41)  # the connection's second game (loadLevel after the first)
     policy = greedy_policy(RLPacman.load(shipped_model(), seed=5))
@@ -118,7 +118,7 @@ def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
 def test_the_game_view_follows_fresh_maze_objects_of_other_layouts():
     """Mazes loaded afresh and dropped: CPython gives a new maze the address (id) of a freed
     one, so a cache keyed by id alone served pink's graph to a light-blue game."""
-    from sim.pacman import load_maze
+    from arena.sim.pacman import load_maze
 
     view, paths = GameView(), bundled_maze_paths()
     for k in range(40):

@@ -18,7 +18,7 @@ from arena.cli import main
 from arena.tournament import (Bot, TournamentConfig, pack_label, pack_levels, parse_bots, play_run, plan, run_seed,
                               run_tournament)
 from arena.tournament_report import summarise
-from sim.birds import LEVELS
+from arena.sim.birds import LEVELS
 
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))

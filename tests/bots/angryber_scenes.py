@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from vision.scene import ABType, SceneObject, Shape, Sling
+from arena.vision.scene import ABType, SceneObject, Shape, Sling
 
 SLING = Sling((113, 382, 12, 57))
 GROUND = 440

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from bots.pacman.graph import WEST, maze_graph
-from bots.pacman.state import Ghost, View
+from arena.bots.pacman.graph import WEST, maze_graph
+from arena.bots.pacman.state import Ghost, View
 
 # Two corridors joined at both ends and in the middle: junctions at (8, 1) and (8, 3) only.
 LADDER = ("#################",

@@ -8,17 +8,17 @@ import math
 import numpy as np
 import pytest
 
-from bots.agent import Learner, Observation, Outcome
-from bots.angryber.agent import AngryBER, shipped_model
-from bots.angryber.basis import GaussianBasis
-from bots.angryber.ensemble import Ensemble
-from bots.angryber.features import variant_features
-from bots.play import play
-from server.birds import BirdsServer, ServerConfig
-from server.protocol import GameState
-from sim.birds import LEVELS, World, load_bundled
-from sim.birds.render import screenshot
-from vision import segment
+from arena.bots.agent import Learner, Observation, Outcome
+from arena.bots.angryber.agent import AngryBER, shipped_model
+from arena.bots.angryber.basis import GaussianBasis
+from arena.bots.angryber.ensemble import Ensemble
+from arena.bots.angryber.features import variant_features
+from arena.bots.play import play
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.protocol import GameState
+from arena.sim.birds import LEVELS, World, load_bundled
+from arena.sim.birds.render import screenshot
+from arena.vision import segment
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from bots.angryber.basis import VARIANCE_FLOOR, GaussianBasis
-from bots.angryber.ensemble import BIRDS, TARGET_CLASSES, BayesianRegressor, Ensemble, batch_posterior
-from bots.modelfile import ModelFileError
+from arena.bots.angryber.basis import VARIANCE_FLOOR, GaussianBasis
+from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES, BayesianRegressor, Ensemble, batch_posterior
+from arena.bots.modelfile import ModelFileError
 
 
-@pytest.mark.parametrize("name", ["bots.angryber.basis", "bots.angryber.ensemble"])
+@pytest.mark.parametrize("name", ["arena.bots.angryber.basis", "arena.bots.angryber.ensemble"])
 def test_docstring_examples(name):
     assert doctest.testmod(importlib.import_module(name)).failed == 0
 

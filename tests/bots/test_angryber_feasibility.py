@@ -3,14 +3,14 @@
 
 import pytest
 
-from bots.angryber.feasibility import EGG_DROP_RADII, feasible_targets, vertical_span
-from bots.angryber.tree import build_tree
-from bots.planner import TrajectoryPlanner
-from sim.birds import World, bundled_levels, load
-from sim.birds.render import screenshot
+from arena.bots.angryber.feasibility import EGG_DROP_RADII, feasible_targets, vertical_span
+from arena.bots.angryber.tree import build_tree
+from arena.bots.planner import TrajectoryPlanner
+from arena.sim.birds import World, bundled_levels, load
+from arena.sim.birds.render import screenshot
 from tests.bots.angryber_scenes import FEASIBLE_7_1, GROUND, SLING, S, W, ball, bird, box, hill, table_7_1
-from vision import segment
-from vision.scene import ABType, Scene
+from arena.vision import segment
+from arena.vision.scene import ABType, Scene
 
 PLANNER = TrajectoryPlanner()
 

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from bots.angryber.features import features, variant_features
-from bots.angryber.tree import build_tree
+from arena.bots.angryber.features import features, variant_features
+from arena.bots.angryber.tree import build_tree
 from tests.bots.angryber_scenes import TABLE_7_1, I, W, ball, box, table_7_1
-from vision.scene import ABType
+from arena.vision.scene import ABType
 
 PIG_X1 = 10 * math.pi * 100  # a pig of radius 10, c = 10
 

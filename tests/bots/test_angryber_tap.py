@@ -10,13 +10,13 @@ import random
 import numpy as np
 import pytest
 
-from bots.angryber.tap import tap_time
-from bots.planner import TrajectoryPlanner
-from sim.birds import World, from_dict, load_bundled, to_dict
-from sim.birds.launch import Shot
-from sim.birds.render import screenshot
-from vision import segment
-from vision.scene import Sling
+from arena.bots.angryber.tap import tap_time
+from arena.bots.planner import TrajectoryPlanner
+from arena.sim.birds import World, from_dict, load_bundled, to_dict
+from arena.sim.birds.launch import Shot
+from arena.sim.birds.render import screenshot
+from arena.vision import segment
+from arena.vision.scene import Sling
 
 SLING = Sling((113, 382, 12, 57))  # scale 69, reference point (119, 389); sling.x = 113
 S, RX, SX = 69, 119, 113

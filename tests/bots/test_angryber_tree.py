@@ -4,11 +4,11 @@ import doctest
 
 import pytest
 
-import bots.angryber.features
-import bots.angryber.tree
-from bots.angryber.tree import MERGE_TOLERANCE_PX, build_tree, complete_tree
+import arena.bots.angryber.features
+import arena.bots.angryber.tree
+from arena.bots.angryber.tree import MERGE_TOLERANCE_PX, build_tree, complete_tree
 from tests.bots.angryber_scenes import TABLE_7_1, I, S, W, ball, bird, box, hill, table_7_1
-from vision.scene import ABType
+from arena.vision.scene import ABType
 
 
 def shape(tree):
@@ -16,7 +16,7 @@ def shape(tree):
     return {n.name: (n.target_class, n.extent, tuple(tree[p].name for p in n.parents)) for n in tree}
 
 
-@pytest.mark.parametrize("module", [bots.angryber.tree, bots.angryber.features])
+@pytest.mark.parametrize("module", [arena.bots.angryber.tree, arena.bots.angryber.features])
 def test_doctests(module):
     result = doctest.testmod(module)
     assert result.attempted > 0 and result.failed == 0

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from bots.agent import Agent, Observation
-from bots.naive import TAP_PERCENT, NaiveAgent, tap_percent
-from bots.planner import TrajectoryPlanner
-from vision.scene import ABType, Scene, SceneObject, Shape, Sling
+from arena.bots.agent import Agent, Observation
+from arena.bots.naive import TAP_PERCENT, NaiveAgent, tap_percent
+from arena.bots.planner import TrajectoryPlanner
+from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling
 
 SLING = Sling((113, 382, 12, 57))  # scale 69, reference point (119, 389)
 S, (RX, RY) = 69, (119, 389)

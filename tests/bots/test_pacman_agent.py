@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from bots.modelfile import ModelFileError
-from bots.pacman import agent as ag
-from bots.pacman.agent import RLPacman, RLPacmanConfig, initial_q, reward, shipped_model
+from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman import agent as ag
+from arena.bots.pacman.agent import RLPacman, RLPacmanConfig, initial_q, reward, shipped_model
 
 
 def test_event_bits_are_the_engines():
-    from sim.pacman import engine
+    from arena.sim.pacman import engine
 
     assert (ag.PILL, ag.POWER_PILL, ag.GHOST_EATEN, ag.DEATH, ag.LEVEL_CLEAR, ag.WALL) == (
         engine.PILL, engine.POWER_PILL, engine.GHOST_EATEN, engine.DEATH, engine.LEVEL_CLEAR, engine.WALL)

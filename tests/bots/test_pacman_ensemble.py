@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from bots.modelfile import ModelFileError
-from bots.pacman.ensemble import TacticEnsemble, TacticPacman
-from bots.pacman.graph import EAST, NORTH, WEST
-from bots.pacman.state import TACTICS, THESIS, features, tactic_named
+from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
+from arena.bots.pacman.graph import EAST, NORTH, WEST
+from arena.bots.pacman.state import TACTICS, THESIS, features, tactic_named
 from tests.bots.test_pacman_mcts import view
 
 

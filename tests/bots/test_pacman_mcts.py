@@ -6,10 +6,10 @@ import random
 import numpy as np
 import pytest
 
-from bots.pacman.forward import ModelRules, Sim
-from bots.pacman.graph import EAST, SOUTH, WEST
-from bots.pacman.mcts import MCTS, MCTSConfig, MCTSPacman, follow_corridor, ucb1
-from bots.pacman.state import TACTICS, features
+from arena.bots.pacman.forward import ModelRules, Sim
+from arena.bots.pacman.graph import EAST, SOUTH, WEST
+from arena.bots.pacman.mcts import MCTS, MCTSConfig, MCTSPacman, follow_corridor, ucb1
+from arena.bots.pacman.state import TACTICS, features
 from tests.bots.pacman_positions import G, at, view
 
 FULL_SPEED = ModelRules(ghost_speed=100)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
-from bots.pacman.state import Features, Ghost, View, features, safe_junctions, target, threatening
+from arena.bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
+from arena.bots.pacman.state import Features, Ghost, View, features, safe_junctions, target, threatening
 from tests.bots.pacman_positions import G, at, view
 
 
@@ -99,8 +99,8 @@ def test_trapped_between_two_ghosts():
 def test_trapped_she_never_heads_into_a_threat_while_another_way_is_open():
     """Brute force on the pink maze: in every trapped position with a threat, when some
     junction's shortest path does not start towards a threat, s5 does not point at one."""
-    from bots.pacman.state import target, threat_directions
-    from sim.pacman import bundled_mazes
+    from arena.bots.pacman.state import target, threat_directions
+    from arena.sim.pacman import bundled_mazes
 
     g = maze_graph(tuple(bundled_mazes()[0].floor_rows))
     rng = np.random.default_rng(5)
@@ -130,8 +130,8 @@ def test_state_index_packs_into_2048():
 
 def test_graph_matches_the_engine_on_every_bundled_maze():
     """Our BFS all-pairs table equals the engine's (scipy's Dijkstra), tunnels included."""
-    from sim.pacman import bundled_mazes
-    from sim.pacman.graph import graph
+    from arena.sim.pacman import bundled_mazes
+    from arena.sim.pacman.graph import graph
 
     for maze in bundled_mazes():
         ours, engine = maze_graph(tuple(maze.floor_rows)), graph(maze)

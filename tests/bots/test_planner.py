@@ -9,12 +9,12 @@ import math
 import numpy as np
 import pytest
 
-from bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
-from sim.birds import Shot, World, bundled_levels, load
-from sim.birds.render import screenshot
+from arena.bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
+from arena.sim.birds import Shot, World, bundled_levels, load
+from arena.sim.birds.render import screenshot
 from tests.sim.model import flight_angle, release_angle, speed
-from vision import segment
-from vision.scene import ABType, Scene, SceneObject, Shape, Sling
+from arena.vision import segment
+from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling
 
 SLING = Sling((113, 382, 12, 57))  # the bundled levels' sling box: scale 69, reference point (119, 389)
 S, (RX, RY) = 69, (119, 389)

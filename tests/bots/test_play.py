@@ -7,10 +7,10 @@ import time
 
 import pytest
 
-from bots.naive import NaiveAgent
-from bots.play import play, summary
-from server.birds import BirdsServer, ServerConfig
-from sim.birds import LEVELS, from_dict, load_bundled, save, to_dict
+from arena.bots.naive import NaiveAgent
+from arena.bots.play import play, summary
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.sim.birds import LEVELS, from_dict, load_bundled, save, to_dict
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 TEAM = 28888

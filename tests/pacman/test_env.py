@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from sim.pacman import parse_cs188
+from arena.sim.pacman import parse_cs188
 import arena.envs  # noqa: F401  (registers arena/MsPacman-tile-v0)
-from sim.pacman.env import MsPacmanTileEnv
+from arena.sim.pacman.env import MsPacmanTileEnv
 
 
 @pytest.mark.parametrize("kwargs", [{}, {"noop": True, "observation": "rgb"}, {"terminate_on_level_clear": True}])

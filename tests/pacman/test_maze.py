@@ -2,8 +2,8 @@
 
 import pytest
 
-from sim.pacman import MazeError, bundled_mazes, load_maze, parse_cs188, parse_maze
-from sim.pacman.graph import graph
+from arena.sim.pacman import MazeError, bundled_mazes, load_maze, parse_cs188, parse_maze
+from arena.sim.pacman.graph import graph
 
 # shared/spec/pacman.md section 3: (pills, power-pill tiles, tunnel rows)
 FACTS = {
@@ -42,7 +42,7 @@ def test_maze_facts(mazes, k):
 def test_pink_maximum_score_is_14400(mazes):
     """Thesis 6.1: 220 * 10 + 4 * 50 + 4 * (200 + 400 + 800 + 1600) = 14400."""
     m = mazes[0]
-    from sim.pacman.rules import THESIS
+    from arena.sim.pacman.rules import THESIS
     total = len(m.pills) * THESIS.pill_score + len(m.power_pills) * (THESIS.power_score + sum(
         THESIS.ghost_points(n) for n in range(4)))
     assert total == 14400

@@ -4,9 +4,9 @@ import json
 
 import numpy as np
 
-from sim.pacman import bundled_mazes, parse_cs188
-from sim.pacman.engine import Game
-from sim.pacman.render import GHOST_COLOURS, PACMAN_COLOUR, Renderer, screenshot, write_png
+from arena.sim.pacman import bundled_mazes, parse_cs188
+from arena.sim.pacman.engine import Game
+from arena.sim.pacman.render import GHOST_COLOURS, PACMAN_COLOUR, Renderer, screenshot, write_png
 
 
 def test_screenshot_size_and_colours():

@@ -2,10 +2,10 @@
 
 import random
 
-from sim.pacman import bundled_mazes, parse_cs188, parse_maze
-from sim.pacman.engine import (DEATH, EXTRA_LIFE, GAME_OVER, GHOST_EATEN, LEVEL_CLEAR, LEVEL_TIMEOUT, PILL,
+from arena.sim.pacman import bundled_mazes, parse_cs188, parse_maze
+from arena.sim.pacman.engine import (DEATH, EXTRA_LIFE, GAME_OVER, GHOST_EATEN, LEVEL_CLEAR, LEVEL_TIMEOUT, PILL,
                                POWER_PILL, WALL, Game)
-from sim.pacman.graph import EAST, NORTH, SOUTH, WEST, reverse
+from arena.sim.pacman.graph import EAST, NORTH, SOUTH, WEST, reverse
 
 OUT = dict(lair_base=(0, 0, 0, 0))  # ghosts start outside, at their CS188 start tiles
 

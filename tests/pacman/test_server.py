@@ -7,11 +7,11 @@ import time
 
 import pytest
 
-from server import pacman_protocol as pp
-from server.pacman import PacmanConfig, PacmanServer
-from sim.pacman import bundled_maze_paths, bundled_mazes
-from sim.pacman.engine import PILL, Game
-from sim.pacman.graph import EAST, WEST
+from arena.server import pacman_protocol as pp
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.sim.pacman import bundled_maze_paths, bundled_mazes
+from arena.sim.pacman.engine import PILL, Game
+from arena.sim.pacman.graph import EAST, WEST
 
 
 def test_golden_bytes():

@@ -6,10 +6,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rl.core import batched, evaluate_batch, run_episode
-from rl.domains import GYMNASIUM, THESIS, InvertedPendulum, MountainCar, PendulumConfig, angular_acceleration
-from rl.features import RBFGrid, StateAction, pendulum_features
-from rl.lstd import greedy_policy
+from arena.rl.core import batched, evaluate_batch, run_episode
+from arena.rl.domains import GYMNASIUM, THESIS, InvertedPendulum, MountainCar, PendulumConfig, angular_acceleration
+from arena.rl.features import RBFGrid, StateAction, pendulum_features
+from arena.rl.lstd import greedy_policy
 
 
 class FixedDraw:
@@ -202,7 +202,7 @@ def test_batched_falls_back_to_one_call_per_row():
 
 
 def test_state_action_batch_on_features_without_a_batch_method():
-    from rl.features import OneHot
+    from arena.rl.features import OneHot
 
     sa = StateAction(OneHot(4), 2)
     w = np.arange(8.0)

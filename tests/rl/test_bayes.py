@@ -1,4 +1,4 @@
-"""rl.bayes: the matrix-normal / inverse-Wishart regression against closed forms and Monte Carlo.
+"""arena.rl.bayes: the matrix-normal / inverse-Wishart regression against closed forms and Monte Carlo.
 
 Reference formulas (DeGroot 1970 Sec. 11.10; Minka 2000): posterior C' = C + X X^T,
 M' = (M C + Y X^T) C'^-1, W' = W + Y Y^T + M C M^T - M' C' M'^T, n' = n + N; the evidence
@@ -12,7 +12,7 @@ import pytest
 from scipy import stats
 from scipy.special import multigammaln
 
-from rl.bayes import BayesianLinearRegression, LinearGaussianPrior, StudentT
+from arena.rl.bayes import BayesianLinearRegression, LinearGaussianPrior, StudentT
 
 
 def spd(rng, d, ridge=0.5):

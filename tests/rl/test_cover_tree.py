@@ -5,7 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
-from rl.cover_tree import CoverTree, l1_distance, l2_distance, linf_distance
+from arena.rl.cover_tree import CoverTree, l1_distance, l2_distance, linf_distance
 
 
 def hamming(a, b):

@@ -1,4 +1,4 @@
-"""rl.ctbrl (thesis Alg. 5.1): the context tree's inference, sampling and the pendulum."""
+"""arena.rl.ctbrl (thesis Alg. 5.1): the context tree's inference, sampling and the pendulum."""
 
 import itertools
 import math
@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from rl.bayes import LinearGaussianPrior
-from rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from rl.ctbrl import CTBRLAgent, CTBRLConfig, ContextTree, DynamicsTrees, offline_policy
-from rl.domains.pendulum import InvertedPendulum
-from rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
+from arena.rl.bayes import LinearGaussianPrior
+from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
+from arena.rl.ctbrl import CTBRLAgent, CTBRLConfig, ContextTree, DynamicsTrees, offline_policy
+from arena.rl.domains.pendulum import InvertedPendulum
+from arena.rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
 
 PRIOR_1D = LinearGaussianPrior(2, 1, precision=1e-2, scale=1e-2)
 

@@ -6,9 +6,9 @@ import pkgutil
 
 import pytest
 
-import rl
+import arena.rl
 
-MODULES = sorted(m.name for m in pkgutil.walk_packages(rl.__path__, "rl."))
+MODULES = sorted(m.name for m in pkgutil.walk_packages(arena.rl.__path__, "arena.rl."))
 
 
 @pytest.mark.parametrize("name", MODULES)

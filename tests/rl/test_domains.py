@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from rl.core import run_episode, uniform_policy
-from rl.domains import (GYMNASIUM, THESIS, BoyanChain, InvertedPendulum, MountainCar, PendulumConfig,
+from arena.rl.core import run_episode, uniform_policy
+from arena.rl.domains import (GYMNASIUM, THESIS, BoyanChain, InvertedPendulum, MountainCar, PendulumConfig,
                         PuddleConfig, PuddleWorld, angular_acceleration, spike_features)
 
 NOISELESS_CAR = dataclasses.replace(THESIS, action_noise=0.0)

@@ -5,8 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from rl.domains import BoyanChain, random_mdp
-from rl.dp import policy_evaluation, policy_iteration, q_from_v, value_iteration
+from arena.rl.domains import BoyanChain, random_mdp
+from arena.rl.dp import policy_evaluation, policy_iteration, q_from_v, value_iteration
 
 
 def brute_force_optimum(mdp):

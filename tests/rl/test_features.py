@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from rl.core import Transition
-from rl.domains import BoyanChain
-from rl.features import OneHot, RBFGrid, StateAction, StateAggregation, TileCoding, pendulum_features
-from rl.lstd import lstd
+from arena.rl.core import Transition
+from arena.rl.domains import BoyanChain
+from arena.rl.features import OneHot, RBFGrid, StateAction, StateAggregation, TileCoding, pendulum_features
+from arena.rl.lstd import lstd
 
 
 def test_state_aggregation_cells():

@@ -1,14 +1,14 @@
-"""rl.gprl (thesis Sec. 5.3's GP-RL): the sparse GP's mean against closed forms, the pendulum."""
+"""arena.rl.gprl (thesis Sec. 5.3's GP-RL): the sparse GP's mean against closed forms, the pendulum."""
 
 import math
 
 import numpy as np
 import pytest
 
-from rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from rl.domains.pendulum import InvertedPendulum
-from rl.gprl import GPDynamics, GPMeanMDP, GPRLAgent, GPRLConfig, SparseGP, offline_policy
-from rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
+from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains.pendulum import InvertedPendulum
+from arena.rl.gprl import GPDynamics, GPMeanMDP, GPRLAgent, GPRLConfig, SparseGP, offline_policy
+from arena.rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
 
 VAR = np.array([0.5, 0.8])  # kernel variances per input dimension
 NOISE = np.array([0.01, 0.04])  # noise variance per output

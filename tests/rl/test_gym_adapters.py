@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import arena.envs  # noqa: F401  (registers the arena/... ids)
-from rl.core import Domain, run_episode, uniform_policy
-from rl.domains import BoyanChain, MountainCar, GYMNASIUM
-from rl.gym_adapters import DomainEnv, GymDomain
+from arena.rl.core import Domain, run_episode, uniform_policy
+from arena.rl.domains import BoyanChain, MountainCar, GYMNASIUM
+from arena.rl.gym_adapters import DomainEnv, GymDomain
 
 
 def test_arena_mountain_car_equals_gymnasiums_step_for_step():

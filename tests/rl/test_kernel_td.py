@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from rl.core import run_episode
-from rl.domains import BoyanChain
-from rl.gptd import GPTD, GPTDConfig
-from rl.kernel_agents import KernelEvaluation, KernelSarsa
-from rl.kernels import DeltaKernel, Dictionary, GaussianKernel, StateActionKernel, action_kernel, sa_point
-from rl.rvm import RVMConfig, fast_rvm
-from rl.rvmtd import RVMTD, RVMTDConfig
+from arena.rl.core import run_episode
+from arena.rl.domains import BoyanChain
+from arena.rl.gptd import GPTD, GPTDConfig
+from arena.rl.kernel_agents import KernelEvaluation, KernelSarsa
+from arena.rl.kernels import DeltaKernel, Dictionary, GaussianKernel, StateActionKernel, action_kernel, sa_point
+from arena.rl.rvm import RVMConfig, fast_rvm
+from arena.rl.rvmtd import RVMTD, RVMTDConfig
 
 
 def random_episodes(rng, n_episodes, dim, max_len, truncate_every=3):

@@ -1,13 +1,13 @@
-"""rl.lbrl (thesis Alg. 4.1): the per-action posteriors, Thompson samples, the pendulum."""
+"""arena.rl.lbrl (thesis Alg. 4.1): the per-action posteriors, Thompson samples, the pendulum."""
 
 
 import numpy as np
 import pytest
 
-from rl.bayes import LinearGaussianPrior
-from rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from rl.domains.pendulum import InvertedPendulum
-from rl.lbrl import (PENDULUM_BOX, DynamicsPosterior, LBRLAgent, LBRLConfig, offline_policy,
+from arena.rl.bayes import LinearGaussianPrior
+from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains.pendulum import InvertedPendulum
+from arena.rl.lbrl import (PENDULUM_BOX, DynamicsPosterior, LBRLAgent, LBRLConfig, offline_policy,
                      pendulum_outcome, pendulum_value_features)
 
 # a linear-Gaussian system with known dynamics: s' = A_a [s, 1] + e, e ~ N(0, V)

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from rl.domains import BoyanChain, InvertedPendulum, random_mdp, spike_features
-from rl.dp import policy_evaluation, policy_iteration, q_from_v
-from rl.features import OneHot, StateAction, Table, pendulum_features
-from rl.lstd import LSPIConfig, OnlineLSPI, OnlineLSPIConfig, greedy_policy, lspi, lstd, lstdq
+from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
+from arena.rl.domains import BoyanChain, InvertedPendulum, random_mdp, spike_features
+from arena.rl.dp import policy_evaluation, policy_iteration, q_from_v
+from arena.rl.features import OneHot, StateAction, Table, pendulum_features
+from arena.rl.lstd import LSPIConfig, OnlineLSPI, OnlineLSPIConfig, greedy_policy, lspi, lstd, lstdq
 
 
 def every_transition(chain):

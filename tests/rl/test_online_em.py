@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from rl.core import Transition, run_episode, uniform_policy
-from rl.domains import BoyanChain, PuddleWorld
-from rl.features import RBFGrid
-from rl.lstd import lstd
-from rl.online_em import ClusterModel, OnlineEMAgent, OnlineEMConfig, OnlineMixture
+from arena.rl.core import Transition, run_episode, uniform_policy
+from arena.rl.domains import BoyanChain, PuddleWorld
+from arena.rl.features import RBFGrid
+from arena.rl.lstd import lstd
+from arena.rl.online_em import ClusterModel, OnlineEMAgent, OnlineEMConfig, OnlineMixture
 
 
 def two_clusters(config=OnlineEMConfig(step_size=0.1, nu=0.01)):

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from rl.core import Transition
-from rl.td import TabularSarsaLambda, TDConfig
+from arena.rl.core import Transition
+from arena.rl.td import TabularSarsaLambda, TDConfig
 
 
 def three_state_episode(trace):

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from rl.core import Transition, run_episode
-from rl.domains import BoyanChain, random_mdp, spike_features
-from rl.dp import policy_iteration, q_from_v
-from rl.features import OneHot, StateAction, Table
-from rl.td import QLearning, SarsaLambda, TDConfig, TDLambda, WatkinsQLambda, decay_trace, td_error
+from arena.rl.core import Transition, run_episode
+from arena.rl.domains import BoyanChain, random_mdp, spike_features
+from arena.rl.dp import policy_iteration, q_from_v
+from arena.rl.features import OneHot, StateAction, Table
+from arena.rl.td import QLearning, SarsaLambda, TDConfig, TDLambda, WatkinsQLambda, decay_trace, td_error
 
 TRUE_13 = -2.0 * np.arange(13)
 

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from bots.client import (BirdsClient, Configuration, ConnectionClosed, GameState, Msg,
+from arena.bots.client import (BirdsClient, Configuration, ConnectionClosed, GameState, Msg,
                          Rejected, ServerTimeout, TimeUp)
 
 

@@ -12,8 +12,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from server import protocol as p
-from server.protocol import Configuration, GameState, Msg
+from arena.server import protocol as p
+from arena.server.protocol import Configuration, GameState, Msg
 
 
 def hx(text: str) -> bytes:
@@ -185,7 +185,7 @@ def test_configure_reply():
 
 
 def test_the_2014_table_reads_the_bodies_our_client_sends():
-    from server.dialects import AIBIRDS_2014, Fixed
+    from arena.server.dialects import AIBIRDS_2014, Fixed
     sizes = {msg: row.body.size for msg, row in AIBIRDS_2014.items() if isinstance(row.body, Fixed)}
     assert sizes == {msg: n for msg, n in p.BODY_LENGTH.items() if msg not in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST)}
 

@@ -2,8 +2,8 @@
 
 import pytest
 
-from server.protocol import REFUSED_CONFIGURE
-from server.round import Round
+from arena.server.protocol import REFUSED_CONFIGURE
+from arena.server.round import Round
 
 
 def test_the_clock_runs_from_the_start_and_drops_after_the_grace_period():

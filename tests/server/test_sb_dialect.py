@@ -9,10 +9,10 @@ import struct
 
 import pytest
 
-from server import sb_protocol as sb
-from server.birds import BirdsServer, ServerConfig
-from server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, Fixed, Pack
-from sim.birds import LEVELS
+from arena.server import sb_protocol as sb
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, Fixed, Pack
+from arena.sim.birds import LEVELS
 from tests.server.test_server import Raw
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from server.birds import BirdsServer, ServerConfig
-from sim.birds import LEVELS
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.sim.birds import LEVELS
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 SOLUTION = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json").read_text())

@@ -10,10 +10,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from server import sb_protocol as sb
-from server.birds import BirdsServer, ServerConfig
-from server.dialects import SCIENCE_BIRDS, BadBody
-from sim.birds import LEVELS
+from arena.server import sb_protocol as sb
+from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.dialects import SCIENCE_BIRDS, BadBody
+from arena.sim.birds import LEVELS
 from tests.server.test_server import Raw, configure
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))[:2]

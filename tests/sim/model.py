@@ -6,7 +6,7 @@ shared/spec/aibirds.md.
 
 import math
 
-from sim.birds import from_dict
+from arena.sim.birds import from_dict
 
 # spec section 3: breakpoints L (rad), corrections C (rad), speeds V (normalised)
 L = [0.130, 0.215, 0.296, 0.381, 0.476, 0.567, 0.657, 0.741, 0.832, 0.924, 1.014, 1.106, 1.197]

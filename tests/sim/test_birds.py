@@ -4,10 +4,10 @@ import math
 
 import pytest
 
-from sim.birds import Shot, World
-from sim.birds.abilities import explode
-from sim.birds.materials import BLASTS
-from sim.birds.world import DT
+from arena.sim.birds import Shot, World
+from arena.sim.birds.abilities import explode
+from arena.sim.birds.materials import BLASTS
+from arena.sim.birds.world import DT
 from tests.sim import model
 
 

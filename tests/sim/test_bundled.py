@@ -9,10 +9,10 @@ from collections import Counter
 
 import pytest
 
-from sim.birds import Shot, World, bundled_levels, bundled_packs, load
-from sim.birds.reach import unreachable_pigs
-from sim.birds.shapes import BLOCKS
-from sim.birds.world import DT
+from arena.sim.birds import Shot, World, bundled_levels, bundled_packs, load
+from arena.sim.birds.reach import unreachable_pigs
+from arena.sim.birds.shapes import BLOCKS
+from arena.sim.birds.world import DT
 
 LEVELS = [p for pack in bundled_packs() for p in bundled_levels(pack)]
 EPISODES = ("episode-1", "episode-2")

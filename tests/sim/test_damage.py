@@ -4,9 +4,9 @@ import math
 
 import pytest
 
-from sim.birds import Shot, World
-from sim.birds.materials import MATERIALS
-from sim.birds.world import DT
+from arena.sim.birds import Shot, World
+from arena.sim.birds.materials import MATERIALS
+from arena.sim.birds.world import DT
 from tests.sim import model
 
 

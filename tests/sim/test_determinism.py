@@ -6,7 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from sim.birds import Shot, World, from_dict
+from arena.sim.birds import Shot, World, from_dict
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from sim.birds import Shot, World, from_dict, to_dict
-from sim.birds.camera import Camera
-from sim.birds.world import DT
+from arena.sim.birds import Shot, World, from_dict, to_dict
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.world import DT
 from tests.sim.model import L, flight_angle, parabola_rad, speed
 
 

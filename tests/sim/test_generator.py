@@ -8,11 +8,11 @@ import random
 
 import pytest
 
-from sim.birds import World, from_dict, to_dict
-from sim.birds.generator import DIFFICULTY, REACH, Builder, _draw, generate, is_generated, rest_problem
-from sim.birds.reach import unreachable_pigs
-from sim.birds.science_birds import parse_science_birds, round_trip_problems, to_science_birds
-from sim.birds.shapes import BLOCKS
+from arena.sim.birds import World, from_dict, to_dict
+from arena.sim.birds.generator import DIFFICULTY, REACH, Builder, _draw, generate, is_generated, rest_problem
+from arena.sim.birds.reach import unreachable_pigs
+from arena.sim.birds.science_birds import parse_science_birds, round_trip_problems, to_science_birds
+from arena.sim.birds.shapes import BLOCKS
 
 G = 1.0  # the generator's ground
 

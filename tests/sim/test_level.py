@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from sim.birds.level import (
+from arena.sim.birds.level import (
     Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, from_dict, load, save, to_dict, validate,
 )
-from sim.birds.shapes import BLOCKS, BIRD_RADIUS, PIG_RADIUS
+from arena.sim.birds.shapes import BLOCKS, BIRD_RADIUS, PIG_RADIUS
 
 # A small valid level: two RectSmall (0.22 high) stacked exactly on the ground at y = 1,
 # a small pig (r 0.25) exactly on top of them, a hill, a platform and a TNT crate (0.55).

@@ -19,16 +19,16 @@ from dataclasses import replace
 import pymunk
 import pytest
 
-from sim.birds import World, bundled_levels, bundled_packs, load, to_dict
-from sim.birds.level import LevelError, from_dict
-from sim.birds.objects import block_object, pig_object
-from sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
-from sim.birds.science_birds import parse_science_birds, to_science_birds
-from sim.birds.shapes import PIG_RADIUS, polygon_area
-from sim.birds.world import ROLLING_DAMPING
-from server.ground_truth import ground_truth
+from arena.sim.birds import World, bundled_levels, bundled_packs, load, to_dict
+from arena.sim.birds.level import LevelError, from_dict
+from arena.sim.birds.objects import block_object, pig_object
+from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
+from arena.sim.birds.science_birds import parse_science_birds, to_science_birds
+from arena.sim.birds.shapes import PIG_RADIUS, polygon_area
+from arena.sim.birds.world import ROLLING_DAMPING
+from arena.server.ground_truth import ground_truth
 from tests.vision.frames import frame, level as empty_level, screen
-from vision import ABType, Shape, segment
+from arena.vision import ABType, Shape, segment
 
 SB = PHYSICS[SCIENCE_BIRDS]
 
@@ -227,7 +227,7 @@ def test_the_ground_truth_reports_the_flat_sided_colliders():
     assert len(pig["geometry"]["coordinates"][0]) == 16  # our disc: a CIRCLE_VERTICES-gon
 
 
-@pytest.mark.parametrize("module", ["sim.birds.physics", "sim.birds.shapes", "sim.birds.settle",
-                                    "sim.birds.science_birds", "sim.birds.world"])
+@pytest.mark.parametrize("module", ["arena.sim.birds.physics", "arena.sim.birds.shapes", "arena.sim.birds.settle",
+                                    "arena.sim.birds.science_birds", "arena.sim.birds.world"])
 def test_doctests(module):
     assert doctest.testmod(importlib.import_module(module)).failed == 0

@@ -8,9 +8,9 @@ point (119, 389) (``sim/birds/camera.py``). The planner's speed is
 
 import pytest
 
-from sim.birds.camera import Camera
-from sim.birds.level import Level, Pig, Sling, World
-from sim.birds.reach import ENVELOPE_SPEED, discriminant, pig_reach, unreachable_pigs
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.level import Level, Pig, Sling, World
+from arena.sim.birds.reach import ENVELOPE_SPEED, discriminant, pig_reach, unreachable_pigs
 
 CAMERA = Camera.fit(World(21.0, 12.0, 1.0), Sling(3.0, 1.0))
 

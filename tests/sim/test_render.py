@@ -16,12 +16,12 @@ import cv2
 import numpy as np
 import pytest
 
-from sim.birds.camera import Camera
-from sim.birds.level import from_dict
-from sim.birds.objects import GameObject, bird_object, egg_object, level_objects
-from sim.birds.render import render, screenshot
-from vision import palette
-from vision.palette import mbr_code
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.level import from_dict
+from arena.sim.birds.objects import GameObject, bird_object, egg_object, level_objects
+from arena.sim.birds.render import render, screenshot
+from arena.vision import palette
+from arena.vision.palette import mbr_code
 
 SLING_CODES = (345, 418, 273, 281, 209, 346, 354, 282, 351)
 # every code the contract gives an object (the background must use none of them)

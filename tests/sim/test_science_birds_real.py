@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import pytest
 
-from sim.birds.generator import rest_problem
-from sim.birds.geometry import OVERLAP_TOLERANCE
-from sim.birds.level import LevelError, validate
-from sim.birds.science_birds import parse_science_birds
-from sim.birds.settle import SETTLE_SECONDS
-from sim.birds.shapes import TNT_SIZE
-from sim.birds.world import World
+from arena.sim.birds.generator import rest_problem
+from arena.sim.birds.geometry import OVERLAP_TOLERANCE
+from arena.sim.birds.level import LevelError, validate
+from arena.sim.birds.science_birds import parse_science_birds
+from arena.sim.birds.settle import SETTLE_SECONDS
+from arena.sim.birds.shapes import TNT_SIZE
+from arena.sim.birds.world import World
 
 H = 20 * 480 / 840
 GROUND = H / 2 - 2.5  # SB y = -3.5 in our coordinates, camera centre y = -1

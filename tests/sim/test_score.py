@@ -2,7 +2,7 @@
 
 import pytest
 
-from sim.birds import LOST, PLAYING, WON, Shot, World
+from arena.sim.birds import LOST, PLAYING, WON, Shot, World
 from tests.sim import model
 
 

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.birds import Shot, World
-from sim.birds.world import DT
+from arena.sim.birds import Shot, World
+from arena.sim.birds.world import DT
 from tests.sim.test_flight import drag_at, open_level
 
 SHOT_DEG = 30.0

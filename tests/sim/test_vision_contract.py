@@ -14,12 +14,12 @@ import cv2
 import numpy as np
 import pytest
 
-from sim.birds import World, load_bundled
-from sim.birds.camera import Camera
-from sim.birds.level import from_dict
-from sim.birds.objects import bird_object, level_objects
-from sim.birds.render import queue_layout, render
-from vision import palette
+from arena.sim.birds import World, load_bundled
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.level import from_dict
+from arena.sim.birds.objects import bird_object, level_objects
+from arena.sim.birds.render import queue_layout, render
+from arena.vision import palette
 
 # the 2014 MBR vision
 WHITE_BOX_ROWS = (60, 385)  # findWhiteBirdsMBRs drops a box whose y lies outside

@@ -8,10 +8,10 @@ import math
 
 import numpy as np
 
-from sim.birds.camera import Camera
-from sim.birds.level import Level, from_dict
-from sim.birds.objects import GameObject, bird_object, block_object, pig_object, tnt_object
-from sim.birds.render import render
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.level import Level, from_dict
+from arena.sim.birds.objects import GameObject, bird_object, block_object, pig_object, tnt_object
+from arena.sim.birds.render import render
 
 
 def level(width: float = 21.0, height: float = 12.0, hills=(), platforms=(), birds=("red",)) -> Level:

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from vision import palette, segment
+from arena.vision import palette, segment
 
 
 def frames():

@@ -3,8 +3,8 @@ spec section 5): ``code = 64 (R >> 5) + 8 (G >> 5) + (B >> 5)``."""
 
 import pytest
 
-from vision import palette
-from vision.colours import CLASSES
+from arena.vision import palette
+from arena.vision.colours import CLASSES
 
 CONTRACT = {  # name in vision.palette: code from shared/spec/vision-contract.md
     "SKY": 375, "GROUND": 11, "SLING": 345, "SLING_MARK": 64, "PIG": 376, "PIG_SNOUT": 250,

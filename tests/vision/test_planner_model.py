@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from vision import planner_model as m
+from arena.vision import planner_model as m
 
 below, above = (lambda b: math.nextafter(b, 0)), (lambda b: math.nextafter(b, 2))
 

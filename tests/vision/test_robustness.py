@@ -5,12 +5,12 @@ import math
 
 import pytest
 
-from sim.birds import World, load_bundled
-from sim.birds.camera import Camera
-from sim.birds.render import screenshot
+from arena.sim.birds import World, load_bundled
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.render import screenshot
 from tests.vision.frames import catalogue, frame
-from vision import segment
-from vision.perturb import PERTURBATIONS
+from arena.vision import segment
+from arena.vision.perturb import PERTURBATIONS
 
 
 def fixed_frames():

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from vision.scene import ABType, Scene, SceneObject, Shape, Sling, mbr_sling_box, polygon_area, rect_vertices
+from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling, mbr_sling_box, polygon_area, rect_vertices
 
 
 def test_abtype_ids_of_the_original_vision():

@@ -8,13 +8,13 @@ import math
 
 import pytest
 
-from sim.birds.camera import Camera
-from sim.birds.objects import block_object, pig_object, terrain_objects
-from sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS, TNT_SIZE
-from sim.birds.render import queue_layout
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.objects import block_object, pig_object, terrain_objects
+from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS, TNT_SIZE
+from arena.sim.birds.render import queue_layout
 from tests.vision.frames import CATALOGUE, PIGS, TNTS, bird, catalogue, frame, level, screen
-from vision import ABType, Shape, segment
-from vision.scene import MATERIAL_TYPES
+from arena.vision import ABType, Shape, segment
+from arena.vision.scene import MATERIAL_TYPES
 
 PPU = 40.0  # 21 x 12 world units in 840 x 480
 

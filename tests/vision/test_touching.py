@@ -5,9 +5,9 @@ import math
 
 import pytest
 
-from sim.birds.objects import block_object, pig_object
+from arena.sim.birds.objects import block_object, pig_object
 from tests.vision.frames import frame, level
-from vision import segment
+from arena.vision import segment
 
 
 def count(objects, material="wood"):
