@@ -6,17 +6,21 @@ local AIBIRDS server of its own on a free port, screenshot in, shot out, with th
 competition's 3 minutes of simulated play a level. It prints the levels side by side
 (score, shots, the 3-star threshold), writes the tournament's files (results, the
 Table 7.2 summary, charts, every game's record) and one replay GIF, AngryBER2's game,
-re-simulated from its record (``arena.replay_render``), and says where they are.
+re-simulated from its record (``arena.replay.film``), and says where they are.
 
 No network (loopback only), no display, no simulator inside the agents.
 """
 
 from __future__ import annotations
 
-import json
 import tempfile
 import time
 from pathlib import Path
+
+from arena.files import read_lines
+from arena.replay.film import EVERY, render_record
+from arena.tournament.config import Bot, TournamentConfig, pack_label
+from arena.tournament.run import run_tournament
 
 BOTS = ("naive", "angryber2")
 LEVELS = "episode-1:1-6"
@@ -26,10 +30,6 @@ QUICK_LEVELS = "tutorial:1-2"
 def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick: bool = False) -> int:
     """Play ``levels`` (a pack, optionally with the levels to play: ``episode-1:1-6``) with
     naive and AngryBER2; ``quick``: the first two tutorial levels and a coarser GIF."""
-    from arena.replay import read_record
-    from arena.replay_render import EVERY, render_record
-    from arena.tournament import Bot, TournamentConfig, pack_label, run_tournament
-
     if quick and levels == LEVELS:
         levels = QUICK_LEVELS
     out_dir = Path(out) if out else Path(tempfile.mkdtemp(prefix="arena-demo-"))
@@ -38,14 +38,14 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
           f"each against a local server of its own, {config.level_minutes:g} minutes of simulated play a level\n")
     start = time.perf_counter()
     summary = run_tournament(config, out_dir)
-    lines = [json.loads(line) for line in (out_dir / "results.jsonl").read_text().splitlines()]
+    lines = read_lines(out_dir / "results.jsonl")
     print(side_by_side(lines, summary.rows))
     print(f"\n{time.perf_counter() - start:.1f} s wall")
 
     label = pack_label(levels)
     record = next((out_dir / "records" / "angryber2" / "0").glob("*/*.jsonl"))
     gif = out_dir / "angryber2.gif"
-    render_record(read_record(record), gif, every=EVERY * (4 if quick else 1))
+    render_record(read_lines(record), gif, every=EVERY * (4 if quick else 1))
     print(f"\nfiles in {out_dir}/:\n"
           f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"
           f"  plots/                   score per level, levels won\n"

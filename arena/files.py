@@ -1,11 +1,23 @@
-"""Finding and writing the files the command line works on: levels, packs, PNGs, and the
-settings and JSON-lines records that make tournaments and experiments resumable."""
+"""The files arena's uses work on: levels and packs, level numbers, PNGs, and the JSON-lines
+records and settings that make game records replayable and tournaments and experiments
+resumable.
+
+A JSON-lines file here is appended a whole line at a time and forced to disk
+(:func:`append_lines`), so a process killed at any moment leaves at most one torn last
+line, which :func:`read_lines` drops; a bad line anywhere else is an error that names it.
+
+>>> parse_levels("1,4,7-9")
+[1, 4, 7, 8, 9]
+"""
 
 from __future__ import annotations
 
 import json
 import os
 from pathlib import Path
+
+import cv2
+import numpy as np
 
 from arena.sim.birds import LEVELS, Level, bundled_packs, load_any
 
@@ -38,18 +50,40 @@ def level_paths(refs: list[str]) -> list[Path]:
     return list(dict.fromkeys(out))
 
 
+def parse_levels(text: str) -> list[int]:
+    """Level numbers from "1-21", "3" or "1,4,7-9" (1-based, in order, no duplicates)."""
+    out: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        lo, sep, hi = part.partition("-")
+        try:
+            first, last = int(lo), int(hi) if sep else int(lo)
+        except ValueError:
+            raise ValueError(f"{text!r}: {part!r} is not a level number or a range like 7-9") from None
+        if first < 1 or last < first:
+            raise ValueError(f"{text!r}: {part!r} is not a range of levels from 1 up")
+        out += [n for n in range(first, last + 1) if n not in out]
+    return out
+
+
 def load_level(ref: str) -> Level:
     """A level from a file path (JSON or Science Birds XML) or a bundled ``PACK/NAME``."""
     return load_any(level_path(ref))
 
 
-def write_png(path: str | Path, image) -> None:
+def write_png(path: str | Path, image: np.ndarray) -> None:
     """Write an RGB image (numpy, H x W x 3) as PNG, creating the folder."""
-    import cv2
-
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(path), cv2.cvtColor(image, cv2.COLOR_RGB2BGR)):
         raise OSError(f"cannot write {path}")
+
+
+def read_image(path: str | Path) -> np.ndarray:
+    """An image file as (h, w, 3) uint8 RGB; OSError if it cannot be read."""
+    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise OSError(f"cannot read an image from {path}")
+    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
 def keep_settings(stored: Path, settings: dict, what: str, retry: str) -> None:
@@ -82,3 +116,27 @@ def rewrite_lines(path: Path, lines: list[dict]) -> None:
     tmp = path.with_suffix(".tmp")
     tmp.write_text("".join(json.dumps(line) + "\n" for line in lines), encoding="utf-8")
     os.replace(tmp, path)
+
+
+def read_lines(path: str | Path) -> list[dict]:
+    """The JSON lines of ``path``; a torn last line (a killed writer) is dropped, a bad line
+    elsewhere is an error naming ``path:line``."""
+    lines = []
+    rows = Path(path).read_text(encoding="utf-8").splitlines()
+    for number, row in enumerate(rows, 1):
+        try:
+            lines.append(json.loads(row))
+        except json.JSONDecodeError:
+            if number == len(rows):
+                break
+            raise ValueError(f"{path}:{number}: not a JSON line") from None
+    return lines
+
+
+def resume_lines(path: Path) -> list[dict]:
+    """The complete lines of a record being resumed; a torn last line is cut off the file too,
+    so that the next append starts on a line of its own."""
+    lines = read_lines(path)
+    if not path.read_bytes().endswith(b"\n") and path.stat().st_size:
+        rewrite_lines(path, lines)
+    return lines

@@ -44,7 +44,7 @@ import numpy as np
 
 from arena.files import level_paths
 from arena.local import local_birds_server
-from arena.tournament import folder_visits
+from arena.tournament.run import folder_visits
 
 AGENTS = ("naive", "angryber1", "angryber2")
 SHOTS = 18  # 3 minutes of play at about 10 s a shot
@@ -68,7 +68,7 @@ class Runs:
 
 
 def make_agent(name: str, seed: int, model: str | None):
-    from arena.play_cmd import AGENTS as FACTORIES
+    from arena.cli.play import AGENTS as FACTORIES
 
     return FACTORIES[name](seed, model if name != "naive" else None)
 
@@ -151,7 +151,7 @@ def targets(results: dict[str, dict[str, Runs]], paths: list[str]) -> list[str]:
 
 def generated_levels(count: int, folder: Path) -> list[str]:
     """``count`` generated levels (seeds 1000.., difficulties 1..5 in turn), never trained on."""
-    from arena.levels_cmd import generate_verified
+    from arena.cli.levels import generate_verified
     from arena.sim.birds import save
 
     paths = []

@@ -7,7 +7,7 @@
    process on ``--workers`` processes (default: all cores): total wall time.
 3. Candidate parallelism on one level (the slowest of step 1), 1 vs ``--workers``.
 4. Generator throughput on one core: valid, at-rest, solver-verified levels per
-   minute (``arena.levels_cmd.generate_verified``) for ``--gen-count`` seeds at each
+   minute (``arena.cli.levels.generate_verified``) for ``--gen-count`` seeds at each
    difficulty 1..5, with the attempts it took (rejections included in the time).
 
     python benchmarks/levels.py [--workers N] [--gen-count 4]
@@ -21,8 +21,8 @@ import statistics
 import time
 
 
-from arena.levels_cmd import generate_verified, verify
-from arena.solver import solve
+from arena.cli.levels import generate_verified, verify
+from arena.birds.solver import solve
 from arena.sim.birds import bundled_levels, load
 
 EPISODES = ("episode-1", "episode-2")

@@ -15,7 +15,7 @@ import threading
 import time
 
 
-from arena.rl_pacman import GameView, single_life_game, train
+from arena.pacman.episodes import GameView, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games

@@ -33,7 +33,7 @@ from sim_birds import tower_level  # benchmarks/sim_birds.py
 
 
 def start_server(levels: Path, port: int) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-m", "arena.cli", "serve", "birds", "--port", str(port),
+    proc = subprocess.Popen([sys.executable, "-m", "arena", "serve", "birds", "--port", str(port),
                              "--levels", str(levels)], stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline:

@@ -25,7 +25,7 @@ for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_threads, "1")
 
 
-from arena.tournament import Bot, TournamentConfig, run_tournament
+from arena.tournament.run import Bot, TournamentConfig, run_tournament
 
 TARGET = 60.0  # level plays per minute per core, naive agent
 

@@ -19,6 +19,7 @@ Re-running skips the finished units; a torn last line (a kill mid-write) is drop
 
 from __future__ import annotations
 
+import importlib
 import json
 import time
 import zlib
@@ -28,8 +29,8 @@ from typing import Any, Callable, Iterable, Iterator
 
 import numpy as np
 
-from arena.files import append_lines, keep_settings, rewrite_lines
-from arena.replay import read_record
+from arena.files import append_lines, keep_settings, resume_lines
+from arena.jobs import run_jobs
 
 
 @dataclass(frozen=True)
@@ -99,8 +100,6 @@ class Task:
 
 def do_task(task: Task) -> Result:
     """Run one unit (in this process, a forked one or a Ray task): import its figure, time it."""
-    import importlib
-
     work: Work = importlib.import_module(task.module).run_unit
     t0 = time.perf_counter()
     points, extra = work(task.protocol, task.unit)
@@ -108,19 +107,9 @@ def do_task(task: Task) -> Result:
 
 
 def backend(name: str, workers: int, address: str | None = None) -> Callable[[list[Task]], Iterator[Result]]:
-    """The units' results as they complete: ``local`` (this process or forked processes, the
-    tournament's pool) or ``ray`` (the tournament's Ray tasks; Ray imported only here)."""
-    if workers < 1:
-        raise ValueError(f"--workers must be at least 1, got {workers}")
-    if name == "local":
-        from arena.tournament import local_runs
-
-        return lambda todo: local_runs(todo, workers, do_task)
-    if name == "ray":
-        from arena.tournament_ray import ray_runs
-
-        return lambda todo: ray_runs(todo, workers, address, do_task)
-    raise ValueError(f"--backend must be 'local' or 'ray', got {name!r}")
+    """The units' results as they complete, on a worker pool of :mod:`arena.jobs`: ``local``
+    (this process or forked processes) or ``ray``."""
+    return lambda todo: run_jobs(todo, do_task, workers, name, address)
 
 
 def records_path(out_dir: Path, figure: str) -> Path:
@@ -137,10 +126,7 @@ def open_records(out_dir: Path, figure: str, settings: dict) -> list[dict]:
     keep_settings(out_dir / f"{figure}.settings.json", settings, f"{figure} experiment", "its own --scale/--seed")
     if not path.exists():
         return []
-    lines = read_record(path)
-    if not path.read_text(encoding="utf-8").endswith("\n"):  # torn: keep the complete lines only
-        rewrite_lines(path, lines)
-    return lines
+    return resume_lines(path)
 
 
 @dataclass

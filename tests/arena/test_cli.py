@@ -12,7 +12,7 @@ from arena.sim.birds import World, load_bundled
 
 
 def test_help_lists_the_subcommands():
-    out = subprocess.run([sys.executable, "-m", "arena.cli", "--help"], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([sys.executable, "-m", "arena", "--help"], capture_output=True, text=True, check=True).stdout
     for command in ("demo", "sim", "render"):
         assert command in out
 
@@ -74,7 +74,7 @@ def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):
 
 
 def test_read_teams_skips_comments_and_blank_lines(tmp_path):
-    from arena.round_options import read_teams
+    from arena.cli.options import read_teams
 
     roster = tmp_path / "teams.txt"
     roster.write_text("# roster\n28888\n 42 # another\n\n")

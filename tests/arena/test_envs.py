@@ -43,7 +43,7 @@ def test_every_registered_environment_passes_check_env(env_id, kwargs):
 
 
 @pytest.mark.parametrize("module", ["arena.envs", "arena.sim.birds.env", "arena.sim.pacman.env", "arena.rl.gym_adapters",
-                                    "arena.replay_render"])
+                                    "arena.replay.film"])
 def test_doctests(module):
     assert doctest.testmod(importlib.import_module(module)).failed == 0
 

@@ -7,10 +7,9 @@ import cv2
 import numpy as np
 import pytest
 
-from arena.angryber_cmd import basis_path
+from arena.birds.training import basis_path
 from arena.cli import main
-from arena.files import write_png
-from arena.vision_cmd import read_image
+from arena.files import read_image, write_png
 from arena.bots.angryber.agent import AngryBER
 from arena.bots.angryber.basis import GaussianBasis
 from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES

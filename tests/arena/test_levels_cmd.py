@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import re
 
 import cv2
 import pytest
 
-from arena.levels_cmd import add_parser, solution_path
+from arena.birds.levels import solution_path
+from arena.cli import build_parser
 from arena.sim.birds import LEVELS, bundled_levels, bundled_packs, load
 from arena.sim.birds.camera import Camera
 from arena.sim.birds.generator import rest_problem
@@ -21,18 +21,17 @@ OPEN_PIG = {"version": 1, "name": "open pig", "world": {"width": 21, "height": 1
 
 
 def run(*argv: str) -> int:
-    parser = argparse.ArgumentParser(prog="arena")
-    add_parser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(["levels", *argv])
+    args = build_parser().parse_args(["levels", *argv])
     return args.run(args)
 
 
-def test_the_levels_group_registers_its_subcommands():
-    parser = argparse.ArgumentParser(prog="arena")
-    sub = parser.add_subparsers(dest="command")
-    levels = add_parser(sub)
+def test_the_levels_group_registers_its_subcommands(capsys):
+    parser = build_parser()
+    with pytest.raises(SystemExit):
+        parser.parse_args(["levels", "--help"])
+    help_text = capsys.readouterr().out
     for command in ("list", "show", "validate", "verify", "generate", "export"):
-        assert command in levels.format_help()
+        assert command in help_text
     with pytest.raises(SystemExit):
         parser.parse_args(["levels", "generate", "--seed", "1", "--difficulty", "6", "-o", "x"])
 
@@ -113,13 +112,13 @@ def test_validate_fails_a_generated_level_with_a_pig_out_of_reach(tmp_path, caps
 
 
 def test_validate_fails_a_bundled_level_with_a_pig_out_of_reach(tmp_path, monkeypatch, capsys):
-    import arena.levels_cmd
+    import arena.birds.levels
 
     pack = tmp_path / "birds" / "pack"
     pack.mkdir(parents=True)
     (pack / "01-far.json").write_text(json.dumps(OUT_OF_REACH))
     (pack / "02-near.json").write_text(json.dumps(OPEN_PIG))
-    monkeypatch.setattr(arena.levels_cmd, "LEVELS", tmp_path / "birds")  # this folder stands for levels/birds
+    monkeypatch.setattr(arena.birds.levels, "LEVELS", tmp_path / "birds")  # this folder stands for levels/birds
     assert run("validate", str(pack)) == 1
     captured = capsys.readouterr()
     assert captured.err.startswith(f"FAIL {pack / '01-far.json'} (too far): ")

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from arena.cli import main
-from arena.pacman_agents import EnsemblePolicy, mcts_policy
-from arena.rl_pacman import full_game, play_episode, single_life_game
-from arena.rl_pacman_figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
+from arena.pacman.policies import EnsemblePolicy, mcts_policy
+from arena.pacman.episodes import full_game, play_episode, single_life_game
+from arena.pacman.figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman

@@ -3,7 +3,8 @@
 import pytest
 
 from arena.cli import main
-from arena.play_cmd import AGENTS, parse_levels
+from arena.agents import AGENTS
+from arena.files import parse_levels
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS
 
@@ -36,7 +37,7 @@ def test_a_missing_or_wrong_model_is_a_clear_error(capsys, tmp_path):
 
 
 def test_the_naive_agent_takes_no_model(capsys):
-    assert main(["play", "naive", "--model", "m.npz"]) == 1
+    assert main(["play", "naive", "--model", "m.npz"]) == 2  # a usage error
     assert "the naive agent learns nothing" in capsys.readouterr().err
 
 

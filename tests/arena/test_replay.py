@@ -12,7 +12,7 @@ import pytest
 from pathlib import Path
 
 from arena.cli import main
-from arena.replay import replay
+from arena.replay.verify import replay
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS
 from tests.server.test_server import Raw, configure, i32
@@ -173,7 +173,8 @@ def _ticks(record):
 
 
 def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
-    from arena.replay import record_kind, read_record, replay_pacman
+    from arena.files import read_lines as read_record
+    from arena.replay.verify import record_kind, replay_pacman
     from arena.sim.pacman import bundled_mazes
     from arena.sim.pacman.engine import Game
 
@@ -222,7 +223,7 @@ def test_a_tampered_pacman_tick_is_reported_exactly(tmp_path, serving, capsys):
 
 
 def test_a_pacman_record_without_its_maze_files_still_replays(tmp_path, serving):
-    from arena.replay import replay_pacman
+    from arena.replay.verify import replay_pacman
 
     record, _ = _play_pacman_and_record(tmp_path, serving)
     lines = [json.loads(line) for line in record.read_text().splitlines()]

@@ -121,7 +121,7 @@ def test_a_stability_claim_on_hand_made_results():
 
 @pytest.mark.parametrize("argv, why", [
     (["rl", "experiment", "fig9.9", "-o", "x"], "invalid choice: 'fig9.9'"),
-    (["rl", "experiment", "fig4.1", "--runs", "0", "-o", "x"], "must be a positive whole number of runs, got 0"),
+    (["rl", "experiment", "fig4.1", "--runs", "0", "-o", "x"], "must be a whole number from 1 up, got 0"),
     (["rl", "experiment", "fig4.1", "--runs", "ten", "-o", "x"], "got 'ten'"),
     (["rl", "experiment", "fig4.1", "--scale", "huge", "-o", "x"], "invalid choice: 'huge'"),
 ])
@@ -132,5 +132,5 @@ def test_bad_command_lines_say_what(argv, why, capsys):
 
 
 def test_ray_address_without_ray_is_refused(tmp_path, capsys):
-    assert cli.main(["rl", "experiment", "fig4.1", "--ray-address", "a:1", "-o", str(tmp_path)]) == 1
+    assert cli.main(["rl", "experiment", "fig4.1", "--ray-address", "a:1", "-o", str(tmp_path)]) == 2
     assert "--ray-address needs --backend ray" in capsys.readouterr().err

@@ -5,7 +5,8 @@ import csv
 import pytest
 
 from arena.cli import build_parser, main
-from arena.rl_pacman import (Episode, EpisodeSummary, GameView, csv_rows, evaluate_episodes, full_game,
+from arena.cli.play import PORTS
+from arena.pacman.episodes import (Episode, EpisodeSummary, GameView, csv_rows, evaluate_episodes, full_game,
                              greedy_policy, learn_episode, markdown, play_episode, single_life_game, table_6_4)
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.play import play_games
@@ -82,7 +83,7 @@ def test_train_keeps_the_angryber_variants():
     args = build_parser().parse_args(["play", "naive", "--port", "2004"])
     assert args.agent == "naive" and args.port == 2004
     args = build_parser().parse_args(["play", "rl-pacman"])
-    assert args.port == 2005
+    assert args.port is None and PORTS["pacman"] == 2005  # the Ms. Pac-Man server's port unless --port
 
 
 def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):

@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from arena.solver import (Budget, Evaluator, Flight, Outcome, Solution, aim, calibrated_stars, candidates, first_hit,
+from arena.birds.solver import (Budget, Evaluator, Flight, Outcome, Solution, aim, calibrated_stars, candidates, first_hit,
                           replay, shot_at, solve, tap_times)
 from arena.sim.birds import World, from_dict, load_bundled
 from tests.sim import model

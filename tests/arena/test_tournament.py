@@ -15,9 +15,9 @@ from pathlib import Path
 import pytest
 
 from arena.cli import main
-from arena.tournament import (Bot, TournamentConfig, pack_label, pack_levels, parse_bots, play_run, plan, run_seed,
-                              run_tournament)
-from arena.tournament_report import summarise
+from arena.tournament.config import Bot, TournamentConfig, pack_label, pack_levels, parse_bots, plan, run_seed
+from arena.tournament.run import play_run, run_tournament
+from arena.tournament.report import summarise
 from arena.sim.birds import LEVELS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -165,7 +165,7 @@ def test_bot_lists():
 
 
 @pytest.mark.parametrize("text, why", [("naive,clever", "unknown bot 'clever'"), ("naive,naive", "two bots"),
-                                       ("cmd:java A,cmd:java B", "give external ones a label"),
+                                       ("cmd:java A,cmd:java B", "give them labels"),
                                        ("cmd: ", "the command is empty")])
 def test_bad_bot_lists_say_what(text, why):
     with pytest.raises(ValueError, match=why):
@@ -173,12 +173,13 @@ def test_bad_bot_lists_say_what(text, why):
 
 
 def test_bad_input_gets_a_clear_error(pack, tmp_path, capsys):
-    assert main(["tournament", "--bots", "naive,clever", "--levels", "tutorial", "-o", str(tmp_path / "a")]) == 1
+    assert main(["tournament", "--bots", "naive,clever", "--levels", "tutorial", "-o", str(tmp_path / "a")]) == 2
     assert "unknown bot 'clever'" in capsys.readouterr().err
     assert main(["tournament", "--bots", "naive", "--levels", "tutorial,nowhere", "-o", str(tmp_path / "a")]) == 1
     assert "no such level, pack or folder: 'nowhere'" in capsys.readouterr().err
-    assert main(["tournament", "--bots", "naive", "--levels", "tutorial", "--runs", "0", "-o", str(tmp_path)]) == 1
-    assert "runs (0)" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["tournament", "--bots", "naive", "--levels", "tutorial", "--runs", "0", "-o", str(tmp_path)])
+    assert "--runs: must be a whole number from 1 up, got 0" in capsys.readouterr().err
     out = tmp_path / "out"
     config = TournamentConfig((Bot("naive"),), (pack,), runs=1, level_minutes=0.1)
     run_tournament(config, out)

@@ -1,18 +1,12 @@
-"""arena pacman render / play / validate through argparse (as the lead wires them)."""
+"""arena pacman render / play / validate and arena serve pacman, through the command line's parser."""
 
-import argparse
 import json
 
-from arena.pacman_cmd import add_parser, add_serve_parser
+from arena.cli import build_parser
 
 
 def run(argv):
-    parser = argparse.ArgumentParser()
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_parser(sub)
-    serve = sub.add_parser("serve").add_subparsers(dest="what", required=True)
-    add_serve_parser(serve)
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     return args, args.run(args)
 
 
@@ -38,9 +32,5 @@ def test_play_json(capsys):
 
 
 def test_serve_parser():
-    parser = argparse.ArgumentParser()
-    sub = parser.add_subparsers(dest="command")
-    serve = sub.add_parser("serve").add_subparsers(dest="what")
-    add_serve_parser(serve)
-    args = parser.parse_args(["serve", "pacman", "--port", "0", "--realtime", "--record", "r"])
+    args = build_parser().parse_args(["serve", "pacman", "--port", "0", "--realtime", "--record", "r"])
     assert (args.port, args.realtime, args.record, args.rules) == (0, True, "r", "thesis")

@@ -1,16 +1,15 @@
-"""``arena replay RECORD``: re-simulate a game record written by ``arena serve birds --record``
-or ``arena serve pacman --record``; the kind of record is told from its content.
+"""Re-simulating a game record written by ``arena serve birds --record`` or ``arena serve
+pacman --record``; the kind of record is told from its content.
 
 A record is JSON lines, one per event. Both simulators are deterministic, so every
 re-simulated result must equal the recorded one; any difference makes the command
-exit 1. The command lists every shot (game); ``--verify`` prints only the first
-difference or a one-line summary, for scripts.
+``arena replay`` exit 1.
 
 - Angry Birds: ``load_level`` / ``restart`` (level file, its sha256 and the seed),
   ``shot`` (its parameters, and for accepted shots the score and outcome the server
   saw). Replaying refuses a level file whose sha256 has changed (older records carry
   none, and replay unchecked), starts a fresh world at every load and plays the
-  accepted shots in order; ``arena.replay_render`` films them.
+  accepted shots in order; ``arena.replay.film`` films them.
 - Ms. Pac-Man: ``connect`` (the mazes and their text, the rules profile, the ghost
   policy), ``new_game`` (seed, start maze), ``ticks`` (per tick ``[tick, move, score,
   lives, events]``) and ``game`` (the final tick count and score). Replaying plays
@@ -20,12 +19,11 @@ difference or a one-line summary, for scripts.
 
 from __future__ import annotations
 
-import json
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from arena.files import read_lines
 from arena.sim.birds import Shot, ShotResult, World, level_sha256, load_any
 from arena.sim.pacman import load_maze, parse_maze_file
 from arena.sim.pacman.engine import Game, event_names
@@ -59,20 +57,6 @@ class Replayed:
 Watch = Callable[[World, int, int, int, bool], None]
 
 
-def read_record(path: str | Path) -> list[dict]:
-    """The events of a record; a torn last line (a killed server) is skipped."""
-    events = []
-    lines = Path(path).read_text(encoding="utf-8").splitlines()
-    for number, line in enumerate(lines, 1):
-        try:
-            events.append(json.loads(line))
-        except json.JSONDecodeError:
-            if number == len(lines):
-                break
-            raise ValueError(f"{path}:{number}: not a JSON line") from None
-    return events
-
-
 def record_kind(events: list[dict]) -> str:
     """``"pacman"`` or ``"birds"``: a Ms. Pac-Man record names mazes and plays ticks."""
     for event in events:
@@ -104,7 +88,7 @@ def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[
 
     Every load starts a fresh world from the level file and seed. A level whose file no
     longer has the recorded sha256 raises ``LevelChanged`` before any shot is played."""
-    events = read_record(record) if isinstance(record, (str, Path)) else record
+    events = read_lines(record) if isinstance(record, (str, Path)) else record
     loads = [e for e in events if e["event"] in ("load_level", "restart")]
     for event in {(e["file"], e.get("sha256")): e for e in loads}.values():  # every level checked before any shot
         check_level(event)
@@ -194,7 +178,7 @@ class ReplayedGame:
 
 def replay_pacman(path: str | Path, watch: Callable[[ReplayedGame], None] | None = None) -> list[ReplayedGame]:
     """Re-simulate every game of a Ms. Pac-Man record (``watch`` sees every tick played)."""
-    events = read_record(path)
+    events = read_lines(path)
     connect = next((e for e in events if e["event"] == "connect"), None)
     if connect is None or "mazes" not in connect:
         raise ValueError(f"{path}: no connect event naming the mazes: not a Ms. Pac-Man record")
@@ -216,72 +200,3 @@ def replay_pacman(path: str | Path, watch: Callable[[ReplayedGame], None] | None
             else:
                 games[-1].recorded_end = (event["ticks"], event["score"])
     return games
-
-
-def run_replay(path: str, verify: bool = False, render: str | None = None, fps: float | None = None) -> int:
-    """``arena replay``: re-simulate and check a record; 0 when every result matches, else 1.
-
-    By default every shot (game) is listed; ``verify`` prints only the first difference
-    or a one-line summary; ``render`` also writes the Angry Birds game as a GIF or PNGs."""
-    events = read_record(path)
-    if record_kind(events) == "pacman":
-        return _run_pacman(path, verify, render, fps)
-    unhashed = unhashed_levels(events)
-    if unhashed:
-        print(f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
-              f"the server kept them): replayed without checking that their files are unchanged", file=sys.stderr)
-    if render:
-        from arena.replay_render import FPS, film_record
-
-        film, results = film_record(events)
-        written = film.write(render, fps or FPS)
-        print(f"wrote {written} ({len(film.frames)} frames)")
-    else:
-        results = replay(events)
-    differing = [r for r in results if not r.matches]
-    levels = len({r.level for r in results})
-    if verify:
-        if differing:
-            print(f"{path}: DIFFERS at {differing[0].describe()}")
-        else:
-            print(f"{path}: verified, {len(results)} shots on {levels} level(s) replay to the recorded scores "
-                  f"and outcomes")
-        return 1 if differing else 0
-    for r in results:
-        mark = "ok" if r.matches else "DIFFERS"
-        print(f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
-              f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} {r.simulated[1]:<7} {mark}")
-    print(f"{len(results)} shots replayed, {len(differing)} differ")
-    return 1 if differing else 0
-
-
-def _run_pacman(path: str, verify: bool, render: str | None, fps: float | None) -> int:
-    if render:
-        from arena.replay_render import FPS, film_pacman
-
-        film, games = film_pacman(path)
-        print(f"wrote {film.write(render, fps or FPS)} ({len(film.frames)} frames)")
-    else:
-        games = replay_pacman(path)
-    differing = [g for g in games if not g.matches]
-    if verify:
-        if differing:
-            print(f"{path}: DIFFERS at {_game_difference(differing[0])}")
-        else:
-            print(f"{path}: verified, {len(games)} games replay tick for tick")
-        return 1 if differing else 0
-    for g in games:
-        ticks, score = g.replayed_end
-        recorded = f"{g.recorded_end[1]:>6}" if g.recorded_end else "     -"
-        line = (f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
-                f"replayed {score:>6}  ")
-        print(line + ("ok" if g.matches else f"DIFFERS at {_game_difference(g, game=False)}"))
-    print(f"{len(games)} games replayed, {len(differing)} differ")
-    return 1 if differing else 0
-
-
-def _game_difference(g: ReplayedGame, game: bool = True) -> str:
-    where = f"game {g.number} " if game else ""
-    if g.difference is not None:
-        return where + g.difference.describe()
-    return f"{where}the end: recorded {g.recorded_end[0]} ticks, score {g.recorded_end[1]}"

@@ -1,4 +1,4 @@
-"""``arena levels``: list, show, validate, verify, generate and export Angry Birds levels.
+"""arena levels: list, show, validate, verify, generate and export Angry Birds levels.
 
     arena levels list [PACK...]                     the bundled packs and their levels
     arena levels show LEVEL [-o PNG]                a summary and the first screenshot
@@ -9,10 +9,10 @@
 
 LEVEL is a level file (our JSON or Science Birds XML) or a bundled ``PACK/NAME``;
 PACK is a bundled pack name or a folder. ``verify`` searches a winning shot sequence
-for every level with :func:`arena.solver.solve`, records it in
+for every level with :func:`arena.birds.solver.solve`, records it in
 ``solutions/<level>.json`` next to the level (unless ``--no-record``; a recorded
 solution that replays to a better win is kept) and with ``--calibrate`` rewrites the
-stars of JSON levels from the best score (:func:`arena.solver.calibrated_stars`);
+stars of JSON levels from the best score (:func:`arena.birds.solver.calibrated_stars`);
 ``--replay`` only replays the recorded solutions. Levels run in parallel processes
 (``--workers``, default: all cores): one level per process for packs, the candidate
 shots of one level otherwise.
@@ -29,50 +29,22 @@ generator's levels must pass it).
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
-from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
+from arena.birds.levels import (generate_one, read_solution, reach_is_required, replay_check, summary, verify,
+                                workers_default, write_solution)
+from arena.birds.solver import Budget, Outcome, calibrated_stars, replay
+from arena.cli.options import add_command, add_seed, add_subcommands
 from arena.files import level_path, level_paths, write_png
-from arena.solver import Budget, Outcome, Solution, calibrated_stars, replay, solve
-from arena.sim.birds import LEVELS, WON, Level, LevelError, bundled_packs, load_any, save
-from arena.sim.birds.generator import generate, is_generated, rest_problem
+from arena.jobs import run_jobs
+from arena.sim.birds import WON, LevelError, World, bundled_packs, load_any, save
+from arena.sim.birds.generator import rest_problem
 from arena.sim.birds.reach import unreachable_pigs
-
-def solution_path(level: Path) -> Path:
-    return level.parent / "solutions" / f"{level.stem}.json"
-
-
-def read_solution(level: Path) -> Solution | None:
-    path = solution_path(level)
-    return Solution.from_record(json.loads(path.read_text(encoding="utf-8"))) if path.exists() else None
-
-
-def write_solution(level: Path, solution: Solution) -> None:
-    path = solution_path(level)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(solution.record(), indent=1) + "\n", encoding="utf-8")
-
-
-def workers_default(n: int | None) -> int:
-    return max(1, n if n else os.cpu_count() or 1)
-
-
-# ---------------------------------------------------------------------------
-# list, show, validate
-
-
-def summary(level: Level) -> dict:
-    """Counts that describe a level (for ``list`` and ``show``)."""
-    return {"name": level.name, "birds": list(level.birds), "pigs": dict(Counter(p.size for p in level.pigs)),
-            "blocks": dict(Counter(b.material for b in level.blocks)), "shapes": dict(Counter(b.shape for b in level.blocks)),
-            "tnt": len(level.tnt), "hills": len(level.hills), "platforms": len(level.platforms),
-            "stars": list(level.stars), "physics": level.physics}
+from arena.sim.birds.render import screenshot
+from arena.sim.birds.science_birds import round_trip_problems, to_science_birds
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -90,9 +62,6 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    from arena.sim.birds import World
-    from arena.sim.birds.render import screenshot
-
     path = level_path(args.level)
     level = load_any(path)
     s = summary(level)
@@ -137,49 +106,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 1 if bad else 0
 
 
-def reach_is_required(path: Path, level: Level) -> bool:
-    """Whether a pig out of the planner's reach is an error (bundled pack levels and
-    generated levels) or only a warning (imported levels: Science Birds XML, other JSON)."""
-    bundled = path.suffix.lower() == ".json" and path.resolve().is_relative_to(LEVELS.resolve())
-    return bundled or is_generated(level)
-
-
-# ---------------------------------------------------------------------------
-# verify
-
-
-def _solve_file(path: Path, seed: int, budget: Budget, workers: int) -> tuple[Path, Solution]:
-    level = load_any(path)
-    return path, solve(level, seed, budget, workers, name=path.stem)
-
-
-def verify(paths: list[Path], seed: int = 0, budget: Budget = Budget(), workers: int = 1):
-    """Solve every level: one process per level when there are enough levels, else the
-    candidates of each level in parallel. Yields (path, solution) in order."""
-    if workers > 1 and len(paths) > 1:
-        with ProcessPoolExecutor(min(workers, len(paths))) as pool:
-            yield from pool.map(_solve_file, paths, [seed] * len(paths), [budget] * len(paths), [1] * len(paths))
-    else:
-        for path in paths:
-            yield _solve_file(path, seed, budget, workers)
-
-
-def _replay_check(path: Path) -> tuple[bool, str]:
-    level = load_any(path)
-    sol = read_solution(path)
-    if sol is None:
-        return False, "no recorded solution"
-    got = replay(level, sol)
-    ok = got.state == sol.outcome == "WON" and got.score == sol.score and level.stars[0] <= got.score
-    return ok, f"{got.state} {got.score} (recorded {sol.outcome} {sol.score}) in {len(sol.shots)} shot(s)"
-
-
 def cmd_verify(args: argparse.Namespace) -> int:
     paths = level_paths(args.levels)
     failed = []
     if args.replay:
         for path in paths:
-            ok, text = _replay_check(path)
+            ok, text = replay_check(path)
             print(f"{'ok  ' if ok else 'FAIL'} {path.parent.name}/{path.stem}: {text}")
             failed += [] if ok else [path]
         print(f"\n{len(paths) - len(failed)}/{len(paths)} recorded solutions replay to a win")
@@ -211,38 +143,6 @@ def cmd_verify(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
-# ---------------------------------------------------------------------------
-# generate
-
-
-def generate_verified(seed: int, difficulty: int, budget: Budget = Budget(), attempts: int = 20,
-                      workers: int = 1) -> tuple[Level, Solution, int]:
-    """The first of ``generate(seed, difficulty, attempt)`` for attempt 0, 1, ... that is
-    valid, at rest for 10 s and won by the solver; its stars calibrated. Also returns
-    how many attempts it took. Deterministic: the same seed gives the same level."""
-    for attempt in range(attempts):
-        try:
-            level = generate(seed, difficulty, attempt)
-        except LevelError:
-            continue
-        if rest_problem(level) is not None:
-            continue
-        solution = solve(level, 0, budget, workers)
-        if solution.won:
-            level = replace(level, stars=calibrated_stars(len(level.pigs), solution.score))
-            return level, solution, attempt + 1
-    raise ValueError(f"no valid, winnable level for seed {seed} at difficulty {difficulty} in {attempts} attempts")
-
-
-def _generate_one(seed: int, difficulty: int, budget: Budget, out: Path) -> tuple[Path, Level, Solution, int]:
-    level, solution, attempts = generate_verified(seed, difficulty, budget)
-    path = out / f"gen-d{difficulty}-s{seed}.json"
-    save(level, path)
-    solution.level = path.stem
-    write_solution(path, solution)
-    return path, level, solution, attempts
-
-
 def cmd_generate(args: argparse.Namespace) -> int:
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
@@ -250,23 +150,16 @@ def cmd_generate(args: argparse.Namespace) -> int:
     budget = Budget(max_shots=args.budget)
     workers = min(workers_default(args.workers), len(seeds))
     start = time.perf_counter()
-    with ProcessPoolExecutor(workers) as pool:
-        for path, level, sol, attempts in pool.map(_generate_one, seeds, [args.difficulty] * len(seeds),
-                                                    [budget] * len(seeds), [out] * len(seeds)):
-            print(f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
-                  f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
-                  f"{attempts} attempt(s)", flush=True)
+    jobs = [(seed, args.difficulty, budget, out) for seed in seeds]
+    for path, level, sol, attempts in run_jobs(jobs, generate_one, workers, ordered=True):
+        print(f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
+              f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
+              f"{attempts} attempt(s)", flush=True)
     print(f"{len(seeds)} level(s) in {out}/ in {time.perf_counter() - start:.1f} s")
     return 0
 
 
-# ---------------------------------------------------------------------------
-# export
-
-
 def cmd_export(args: argparse.Namespace) -> int:
-    from arena.sim.birds.science_birds import round_trip_problems, to_science_birds
-
     paths = level_paths(args.levels)
     out = Path(args.output)
     suffix = ".xml" if args.format == "science-birds" else ".json"
@@ -286,30 +179,24 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
-# ---------------------------------------------------------------------------
-# the parser
-
-
 def _beams(text: str) -> list[int]:
     return [int(v) for v in text.split(",")]
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    """Register ``levels`` and its subcommands on an ``add_subparsers()`` object."""
-    levels = subparsers.add_parser("levels", help="list, show, validate, verify, generate and export levels",
-                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = levels.add_subparsers(dest="levels_command", required=True, metavar="LEVELS_COMMAND")
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    levels = add_command(subparsers, "levels", "list, show, validate, verify, generate and export levels", __doc__)
+    sub = add_subcommands(levels, "levels_command", "LEVELS_COMMAND")
 
-    p = sub.add_parser("list", help="the bundled packs (or these packs / folders) and their levels")
-    p.add_argument("packs", nargs="*", metavar="PACK")
+    p = add_command(sub, "list", "the bundled packs (or these packs / folders) and their levels")
+    p.add_argument("packs", nargs="*", metavar="PACK", help="bundled pack names or level folders (default: every bundled pack)")
     p.set_defaults(run=cmd_list)
 
-    p = sub.add_parser("show", help="a level's summary and its first screenshot as PNG")
+    p = add_command(sub, "show", "a level's summary and its first screenshot as PNG")
     p.add_argument("level", help="level file or PACK/NAME")
     p.add_argument("-o", "--output", help="PNG file to write (default: <level>.png)")
     p.set_defaults(run=cmd_show)
 
-    p = sub.add_parser("validate", help="check level files and that every pig is in the planner's reach; "
+    p = add_command(sub, "validate", "check level files and that every pig is in the planner's reach; "
                                         "exit status 1 if any is bad")
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
     p.add_argument("--strict", action="store_true",
@@ -317,29 +204,29 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--rest", action="store_true", help="also check every level stays at rest for 10 s")
     p.set_defaults(run=cmd_validate)
 
-    p = sub.add_parser("verify", help="find (or replay) a winning shot sequence for every level")
-    p.add_argument("levels", nargs="+", metavar="PACK_OR_LEVEL")
+    p = add_command(sub, "verify", "find (or replay) a winning shot sequence for every level")
+    p.add_argument("levels", nargs="+", metavar="PACK_OR_LEVEL", help="bundled packs, folders or level files")
     p.add_argument("--workers", type=int, help="processes (default: all cores)")
     p.add_argument("--budget", type=int, default=Budget().max_shots, help="candidate shots per level")
     p.add_argument("--beams", type=_beams, default=list(Budget().beams), help="beam width of each pass, e.g. 1,3,6")
-    p.add_argument("--seed", type=int, default=0)
+    add_seed(p, "the solver's seed")
     p.add_argument("--no-record", dest="record", action="store_false", help="do not write solutions/<level>.json")
     p.add_argument("--calibrate", action="store_true", help="rewrite the stars from the solver's best score")
     p.add_argument("--replay", action="store_true", help="only replay the recorded solutions")
     p.set_defaults(run=cmd_verify)
 
-    p = sub.add_parser("generate", help="procedural levels, each checked valid, at rest and winnable")
-    p.add_argument("--seed", type=int, required=True)
-    p.add_argument("--difficulty", type=int, required=True, choices=range(1, 6), metavar="1..5")
+    p = add_command(sub, "generate", "procedural levels, each checked valid, at rest and winnable")
+    p.add_argument("--seed", type=int, required=True, help="the first level's seed (the same seed, the same level)")
+    p.add_argument("--difficulty", type=int, required=True, choices=range(1, 6), metavar="1..5",
+                   help="how hard the level is, 1 (easiest) to 5")
     p.add_argument("--count", type=int, default=1, help="levels for seeds N, N+1, ... (default 1)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--workers", type=int, help="processes (default: all cores)")
     p.add_argument("--budget", type=int, default=Budget().max_shots, help="candidate shots per level")
     p.set_defaults(run=cmd_generate)
 
-    p = sub.add_parser("export", help="write levels as Science Birds XML (or our JSON)")
+    p = add_command(sub, "export", "write levels as Science Birds XML (or our JSON)")
     p.add_argument("levels", nargs="+", metavar="LEVEL", help="level files, folders or packs")
-    p.add_argument("--format", choices=("science-birds", "json"), default="science-birds")
+    p.add_argument("--format", choices=("science-birds", "json"), default="science-birds", help="the file format")
     p.add_argument("-o", "--output", required=True, help="a folder, or a file for a single level")
     p.set_defaults(run=cmd_export)
-    return levels

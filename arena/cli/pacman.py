@@ -1,28 +1,24 @@
-"""``arena pacman render|play|validate`` and ``arena serve pacman`` (issue 6).
+"""arena pacman render|play|validate: the tile-based Ms. Pac-Man simulator.
 
-    arena pacman render MAZE -o out.png          a maze's first frame (224 x 248)
-    arena pacman play --policy random -n 10      games with a simple agent, summary statistics
-    arena pacman validate MAZE...                load and check mazes (ours or CS188 .lay)
-    arena serve pacman [--port 2005] [--mazes ...] [--realtime] [--record DIR]
-                       [--time-limit MIN] [--round R] [--teams FILE]
+  arena pacman render pink -o out.png          a maze's first frame (224 x 248)
+  arena pacman play --policy random -n 10      games with a simple agent, summary statistics
+  arena pacman validate pink orange            load and check mazes (ours or CS188 .lay)
 
-MAZE is a file or a bundled maze by name (pink, light-blue, orange, dark-blue) or number.
-"""
+MAZE is a file or a bundled maze by name (pink, light-blue, orange, dark-blue) or number
+(docs/pacman.md). The server is arena serve pacman."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import logging
 import random
 import statistics
 import sys
 import time
 from pathlib import Path
 
-from arena.round_options import add_round_options, round_settings
+from arena.cli.options import add_command, add_pacman_game_options, add_subcommands
 from arena.sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
-from arena.sim.pacman.ghosts import POLICIES
 
 
 def _mazes(refs: list[str] | None) -> list[Path]:
@@ -100,59 +96,23 @@ def cmd_play(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_serve(args: argparse.Namespace) -> int:
-    from arena.server.pacman import PacmanConfig, serve
-
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
-    try:
-        config = PacmanConfig(mazes=_mazes(args.mazes), host=args.host, port=args.port, realtime=args.realtime,
-                              record_dir=Path(args.record) if args.record else None, seed=args.seed,
-                              rules=args.rules, ghosts=args.ghosts, **round_settings(args))
-        serve(config)
-    except MazeError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    return 0
-
-
-def _game_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="rules profile (spec section 2)")
-    p.add_argument("--ghosts", choices=list(POLICIES), default="thesis", help="ghost policy (sim/pacman/ghosts.py)")
-    p.add_argument("--seed", type=int, default=0)
-
-
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    """Register ``pacman`` (render, play, validate) on the ``arena`` command's subparsers."""
-    pac = subparsers.add_parser("pacman", help="the tile-based Ms. Pac-Man simulator")
-    sub = pac.add_subparsers(dest="pacman_command", required=True)
-    r = sub.add_parser("render", help="a maze's first frame as PNG")
-    r.add_argument("maze")
-    r.add_argument("-o", "--output", default="pacman.png")
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    pac = add_command(subparsers, "pacman", "the tile-based Ms. Pac-Man simulator: render, play, validate", __doc__)
+    sub = add_subcommands(pac, "pacman_command")
+    r = add_command(sub, "render", "a maze's first frame as PNG")
+    r.add_argument("maze", help="a maze file or bundled maze (pink, light-blue, orange, dark-blue, or 1-4)")
+    r.add_argument("-o", "--output", default="pacman.png", help="the PNG to write")
     r.add_argument("--tile", type=int, default=8, help="pixels per tile")
     r.set_defaults(run=cmd_render)
-    v = sub.add_parser("validate", help="load and check mazes")
-    v.add_argument("maze", nargs="+")
+    v = add_command(sub, "validate", "load and check mazes")
+    v.add_argument("maze", nargs="+", help="maze files (ours or CS188 .lay) or bundled mazes")
     v.set_defaults(run=cmd_validate)
-    pl = sub.add_parser("play", help="play games with a simple agent and print summary statistics")
-    pl.add_argument("--policy", choices=["random", "corridor"], default="random")
-    pl.add_argument("-n", "--episodes", type=int, default=10)
+    pl = add_command(sub, "play", "play games with a simple agent and print summary statistics")
+    pl.add_argument("--policy", choices=["random", "corridor"], default="random",
+                    help="random moves, or along corridors with a random turn at junctions")
+    pl.add_argument("-n", "--episodes", type=int, default=10, help="games to play")
     pl.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
-    pl.add_argument("--max-ticks", type=int, default=20_000)
-    pl.add_argument("--json", action="store_true")
-    _game_options(pl)
+    pl.add_argument("--max-ticks", type=int, default=20_000, help="end a game after this many ticks")
+    pl.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    add_pacman_game_options(pl)
     pl.set_defaults(run=cmd_play)
-    return pac
-
-
-def add_serve_parser(serve_subparsers) -> argparse.ArgumentParser:
-    """Register ``pacman`` under ``arena serve``."""
-    s = serve_subparsers.add_parser("pacman", help="the Ms. Pac-Man server (AIBIRDS framing, port 2005)")
-    s.add_argument("--host", default="127.0.0.1")
-    s.add_argument("--port", type=int, default=2005)
-    s.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
-    s.add_argument("--realtime", action="store_true", help="25 ticks per second with the latest move")
-    s.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
-    add_round_options(s)
-    _game_options(s)
-    s.set_defaults(run=cmd_serve)
-    return s

@@ -20,9 +20,6 @@ seconds of shots (once spent, every request is answered 0xFF, the AIBIRDS "time 
 it is stopped then, once it has left every level at least once, or after the same total
 of wall-clock time.
 
-**Seeds.** A run's seed is drawn from (``seed``, bot name, pack, run number) by numpy's
-SeedSequence; the bot and the server (its shot noise) are seeded with it.
-
 **Results.** ``DIR/results.jsonl`` gets one line per level played (bot, pack, run, level,
 its name, score, won, shots, simulated and wall seconds) written when the run completes,
 the run's lines in one append, each line saying how many lines its run has
@@ -41,177 +38,24 @@ import signal
 import subprocess
 import tempfile
 import time
-import zlib
 from collections.abc import Callable
 from contextlib import ExitStack
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass, field
-from multiprocessing import get_context
+from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-from arena.files import level_paths
+from arena.agents import make_agent
+from arena.bots.play import play
+from arena.files import read_lines
+from arena.jobs import run_jobs
 from arena.local import birds_server
-from arena.play_cmd import AGENTS, parse_levels
-from arena.replay import read_record
-from arena.tournament_results import append_run, open_results
-from arena.tournament_report import Summary, summarise, write_summary
+from arena.tournament.config import Run, TournamentConfig, pack_label, plan
+from arena.tournament.report import Summary, summarise, write_summary
+from arena.tournament.results import append_run, open_results
 
 TEAM = 28888  # the sample agent's team id
-LEVEL_MINUTES = 3.0  # the AIBIRDS budget a level
 AIBIRDS_PORT = 2004  # where a 2014 agent always dials: an external command without {port} gets it
 POLL = 0.2  # s between looks at an external bot's progress
 MIN_SHOT_SECONDS = 2.0  # every shot on our packs takes longer to settle: bounds our bots' restarts
-
-
-@dataclass(frozen=True)
-class Bot:
-    """A tournament entrant: one of ours by ``name``, or an external ``command`` line (which
-    may use ``{host}``, ``{port}`` and ``{team}``) shown as ``name``."""
-
-    name: str
-    command: str | None = None
-
-    @property
-    def fixed_port(self) -> bool:
-        """Whether the external program cannot be told the port: it gets 2004."""
-        return self.command is not None and "{port}" not in self.command
-
-
-def parse_bots(text: str) -> list[Bot]:
-    """Bots from ``naive,angryber2,cmd:CMD,label=cmd:CMD``. A command runs to the next comma
-    that starts another bot, so a command may itself hold commas.
-
-    >>> [(b.name, b.command) for b in parse_bots("naive,ext=cmd:java -cp a,b X {host}")]
-    [('naive', None), ('ext', 'java -cp a,b X {host}')]
-    """
-    bots: list[Bot] = []
-    for part in text.split(","):
-        label, sep, command = part.partition("cmd:")
-        if sep and (label == "" or (label.endswith("=") and label[:-1].strip())):
-            name = label[:-1].strip() if label else (shlex.split(command) or [""])[0].rsplit("/", 1)[-1]
-            if not command.strip():
-                raise ValueError(f"--bots: {part!r}: the command is empty")
-            bots.append(Bot(name, command.strip()))
-        elif part.strip() in AGENTS:
-            bots.append(Bot(part.strip()))
-        elif bots and bots[-1].command is not None:
-            bots[-1] = Bot(bots[-1].name, f"{bots[-1].command},{part}")
-        else:
-            raise ValueError(f"--bots: unknown bot {part.strip()!r} (ours: {', '.join(sorted(AGENTS))}; "
-                             "or cmd:COMMAND, or LABEL=cmd:COMMAND)")
-    names = [b.name for b in bots]
-    if not bots:
-        raise ValueError("--bots: no bot named")
-    if len(set(names)) < len(names):
-        raise ValueError(f"--bots: two bots are called {sorted({n for n in names if names.count(n) > 1})}: "
-                         "give external ones a label, LABEL=cmd:COMMAND")
-    return bots
-
-
-@dataclass(frozen=True)
-class TournamentConfig:
-    """What a tournament plays (:meth:`settings`) and how (``workers``, ``backend``)."""
-
-    bots: tuple[Bot, ...]
-    packs: tuple[str, ...]
-    runs: int = 30
-    seed: int = 0
-    level_minutes: float = LEVEL_MINUTES
-    shot_noise: float = 0.0
-    workers: int = 1
-    backend: str = "local"
-    ray_address: str | None = None
-
-    def __post_init__(self) -> None:
-        if self.runs < 1 or self.workers < 1 or self.level_minutes <= 0:
-            raise ValueError(f"runs ({self.runs}) and workers ({self.workers}) must be >= 1 and the time a "
-                             f"level ({self.level_minutes} min) > 0")
-        if self.backend not in ("local", "ray"):
-            raise ValueError(f"--backend: {self.backend!r} is not local or ray")
-        if not self.packs:
-            raise ValueError("--levels: no pack named")
-        for pack in self.packs:
-            pack_levels(pack)  # an unknown pack is an error now, not in a worker
-        labels = [pack_label(pack) for pack in self.packs]
-        if len(set(labels)) < len(labels):
-            raise ValueError(f"--levels: two packs are called alike ({', '.join(self.packs)})")
-
-    def levels(self, pack: str) -> list[Path]:
-        return pack_levels(pack)
-
-    def settings(self) -> dict:
-        """Everything the results depend on, as stored in ``tournament.json``: bots, packs
-        (with each level file's CRC, so an edited level is noticed), runs, seed, time, noise."""
-        return {"bots": [asdict(b) for b in self.bots], "runs": self.runs, "seed": self.seed,
-                "level_minutes": self.level_minutes, "shot_noise": self.shot_noise,
-                "packs": {pack: {p.name: zlib.crc32(p.read_bytes()) for p in self.levels(pack)}
-                          for pack in self.packs}}
-
-
-@dataclass(frozen=True)
-class Run:
-    """One unit of work: ``bot`` plays ``pack`` (its ``levels``) as run number ``run``."""
-
-    bot: Bot
-    pack: str
-    run: int
-    levels: tuple[str, ...]
-    seed: int
-    level_seconds: float
-    shot_noise: float
-    record_dir: str
-
-    @property
-    def key(self) -> tuple[str, str, int]:
-        return self.bot.name, self.pack, self.run
-
-
-def run_seed(seed: int, bot: str, pack: str, run: int) -> int:
-    """The run's seed from the tournament's, the bot's name, the pack and the run number."""
-    words = [seed, zlib.crc32(bot.encode()), zlib.crc32(pack.encode()), run]
-    return int(np.random.SeedSequence(words).generate_state(1)[0])
-
-
-def pack_levels(pack: str) -> list[Path]:
-    """The level files of ``pack``: a bundled pack, a folder or a level file, optionally
-    followed by the levels to play, ``episode-1:1-5`` or ``episode-1:7``."""
-    ref, sep, which = pack.rpartition(":")
-    if not (sep and ref and which[:1].isdigit()):
-        return level_paths([pack])
-    paths = level_paths([ref])
-    numbers = parse_levels(which)
-    if max(numbers) > len(paths):
-        raise ValueError(f"--levels {pack}: {ref} has {len(paths)} levels")
-    return [paths[n - 1] for n in numbers]
-
-
-def pack_label(pack: str) -> str:
-    """A pack's name in results and folder names: a bundled name, a folder's last part, a file's stem."""
-    path = Path(pack)
-    return (path.stem if path.is_file() else path.name) or pack
-
-
-def plan(config: TournamentConfig, out_dir: Path) -> list[Run]:
-    """Every run, run number by run number, so a partial tournament covers every bot."""
-    out = []
-    for run in range(config.runs):
-        for pack in config.packs:
-            levels = tuple(str(p) for p in config.levels(pack))
-            for bot in config.bots:
-                label = pack_label(pack)
-                out.append(Run(bot, label, run, levels, run_seed(config.seed, bot.name, label, run),
-                               config.level_minutes * 60, config.shot_noise,
-                               str(out_dir / "records" / _safe(bot.name) / str(run) / _safe(label))))
-    return out
-
-
-def _safe(name: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
-
-
-# -- playing a run -----------------------------------------------------------------
 
 
 @dataclass
@@ -232,7 +76,7 @@ class Visit:
 def record_visits(path: Path) -> list[Visit]:
     """The visits of one server record (a torn last line is ignored)."""
     visits: list[Visit] = []
-    for e in read_record(path):
+    for e in read_lines(path):
         if visits:
             visits[-1].end = e["t"]
         if e["event"] == "load_level" and (not visits or e["level"] != visits[-1].level):
@@ -260,10 +104,8 @@ def play_run(run: Run) -> list[dict]:
     folder.mkdir(parents=True)
     paths = [Path(p) for p in run.levels]
     if run.bot.command is None:
-        from arena.bots.play import play
-
         with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise) as server:
-            agent = AGENTS[run.bot.name](run.seed, None)
+            agent = make_agent(run.bot.agent or run.bot.name, run.seed)
             play(agent, *server.server_address[:2], team=TEAM, retries=int(run.level_seconds // MIN_SHOT_SECONDS),
                  log=None, clock=lambda: server.sim_seconds, level_seconds=run.level_seconds)
     elif run.bot.fixed_port:
@@ -339,9 +181,6 @@ class _port_lock:
         self.file.close()
 
 
-# -- backends -------------------------------------------------------------------------
-
-
 Progress = Callable[[int, int], None]  # (runs done, runs in all)
 
 
@@ -363,7 +202,7 @@ def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress 
     out.skipped = len(runs) - len(todo)
     tell = progress or (lambda k, n: None)
     tell(out.skipped, len(runs))
-    for lines in _backend(config)(todo):
+    for lines in run_jobs(todo, play_run, config.workers, config.backend, config.ray_address):
         append_run(out_dir, lines)
         out.lines += lines
         out.played += 1
@@ -371,37 +210,9 @@ def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress 
     return out
 
 
-def _backend(config: TournamentConfig):
-    if config.backend == "ray":
-        from arena.tournament_ray import ray_runs
-
-        return lambda todo: ray_runs(todo, config.workers, config.ray_address)
-    return lambda todo: local_runs(todo, config.workers)
-
-
-def local_runs(todo: list, workers: int, work: Callable = play_run):
-    """``work(run)`` of each run as it completes (``play_run`` by default): in this process for
-    one worker, else in ``workers`` forked processes (forked, not spawned: a worker starts at
-    once, with nothing to import, and a caller's script needs no ``if __name__ == "__main__"``
-    guard). ``arena rl experiment`` runs its units through the same pool."""
-    if workers == 1 or len(todo) <= 1:
-        for run in todo:
-            yield work(run)
-        return
-    with ProcessPoolExecutor(workers, mp_context=get_context("fork")) as pool:
-        pending = {pool.submit(work, run) for run in todo}
-        while pending:
-            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in finished:
-                yield future.result()
-
-
 def run_tournament(config: TournamentConfig, out_dir: str | Path, progress: Progress | None = None) -> Summary:
-    """Play (or resume) the tournament in ``out_dir`` and write its summary there.
-
-    >>> config = TournamentConfig((Bot("naive"),), ("tutorial",), runs=1)  # doctest: +SKIP
-    >>> print(run_tournament(config, "out").markdown())  # doctest: +SKIP
-    """
+    """Play (or resume) the tournament in ``out_dir`` and write its summary there, e.g.
+    ``run_tournament(TournamentConfig((Bot("naive"),), ("tutorial",), runs=1), "out")``."""
     out_dir = Path(out_dir)
     played = play_tournament(config, out_dir, progress)
     levels = {pack_label(pack): config.levels(pack) for pack in config.packs}

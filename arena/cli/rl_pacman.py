@@ -19,7 +19,8 @@ import sys
 import time
 from pathlib import Path
 
-from arena.pacman_agents_cmd import AGENTS, add_mcts_options
+from arena.cli.options import add_command, add_seed
+from arena.cli.pacman_agents import AGENTS, add_mcts_options
 from arena.sim.pacman import load_maze, resolve_maze
 
 EVAL_MAZES = ("pink", "light-blue", "orange")
@@ -32,7 +33,7 @@ def _agent(model: str | None, seed: int):
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from arena.rl_pacman import train
+    from arena.pacman.episodes import train
     from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 
     maze = load_maze(resolve_maze(args.maze))
@@ -61,8 +62,8 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from arena.pacman_agents_cmd import policy_factory
-    from arena.rl_pacman import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
+    from arena.cli.pacman_agents import policy_factory
+    from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
     from arena.sim.pacman import bundled_mazes
 
     base = _agent(args.model, args.seed)
@@ -115,29 +116,27 @@ def report_games(results, realtime: bool) -> None:
 
 
 def add_train_parser(train_sub: argparse._SubParsersAction) -> None:
-    t = train_sub.add_parser("rl-pacman", help="RL-PacMan's two training phases on the engine (Sec. 6.4)")
+    t = add_command(train_sub, "rl-pacman", "RL-PacMan's two training phases on the engine (Sec. 6.4)")
     t.add_argument("--maze", default="pink", help="maze file or bundled maze (default pink)")
     t.add_argument("--episodes-phase1", type=int, default=1000, metavar="N", help="without ghosts (default 1000)")
     t.add_argument("--episodes-phase2", type=int, default=800, metavar="M", help="with ghosts (default 800)")
-    t.add_argument("--alpha", type=float, default=0.01)
-    t.add_argument("--gamma", type=float, default=0.99)
+    t.add_argument("--alpha", type=float, default=0.01, help="the step size alpha")
+    t.add_argument("--gamma", type=float, default=0.99, help="the discount gamma")
     t.add_argument("--lam", type=float, default=0.8, help="trace decay lambda")
     t.add_argument("--epsilon", type=float, default=0.0, help="epsilon-greedy exploration (default 0)")
-    t.add_argument("--seed", type=int, default=0)
+    add_seed(t)
     t.add_argument("-o", "--out", required=True, metavar="FILE", help="the Q-table file (.npz) to write")
     t.set_defaults(run=cmd_train)
 
 
-def add_eval_parser(sub: argparse._SubParsersAction) -> None:
-    e = sub.add_parser("eval", help="evaluate an agent with the thesis' tables")
-    e_sub = e.add_subparsers(dest="agent", required=True, metavar="AGENT")
-    r = e_sub.add_parser("rl-pacman", help="Tables 6.3 and 6.4 on pink, light blue and orange")
+def add_eval_parser(e_sub: argparse._SubParsersAction) -> None:
+    r = add_command(e_sub, "rl-pacman", "Tables 6.3 and 6.4 on pink, light blue and orange")
     r.add_argument("--model", metavar="FILE", help="Q-table file (default: the one that ships)")
     r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")
     r.add_argument("--games", type=int, default=50, help="full games per maze (Table 6.4)")
     r.add_argument("--max-ticks", type=int, metavar="N",
                    help="end a full game after N ticks (default 100,000: a strong agent's game can last for ever)")
-    r.add_argument("--seed", type=int, default=0)
+    add_seed(r)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
     r.add_argument("--agent", choices=AGENTS, default="rl-pacman",
@@ -146,18 +145,3 @@ def add_eval_parser(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--ensemble", metavar="FILE", help="ensemble file (default: the one that ships)")
     r.add_argument("--save-ensemble", metavar="FILE", help="write the ensemble with what its bandit learned")
     r.set_defaults(run=cmd_eval)
-
-
-def add_play_parser(play_sub: argparse._SubParsersAction) -> None:
-    from arena.bots.pacman.play import TEAM
-
-    p = play_sub.add_parser("rl-pacman", help="RL-PacMan plays a running Ms. Pac-Man server (arena serve pacman)")
-    p.add_argument("--host", default="127.0.0.1")
-    p.add_argument("--port", type=int, default=2005)
-    p.add_argument("--team", type=int, default=TEAM)
-    p.add_argument("--model", metavar="FILE", help="Q-table file (default: the one that ships)")
-    p.add_argument("--games", type=int, default=1)
-    p.add_argument("--maze", type=int, default=1, help="1-based maze of the server's cycle each game starts on")
-    p.add_argument("--realtime", action="store_true", help="the server runs in real time (--realtime)")
-    p.add_argument("--seed", type=int, default=0, help="the agent's random seed (greedy ties)")
-    p.set_defaults(run=cmd_play)

@@ -1,4 +1,4 @@
-"""``arena angryber explain SCREENSHOT``: what AngryBER sees and decides in one screenshot.
+"""What AngryBER sees and decides in one screenshot (``arena angryber explain``).
 
 Prints the scene tree like the thesis' Table 7.1 (node, level, type, x1..x4) with, per
 node, whether it is feasible and by which trajectory (low, high; "egg" for the white
@@ -6,37 +6,28 @@ bird's drop), the plays ``n`` of its regressor, the regressor's predicted score 
 predictive standard deviation and UCB value (Eq. 7.3.10), the chosen node marked; then
 the sling bird, N (total plays) and the shot the agent would send (drag, tap).
 
-``--draw OUT.png`` writes the screenshot with the tree over it, like the thesis' Fig. 7.7:
+:func:`draw` writes the screenshot with the tree over it, like the thesis' Fig. 7.7:
 each node's extent box with its name, the parent-child edges between node centres, the
 virtual root (a point above the roofs) with its edges, infeasible nodes and their edges
 faded (drawn at ``FADED`` opacity, dashed), and the chosen release's predicted path up to
 its first collision, with the aim point.
 
-``--json`` prints the same facts as one JSON object; an infinite UCB (an unplayed
-regressor: ``plays`` 0) is ``null`` there.
-
-Without ``--model`` the shipped model of ``--variant`` is used; while none ships, an
-untrained agent on the shipped basis (every regressor at its prior), and the output says
-so. Exit status: 0, or 2 when the screenshot has no sling (nothing to decide).
+:func:`explain` returns the same facts as plain data (the command's ``--json`` object); an
+infinite UCB (an unplayed regressor: ``plays`` 0) is ``None`` there.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-from pathlib import Path
-from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 
-from arena.bots.angryber.features import VARIANTS
-
-if TYPE_CHECKING:  # the agent is imported when a command runs, to keep ``arena`` quick to start
-    from arena.bots.angryber.agent import AngryBER, Deliberation
-    from arena.bots.planner import Release, TrajectoryPlanner
-    from arena.vision.scene import Scene
+from arena.bots.agent import Observation
+from arena.bots.angryber.agent import AngryBER, Deliberation, shipped_model
+from arena.bots.planner import Release, TrajectoryPlanner
+from arena.vision.draw import draw as draw_scene
+from arena.vision.scene import Scene
 
 DEFAULT_VARIANT = "angryber2"
 FADED = 0.35  # opacity of infeasible nodes and their edges in the drawing
@@ -47,22 +38,8 @@ _COLOUR = {"wood": (255, 0, 255), "rolling_wood": (255, 0, 255), "ice": (0, 160,
 _EDGE, _PATH, _AIM = (40, 40, 40), (255, 230, 0), (255, 60, 0)
 
 
-def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    """Register ``explain`` under ``arena angryber``."""
-    p = subparsers.add_parser("explain", help="print AngryBER's scene tree, feasibility and UCB for a screenshot "
-                                              "(thesis Table 7.1) and draw it")
-    p.add_argument("image", metavar="SCREENSHOT", help="a screenshot (PNG, ...), normally 840 x 480")
-    p.add_argument("--model", metavar="FILE", help="a learned model (default: the shipped one of --variant)")
-    p.add_argument("--variant", choices=sorted(VARIANTS), help=f"the agent (default: the model's, else {DEFAULT_VARIANT})")
-    p.add_argument("--draw", metavar="OUT.png", help="write the screenshot with the tree and the chosen path drawn")
-    p.add_argument("--json", action="store_true", help="print the facts as one JSON object")
-    p.set_defaults(run=run)
-
-
 def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
     """The agent to explain and a line saying where its model came from."""
-    from arena.bots.angryber.agent import AngryBER, shipped_model
-
     path = model or shipped_model(variant or DEFAULT_VARIANT)
     agent = AngryBER.load(path)
     if variant is not None and agent.name != variant:
@@ -73,8 +50,6 @@ def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
 def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberation, dict]:
     """The agent's deliberation over one screenshot and everything ``explain`` reports
     about it as plain data (the ``--json`` object)."""
-    from arena.bots.agent import Observation
-
     d = agent.deliberate(scene)
     seen = scene.sling_bird is not None and scene.sling_bird.colour == d.bird
     facts: dict = {"variant": agent.name, "bird": d.bird, "bird_seen": seen, "N": agent.ensemble.N, "C": agent.ensemble.C,
@@ -152,8 +127,6 @@ def describe(facts: dict, origin: str) -> str:
 def draw(frame: np.ndarray, scene: Scene, d: Deliberation, release: Release | None, aim: tuple | None,
          planner: TrajectoryPlanner) -> np.ndarray:
     """``frame`` (RGB) with the objects' outlines, the tree and the chosen path drawn over it."""
-    from arena.vision.draw import draw as draw_scene
-
     out = draw_scene(frame, scene, labels=False)
     faded = out.copy()
     feasible = {t.node.id for t in d.targets}
@@ -203,28 +176,3 @@ def _line(img: np.ndarray, a, b, colour, dashed: bool, dash: float = 4.0) -> Non
     for s in np.arange(0.0, length, 2 * dash):
         p, q = a + (b - a) * s / length, a + (b - a) * min(s + dash, length) / length
         cv2.line(img, tuple(np.round(p).astype(int)), tuple(np.round(q).astype(int)), colour, 1, cv2.LINE_AA)
-
-
-def run(args: argparse.Namespace) -> int:
-    from arena.files import write_png
-    from arena.vision_cmd import read_image
-    from arena.vision import segment
-
-    if not Path(args.image).is_file():
-        raise OSError(f"no such screenshot: {args.image}")
-    frame = read_image(args.image)
-    agent, origin = load_agent(args.model, args.variant)
-    scene = segment(frame)
-    d, facts = explain(agent, scene, frame)
-    if args.json:
-        print(json.dumps({"image": str(args.image), "model": origin, **facts}))
-    else:
-        print(describe(facts, origin))
-    if args.draw:
-        shot = facts["shot"]
-        release = (d.targets[d.chosen].release if d.chosen is not None
-                   else agent.planner.release(scene.sling, *shot["drag"]) if shot else None)
-        write_png(args.draw, draw(frame, scene, d, release, shot["aim"] if shot else None, agent.planner))
-        if not args.json:
-            print(f"wrote {args.draw}")
-    return 0 if scene.sling is not None else 2

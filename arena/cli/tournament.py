@@ -1,15 +1,14 @@
-"""``arena tournament``: bots against each other over level packs (arena/tournament.py plays,
-arena/tournament_report.py summarises).
+"""arena tournament: bots against each other over level packs, resumable (Tables 7.2-7.3).
 
-    arena tournament --bots naive,angryber1,angryber2 --levels episode-1,episode-2 --runs 30 -o out
-    arena tournament --bots naive,java2014=cmd:"java -cp ... ab.demo.MainEntry -nasc {host} {team}" \\
-        --levels episode-1 --runs 1 -o out
+  arena tournament --bots naive,angryber1,angryber2 --levels episode-1,episode-2 --runs 30 -o out
+  arena tournament --bots naive,mine=./examples/my_bot.py --levels tutorial --runs 3 -o out
+  arena tournament --bots naive,java2014=cmd:"java -jar ABSoftware.jar -nasc {host} {team}" \\
+      --levels episode-1 --runs 1 -o out
 
-writes ``out/results.jsonl`` (a line per level played), ``out/records/<bot>/<run>/<pack>/``
-(the server's records: ``arena replay`` any of them), ``out/summary.md`` and
-``out/summary.csv`` (Table 7.2's layout and the ranking) and ``out/plots/*.png``; shows
-a progress bar on stderr. Re-running the same command resumes it.
-"""
+writes out/results.jsonl (a line per level played), out/records/<bot>/<run>/<pack>/ (the
+server's records: arena replay any of them), out/summary.md and out/summary.csv (Table
+7.2's layout and the ranking) and out/plots/; shows a progress bar on stderr. Re-running
+the same command resumes it (docs/tournaments-and-replays.md)."""
 
 from __future__ import annotations
 
@@ -17,6 +16,7 @@ import argparse
 import sys
 import time
 
+from arena.cli.options import add_command, add_seed, add_workers, positive
 from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_tournament
 
 
@@ -45,30 +45,27 @@ def _clock(seconds: float) -> str:
     return f"{m}m{s:02d}s"
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    t = sub.add_parser("tournament", help="bots against each other over level packs, resumable (Tables 7.2-7.3)",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    t = add_command(subparsers, "tournament", "bots against each other over level packs, resumable (Tables 7.2-7.3)",
+                    __doc__)
     t.add_argument("--bots", required=True, metavar="LIST",
-                   help='naive, angryber1, angryber2, cmd:"COMMAND" or LABEL=cmd:"COMMAND", comma-separated '
-                        "(COMMAND may use {host}, {port}, {team}; without {port} it gets port 2004)")
+                   help='naive, angryber1, angryber2, LABEL=path/to/bot.py[:Class], cmd:"COMMAND" or '
+                        'LABEL=cmd:"COMMAND", comma-separated (COMMAND may use {host}, {port}, {team}; '
+                        "without {port} it gets port 2004)")
     t.add_argument("--levels", required=True, metavar="PACK[,PACK...]",
                    help="bundled packs, level folders or files; a pack may name its levels: episode-1:1-5")
-    t.add_argument("--runs", type=int, default=30, help="runs of each bot on each pack (default 30)")
-    t.add_argument("--workers", type=int, default=1, help="runs played at once (processes or Ray tasks)")
-    t.add_argument("--backend", choices=("local", "ray"), default="local")
-    t.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster (default: a local Ray)")
-    t.add_argument("--seed", type=int, default=0, help="the tournament's seed; each run's is drawn from it")
+    t.add_argument("--runs", type=positive, default=30, help="runs of each bot on each pack")
+    add_workers(t, "runs")
+    add_seed(t, "the tournament's seed; each run's is drawn from it")
     t.add_argument("--time-per-level", type=float, default=LEVEL_MINUTES, metavar="MIN",
-                   help=f"minutes of simulated play a level (default {LEVEL_MINUTES:g}, AIBIRDS')")
+                   help="minutes of simulated play a level (the AIBIRDS 3)")
     t.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
-                   help="the servers' launch-angle noise (std, degrees; default 0: exact)")
-    t.add_argument("-o", "--out", required=True, metavar="DIR")
-    t.set_defaults(run=run)
+                   help="the servers' launch-angle noise (std, degrees; 0: exact)")
+    t.add_argument("-o", "--out", required=True, metavar="DIR", help="the tournament's folder (made, or resumed)")
+    t.set_defaults(run=run, kept=kept)
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.ray_address and args.backend != "ray":
-        raise ValueError("--ray-address needs --backend ray")
     config = TournamentConfig(tuple(parse_bots(args.bots)), tuple(p for p in args.levels.split(",") if p),
                               args.runs, args.seed, args.time_per_level, args.shot_noise, args.workers,
                               args.backend, args.ray_address)
@@ -77,3 +74,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"\n{summary.runs_played} runs played now, {summary.runs_skipped} found done; wrote "
           + ", ".join(str(p) for p in summary.files))
     return 0
+
+
+def kept(args: argparse.Namespace) -> str:
+    return (f"every finished run is kept in {args.out}/results.jsonl; run the same command to resume "
+            "(a run cut short is played again)")

@@ -1,17 +1,16 @@
 """A tournament's folder: ``tournament.json`` (its settings) and ``results.jsonl`` (a line per
 level played), kept so that a tournament killed at any moment resumes without losing a
-finished run or duplicating a line (arena/tournament.py has the rules)."""
+finished run or duplicating a line (arena/tournament/run.py has the rules)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from arena.files import append_lines, keep_settings, rewrite_lines
+from arena.files import append_lines, keep_settings, resume_lines, rewrite_lines
 
 if TYPE_CHECKING:
-    from arena.tournament import TournamentConfig
+    from arena.tournament.config import TournamentConfig
 
 SETTINGS, RESULTS = "tournament.json", "results.jsonl"
 
@@ -29,19 +28,13 @@ def open_results(config: TournamentConfig, out_dir: Path) -> list[dict]:
     keep_settings(stored, settings, "tournament", "its own settings")
     if not path.exists():
         return []
-    text = path.read_text(encoding="utf-8")
-    lines = []
-    for row in text.split("\n"):
-        try:
-            lines.append(json.loads(row))
-        except json.JSONDecodeError:
-            continue  # a torn last line
+    lines = resume_lines(path)
     count: dict[tuple, int] = {}
     for line in lines:
         key = (line["bot"], line["pack"], line["run"])
         count[key] = count.get(key, 0) + 1
     keep = [line for line in lines if count[(line["bot"], line["pack"], line["run"])] == line["run_lines"]]
-    if len(keep) != len(lines) or (text and not text.endswith("\n")):
+    if len(keep) != len(lines):  # a run cut short by a kill is played again from scratch
         rewrite_lines(path, keep)
     return keep
 

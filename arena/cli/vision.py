@@ -1,50 +1,35 @@
-"""``arena vision IMAGE [--json] [--draw OUT.png]``: what vision sees in a screenshot.
+"""arena vision IMAGE [--json] [--draw OUT.png]: what vision sees in a screenshot.
 
 Prints the Scene: the sling (MBR box, scale, reference point), the ground, and every
-object with its type, shape, bounding box, centre, angle and area; ``--json`` prints
-the whole Scene as one JSON object (vertices included); ``--draw`` writes the image
-with the Scene drawn over it.
-
-The lead wires it into ``arena/cli.py``::
-
-    from arena import vision_cmd
-    vision_cmd.add_parser(sub)
-"""
+object with its type, shape, bounding box, centre, angle and area; --json prints the
+whole Scene as one JSON object (vertices included); --draw writes the image with the
+Scene drawn over it (docs/vision.md)."""
 
 from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path
 
 import cv2
-import numpy as np
+
+from arena.cli.options import add_command
+from arena.files import read_image, write_png
+from arena.vision import segment
+from arena.vision.draw import draw
+from arena.vision.scene import Scene
 
 
-def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Register the ``vision`` subcommand (``set_defaults(run=run)``)."""
-    p = subparsers.add_parser("vision", help="segment a screenshot into a Scene (sling, terrain, objects, birds)")
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = add_command(subparsers, "vision", "segment a screenshot into a Scene (sling, terrain, objects, birds)", __doc__)
     p.add_argument("image", help="a screenshot (PNG, JPEG, ...), normally 840 x 480")
     p.add_argument("--json", action="store_true", help="print the Scene as one JSON object")
     p.add_argument("--draw", metavar="OUT.png", help="write the image with the Scene drawn over it")
-    p.add_argument("--threads", type=int, default=None, help="OpenCV threads (default: OpenCV's choice)")
+    p.add_argument("--threads", type=int, help="OpenCV threads (default: OpenCV's choice)")
     p.set_defaults(run=run)
-    return p
-
-
-def read_image(path: str | Path) -> np.ndarray:
-    """An image file as (h, w, 3) uint8 RGB; OSError if it cannot be read."""
-    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-    if bgr is None:
-        raise OSError(f"cannot read an image from {path}")
-    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
 def run(args: argparse.Namespace) -> int:
     """Segment ``args.image``; exit code 0 if a sling was found, 2 if the scene is empty."""
-    from arena.vision import segment
-    from arena.vision.draw import draw
-
     if args.threads is not None:
         cv2.setNumThreads(args.threads)
     image = read_image(args.image)
@@ -54,15 +39,13 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(describe(scene))
     if args.draw:
-        Path(args.draw).parent.mkdir(parents=True, exist_ok=True)
-        if not cv2.imwrite(str(args.draw), cv2.cvtColor(draw(image, scene), cv2.COLOR_RGB2BGR)):
-            raise OSError(f"cannot write {args.draw}")
+        write_png(args.draw, draw(image, scene))
         if not args.json:
             print(f"wrote {args.draw}")
     return 2 if scene.empty else 0
 
 
-def describe(scene) -> str:
+def describe(scene: Scene) -> str:
     """The Scene as readable lines."""
     lines = []
     if scene.sling:

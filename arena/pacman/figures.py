@@ -35,7 +35,7 @@ from typing import Sequence
 import numpy as np
 
 from arena.charts import COLOURS, ticks
-from arena.rl_pacman import GameView, learn_episode, single_life_game, train
+from arena.pacman.episodes import GameView, learn_episode, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.sim.pacman import Maze
 

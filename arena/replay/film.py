@@ -24,7 +24,7 @@ import cv2
 import numpy as np
 from PIL import Image
 
-from arena.replay import Replayed, ReplayedGame, replay, replay_pacman
+from arena.replay.verify import Replayed, ReplayedGame, replay, replay_pacman
 from arena.sim.birds import World
 from arena.sim.birds.render import screenshot
 from arena.vision import palette
@@ -48,7 +48,7 @@ def _palette() -> Image.Image:
 
 
 class Film:
-    """Collects the frames of a replay: pass ``film.watch`` to ``arena.replay.replay``
+    """Collects the frames of a replay: pass ``film.watch`` to ``arena.replay.verify.replay``
     (``birds=False``: frames of another game, given to ``add``)."""
 
     def __init__(self, every: int = EVERY, scale: float = SCALE, birds: bool = True):
@@ -62,7 +62,7 @@ class Film:
         self._palette = _palette() if birds else None  # else each frame's own (a Ms. Pac-Man frame has < 64 colours)
 
     def watch(self, world: World, level: int, number: int, step: int, over: bool) -> None:
-        """``arena.replay.Watch``: film a flight every ``every`` steps, and its end."""
+        """``arena.replay.verify.Watch``: film a flight every ``every`` steps, and its end."""
         if step % self.every == 0 or over:
             self.add(screenshot(world), f"level {level}  shot {number}  score {world.score}", over)
 

@@ -17,10 +17,11 @@ import sys
 import time
 from typing import TYPE_CHECKING, Callable
 
+from arena.cli.options import add_command, add_seed
 from arena.sim.pacman import load_maze, resolve_maze
 
 if TYPE_CHECKING:
-    from arena.pacman_agents import EnsemblePolicy
+    from arena.pacman.policies import EnsemblePolicy
 
 AGENTS = ("rl-pacman", "mcts", "ensemble")
 
@@ -38,7 +39,7 @@ def add_mcts_options(p: argparse.ArgumentParser, iterations: int) -> None:
                    help="MCTS: time per move when --iterations is 0 (default 30: the Essex competition's 40 ms "
                         "tick less the state's trip through the socket)")
     p.add_argument("--act", choices=("direct", "table"), default="direct",
-                   help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
+                   help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it (default direct)")
 
 
 class EnsembleRows:
@@ -56,8 +57,8 @@ class EnsembleRows:
 def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
     """``policy_for()`` for ``arena eval rl-pacman --agent NAME``: a fresh policy per table row
     (MCTS, RL-PacMan); the ensemble's bandit goes on learning from row to row."""
-    from arena.pacman_agents import EnsemblePolicy, mcts_policy
-    from arena.rl_pacman import greedy_policy
+    from arena.pacman.policies import EnsemblePolicy, mcts_policy
+    from arena.pacman.episodes import greedy_policy
     from arena.bots.pacman.agent import RLPacman
 
     if args.agent == "mcts":
@@ -72,7 +73,7 @@ def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
 
 def cmd_figure(args: argparse.Namespace) -> int:
     from arena.files import write_png
-    from arena.rl_pacman_figures import fig_6_5_curves, fig_6_5_image, fig_6_6_curves, fig_6_6_image
+    from arena.pacman.figures import fig_6_5_curves, fig_6_5_image, fig_6_6_curves, fig_6_6_image
 
     maze = load_maze(resolve_maze(args.maze))
     t0 = time.perf_counter()
@@ -91,7 +92,7 @@ def cmd_figure(args: argparse.Namespace) -> int:
 
 
 def cmd_train_ensemble(args: argparse.Namespace) -> int:
-    from arena.pacman_agents import train_ensemble
+    from arena.pacman.policies import train_ensemble
 
     maze = load_maze(resolve_maze(args.maze))
     t0 = time.perf_counter()
@@ -112,7 +113,7 @@ def cmd_train_ensemble(args: argparse.Namespace) -> int:
 
 
 def cmd_play_mcts(args: argparse.Namespace) -> int:
-    from arena.rl_pacman_cmd import report_games
+    from arena.cli.rl_pacman import report_games
     from arena.bots.pacman.agent import RLPacman, shipped_model
     from arena.bots.pacman.mcts import MCTSPacman
     from arena.bots.pacman.play import play_games
@@ -125,44 +126,31 @@ def cmd_play_mcts(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_parsers(sub: argparse._SubParsersAction, train_sub: argparse._SubParsersAction,
-                play_sub: argparse._SubParsersAction) -> None:
+def add_figure_parser(sub: argparse._SubParsersAction) -> None:
+    f = add_command(sub, "rl-pacman", "Fig. 6.5 (learning without ghosts) or 6.6 (with ghosts) as a PNG")
+    f.add_argument("figure", choices=("fig6.5", "fig6.6"), help="the figure")
+    f.add_argument("-o", "--out", required=True, metavar="PNG", help="the chart to write (.png, .svg or .pdf)")
+    f.add_argument("--maze", default="pink", help="maze file or bundled maze")
+    f.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
+    f.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
+    f.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before")
+    add_seed(f)
+    f.set_defaults(run=cmd_figure)
+
+
+def add_train_ensemble_parser(train_sub: argparse._SubParsersAction) -> None:
     from arena.bots.pacman.ensemble import DEFAULT_TACTICS
-    from arena.bots.pacman.play import TEAM
     from arena.bots.pacman.state import TACTICS
 
-    f = sub.add_parser("figure", help="draw a figure of the thesis")
-    f_sub = f.add_subparsers(dest="agent", required=True, metavar="AGENT")
-    r = f_sub.add_parser("rl-pacman", help="Fig. 6.5 (learning without ghosts) or 6.6 (with ghosts) as a PNG")
-    r.add_argument("figure", choices=("fig6.5", "fig6.6"))
-    r.add_argument("-o", "--out", required=True, metavar="PNG")
-    r.add_argument("--maze", default="pink")
-    r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
-    r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
-    r.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before (default 1000)")
-    r.add_argument("--seed", type=int, default=0)
-    r.set_defaults(run=cmd_figure)
-
-    t = train_sub.add_parser("rl-pacman-ensemble", help="one RL-PacMan table per tactic, for the tactic ensemble")
-    t.add_argument("--tactics", nargs="+", choices=tuple(TACTICS), default=list(DEFAULT_TACTICS))
-    t.add_argument("--maze", default="pink")
-    t.add_argument("--episodes-phase1", type=int, default=1000, metavar="N")
-    t.add_argument("--episodes-phase2", type=int, default=800, metavar="M")
-    t.add_argument("--seed", type=int, default=0)
+    t = add_command(train_sub, "rl-pacman-ensemble", "one RL-PacMan table per tactic, for the tactic ensemble")
+    t.add_argument("--tactics", nargs="+", choices=tuple(TACTICS), default=list(DEFAULT_TACTICS),
+                   help="the tactics, one table each")
+    t.add_argument("--maze", default="pink", help="maze file or bundled maze")
+    t.add_argument("--episodes-phase1", type=int, default=1000, metavar="N", help="episodes without ghosts")
+    t.add_argument("--episodes-phase2", type=int, default=800, metavar="M", help="episodes with ghosts")
+    add_seed(t)
     t.add_argument("-o", "--out", required=True, metavar="FILE", help="the ensemble file (.npz) to write")
     t.set_defaults(run=cmd_train_ensemble)
 
-    p = play_sub.add_parser("mcts", help="MCTS (s5's target by tree search) plays a Ms. Pac-Man server")
-    p.add_argument("--host", default="127.0.0.1")
-    p.add_argument("--port", type=int, default=2005)
-    p.add_argument("--team", type=int, default=TEAM)
-    p.add_argument("--games", type=int, default=1)
-    p.add_argument("--maze", type=int, default=1, help="1-based maze of the server's cycle each game starts on")
-    p.add_argument("--realtime", action="store_true", help="the server runs in real time (--realtime)")
-    p.add_argument("--model", metavar="FILE", help="RL-PacMan's Q-table for --act table (default: the shipped one)")
-    p.add_argument("--seed", type=int, default=0)
-    add_mcts_options(p, iterations=0)
-    p.set_defaults(run=cmd_play_mcts)
 
-
-__all__ = ["AGENTS", "add_mcts_options", "add_parsers", "policy_factory"]
+__all__ = ["AGENTS", "add_figure_parser", "add_mcts_options", "add_train_ensemble_parser", "policy_factory"]

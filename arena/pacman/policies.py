@@ -1,7 +1,7 @@
 """The search and ensemble agents on the engine (issue 12, beyond the thesis): policies for
 the thesis' Tables 6.3 / 6.4 and the ensemble's training.
 
-- :func:`mcts_policy`: :class:`bots.pacman.mcts.MCTSPacman` as a :data:`~arena.rl_pacman.Policy`.
+- :func:`mcts_policy`: :class:`bots.pacman.mcts.MCTSPacman` as a :data:`~arena.pacman.episodes.Policy`.
 - :func:`ensemble_policy`: :class:`bots.pacman.ensemble.TacticEnsemble`; the policy sees the
   engine's lives and score, so it ends a life (the bandit's reward: the life's score) when
   she has lost one or when a new game begins, and starts the next.
@@ -14,7 +14,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from arena.rl_pacman import GameView, Policy, train
+from arena.pacman.episodes import GameView, Policy, train
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.state import tactic_named

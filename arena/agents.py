@@ -1,0 +1,165 @@
+"""The one registry of every game's agents, and the loader of a user's own.
+
+An agent is named in three ways wherever arena takes one (``arena play``, ``arena
+tournament --bots``, ``arena check-agent``, the demo):
+
+- one of ours by name: ``naive``, ``angryber1``, ``angryber2`` (Angry Birds);
+- a Python file, ``path/to/bot.py`` or ``path/to/bot.py:ClassName``;
+- a class in an importable module, ``package.module:ClassName``.
+
+Without ``:ClassName`` a file must define exactly one agent class: one with the contract's
+methods (``act``, ``observe``, ``level_started``; bots/agent.py, docs/your-bot.md). The
+class is made with ``seed=`` when its constructor takes a seed, and from a model file
+with its ``load`` class method when ``--model`` names one.
+
+>>> spec = resolve("naive")
+>>> spec.name, spec.game
+('naive', 'birds')
+>>> resolve("nobody")
+Traceback (most recent call last):
+...
+arena.errors.UsageError: unknown agent 'nobody': ours are angryber1, angryber2, naive; or a file path/to/bot.py[:Class], or package.module:Class
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+import re
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from arena.bots.agent import Agent
+from arena.bots.angryber.agent import AngryBER, shipped_model
+from arena.bots.naive import NaiveAgent
+from arena.errors import UsageError
+
+CONTRACT = ("act", "observe", "level_started")  # the methods every agent has (bots/agent.py)
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    """How to make one agent: its name, its game and ``make(seed, model) -> agent``."""
+
+    name: str
+    game: str  # "birds" or "pacman"
+    make: Callable[[int, str | None], Any]
+    about: str = ""
+    learns: bool = False  # whether it has learned state to save (a Learner)
+
+
+def _naive(seed: int, model: str | None) -> Agent:
+    if model is not None:
+        raise UsageError("--model: the naive agent learns nothing and reads no model file")
+    return NaiveAgent(seed=seed)
+
+
+def _angryber(variant: str) -> Callable[[int, str | None], Agent]:
+    def make(seed: int, model: str | None) -> Agent:
+        agent = AngryBER.load(model or shipped_model(variant), seed=seed)
+        if agent.name != variant:
+            raise UsageError(f"--model {model}: an {agent.name} model, not {variant}")
+        return agent
+
+    return make
+
+
+AGENTS: dict[str, AgentSpec] = {
+    "naive": AgentSpec("naive", "birds", _naive, "the AIBIRDS 2014 naive agent: a random pig, low or high shot"),
+    "angryber1": AgentSpec("angryber1", "birds", _angryber("angryber1"),
+                           "AngryBER with the thesis' first feature set (Ch. 7)", learns=True),
+    "angryber2": AgentSpec("angryber2", "birds", _angryber("angryber2"),
+                           "AngryBER with the second feature set (Ch. 7)", learns=True),
+}
+
+
+USER_AGENT = re.compile(r"\S+\.py(:[A-Za-z_]\w*)?|[A-Za-z_][\w.]*:[A-Za-z_]\w*")
+
+
+def is_user_agent(ref: str) -> bool:
+    """Whether ``ref`` names a user's agent, ``path/to/bot.py[:Class]`` or ``module:Class``.
+
+    >>> [is_user_agent(r) for r in ("./my_bot.py", "bots/x.py:Mine", "pkg.mod:Bot", "naive", "b X {host}:{port}")]
+    [True, True, True, False, False]
+    """
+    return USER_AGENT.fullmatch(ref) is not None
+
+
+def resolve(ref: str) -> AgentSpec:
+    """The agent ``ref`` names: one of ours, ``path/to/bot.py[:Class]`` or ``module:Class``."""
+    if ref in AGENTS:
+        return AGENTS[ref]
+    if not is_user_agent(ref):
+        raise UsageError(f"unknown agent {ref!r}: ours are {', '.join(sorted(AGENTS))}; "
+                         "or a file path/to/bot.py[:Class], or package.module:Class")
+    cls = load_class(ref)
+    return AgentSpec(getattr(cls, "name", cls.__name__), "birds", lambda seed, model: make_user_agent(cls, seed, model),
+                     (inspect.getdoc(cls) or "").split("\n")[0], learns=callable(getattr(cls, "save", None)))
+
+
+def make_agent(ref: str, seed: int = 0, model: str | None = None) -> Any:
+    """A fresh agent from its name, file or class (see the module doc)."""
+    return resolve(ref).make(seed, model)
+
+
+def load_class(ref: str) -> type:
+    """The agent class ``path/to/bot.py[:Class]`` or ``package.module:Class`` names."""
+    where, _, name = ref.rpartition(":") if ":" in ref else (ref, "", "")
+    if where.endswith(".py") or (not name and ref.endswith(".py")):
+        module = _load_file(Path(where or ref))
+    else:
+        try:
+            module = importlib.import_module(where)
+        except ImportError as e:
+            raise UsageError(f"agent {ref!r}: cannot import {where!r}: {e}") from e
+    if name:
+        cls = getattr(module, name, None)
+        if not inspect.isclass(cls):
+            raise UsageError(f"agent {ref!r}: {module.__name__} has no class {name!r}")
+        return cls
+    found = [c for _, c in inspect.getmembers(module, inspect.isclass)
+             if c.__module__ == module.__name__ and all(callable(getattr(c, m, None)) for m in CONTRACT)]
+    if len(found) != 1:
+        names = ", ".join(c.__name__ for c in found) or "none"
+        raise UsageError(f"agent {ref!r}: the file must define exactly one agent class (with "
+                         f"{', '.join(CONTRACT)}); it defines {names}: name one as {ref}:ClassName")
+    return found[0]
+
+
+def _load_file(path: Path) -> Any:
+    """Import a Python file as a module of its own (its folder on the path, for its imports)."""
+    if not path.is_file():
+        raise UsageError(f"agent file {path} does not exist")
+    name = f"arena_user_agent_{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise UsageError(f"agent file {path}: not a Python file")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses and pickling look their module up
+    folder = str(path.resolve().parent)
+    sys.path.insert(0, folder)
+    try:
+        spec.loader.exec_module(module)
+    except Exception as e:
+        del sys.modules[name]
+        raise UsageError(f"agent file {path}: importing it failed: {type(e).__name__}: {e}") from e
+    finally:
+        sys.path.remove(folder)
+    return module
+
+
+def make_user_agent(cls: type, seed: int, model: str | None) -> Any:
+    """A user's agent: ``cls.load(model)`` with a model file, else ``cls(seed=seed)`` or ``cls()``."""
+    if model is not None:
+        if not callable(getattr(cls, "load", None)):
+            raise UsageError(f"--model: {cls.__name__} has no load(path) class method")
+        return cls.load(model)
+    try:
+        takes_seed = "seed" in inspect.signature(cls).parameters
+    except (TypeError, ValueError):
+        takes_seed = False
+    return cls(seed=seed) if takes_seed else cls()

@@ -1,0 +1,117 @@
+"""What every command of the command line shares: how a command is added, its help's
+format, and the options that mean the same everywhere (seed, host and port, workers and
+backend, a competition round's options; server/round.py has the round's semantics)."""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+from arena.files import parse_levels
+from arena.jobs import BACKENDS
+from arena.sim.pacman.ghosts import POLICIES
+
+_MARKUP = re.compile(r"``(.*?)``|:(?:func|mod|class|meth|attr):`~?(.*?)`|\*\*(.*?)\*\*")
+
+
+def plain(text: str | None) -> str:
+    """A docstring as plain text for a help screen: no reStructuredText markup.
+
+    >>> plain("``arena replay`` re-simulates (:func:`arena.replay.verify.replay`), **exactly**")
+    'arena replay re-simulates (arena.replay.verify.replay), exactly'
+    """
+    return _MARKUP.sub(lambda m: next(g for g in m.groups() if g is not None), text or "").strip()
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Descriptions as written; every option's help line ends with its default."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        shown = action.default not in (None, False, argparse.SUPPRESS, [], ())
+        if shown and action.option_strings and "default" not in text and "%(default)" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+def add_command(subparsers: argparse._SubParsersAction, name: str, help: str,
+                description: str | None = None) -> argparse.ArgumentParser:
+    """A (sub)command's parser, the same way everywhere: a one-line help for the list of
+    commands, the description (a module docstring) in plain text, our help format."""
+    return subparsers.add_parser(name, help=help, description=plain(description or help),
+                                 formatter_class=HelpFormatter)
+
+
+def add_subcommands(parser: argparse.ArgumentParser, dest: str, metavar: str = "COMMAND") -> argparse._SubParsersAction:
+    return parser.add_subparsers(dest=dest, required=True, metavar=metavar)
+
+
+def add_seed(parser: argparse.ArgumentParser, what: str = "the random seed: the same seed gives the same results") -> None:
+    parser.add_argument("--seed", type=int, default=0, help=what)
+
+
+def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the game server") -> None:
+    parser.add_argument("--host", default="127.0.0.1", help=f"the host of {what}")
+    parser.add_argument("--port", type=int, default=port, help=f"the port of {what}")
+
+
+def add_workers(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--workers", type=positive, default=1, help=f"{what} done at once (processes or Ray tasks)")
+    parser.add_argument("--backend", choices=BACKENDS, default="local",
+                        help="local: this machine's processes; ray: Ray tasks (pip install 'arena[ray]')")
+    parser.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster (default: a local Ray)")
+
+
+def positive(text: str) -> int:
+    """A whole number from 1 up, for argparse."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 1 up, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 1 up, got {n}")
+    return n
+
+
+def level_numbers(text: str) -> list[int]:
+    """Level numbers ("1-21", "3", "1,4,7-9"), for argparse."""
+    try:
+        return parse_levels(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def add_round_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--time-limit", type=float, default=0.0, metavar="MIN",
+                        help="round time in minutes, fractions allowed (0: none); then every request gets 0xFF "
+                             "and clients are dropped 3 minutes later")
+    parser.add_argument("--round", type=int, default=1, choices=(1, 2, 3, 4),
+                        help="the round the configure reply names: 1, 2 qualification, 3 group, 4 knock-out")
+    parser.add_argument("--teams", metavar="FILE", help="accept only these team ids (one per line, '#' comments)")
+
+
+def round_settings(args: argparse.Namespace) -> dict:
+    """The server config's round fields from the parsed options."""
+    return {"time_limit": args.time_limit, "round": args.round,
+            "teams": read_teams(args.teams) if args.teams else None}
+
+
+def read_teams(path: str) -> set[int]:
+    """Team ids, one per line; '#' starts a comment."""
+    teams = set()
+    for number, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
+        text = line.split("#", 1)[0].strip()
+        if text:
+            try:
+                teams.add(int(text))
+            except ValueError:
+                raise OSError(f"{path}:{number}: not a team id: {text!r}") from None
+    return teams
+
+
+def add_pacman_game_options(parser: argparse.ArgumentParser) -> None:
+    """The Ms. Pac-Man game's options (docs/pacman.md): its rules profile, ghosts and seed."""
+    parser.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="the rules profile")
+    parser.add_argument("--ghosts", choices=list(POLICIES), default="thesis", help="the ghosts' policy")
+    add_seed(parser)

@@ -1,0 +1,78 @@
+"""arena serve birds|pacman: a game server on a TCP port, one game per connection.
+
+birds speaks the 2014 AIBIRDS protocol and the Science Birds / Phy-Q dialect alike (told
+apart by the client's first message; docs/protocol.md); pacman speaks the AIBIRDS framing
+with the Ms. Pac-Man messages. Both write a JSON-lines record per connection with
+--record DIR, for arena replay."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+from pathlib import Path
+
+from arena.cli.options import add_address, add_command, add_pacman_game_options, add_round_options, add_seed, \
+    add_subcommands, round_settings
+from arena.files import level_paths
+from arena.server.birds import ServerConfig, serve
+from arena.server.pacman import PacmanConfig
+from arena.server.pacman import serve as serve_pacman
+from arena.sim.birds import load_any
+from arena.sim.pacman import bundled_maze_paths, resolve_maze
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = add_command(subparsers, "serve", "run a game server", __doc__)
+    games = add_subcommands(p, "game", "GAME")
+
+    birds = add_command(games, "birds", "the Angry Birds server, AIBIRDS protocol and Science Birds dialect", __doc__)
+    add_address(birds, 2004, "this server")
+    birds.add_argument("--levels", default="episode-1", help="bundled pack name or a folder of levels")
+    add_round_options(birds)
+    birds.add_argument("--realtime", action="store_true", help="run the world with the wall clock")
+    birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
+    add_seed(birds, "the server's seed (its shot noise)")
+    birds.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
+                       help="std of a Gaussian error on each launch's angle, degrees (0: exact, "
+                            "every attempt the same game)")
+    birds.add_argument("--dev", action="store_true",
+                       help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
+                            "currentLife, and exact (not noisy) 61 and 62")
+    birds.set_defaults(run=run_birds, kept=kept)
+
+    pacman = add_command(games, "pacman", "the Ms. Pac-Man server (AIBIRDS framing)", __doc__)
+    add_address(pacman, 2005, "this server")
+    pacman.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
+    pacman.add_argument("--realtime", action="store_true", help="25 ticks per second with the latest move")
+    pacman.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
+    add_round_options(pacman)
+    add_pacman_game_options(pacman)
+    pacman.set_defaults(run=run_pacman, kept=kept)
+
+
+def _logging() -> None:
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+
+
+def run_birds(args: argparse.Namespace) -> int:
+    levels = level_paths([args.levels])
+    for path in levels:  # a bad level is reported now, not when a client loads it
+        load_any(path)
+    _logging()
+    serve(ServerConfig(levels=levels, host=args.host, port=args.port, realtime=args.realtime,
+                       record_dir=Path(args.record) if args.record else None, seed=args.seed,
+                       shot_noise=args.shot_noise, dev=args.dev, **round_settings(args)))
+    return 0
+
+
+def run_pacman(args: argparse.Namespace) -> int:
+    mazes = [resolve_maze(r) for r in args.mazes] if args.mazes else bundled_maze_paths()
+    _logging()
+    serve_pacman(PacmanConfig(mazes=mazes, host=args.host, port=args.port, realtime=args.realtime,
+                              record_dir=Path(args.record) if args.record else None, seed=args.seed,
+                              rules=args.rules, ghosts=args.ghosts, **round_settings(args)))
+    return 0
+
+
+def kept(args: argparse.Namespace) -> str:
+    return f"server stopped; every game's record is in {args.record}" if args.record else "server stopped"
