@@ -13,6 +13,7 @@ the state-action features phi(s, a) of Eq. 1.4.3: one copy of phi(s) per action.
 from __future__ import annotations
 
 import itertools
+import math
 from typing import Protocol, Sequence
 
 import numpy as np
@@ -205,7 +206,5 @@ class StateAction:
 
 def pendulum_features() -> StateAction:
     """LSPI's 30 pendulum features: per action a constant and a 3 x 3 RBF grid, sigma^2 = 1."""
-    import math
-
     base = RBFGrid.grid([(-math.pi / 4, math.pi / 4), (-1.0, 1.0)], [3, 3], sigma=1.0, constant=True)
     return StateAction(base, 3)

@@ -12,13 +12,13 @@ Gymnasium id (``arena.envs`` registers them with the project's other environment
 
 from __future__ import annotations
 
+import importlib
 from typing import Any, Callable
 
 import gymnasium
 import numpy as np
-from gymnasium import spaces
-
 from arena.rl.core import Step
+from gymnasium import spaces
 
 # id -> factory 'module:callable'; every domain applies its own time limit (truncation)
 DOMAIN_IDS: dict[str, str] = {
@@ -32,8 +32,6 @@ DOMAIN_IDS: dict[str, str] = {
 
 
 def _load(path: str) -> Callable[[], Any]:
-    import importlib
-
     module, name = path.split(":")
     return getattr(importlib.import_module(module), name)
 

@@ -35,10 +35,9 @@ with q = Phi^T w (Eq. 3.2.5), Phi_ij = k(c_j, c_i) between the cluster centres (
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
-
 from arena.rl.core import State, Transition, argmax_random, epsilon_greedy
 from arena.rl.kernels import as_point
 
@@ -296,6 +295,4 @@ class OnlineEMAgent:
 def _decayed(config: OnlineEMConfig) -> OnlineEMConfig:
     if config.step_decay == 1.0:
         return config
-    from dataclasses import replace
-
     return replace(config, step_size=config.step_size * config.step_decay)

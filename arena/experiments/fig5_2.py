@@ -19,6 +19,8 @@ import numpy as np
 from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.runner import Unit
+from arena.rl.bayes import LinearGaussianPrior
+from arena.rl.ctbrl import ContextTree
 
 NAME = "fig5.2"
 TITLE = "Fig. 5.2: the context tree's fit of s' ~ N(sin s, 0.1)"
@@ -59,8 +61,6 @@ def run_unit(p: Protocol, unit: Unit):
     grid = np.linspace(p.low, p.high, p.grid)
     if unit.method == "sin s":
         return list(zip(grid, np.sin(grid))), {}
-    from arena.rl.bayes import LinearGaussianPrior
-    from arena.rl.ctbrl import ContextTree
 
     s, s_next = data(p, unit.data_seed)
     tree = ContextTree(1, LinearGaussianPrior(2, 1, precision=p.prior, scale=p.prior), p.zeta)

@@ -27,6 +27,7 @@ from PIL import Image
 from arena.replay.verify import Replayed, ReplayedGame, replay, replay_pacman
 from arena.sim.birds import World
 from arena.sim.birds.render import screenshot
+from arena.sim.pacman.render import Renderer
 from arena.vision import palette
 
 EVERY = 15  # physics steps (of 1/60 s) between two frames of a flight
@@ -119,8 +120,6 @@ PACMAN_EVERY = 2  # ticks between two frames of a Ms. Pac-Man game
 def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list[ReplayedGame]]:
     """Re-simulate and film a Ms. Pac-Man record (``sim.pacman.render``, 8 px a tile): a
     frame every ``every`` ticks and the last of each game, held. Returns the film and the games."""
-    from arena.sim.pacman.render import Renderer
-
     film, renderer = Film(every, 1.0, birds=False), Renderer()
 
     def watch(g: ReplayedGame) -> None:
