@@ -16,7 +16,7 @@ from typing import Any
 
 _EXPORTS = {"segment": "arena.vision.segmentation", "ABType": "arena.vision.scene", "Scene": "arena.vision.scene",
             "SceneObject": "arena.vision.scene", "Shape": "arena.vision.scene", "Sling": "arena.vision.scene",
-            "mbr_sling_box": "arena.vision.scene"}
+            "mbr_sling_box": "arena.vision.sling_geometry"}
 __all__ = sorted(_EXPORTS)
 
 

@@ -21,8 +21,10 @@ from dataclasses import dataclass, field
 from enum import Enum, IntEnum
 from typing import Any
 
+from arena.vision import sling_geometry
+from arena.vision.sling_geometry import Box
+
 Point = tuple[float, float]
-Box = tuple[int, int, int, int]  # x, y, width, height (pixels), like java.awt.Rectangle
 
 
 class ABType(IntEnum):
@@ -175,8 +177,9 @@ class SceneObject:
 class Sling:
     """The sling as the original MBR vision reports it (vision contract, "Geometry").
 
-    ``bbox`` is the enlarged box (x - w/10, y - h/3, 1.2 w, 4 h/3 in integer arithmetic)
-    of the post's flood-fill box; ``drawn`` the post as seen (pixels it covers).
+    ``bbox`` is the enlarged box of the post's flood-fill box
+    (:func:`vision.sling_geometry.mbr_sling_box`); ``drawn`` the post as seen (pixels it
+    covers).
     """
 
     bbox: Box
@@ -184,35 +187,17 @@ class Sling:
 
     @property
     def scale(self) -> int:
-        """The planner's scene scale s = width + height of the sling box (spec section 2)."""
-        return self.bbox[2] + self.bbox[3]
+        """The planner's scene scale (:func:`vision.sling_geometry.scale`)."""
+        return sling_geometry.scale(self.bbox)
 
     @property
     def reference_point(self) -> tuple[int, int]:
-        """(int)(x + 0.5 w), (int)(y + 0.65 w): both offsets use the width (spec section 2)."""
-        x, y, w, _ = self.bbox
-        return (int(x + 0.5 * w), int(y + 0.65 * w))
+        """Where the bird leaves from (:func:`vision.sling_geometry.reference_point`)."""
+        return sling_geometry.reference_point(self.bbox)
 
     def to_dict(self) -> dict[str, Any]:
         return {"bbox": list(self.bbox), "drawn": list(self.drawn) if self.drawn else None,
                 "scale": self.scale, "reference_point": list(self.reference_point)}
-
-
-def mbr_sling_box(drawn: Box) -> Box:
-    """The box the MBR vision reports for a drawn post ``(x, y, W0, H0)``.
-
-    Its flood fill grows a java.awt.Rectangle point by point, so the box spans
-    ``w = W0 - 1`` by ``h = H0 - 1``; the union with the enlarged rectangle
-    ``(x - w/10, y - h/3, w/10*12, h/3*4)`` (integer division) is reported.
-
-    >>> mbr_sling_box((114, 396, 12, 44))
-    (113, 382, 12, 57)
-    """
-    x, y, w0, h0 = drawn
-    w, h = w0 - 1, h0 - 1
-    ex, ey, ew, eh = x - w // 10, y - h // 3, w // 10 * 12, h // 3 * 4
-    x1, y1 = min(x, ex), min(y, ey)
-    return (x1, y1, max(x + w, ex + ew) - x1, max(y + h, ey + eh) - y1)
 
 
 @dataclass(frozen=True)

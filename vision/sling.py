@@ -6,7 +6,7 @@ exactly. On a perturbed one each side is placed with sub-pixel precision: the me
 membership of each pixel line across the side (the pixel's projection between the
 colour just outside and the sling colour) crosses 1/2 at the side, which a symmetric
 blur, noise and JPEG leave in place. From the drawn box comes the MBR box of the
-vision contract (:func:`vision.scene.mbr_sling_box`), hence the scale and the
+vision contract (:func:`vision.sling_geometry.mbr_sling_box`), hence the scale and the
 reference point of spec section 2.
 """
 
@@ -16,7 +16,8 @@ import cv2
 import numpy as np
 
 from arena.vision import colours, palette
-from arena.vision.scene import Box, Sling, mbr_sling_box
+from arena.vision.scene import Sling
+from arena.vision.sling_geometry import Box, mbr_sling_box
 
 MIN_WIDTH, MIN_HEIGHT = 6, 8  # vision contract: at least 6 x 8 px
 _SLING = np.array(palette.SLING, np.float32)

@@ -6,14 +6,11 @@ pixels per world unit. The sling is drawn as a ``SLING_WIDTH x SLING_HEIGHT`` wo
 post (whole pixels, at least 11 x 12).
 
 ``sling_box`` is the box the original AIBIRDS vision (MBR) reports for that post, to
-the pixel: its flood fill grows a ``java.awt.Rectangle`` by points, so the box of a
-W0 x H0 post is ``w = W0 - 1`` by ``h = H0 - 1``; it then adds the rectangle
-``(x - w/10, y - h/3, w/10*12, h/3*4)`` in integer arithmetic (the vision
-contract's "x - w/10, y - h/3, 1.2 w, 4 h/3"). From the box come the planner's scene
-scale ``s = width + height`` and its reference point ``(int)(x + 0.5 w), (int)(y + 0.65 w)``
-(spec section 2; the planner returns a ``java.awt.Point``), and from those the physics
-constants that make the planner's model true (spec section 3): gravity
-``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s. Because an original
+the pixel, and from it come the planner's scene scale and reference point: the sling's
+geometry of :mod:`vision.sling_geometry`, which vision measures the same way. From those
+come the physics constants that make the planner's model true (spec section 3): gravity
+``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s, 0.815 s being the
+planner's time unit (:data:`vision.planner_model.TIME_UNIT_MS`). Because an original
 agent computes exactly this box, its planner's model is exact for our world.
 
 >>> from arena.sim.birds.level import World, Sling
@@ -29,12 +26,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from arena.sim.birds.level import Level, Sling, World
+from arena.vision import sling_geometry
+from arena.vision.planner_model import TIME_UNIT_MS
+from arena.vision.sling_geometry import Box
 
 SCREEN_WIDTH, SCREEN_HEIGHT = 840, 480
 SLING_WIDTH, SLING_HEIGHT = 0.3, 1.1  # world units (ours)
-TIME_UNIT = 0.815  # seconds per normalised planner time unit (spec section 3)
-
-Box = tuple[int, int, int, int]  # x, y, width, height in pixels, origin top-left
+_TIME_UNIT = TIME_UNIT_MS / 1000  # seconds per normalised planner time unit
 
 
 @dataclass(frozen=True)
@@ -50,7 +48,8 @@ class Camera:
         h0 = max(12, round(SLING_HEIGHT * ppu))
         left = round(sling.x * ppu - w0 / 2)
         top = round(SCREEN_HEIGHT - sling.y * ppu) - h0
-        return cls(ppu, (left, top, w0, h0), mbr_sling_box((left, top, w0, h0)))
+        drawn = (left, top, w0, h0)
+        return cls(ppu, drawn, sling_geometry.mbr_sling_box(drawn))
 
     @classmethod
     def of(cls, level: Level) -> "Camera":
@@ -58,14 +57,13 @@ class Camera:
 
     @property
     def scale(self) -> int:
-        """The planner's scene scale s = sling box width + height (pixels)."""
-        return self.sling_box[2] + self.sling_box[3]
+        """The planner's scene scale s of the sling box (pixels)."""
+        return sling_geometry.scale(self.sling_box)
 
     @property
     def reference_point(self) -> tuple[int, int]:
         """Where the bird sits on the sling and leaves from (screen pixels)."""
-        x, y, w, _ = self.sling_box
-        return (int(x + 0.5 * w), int(y + 0.65 * w))
+        return sling_geometry.reference_point(self.sling_box)
 
     def to_screen(self, x: float, y: float) -> tuple[float, float]:
         return (x * self.ppu, SCREEN_HEIGHT - y * self.ppu)
@@ -76,18 +74,8 @@ class Camera:
     @property
     def gravity(self) -> float:
         """Gravity in world units/s^2: s / 0.815^2 px/s^2 (spec section 3)."""
-        return self.scale / TIME_UNIT**2 / self.ppu
+        return self.scale / _TIME_UNIT**2 / self.ppu
 
     def world_speed(self, v: float) -> float:
         """A normalised planner speed v in world units/s: v * s / 0.815 px/s."""
-        return v * self.scale / TIME_UNIT / self.ppu
-
-
-def mbr_sling_box(drawn: Box) -> Box:
-    """The sling box the original MBR vision reports for a drawn post (see the module doc)."""
-    x, y, w0, h0 = drawn
-    w, h = w0 - 1, h0 - 1  # a Rectangle grown point by point spans max - min
-    ex, ey, ew, eh = x - w // 10, y - h // 3, w // 10 * 12, h // 3 * 4
-    x1, y1 = min(x, ex), min(y, ey)
-    x2, y2 = max(x + w, ex + ew), max(y + h, ey + eh)
-    return (x1, y1, x2 - x1, y2 - y1)
+        return v * self.scale / _TIME_UNIT / self.ppu

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling, mbr_sling_box, polygon_area, rect_vertices
+from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling, polygon_area, rect_vertices
+from arena.vision.sling_geometry import mbr_sling_box
 
 
 def test_abtype_ids_of_the_original_vision():

@@ -1,0 +1,47 @@
+"""The sling's geometry as the original AIBIRDS vision (MBR) measures it, in one place.
+
+Vision measures it in a screenshot (``vision.sling``); the simulator's camera draws the
+sling so that an original agent measures exactly the same (``sim.birds.camera``); the
+planner works in its units (``vision.planner_model``). In screenshot pixels, origin
+top-left, y down:
+
+- the sling box: the post's flood-fill box, enlarged (:func:`mbr_sling_box`);
+- the scene scale ``s = width + height`` of the box (spec section 2, :func:`scale`);
+- the reference point, where the bird sits and leaves from,
+  ``((int)(x + 0.5 w), (int)(y + 0.65 w))``: both offsets use the width, and the
+  planner returns a ``java.awt.Point`` (spec section 2, :func:`reference_point`).
+
+>>> box = mbr_sling_box((114, 396, 12, 44))
+>>> box, scale(box), reference_point(box)
+((113, 382, 12, 57), 69, (119, 389))
+"""
+
+from __future__ import annotations
+
+Box = tuple[int, int, int, int]  # x, y, width, height (pixels), like java.awt.Rectangle
+
+
+def mbr_sling_box(drawn: Box) -> Box:
+    """The box the MBR vision reports for a drawn post ``(x, y, W0, H0)``.
+
+    Its flood fill grows a java.awt.Rectangle point by point, so the box spans
+    ``w = W0 - 1`` by ``h = H0 - 1``; the union with the enlarged rectangle
+    ``(x - w/10, y - h/3, w/10*12, h/3*4)`` (integer division; the vision contract's
+    "x - w/10, y - h/3, 1.2 w, 4 h/3") is reported.
+    """
+    x, y, w0, h0 = drawn
+    w, h = w0 - 1, h0 - 1
+    ex, ey, ew, eh = x - w // 10, y - h // 3, w // 10 * 12, h // 3 * 4
+    x1, y1 = min(x, ex), min(y, ey)
+    return (x1, y1, max(x + w, ex + ew) - x1, max(y + h, ey + eh) - y1)
+
+
+def scale(box: Box) -> int:
+    """The planner's scene scale ``s`` = width + height of the sling box (spec section 2)."""
+    return box[2] + box[3]
+
+
+def reference_point(box: Box) -> tuple[int, int]:
+    """``((int)(x + 0.5 w), (int)(y + 0.65 w))`` of the sling box (spec section 2)."""
+    x, y, w, _ = box
+    return (int(x + 0.5 * w), int(y + 0.65 * w))
