@@ -33,7 +33,8 @@ import numpy as np
 
 
 from arena.sim.birds import Level, Shot, World, bundled_levels, bundled_packs, load
-from arena.sim.birds.level import World as LevelWorld, validate
+from arena.sim.birds.geometry import validate
+from arena.sim.birds.level import World as LevelWorld
 from arena.sim.birds.render import bird_radius_px, queue_layout, screenshot
 from arena.sim.birds.objects import GameObject, terrain_objects
 from arena.sim.birds.shapes import BLOCKS

@@ -20,15 +20,15 @@ blast x material multiplier.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
+import numpy as np
 import pymunk
 
+from arena.sim.birds.camera import Camera
+from arena.sim.birds.entity import Entity
 from arena.sim.birds.materials import BLASTS, DAMAGE_MULTIPLIER
 from arena.sim.birds.shapes import BIRD_RADIUS, EGG_RADIUS
-
-if TYPE_CHECKING:
-    from arena.sim.birds.world import Entity, World
 
 BLACK_FUSE = (1.8, 2.2)  # seconds after the first impact
 BLUE_SPREAD_DEG = (10.0, 15.0)
@@ -36,12 +36,34 @@ WHITE_ESCAPE = (0.55, 0.85)  # the white bird's new velocity, in units of its la
 EGG_SPEED = 0.6  # the egg's downward speed, same units
 
 
-def _speed_scale(world: "World") -> float:
+class Game(Protocol):
+    """What an ability needs of the running game (``sim.birds.world.World`` is one)."""
+
+    rng: np.random.Generator
+    time: float
+    space: pymunk.Space
+    camera: Camera
+    entities: dict[int, Entity]
+
+    def add_bird(self, bird: str, pos: tuple[float, float], velocity: tuple[float, float]) -> Entity: ...
+
+    def add_egg(self, pos: tuple[float, float], velocity: tuple[float, float]) -> Entity: ...
+
+    def remove_bird(self, entity: Entity) -> None: ...
+
+    def blast(self, centre: tuple[float, float], kind: str) -> None: ...
+
+    def light_fuse(self, bird: Entity, at: float) -> None: ...
+
+    def damage(self, entity: Entity, amount: float, cause: str) -> None: ...
+
+
+def _speed_scale(world: Game) -> float:
     """A typical full launch speed (world units/s), the unit for ability speeds."""
     return world.camera.world_speed(2.8)
 
 
-def tap(world: "World", bird: "Entity") -> None:
+def tap(world: Game, bird: Entity) -> None:
     """The bird's ability, activated now (by a tap or the black bird's fuse)."""
     kind = bird.type
     if bird.collided and kind != "black":
@@ -66,7 +88,7 @@ def tap(world: "World", bird: "Entity") -> None:
         body.velocity = (WHITE_ESCAPE[0] * u, WHITE_ESCAPE[1] * u)
 
 
-def first_impact(world: "World", entity: "Entity") -> None:
+def first_impact(world: Game, entity: Entity) -> None:
     """Called once when a bird or an egg first touches anything."""
     if entity.kind == "egg":
         world.blast(tuple(entity.body.position), "egg blast")
@@ -75,7 +97,7 @@ def first_impact(world: "World", entity: "Entity") -> None:
         world.light_fuse(entity, world.time + world.rng.uniform(*BLACK_FUSE))
 
 
-def explode(world: "World", centre: tuple[float, float], kind: str) -> None:
+def explode(world: Game, centre: tuple[float, float], kind: str) -> None:
     """Apply a blast's impulse and damage to every body within its radius."""
     blast = BLASTS[kind]
     hits = world.space.point_query(centre, blast.radius, pymunk.ShapeFilter())

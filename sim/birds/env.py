@@ -41,10 +41,13 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from arena.sim.birds import Level, Shot, World, bundled_levels, load_any
 from arena.sim.birds.camera import SCREEN_HEIGHT, SCREEN_WIDTH
+from arena.sim.birds.launch import Shot
+from arena.sim.birds.level import Level
+from arena.sim.birds.level_files import bundled_levels, load_any
 from arena.sim.birds.render import screenshot
 from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
+from arena.sim.birds.world import World
 from arena.vision import planner_model
 
 KINDS = ("block", "pig", "tnt", "bird", "egg")

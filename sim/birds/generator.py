@@ -32,9 +32,11 @@ import random
 import re
 from dataclasses import dataclass, field
 
-from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from arena.sim.birds.geometry import validate
+from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.reach import unreachable_pigs
 from arena.sim.birds.shapes import BLOCKS, PIG_RADIUS, TNT_SIZE
+from arena.sim.birds import world as game
 
 #: The world every generated level (and every bundled episode level) lives in: 840 x 480 px at 40 px per unit.
 WORLD = World(21.0, 12.0, 1.0)
@@ -230,9 +232,7 @@ def rest_problem(level: Level, seconds: float = 10.0, tolerance_px: float = 1.0)
     At rest means: nothing destroyed, no score, and no point of any body (polygon
     vertices, a circle's centre and rim point) moved more than ``tolerance_px`` pixels.
     """
-    from arena.sim.birds.world import DT, World
-
-    world = World(level)
+    world = game.World(level)
 
     def points(o):
         if o.vertices:
@@ -240,7 +240,7 @@ def rest_problem(level: Level, seconds: float = 10.0, tolerance_px: float = 1.0)
         return ((o.x, o.y), (o.x + o.radius * math.cos(o.angle), o.y + o.radius * math.sin(o.angle)))
 
     before = {o.id: points(o) for o in world.objects()}
-    for _ in range(round(seconds / DT)):
+    for _ in range(round(seconds / game.DT)):
         world.step()
     if world.destroyed or world.score:
         return f"{len(world.destroyed)} bodies destroyed and {world.score} points scored at rest"

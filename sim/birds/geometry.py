@@ -1,4 +1,4 @@
-"""pymunk shapes for terrain and objects, and the layout checks a level must pass.
+"""pymunk shapes for terrain and objects, and the checks a level must pass (:func:`validate`).
 
 Terrain is static: the ground is a thick box below ``world.ground`` that reaches past
 both world edges, hills are split into convex pieces, platforms are boxes. Objects
@@ -7,10 +7,10 @@ become one dynamic body each with one or more convex shapes in body coordinates.
 
 from __future__ import annotations
 
-
 import pymunk
 import pymunk.autogeometry
 
+from arena.sim.birds.camera import Camera
 from arena.sim.birds.level import Level, LevelError
 from arena.sim.birds.objects import GameObject, level_objects, terrain_objects
 from arena.sim.birds.physics import ARENA, PHYSICS
@@ -108,10 +108,38 @@ def _describe(level: Level, index: int) -> str:
     return f"tnt[{index - nb - np_}]"
 
 
+def validate(level: Level, strict: bool = True) -> None:
+    """Check a level completely; raise LevelError on the first problem found.
+
+    ``strict`` (the default, and always for our own format) also refuses bodies that
+    overlap each other or the terrain at the start (:func:`check_layout`); an
+    imported level whose overlaps are resolved by settling (``sim.birds.settle``) is
+    checked without it."""
+    src = level.source
+    w = level.world
+    if not isinstance(level.physics, str) or level.physics not in PHYSICS:
+        raise LevelError(src, "physics", f"unknown physics profile {level.physics!r} (one of {', '.join(PHYSICS)})")
+    if w.width <= 0 or w.height <= 0:
+        raise LevelError(src, "world", f"size must be positive, got {w.width} x {w.height}")
+    if not 0 <= w.ground < w.height:
+        raise LevelError(src, "world.ground", f"{w.ground} is outside the world height {w.height}")
+    if not level.pigs:
+        raise LevelError(src, "pigs", "no pig: a level needs at least one")
+    if not level.birds:
+        raise LevelError(src, "birds", "no bird: a level needs at least one")
+    if not 1 <= len(level.stars) <= 3 or list(level.stars) != sorted(level.stars) or min(level.stars) <= 0:
+        raise LevelError(src, "stars", f"expected 1-3 positive ascending score thresholds, got {list(level.stars)}")
+    for i, h in enumerate(level.hills):
+        if len(h.vertices) < 3:
+            raise LevelError(src, f"hills[{i}].vertices", f"a polygon needs 3 or more points, got {len(h.vertices)}")
+    for i, p in enumerate(level.platforms):
+        if p.width <= 0 or p.height <= 0:
+            raise LevelError(src, f"platforms[{i}]", f"size must be positive, got {p.width} x {p.height}")
+    check_layout(level, strict)
+
+
 def check_layout(level: Level, strict: bool = True) -> None:
     """Objects inside the world, the sling usable and (``strict``) no overlaps at the start."""
-    from arena.sim.birds.camera import Camera  # camera imports level; keep the cycle out of import time
-
     src, w = level.source, level.world
     if not (0 <= level.sling.x <= w.width and w.ground - 1e-9 <= level.sling.y <= w.height):
         raise LevelError(src, "sling", f"({level.sling.x}, {level.sling.y}) is outside the world above the ground")

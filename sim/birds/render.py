@@ -16,7 +16,7 @@ eggs, the waiting birds, the sling post, the score. The post comes after the bir
 because the bird on the sling, centred on the reference point, overlaps the post's
 top rows: drawn last, the post's pixels are always exactly ``camera.sling_drawn``.
 
->>> from arena.sim.birds.level import from_dict
+>>> from arena.sim.birds.level_json import from_dict
 >>> level = from_dict({"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0},
 ...     "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [1],
 ...     "pigs": [{"size": "small", "x": 15, "y": 1.25}]})

@@ -102,7 +102,8 @@ from pathlib import Path
 from xml.parsers.expat import ErrorString
 
 from arena.sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
-from arena.sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, validate
+from arena.sim.birds.geometry import validate
+from arena.sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.objects import level_objects, terrain_objects
 from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from arena.sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle

@@ -47,6 +47,7 @@ from dataclasses import replace
 from arena.sim.birds.geometry import OVERLAP_TOLERANCE
 from arena.sim.birds.level import Level
 from arena.sim.birds.objects import level_objects
+from arena.sim.birds.world import World
 
 SETTLE_SECONDS = 5.0  # at most this long (simulated) to settle an imported level
 
@@ -65,8 +66,6 @@ def lift_out_of_ground(level: Level, ground: float) -> Level:
 
 def settle(level: Level, max_seconds: float = SETTLE_SECONDS) -> Level:
     """``level`` with its bodies where they come to rest, damage off (step 2)."""
-    from arena.sim.birds.world import World  # the world imports the level modules: keep this one light
-
     world = World(level)
     world.settle(max_seconds)
     bodies = sorted(world.entities.values(), key=lambda e: e.id)  # ids follow level_objects: blocks, pigs, TNT

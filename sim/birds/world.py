@@ -31,6 +31,7 @@ import pymunk
 
 from arena.sim.birds import abilities
 from arena.sim.birds.camera import Camera
+from arena.sim.birds.entity import Entity
 from arena.sim.birds.geometry import object_shapes, terrain_shapes
 from arena.sim.birds.launch import Shot
 from arena.sim.birds.level import Level
@@ -56,25 +57,6 @@ PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
 _TERRAIN = 0b10  # shape-filter category of terrain
 _MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
-
-
-class Entity:
-    """A movable body of the game: block, pig, TNT, bird or egg."""
-
-    def __init__(self, obj: GameObject, body: pymunk.Body, shapes: list[pymunk.Shape], hit_points: float):
-        self.id, self.kind, self.type, self.shape = obj.id, obj.kind, obj.type, obj.shape
-        self.body, self.shapes = body, shapes
-        self.constraints: list[pymunk.Constraint] = []
-        self.hit_points = hit_points
-        self.alive = True
-        self.collided = False  # birds: has it hit anything yet
-        self.rolls = all(isinstance(s, pymunk.Circle) for s in shapes)  # a disc: gets rolling resistance
-        for s in shapes:
-            s.entity = self
-
-    def material(self) -> str:
-        """Row key of the damage table for what this body is made of."""
-        return "pig" if self.kind == "pig" else (self.type if self.kind == "block" else "wood")
 
 
 @dataclass

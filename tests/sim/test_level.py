@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from arena.sim.birds.level import (
-    Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World, from_dict, load, save, to_dict, validate,
-)
+from arena.sim.birds.geometry import validate
+from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
+from arena.sim.birds.level_json import from_dict, load, save, to_dict
 from arena.sim.birds.shapes import BLOCKS, BIRD_RADIUS, PIG_RADIUS
 
 # A small valid level: two RectSmall (0.22 high) stacked exactly on the ground at y = 1,

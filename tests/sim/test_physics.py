@@ -20,7 +20,8 @@ import pymunk
 import pytest
 
 from arena.sim.birds import World, bundled_levels, bundled_packs, load, to_dict
-from arena.sim.birds.level import LevelError, from_dict
+from arena.sim.birds.level import LevelError
+from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import block_object, pig_object
 from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from arena.sim.birds.science_birds import parse_science_birds, to_science_birds

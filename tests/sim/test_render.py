@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.level import from_dict
+from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import GameObject, bird_object, egg_object, level_objects
 from arena.sim.birds.render import render, screenshot
 from arena.vision import palette

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import pytest
 
-from arena.sim.birds.level import LevelError, save, load
+from arena.sim.birds.level import LevelError
+from arena.sim.birds.level_json import load, save
 from arena.sim.birds.science_birds import load_science_birds, parse_science_birds
 
 # Camera (0, -1), maxWidth 17.5: W = 17.5, H = 10, so x = x_sb + 8.75 and y = y_sb + 6,

@@ -18,8 +18,8 @@ from __future__ import annotations
 import pytest
 
 from arena.sim.birds.generator import rest_problem
-from arena.sim.birds.geometry import OVERLAP_TOLERANCE
-from arena.sim.birds.level import LevelError, validate
+from arena.sim.birds.geometry import OVERLAP_TOLERANCE, validate
+from arena.sim.birds.level import LevelError
 from arena.sim.birds.science_birds import parse_science_birds
 from arena.sim.birds.settle import SETTLE_SECONDS
 from arena.sim.birds.shapes import TNT_SIZE

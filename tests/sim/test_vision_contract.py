@@ -16,7 +16,7 @@ import pytest
 
 from arena.sim.birds import World, load_bundled
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.level import from_dict
+from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import bird_object, level_objects
 from arena.sim.birds.render import queue_layout, render
 from arena.vision import palette

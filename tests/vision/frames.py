@@ -9,7 +9,8 @@ import math
 import numpy as np
 
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.level import Level, from_dict
+from arena.sim.birds.level import Level
+from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import GameObject, bird_object, block_object, pig_object, tnt_object
 from arena.sim.birds.render import render
 
