@@ -12,7 +12,7 @@ screenshot refit the planner's speed factor, as the 2014 agent does.
 
 One flaw of the 2014 agent is not copied: when the planner finds no release point for
 the chosen pig it retried for ever. Here the other pigs are tried (in random order), and
-if none is reachable the agent shoots :func:`farthest_reachable`: the farthest point the
+if none is reachable the agent shoots :func:`bots.planner.farthest_reachable`: the farthest point the
 planner reaches on the ray from the sling's reference point through the pigs' centroid.
 
 >>> agent = NaiveAgent(seed=1)
@@ -24,75 +24,22 @@ from __future__ import annotations
 
 import math
 import random
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 from arena.bots.agent import Decision, Observation, Outcome
-from arena.bots.planner import Release, TrajectoryPlanner
+from arena.bots.planner import Release, TrajectoryPlanner, reachable_aim
 from arena.vision.scene import Point, Sling
 
 TAP_PERCENT = {"red": (0, 0), "yellow": (65, 89), "white": (50, 69), "black": (0, 0), "blue": (65, 84)}
 OTHER_PERCENT = 60  # a bird of no known colour (e.g. none seen on the sling)
 NUDGE_PX = 10  # a target this close to the previous one moves this far
 HIGH_ODDS = 6  # after the first shot, the high trajectory one shot in HIGH_ODDS
-BISECTIONS = 16  # steps of the search for the farthest reachable point
 
 
 def tap_percent(colour: str, rng: random.Random) -> int:
     """The 2014 naive agent's tap point, in whole percents of the way to the target."""
     lo, hi = TAP_PERCENT.get(colour, (OTHER_PERCENT, OTHER_PERCENT))
     return lo if lo == hi else rng.randint(lo, hi)
-
-
-def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) -> tuple[Point, list[Release]] | None:
-    """The farthest point the planner can reach on the ray from the reference point
-    through ``toward``, with its release points; None if ``toward`` is not right of the
-    reference point (no drag pulling left reaches it).
-
-    The planner's reach (the safety parabola of spec section 3) is convex and holds the
-    points just right of the reference point, so the ray's reachable part is one segment
-    from the reference point: its far end is found by doubling, then bisection."""
-    (rx, ry), (tx, ty) = sling.reference_point, toward
-    if tx <= rx:
-        return None
-
-    def at(t: float) -> Point:
-        return (rx + t * (tx - rx), ry + t * (ty - ry))
-
-    lo, found = 0.0, None
-    hi = 1.0
-    while (releases := planner.release_points(sling, at(hi))):  # bounded: the reach is
-        lo, found, hi = hi, releases, 2 * hi  # a few screens wide at most
-    for _ in range(BISECTIONS):
-        mid = (lo + hi) / 2
-        releases = planner.release_points(sling, at(mid))
-        if releases:
-            lo, found = mid, releases
-        else:
-            hi = mid
-    return (at(lo), found) if found else None
-
-
-def pulling_left(releases: list[Release]) -> list[Release]:
-    """The release points whose drag pulls left (dx < 0), the only ones the agents shoot."""
-    return [r for r in releases if r.drag[0] < 0]
-
-
-def reachable_aim(planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point],
-                  pigs: Sequence[Point]) -> tuple[Point, list[Release], bool] | None:
-    """The first of ``aims`` (taken one at a time) with a release pulling left, else the
-    farthest reachable point towards the pigs' centroid (:func:`farthest_reachable`): the
-    point, its releases pulling left, and whether it is one of ``aims``; None if no pig."""
-    for aim in aims:
-        releases = pulling_left(planner.release_points(sling, aim))
-        if releases:
-            return aim, releases, True
-    if not pigs:
-        return None
-    centroid = (sum(p[0] for p in pigs) / len(pigs), sum(p[1] for p in pigs) / len(pigs))
-    far = farthest_reachable(planner, sling, centroid)
-    if far is None or not pulling_left(far[1]):
-        return None
-    return far[0], pulling_left(far[1]), False
 
 
 class NaiveAgent:

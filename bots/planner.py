@@ -16,7 +16,9 @@ will really fly), and the release point is the whole-pixel drag (the wire's) who
 angle puts the path nearest the target. ``TrajectoryPlanner(original=True)`` returns
 the 2014 planner's release points instead, to the pixel. :meth:`TrajectoryPlanner.first_hit`
 finds the first object of a :class:`Scene` the bird would touch, which is what the
-thesis' feasibility check (ch. 7.3.3) needs.
+thesis' feasibility check (ch. 7.3.3) needs. The agents' aiming helpers live here too:
+:func:`pulling_left` (the only releases they shoot), :func:`reachable_aim` and
+:func:`farthest_reachable` (where to aim when no pig is in reach).
 
 >>> from arena.vision.scene import Sling
 >>> sling = Sling((113, 382, 12, 57))          # scale 69, reference point (119, 389)
@@ -37,13 +39,12 @@ import numpy as np
 
 from arena.vision import planner_model as model
 from arena.vision.planner_model import HIGHEST, SPEED_FACTOR, STRETCH, TIME_UNIT_MS
-from arena.vision.scene import Scene, SceneObject, Shape, Sling
-
-Point = tuple[float, float]
+from arena.vision.scene import Point, Scene, SceneObject, Shape, Sling
 
 AIM_BOUND, AIM_STEP = 0.03, 0.0005  # release angles tried around the 2014 angle, through the model
 REFIT_RANGE = 0.10  # the speed factor is refitted within +-10 % of SPEED_FACTOR
 MISS_PX = 2.0  # a best release whose path misses the target by more is no solution
+BISECTIONS = 16  # steps of the search for the farthest reachable point
 
 
 @dataclass(frozen=True)
@@ -252,6 +253,61 @@ class TrajectoryPlanner:
             return self
         lo, hi = SPEED_FACTOR * (1 - REFIT_RANGE), SPEED_FACTOR * (1 + REFIT_RANGE)
         return dataclasses.replace(self, speed_factor=min(hi, max(lo, 1.0 / math.sqrt(k))))
+
+
+# -- aiming helpers of the agents ----------------------------------------------------
+
+
+def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) -> tuple[Point, list[Release]] | None:
+    """The farthest point the planner can reach on the ray from the reference point
+    through ``toward``, with its release points; None if ``toward`` is not right of the
+    reference point (no drag pulling left reaches it).
+
+    The planner's reach (the safety parabola of spec section 3) is convex and holds the
+    points just right of the reference point, so the ray's reachable part is one segment
+    from the reference point: its far end is found by doubling, then bisection."""
+    (rx, ry), (tx, ty) = sling.reference_point, toward
+    if tx <= rx:
+        return None
+
+    def at(t: float) -> Point:
+        return (rx + t * (tx - rx), ry + t * (ty - ry))
+
+    lo, found = 0.0, None
+    hi = 1.0
+    while (releases := planner.release_points(sling, at(hi))):  # bounded: the reach is
+        lo, found, hi = hi, releases, 2 * hi  # a few screens wide at most
+    for _ in range(BISECTIONS):
+        mid = (lo + hi) / 2
+        releases = planner.release_points(sling, at(mid))
+        if releases:
+            lo, found = mid, releases
+        else:
+            hi = mid
+    return (at(lo), found) if found else None
+
+
+def pulling_left(releases: list[Release]) -> list[Release]:
+    """The release points whose drag pulls left (dx < 0), the only ones the agents shoot."""
+    return [r for r in releases if r.drag[0] < 0]
+
+
+def reachable_aim(planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point],
+                  pigs: Sequence[Point]) -> tuple[Point, list[Release], bool] | None:
+    """The first of ``aims`` (taken one at a time) with a release pulling left, else the
+    farthest reachable point towards the pigs' centroid (:func:`farthest_reachable`): the
+    point, its releases pulling left, and whether it is one of ``aims``; None if no pig."""
+    for aim in aims:
+        releases = pulling_left(planner.release_points(sling, aim))
+        if releases:
+            return aim, releases, True
+    if not pigs:
+        return None
+    centroid = (sum(p[0] for p in pigs) / len(pigs), sum(p[1] for p in pigs) / len(pigs))
+    far = farthest_reachable(planner, sling, centroid)
+    if far is None or not pulling_left(far[1]):
+        return None
+    return far[0], pulling_left(far[1]), False
 
 
 def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:

@@ -53,8 +53,7 @@ from arena.bots.angryber.feasibility import Target, feasible_targets
 from arena.bots.angryber.features import VARIANTS, features, variant_features
 from arena.bots.angryber.tap import tap_time
 from arena.bots.angryber.tree import SceneTree, build_tree
-from arena.bots.naive import pulling_left, reachable_aim
-from arena.bots.planner import Release, TrajectoryPlanner
+from arena.bots.planner import Release, TrajectoryPlanner, pulling_left, reachable_aim
 from arena.vision.scene import Point, Scene, Sling
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
