@@ -19,7 +19,7 @@ import struct
 from enum import IntEnum
 from typing import Any
 
-from arena.server.protocol import i32
+from arena.server.protocol import GameState, i32
 
 TRAILER = b"     "  # the 5 characters after each ground-truth JSON (spec section 10: five spaces)
 EMPTY_GROUND_TRUTH: list[dict] = [{"type": "FeatureCollection", "features": []}]
@@ -27,23 +27,11 @@ MAX_GT_FRAMES = 300  # the most ground truths one shot-and-record (38) returns (
 RELEASE_SHOTS = (31, 32, 41, 42)  # cartesian safe, polar safe, cartesian fast, polar fast
 
 
-class State(IntEnum):
-    """The game states of the dialect (reply to 12, spec section 6)."""
-
-    UNKNOWN = 0
-    MAIN_MENU = 1
-    EPISODE_MENU = 2
-    LEVEL_SELECTION = 3
-    LOADING = 4
-    PLAYING = 5
-    WON = 6
-    LOST = 7
-    NEWTESTSET = 8
-    NEWTRAININGSET = 9
-    RESUMETRAINING = 10
-    NEWTRIAL = 11
-    REQUESTNOVELTYLIKELIHOOD = 12
-    EVALUATION_TERMINATED = 13
+#: The game states of the dialect (reply to 12, spec section 6): the 2014 ones, 0-7
+#: (:class:`server.protocol.GameState`), then the Science Birds additions 8-13.
+State = IntEnum("State", [(s.name, s.value) for s in GameState] + [
+    ("NEWTESTSET", 8), ("NEWTRAININGSET", 9), ("RESUMETRAINING", 10), ("NEWTRIAL", 11),
+    ("REQUESTNOVELTYLIKELIHOOD", 12), ("EVALUATION_TERMINATED", 13)], module=__name__)
 
 
 def u32(*values: int) -> bytes:
