@@ -61,26 +61,19 @@ def test_base_level_is_valid(tmp_path):
     assert level.name == "base" and len(level.blocks) == 2 and level.pigs[0].size == "small"
 
 
-def test_unknown_material(tmp_path):
+@pytest.mark.parametrize("collection, index, key, value, what", [
+    ("blocks", 1, "material", "gold", "unknown material"),
+    ("blocks", 0, "shape", "Hexagon", "unknown shape"),
+    ("pigs", 0, "size", "huge", "unknown pig size"),
+])
+def test_unknown_name(tmp_path, collection, index, key, value, what):
     d = doc()
-    d["blocks"][1]["material"] = "gold"
-    refused(tmp_path, d, "blocks[1].material", "unknown material", "'gold'")
-
-
-def test_unknown_shape(tmp_path):
-    d = doc()
-    d["blocks"][0]["shape"] = "Hexagon"
-    refused(tmp_path, d, "blocks[0].shape", "unknown shape", "'Hexagon'")
+    d[collection][index][key] = value
+    refused(tmp_path, d, f"{collection}[{index}].{key}", what, repr(value))
 
 
 def test_unknown_bird(tmp_path):
     refused(tmp_path, doc(birds=["red", "green"]), "birds[1]", "unknown bird", "'green'")
-
-
-def test_unknown_pig_size(tmp_path):
-    d = doc()
-    d["pigs"][0]["size"] = "huge"
-    refused(tmp_path, d, "pigs[0].size", "unknown pig size", "'huge'")
 
 
 def test_missing_sling(tmp_path):
