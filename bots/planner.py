@@ -143,8 +143,8 @@ class TrajectoryPlanner:
     def release_angles(self, sling: Sling, target: Point) -> list[float]:
         """The 2014 planner's low and high release angles (radians) for a target point
         (screen px): :func:`vision.planner_model.launch_angles`; [] out of reach."""
-        (rx, ry), s = sling.reference_point, sling.scale
-        return model.launch_angles((target[0] - rx) / s, -(target[1] - ry) / s, self.speed_factor)
+        x, y = model.normalised(*target, sling.reference_point, sling.scale)
+        return model.launch_angles(x, y, self.speed_factor)
 
     def release_points(self, sling: Sling, target: Point) -> list[Release]:
         """The low and the high release for a target point (screen px), none when it is
@@ -180,8 +180,7 @@ class TrajectoryPlanner:
 
     def _aim(self, sling: Sling, target: Point, theta0: float) -> float:
         """The release angle near ``theta0`` whose modelled path passes nearest the target."""
-        (rx, ry), s = sling.reference_point, sling.scale
-        x, y = (target[0] - rx) / s, -(target[1] - ry) / s
+        x, y = model.normalised(*target, sling.reference_point, sling.scale)
         thetas = theta0 + np.arange(-AIM_BOUND, AIM_BOUND + AIM_STEP / 2, AIM_STEP)
         phi = model.flight_angle(thetas)
         v = model.speed(phi, self.speed_factor)
@@ -237,7 +236,7 @@ class TrajectoryPlanner:
         pts = np.array([p for p in points if p[0] > rx + 5], float).reshape(-1, 2)
         if len(pts) < 3:
             return self
-        xn, yn = (pts[:, 0] - rx) / s, -(pts[:, 1] - ry) / s
+        xn, yn = model.normalised(pts[:, 0], pts[:, 1], (rx, ry), s)
         v = release.speed / self.speed_factor  # the speed without the factor
         b = math.tan(release.flight_angle)
         c = -0.5 * xn**2 / (v * math.cos(release.flight_angle)) ** 2

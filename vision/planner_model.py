@@ -4,8 +4,8 @@ the agents (which plan with it). It lives beside the palette in ``vision`` becau
 like the palette, a fact about what an agent sees: sim may import it, and the agents
 never import sim.
 
-Normalised coordinates ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s`` (``s`` the
-sling scale, ``ref`` its reference point). A bird flies the parabola
+Normalised coordinates (:func:`normalised`) ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s``
+(``s`` the sling scale, ``ref`` its reference point). A bird flies the parabola
 ``y_n = a x_n^2 + b x_n``, ``a = -0.5 / ux^2``, ``b = uy / ux``, with
 ``(ux, uy) = v (cos phi, sin phi)``; one normalised time unit is 815 ms. The tap clock
 starts at the release, :func:`pullback_ms` before the bird passes the reference point.
@@ -49,6 +49,13 @@ DRAG_HEIGHTS = 10  # original agents drag 10 sling-box heights (far past full st
 _L = np.array(BREAKPOINTS)
 _C = np.array(CORRECTIONS)
 _V = np.array(SPEEDS)
+
+
+def normalised(x: float | np.ndarray, y: float | np.ndarray, reference: tuple[int, int],
+               scale: float) -> tuple[float | np.ndarray, float | np.ndarray]:
+    """Screen pixels (y down) -> the planner's normalised coordinates (y up):
+    ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s``."""
+    return (x - reference[0]) / scale, -(y - reference[1]) / scale
 
 
 def _correction(theta: float | np.ndarray) -> float | np.ndarray:

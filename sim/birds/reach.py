@@ -58,9 +58,7 @@ class PigReach:
 def pig_reach(index: int, pig: Pig, camera: Camera) -> PigReach:
     """Where ``pig`` lies in the planner's normalised coordinates, seen through ``camera``."""
     px, py = camera.to_screen(pig.x, pig.y)
-    rx, ry = camera.reference_point
-    s = camera.scale
-    x_n, y_n = (px - rx) / s, -(py - ry) / s
+    x_n, y_n = planner_model.normalised(px, py, camera.reference_point, camera.scale)
     return PigReach(index, pig, (px, py), x_n, y_n, discriminant(x_n, y_n))
 
 
