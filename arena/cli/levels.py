@@ -220,7 +220,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--difficulty", type=int, required=True, choices=range(1, 6), metavar="1..5",
                    help="how hard the level is, 1 (easiest) to 5")
     p.add_argument("--count", type=int, default=1, help="levels for seeds N, N+1, ... (default 1)")
-    p.add_argument("-o", "--output", required=True, metavar="DIR")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="the folder for the levels and their solutions")
     p.add_argument("--workers", type=int, help="processes (default: all cores)")
     p.add_argument("--budget", type=int, default=Budget().max_shots, help="candidate shots per level")
     p.set_defaults(run=cmd_generate)
