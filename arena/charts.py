@@ -1,120 +1,154 @@
-"""Charts drawn with OpenCV (already a dependency, so no plotting library is needed): the
-axis ticks and colours every chart shares, box plots and bar charts. Images are RGB
-``numpy`` arrays (H x W x 3, uint8), written with ``arena.files.write_png``."""
+"""The charts every command draws, on matplotlib's object-oriented API with the Agg backend
+attached explicitly (no pyplot, never a display): a figure of one or more axes in one house
+style, saving as PNG, SVG or PDF by the path's suffix, and the kinds of chart drawn into an
+axes: box plots per group with a mark per group, bars, and a mean line over a shaded band
+with confidence bars (the thesis' Figs. 2.1 and 5.3: methods told apart by the line's style).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
-COLOURS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40))  # RGB
-BLACK, GREY, WHITE = (0, 0, 0), (200, 200, 200), (255, 255, 255)
+FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
+DPI = 150  # of a PNG; SVG and PDF are vector
+LINESTYLES = ("-", "--", ":", "-.")  # solid, dashed, dotted, dash-dotted
 
 
-def ticks(lo: float, hi: float, n: int = 5) -> np.ndarray:
-    """Round tick values (1, 2 or 5 times a power of ten apart) covering [lo, hi] in at most ``n`` steps.
+def colour(k: int) -> str:
+    """The k-th colour of matplotlib's default cycle (tab10)."""
+    return f"C{k % 10}"
 
-    >>> ticks(0, 100).tolist()
-    [0.0, 20.0, 40.0, 60.0, 80.0, 100.0]
+
+def figure(rows: int = 1, columns: int = 1, *, size: tuple[float, float] = (6.4, 4.0), sharex: bool = False,
+           height_ratios: Sequence[float] | None = None) -> tuple[Figure, list[Axes]]:
+    """A figure of ``rows`` x ``columns`` axes (row by row), ``size`` in inches, laid out by
+    matplotlib's constrained layout: light grid lines, no top or right frame."""
+    fig = Figure(figsize=size, dpi=DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    grid = fig.subplots(rows, columns, squeeze=False, sharex=sharex, height_ratios=height_ratios)
+    axes = list(grid.ravel())
+    for ax in axes:
+        ax.grid(True, color="0.88", linewidth=0.6)
+        ax.set_axisbelow(True)
+        ax.spines[["top", "right"]].set_visible(False)
+    return fig, axes
+
+
+def format_of(path: str | Path) -> str:
+    """The format a chart at ``path`` is written in, from its suffix: png, svg or pdf.
+
+    >>> format_of("plots/wins.SVG")
+    'svg'
     """
-    span = max(hi - lo, 1e-9)
-    step = 10 ** np.floor(np.log10(span / n))
-    for m in (1, 2, 5, 10):
-        if span / (m * step) <= n:
-            step *= m
-            break
-    return np.arange(np.ceil(lo / step) * step, hi + step / 2, step)
+    path = Path(path)
+    kind = FORMATS.get(path.suffix.lower())
+    if kind is None:
+        raise ValueError(f"{path}: a chart is written as {', '.join(FORMATS)}, not {path.suffix or 'no suffix'!r}")
+    return kind
 
 
-def _frame(width: int, height: int, title: str, ylabel: str, ylim: tuple[float, float],
-           margins: tuple[int, int, int, int]):
-    """A white canvas with a title, horizontal grid lines at the ticks and their labels;
-    returns it and ``v(y)``, the pixel row of value y."""
-    import cv2
-
-    left, right, top, bottom = margins
-    img = np.full((height, width, 3), 255, np.uint8)
-    y0, y1 = ylim
-
-    def v(y: float) -> int:
-        return int(round(height - bottom - (y - y0) / (y1 - y0) * (height - top - bottom)))
-
-    font = cv2.FONT_HERSHEY_SIMPLEX
-    for t in ticks(y0, y1):
-        cv2.line(img, (left, v(t)), (width - right, v(t)), GREY, 1)
-        cv2.putText(img, f"{t:g}", (4, v(t) + 4), font, 0.4, BLACK, 1, cv2.LINE_AA)
-    cv2.rectangle(img, (left, top), (width - right, height - bottom), BLACK, 1)
-    cv2.putText(img, title, (left, 18), font, 0.55, BLACK, 1, cv2.LINE_AA)
-    cv2.putText(img, ylabel, (4, top - 8), font, 0.4, BLACK, 1, cv2.LINE_AA)
-    return img, v
+def save(fig: Figure, path: str | Path) -> Path:
+    """Write ``fig`` to ``path`` as PNG, SVG or PDF, as its suffix says; creates the folder."""
+    kind = format_of(path)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format=kind)
+    return path
 
 
-def _legend(img: np.ndarray, labels: Sequence[str], right: int, y: int) -> None:
-    """A colour swatch and label per series, in a row ending at the right margin, at height ``y``."""
-    import cv2
-
-    font = cv2.FONT_HERSHEY_SIMPLEX
-    x = img.shape[1] - right
-    for k in reversed(range(len(labels))):
-        (tw, _), _ = cv2.getTextSize(labels[k], font, 0.45, 1)
-        x -= tw + 34
-        cv2.rectangle(img, (x, y - 5), (x + 20, y + 5), COLOURS[k % len(COLOURS)], -1)
-        cv2.putText(img, labels[k], (x + 26, y + 5), font, 0.45, BLACK, 1, cv2.LINE_AA)
+def pixels(fig: Figure) -> np.ndarray:
+    """``fig`` rendered by Agg as an RGB image (H x W x 3 uint8, ``size`` x ``DPI`` pixels)."""
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
-def box_plot(groups: Sequence[str], series: dict[str, Sequence[Sequence[float]]], title: str, ylabel: str,
-             height: int = 420) -> np.ndarray:
-    """Per group (x axis) one box per series side by side: the box from Q1 to Q3 with the
-    median, whiskers to the furthest values within 1.5 IQR, the values beyond as dots.
-    ``series[name][g]`` are the values of group ``g`` (an empty group draws nothing)."""
-    import cv2
-
-    names = list(series)
-    left, right, top, bottom = 70, 20, 56, 50
-    slot = max(16 * len(names) + 12, 40)
-    width = max(left + right + slot * len(groups), 100 * len(names) + 260)
-    values = [x for s in series.values() for g in s for x in g] or [0.0]
-    lo, hi = min(min(values), 0.0), max(values)
-    img, v = _frame(width, height, title, ylabel, (lo, hi + 0.05 * max(hi - lo, 1.0)), (left, right, top, bottom))
-    box = (slot - 10) // len(names)
-    for g, group in enumerate(groups):
-        x0 = left + g * slot + 5
-        cv2.putText(img, group[:6], (x0, height - bottom + 16 + 12 * (g % 2)), cv2.FONT_HERSHEY_SIMPLEX, 0.35,
-                    BLACK, 1, cv2.LINE_AA)
-        for k, name in enumerate(names):
-            data = np.asarray(series[name][g], float)
-            if not len(data):
-                continue
-            colour = COLOURS[k % len(COLOURS)]
-            a, b = x0 + k * box + 1, x0 + (k + 1) * box - 1
-            q1, med, q3 = np.percentile(data, [25, 50, 75])
-            inside = data[(data >= q1 - 1.5 * (q3 - q1)) & (data <= q3 + 1.5 * (q3 - q1))]
-            mid = (a + b) // 2
-            cv2.line(img, (mid, v(inside.min())), (mid, v(inside.max())), colour, 1)
-            cv2.rectangle(img, (a, v(q3)), (b, v(q1)), colour, -1)
-            flat = q3 == q1  # one run, or all alike: the median alone, in the series' colour
-            cv2.line(img, (a, v(med)), (b, v(med)), colour if flat else BLACK, 3 if flat else 2)
-            for x in data[(data < inside.min()) | (data > inside.max())]:
-                cv2.circle(img, (mid, v(x)), 2, colour, -1)
-    _legend(img, names, right, 34)
-    return img
+def _offsets(n: int) -> tuple[np.ndarray, float]:
+    """Where ``n`` side-by-side items sit about their group's centre, and the width of each."""
+    width = 0.8 / max(n, 1)
+    return (np.arange(n) - (n - 1) / 2) * width, width
 
 
-def bar_chart(labels: Sequence[str], values: Sequence[float], title: str, ylabel: str,
-              ylim: tuple[float, float] | None = None, height: int = 360) -> np.ndarray:
-    """One bar per label, its value written above it."""
-    import cv2
+def box_plot(ax: Axes, groups: Sequence[str], series: dict[str, Sequence[Sequence[float]]], *,
+             marks: Sequence[float | None] | None = None, mark_label: str = "") -> None:
+    """Per group (x axis) one box per series side by side: the box from Q1 to Q3 (numpy's
+    linear percentiles) with the median, whiskers to the furthest values within 1.5 IQR, the
+    values beyond as dots (a box of no height: its median in the series' colour);
+    ``series[name][g]`` are group g's values (an empty group draws no box). ``marks[g]`` (None: none) is drawn as a dashed black line across group g's boxes."""
+    offsets, width = _offsets(len(series))
+    for k, (name, per_group) in enumerate(series.items()):
+        filled = [(g, np.asarray(v, float)) for g, v in enumerate(per_group) if len(v)]
+        if not filled:
+            continue
+        drawn = ax.boxplot([v for _, v in filled], positions=[g + offsets[k] for g, _ in filled],
+                           widths=0.85 * width, patch_artist=True, manage_ticks=False,
+                           boxprops={"facecolor": colour(k), "edgecolor": "0.2", "alpha": 0.85},
+                           medianprops={"color": "black", "linewidth": 1.5},
+                           whiskerprops={"color": "0.2"}, capprops={"color": "0.2"},
+                           flierprops={"marker": ".", "markerfacecolor": colour(k), "markeredgecolor": colour(k)})
+        drawn["boxes"][0].set_label(name)
+        for (_, v), median in zip(filled, drawn["medians"]):
+            if np.ptp(np.percentile(v, [25, 75])) == 0:  # one run, or all alike: no box, the median in colour
+                median.set(color=colour(k), linewidth=3)
+    if marks is not None and any(m is not None for m in marks):
+        half = 0.45
+        xs = [x for g, m in enumerate(marks) if m is not None for x in (g - half, g + half, np.nan)]
+        ys = [y for m in marks if m is not None for y in (m, m, np.nan)]
+        ax.plot(xs, ys, color="black", linestyle="--", linewidth=1.2, label=mark_label)
+    ax.set_xticks(range(len(groups)), groups)
+    ax.set_xlim(-0.6, len(groups) - 0.4)
+    ax.xaxis.grid(False)
 
-    left, right, top, bottom = 70, 20, 40, 40
-    slot = 90
-    width = max(left + right + slot * len(labels), 360)
-    y0, y1 = ylim or (0.0, max([*values, 1.0]) * 1.1)
-    img, v = _frame(width, height, title, ylabel, (y0, y1), (left, right, top, bottom))
-    font = cv2.FONT_HERSHEY_SIMPLEX
-    for k, (label, value) in enumerate(zip(labels, values)):
-        a = left + k * slot + 15
-        cv2.rectangle(img, (a, v(value)), (a + slot - 30, v(y0)), COLOURS[k % len(COLOURS)], -1)
-        cv2.putText(img, f"{value:g}", (a, v(value) - 4), font, 0.4, BLACK, 1, cv2.LINE_AA)
-        cv2.putText(img, label[:11], (a - 8, height - bottom + 16), font, 0.4, BLACK, 1, cv2.LINE_AA)
-    return img
+
+def grouped_bars(ax: Axes, groups: Sequence[str], series: dict[str, Sequence[float]]) -> None:
+    """Per group (x axis) one bar per series side by side, in the series' colours (as
+    :func:`box_plot` places its boxes); integer ticks on the value axis."""
+    offsets, width = _offsets(len(series))
+    for k, (name, values) in enumerate(series.items()):
+        ax.bar(np.arange(len(values)) + offsets[k], values, 0.85 * width, color=colour(k), label=name)
+    ax.set_xticks(range(len(groups)), groups)
+    ax.set_xlim(-0.6, len(groups) - 0.4)
+    ax.xaxis.grid(False)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+
+
+def bar_chart(labels: Sequence[str], values: Sequence[float], title: str, ylabel: str) -> Figure:
+    """One bar per label in its own colour, its value written above it."""
+    fig, (ax,) = figure(size=(max(4.0, 1.2 + 0.9 * len(labels)), 3.6))
+    bars = ax.bar(range(len(labels)), values, 0.6, color=[colour(k) for k in range(len(labels))])
+    ax.bar_label(bars, fmt="%g", padding=2)
+    ax.set_xticks(range(len(labels)), labels)
+    ax.xaxis.grid(False)
+    ax.set_ylim(0, max([*values, 1]) * 1.15)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set(title=title, ylabel=ylabel)
+    return fig
+
+
+def band_line(ax: Axes, x: np.ndarray, mean: np.ndarray, band: tuple[np.ndarray, np.ndarray], *, label: str,
+              k: int = 0, linestyle: str = "-", errors: tuple[np.ndarray, np.ndarray] | None = None,
+              bars: int = 12) -> None:
+    """A mean line in colour ``k`` and ``linestyle`` over its band ``(low, high)`` shaded, and
+    if ``errors`` are given ``(low, high)`` as error bars at about ``bars`` of the x positions
+    (staggered by ``k``, so the bars of several lines do not overlap). A single point is marked."""
+    x, mean = np.asarray(x, float), np.asarray(mean, float)
+    ax.fill_between(x, band[0], band[1], color=colour(k), alpha=0.15, linewidth=0)
+    ax.plot(x, mean, color=colour(k), linestyle=linestyle, linewidth=1.6, label=label,
+            marker="o" if len(x) == 1 else None)
+    if errors is not None:
+        step = max(1, len(x) // bars)
+        i = np.arange(k % step, len(x), step)
+        yerr = np.maximum(0.0, [mean[i] - np.asarray(errors[0])[i], np.asarray(errors[1])[i] - mean[i]])
+        ax.errorbar(x[i], mean[i], yerr=yerr, fmt="none", ecolor=colour(k), elinewidth=1.0, capsize=2.5)
+
+
+def legend(ax: Axes, **kwargs) -> None:
+    """The axes' legend in the house style: no frame, long enough handles to tell the line styles apart."""
+    ax.legend(frameon=False, handlelength=3.0, fontsize="small", **kwargs)

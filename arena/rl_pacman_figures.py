@@ -22,23 +22,25 @@
   settings): level completion (%) and wins (%) over the last ``window`` = 100 episodes
   after each episode, the mean over ``runs`` runs.
 
-The charts are drawn with OpenCV (already a dependency: no plotting library needed):
-:func:`line_chart` draws curves with a shaded band (mean +- one standard deviation over
-the runs), axes with ticks, a legend.
+The charts (arena/charts.py, on matplotlib): :func:`draw_curves` draws each curve's mean as a
+line (solid, dashed, dotted, ...) over a shaded band of +- one standard deviation over the
+runs; :func:`fig_6_5_figure` and :func:`fig_6_6_figure` are the two figures, to be written by
+``arena.charts.save`` as PNG, SVG or PDF.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-from arena.charts import COLOURS, ticks
+from arena.charts import LINESTYLES, band_line, figure, legend, pixels
 from arena.rl_pacman import GameView, learn_episode, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.sim.pacman import Maze
-
 
 
 @dataclass(frozen=True)
@@ -108,70 +110,51 @@ def fig_6_6_curves(maze: Maze, runs: int = 1, episodes_phase1: int = 1000, episo
 # -- drawing ---------------------------------------------------------------------
 
 
-def line_chart(curves: Sequence[Curve], title: str, xlabel: str, ylabel: str, size: tuple[int, int] = (720, 420),
-               ylim: tuple[float, float] | None = None) -> np.ndarray:
-    """An RGB image (H x W x 3) of ``curves``: each mean as a line over a band of +- one std."""
-    import cv2
-
-    w, h = size
-    left, right, top, bottom = 70, 20, 40, 50
-    img = np.full((h, w, 3), 255, np.uint8)
-    xs = np.concatenate([c.x for c in curves]).astype(float)
-    if ylim is None:
-        lo = min(float((c.mean - c.std).min()) for c in curves)
-        hi = max(float((c.mean + c.std).max()) for c in curves)
-        pad = 0.05 * max(hi - lo, 1.0)
-        ylim = (lo - pad, hi + pad)
-    x0, x1, (y0, y1) = xs.min(), max(xs.max(), xs.min() + 1), ylim
-
-    def px(x, y):
-        u = left + (np.asarray(x, float) - x0) / (x1 - x0) * (w - left - right)
-        v = h - bottom - (np.asarray(y, float) - y0) / (y1 - y0) * (h - top - bottom)
-        return np.stack([u, v], axis=-1).round().astype(np.int32)
-
-    font, grey, black = cv2.FONT_HERSHEY_SIMPLEX, (200, 200, 200), (0, 0, 0)
-    for t in ticks(y0, y1):
-        (u, v), = px([x0], [t])
-        cv2.line(img, (left, int(v)), (w - right, int(v)), grey, 1)
-        cv2.putText(img, f"{t:g}", (5, int(v) + 4), font, 0.4, black, 1, cv2.LINE_AA)
-    for t in ticks(x0, x1):
-        (u, v), = px([t], [y0])
-        cv2.line(img, (int(u), h - bottom), (int(u), h - bottom + 4), black, 1)
-        cv2.putText(img, f"{t:g}", (int(u) - 10, h - bottom + 18), font, 0.4, black, 1, cv2.LINE_AA)
+def draw_curves(ax: Axes, curves: Sequence[Curve], title: str, xlabel: str, ylabel: str,
+                ylim: tuple[float, float] | None = None) -> None:
+    """``curves`` into ``ax``: each mean as a line in its own colour and line style over a
+    band of +- one std; a legend when there are several."""
     for k, c in enumerate(curves):
-        colour = COLOURS[k % len(COLOURS)]
-        band = np.concatenate([px(c.x, c.mean + c.std), px(c.x[::-1], (c.mean - c.std)[::-1])])
-        layer = img.copy()
-        cv2.fillPoly(layer, [band], colour)
-        img = cv2.addWeighted(layer, 0.2, img, 0.8, 0)
-    for k, c in enumerate(curves):
-        cv2.polylines(img, [px(c.x, c.mean)], False, COLOURS[k % len(COLOURS)], 2, cv2.LINE_AA)
-    cv2.rectangle(img, (w - right - 158, top + 2), (w - right - 2, top + 8 + 18 * len(curves)), (255, 255, 255), -1)
-    for k, c in enumerate(curves):
-        colour = COLOURS[k % len(COLOURS)]
-        cv2.line(img, (w - right - 150, top + 12 + 18 * k), (w - right - 125, top + 12 + 18 * k), colour, 2)
-        cv2.putText(img, c.label, (w - right - 118, top + 16 + 18 * k), font, 0.45, black, 1, cv2.LINE_AA)
-    cv2.rectangle(img, (left, top), (w - right, h - bottom), black, 1)
-    cv2.putText(img, title, (left, 18), font, 0.55, black, 1, cv2.LINE_AA)
-    cv2.putText(img, xlabel, ((w - len(xlabel) * 8) // 2, h - 12), font, 0.45, black, 1, cv2.LINE_AA)
-    cv2.putText(img, ylabel, (left, top - 4), font, 0.4, black, 1, cv2.LINE_AA)
-    return img
+        band_line(ax, c.x, c.mean, (c.mean - c.std, c.mean + c.std), label=c.label, k=k,
+                  linestyle=LINESTYLES[k % len(LINESTYLES)])
+    ax.set_xlim(min(c.x[0] for c in curves), max(c.x[-1] for c in curves))
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.set_title(title, fontsize="medium")
+    ax.set(xlabel=xlabel, ylabel=ylabel)
+    if len(curves) > 1:
+        legend(ax)
+
+
+def fig_6_5_figure(curves: Sequence[Curve], maze: str = "pink") -> Figure:
+    """Fig. 6.5: the steps to clear the maze per phase-1 episode, a line per lambda."""
+    runs = curves[0].runs.shape[0] if curves else 0
+    fig, (ax,) = figure(size=(7.0, 4.2))
+    draw_curves(ax, curves, f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band ±1 std)",
+                "episode", "steps to clear the maze")
+    return fig
+
+
+def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int = 100) -> Figure:
+    """Fig. 6.6: (a) level completion and (b) wins over the last ``window`` episodes, one panel above the other."""
+    runs = curves[0].runs.shape[0]
+    fig, axes = figure(2, 1, size=(7.0, 6.4), sharex=True)
+    for k, (ax, c) in enumerate(zip(axes, curves)):
+        draw_curves(ax, [c], f"({'ab'[k]}) {c.label} over the last {window} episodes", "phase-2 episode" if k else "",
+                    "%", ylim=(0, 100))
+    fig.suptitle(f"Fig. 6.6: learning with ghosts ({maze}, {runs} run{'s' * (runs > 1)})", fontsize="medium")
+    return fig
 
 
 def fig_6_5_image(curves: Sequence[Curve], maze: str = "pink") -> np.ndarray:
-    runs = curves[0].runs.shape[0] if curves else 0
-    return line_chart(curves, f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band +- 1 std)",
-                      "episode", "steps to clear the maze")
+    """:func:`fig_6_5_figure` as an RGB image (H x W x 3 uint8)."""
+    return pixels(fig_6_5_figure(curves, maze))
 
 
 def fig_6_6_image(curves: tuple[Curve, Curve], maze: str = "pink", window: int = 100) -> np.ndarray:
-    """(a) level completion and (b) wins over the last ``window`` episodes, one chart above the other."""
-    runs = curves[0].runs.shape[0]
-    panels = [line_chart([replace(c, label=c.label)], f"Fig. 6.6 ({'ab'[k]}): {c.label} over the last {window} "
-                         f"episodes ({maze}, with ghosts, {runs} run{'s' * (runs > 1)})", "phase-2 episode", "%",
-                         ylim=(0, 100)) for k, c in enumerate(curves)]
-    return np.concatenate(panels, axis=0)
+    """:func:`fig_6_6_figure` as an RGB image (H x W x 3 uint8)."""
+    return pixels(fig_6_6_figure(curves, maze, window))
 
 
-__all__ = ["Curve", "fig_6_5_curves", "fig_6_5_image", "fig_6_6_curves", "fig_6_6_image", "line_chart",
-           "trailing_mean"]
+__all__ = ["Curve", "draw_curves", "fig_6_5_curves", "fig_6_5_figure", "fig_6_5_image", "fig_6_6_curves",
+           "fig_6_6_figure", "fig_6_6_image", "trailing_mean"]

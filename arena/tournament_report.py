@@ -1,8 +1,8 @@
 """A tournament's summary from its result lines: per level and bot the thesis' Table 7.2
 columns (3-star threshold, mean, std, median, IQR, min, max) and the win rate, as
 Markdown and CSV; the competition's ranking (the sum over levels of each bot's best
-score, spec section 7); PNG charts (per pack, the scores of each level as box plots per
-bot; the wins of each bot).
+score, spec section 7); charts (per pack, the scores of each level as box plots per bot
+with the level's 3-star threshold and, below, the runs each bot won; the wins of each bot).
 
 The statistics of a level and bot are over its runs, a run's score being the level's
 best winning score in that run, 0 if it was not won (a competition counts only won
@@ -19,8 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from arena.charts import bar_chart, box_plot
-from arena.files import write_png
+from matplotlib.figure import Figure
+
+from arena.charts import bar_chart, box_plot, figure, grouped_bars, legend, save
 from arena.sim.birds import load_any
 
 COLUMNS = ("pack", "level", "name", "three_stars", "bot", "runs", "mean", "std", "median", "iqr", "min", "max",
@@ -137,23 +138,42 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]])
     return Summary(rows, ranking, bots)
 
 
-def write_summary(summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path) -> None:
-    """``summary.md``, ``summary.csv`` and the charts under ``plots/``; their paths go to ``summary.files``."""
+def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str],
+                 three_stars: list[int | None]) -> Figure:
+    """``pack``'s levels 1..``levels``: above, each bot's scores over its runs as a box per level
+    and the level's 3-star threshold (``three_stars[n - 1]``, None: none) as a dashed line;
+    below, the runs each bot won on each level (the axis up to the most runs a level had)."""
+    groups = [f"{n:02d}" for n in range(1, levels + 1)]
+    mine = [line for line in lines if line["pack"] == pack]
+    scores = {bot: [[line["score"] for line in mine if line["bot"] == bot and line["level"] == n]
+                    for n in range(1, levels + 1)] for bot in bots}
+    wins = {bot: [sum(line["won"] for line in mine if line["bot"] == bot and line["level"] == n)
+                  for n in range(1, levels + 1)] for bot in bots}
+    fig, (above, below) = figure(2, 1, size=(min(max(6.4, 1.5 + 0.16 * levels * len(bots)), 24.0), 5.6),
+                                 sharex=True, height_ratios=(3, 1))
+    box_plot(above, groups, scores, marks=three_stars, mark_label="3-star threshold")
+    grouped_bars(below, groups, wins)
+    above.set(title=f"{pack}: score per level over the runs", ylabel="score")
+    below.set(xlabel="level", ylabel="runs won")
+    below.set_ylim(0, max([len(v) for s in scores.values() for v in s] + [1]))  # up to the runs played
+    legend(above)
+    return fig
+
+
+def write_summary(summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path,
+                  suffix: str = ".png") -> None:
+    """``summary.md``, ``summary.csv`` and the charts ``plots/scores-<pack>`` and ``plots/wins``
+    (``suffix``: .png, .svg or .pdf); their paths go to ``summary.files``."""
     md, table = out_dir / "summary.md", out_dir / "summary.csv"
     md.write_text(summary.markdown() + "\n", encoding="utf-8")
     table.write_text(summary.csv(), encoding="utf-8")
     summary.files += [md, table]
+    three = {(r.pack, r.level): r.three_stars for r in summary.rows}
     for pack, paths in levels.items():
-        series = {bot: [[line["score"] for line in lines if line["bot"] == bot and line["pack"] == pack
-                         and line["level"] == n] for n in range(1, len(paths) + 1)] for bot in summary.bots}
-        image = box_plot([f"{n:02d}" for n in range(1, len(paths) + 1)], series,
-                         f"{pack}: score per level over the runs", "score")
-        path = out_dir / "plots" / f"scores-{pack}.png"
-        write_png(path, image)
-        summary.files.append(path)
+        chart = scores_chart(pack, len(paths), lines, summary.bots, [three.get((pack, n)) for n in
+                                                                       range(1, len(paths) + 1)])
+        summary.files.append(save(chart, out_dir / "plots" / f"scores-{pack}{suffix}"))
     wins = [sum(line["won"] for line in lines if line["bot"] == bot) for bot in summary.bots]
     plays = [sum(line["bot"] == bot for line in lines) for bot in summary.bots]
-    path = out_dir / "plots" / "wins.png"
-    write_png(path, bar_chart(summary.bots, wins, f"levels won (of {max(plays, default=0)} level plays a bot)",
-                              "wins"))
-    summary.files.append(path)
+    chart = bar_chart(summary.bots, wins, f"levels won (of {max(plays, default=0)} level plays a bot)", "wins")
+    summary.files.append(save(chart, out_dir / "plots" / f"wins{suffix}"))

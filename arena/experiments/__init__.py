@@ -4,7 +4,7 @@ Each figure is a module here (``fig2_1`` ... ``fig5_3``) with its protocol per s
 (``paper``: the thesis' numbers; ``smoke``: about a minute on one core), its work function
 ``run_unit(protocol, unit)``, its panels and its claim check (the thesis' words, held or not
 held, with the numbers). ``runner`` does the seeded units on a backend and keeps the
-resumable record; ``stats`` the mean, 95 % CI and 90 % band; ``chart`` the PNG.
+resumable record; ``stats`` the mean, 95 % CI and 90 % band; ``chart`` the figure (PNG, SVG or PDF).
 """
 
 from __future__ import annotations
@@ -64,14 +64,16 @@ class FigureRun:
 
 def run_figure(figure: str, out_dir: str | Path, *, scale: str = "smoke", runs: int | None = None,
                workers: int = 1, backend: str = "local", address: str | None = None, seed: int = 0,
-               progress: Callable[[int, int], None] | None = None) -> FigureRun:
-    """Do (or resume) ``figure``'s units in ``out_dir``; write DIR/<fig>.csv, .png and .claims.txt."""
-    from arena.experiments.chart import figure_image
+               progress: Callable[[int, int], None] | None = None, chart: str = ".png") -> FigureRun:
+    """Do (or resume) ``figure``'s units in ``out_dir``; write DIR/<fig>.csv, the chart DIR/<fig>.png
+    (``chart``: its suffix, .png, .svg or .pdf) and DIR/<fig>.claims.txt."""
+    from arena.charts import format_of, save
+    from arena.experiments.chart import panels_figure
     from arena.experiments.runner import backend as make_backend
     from arena.experiments.runner import run_units
     from arena.experiments.stats import series, write_csv
-    from arena.files import write_png
 
+    format_of(f"{figure}{chart}")  # a wrong suffix is refused before the work, not after it
     module = figure_module(figure)
     proto = protocol(figure, scale, runs)
     run = make_backend(backend, workers, address)
@@ -82,10 +84,10 @@ def run_figure(figure: str, out_dir: str | Path, *, scale: str = "smoke", runs: 
     outcome = run_units(module.__name__, figure, proto, module.units(proto, seed), out_dir, run, progress,
                         settings)
     curves = series(outcome.results)
-    files = [out_dir / f"{figure}.csv", out_dir / f"{figure}.png", out_dir / f"{figure}.claims.txt"]
+    files = [out_dir / f"{figure}.csv", out_dir / f"{figure}{chart}", out_dir / f"{figure}.claims.txt"]
     write_csv(files[0], figure, curves)
-    write_png(files[1], figure_image(module.panels(curves, proto), f"{module.TITLE} ({scale} scale, "
-                                     f"{proto.runs} runs; lines: mean, bars: 95% CI, bands: 5-95%)"))
+    save(panels_figure(module.panels(curves, proto), f"{module.TITLE} ({scale} scale, {proto.runs} runs; "
+                       "lines: mean, bars: 95% CI, bands: 5-95%)"), files[1])
     claims = module.claims(curves, outcome.results, proto)
     files[2].write_text("".join(c.line() + "\n" for c in claims), encoding="utf-8")
     return FigureRun(figure, claims, files, len(outcome.results), outcome.done_now, outcome.skipped,

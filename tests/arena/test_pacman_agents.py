@@ -6,7 +6,7 @@ import pytest
 from arena.cli import main
 from arena.pacman_agents import EnsemblePolicy, mcts_policy
 from arena.rl_pacman import full_game, play_episode, single_life_game
-from arena.rl_pacman_figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
+from arena.rl_pacman_figures import fig_6_5_curves, fig_6_6_curves, trailing_mean
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
@@ -77,15 +77,6 @@ def test_fig_6_6_curves(mazes):
     completion, wins = fig_6_6_curves(mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3)
     assert completion.runs.shape == wins.runs.shape == (1, 6)
     assert ((0 < completion.runs) & (completion.runs <= 100)).all() and ((0 <= wins.runs) & (wins.runs <= 100)).all()
-
-
-def test_line_chart_draws_each_curve():
-    x = np.arange(1, 11)
-    curves = [Curve("a", x, np.vstack([x, x + 2.0])), Curve("b", x, np.vstack([20 - x, 20 - x]))]
-    img = line_chart(curves, "t", "episode", "steps", size=(400, 300))
-    assert img.shape == (300, 400, 3) and img.dtype == np.uint8
-    for colour in ((31, 119, 180), (255, 127, 14)):
-        assert (img == colour).all(axis=2).sum() > 50
 
 
 def test_figure_and_eval_commands(tmp_path, capsys):

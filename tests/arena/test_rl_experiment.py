@@ -98,6 +98,12 @@ def test_the_csv_png_and_claims_files(tmp_path, monkeypatch):
     assert len(done.claims) == 2 and text.count("held") == 2
 
 
+def test_a_chart_suffix_other_than_png_svg_pdf_is_refused_before_the_work(tmp_path):
+    with pytest.raises(ValueError, match="not '.jpg'"):
+        run_figure("fig4.1", tmp_path, scale="smoke", chart=".jpg")
+    assert not list(tmp_path.iterdir())
+
+
 @pytest.mark.slow
 def test_ray_gives_the_same_results_as_local(tmp_path):
     pytest.importorskip("ray")
