@@ -1,0 +1,50 @@
+"""Progress of long commands on stderr, with tqdm: on a terminal a live bar redrawn in place;
+in a log file or a pipe (stderr not a terminal) a plain line every 5 % of the work, with no
+carriage returns.
+
+>>> import io
+>>> log = io.StringIO()
+>>> with progress(4, "runs", "run", stream=log) as bar:
+...     for _ in range(4):
+...         shown = bar.update()
+>>> [line.split("|")[0] for line in log.getvalue().splitlines()]
+['runs:   0%', 'runs:  25%', 'runs:  50%', 'runs:  75%', 'runs: 100%']
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from typing import TextIO
+
+from tqdm import tqdm
+
+STEP = 0.05  # of the work between two lines in a log
+
+
+class _Lines(tqdm):
+    """tqdm for a log: each display a line of its own, only when the count has moved (tqdm
+    displays once more when it closes; ``leave=False`` keeps it from clearing the line with
+    a carriage return)."""
+
+    _shown: float | None = None
+
+    def display(self, msg: str | None = None, pos: int | None = None) -> None:
+        if self.n != self._shown:
+            self._shown = self.n
+            self.fp.write(f"{self}\n")
+            self.fp.flush()
+
+
+def progress(total: int, desc: str, unit: str = "it", *, initial: int = 0, stream: TextIO | None = None) -> tqdm:
+    """A tqdm bar for ``total`` items named ``desc`` counted in ``unit`` on ``stream`` (stderr):
+    live when the stream is a terminal, else a line at the start, after every 5 % of the work
+    and at the end. ``initial``: items already done (a resumed run), which do not count toward
+    the rate. Use it as a context manager or close it; ``bar.update(n)`` after n more items,
+    ``bar.set_postfix_str(...)`` for a word on the work."""
+    stream = sys.stderr if stream is None else stream
+    if stream.isatty():
+        return tqdm(total=total, desc=desc, unit=unit, initial=initial, file=stream, dynamic_ncols=True)
+    every = max(1, math.ceil(STEP * (total - initial)))
+    return _Lines(total=total, desc=desc, unit=unit, initial=initial, file=stream, ascii=True, leave=False,
+                  mininterval=0, miniters=every, maxinterval=math.inf)
