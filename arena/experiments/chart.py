@@ -22,6 +22,7 @@ from arena.experiments.stats import Series
 
 CAPTION_STYLES = {"RVMTD": "-", "GPTD": "--", "CTBRL": "--", "LBRL": ":", "LSPI": "-", "GP-RL": "-."}
 PANEL_SIZE = (5.0, 3.6)  # inches
+FEW_X = 8  # a panel with at most this many x values has a tick at each
 
 
 @dataclass
@@ -73,6 +74,9 @@ def draw_panel(ax: Axes, panel: Panel, order: Sequence[str], bars: int = 12) -> 
     if panel.log_x:
         ax.set_xscale("log")
         ax.xaxis.set_major_formatter(ScalarFormatter())  # 10, 100, 1000
+    xs = sorted({float(x) for s in panel.series for x in s.x})
+    if 0 < len(xs) <= FEW_X:  # a few settings (rollouts k): a tick at each
+        ax.set_xticks(xs, [f"{x:g}" for x in xs])
     ax.set_title(panel.title, fontsize="medium")
     ax.set(xlabel=panel.xlabel, ylabel=panel.ylabel)
 

@@ -149,6 +149,7 @@ def test_a_panel_draws_the_mean_its_95_percent_bars_and_its_5_to_95_percent_band
     assert first.get_ylim() == pytest.approx((1.1 - 0.09, 2.9 + 0.09))  # the band and means; the CI is clipped
     assert [t.get_text() for t in first.get_legend().get_texts()] == ["CTBRL", "LSPI"]
     assert fig.get_suptitle() == "Fig. 5.3: a caption"
+    assert [t.get_text() for t in third.get_xticklabels()] == ["1", "2", "3"]  # few settings: a tick at each
 
 
 def test_band_line_marks_a_lone_point():
