@@ -5,7 +5,7 @@
                          [--agent rl-pacman|mcts|ensemble] [--iterations 50] [--ensemble FILE]
     arena play rl-pacman [--port 2005] [--model FILE] [--games 1] [--maze 1] [--realtime]
 
-Training and evaluation run the engine in this process (arena/rl_pacman.py); play goes
+Training and evaluation run the engine in this process (arena/pacman/episodes.py); play goes
 through the socket to a running ``arena serve pacman`` (bots/pacman/play.py). Without
 ``--model`` the Q-table that ships with the package is used.
 """
