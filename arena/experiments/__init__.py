@@ -15,6 +15,12 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
 
+from arena.charts import format_of, save
+from arena.experiments.chart import panels_figure
+from arena.experiments.runner import backend as make_backend
+from arena.experiments.runner import run_units
+from arena.experiments.stats import series, write_csv
+
 FIGURES = ("fig2.1", "fig3.2", "fig3.3", "fig4.1", "fig4.2", "fig5.2", "fig5.3")
 SCALES = ("smoke", "paper")
 
@@ -67,12 +73,6 @@ def run_figure(figure: str, out_dir: str | Path, *, scale: str = "smoke", runs: 
                progress: Callable[[int, int], None] | None = None, chart: str = ".png") -> FigureRun:
     """Do (or resume) ``figure``'s units in ``out_dir``; write DIR/<fig>.csv, the chart DIR/<fig>.png
     (``chart``: its suffix, .png, .svg or .pdf) and DIR/<fig>.claims.txt."""
-    from arena.charts import format_of, save
-    from arena.experiments.chart import panels_figure
-    from arena.experiments.runner import backend as make_backend
-    from arena.experiments.runner import run_units
-    from arena.experiments.stats import series, write_csv
-
     format_of(f"{figure}{chart}")  # a wrong suffix is refused before the work, not after it
     module = figure_module(figure)
     proto = protocol(figure, scale, runs)
