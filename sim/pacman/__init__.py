@@ -11,7 +11,7 @@ from pathlib import Path
 from arena.sim.pacman.maze import (Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file,
                              read_maze_file)
 
-MAZES = Path(str(files("levels"))) / "pacman"
+MAZES = Path(str(files("arena.levels"))) / "pacman"
 MAZE_NAMES = ("pink", "light-blue", "orange", "dark-blue")
 
 
