@@ -4,6 +4,8 @@ The engine calls ``choose`` only where a ghost has two or more ways forward; in 
 corridor it follows the corridor. ``options`` are directions (0 north, 1 west,
 2 south, 3 east) that do not reverse; ``rng`` is the game's seeded
 ``random.Random``, so a game is deterministic for a seed and an action sequence.
+A policy reads the game only through :class:`Board`, the few fields it needs, so this
+module sits below the engine (sim/pacman/engine.py's ``Game`` is a Board).
 
 * :class:`ThesisGhost` - the thesis (section 6.1): "ghosts moved randomly in 20% of
   the time and straight towards Ms. Pac-Man in the remaining 80%". The thesis ran on
@@ -26,23 +28,33 @@ corridor it follows the corridor. ``options`` are directions (0 north, 1 west,
 from __future__ import annotations
 
 import random
-from typing import TYPE_CHECKING, Protocol, Sequence
+from typing import Protocol, Sequence
 
-from arena.sim.pacman.graph import DELTA
+from arena.sim.pacman.graph import DELTA, Graph
+from arena.sim.pacman.maze import Maze
 
-if TYPE_CHECKING:
-    from arena.sim.pacman.engine import Game
+
+class Board(Protocol):
+    """What a ghost policy reads of the game: the maze and its graph, her tile, each ghost's
+    edible ticks, the pellets (per tile: 0 none, 1 pill, 2 power pill) and the power pills' tiles."""
+
+    maze: Maze
+    graph: Graph
+    pac: int
+    edible: list[int]
+    pellet: bytearray
+    power_nodes: list[int]
 
 
 class GhostPolicy(Protocol):
     name: str
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         """The direction ghost ``ghost`` takes from tile ``node``: one of ``options``."""
         ...
 
 
-def _by_distance(game: Game, node: int, options: tuple[int, ...], target: int, away: bool) -> int:
+def _by_distance(game: Board, node: int, options: tuple[int, ...], target: int, away: bool) -> int:
     """The option whose next tile is nearest ``target`` (farthest if ``away``); the first on a tie."""
     nbr, dist = game.graph.nbr[node], game.graph.dist
     best, best_d = options[0], None
@@ -58,7 +70,7 @@ def _by_distance(game: Game, node: int, options: tuple[int, ...], target: int, a
 TUNNEL_SIGHT = 4  # MASON measures across a tunnel only when the target is this close in x
 
 
-def straight_line(game: Game, node: int, options: tuple[int, ...], target: int) -> int:
+def straight_line(game: Board, node: int, options: tuple[int, ...], target: int) -> int:
     """The option whose next tile is nearest ``target`` in a straight line; the first on a tie.
 
     Squared Euclidean distance on the tile grid; the horizontal difference wraps through
@@ -86,7 +98,7 @@ class ThesisGhost:
     def __init__(self, p_chase: float = 0.8):
         self.p_chase = p_chase
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         if game.edible[ghost] <= 0 and rng.random() < self.p_chase:
             return straight_line(game, node, options, game.pac)
         return options[int(rng.random() * len(options))]
@@ -101,7 +113,7 @@ class ShortestPathGhost:
     def __init__(self, p_chase: float = 0.8):
         self.p_chase = p_chase
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         if rng.random() < self.p_chase:
             return _by_distance(game, node, options, game.pac, game.edible[ghost] > 0)
         return options[int(rng.random() * len(options))]
@@ -110,7 +122,7 @@ class ShortestPathGhost:
 class RandomGhost:
     name = "random"
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         return options[int(rng.random() * len(options))]
 
 
@@ -123,7 +135,7 @@ class EssexStarterGhost:
         self.consistency = consistency
         self.pill_proximity = pill_proximity
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         dist_pac = game.graph.dist[game.pac]
         near_power = any(dist_pac[p] <= self.pill_proximity for p in game.power_nodes if game.pellet[p])
         if game.edible[ghost] > 0 or near_power:
@@ -142,7 +154,7 @@ class DirectionalGhost:
         self.prob_attack = prob_attack
         self.prob_scared_flee = prob_scared_flee
 
-    def choose(self, game: Game, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
+    def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         tiles = game.graph.tiles
         pc, pr = tiles[game.pac]
         c, r = tiles[node]
