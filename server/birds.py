@@ -138,14 +138,7 @@ class Connection(RecordedConnection):
 
     def handle(self) -> None:
         sock = self.request
-        while True:
-            msg = self.read_id()
-            if msg is None:
-                return
-            row = self.dialect.get(msg)
-            if row is None:
-                self.end_on_unknown_id(msg, p.TIME_UP if self.time_up() else b"\x00")
-                return
+        for msg, row in self.requests():
             try:
                 fields = self._read_fields(sock, row)
             except (TimeoutError, ConnectionError) as e:

@@ -7,8 +7,9 @@ best score per level.
 Two rules of the request stream hold for every game server:
 
 - An id the connection's dialect does not define has a body of unknown length, so no
-  byte after it can be read as a request: the connection answers ``[0]`` once, logs
-  and records the team id and the raw id, and closes (:meth:`end_on_unknown_id`).
+  byte after it can be read as a request: the connection answers ``[0]`` once (``[0xFF]``
+  once the round's time is up), logs and records the team id and the raw id, and closes
+  (:meth:`RecordedConnection.requests`, :meth:`end_on_unknown_id`).
 - A connection's team is fixed by its first accepted configure; a configure with
   another team id is refused and logged (:meth:`keeps_team`).
 """
@@ -22,8 +23,11 @@ import socket
 import socketserver
 import threading
 import time
+from collections.abc import Iterator, Mapping
 from pathlib import Path
+from typing import Any
 
+from arena.server.protocol import TIME_UP
 from arena.server.round import Round
 
 log = logging.getLogger("arena.server")
@@ -57,9 +61,13 @@ UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its clien
 
 
 class RecordedConnection(socketserver.BaseRequestHandler):
-    """A connection with a number, a team, exact reads and an optional record file."""
+    """A connection with a number, a team, exact reads and an optional record file.
+
+    ``dialect`` is the connection's table, request id -> its row (each server's own rows:
+    server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
 
     server: GameServer
+    dialect: Mapping[int, Any]
     record_file = None
     team: int | None = None  # set by the first accepted configure
 
@@ -119,6 +127,17 @@ class RecordedConnection(socketserver.BaseRequestHandler):
             except OSError:
                 return None
             return data[0] if data else None
+
+    def requests(self) -> Iterator[tuple[int, Any]]:
+        """Each request's id and its row of :attr:`dialect`, as they arrive, until the client
+        is gone or the round is over. An id the dialect does not define ends the stream here
+        (the module's first rule): the caller's loop simply ends."""
+        while (msg := self.read_id()) is not None:
+            row = self.dialect.get(msg)
+            if row is None:
+                self.end_on_unknown_id(msg, TIME_UP if self.time_up() else b"\x00")
+                return
+            yield msg, row
 
     def read_exactly(self, n: int, deadline: float) -> bytes:
         """Exactly n bytes by the monotonic ``deadline``: TimeoutError or ConnectionError otherwise."""

@@ -2,10 +2,12 @@
 
 ``arena serve pacman`` listens on port 2005. Each connection plays its own game
 over the server's maze cycle; the best score of every team per starting maze is kept
-for the whole run. Robustness as the Angry Birds server: requests are read exactly
-(the id, then the body within ``body_timeout``), every reply has its fixed size, an
-unknown id gets ``[0]`` and ends the connection (its body's length is unknown), the
-team is set once (a configure with another id gets ``[0][0][0]``), score lists hold
+for the whole run. Requests are served from one table, :data:`REQUESTS` (id -> handler,
+body, reply layout), as the Angry Birds server serves its dialects (server/dialects.py).
+Robustness as there: requests are read exactly (the id, then the body within
+``body_timeout``), every reply has its fixed size (a refused request gets its layout's
+"no" form), an unknown id gets ``[0]`` and ends the connection (its body's length is
+unknown; server/connection.py), the team is set once (a configure with another id gets ``[0][0][0]``), score lists hold
 one entry per maze, many clients are served at once, and ``record_dir`` gets one
 JSON-lines record per connection: the mazes (their text), the rules profile and the
 ghost policy, each game's seed and start maze, and every tick's move and result,
@@ -35,12 +37,52 @@ from pathlib import Path
 from arena.server import protocol as p
 from arena.server import pacman_protocol as pp
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
+from arena.server.dialects import ACK, NONE, Fixed, Pack, Request, Scores, Screenshot, table
 from arena.server.pacman_protocol import PacMsg, TickResult
 from arena.server.protocol import GameState
 from arena.sim.pacman import parse_maze_file, read_maze_file
 from arena.sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
 
 log = logging.getLogger("arena.server.pacman")
+NO_TICK = TickResult(0, 0, 0, 0)  # a rejected move or advance: zeros of the tick reply
+
+
+@dataclass(frozen=True)
+class Tick:
+    """The 16-byte tick reply of 71 and 72 (``pacman_protocol.tick_reply``); refused: zeros."""
+
+    def encode(self, result: TickResult) -> bytes:
+        return pp.tick_reply(result)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return pp.tick_reply(NO_TICK)
+
+
+@dataclass(frozen=True)
+class Json:
+    """``[len:i32][json]`` (61, 73); refused: ``{}``."""
+
+    def encode(self, text: str) -> bytes:
+        return p.json_reply(text)
+
+    def refusal(self, levels: int, fields: tuple) -> bytes:
+        return p.json_reply("{}")
+
+
+#: The protocol as data (server/pacman_protocol.py): per id, the handler below, the body, the reply.
+REQUESTS = table(
+    Request(PacMsg.CONFIGURE, "configure", Fixed("i"), Pack("BBB")),
+    Request(PacMsg.SCREENSHOT, "screenshot", NONE, Screenshot()),
+    Request(PacMsg.GET_STATE, "state", NONE, Pack("B")),
+    Request(PacMsg.GET_BEST_SCORES, "best_scores", NONE, Scores(counted=False)),
+    Request(PacMsg.GET_MY_SCORE, "my_scores", NONE, Scores(counted=False)),
+    Request(PacMsg.LOAD_LEVEL, "load_level", Fixed("B"), ACK),
+    Request(PacMsg.RESTART_LEVEL, "restart_level", NONE, ACK),
+    Request(PacMsg.GET_SYMBOLIC, "symbolic_state", NONE, Json()),
+    Request(PacMsg.MOVE, "move", Fixed("B"), Tick()),
+    Request(PacMsg.ADVANCE, "advance", Fixed("i"), Tick()),
+    Request(PacMsg.GET_PACMAN_STATE, "symbolic_state", NONE, Json()),
+)
 
 
 @dataclass
@@ -78,6 +120,7 @@ class PacmanConnection(RecordedConnection):
     """One client: its game, its record file, its request loop (and its clock in real time)."""
 
     server: PacmanServer
+    dialect = REQUESTS
 
     def setup(self) -> None:
         self.config = self.server.config
@@ -159,23 +202,16 @@ class PacmanConnection(RecordedConnection):
                 self.pending |= self.play(self.latest_move)
                 self.record_ticks()
 
-    def tick_result(self, events: int) -> bytes:
+    def tick_result(self, events: int) -> TickResult:
         g = self.game
-        return pp.tick_reply(TickResult(g.tick, g.score, g.lives, events))
+        return TickResult(g.tick, g.score, g.lives, events)
 
     # -- the request loop ---------------------------------------------------------
 
     def handle(self) -> None:
-        sock = self.request
-        while True:
-            msg = self.read_id()
-            if msg is None:
-                return
-            if msg not in pp.BODY_LENGTH:
-                self.end_on_unknown_id(msg, p.TIME_UP if self.time_up() else b"\x00")
-                return
+        for msg, row in self.requests():
             try:
-                body = self.read_exactly(pp.BODY_LENGTH[msg], time.monotonic() + self.config.body_timeout)
+                fields = self.read_body(row)
             except (TimeoutError, ConnectionError, OSError) as e:
                 log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
                 return
@@ -184,79 +220,106 @@ class PacmanConnection(RecordedConnection):
                     self.end_game("time_up")
                 reply = p.TIME_UP
             else:
-                reply = self.dispatch(msg, body)
+                reply = self.dispatch(row, fields)
                 with self.lock:
                     self.record_ticks()  # the ticks this request played, before the agent sees them
             try:
-                sock.sendall(reply)
+                self.request.sendall(reply)
             except OSError:
                 return
 
-    def dispatch(self, msg: int, body: bytes) -> bytes:
-        n_mazes = len(self.server.mazes)
-        if msg == PacMsg.CONFIGURE:
-            team = p.read_i32s(body)[0]
-            if not (self.keeps_team(team) and self.admit(team)):
-                return p.REFUSED_CONFIGURE
-            return self.server.round.configure_reply(n_mazes)
-        if not self.admitted:
-            log.warning("connection %d: id %d refused: not configured with a listed team id", self.number, msg)
-            return _refusal(msg, n_mazes)
-        if msg == PacMsg.GET_BEST_SCORES:
-            return p.scores_reply(self.server.scoreboard.best())
-        if msg == PacMsg.GET_MY_SCORE:
-            return p.scores_reply(self.server.scoreboard.team(self.team))
-        if msg == PacMsg.ADVANCE and self.config.realtime:
-            return self._wait_ticks(p.read_i32s(body)[0])
+    def read_body(self, row: Request) -> tuple:
+        """The request's body fields, read exactly within ``body_timeout``."""
+        deadline = time.monotonic() + self.config.body_timeout
+        return row.body.read(lambda n: self.read_exactly(n, deadline))
+
+    def dispatch(self, row: Request, fields: tuple) -> bytes:
+        """The reply to a request: its handler's value in the row's reply layout, or the
+        layout's refusal (of the same size) before a configure with a listed team id."""
+        if row.id != PacMsg.CONFIGURE and not self.admitted:
+            log.warning("connection %d: id %d refused: not configured with a listed team id", self.number, row.id)
+            return row.reply.refusal(len(self.server.mazes), fields)
+        return row.reply.encode(getattr(self, row.handler)(row.id, *fields))
+
+    # -- the requests (the handlers of REQUESTS) -------------------------------------
+
+    def configure(self, msg: int, team: int) -> tuple[int, ...]:
+        if not (self.keeps_team(team) and self.admit(team)):
+            return tuple(p.REFUSED_CONFIGURE)
+        return tuple(self.server.round.configure_reply(len(self.server.mazes)))
+
+    def best_scores(self, msg: int) -> list[int]:
+        return self.server.scoreboard.best()
+
+    def my_scores(self, msg: int) -> list[int]:
+        return self.server.scoreboard.team(self.team)
+
+    def screenshot(self, msg: int) -> bytes:
+        with self.lock:
+            if self.renderer is None:
+                from arena.sim.pacman.render import Renderer
+
+                self.renderer = Renderer()
+            return p.screenshot_reply(self.renderer.render(self.game))
+
+    def state(self, msg: int) -> int:
+        """12: playing until the game is over; then won if the game's time cap ended it with a life left."""
         with self.lock:
             game = self.game
-            if msg == PacMsg.SCREENSHOT:
-                if self.renderer is None:
-                    from arena.sim.pacman.render import Renderer
+            if not game.game_over:
+                return GameState.PLAYING
+            return GameState.WON if game.events & GAME_TIMEOUT and game.lives > 0 else GameState.LOST
 
-                    self.renderer = Renderer()
-                return p.screenshot_reply(self.renderer.render(game))
-            if msg == PacMsg.GET_STATE:
-                if not game.game_over:
-                    return bytes([GameState.PLAYING])
-                return bytes([GameState.WON if game.events & GAME_TIMEOUT and game.lives > 0 else GameState.LOST])
-            if msg in (PacMsg.GET_SYMBOLIC, PacMsg.GET_PACMAN_STATE):
-                return p.json_reply(json.dumps(game.state()))
-            if msg in (PacMsg.LOAD_LEVEL, PacMsg.RESTART_LEVEL):
-                maze = body[0] if msg == PacMsg.LOAD_LEVEL else 0
-                if not 0 <= maze <= n_mazes:
-                    log.warning("connection %d: no maze %d (1..%d)", self.number, maze, n_mazes)
-                    return b"\x00"
-                self.end_game("load" if msg == PacMsg.LOAD_LEVEL else "restart")
-                self.new_game(maze - 1 if maze else game.start_maze)
-                self.pending = 0
-                return b"\x01"
-            if msg == PacMsg.MOVE:
-                direction = body[0]
-                if direction > NOOP:
-                    log.warning("connection %d: direction %d (0-4)", self.number, direction)
-                    return bytes(pp.TICK_REPLY_BYTES)
-                if self.config.realtime:
-                    self.latest_move = direction
-                    events, self.pending = self.pending, 0
-                    return self.tick_result(events)
-                return self.tick_result(self.play(direction))
-            if msg == PacMsg.ADVANCE:
-                n = p.read_i32s(body)[0]
-                if not 1 <= n <= pp.MAX_ADVANCE:
-                    return bytes(pp.TICK_REPLY_BYTES)
-                events = 0
-                for _ in range(n):
-                    if game.game_over:
-                        break
-                    events |= self.play(NOOP)
+    def symbolic_state(self, msg: int) -> str:
+        """61 and 73: the engine's symbolic state as JSON."""
+        with self.lock:
+            return json.dumps(self.game.state())
+
+    def load_level(self, msg: int, maze: int) -> int:
+        """51: a new game from 1-based ``maze`` (0: the current game's start maze); 0 if there is none."""
+        n_mazes = len(self.server.mazes)
+        if not 0 <= maze <= n_mazes:
+            log.warning("connection %d: no maze %d (1..%d)", self.number, maze, n_mazes)
+            return 0
+        with self.lock:
+            self.end_game("load" if msg == PacMsg.LOAD_LEVEL else "restart")
+            self.new_game(maze - 1 if maze else self.game.start_maze)
+            self.pending = 0
+        return 1
+
+    def restart_level(self, msg: int) -> int:
+        return self.load_level(msg, 0)
+
+    def move(self, msg: int, direction: int) -> TickResult:
+        """71: one tick (lock-step), or the move for the coming ticks (real time); a direction
+        above 4 gets zeros."""
+        if direction > NOOP:
+            log.warning("connection %d: direction %d (0-4)", self.number, direction)
+            return NO_TICK
+        with self.lock:
+            if self.config.realtime:
+                self.latest_move = direction
+                events, self.pending = self.pending, 0
                 return self.tick_result(events)
-        raise AssertionError(f"no handler for {msg}")
+            return self.tick_result(self.play(direction))
 
-    def _wait_ticks(self, n: int) -> bytes:
-        """Real time: reply after n more ticks (or at game over) with the events since the last reply."""
+    def advance(self, msg: int, n: int) -> TickResult:
+        """72: n ticks keeping the direction (lock-step), or a wait for n ticks (real time);
+        n outside 1..MAX_ADVANCE gets zeros."""
         if not 1 <= n <= pp.MAX_ADVANCE:
-            return bytes(pp.TICK_REPLY_BYTES)
+            return NO_TICK
+        if self.config.realtime:
+            return self._wait_ticks(n)
+        with self.lock:
+            events = 0
+            for _ in range(n):
+                if self.game.game_over:
+                    break
+                events |= self.play(NOOP)
+            return self.tick_result(events)
+
+    def _wait_ticks(self, n: int) -> TickResult:
+        """Real time: reply after n more ticks (or at game over) with the events since the last reply."""
         target = self.game.tick + n
         deadline = time.monotonic() + n / self.config.tick_rate + 1.0
         while self.game.tick < target and not self.game.game_over and time.monotonic() < deadline:
@@ -277,16 +340,3 @@ def serve(config: PacmanConfig) -> None:
             server.serve_forever()
         except KeyboardInterrupt:
             pass
-
-
-def _refusal(msg: int, n_mazes: int) -> bytes:
-    """The "no" form of a request's reply, of the size the client expects."""
-    if msg == PacMsg.SCREENSHOT:
-        return p.i32(0, 0)
-    if msg in (PacMsg.GET_BEST_SCORES, PacMsg.GET_MY_SCORE):
-        return p.scores_reply([0] * n_mazes)
-    if msg in (PacMsg.GET_SYMBOLIC, PacMsg.GET_PACMAN_STATE):
-        return p.json_reply("{}")
-    if msg in (PacMsg.MOVE, PacMsg.ADVANCE):
-        return bytes(pp.TICK_REPLY_BYTES)
-    return b"\x00"

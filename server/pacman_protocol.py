@@ -22,13 +22,16 @@ id    request                  body                  reply
 
 ``dir``: 0 north, 1 west, 2 south, 3 east, 4 keep going. The tick reply is 16 bytes
 ``[tick:i32][score:i32][lives:i32][events:i32]``; ``events`` is the engine's bit mask
-(1 pill, 2 power pill, 4 ghost eaten, 8 death, 16 level clear, 32 game over, 64 extra
-life, 128 level timeout, 256 wall, 512 game timeout). Lock-step (default): a move
-plays one tick, an advance plays n (``1 <= n <= MAX_ADVANCE``) keeping the direction.
+(``PILL`` ... ``GAME_TIMEOUT`` below: 1 pill, 2 power pill, 4 ghost eaten, 8 death, 16 level clear, 32 game
+over, 64 extra life, 128 level timeout, 256 wall, 512 game timeout). Lock-step (default):
+a move plays one tick, an advance plays n (``1 <= n <= MAX_ADVANCE``) keeping the direction.
 Real time: the game ticks 25 times a second with the latest move; a move only sets
 it, an advance waits n ticks; both reply with the events since the last tick reply.
 A rejected request gets zeros of its reply's size; an unknown id (any other, the
 Angry Birds shots included) gets ``[0]`` and the connection is closed.
+
+The AIBIRDS requests keep their ids and meaning, so :class:`PacMsg` takes them from
+``protocol.Msg`` (:data:`AIBIRDS_KEPT`) and adds the three of its own.
 
 >>> move(3).hex(), advance(10).hex()
 ('4703', '480000000a')
@@ -41,28 +44,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import IntEnum
 
-from arena.server.protocol import i32, read_i32s
+from arena.server.protocol import Msg, i32, read_i32s
 
+#: The AIBIRDS requests the Ms. Pac-Man server keeps (levels are mazes; 61 is 73's alias).
+AIBIRDS_KEPT = (Msg.CONFIGURE, Msg.SCREENSHOT, Msg.GET_STATE, Msg.GET_BEST_SCORES, Msg.GET_MY_SCORE,
+                Msg.LOAD_LEVEL, Msg.RESTART_LEVEL, Msg.GET_SYMBOLIC)
+#: Every request of the protocol: the kept AIBIRDS ids, then move (71), advance (72) and getPacmanState (73).
+PacMsg = IntEnum("PacMsg", [(m.name, m.value) for m in AIBIRDS_KEPT]
+                 + [("MOVE", 71), ("ADVANCE", 72), ("GET_PACMAN_STATE", 73)])
 
-class PacMsg(IntEnum):
-    CONFIGURE = 1
-    SCREENSHOT = 11
-    GET_STATE = 12
-    GET_BEST_SCORES = 13
-    GET_MY_SCORE = 23
-    LOAD_LEVEL = 51
-    RESTART_LEVEL = 52
-    GET_SYMBOLIC = 61
-    MOVE = 71
-    ADVANCE = 72
-    GET_PACMAN_STATE = 73
-
-
-BODY_LENGTH: dict[int, int] = {
-    PacMsg.CONFIGURE: 4, PacMsg.SCREENSHOT: 0, PacMsg.GET_STATE: 0, PacMsg.GET_BEST_SCORES: 0,
-    PacMsg.GET_MY_SCORE: 0, PacMsg.LOAD_LEVEL: 1, PacMsg.RESTART_LEVEL: 0, PacMsg.GET_SYMBOLIC: 0,
-    PacMsg.MOVE: 1, PacMsg.ADVANCE: 4, PacMsg.GET_PACMAN_STATE: 0,
-}
+#: The tick reply's event bits: the engine's mask (sim/pacman/engine.py), for the agents' side.
+PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL, GAME_TIMEOUT = (
+    1 << k for k in range(10))
 TICK_REPLY_BYTES = 16
 MAX_ADVANCE = 100_000
 NOOP = 4

@@ -8,7 +8,7 @@ import time
 import pytest
 
 from arena.server import pacman_protocol as pp
-from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.server.pacman import REQUESTS, PacmanConfig, PacmanConnection, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 from arena.sim.pacman.engine import PILL, Game
 from arena.sim.pacman.graph import EAST, WEST
@@ -24,6 +24,17 @@ def test_golden_bytes():
         pp.move(5)
     with pytest.raises(ValueError):
         pp.decode_tick(b"\x00" * 15)
+
+
+def test_the_table_serves_every_request_of_the_protocol():
+    # the protocol's table (server/pacman_protocol.py): ids and body bytes
+    bodies = {1: 4, 11: 0, 12: 0, 13: 0, 23: 0, 51: 1, 52: 0, 61: 0, 71: 1, 72: 4, 73: 0}
+    assert sorted(pp.PacMsg) == sorted(REQUESTS) == sorted(bodies)
+    assert {msg: row.body.size for msg, row in REQUESTS.items()} == bodies
+    for msg, row in REQUESTS.items():
+        assert row.id == msg and callable(getattr(PacmanConnection, row.handler)), row
+    assert [m.value for m in pp.AIBIRDS_KEPT] == [1, 11, 12, 13, 23, 51, 52, 61]  # AIBIRDS ids keep their meaning
+    assert pp.PacMsg.CONFIGURE.name == "CONFIGURE" and pp.PacMsg(73) is pp.PacMsg.GET_PACMAN_STATE
 
 
 @pytest.fixture
@@ -134,6 +145,17 @@ def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path
     assert [e["team"] for e in events if e["event"] == "configure"] == [42]
     assert events[-1]["event"] == "disconnect" and events[-1]["team"] == 42
     assert any("team 42" in r.message and f"id {unknown}:" in r.message for r in caplog.records)
+
+
+def test_an_unknown_id_once_the_time_is_up_gets_ff_and_the_connection_ends(start):
+    client = Raw(start(time_limit=0.2 / 60, drop_after=5))
+    time.sleep(0.3)
+    client.sock.sendall(bytes([99]) + UNKNOWN_BODY)
+    rest = b""
+    while chunk := client.sock.recv(4096):
+        rest += chunk
+    assert rest == b"\xff"
+    client.close()
 
 
 def test_a_second_configure_keeps_the_team(start, tmp_path):
