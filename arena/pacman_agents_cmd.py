@@ -6,7 +6,7 @@
     arena play mcts [--port 2005] [--iterations N | --budget-ms 30] [--act direct|table] [--realtime]
 
 ``arena eval rl-pacman --agent mcts|ensemble`` (arena/rl_pacman_cmd.py) builds its
-policies with :func:`policy_factory`.
+agents with :func:`agent_factory`.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING, Callable
 from arena.sim.pacman import load_maze, resolve_maze
 
 if TYPE_CHECKING:
-    from arena.pacman_agents import EnsemblePolicy
+    from arena.bots.pacman.agent import RLPacman
+    from arena.bots.pacman.contract import Agent
 
 AGENTS = ("rl-pacman", "mcts", "ensemble")
 
@@ -41,33 +42,22 @@ def add_mcts_options(p: argparse.ArgumentParser, iterations: int) -> None:
                    help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
 
 
-class EnsembleRows:
-    """``policy_for()`` of the ensemble: the same policy for every row (its bandit goes on
-    learning), the last life of the previous row ended first."""
-
-    def __init__(self, policy: EnsemblePolicy):
-        self.policy = policy
-
-    def __call__(self) -> EnsemblePolicy:
-        self.policy.finish()
-        return self.policy
-
-
-def policy_factory(args: argparse.Namespace, table) -> Callable[[], Callable]:
-    """``policy_for()`` for ``arena eval rl-pacman --agent NAME``: a fresh policy per table row
-    (MCTS, RL-PacMan); the ensemble's bandit goes on learning from row to row."""
-    from arena.pacman_agents import EnsemblePolicy, mcts_policy
-    from arena.rl_pacman import greedy_policy
+def agent_factory(args: argparse.Namespace, table: RLPacman) -> Callable[[], Agent]:
+    """``agent_for()`` for ``arena eval rl-pacman --agent NAME``: a fresh agent per table row
+    (MCTS, RL-PacMan on ``table``'s Q-table); the one ensemble for every row, so that its
+    bandit goes on learning from row to row."""
     from arena.bots.pacman.agent import RLPacman
+    from arena.bots.pacman.mcts import MCTSPacman
 
     if args.agent == "mcts":
         config = _mcts_config(args)
-        return lambda: mcts_policy(config, args.seed, table.q)
+        return lambda: MCTSPacman(config, args.seed, table.q)
     if args.agent == "ensemble":
         from arena.bots.pacman.ensemble import TacticEnsemble, shipped_ensemble
 
-        return EnsembleRows(EnsemblePolicy(TacticEnsemble.load(args.ensemble or shipped_ensemble(), seed=args.seed)))
-    return lambda: greedy_policy(RLPacman(table.config, seed=args.seed, q=table.q))
+        ensemble = TacticEnsemble.load(args.ensemble or shipped_ensemble(), seed=args.seed)
+        return lambda: ensemble
+    return lambda: RLPacman(table.config, seed=args.seed, q=table.q)
 
 
 def cmd_figure(args: argparse.Namespace) -> int:
@@ -165,4 +155,4 @@ def add_parsers(sub: argparse._SubParsersAction, train_sub: argparse._SubParsers
     p.set_defaults(run=cmd_play_mcts)
 
 
-__all__ = ["AGENTS", "add_mcts_options", "add_parsers", "policy_factory"]
+__all__ = ["AGENTS", "add_mcts_options", "add_parsers", "agent_factory"]

@@ -1,7 +1,7 @@
 """``arena pacman render|play|validate`` and ``arena serve pacman`` (issue 6).
 
     arena pacman render MAZE -o out.png          a maze's first frame (224 x 248)
-    arena pacman play --policy random -n 10      games with a simple agent, summary statistics
+    arena pacman play --policy random -n 10      games with a baseline agent, summary statistics
     arena pacman validate MAZE...                load and check mazes (ours or CS188 .lay)
     arena serve pacman [--port 2005] [--mazes ...] [--realtime] [--record DIR]
                        [--time-limit MIN] [--round R] [--teams FILE]
@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import random
 import statistics
 import sys
 import time
@@ -62,29 +61,25 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_play(args: argparse.Namespace) -> int:
+    from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
+    from arena.rl_pacman import GameObserver, run_episode
     from arena.sim.pacman.engine import Game
-    from arena.sim.pacman.graph import reverse
 
     try:
         mazes = [load_maze(p) for p in _mazes(args.mazes)]
     except MazeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    rng = random.Random(args.seed)
+    agent = (RandomPacman if args.policy == "random" else CorridorPacman)(args.seed)
+    observer = GameObserver()
     scores, ticks, levels = [], [], []
     start = time.perf_counter()
     for k in range(args.episodes):
         game = Game(mazes, rules=args.rules, ghosts=args.ghosts, seed=args.seed + k)
-        while not game.game_over and game.tick < args.max_ticks:
-            if args.policy == "random":
-                action = rng.randrange(4)
-            else:  # "corridor": keep going, pick a random new way (not back) at junctions
-                opts = game.graph.forward[game.pac][game.pac_dir]
-                action = opts[rng.randrange(len(opts))] if reverse(game.pac_dir) not in opts else game.pac_dir
-            game.step(action)
-        scores.append(game.score)
-        ticks.append(game.tick)
-        levels.append(game.level)
+        episode = run_episode(agent, game, one_level=False, max_ticks=args.max_ticks, observer=observer)
+        scores.append(episode.score)
+        ticks.append(episode.steps)
+        levels.append(episode.level)
     wall = time.perf_counter() - start
     summary = {
         "episodes": args.episodes, "policy": args.policy, "rules": args.rules, "ghosts": args.ghosts,
@@ -133,8 +128,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="load and check mazes")
     v.add_argument("maze", nargs="+")
     v.set_defaults(run=cmd_validate)
-    pl = sub.add_parser("play", help="play games with a simple agent and print summary statistics")
-    pl.add_argument("--policy", choices=["random", "corridor"], default="random")
+    pl = sub.add_parser("play", help="play games with a baseline agent and print summary statistics")
+    pl.add_argument("--policy", choices=["random", "corridor"], default="random",
+                    help="random: any direction each tick; corridor: a random way on at junctions (bots/pacman/baselines.py)")
     pl.add_argument("-n", "--episodes", type=int, default=10)
     pl.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
     pl.add_argument("--max-ticks", type=int, default=20_000)

@@ -1,10 +1,10 @@
-"""RL-PacMan on the engine: episodes, the two-phase training, and the thesis' evaluation.
+"""Ms. Pac-Man agents on the engine: the one episode loop, the two-phase training, and the
+thesis' evaluation.
 
 Everything here drives ``sim.pacman.Game`` directly (no socket), which is what makes
-1,800 training episodes a matter of minutes. A *policy* is any ``Callable[[Game], int]``
-(the engine's game in, a direction out), so the evaluation tables serve any agent:
-:func:`greedy_policy` wraps RL-PacMan; a search agent can use the game as its forward
-model.
+1,800 training episodes a matter of minutes. Every agent is an agent of the contract
+(bots/pacman/contract.py): :func:`run_episode` drives it exactly as the socket loop
+(bots/pacman/play.py) does, on a :class:`GameObserver`'s observations of the engine.
 
 - Training (Sec. 6.4): phase 1 on pink without ghosts (they never leave the lair),
   phase 2 with the thesis' ghosts, starting from phase 1's table. An episode is one life
@@ -25,23 +25,23 @@ from typing import Callable, Sequence
 import numpy as np
 
 from arena.bots.pacman.agent import RLPacman
+from arena.bots.pacman.contract import Agent, Observation, Outcome
 from arena.bots.pacman.graph import MazeGraph, maze_graph
 from arena.bots.pacman.state import Ghost, View
 from arena.sim.pacman import Maze
 from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
 
-Policy = Callable[[Game], int]
 NEVER = 10 ** 9  # lair time of ghosts kept out of phase 1
 FULL_GAME_TICKS = 100_000  # a safety cap on one full game (about 100 levels at the time limit)
 
 
-class GameView:
-    """The agent's :class:`View` of an engine game (node indices shared, checked once per maze)."""
+class GameObserver:
+    """The agent's :class:`Observation` of an engine game (node indices shared, checked once per maze)."""
 
     def __init__(self) -> None:
         self._graphs: dict[int, tuple[Maze, MazeGraph]] = {}  # id(maze) -> (the maze, kept alive: its id stays its own)
 
-    def __call__(self, game: Game) -> View:
+    def __call__(self, game: Game) -> Observation:
         maze, g = self._graphs.get(id(game.maze), (None, None))
         if maze is not game.maze:
             g = maze_graph(tuple(game.maze.floor_rows))
@@ -49,21 +49,20 @@ class GameView:
                 raise AssertionError(f"{game.maze.name}: the agent's graph numbers the tiles differently")
             self._graphs[id(game.maze)] = (game.maze, g)
         ghosts = tuple(Ghost(n, d, e) for n, d, e in zip(game.ghost_node, game.ghost_dir, game.edible))
-        return View(g, game.pac, game.pac_dir, ghosts, np.frombuffer(game.pellet, np.uint8))
-
-
-def greedy_policy(agent: RLPacman) -> Policy:
-    """RL-PacMan's greedy policy as a :data:`Policy`."""
-    view = GameView()
-    return lambda game: agent.greedy(view(game))
+        view = View(g, game.pac, game.pac_dir, ghosts, np.frombuffer(game.pellet, np.uint8))
+        return Observation(view, game.tick, game.level, game.score, game.lives)
 
 
 @dataclass(frozen=True)
 class Episode:
+    """How an episode went: its ticks, the score, the share of the first level's pills and
+    power pills eaten on it (0..1), whether she cleared that level, the level it ended on."""
+
     steps: int
     score: int
-    completion: float  # share of the maze's pills and power pills eaten, 0..1
+    completion: float
     won: bool
+    level: int
 
 
 def single_life_game(maze: Maze, seed: int, ghosts: bool = True) -> Game:
@@ -72,64 +71,60 @@ def single_life_game(maze: Maze, seed: int, ghosts: bool = True) -> Game:
     return Game(maze, rules="thesis", ghosts="thesis", seed=seed, lives=1, extra_life_every=None, **overrides)
 
 
-def _pellets(game: Game) -> int:
-    return game.pills_left + game.power_left
+def full_game(mazes: Sequence[Maze], start_maze: int, seed: int) -> Game:
+    """A game as in Table 6.4: 3 lives, an extra life every 10,000 points, the maze cycle from ``start_maze``."""
+    return Game(mazes, rules="thesis", ghosts="thesis", seed=seed, start_maze=start_maze)
 
 
-def learn_episode(agent: RLPacman, game: Game, view: GameView | None = None) -> Episode:
-    """One learning episode (Algorithm 6.1): act, step, observe, until the episode ends."""
-    view = view or GameView()
-    total, eaten = _pellets(game), 0
-    action = agent.act(view(game))
+def run_episode(agent: Agent, game: Game, one_level: bool = True, max_ticks: int | None = None,
+                observer: GameObserver | None = None) -> Episode:
+    """The episode loop every engine-side use shares (for a learner, Algorithm 6.1's inner loop):
+    ``level_started``, then per tick ``act``, the engine's step, ``observe``.
+
+    The episode ends (terminated) at game over and, with ``one_level``, when the level is
+    cleared; it is cut short (truncated) at the level's time limit with ``one_level``, and
+    at ``max_ticks`` ticks of the game."""
+    observer = observer or GameObserver()
+    total, eaten, won, first_level = game.pills_left + game.power_left, 0, False, True
+    agent.level_started(game.maze_index + 1)
+    observation = observer(game)
     while True:
-        ev = game.step(action)
-        eaten += bool(ev & (PILL | POWER_PILL))
-        terminated = bool(game.game_over or ev & LEVEL_CLEAR)
-        truncated = not terminated and bool(ev & LEVEL_TIMEOUT)
-        nxt = view(game)
-        agent.observe(ev, nxt, terminated, truncated)
+        decision = agent.act(observation)
+        ev = game.step(None if decision is None else decision.direction)
+        if first_level:
+            eaten += bool(ev & (PILL | POWER_PILL))
+            if ev & (LEVEL_CLEAR | LEVEL_TIMEOUT):
+                first_level, won = False, bool(ev & LEVEL_CLEAR)
+        terminated = game.game_over or bool(one_level and ev & LEVEL_CLEAR)
+        truncated = not terminated and (bool(one_level and ev & LEVEL_TIMEOUT)
+                                        or (max_ticks is not None and game.tick >= max_ticks))
+        observation = observer(game)
+        agent.observe(Outcome(ev, observation, terminated, truncated))
         if terminated or truncated:
-            return Episode(game.tick, game.score, eaten / total, bool(ev & LEVEL_CLEAR))
-        action = agent.act(nxt)
-
-
-def play_episode(policy: Policy, game: Game) -> Episode:
-    """One single-life episode of ``policy``, no learning."""
-    total, eaten = _pellets(game), 0
-    while True:
-        ev = game.step(policy(game))
-        eaten += bool(ev & (PILL | POWER_PILL))
-        if game.game_over or ev & (LEVEL_CLEAR | LEVEL_TIMEOUT):
-            return Episode(game.tick, game.score, eaten / total, bool(ev & LEVEL_CLEAR))
+            return Episode(game.tick, game.score, eaten / total, won, game.level)
 
 
 def train(agent: RLPacman, maze: Maze, episodes_phase1: int, episodes_phase2: int, seed: int = 0,
           progress: Callable[[int, int, int, list[Episode]], None] | None = None) -> tuple[list[Episode], list[Episode]]:
-    """The two phases of Sec. 6.4 on ``maze``; ``progress(phase, k, n, episodes)`` after each episode."""
-    view = GameView()
+    """The two phases of Sec. 6.4 on ``maze`` (``agent.learning`` must be set);
+    ``progress(phase, k, n, episodes)`` after each episode."""
+    if not agent.learning:
+        raise ValueError(f"train: {agent.name} is not learning (construct it with learning=True)")
+    observer = GameObserver()
     out: tuple[list[Episode], list[Episode]] = ([], [])
     for phase, n in ((1, episodes_phase1), (2, episodes_phase2)):
         for k in range(n):
             game = single_life_game(maze, seed * 1_000_003 + phase * 100_000 + k, ghosts=phase == 2)
-            out[phase - 1].append(learn_episode(agent, game, view))
+            out[phase - 1].append(run_episode(agent, game, observer=observer))
             if progress:
                 progress(phase, k + 1, n, out[phase - 1])
     return out
 
 
-def evaluate_episodes(policy: Policy, maze: Maze, episodes: int, seed: int = 0) -> list[Episode]:
+def evaluate_episodes(agent: Agent, maze: Maze, episodes: int, seed: int = 0) -> list[Episode]:
     """Table 6.3's episodes: ``episodes`` single lives on ``maze`` with seeds seed, seed+1, ..."""
-    return [play_episode(policy, single_life_game(maze, seed + k)) for k in range(episodes)]
-
-
-def full_game(policy: Policy, mazes: Sequence[Maze], start_maze: int, seed: int,
-              max_ticks: int = FULL_GAME_TICKS) -> int:
-    """One game as in Table 6.4: 3 lives, an extra life every 10,000 points, the maze cycle
-    from ``start_maze``; its score."""
-    game = Game(mazes, rules="thesis", ghosts="thesis", seed=seed, start_maze=start_maze)
-    while not game.game_over and game.tick < max_ticks:
-        game.step(policy(game))
-    return game.score
+    observer = GameObserver()
+    return [run_episode(agent, single_life_game(maze, seed + k), observer=observer) for k in range(episodes)]
 
 
 @dataclass(frozen=True)
@@ -166,20 +161,22 @@ class GameSummary:
     max: int
 
 
-def table_6_3(policy_for: Callable[[], Policy], mazes: Sequence[Maze], episodes: int = 100,
+def table_6_3(agent_for: Callable[[], Agent], mazes: Sequence[Maze], episodes: int = 100,
               seed: int = 0) -> list[EpisodeSummary]:
-    """Table 6.3 for ``mazes``; ``policy_for()`` gives a fresh (freshly seeded) policy per maze."""
-    return [EpisodeSummary.of(m.name, evaluate_episodes(policy_for(), m, episodes, seed)) for m in mazes]
+    """Table 6.3 for ``mazes``; ``agent_for()`` gives the agent for each maze (a fresh, freshly seeded one)."""
+    return [EpisodeSummary.of(m.name, evaluate_episodes(agent_for(), m, episodes, seed)) for m in mazes]
 
 
-def table_6_4(policy_for: Callable[[], Policy], mazes: Sequence[Maze], rows: Sequence[int],
+def table_6_4(agent_for: Callable[[], Agent], mazes: Sequence[Maze], rows: Sequence[int],
               games: int = 50, seed: int = 0, max_ticks: int = FULL_GAME_TICKS) -> list[GameSummary]:
     """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``,
     each ended after ``max_ticks`` ticks if it lasts that long."""
     out = []
+    observer = GameObserver()
     for i in rows:
-        policy = policy_for()
-        scores = [full_game(policy, mazes, i, seed + k, max_ticks) for k in range(games)]
+        agent = agent_for()
+        scores = [run_episode(agent, full_game(mazes, i, seed + k), one_level=False, max_ticks=max_ticks,
+                              observer=observer).score for k in range(games)]
         out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
     return out
 
@@ -214,6 +211,5 @@ def csv_rows(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> list[
 
 
 
-__all__ = ["Episode", "EpisodeSummary", "GameSummary", "GameView", "Policy", "csv_rows", "evaluate_episodes",
-           "full_game", "greedy_policy", "learn_episode", "markdown", "play_episode", "single_life_game",
-           "table_6_3", "table_6_4", "train"]
+__all__ = ["Episode", "EpisodeSummary", "GameObserver", "GameSummary", "csv_rows", "evaluate_episodes",
+           "full_game", "markdown", "run_episode", "single_life_game", "table_6_3", "table_6_4", "train"]

@@ -37,7 +37,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
     maze = load_maze(resolve_maze(args.maze))
     config = RLPacmanConfig(alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon)
-    agent = RLPacman(config, seed=args.seed)
+    agent = RLPacman(config, seed=args.seed, learning=True)
     out = Path(args.out)
     print(f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
           f"{args.episodes_phase2} with -> {out}")
@@ -61,7 +61,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from arena.pacman_agents_cmd import policy_factory
+    from arena.pacman_agents_cmd import agent_factory
     from arena.rl_pacman import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
     from arena.sim.pacman import bundled_mazes
 
@@ -69,18 +69,16 @@ def cmd_eval(args: argparse.Namespace) -> int:
     mazes = bundled_mazes()
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
-    policy_for = policy_factory(args, base)
+    agent_for = agent_factory(args, base)
 
     t0 = time.perf_counter()
-    t63 = table_6_3(policy_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
-    t64 = table_6_4(policy_for, mazes, rows, args.games, args.seed, args.max_ticks or FULL_GAME_TICKS) if args.games else []
+    t63 = table_6_3(agent_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
+    t64 = table_6_4(agent_for, mazes, rows, args.games, args.seed, args.max_ticks or FULL_GAME_TICKS) if args.games else []
     text = markdown(t63, t64)
     print(text, end="")
     print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
     if args.agent == "ensemble":
-        policy = policy_for.policy
-        policy.finish()
-        ens = policy.ensemble
+        ens = agent_for()
         print("ensemble lives per tactic: " + ", ".join(
             f"{n} {c} (mean {s / max(c, 1):.2f})" for n, c, s in zip(ens.tactics, ens.counts, ens.sums)),
             file=sys.stderr)

@@ -35,7 +35,7 @@ from typing import Sequence
 import numpy as np
 
 from arena.charts import COLOURS, ticks
-from arena.rl_pacman import GameView, learn_episode, single_life_game, train
+from arena.rl_pacman import GameObserver, run_episode, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.sim.pacman import Maze
 
@@ -68,11 +68,12 @@ def fig_6_5_curves(maze: Maze, lams: Sequence[float] = (0.0, 0.2, 0.8), runs: in
     for lam in lams:
         steps = np.zeros((runs, episodes))
         for r in range(runs):
-            agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r)
-            view = GameView()
+            agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r,
+                             learning=True)
+            observer = GameObserver()
             for k in range(episodes):
                 game = single_life_game(maze, seed * 1_000_003 + r * 10_000 + k, ghosts=False)
-                steps[r, k] = learn_episode(agent, game, view).steps
+                steps[r, k] = run_episode(agent, game, observer=observer).steps
         out.append(Curve(f"lambda = {lam:g}", np.arange(1, episodes + 1), steps))
     return out
 
@@ -97,8 +98,8 @@ def fig_6_6_curves(maze: Maze, runs: int = 1, episodes_phase1: int = 1000, episo
         raise ValueError(f"fig 6.6: runs {runs} and phase-2 episodes {episodes_phase2} must be positive")
     completion, wins = np.zeros((runs, episodes_phase2)), np.zeros((runs, episodes_phase2))
     for r in range(runs):
-        _, phase2 = train(RLPacman(config, seed=seed * 1000 + r), maze, episodes_phase1, episodes_phase2,
-                          seed * 1000 + r)
+        _, phase2 = train(RLPacman(config, seed=seed * 1000 + r, learning=True), maze, episodes_phase1,
+                          episodes_phase2, seed * 1000 + r)
         completion[r] = 100 * trailing_mean(np.array([e.completion for e in phase2]), window)
         wins[r] = 100 * trailing_mean(np.array([float(e.won) for e in phase2]), window)
     x = np.arange(1, episodes_phase2 + 1)

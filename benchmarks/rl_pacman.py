@@ -15,7 +15,7 @@ import threading
 import time
 
 
-from arena.rl_pacman import GameView, single_life_game, train
+from arena.rl_pacman import GameObserver, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games
@@ -30,7 +30,7 @@ def percentiles(ms: list[float]) -> dict:
 
 
 def training(n1: int, n2: int) -> dict:
-    agent = RLPacman(seed=0)
+    agent = RLPacman(seed=0, learning=True)
     t0 = time.perf_counter()
     p1, p2 = train(agent, bundled_mazes()[0], n1, n2, seed=0)
     wall = time.perf_counter() - t0
@@ -40,14 +40,15 @@ def training(n1: int, n2: int) -> dict:
 
 
 def engine_decisions(episodes: int = 30, agent=None) -> dict:
-    agent, view, ms = agent or RLPacman.load(shipped_model()), GameView(), []
+    agent, observer, ms = agent or RLPacman.load(shipped_model()), GameObserver(), []
     for k in range(episodes):
         game = single_life_game(bundled_mazes()[k % 3], k)
         while not game.game_over and game.level == 0:
+            observation = observer(game)
             t0 = time.perf_counter()
-            action = agent.greedy(view(game))
+            decision = agent.act(observation)
             ms.append(1000 * (time.perf_counter() - t0))
-            game.step(action)
+            game.step(decision.direction)
     return percentiles(ms)
 
 

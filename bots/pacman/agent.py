@@ -2,12 +2,14 @@
 
 The agent maps a :class:`~bots.pacman.state.View` to its state index (0..2047) and
 learns with :class:`rl.td.TabularSarsaLambda` (Eqs. 6.3.2-6.3.5, replacing traces);
-the reward is Table 6.2, built from a tick's events (:func:`reward`).
+the reward is Table 6.2, built from a tick's events (:func:`reward`). It is an agent of
+the Ms. Pac-Man contract (bots/pacman/contract.py): with ``learning`` it acts
+epsilon-greedily and learns in ``observe`` (Algorithm 6.1), else it plays greedily.
 
-    agent = RLPacman.load(shipped_model())      # the table trained on pink
-    action = agent.greedy(view)                  # play
-    action = agent.act(view)                     # learn: act, then observe the outcome
-    agent.observe(events, next_view, terminated, truncated)
+    agent = RLPacman.load(shipped_model())           # the table trained on pink: plays greedily
+    agent = RLPacman(seed=0, learning=True)          # learns: act, then observe the outcome
+    decision = agent.act(observation)
+    agent.observe(outcome)
     agent.save("qtable.npz")
 
 Measured on our engine (thesis ghosts): with epsilon 0.05 the second phase unlearns
@@ -30,13 +32,12 @@ import numpy as np
 
 from arena.bots import modelfile
 from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman.contract import Decision, Observation, Outcome
 from arena.bots.pacman.state import N_STATES, View, features
 from arena.rl.core import Transition
 from arena.rl.td import TabularSarsaLambda, TDConfig
+from arena.server.pacman_protocol import DEATH, GHOST_EATEN, PILL, POWER_PILL, WALL
 
-# The wire protocol's event bits (server/pacman_protocol.py, the engine's mask).
-PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL = (
-    1 << k for k in range(9))
 N_ACTIONS = 4  # north, west, south, east
 MODEL_FORMAT, MODEL_VERSION = "rl-pacman", 1
 
@@ -99,16 +100,18 @@ def reward(events: int, config: RLPacmanConfig = RLPacmanConfig()) -> float:
 
 
 class RLPacman:
-    """The agent: act / observe (learning), greedy (playing), save / load."""
+    """The agent (the contract's :class:`~bots.pacman.contract.Learner`): act / observe,
+    learning while ``learning`` is set, greedy play otherwise; save / load."""
 
     name = "rl-pacman"
 
     def __init__(self, config: RLPacmanConfig = RLPacmanConfig(), seed: int | None = 0,
-                 q: np.ndarray | None = None, episodes: int = 0):
+                 q: np.ndarray | None = None, episodes: int = 0, learning: bool = False):
         self.config = config
         q = initial_q(config.prior) if q is None else q
         self.learner = TabularSarsaLambda(N_STATES, N_ACTIONS, config.td(), seed=seed, q=q)
         self.learner.episodes = episodes
+        self.learning = learning
         self._state: int | None = None
         self._action: int | None = None
 
@@ -128,19 +131,28 @@ class RLPacman:
         """The greedy action (ties at random), no learning."""
         return self.learner.greedy(self.state_index(view))
 
-    def act(self, view: View) -> int:
-        """The epsilon-greedy action (SARSA's a' once a transition has been observed)."""
-        self._state = self.state_index(view)
-        self._action = self.learner.act(self._state)
-        return self._action
+    def level_started(self, level: int) -> None:
+        """Nothing to prepare: an episode's trace is cleared by its last :meth:`observe`."""
 
-    def observe(self, events: int, view: View, terminated: bool, truncated: bool = False) -> None:
-        """Learn from the tick that followed the last :meth:`act` (Algorithm 6.1, lines 6-10)."""
+    def act(self, observation: Observation) -> Decision:
+        """Learning: the epsilon-greedy action (SARSA's a' once a transition has been
+        observed), remembered for :meth:`observe`; else the greedy action."""
+        if not self.learning:
+            return Decision(self.greedy(observation.view))
+        self._state = self.state_index(observation.view)
+        self._action = self.learner.act(self._state)
+        return Decision(self._action)
+
+    def observe(self, outcome: Outcome) -> None:
+        """Learning: the update for the tick that followed the last :meth:`act` (Algorithm 6.1,
+        lines 6-10), with Table 6.2's reward of its events."""
+        if not self.learning:
+            return
         if self._state is None:
             raise RuntimeError("observe() before act()")
-        nxt = self.state_index(view)
-        self.learner.observe(Transition(self._state, self._action, reward(events, self.config), nxt,
-                                        terminated, truncated))
+        nxt = self.state_index(outcome.observation.view)
+        self.learner.observe(Transition(self._state, self._action, reward(outcome.events, self.config), nxt,
+                                        outcome.terminated, outcome.truncated))
         self._state = None
 
     # -- model files ----------------------------------------------------------------
@@ -150,8 +162,9 @@ class RLPacman:
             "q": self.q, "episodes": np.int64(self.episodes), "config": np.str_(json.dumps(asdict(self.config)))})
 
     @classmethod
-    def load(cls, path: str | Path, seed: int | None = 0) -> RLPacman:
-        """A saved agent; a bad file raises :class:`ModelFileError` naming the file and the problem."""
+    def load(cls, path: str | Path, seed: int | None = 0, learning: bool = False) -> RLPacman:
+        """A saved agent (playing, unless ``learning``); a bad file raises :class:`ModelFileError`
+        naming the file and the problem."""
         entries = modelfile.read(path, MODEL_FORMAT, MODEL_VERSION)
         q = modelfile.entry(entries, "q", (N_STATES, N_ACTIONS), path)
         episodes = int(modelfile.entry(entries, "episodes", (), path, "i"))
@@ -164,7 +177,7 @@ class RLPacman:
             config = RLPacmanConfig(**values)
         except (ValueError, TypeError) as e:
             raise ModelFileError(f"{path}: entry 'config' is not RL-PacMan's hyper-parameters ({e})") from None
-        return cls(config, seed=seed, q=q, episodes=episodes)
+        return cls(config, seed=seed, q=q, episodes=episodes, learning=learning)
 
 
 def shipped_model() -> Path:

@@ -10,6 +10,11 @@ order), and :meth:`TacticEnsemble.end_life` rewards it with the life's score div
 ``score_scale`` (clipped to 1), so the bandit's rewards lie in [0, 1]. The counts and sums
 persist across games and in the ensemble's file, so it keeps learning from game to game.
 
+As an agent of the contract (bots/pacman/contract.py) the ensemble finds the lives in what
+it observes: a life begins at the first move after the last one ended, and ends with a
+tick that kills her or with the end of the episode (a game over, a cleared level of a
+single-life episode, a time limit); its score is the points scored from its first move on.
+
 Files are versioned ``.npz`` (``format`` "rl-pacman-ensemble", version 1): the tactics'
 names, their Q-tables (k x 2048 x 4), the bandit's counts and reward sums, ``c`` and
 ``score_scale``.
@@ -25,8 +30,10 @@ import numpy as np
 from arena.bots import modelfile
 from arena.bots.modelfile import ModelFileError
 from arena.bots.pacman.agent import N_ACTIONS, RLPacman, RLPacmanConfig
+from arena.bots.pacman.contract import Decision, Observation, Outcome
 from arena.bots.pacman.mcts import ucb1
 from arena.bots.pacman.state import N_STATES, THESIS, Tactic, View, features, tactic_named
+from arena.server.pacman_protocol import DEATH
 
 ENSEMBLE_FORMAT, ENSEMBLE_VERSION = "rl-pacman-ensemble", 1
 DEFAULT_TACTICS = ("thesis", "survival", "greedy", "hunter")
@@ -36,8 +43,8 @@ class TacticPacman(RLPacman):
     """RL-PacMan whose state is read with ``tactic`` (learning and playing as RL-PacMan)."""
 
     def __init__(self, tactic: Tactic = THESIS, config: RLPacmanConfig = RLPacmanConfig(), seed: int | None = 0,
-                 q: np.ndarray | None = None, episodes: int = 0):
-        super().__init__(config, seed=seed, q=q, episodes=episodes)
+                 q: np.ndarray | None = None, episodes: int = 0, learning: bool = False):
+        super().__init__(config, seed=seed, q=q, episodes=episodes, learning=learning)
         self.tactic = tactic
         self.name = f"rl-pacman-{tactic.name}"
 
@@ -46,7 +53,8 @@ class TacticPacman(RLPacman):
 
 
 class TacticEnsemble:
-    """Members by tactic and a UCB1 bandit over them, one choice per life (``greedy(view)`` plays)."""
+    """Members by tactic and a UCB1 bandit over them, one choice per life (an agent of the
+    contract: ``act`` plays the current life's member greedily, ``observe`` ends lives)."""
 
     name = "ensemble"
 
@@ -64,6 +72,7 @@ class TacticEnsemble:
         if self.counts.shape != (k,) or self.sums.shape != (k,):
             raise ValueError(f"counts and sums need one value per member ({k})")
         self.current: int | None = None
+        self._life_start = self._score = 0  # the score at the life's first move, and the latest
 
     @property
     def tactics(self) -> list[str]:
@@ -91,11 +100,27 @@ class TacticEnsemble:
         self.sums[self.current] += min(1.0, max(0.0, score / self.score_scale))
         self.current = None
 
-    def greedy(self, view: View) -> int:
-        """The current life's member's greedy action (a life starts when none is chosen yet)."""
+    def level_started(self, level: int) -> None:
+        """A life left open by an episode that ended unseen ends with the score last observed."""
+        self._end_life()
+
+    def act(self, observation: Observation) -> Decision:
+        """The current life's member's greedy move (a life starts when none is in progress)."""
         if self.current is None:
             self.start_life()
-        return self.members[self.current].greedy(view)
+            self._life_start = observation.score
+        self._score = observation.score
+        return Decision(self.members[self.current].greedy(observation.view), self.tactics[self.current])
+
+    def observe(self, outcome: Outcome) -> None:
+        """A tick that kills her, or the episode's last, ends the life with its score."""
+        self._score = outcome.observation.score
+        if outcome.events & DEATH or outcome.done:
+            self._end_life()
+
+    def _end_life(self) -> None:
+        if self.current is not None:
+            self.end_life(self._score - self._life_start)
 
     # -- files ---------------------------------------------------------------------
 

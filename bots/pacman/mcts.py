@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from arena.bots.pacman.contract import Decision, Observation, Outcome
 from arena.bots.pacman.forward import ModelRules, Sim
 from arena.bots.pacman.graph import reverse
 from arena.bots.pacman.state import View, features
@@ -215,8 +216,8 @@ class MCTS:
 
 
 class MCTSPacman:
-    """The MCTS agent: ``greedy(view)`` (the play protocol); ``table`` is RL-PacMan's Q-table
-    (2048 x 4) for ``act="table"``."""
+    """The MCTS agent (the contract's :class:`~bots.pacman.contract.Agent`; it learns nothing
+    between moves); ``table`` is RL-PacMan's Q-table (2048 x 4) for ``act="table"``."""
 
     name = "mcts"
 
@@ -232,16 +233,23 @@ class MCTSPacman:
         d, near = view.graph.dist[view.pac], self.config.calm_distance
         return near > 0 and all(g.node < 0 or d[g.node] >= near for g in view.ghosts)
 
-    def greedy(self, view: View) -> int:
+    def level_started(self, level: int) -> None:
+        """Nothing to prepare: every move is a fresh search."""
+
+    def act(self, observation: Observation) -> Decision:
+        view = observation.view
         calm = self.calm(view)
         if self.config.act == "direct" and not calm:
-            return self.search.best_direction(view)  # the search alone: no features needed
+            return Decision(self.search.best_direction(view))  # the search alone: no features needed
         f = features(view)
         if self.config.act == "direct":
-            return f.target
+            return Decision(f.target, "calm: s5's target")
         direction = f.target if calm else self.search.best_direction(view)
         row = self.table[f._replace(target=direction).index]
-        return int(np.flatnonzero(row == row.max())[0])
+        return Decision(int(np.flatnonzero(row == row.max())[0]))
+
+    def observe(self, outcome: Outcome) -> None:
+        """Nothing to learn."""
 
 
 __all__ = ["ACTS", "MCTS", "MCTSConfig", "MCTSPacman", "Node", "follow_corridor", "ucb1"]

@@ -1,32 +1,32 @@
-"""RL-PacMan plays ``arena serve pacman`` through the socket, using only the protocol.
+"""Any Ms. Pac-Man agent plays ``arena serve pacman`` through the socket, using only the protocol.
 
 :class:`PacmanClient` speaks the Ms. Pac-Man ids (server/pacman_protocol.py) over the
-AIBIRDS framing of :class:`bots.client.BirdsClient`. :func:`play_games` plays games:
+AIBIRDS framing of :class:`bots.client.BirdsClient`. :func:`play_games` plays games with
+an agent of the contract (bots/pacman/contract.py), driven as the engine-side loop drives
+it: ``level_started``, then per tick ``act`` on the symbolic state, the move, and ``observe``
+with the tick's events and the next state:
 
 - lock-step (the server waits): read the symbolic state (73), decide, move (71), repeat;
 - real time (the server ticks 25 times a second with the latest move): read the state,
   and whenever its tick is new, decide and send the move at once; each decision is timed,
-  and one that took longer than a tick is counted as late.
+  and one that took longer than a tick is counted as late. An outcome then carries the
+  events the server reported since the previous move, and the first new state after it.
 
-The agent is anything with ``greedy(view) -> direction`` (RL-PacMan, a search agent).
+A game ends at game over (its last outcome terminated), at ``max_ticks`` (truncated), or
+when the round's time is up: then without a last outcome, as the server answers nothing more.
 """
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol
+from typing import Any, Callable
 
 from arena.bots.client import TEAM, BirdsClient, TimeUp
-from arena.bots.pacman.agent import GAME_OVER, LEVEL_CLEAR
-from arena.bots.pacman.state import View, view_from_symbolic
+from arena.bots.pacman.contract import Agent, Observation, Outcome
 from arena.server import pacman_protocol as pp
+from arena.server.pacman_protocol import GAME_OVER, LEVEL_CLEAR
 from arena.server.protocol import decode_json
-
-
-
-class Player(Protocol):
-    def greedy(self, view: View) -> int: ...
 
 
 class PacmanClient(BirdsClient):
@@ -62,48 +62,52 @@ class GameResult:
     time_up: bool = False  # the round's time ran out during this game
 
 
-def play_game(player: Player, client: PacmanClient, realtime: bool = False, max_ticks: int = 100_000,
-              tick_seconds: float = 0.04, log: Callable[[str], None] | None = None) -> GameResult:
-    """Play the connection's current game until it is over (or ``max_ticks``, or the round's
-    time is up: then the result so far, with ``time_up``)."""
+def play_game(agent: Agent, client: PacmanClient, realtime: bool = False, max_ticks: int = 100_000,
+              tick_seconds: float = 0.04, log: Callable[[str], None] | None = None, maze: int = 1) -> GameResult:
+    """Play the connection's current game (begun on 1-based ``maze``) until it is over (or
+    ``max_ticks``, or the round's time is up: then the result so far, with ``time_up``)."""
     result = GameResult(0, 0, 0, 0)
+    agent.level_started(maze)
     try:
-        return _play(player, client, result, realtime, max_ticks, tick_seconds, log)
+        return _play(agent, client, result, realtime, max_ticks, tick_seconds, log)
     except TimeUp:
         result.time_up = True
         return result
 
 
-def _play(player: Player, client: PacmanClient, result: GameResult, realtime: bool, max_ticks: int,
+def _play(agent: Agent, client: PacmanClient, result: GameResult, realtime: bool, max_ticks: int,
           tick_seconds: float, log: Callable[[str], None] | None) -> GameResult:
-    last_tick = -1
+    last_tick, events, moved = -1, 0, False
     while True:
         state = client.pacman_state()
         result.score, result.ticks, result.level = state["score"], state["tick"], state["level"]
-        if state["game_over"] or state["tick"] >= max_ticks:
-            return result
-        if realtime and state["tick"] == last_tick:
+        over, capped = bool(state["game_over"]), state["tick"] >= max_ticks
+        if realtime and not (over or capped) and state["tick"] == last_tick:
             time.sleep(tick_seconds / 10)
             continue
+        observation = Observation.from_symbolic(state)
+        if moved:
+            agent.observe(Outcome(events, observation, over, capped and not over))
+        if over or capped:
+            return result
         t0 = time.perf_counter()
-        action = player.greedy(view_from_symbolic(state))
+        decision = agent.act(observation)
         spent = time.perf_counter() - t0
         result.decision_ms.append(1000 * spent)
         result.late += spent > tick_seconds
-        reply = client.move(action)
+        reply = client.move(pp.NOOP if decision is None else decision.direction)
         result.moves += 1
-        last_tick = state["tick"]
+        last_tick, events, moved = state["tick"], reply.events, True
         if log and reply.events & LEVEL_CLEAR:
             log(f"level cleared at tick {reply.tick}, score {reply.score}")
-        if not realtime and reply.events & GAME_OVER:
+        if reply.events & GAME_OVER:  # the final score, should the time be up before the next state
             result.score, result.ticks = reply.score, reply.tick
-            return result
 
 
-def play_games(player: Player, host: str, port: int, games: int = 1, team: int = TEAM, maze: int = 1,
+def play_games(agent: Agent, host: str, port: int, games: int = 1, team: int = TEAM, maze: int = 1,
                realtime: bool = False, max_ticks: int = 100_000,
                log: Callable[[str], None] | None = None) -> list[GameResult]:
-    """``games`` games, each a new game from ``maze`` (1-based, loadLevel)."""
+    """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel)."""
     out = []
     with PacmanClient(host, port) as client:
         client.configure(team)
@@ -114,7 +118,7 @@ def play_games(player: Player, host: str, port: int, games: int = 1, team: int =
                 break
             if not loaded:
                 raise ValueError(f"the server has no maze {maze}")
-            out.append(play_game(player, client, realtime, max_ticks, log=log))
+            out.append(play_game(agent, client, realtime, max_ticks, log=log, maze=maze))
             r = out[-1]
             if log:
                 log(f"game {k + 1}: score {r.score}, {r.ticks} ticks, level {r.level + 1}"

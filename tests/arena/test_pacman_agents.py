@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 
 from arena.cli import main
-from arena.pacman_agents import EnsemblePolicy, mcts_policy
-from arena.rl_pacman import full_game, play_episode, single_life_game
+from arena.rl_pacman import full_game, run_episode, single_life_game
 from arena.rl_pacman_figures import Curve, fig_6_5_curves, fig_6_6_curves, line_chart, trailing_mean
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
@@ -26,7 +25,7 @@ def mazes():
 
 def test_mcts_plays_an_episode_deterministically(mazes):
     def run():
-        return play_episode(mcts_policy(MCTSConfig(iterations=8), seed=2), single_life_game(mazes[0], 5))
+        return run_episode(MCTSPacman(MCTSConfig(iterations=8), seed=2), single_life_game(mazes[0], 5))
 
     first = run()
     assert first == run() and first.steps > 0 and first.score > 0
@@ -35,22 +34,19 @@ def test_mcts_plays_an_episode_deterministically(mazes):
 def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
     host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
     (remote,) = play_games(MCTSPacman(MCTSConfig(iterations=6), seed=5), host, port, games=1, max_ticks=150)
-    game, policy = Game(mazes, seed=41), mcts_policy(MCTSConfig(iterations=6), seed=5)
-    while not game.game_over and game.tick < 150:
-        game.step(policy(game))
-    assert (remote.score, remote.ticks) == (game.score, game.tick)
+    local = run_episode(MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=41), one_level=False,
+                        max_ticks=150)
+    assert (remote.score, remote.ticks) == (local.score, local.steps)
 
 
-def test_ensemble_policy_rewards_each_life_with_its_score(mazes):
+def test_the_ensemble_rewards_each_life_with_its_score(mazes):
     table = RLPacman.load(shipped_model()).q
     ens = TacticEnsemble([TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())],
                          score_scale=1e9)
-    policy = EnsemblePolicy(ens)
-    score = full_game(policy, mazes, 0, seed=3)
-    policy.finish()
+    score = run_episode(ens, full_game(mazes, 0, seed=3), one_level=False).score
     lives = 3 + score // 10_000  # 3 lives and an extra one every 10,000 points
-    assert ens.counts.sum() == lives == len(policy.choices)
-    assert policy.choices[:2] == ["thesis", "survival"]  # UCB1 tries each member first
+    assert ens.counts.sum() == lives and ens.current is None  # the game over ended the last life
+    assert min(ens.counts) >= 1  # UCB1 tries each member
     assert ens.sums.sum() * 1e9 == pytest.approx(score)  # the lives' scores add up to the game's
 
 

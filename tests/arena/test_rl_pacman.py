@@ -5,9 +5,10 @@ import csv
 import pytest
 
 from arena.cli import build_parser, main
-from arena.rl_pacman import (Episode, EpisodeSummary, GameView, csv_rows, evaluate_episodes, full_game,
-                             greedy_policy, learn_episode, markdown, play_episode, single_life_game, table_6_4)
+from arena.rl_pacman import (Episode, EpisodeSummary, GameObserver, csv_rows, evaluate_episodes, full_game,
+                             markdown, run_episode, single_life_game, table_6_4, train)
 from arena.bots.pacman.agent import RLPacman, shipped_model
+from arena.bots.pacman.contract import Decision
 from arena.bots.pacman.play import play_games
 from arena.bots.pacman.state import features
 from arena.server.pacman import PacmanConfig, PacmanServer
@@ -20,7 +21,7 @@ def mazes():
 
 
 def test_summary_statistics_by_hand():
-    eps = [Episode(100, 1000, 0.5, False), Episode(300, 3000, 1.0, True)]
+    eps = [Episode(100, 1000, 0.5, False, 0), Episode(300, 3000, 1.0, True, 1)]
     s = EpisodeSummary.of("pink", eps)
     assert (s.completion, s.completion_std, s.wins) == (75.0, 25.0, 50.0)
     assert (s.steps, s.steps_std, s.score, s.score_std) == (200.0, 100.0, 2000.0, 1000.0)
@@ -30,15 +31,30 @@ def test_summary_statistics_by_hand():
     assert csv_rows([s], [])[1] == ["6.3", "pink", 2, 75.0, 25.0, 50.0, 200.0, 100.0, 2000.0, 1000.0, ""]
 
 
+class FollowTarget:
+    """s5 alone: the first step towards the feature's target."""
+
+    name = "s5"
+
+    def level_started(self, level):
+        pass
+
+    def act(self, observation):
+        return Decision(features(observation.view).target)
+
+    def observe(self, outcome):
+        pass
+
+
 def test_following_the_target_without_ghosts_clears_pink(mazes):
-    view = GameView()
-    e = play_episode(lambda game: features(view(game)).target, single_life_game(mazes[0], 0, ghosts=False))
+    e = run_episode(FollowTarget(), single_life_game(mazes[0], 0, ghosts=False))
     assert e.won and e.completion == 1.0 and e.score == 220 * 10 + 4 * 50  # every pill, no ghost to eat
+    assert e.level == 1  # cleared: the game has gone on to the next level
 
 
 def test_evaluation_is_deterministic_for_a_seed(mazes):
     def run():
-        return evaluate_episodes(greedy_policy(RLPacman.load(shipped_model(), seed=3)), mazes[1], 3, seed=7)
+        return evaluate_episodes(RLPacman.load(shipped_model(), seed=3), mazes[1], 3, seed=7)
 
     first = run()
     assert first == run()
@@ -47,19 +63,31 @@ def test_evaluation_is_deterministic_for_a_seed(mazes):
 
 
 def test_full_game_has_three_lives(mazes):
-    agent = RLPacman.load(shipped_model())
-    score = full_game(greedy_policy(agent), mazes, 0, seed=0, max_ticks=3000)
-    single = play_episode(greedy_policy(RLPacman.load(shipped_model())), single_life_game(mazes[0], 0))
-    assert score >= 0 and single.score >= 0
-    (row,) = table_6_4(lambda: greedy_policy(RLPacman.load(shipped_model())), mazes, [2], games=2, seed=0)
+    game = full_game(mazes, 0, seed=0)
+    assert game.lives == 3 and game.rules.extra_life_every == 10_000
+    e = run_episode(RLPacman.load(shipped_model()), game, one_level=False, max_ticks=3000)
+    assert e.steps <= 3000 and (game.game_over or e.steps == 3000) and e.score >= 0
+    (row,) = table_6_4(lambda: RLPacman.load(shipped_model()), mazes, [2], games=2, seed=0)
     assert row.maze == "orange" and row.games == 2 and row.max >= row.average > 0
 
 
 def test_a_learning_episode_updates_the_table(mazes):
-    agent = RLPacman(seed=0)
+    agent = RLPacman(seed=0, learning=True)
     before = agent.q.copy()
-    e = learn_episode(agent, single_life_game(mazes[0], 0, ghosts=False))
+    e = run_episode(agent, single_life_game(mazes[0], 0, ghosts=False))
     assert e.steps > 0 and agent.episodes == 1 and (agent.q != before).any()
+
+
+def test_a_playing_agent_learns_nothing(mazes):
+    agent = RLPacman.load(shipped_model())
+    before = agent.q.copy()
+    run_episode(agent, single_life_game(mazes[0], 0))
+    assert agent.episodes == 1800 and (agent.q == before).all()
+
+
+def test_train_needs_a_learning_agent(mazes):
+    with pytest.raises(ValueError, match="not learning"):
+        train(RLPacman(seed=0), mazes[0], 1, 1)
 
 
 def test_train_and_eval_commands(tmp_path, capsys):
@@ -92,10 +120,8 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
     from arena.sim.pacman.engine import Game
 
     game = Game(mazes, seed=41)  # the connection's second game (loadLevel after the first)
-    policy = greedy_policy(RLPacman.load(shipped_model(), seed=5))
-    while not game.game_over and game.tick < 400:
-        game.step(policy(game))
-    assert (remote.score, remote.ticks) == (game.score, game.tick) and remote.moves == game.tick
+    local = run_episode(RLPacman.load(shipped_model(), seed=5), game, one_level=False, max_ticks=400)
+    assert (remote.score, remote.ticks) == (local.score, local.steps) and remote.moves == game.tick
 
 
 def test_real_time_play_decides_within_the_tick(serving):
@@ -115,13 +141,13 @@ def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
     assert 0 < results[0].ticks < 100 and results[0].moves > 0
 
 
-def test_the_game_view_follows_fresh_maze_objects_of_other_layouts():
+def test_the_observer_follows_fresh_maze_objects_of_other_layouts():
     """Mazes loaded afresh and dropped: CPython gives a new maze the address (id) of a freed
     one, so a cache keyed by id alone served pink's graph to a light-blue game."""
     from arena.sim.pacman import load_maze
 
-    view, paths = GameView(), bundled_maze_paths()
+    observer, paths = GameObserver(), bundled_maze_paths()
     for k in range(40):
         game = single_life_game(load_maze(paths[k % 2]), k)
-        assert view(game).graph.tiles == game.graph.tiles, f"game {k} on {game.maze.name}"
+        assert observer(game).view.graph.tiles == game.graph.tiles, f"game {k} on {game.maze.name}"
         del game

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from arena.bots.pacman.contract import Observation
 from arena.bots.pacman.graph import WEST, maze_graph
 from arena.bots.pacman.state import Ghost, View
 
@@ -26,3 +27,8 @@ def view(pac, ghosts=(), pills=(), power=(), pac_dir=WEST):
     for t in power:
         pellet[at(*t)] = 2
     return View(G, at(*pac), pac_dir, tuple(Ghost(at(*t) if t else -1, d, e) for t, d, e in ghosts), pellet)
+
+
+def seen(v, tick=0, score=0, lives=3):
+    """The agents' :class:`Observation` of view ``v`` on the first level."""
+    return Observation(v, tick, 0, score, lives)

@@ -8,11 +8,12 @@ from arena.bots.pacman import agent as ag
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig, initial_q, reward, shipped_model
 
 
-def test_event_bits_are_the_engines():
+def test_the_wire_event_bits_are_the_engines():
+    from arena.server import pacman_protocol as pp
     from arena.sim.pacman import engine
 
-    assert (ag.PILL, ag.POWER_PILL, ag.GHOST_EATEN, ag.DEATH, ag.LEVEL_CLEAR, ag.WALL) == (
-        engine.PILL, engine.POWER_PILL, engine.GHOST_EATEN, engine.DEATH, engine.LEVEL_CLEAR, engine.WALL)
+    names = [name.upper() for name in engine.EVENT_NAMES]
+    assert [getattr(pp, n) for n in names] == [getattr(engine, n) for n in names] == [1 << k for k in range(10)]
 
 
 @pytest.mark.parametrize("events, expected", [

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from arena.bots.modelfile import ModelFileError
+from arena.bots.pacman.contract import Decision
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.graph import EAST, NORTH, WEST
 from arena.bots.pacman.state import TACTICS, THESIS, features, tactic_named
-from tests.bots.test_pacman_mcts import view
+from tests.bots.pacman_positions import seen, view
 
 
 def test_survival_sees_a_far_ghost_as_a_threat():
@@ -92,9 +93,9 @@ def test_ensemble_save_and_load(tmp_path):
         TacticEnsemble.load(tmp_path / "bad.npz")
 
 
-def test_greedy_plays_the_current_members_table():
+def test_act_plays_the_current_members_table():
     ms = members(2)
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
     ms[1].q[features(v, TACTICS["survival"]).index] = [5.0, 0.0, 0.0, 0.0]  # survival says north
     ens = TacticEnsemble(ms, counts=np.array([1, 0]), sums=np.array([0.1, 0.0]))
-    assert ens.greedy(v) == NORTH and ens.tactics[ens.current] == "survival"
+    assert ens.act(seen(v)) == Decision(NORTH, "survival") and ens.tactics[ens.current] == "survival"

@@ -10,7 +10,7 @@ from arena.bots.pacman.forward import ModelRules, Sim
 from arena.bots.pacman.graph import EAST, SOUTH, WEST
 from arena.bots.pacman.mcts import MCTS, MCTSConfig, MCTSPacman, follow_corridor, ucb1
 from arena.bots.pacman.state import TACTICS, features
-from tests.bots.pacman_positions import G, at, view
+from tests.bots.pacman_positions import G, at, seen, view
 
 FULL_SPEED = ModelRules(ghost_speed=100)
 
@@ -86,7 +86,7 @@ def test_mcts_turns_away_from_the_ghost_the_greedy_target_walks_into():
     east.step(EAST)
     assert east.dead and G.tiles[east.pac] == (8, 1)
     agent = MCTSPacman(MCTSConfig(iterations=200), seed=0)
-    assert agent.greedy(v) == WEST
+    assert agent.act(seen(v)).direction == WEST
 
 
 def test_fixed_iterations_are_deterministic_for_a_seed():
@@ -113,7 +113,7 @@ def test_table_mode_replaces_s5_with_the_search_direction():
     table = np.zeros((2048, 4))
     f = features(v)
     table[f._replace(target=WEST).index] = [0, 0, 0, 1]  # the row MCTS's target selects says east
-    assert MCTSPacman(MCTSConfig(iterations=200, act="table"), seed=0, table=table).greedy(v) == EAST
+    assert MCTSPacman(MCTSConfig(iterations=200, act="table"), seed=0, table=table).act(seen(v)).direction == EAST
     with pytest.raises(ValueError, match="needs RL-PacMan's Q-table"):
         MCTSPacman(MCTSConfig(act="table"))
     with pytest.raises(ValueError, match="act"):
@@ -124,9 +124,9 @@ def test_calm_positions_follow_s5_without_a_search():
     # the only ghost is 13 steps away (>= calm_distance 10): s5's own target, no iteration spent
     v = view((2, 1), [((15, 1), WEST, 0)], pills=[(1, 3), (6, 1)])
     agent = MCTSPacman(MCTSConfig(iterations=30), seed=0)
-    assert agent.calm(v) and agent.greedy(v) == features(v).target and agent.search.last_iterations == 0
+    assert agent.calm(v) and agent.act(seen(v)).direction == features(v).target and agent.search.last_iterations == 0
     close = view((2, 1), [((11, 1), WEST, 0)], pills=[(1, 3), (6, 1)])  # 9 steps: the search decides
     assert not agent.calm(close)
-    agent.greedy(close)
+    agent.act(seen(close))
     assert agent.search.last_iterations == 30
     assert not MCTSPacman(MCTSConfig(iterations=30, calm_distance=0)).calm(v)
