@@ -140,6 +140,7 @@ def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int]
     walls, floor, pills, power, door, lair = set(), set(), set(), set(), set(), set()
     starts: list[Tile] = []
     homes: dict[int, Tile] = {}
+    off_floor, pellets = {WALL: walls, DOOR: door, LAIR: lair}, {PILL: pills, POWER: power}
     for r, row in enumerate(rows):
         for c, ch in enumerate(row):
             t = (c, r)
@@ -151,18 +152,12 @@ def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int]
                 (floor if ghosts_walk else lair).add(t)
             elif ch not in KNOWN:
                 raise _fail(source, f"unknown tile character {ch!r}", t)
-            elif ch == WALL:
-                walls.add(t)
-            elif ch == DOOR:
-                door.add(t)
-            elif ch == LAIR:
-                lair.add(t)
+            elif ch in off_floor:
+                off_floor[ch].add(t)
             else:
                 floor.add(t)
-                if ch == PILL:
-                    pills.add(t)
-                elif ch == POWER:
-                    power.add(t)
+                if ch in pellets:
+                    pellets[ch].add(t)
                 elif ch == START:
                     starts.append(t)
     if len(starts) != 1:
