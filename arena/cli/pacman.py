@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import random
 import statistics
 import sys
 import time
@@ -58,29 +57,25 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_play(args: argparse.Namespace) -> int:
+    from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
+    from arena.pacman.episodes import GameObserver, run_episode
     from arena.sim.pacman.engine import Game
-    from arena.sim.pacman.graph import reverse
 
     try:
         mazes = [load_maze(p) for p in _mazes(args.mazes)]
     except MazeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    rng = random.Random(args.seed)
+    agent = (RandomPacman if args.policy == "random" else CorridorPacman)(args.seed)
+    observer = GameObserver()
     scores, ticks, levels = [], [], []
     start = time.perf_counter()
     for k in range(args.episodes):
         game = Game(mazes, rules=args.rules, ghosts=args.ghosts, seed=args.seed + k)
-        while not game.game_over and game.tick < args.max_ticks:
-            if args.policy == "random":
-                action = rng.randrange(4)
-            else:  # "corridor": keep going, pick a random new way (not back) at junctions
-                opts = game.graph.forward[game.pac][game.pac_dir]
-                action = opts[rng.randrange(len(opts))] if reverse(game.pac_dir) not in opts else game.pac_dir
-            game.step(action)
-        scores.append(game.score)
-        ticks.append(game.tick)
-        levels.append(game.level)
+        episode = run_episode(agent, game, one_level=False, max_ticks=args.max_ticks, observer=observer)
+        scores.append(episode.score)
+        ticks.append(episode.steps)
+        levels.append(episode.level)
     wall = time.perf_counter() - start
     summary = {
         "episodes": args.episodes, "policy": args.policy, "rules": args.rules, "ghosts": args.ghosts,
