@@ -10,6 +10,8 @@ import doctest
 import importlib
 import os
 import pkgutil
+import tomllib
+from pathlib import Path
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
@@ -17,6 +19,7 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 import pytest  # noqa: E402
 
 PACKAGES = ["arena", "arena.sim", "arena.server", "arena.vision", "arena.bots", "arena.rl", "arena.levels"]
+PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
 
 
 def _modules() -> list[str]:
@@ -44,3 +47,9 @@ def test_docstring_examples(name):
         pytest.importorskip("ray")
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
+
+
+def test_every_folder_of_the_namespace_is_walked():
+    """Each package mapped from its own folder (pyproject's package-dir) is walked."""
+    mapped = tomllib.loads(PYPROJECT.read_text())["tool"]["setuptools"]["package-dir"]
+    assert sorted(mapped) == sorted(PACKAGES)

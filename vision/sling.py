@@ -28,6 +28,12 @@ def find_sling(labels: np.ndarray, img: np.ndarray | None = None, refine: bool =
     Candidates are regions of the sling colour taller than wide, at least 6 x 8 px and
     mostly solid; the largest wins. With ``refine`` (perturbed images) the sides are
     measured on ``img`` (RGB, brightness-normalised).
+
+    >>> labels = np.zeros((480, 840), np.uint8)
+    >>> labels[396:440, 114:126] = colours.SLING      # a 12 x 44 px post
+    >>> sling = find_sling(labels)
+    >>> sling.drawn, sling.bbox, sling.scale, sling.reference_point
+    ((114, 396, 12, 44), (113, 382, 12, 57), 69, (119, 389))
     """
     mask = (labels == colours.SLING).view(np.uint8)
     if refine:  # a blur or JPEG can take the dark band and the rows above it: bridge them

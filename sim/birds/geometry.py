@@ -52,7 +52,15 @@ def _segments_touch(p1, p2, q1, q2) -> bool:
 
 
 def polygon_problem(vertices) -> str | None:
-    """Why ``vertices`` is not a simple polygon with an area (None if it is one)."""
+    """Why ``vertices`` is not a simple polygon with an area (None if it is one).
+
+    >>> polygon_problem([(0, 0), (2, 0), (2, 2), (0, 2)]) is None    # a square
+    True
+    >>> polygon_problem([(0, 0), (2, 2), (2, 0), (0, 2)])            # a bow tie
+    'edge 0 meets edge 2'
+    >>> polygon_problem([(0, 0), (1, 0), (2, 0)])
+    'it has no area'
+    """
     pts = [tuple(map(float, v)) for v in vertices]
     n = len(pts)
     for i in range(n):

@@ -5,6 +5,10 @@ is the angle of the drag vector, ``theta_r = atan2(dy, -dx)`` (pixels, y down, s
 drag down-left launches up-right). How the bird then flies, the 2014 planner's flight
 angle and speed, is ``vision.planner_model``, which the simulator makes true
 (``World.launch``).
+
+>>> shot = Shot(192, 326, -100, 60, 0, 1200)   # 100 px left and 60 px down
+>>> round(math.degrees(shot.release_angle), 2), round(shot.drag, 2)   # atan(60 / 100)
+(30.96, 116.62)
 """
 
 from __future__ import annotations

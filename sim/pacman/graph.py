@@ -8,6 +8,13 @@ thesis 6.1: "they can only traverse forward if they are on a corridor"), and
 ``dist[a][b]`` the shortest-path length in tile steps (tunnels included).
 
 Directions follow the thesis' order (section 6.2): north, west, south, east.
+
+>>> from arena.sim.pacman.maze import parse_maze
+>>> g = graph(parse_maze("#######\\n_P.._o_\\n#######", name="tunnel"))
+>>> g.nbr[g.index[(0, 1)]][WEST] == g.index[(6, 1)]   # west out of column 0 is column 6
+True
+>>> g.dist[g.index[(1, 1)]][g.index[(5, 1)]]            # through the tunnel: 3 steps, not 4
+3
 """
 
 from __future__ import annotations
