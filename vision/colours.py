@@ -114,7 +114,7 @@ def codes(img: np.ndarray) -> np.ndarray:
     if not len(flat):
         return np.zeros(shape, np.uint16)
     r, g, b = cv2.split(cv2.LUT(flat, _SHIFT3))
-    return ((r.astype(np.uint16) << 10) | (g.astype(np.uint16) << 5) | b).reshape(shape)
+    return ((r.astype(np.uint16) << 10) | (g.astype(np.uint16) << 5) | b.astype(np.uint16)).reshape(shape)
 
 
 FAR_BIT = 0x80  # set in a _table24 entry whose colour is further than NEAR from its class
@@ -193,8 +193,7 @@ def _unthin(nearest: np.ndarray) -> np.ndarray:
     """``nearest`` with lines thinner than 3 px of the bird colours set VOID: a blurred ice
     outline is nearest to the blue bird's colour, but no bird is a line. A VOID neighbour
     does not stop a pixel from being core."""
-    mask = (nearest >= RED) & (nearest <= BLACK)  # the five bird colours are consecutive classes
-    mask = mask.view(np.uint8)
+    mask = ((nearest >= RED) & (nearest <= BLACK)).view(np.uint8)  # the five bird colours are consecutive classes
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return nearest

@@ -19,9 +19,10 @@ import numpy as np
 def jpeg(img: np.ndarray, quality: int = 60) -> np.ndarray:
     """Encode and decode as JPEG (OpenCV's default 4:2:0 chroma subsampling)."""
     ok, buf = cv2.imencode(".jpg", cv2.cvtColor(img, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
-    if not ok:
+    decoded = cv2.imdecode(buf, cv2.IMREAD_COLOR) if ok else None
+    if decoded is None:
         raise ValueError("JPEG encoding failed")
-    return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+    return cv2.cvtColor(decoded, cv2.COLOR_BGR2RGB)
 
 
 def noise(img: np.ndarray, sigma: float = 6.0, seed: int = 0) -> np.ndarray:

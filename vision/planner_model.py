@@ -31,6 +31,7 @@ True
 from __future__ import annotations
 
 import math
+from typing import overload
 
 import numpy as np
 
@@ -59,17 +60,29 @@ def _correction(theta: float | np.ndarray) -> float | np.ndarray:
     return float(c) if np.ndim(c) == 0 else c
 
 
+@overload
+def flight_angle(release: float) -> float: ...
+@overload
+def flight_angle(release: np.ndarray) -> np.ndarray: ...
 def flight_angle(release: float | np.ndarray) -> float | np.ndarray:
     """The 2014 ``launchToActual``: release angle -> flight angle (radians)."""
     return release - _correction(release)
 
 
+@overload
+def release_angle(flight: float) -> float: ...
+@overload
+def release_angle(flight: np.ndarray) -> np.ndarray: ...
 def release_angle(flight: float | np.ndarray) -> float | np.ndarray:
     """The 2014 ``actualToLaunch``: flight angle -> release angle (radians). Not the exact
     inverse of :func:`flight_angle` where the corrected angle crosses a breakpoint."""
     return flight + _correction(flight)
 
 
+@overload
+def speed(flight: float, factor: float = SPEED_FACTOR) -> float: ...
+@overload
+def speed(flight: np.ndarray, factor: float = SPEED_FACTOR) -> np.ndarray: ...
 def speed(flight: float | np.ndarray, factor: float = SPEED_FACTOR) -> float | np.ndarray:
     """The 2014 ``getVelocity``: normalised launch speed for a flight angle, times ``factor``."""
     k = np.searchsorted(_L, flight, side="right")  # the first i with flight < L[i] is k

@@ -270,7 +270,8 @@ def assign_birds(birds: list[SceneObject], sling: Sling | None
     on = min(near, key=lambda b: math.dist(b.centre, ref)) if near else None
     left = sling.drawn[0] if sling.drawn else sling.bbox[0]
     top = on.centre[1] - on.radius if on else ref[1] - sling.scale / 4  # the largest bird's top
-    queue, flying = [], []
+    queue: list[SceneObject] = []
+    flying: list[SceneObject] = []
     for b in birds:
         if b is on:
             continue
