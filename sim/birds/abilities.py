@@ -57,7 +57,7 @@ def tap(world: "World", bird: "Entity") -> None:
     elif kind == "yellow":
         body.velocity = v * 2
     elif kind == "black":
-        world.blast(tuple(body.position), "black blast")
+        world.blast(body.position, "black blast")
         world.remove_bird(bird)
     elif kind == "white":
         u = _speed_scale(world)
@@ -69,7 +69,7 @@ def tap(world: "World", bird: "Entity") -> None:
 def first_impact(world: "World", entity: "Entity") -> None:
     """Called once when a bird or an egg first touches anything."""
     if entity.kind == "egg":
-        world.blast(tuple(entity.body.position), "egg blast")
+        world.blast(entity.body.position, "egg blast")
         world.remove_bird(entity)
     elif entity.type == "black":
         world.light_fuse(entity, world.time + world.rng.uniform(*BLACK_FUSE))

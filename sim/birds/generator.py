@@ -145,8 +145,9 @@ class Builder:
 
     def tower(self, x: float, bottom: float, floors: list[tuple[str, str, str]]) -> Built:
         """Shelters stacked on each other; ``floors`` are (material, roof, post) from the bottom up."""
+        if not floors:
+            raise ValueError("a tower needs at least one floor")
         rooms: list[Room] = []
-        built = None
         for material, roof, post in floors:
             built = self.shelter(x, bottom, material, roof, post)
             rooms += built.rooms

@@ -23,7 +23,7 @@ _GROUND_MARGIN = 50.0
 
 
 def _ccw(vertices) -> list[tuple[float, float]]:
-    pts = [tuple(map(float, v)) for v in vertices]
+    pts = [(float(x), float(y)) for x, y in vertices]
     signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
     return pts if signed > 0 else pts[::-1]
 

@@ -95,9 +95,9 @@ def terrain_objects(level: Level) -> list[GameObject]:
         out.append(GameObject(-1 - i, "hill", "", "hill", cx, cy, 0.0, 0.0, tuple(h.vertices)))
     for i, p in enumerate(level.platforms):
         a = math.radians(p.rotation)
-        w, h = p.width / 2, p.height / 2
+        hw, hh = p.width / 2, p.height / 2
         out.append(GameObject(-1 - len(level.hills) - i, "platform", "", "platform", p.x, p.y, a, 0.0,
-                              transform(((-w, -h), (w, -h), (w, h), (-w, h)), p.x, p.y, a)))
+                              transform(((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)), p.x, p.y, a)))
     return out
 
 

@@ -285,7 +285,7 @@ def queue_layout(level: Level, waiting: Sequence[str], cam: Camera | None = None
     radius = [bird_radius_px(c, cam.ppu) for c in waiting]
     rx, ry = cam.reference_point
     cy0 = ry - min(LIFT_MAX, max(0, _top_row(waiting[0], ry, radius[0]) - SLING_BIRD_TOP))
-    out = [(waiting[0], rx, cy0, radius[0])]
+    out: list[tuple[str, float, float, float]] = [(waiting[0], rx, cy0, radius[0])]
     top = _top_row(waiting[0], cy0, radius[0]) + QUEUE_DROP
     right = min(cam.sling_box[0], rx - radius[0])  # right end of the queue
 

@@ -198,10 +198,10 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
     overlap is an error."""
     try:
         root = ET.fromstring(repair(data, source))
-    except ET.ParseError as e:
-        line, column = e.position
+    except ET.ParseError as error:
+        line, column = error.position
         raise LevelError(source, "xml", f"not well-formed XML at line {line} column {column + 1}: "
-                         f"{ErrorString(e.code)}") from None
+                         f"{ErrorString(error.code)}") from None
     r = _Elements(source)
     if root.tag != "Level":
         raise r.fail(root.tag, "not a Science Birds level: the root element must be <Level>")
@@ -277,11 +277,12 @@ def _arena(r: _Elements, arena: ET.Element, name: str, thresholds: tuple[int, ..
     physics = arena.get("physics", ARENA)
     if physics not in PHYSICS:
         raise r.fail("Arena.physics", f"unknown physics profile {physics!r} (one of {', '.join(PHYSICS)})")
-    if arena.get("stars") is not None:
+    stars = arena.get("stars")
+    if stars is not None:
         try:
-            thresholds = tuple(int(v) for v in arena.get("stars").split())
+            thresholds = tuple(int(v) for v in stars.split())
         except ValueError:
-            raise r.fail("Arena.stars", f"expected whole numbers, got {arena.get('stars')!r}") from None
+            raise r.fail("Arena.stars", f"expected whole numbers, got {stars!r}") from None
     hills = []
     for i, h in enumerate(arena.findall("Hill")):
         try:
@@ -375,7 +376,8 @@ def round_trip_problems(level: Level) -> list[str]:
         problems.append(f"the content spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f}: closer than {MARGIN} "
                         f"to the edges of the {w.width} x {w.height} world, so the frame moves")
     numbers = [w.width, w.ground, s.x, s.y] + [v for h in level.hills for p in h.vertices for v in p]
-    numbers += [v for o in (*level.platforms, *level.blocks, *level.pigs, *level.tnt) for v in (o.x, o.y)]
+    placed: list[Platform | Block | Pig | Tnt] = [*level.platforms, *level.blocks, *level.pigs, *level.tnt]
+    numbers += [v for o in placed for v in (o.x, o.y)]
     numbers += [v for p in level.platforms for v in (p.width, p.height)]
     if any(round(v, 6) != v for v in numbers):
         problems.append("some numbers are not multiples of 1e-6: they come back rounded")
@@ -390,8 +392,8 @@ def to_science_birds(level: Level) -> str:
     root = ET.Element("Level", width="2")
     ET.SubElement(root, "Camera", x="0", y=repr(height / 2 - dy), minWidth=_num(w.width), maxWidth=_num(w.width))
     birds = ET.SubElement(root, "Birds")
-    for b in level.birds:
-        ET.SubElement(birds, "Bird", type=_SB_BIRD_NAMES[b])
+    for bird in level.birds:
+        ET.SubElement(birds, "Bird", type=_SB_BIRD_NAMES[bird])
     ET.SubElement(root, "Slingshot", x=_num(level.sling.x - dx), y=_num(level.sling.y - dy + SLING_DROP))
     objects = ET.SubElement(root, "GameObjects")
     for b in level.blocks:
@@ -402,16 +404,17 @@ def to_science_birds(level: Level) -> str:
                       rotation=_num(p.rotation) if p.rotation else "0")
     for t in level.tnt:
         ET.SubElement(objects, "TNT", type="", x=_num(t.x - dx), y=_num(t.y - dy), rotation=_num(t.rotation))
-    for p in level.platforms:
-        ET.SubElement(objects, "Platform", type="Platform", x=_num(p.x - dx), y=_num(p.y - dy),
-                      rotation=_num(p.rotation), scaleX=repr(p.width / PLATFORM_SIZE),
-                      scaleY=repr(p.height / PLATFORM_SIZE))
+    for plat in level.platforms:
+        ET.SubElement(objects, "Platform", type="Platform", x=_num(plat.x - dx), y=_num(plat.y - dy),
+                      rotation=_num(plat.rotation), scaleX=repr(plat.width / PLATFORM_SIZE),
+                      scaleY=repr(plat.height / PLATFORM_SIZE))
     for i, hill in enumerate(level.hills):
         for x, y, sw, sh in hill_slices(hill):
             ET.SubElement(objects, "Platform", type="Platform", x=_num(x - dx), y=_num(y - dy), rotation="0",
                           scaleX=repr(sw / PLATFORM_SIZE), scaleY=repr(sh / PLATFORM_SIZE), hill=str(i))
     profile = {} if level.physics == ARENA else {"physics": level.physics}
-    arena = ET.SubElement(root, "Arena", name=level.name, stars=" ".join(str(s) for s in level.stars), **profile)
+    stars = " ".join(str(s) for s in level.stars)
+    arena = ET.SubElement(root, "Arena", {"name": level.name, "stars": stars, **profile})
     for hill in level.hills:
         ET.SubElement(arena, "Hill", points=" ".join(f"{_num(x - dx)},{_num(y - dy)}" for x, y in hill.vertices))
     ET.indent(root)

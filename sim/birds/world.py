@@ -248,6 +248,7 @@ class World:
         self.begin_shot(shot)
         while not self.advance():
             pass
+        assert self.last_result is not None  # advance() sets it as the shot ends
         return self.last_result
 
     def begin_shot(self, shot: Shot) -> Entity:
@@ -369,7 +370,7 @@ class World:
         self._steps += 1
         flying = self._flying
         if flying is not None and flying.alive and not flying.collided:
-            self.trajectory.append(tuple(flying.body.position))
+            self.trajectory.append(flying.body.position)
         if self._contacts:
             self._resolve_contacts()
         if self._tap_at is not None and self.time >= self._tap_at - 1e-9:
@@ -444,7 +445,7 @@ class World:
         """Bodies more than 1 unit past a world edge or below the ground leave the game."""
         w, g = self.level.world.width, self.level.world.ground
         far = 1e6
-        candidates = set()
+        candidates: set[Entity] = set()
         for bb in (pymunk.BB(-far, -far, -1.0, far), pymunk.BB(w + 1.0, -far, far, far), pymunk.BB(-far, -far, far, g - 1.0)):
             candidates.update(s.entity for s in self.space.bb_query(bb, _MOVABLE))
         for e in sorted(candidates, key=lambda e: e.id):
@@ -464,7 +465,7 @@ def _split_due(pending: list[tuple[float, Entity]], now: float) -> tuple[list[En
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
     a, b = arbiter.shapes
-    if _approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:  # negative: moving apart
+    if _approach_speed(arbiter, *arbiter.bodies) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
     for s in (a, b):
         e = s.entity

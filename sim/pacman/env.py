@@ -25,7 +25,7 @@ death). It is truncated at the time limit: the level's with
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -33,6 +33,9 @@ from gymnasium import spaces
 
 from arena.sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
 from arena.sim.pacman.maze import Maze
+
+if TYPE_CHECKING:  # the renderer imports pygame: loaded on the first render
+    from arena.sim.pacman.render import Renderer
 
 FLOOR, WALL, PILL, POWER, DOOR, LAIR = range(6)
 MAX_TIMER = 1 << 15
@@ -64,7 +67,7 @@ class MsPacmanTileEnv(gym.Env):
         self.max_episode_ticks = max_episode_ticks
         self.render_mode = render_mode
         self.tile = tile
-        self._renderer = None
+        self._renderer: Renderer | None = None
         w, h = mazes[0].width, mazes[0].height
         self.action_space = spaces.Discrete(5 if noop else 4)
         if observation == "rgb":

@@ -43,7 +43,7 @@ def reverse(d: int) -> int:
 class Graph:
     tiles: tuple[Tile, ...]  # node index -> (col, row)
     index: dict[Tile, int]
-    nbr: tuple[tuple[int, int, int, int], ...]
+    nbr: tuple[tuple[int, ...], ...]  # four directions each
     forward: tuple[tuple[tuple[int, ...], ...], ...]
     junction: tuple[bool, ...]  # three or more ways out
     dist: list[list[int]]

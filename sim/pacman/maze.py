@@ -137,7 +137,7 @@ def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int]
     for r, row in enumerate(rows):
         if len(row) != width:
             raise _fail(source, f"row {r} has {len(row)} tiles, row 0 has {width}")
-    walls, floor, pills, power, door, lair = set(), set(), set(), set(), set(), set()
+    walls, floor, pills, power, door, lair = (set[Tile]() for _ in range(6))
     starts: list[Tile] = []
     homes: dict[int, Tile] = {}
     for r, row in enumerate(rows):
