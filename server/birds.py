@@ -44,7 +44,7 @@ from pathlib import Path
 
 from arena.server import protocol as p
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
-from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, Request
+from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, GroundTruth, Request
 from arena.server.game import BirdsGame
 from arena.server.protocol import GameState, Msg
 
@@ -229,7 +229,8 @@ class Connection(RecordedConnection):
         """61-64: 63 and 64 are noisy; so are 61 and 62 unless the server runs with ``dev``.
         The screenshot is rendered only for the ids whose reply carries it (61, 63)."""
         noisy = msg in (63, 64) or not self.config.dev
-        frame = self.game.screenshot() if self.dialect[msg].reply.screenshot else b""
+        reply = self.dialect[msg].reply
+        frame = self.game.screenshot() if isinstance(reply, GroundTruth) and reply.screenshot else b""
         return self.game.ground_truth(self.config.dev, noisy), frame
 
     # -- the 2014 dialect: a shot is the drag from a focus point ----------------------

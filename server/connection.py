@@ -181,6 +181,9 @@ class Scoreboard:
             return row[level - 1]
 
     def team(self, team: int | None) -> list[int]:
+        """``team``'s best per level (all 0 for a connection not yet configured)."""
+        if team is None:
+            return [0] * self.levels
         with self._lock:
             return list(self._best.get(team, [0] * self.levels))
 

@@ -54,6 +54,13 @@ class BirdsGame:
         """Where the bird leaves the sling, in screenshot pixels ((0, 0) before a level is loaded)."""
         return self.world.camera.reference_point if self.world else (0, 0)
 
+    @property
+    def _loaded(self) -> World:
+        """The world of the loaded level (a shot needs one)."""
+        if self.world is None:
+            raise RuntimeError("no level is loaded")
+        return self.world
+
     def level_score(self) -> int:
         self._catch_up()
         return self.world.score if self.world else 0
@@ -92,7 +99,7 @@ class BirdsGame:
         state = self.state
         if state != GameState.PLAYING:
             return f"the state is {state.name}, not PLAYING"
-        if self.world.shot_in_progress:
+        if self._loaded.shot_in_progress:
             return "a shot is still in flight"
         if fx > 600 or fx + dx > 600:
             return f"fx = {fx}, fx + dx = {fx + dx}: both must be <= 600"
@@ -103,11 +110,12 @@ class BirdsGame:
     def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, safe: bool,
               done: Callable[[ShotResult], None]) -> None:
         """Start a valid shot; a safe one is finished before returning, ``done`` gets its result."""
-        bird = self.world.begin_shot(Shot(fx, fy, dx, dy, t1, t2))
-        self._level_birds[bird.id] = len(self.world.level.birds) - len(self.world.waiting) - 1
+        world = self._loaded
+        bird = world.begin_shot(Shot(fx, fy, dx, dy, t1, t2))
+        self._level_birds[bird.id] = len(world.level.birds) - len(world.waiting) - 1
         self._pending = done
         if self.realtime:
-            self._shot_clock = (time.monotonic(), self.world.time)
+            self._shot_clock = (time.monotonic(), world.time)
         if safe:
             self.finish_pending()
 
@@ -129,7 +137,7 @@ class BirdsGame:
         """Play the shot in flight to its end at once, real time or not (the client is gone)."""
         if self._pending is None:
             return
-        while not self.world.advance():
+        while not self._loaded.advance():
             pass
         self._shot_over()
 
@@ -139,14 +147,17 @@ class BirdsGame:
             return
         wall0, sim0 = self._shot_clock
         target = sim0 + (time.monotonic() - wall0) * self.speed
-        while self.world.time < target:
-            if self.world.advance():
+        world = self._loaded
+        while world.time < target:
+            if world.advance():
                 self._shot_over()
                 return
 
     def _shot_over(self) -> None:
         done, self._pending, self._shot_clock = self._pending, None, None
-        done(self.world.last_result)
+        result = self._loaded.last_result
+        assert done is not None and result is not None  # called as the pending shot ends
+        done(result)
 
     # -- observations -----------------------------------------------------------
 
@@ -171,9 +182,11 @@ class BirdsGame:
         simulation steps from the release (at most MAX_GT_FRAMES)."""
         self.shoot(fx, fy, dx, dy, t1, t2, False, done)
         self._shot_clock = None  # played at once, real time or not
-        frames, steps = [], 0
+        frames: list[list[dict]] = []
+        steps = 0
+        world = self._loaded
         while self._pending is not None:
-            over = self.world.advance()
+            over = world.advance()
             steps += 1
             if steps % every == 0 and len(frames) < MAX_GT_FRAMES:
                 frames.append(ground_truth(self.world, self._level_birds, dev, self._noise if noisy else None))

@@ -88,20 +88,19 @@ def ground_truth(world: World | None, level_birds: dict[int, int], dev: bool = F
     objects = sorted(world.objects(), key=_order)
     bodies = [(o, _object_id(o, level_birds), world.entities[o.id].hit_points) for o in objects if o.kind != "bird"]
     birds = [(o, _object_id(o, level_birds), math.inf) for o in objects if o.kind == "bird"]
-    for o in _waiting_birds(world, cam):
-        birds.append(o)
+    birds.extend(_waiting_birds(world, cam))
     pigs = [b for b in bodies if b[0].kind == "pig"]
     others = [b for b in bodies if b[0].kind != "pig"]
     terrain = [(t, str(t.id - 3), math.inf) for t in terrain_objects(level)]
     for o, fid, hp in pigs + birds + others + terrain:
-        noisy = rng is not None and o.kind in ("pig", "block", "tnt")
-        shift = tuple(int(v) for v in rng.integers(-1, 2, size=2)) if noisy else (0, 0)
+        noisy = rng if o.kind in ("pig", "block", "tnt") else None  # the noise moves bodies only
+        shift = (0, 0) if noisy is None else tuple(int(v) for v in noisy.integers(-1, 2, size=2))
         contour = [[round(px) + shift[0], round(py) + shift[1]] for px, py in _outline(o, cam)]
         if _off_screen(contour, ground):
             continue
         colours = _colour_map(o, cam, level)
-        if noisy:
-            colours = _perturbed(colours, rng)
+        if noisy is not None:
+            colours = _perturbed(colours, noisy)
         extra = {"currentLife": UNBREAKABLE if math.isinf(hp) else float(hp)} if dev else {}
         features.append(feature(fid, _label(o, hp) if dev else "Object", polygon(contour),
                                 colormap=[{"color": c, "percent": share} for c, share in colours], **extra))

@@ -31,6 +31,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from arena.server import protocol as p
 from arena.server import pacman_protocol as pp
@@ -39,6 +40,9 @@ from arena.server.pacman_protocol import PacMsg, TickResult
 from arena.server.protocol import GameState
 from arena.sim.pacman import parse_maze_file, read_maze_file
 from arena.sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
+
+if TYPE_CHECKING:  # the renderer imports pygame: loaded on the first screenshot
+    from arena.sim.pacman.render import Renderer
 
 log = logging.getLogger("arena.server.pacman")
 
@@ -86,7 +90,7 @@ class PacmanConnection(RecordedConnection):
         self.games = 0
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
-        self.renderer = None
+        self.renderer: Renderer | None = None
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
                     mazes=[str(m) for m in self.config.mazes], maze_texts=self.server.maze_texts,
                     rules=self.config.rules, ghosts=self.config.ghosts, realtime=self.config.realtime)
