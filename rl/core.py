@@ -160,16 +160,20 @@ def run_episode(
     A plain callable ``policy(state) -> action`` is played as is.
     """
     state = domain.reset(seed=seed, state=start)
-    is_agent = isinstance(policy, Agent)
-    act = policy.act if is_agent and learn else (policy.greedy if is_agent else policy)
+    act: Callable[[State], int]
+    if isinstance(policy, Agent):
+        act = policy.act if learn else policy.greedy
+    else:
+        act = policy
+    learner = policy if isinstance(policy, Agent) and learn else None
     total, discounted, discount, steps = 0.0, 0.0, 1.0, 0
     while True:
         action = act(state)
         step = domain.step(action)
         steps += 1
         truncated = step.truncated or (max_steps is not None and steps >= max_steps)
-        if is_agent and learn:
-            policy.observe(Transition(state, action, step.reward, step.state, step.terminated, truncated))
+        if learner is not None:
+            learner.observe(Transition(state, action, step.reward, step.state, step.terminated, truncated))
         total += step.reward
         discounted += discount * step.reward
         discount *= domain.gamma

@@ -72,13 +72,14 @@ class CoverTreeNode:
         self.level = level
         self.parent = parent
         self.children: dict[int, list[CoverTreeNode]] = {}
-        self.depth = 0 if parent is None else parent.depth + 1
+        self.depth: int = 0 if parent is None else parent.depth + 1
         self.count = 1
         self.index = index
 
     def ancestors(self) -> list[CoverTreeNode]:
         """The nodes from the root down to this one, inclusive."""
-        chain, node = [], self
+        chain: list[CoverTreeNode] = []
+        node: CoverTreeNode | None = self
         while node is not None:
             chain.append(node)
             node = node.parent
@@ -142,7 +143,7 @@ class CoverTree:
             self.root.level = needed  # a lone root takes exactly the level that covers z
         elif needed > self.root.level:
             self.root.level = needed
-        parent, level = self._descend(z, self.root.level)
+        parent, level = self._descend(self.root, z, self.root.level)
         if level is None:
             parent.count += 1
             return parent
@@ -159,7 +160,7 @@ class CoverTree:
         if d_root == 0.0 or len(self.nodes) == 1:
             return [self.root]
         top = max(self.root.level, self._level_covering(d_root))
-        node, _ = self._descend(z, top)
+        node, _ = self._descend(self.root, z, top)
         return node.ancestors()
 
     def deepest(self, points: np.ndarray) -> np.ndarray:
@@ -183,7 +184,7 @@ class CoverTree:
         norm = _ROW_NORMS.get(self.metric)
         if norm is None or len(Z) < 4:
             return np.array([self.path(z)[-1].index for z in Z], dtype=int)
-        table = self._children_table()
+        table = self._children_table(self.root)
         result = np.zeros(len(Z), dtype=int)  # the parent so far; the root holds every point
         ended = np.zeros(len(Z), dtype=bool)  # rows that met their own node (a duplicate)
         level = self.root.level
@@ -228,11 +229,11 @@ class CoverTree:
             level -= 1
         return result
 
-    def _children_table(self) -> _ChildrenTable:
+    def _children_table(self, root: CoverTreeNode) -> _ChildrenTable:
         """The nodes' points and children by level as arrays, rebuilt when the tree has changed."""
-        key = (len(self.nodes), self.root.level)
+        key = (len(self.nodes), root.level)
         if self._table is None or self._table[0] != key:
-            self._table = key, _ChildrenTable(self)
+            self._table = key, _ChildrenTable(self, root.level)
         return self._table[1]
 
     def nearest(self, point: Sequence[float] | np.ndarray) -> tuple[CoverTreeNode, float]:
@@ -265,7 +266,7 @@ class CoverTree:
         best_node = min(cover, key=lambda q: (dist[q.index], q.index))
         return best_node, dist[best_node.index]
 
-    def _descend(self, z: np.ndarray, top: int) -> tuple[CoverTreeNode, int | None]:
+    def _descend(self, root: CoverTreeNode, z: np.ndarray, top: int) -> tuple[CoverTreeNode, int | None]:
         """Return (parent, level for z) as ``insert`` places z, or (node of z, None) for a duplicate.
 
         At level n the cover set Q_n holds the level-n nodes within
@@ -277,10 +278,10 @@ class CoverTree:
         farther than zeta^n; for zeta < 2 that stop can miss a closer, deeper node and
         break separation, so the descent here goes on until no deeper node is left.
         """
-        dist = {self.root.index: self.metric(z, self.root.point)}
-        cover = [self.root]
+        dist = {root.index: self.metric(z, root.point)}
+        cover = [root]
         level = top
-        parent, parent_level = self.root, top  # the root covers z at ``top`` by construction
+        parent, parent_level = root, top  # the root covers z at ``top`` by construction
         while cover:
             within = [q for q in cover if dist[q.index] <= self.radius(level)]
             if within:
@@ -352,14 +353,14 @@ class _ChildrenTable:
     at which each has children, and the children of every (node, level) as one run of
     ``children`` (compressed sparse rows, sorted by parent, then level)."""
 
-    def __init__(self, tree: CoverTree):
+    def __init__(self, tree: CoverTree, root_level: int):
         t = len(tree)
         self.points = tree._points[:t].copy()
         levels = np.array(tree._levels[1:t], dtype=int)
         parents = np.array(tree._parents[1:t], dtype=int)
         # key (parent, level) -> parent * span + level - base, span covering every level below the root's
-        self._base = int(levels.min()) if len(levels) else tree.root.level
-        self._span = tree.root.level - self._base + 1
+        self._base = int(levels.min()) if len(levels) else root_level
+        self._span = root_level - self._base + 1
         keys = parents * self._span + (levels - self._base)
         order = np.argsort(keys, kind="stable")
         self._keys, self.children = keys[order], order + 1

@@ -181,7 +181,9 @@ class ContextTree:
         chosen[0] = True
         context = np.zeros(len(self.models), dtype=int)
         for node in self.tree.nodes[1:]:  # parents are created before their children
-            context[node.index] = node.index if chosen[node.index] else context[node.parent.index]
+            parent = node.parent
+            assert parent is not None  # only the root has none
+            context[node.index] = node.index if chosen[node.index] else context[parent.index]
         return SampledTree(self, context, {int(i): self.models[i].sample(rng) for i in np.flatnonzero(chosen)})
 
 

@@ -55,6 +55,8 @@ class GPTD:
         self.W = np.zeros((0, 0))
         self.b = np.zeros(0)
         self.in_episode = False
+        self.z: np.ndarray  # the running episode's traces (Alg. 2.1), set by ``start``
+        self.u: np.ndarray
         self._q: np.ndarray | None = None
 
     # -- the posterior ---------------------------------------------------------------

@@ -81,6 +81,7 @@ class GymDomain:
         self.env, self.gamma = env, gamma
         self.n_actions = int(env.action_space.n)
         obs = env.observation_space
+        self.n_states: int | None  # None for a continuous (Box) observation
         if isinstance(obs, spaces.Discrete):
             self.n_states = int(obs.n)
             self.low, self.high = np.zeros(1), np.array([obs.n - 1.0])

@@ -37,7 +37,7 @@ class GaussianKernel:
     0.01 / 0.25) is read as these variances.
     """
 
-    def __init__(self, variances: Sequence[float]):
+    def __init__(self, variances: Sequence[float] | np.ndarray):
         self.inv = 1.0 / np.asarray(variances, float)
 
     def __call__(self, x: np.ndarray, Y: np.ndarray) -> np.ndarray:
@@ -118,7 +118,8 @@ class Dictionary:
 
     @property
     def points(self) -> np.ndarray:
-        return self._points[: self.size]
+        """The dictionary's points, one a row (none before the first is added)."""
+        return np.zeros((0, 0)) if self._points is None else self._points[: self.size]
 
     def k(self, x: np.ndarray) -> np.ndarray:
         """k~_t(x): the kernel between x and every dictionary point."""
@@ -151,5 +152,7 @@ class Dictionary:
         self.size = n + 1
 
     def residual(self, x: np.ndarray) -> float:
-        """Squared distance of phi(x) from the span of the dictionary (Eq. 2.1.12)."""
-        return ald(self.kernel, as_point(x), self.points, self.K_inv)[2]
+        """Squared distance of phi(x) from the span of the dictionary (Eq. 2.1.12): k(x, x) from
+        the empty one."""
+        x = as_point(x)
+        return ald(self.kernel, x, self.points, self.K_inv)[2] if self.size else self.kernel.diag(x)

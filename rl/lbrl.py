@@ -35,8 +35,9 @@ non-positive rewards, so ``PENDULUM_BOX`` keeps theta_dot within the grid's span
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Callable, Protocol, Sequence
+from typing import Callable, Protocol, Sequence, TypeVar
 
 import numpy as np
 
@@ -257,20 +258,27 @@ def offline_policy(transitions: Sequence[Transition], n_actions: int, outcome: O
     return learn_offline(LBRLAgent, transitions, n_actions, outcome, features, config, seed, box)
 
 
-def learn_offline(agent_type: type[EpisodicModelAgent], transitions: Sequence[Transition], n_actions: int,
-                  outcome: Outcome, features: RBFGrid, config: LBRLConfig, seed: int | None,
-                  box: Box | None) -> ModelPolicy:
+ConfigT = TypeVar("ConfigT", bound=LBRLConfig)
+
+
+def learn_offline(agent_type: Callable[[int, int, Outcome, RBFGrid, ConfigT, int | None, Box | None],
+                                       EpisodicModelAgent],
+                  transitions: Sequence[Transition], n_actions: int, outcome: Outcome, features: RBFGrid,
+                  config: ConfigT, seed: int | None, box: Box | None) -> ModelPolicy:
     """The offline mode of LBRL, CTBRL and GP-RL: the agent's model learns the whole batch, then
-    one model (sampled, or the mean) is planned, as at the end of an episode."""
+    one model (sampled, or the mean) is planned, as at the end of an episode. ``agent_type`` is
+    called as ``(state_dim, n_actions, outcome, features, config, seed, box)``."""
     if not transitions:
         raise ValueError("offline_policy: needs at least one transition")
     agent = agent_type(len(np.atleast_1d(transitions[0].state)), n_actions, outcome, features, config, seed, box)
     agent.learn(transitions)
     agent.end_episode()
+    if agent.policy is None:
+        raise ValueError("offline_policy: the batch's states are not finite, so there is no box to plan on")
     return agent.policy
 
 
-class EpisodicModelAgent:
+class EpisodicModelAgent(ABC):
     """The loop LBRL, CTBRL and GP-RL share (Alg. 4.1, Alg. 5.1): the first episode acts
     uniformly at random (pi_0); at every episode end a model (sampled, or GP-RL's mean) is
     planned by ADP and its policy acts for the next episode. The last policy is the one
@@ -282,12 +290,20 @@ class EpisodicModelAgent:
         self.config, self.outcome, self.features, self.box = config, outcome, features, box
         self.n_actions = n_actions
         self.rng = np.random.default_rng(seed)
-        self.policy: Callable[[State], int] | None = None
+        self.policy: ModelPolicy | None = None
 
     def act(self, state: State) -> int:
         return int(self.rng.integers(self.n_actions)) if self.policy is None else self.policy(state)
 
     greedy = act
+
+    @abstractmethod
+    def learn(self, transitions: Sequence[Transition]) -> None:
+        """Update the model with ``transitions`` (no planning)."""
+
+    @abstractmethod
+    def end_episode(self) -> None:
+        """Choose a model and ``replan`` on it."""
 
     def replan(self, model: Model, low: np.ndarray, high: np.ndarray) -> None:
         """pi_k = ADP(model) on the uniform states of ``box`` (by default [low, high], the observed box)."""

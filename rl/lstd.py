@@ -183,7 +183,7 @@ class OnlineLSPI(EpsilonGreedy):
         self.rng = np.random.default_rng(seed)
 
     @property
-    def epsilon(self) -> float:
+    def epsilon(self) -> float:  # type: ignore[override]  # read-only here: it follows the decay schedule
         c = self.config
         t = self.episodes if c.decay_per == "episode" else self.steps
         return c.epsilon0 * c.epsilon_decay**t

@@ -115,7 +115,8 @@ class InvertedPendulum(EpisodeMixin):
         c = self.config
         states, actions = check_batch("InvertedPendulum.step_batch", states, actions, 2, self.n_actions)
         if noise is None:
-            noise = rng.uniform(-c.force_noise, c.force_noise, size=len(actions)) if c.force_noise else 0.0
+            noise = (rng.uniform(-c.force_noise, c.force_noise, size=len(actions)) if c.force_noise
+                     else np.zeros(len(actions)))
         u = np.asarray(c.forces)[actions] + noise
         theta, theta_dot = integrate(states[:, 0], states[:, 1], u, c, np)
         down = fallen(theta)

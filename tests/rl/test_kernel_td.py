@@ -58,6 +58,11 @@ def test_ald_keeps_every_seen_point_within_nu():
     assert d.residual(d.points[3]) == pytest.approx(0.0, abs=1e-10)
 
 
+def test_the_empty_dictionary_spans_nothing():
+    d = Dictionary(GaussianKernel([0.5]), nu=0.1)
+    assert d.points.size == 0 and d.residual([0.3]) == 1.0  # |phi(x)|^2 = k(x, x) = 1 (Eq. 2.1.12)
+
+
 def test_gptd_recursion_equals_the_batch_posterior():
     rng, gamma, sigma2, nu = np.random.default_rng(1), 0.9, 0.5, 0.05
     kernel = GaussianKernel([0.3])
