@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import socket
 import time
-from typing import Any, Sequence
+from typing import Any, Self, Sequence
 
 import numpy as np
 
@@ -73,7 +73,7 @@ class BirdsClient:
 
     # -- connection ------------------------------------------------------------------
 
-    def connect(self) -> BirdsClient:
+    def connect(self) -> Self:
         if self.sock is None:
             self.sock = socket.create_connection((self.host, self.port), timeout=self.timeout)
             self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
@@ -84,7 +84,7 @@ class BirdsClient:
         if sock is not None:
             sock.close()
 
-    def __enter__(self) -> BirdsClient:
+    def __enter__(self) -> Self:
         return self.connect()
 
     def __exit__(self, *exc: object) -> None:
@@ -136,13 +136,13 @@ class BirdsClient:
     def _deadline(self) -> float | None:
         return None if self.timeout is None else time.monotonic() + self.timeout
 
-    def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytearray:
+    def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytes:
         """Exactly n bytes (loops on recv_into), within the timeout or by the deadline."""
         buf = bytearray(n)
         self._fill(memoryview(buf), what, self._deadline() if deadline is None else deadline)
-        return buf
+        return bytes(buf)
 
-    def _request(self, request: bytes, n: int, what: str) -> bytearray:
+    def _request(self, request: bytes, n: int, what: str) -> bytes:
         """Send a request, read its n-byte reply; TimeUp if it starts with 0xFF.
         The whole reply must arrive within the timeout (self.last_deadline)."""
         self._send(request, what)
@@ -154,9 +154,9 @@ class BirdsClient:
             if buf[0] == p.TIME_UP[0]:
                 raise TimeUp(f"{what}: the round's time is up")
             self._fill(view[1:], what, deadline)
-        return buf
+        return bytes(buf)
 
-    def _simple(self, msg: Msg, n: int) -> bytearray:
+    def _simple(self, msg: Msg, n: int) -> bytes:
         return self._request(p.simple(msg), n, msg.name.lower())
 
     # -- requests --------------------------------------------------------------------

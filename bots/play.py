@@ -101,7 +101,7 @@ def _budget(result: LevelResult, shot_budget: int | None, retries: int, clock: C
             level_seconds: float | None) -> Callable[[], bool]:
     """Whether the level's budget is spent: its shots, and its time on ``clock`` from now."""
     shots = MAX_SHOTS * (retries + 1) if shot_budget is None else shot_budget
-    if clock is None:
+    if clock is None or level_seconds is None:
         return lambda: result.shots >= shots
     start = clock()
     return lambda: result.shots >= shots or clock() - start >= level_seconds

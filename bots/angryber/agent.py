@@ -144,8 +144,8 @@ class AngryBER:
         d = self.deliberate(scene)
         if d.chosen is None:
             self._pending = None
-            return self._fallback(scene, d.bird)
-        k = self._untried(d, observation.shots)
+            return self._fallback(scene, sling, d.bird)
+        k = self._untried(d, d.chosen, observation.shots)
         target = d.targets[k]
         self._shot_nodes.setdefault(observation.shots, []).append(target.node.centre)
         aim, release = self._jittered(sling, target) if self._attempt > 1 else (target.aim, target.release)
@@ -158,17 +158,17 @@ class AngryBER:
                 f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}")
         return Decision(release.shot(sling, tap), aim, note)
 
-    def _untried(self, d: Deliberation, shot: int) -> int:
-        """The UCB choice, or on a retry the feasible target of the largest UCB value whose
+    def _untried(self, d: Deliberation, chosen: int, shot: int) -> int:
+        """The UCB choice ``chosen``, or on a retry the feasible target of the largest UCB value whose
         node was not this attempt's ``shot``-th in an earlier attempt (the choice if all were)."""
         tried = self._shot_nodes.get(shot, [])
         if self._attempt == 1 or not tried:
-            return d.chosen
+            return chosen
         for i in ranking(d.ucb, d.mean):  # the choice first
             cx, cy = d.targets[i].node.centre
             if all(math.hypot(cx - x, cy - y) > SAME_NODE_PX for x, y in tried):
                 return int(i)
-        return d.chosen
+        return chosen
 
     def _jittered(self, sling: Sling, target: Target) -> tuple[Point, Release]:
         """The target's aim moved by up to RETRY_JITTER_PX each way (inside the node's
@@ -188,10 +188,10 @@ class AngryBER:
             self.ensemble.update(*self._pending, outcome.reward)
             self._pending = None
 
-    def _fallback(self, scene: Scene, bird: str) -> Decision | None:
+    def _fallback(self, scene: Scene, sling: Sling, bird: str) -> Decision | None:
         """No feasible node: the low release to the first reachable pig, else to the farthest
         reachable point towards the pigs; a tap by the bird's rule."""
-        sling, pigs = scene.sling, [p.centre for p in scene.pigs]
+        pigs = [p.centre for p in scene.pigs]
         found = reachable_aim(self.planner, sling, pigs, pigs)
         if found is None:
             return None

@@ -61,7 +61,7 @@ at x = 0 they are 1 and e^-2, so phi_1(0) = 1 / (1 + e^-2).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -83,6 +83,7 @@ class GaussianBasis:
 
     means: np.ndarray
     variances: np.ndarray
+    _half_precision: np.ndarray = field(init=False, repr=False)  # 1 / (2 variances), for phi
 
     def __post_init__(self) -> None:
         means = np.array(self.means, dtype=float)

@@ -41,7 +41,7 @@ import numpy as np
 
 from arena.bots.angryber.tree import Node, SceneTree
 from arena.bots.planner import Hit, Release, TrajectoryPlanner
-from arena.vision.scene import Point, Scene, SceneObject, Shape
+from arena.vision.scene import Point, Scene, SceneObject, Shape, Sling
 
 ROLLING_LIMIT = ("pig", "rolling_stone", "rolling_wood")  # nothing right of the rightmost of these
 EGG_DROP_RADII = 3.0  # the white bird passes this many of its radii above the node's top
@@ -85,6 +85,13 @@ def feasible_targets(tree: SceneTree, scene: Scene, planner: TrajectoryPlanner |
     return out
 
 
+def _sling(scene: Scene) -> Sling:
+    """The scene's sling (``feasible_targets`` finds no targets without one)."""
+    if scene.sling is None:
+        raise ValueError("feasibility: the scene has no sling")
+    return scene.sling
+
+
 def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
                    r: float) -> Target | None:
     x0, y0, x1, y1 = node.extent
@@ -93,7 +100,7 @@ def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacl
     for k, kind in enumerate(("low", "high")):
         for i, aim in enumerate(aims):
             if i not in releases:
-                releases[i] = planner.release_points(scene.sling, aim)
+                releases[i] = planner.release_points(_sling(scene), aim)
             if len(releases[i]) <= k:
                 continue
             if _reaches(planner, scene, releases[i][k], node, obstacles, r):
@@ -136,7 +143,7 @@ def _egg_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles:
     drop = (x, node.extent[1] - EGG_DROP_RADII * max(r, 1.0))
     if not _egg_lands_on(node, obstacles, drop):
         return None
-    for kind, release in zip(("low", "high"), planner.release_points(scene.sling, drop)):
+    for kind, release in zip(("low", "high"), planner.release_points(_sling(scene), drop)):
         hit = _first_hit(planner, scene, release, _on_the_way(planner, scene, release, obstacles, x, r), r, until=x)
         if hit is None or hit.point[0] >= x:
             return Target(node, release, kind, drop, egg=True)
@@ -178,12 +185,12 @@ def _on_the_way(planner: TrajectoryPlanner, scene: Scene, release: Release, obje
         return []
     ext = np.array([o.extent for o in objects], float)
     x0, x1 = ext[:, 0] - r, np.minimum(ext[:, 2] + r, x_limit)
-    rx = scene.sling.reference_point[0]
+    sling = _sling(scene)
+    rx = sling.reference_point[0]
     x0 = np.maximum(x0, rx)
-    ya, yb = planner.y_at(scene.sling, release, x0), planner.y_at(scene.sling, release, x1)
-    s = scene.sling.scale
-    apex_x = rx + s * release.ux * release.uy  # where the path is highest: x_n = ux uy (unit gravity)
-    apex_y = planner.y_at(scene.sling, release, apex_x)
+    ya, yb = planner.y_at(sling, release, x0), planner.y_at(sling, release, x1)
+    apex_x = rx + sling.scale * release.ux * release.uy  # where the path is highest: x_n = ux uy (unit gravity)
+    apex_y = planner.y_at(sling, release, apex_x)
     top = np.where((x0 <= apex_x) & (apex_x <= x1), apex_y, np.minimum(ya, yb))
     bottom = np.maximum(ya, yb)
     keep = (x0 <= x1) & (top <= ext[:, 3] + r) & (bottom >= ext[:, 1] - r)

@@ -122,7 +122,7 @@ class RLPacman:
 
     @staticmethod
     def state_index(view: View) -> int:
-        return features(view).index
+        return features(view).row
 
     def greedy(self, view: View) -> int:
         """The greedy action (ties at random), no learning."""
@@ -136,7 +136,7 @@ class RLPacman:
 
     def observe(self, events: int, view: View, terminated: bool, truncated: bool = False) -> None:
         """Learn from the tick that followed the last :meth:`act` (Algorithm 6.1, lines 6-10)."""
-        if self._state is None:
+        if self._state is None or self._action is None:
             raise RuntimeError("observe() before act()")
         nxt = self.state_index(view)
         self.learner.observe(Transition(self._state, self._action, reward(events, self.config), nxt,

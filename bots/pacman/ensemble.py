@@ -42,7 +42,7 @@ class TacticPacman(RLPacman):
         self.name = f"rl-pacman-{tactic.name}"
 
     def state_index(self, view: View) -> int:  # type: ignore[override]
-        return features(view, self.tactic).index
+        return features(view, self.tactic).row
 
 
 class TacticEnsemble:
@@ -95,7 +95,9 @@ class TacticEnsemble:
         """The current life's member's greedy action (a life starts when none is chosen yet)."""
         if self.current is None:
             self.start_life()
-        return self.members[self.current].greedy(view)
+        current = self.current
+        assert current is not None  # start_life chose it
+        return self.members[current].greedy(view)
 
     # -- files ---------------------------------------------------------------------
 

@@ -29,6 +29,7 @@ thousands of these ticks per decision.
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -136,7 +137,7 @@ class Sim:
             if ed[k] > 0:
                 ed[k] -= 1
 
-    def _straight_towards(self, node: int, options: list[int]) -> int:
+    def _straight_towards(self, node: int, options: Sequence[int]) -> int:
         """The way whose next tile is nearest her in a straight line (see the module docstring)."""
         t = self.t
         pc, pr = t.tiles[self.pac]

@@ -49,7 +49,7 @@ class MazeGraph:
     height: int
     tiles: tuple[Tile, ...]
     index: dict[Tile, int]
-    nbr: tuple[tuple[int, int, int, int], ...]
+    nbr: tuple[tuple[int, ...], ...]  # four directions each
     forward: tuple[tuple[tuple[int, ...], ...], ...]  # a ghost's ways on with direction d (no reversal)
     junction: tuple[bool, ...]  # three or more ways out
     junction_nodes: np.ndarray
@@ -104,8 +104,8 @@ def maze_graph(layout: tuple[str, ...]) -> MazeGraph:
     index = {t: k for k, t in enumerate(tiles)}
     nbr = tuple(tuple(index.get(((c + dc) % width, (r + dr) % height), -1) for dc, dr in DELTA) for c, r in tiles)
     forward = []
-    for row in nbr:
-        legal = [d for d in range(4) if row[d] >= 0]
+    for ways in nbr:
+        legal = [d for d in range(4) if ways[d] >= 0]
         forward.append(tuple(tuple(e for e in legal if e != reverse(d)) or tuple(legal) for d in range(4)))
     junction = tuple(sum(m >= 0 for m in row) >= 3 for row in nbr)
     n = len(tiles)

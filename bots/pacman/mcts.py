@@ -240,7 +240,8 @@ class MCTSPacman:
         if self.config.act == "direct":
             return f.target
         direction = f.target if calm else self.search.best_direction(view)
-        row = self.table[f._replace(target=direction).index]
+        assert self.table is not None  # act="table" comes with one (checked in __init__)
+        row = self.table[f._replace(target=direction).row]
         return int(np.flatnonzero(row == row.max())[0])
 
 

@@ -45,10 +45,10 @@ class PacmanClient(BirdsClient):
 
     def move(self, direction: int) -> pp.TickResult:
         """Id 71: one tick in lock-step (in real time: the move for the coming ticks)."""
-        return pp.decode_tick(bytes(self._request(pp.move(direction), pp.TICK_REPLY_BYTES, "move")))
+        return pp.decode_tick(self._request(pp.move(direction), pp.TICK_REPLY_BYTES, "move"))
 
     def advance(self, n: int) -> pp.TickResult:
-        return pp.decode_tick(bytes(self._request(pp.advance(n), pp.TICK_REPLY_BYTES, "advance")))
+        return pp.decode_tick(self._request(pp.advance(n), pp.TICK_REPLY_BYTES, "advance"))
 
 
 @dataclass

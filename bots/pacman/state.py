@@ -109,9 +109,9 @@ class View(NamedTuple):
 
 
 class Features(NamedTuple):
-    walls: tuple[int, int, int, int]  # s1-s4
+    walls: tuple[int, ...]  # s1-s4, one per direction
     target: int  # s5
-    threat: tuple[int, int, int, int]  # s6-s9
+    threat: tuple[int, ...]  # s6-s9, one per direction
     trapped: int  # s10
 
     @property
@@ -120,7 +120,7 @@ class Features(NamedTuple):
         return (*self.walls, self.target, *self.threat, self.trapped)
 
     @property
-    def index(self) -> int:
+    def row(self) -> int:
         """The table row, 0..2047: s5 * 512 + the nine binary features as bits (s1 highest)."""
         bits = 0
         for b in (*self.walls, *self.threat, self.trapped):
@@ -177,7 +177,7 @@ def safe_junctions(view: View) -> np.ndarray:
     return np.array(safe, dtype=np.intp)
 
 
-def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, int, int, int]:
+def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, ...]:
     """s6-s9: 1 for each first step of her shortest path to a threatening ghost."""
     g, pac = view.graph, view.pac
     nbr = g.nbr[pac]
@@ -190,7 +190,7 @@ def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, int, int, 
     return tuple(out)
 
 
-def _escape(view: View, safe: np.ndarray, threat: tuple[int, int, int, int]) -> int:
+def _escape(view: View, safe: np.ndarray, threat: tuple[int, ...]) -> int:
     """The escape target among ``safe``: the largest margin; trapped (``safe`` empty), the
     same among the junctions whose way does not start towards a threat (all if none)."""
     g, pac = view.graph, view.pac
@@ -203,8 +203,9 @@ def _escape(view: View, safe: np.ndarray, threat: tuple[int, int, int, int]) -> 
         if away.any():
             nodes = nodes[away]
     mine = g.dist[pac, nodes]
-    theirs = ghost_steps(view)[nodes]
-    order = np.lexsort((mine, -(theirs - mine)))  # the largest margin first, then the nearest
+    theirs = ghost_steps(view)
+    margin = np.zeros(len(nodes)) if theirs is None else theirs[nodes] - mine  # equal without a dangerous ghost
+    order = np.lexsort((mine, -margin))  # the largest margin first, then the nearest
     return int(nodes[order[0]])
 
 

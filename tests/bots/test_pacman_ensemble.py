@@ -51,8 +51,8 @@ def test_the_thesis_tactic_is_the_default():
 
 def test_a_tactic_member_reads_its_own_state():
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
-    assert TacticPacman(TACTICS["greedy"]).state_index(v) == features(v, TACTICS["greedy"]).index
-    assert TacticPacman().state_index(v) == features(v).index
+    assert TacticPacman(TACTICS["greedy"]).state_index(v) == features(v, TACTICS["greedy"]).row
+    assert TacticPacman().state_index(v) == features(v).row
 
 
 def members(k=3):
@@ -95,6 +95,6 @@ def test_ensemble_save_and_load(tmp_path):
 def test_greedy_plays_the_current_members_table():
     ms = members(2)
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
-    ms[1].q[features(v, TACTICS["survival"]).index] = [5.0, 0.0, 0.0, 0.0]  # survival says north
+    ms[1].q[features(v, TACTICS["survival"]).row] = [5.0, 0.0, 0.0, 0.0]  # survival says north
     ens = TacticEnsemble(ms, counts=np.array([1, 0]), sums=np.array([0.1, 0.0]))
     assert ens.greedy(v) == NORTH and ens.tactics[ens.current] == "survival"

@@ -112,7 +112,7 @@ def test_table_mode_replaces_s5_with_the_search_direction():
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3), (15, 3)], pac_dir=EAST)
     table = np.zeros((2048, 4))
     f = features(v)
-    table[f._replace(target=WEST).index] = [0, 0, 0, 1]  # the row MCTS's target selects says east
+    table[f._replace(target=WEST).row] = [0, 0, 0, 1]  # the row MCTS's target selects says east
     assert MCTSPacman(MCTSConfig(iterations=200, act="table"), seed=0, table=table).greedy(v) == EAST
     with pytest.raises(ValueError, match="needs RL-PacMan's Q-table"):
         MCTSPacman(MCTSConfig(act="table"))

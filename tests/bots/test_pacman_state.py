@@ -122,10 +122,10 @@ def test_trapped_she_never_heads_into_a_threat_while_another_way_is_open():
 
 
 def test_state_index_packs_into_2048():
-    assert Features((0, 0, 0, 0), 0, (0, 0, 0, 0), 0).index == 0
-    assert Features((1, 1, 1, 1), 3, (1, 1, 1, 1), 1).index == 2047
-    assert Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0).index == 512 + 0b101000010
-    assert Features((0, 0, 0, 0), NORTH, (0, 0, 0, 0), 1).index == 1
+    assert Features((0, 0, 0, 0), 0, (0, 0, 0, 0), 0).row == 0
+    assert Features((1, 1, 1, 1), 3, (1, 1, 1, 1), 1).row == 2047
+    assert Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0).row == 512 + 0b101000010
+    assert Features((0, 0, 0, 0), NORTH, (0, 0, 0, 0), 1).row == 1
 
 
 def test_graph_matches_the_engine_on_every_bundled_maze():
