@@ -65,10 +65,12 @@ class Domain(Protocol):
     """
 
     n_actions: int
-    n_states: int | None
     low: np.ndarray
     high: np.ndarray
     gamma: float
+
+    @property
+    def n_states(self) -> int | None: ...  # read-only: a domain's own may be int or None
 
     def reset(self, seed: int | None = None, state: State | None = None) -> State: ...
 
