@@ -13,10 +13,10 @@ import pkgutil
 import tomllib
 from pathlib import Path
 
-os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+import pytest
 
-import pytest  # noqa: E402
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # before any module of the namespace is imported
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
 PACKAGES = ["arena", "arena.sim", "arena.server", "arena.vision", "arena.bots", "arena.rl", "arena.levels"]
 PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
