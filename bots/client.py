@@ -136,11 +136,12 @@ class BirdsClient:
     def _deadline(self) -> float | None:
         return None if self.timeout is None else time.monotonic() + self.timeout
 
-    def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytes:
-        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline."""
+    def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytearray:
+        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline; writable,
+        so a screenshot's pixels become an array without a copy."""
         buf = bytearray(n)
         self._fill(memoryview(buf), what, self._deadline() if deadline is None else deadline)
-        return bytes(buf)
+        return buf
 
     def _request(self, request: bytes, n: int, what: str) -> bytes:
         """Send a request, read its n-byte reply; TimeUp if it starts with 0xFF.
@@ -198,7 +199,7 @@ class BirdsClient:
         n = p.decode_i32(self._simple(Msg.GET_MY_SCORE, 4))
         if not 0 <= n <= MAX_LEVELS:
             raise ValueError(f"implausible level count {n} in a score list")
-        return p.read_i32s(self._read_exactly(4 * n, "get_my_score", self.last_deadline))
+        return p.read_i32s(bytes(self._read_exactly(4 * n, "get_my_score", self.last_deadline)))
 
     def current_level(self) -> int:
         """Message 14: a byte, or an i32 in the Science Birds dialect."""
@@ -267,8 +268,8 @@ class BirdsClient:
         n = p.decode_i32(self._simple(Msg.GET_SYMBOLIC, 4))
         if not 5 <= n <= MAX_JSON:
             raise ValueError(f"implausible ground-truth length {n}")
-        truth = sb.decode_gt_payload(self._read_exactly(n, "get_symbolic", self.last_deadline))
-        return truth, self._image(self._read_exactly(8, "get_symbolic", self.last_deadline), "get_symbolic")
+        truth = sb.decode_gt_payload(bytes(self._read_exactly(n, "get_symbolic", self.last_deadline)))
+        return truth, self._image(bytes(self._read_exactly(8, "get_symbolic", self.last_deadline)), "get_symbolic")
 
     def level_score(self) -> int:
         """Message 65 (Science Birds): the score of the level being played."""
