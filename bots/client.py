@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import socket
 import time
-from typing import Any, Sequence
+from typing import Any, Self, Sequence
 
 import numpy as np
 
@@ -73,7 +73,7 @@ class BirdsClient:
 
     # -- connection ------------------------------------------------------------------
 
-    def connect(self) -> BirdsClient:
+    def connect(self) -> Self:
         if self.sock is None:
             self.sock = socket.create_connection((self.host, self.port), timeout=self.timeout)
             self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
@@ -84,7 +84,7 @@ class BirdsClient:
         if sock is not None:
             sock.close()
 
-    def __enter__(self) -> BirdsClient:
+    def __enter__(self) -> Self:
         return self.connect()
 
     def __exit__(self, *exc: object) -> None:
@@ -137,12 +137,13 @@ class BirdsClient:
         return None if self.timeout is None else time.monotonic() + self.timeout
 
     def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytearray:
-        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline."""
+        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline; writable,
+        so a screenshot's pixels become an array without a copy."""
         buf = bytearray(n)
         self._fill(memoryview(buf), what, self._deadline() if deadline is None else deadline)
         return buf
 
-    def _request(self, request: bytes, n: int, what: str) -> bytearray:
+    def _request(self, request: bytes, n: int, what: str) -> bytes:
         """Send a request, read its n-byte reply; TimeUp if it starts with 0xFF.
         The whole reply must arrive within the timeout (self.last_deadline)."""
         self._send(request, what)
@@ -154,9 +155,9 @@ class BirdsClient:
             if buf[0] == p.TIME_UP[0]:
                 raise TimeUp(f"{what}: the round's time is up")
             self._fill(view[1:], what, deadline)
-        return buf
+        return bytes(buf)
 
-    def _simple(self, msg: Msg, n: int) -> bytearray:
+    def _simple(self, msg: Msg, n: int) -> bytes:
         return self._request(p.simple(msg), n, msg.name.lower())
 
     # -- requests --------------------------------------------------------------------
@@ -198,7 +199,7 @@ class BirdsClient:
         n = p.decode_i32(self._simple(Msg.GET_MY_SCORE, 4))
         if not 0 <= n <= MAX_LEVELS:
             raise ValueError(f"implausible level count {n} in a score list")
-        return p.read_i32s(self._read_exactly(4 * n, "get_my_score", self.last_deadline))
+        return p.read_i32s(bytes(self._read_exactly(4 * n, "get_my_score", self.last_deadline)))
 
     def current_level(self) -> int:
         """Message 14: a byte, or an i32 in the Science Birds dialect."""
@@ -267,8 +268,8 @@ class BirdsClient:
         n = p.decode_i32(self._simple(Msg.GET_SYMBOLIC, 4))
         if not 5 <= n <= MAX_JSON:
             raise ValueError(f"implausible ground-truth length {n}")
-        truth = sb.decode_gt_payload(self._read_exactly(n, "get_symbolic", self.last_deadline))
-        return truth, self._image(self._read_exactly(8, "get_symbolic", self.last_deadline), "get_symbolic")
+        truth = sb.decode_gt_payload(bytes(self._read_exactly(n, "get_symbolic", self.last_deadline)))
+        return truth, self._image(bytes(self._read_exactly(8, "get_symbolic", self.last_deadline)), "get_symbolic")
 
     def level_score(self) -> int:
         """Message 65 (Science Birds): the score of the level being played."""

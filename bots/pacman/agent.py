@@ -125,7 +125,7 @@ class RLPacman:
 
     @staticmethod
     def state_index(view: View) -> int:
-        return features(view).index
+        return features(view).row
 
     def greedy(self, view: View) -> int:
         """The greedy action (ties at random), no learning."""
@@ -148,7 +148,7 @@ class RLPacman:
         lines 6-10), with Table 6.2's reward of its events."""
         if not self.learning:
             return
-        if self._state is None:
+        if self._state is None or self._action is None:
             raise RuntimeError("observe() before act()")
         nxt = self.state_index(outcome.observation.view)
         self.learner.observe(Transition(self._state, self._action, reward(outcome.events, self.config), nxt,

@@ -49,7 +49,7 @@ class TacticPacman(RLPacman):
         self.name = f"rl-pacman-{tactic.name}"
 
     def state_index(self, view: View) -> int:  # type: ignore[override]
-        return features(view, self.tactic).index
+        return features(view, self.tactic).row
 
 
 class TacticEnsemble:

@@ -245,7 +245,8 @@ class MCTSPacman:
         if self.config.act == "direct":
             return Decision(f.target, "calm: s5's target")
         direction = f.target if calm else self.search.best_direction(view)
-        row = self.table[f._replace(target=direction).index]
+        assert self.table is not None  # act="table" comes with one (checked in __init__)
+        row = self.table[f._replace(target=direction).row]
         return Decision(int(np.flatnonzero(row == row.max())[0]))
 
     def observe(self, outcome: Outcome) -> None:
