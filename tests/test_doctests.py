@@ -27,7 +27,7 @@ def _modules() -> list[str]:
     for package in PACKAGES:
         path = importlib.import_module(package).__path__
         names.update(m.name for m in pkgutil.walk_packages(path, package + ".", onerror=_raise))
-    return sorted(names)
+    return sorted(n for n in names if not n.endswith(".__main__"))  # ``python -m arena`` runs on import
 
 
 def _raise(name: str) -> None:
