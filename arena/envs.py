@@ -16,7 +16,7 @@ Importing this module registers them (Gymnasium 1.x has no entry-point plugins):
   and Gymnasium's), the inverted pendulum, Boyan's chains, the puddle world.
 
 The registration lives here, not beside the environments, because sim and rl import
-no other package of the project (shared/DESIGN.md).
+no other package of the project (docs/index.md, section 3).
 """
 
 from __future__ import annotations

@@ -116,7 +116,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
 
 def _game_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="rules profile (spec section 2)")
+    p.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="rules profile (docs/pacman.md)")
     p.add_argument("--ghosts", choices=list(POLICIES), default="thesis", help="ghost policy (sim/pacman/ghosts.py)")
     p.add_argument("--seed", type=int, default=0)
 

@@ -6,7 +6,7 @@ player, not an agent.
 
 Candidates for the bird on the sling (:func:`candidates`), in three stages:
 A. release angles every ``GRID_STEP`` degrees over ``ANGLE_RANGE``, and the low and
-   high angles whose parabola (spec section 3, exact in our world) passes through
+   high angles whose parabola (docs/vision.md, section 6, exact in our world) passes through
    each pig and TNT crate, each with the bird's default tap time (:func:`tap_times`:
    blue and yellow shortly before the parabola first touches anything, black just
    after it or by its fuse, white with the egg above a pig or a crate);

@@ -3,8 +3,8 @@ far each planner's aim lands from its target.
 
 1. Release angles 2..80 degrees in 0.25-degree steps, at full drag (10 sling heights, as
    original agents drag) and at half drag (0.2 s): the largest vertical distance (px)
-   between the simulated path, up to its first contact, and the spec's parabola
-   (``tests/sim/model.py``, the step tables written out from the spec's text). Median,
+   between the simulated path, up to its first contact, and the 2014 parabola
+   (``tests/sim/model.py``, the step tables written out from docs/vision.md, section 6). Median,
    90th percentile and worst over the sweep, and how many angles exceed 1 px and 5 px.
 2. Random targets within reach on an open level: the vertical miss (px) at the
    target's x of the bird shot with the 2014 planner's own release point
@@ -28,7 +28,7 @@ from arena.sim.birds import Shot, World
 from arena.sim.birds.camera import Camera
 from arena.vision.scene import Sling
 
-# the spec's parabola as the tests write it out, independently of the code (tests/sim/model.py)
+# the 2014 parabola (docs/vision.md, section 6) as tests/sim/model.py writes it out, independently of the code
 sys.path.append(str(Path(__file__).resolve().parents[1]))
 from tests.sim.test_flight import SWEEP, deviation, drag_at, open_level  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""The agent side of the AIBIRDS protocol (shared/spec/aibirds.md section 1).
+"""The agent side of the AIBIRDS protocol (docs/protocol.md, sections 1-5).
 
 All our bots talk to a server (ours or an original ABServer) only through
 :class:`BirdsClient`. Every request goes out in one ``sendall``; every reply is read
@@ -35,7 +35,7 @@ from arena.server.protocol import Configuration, GameState, Msg
 __all__ = ["BirdsClient", "Configuration", "GameState", "Msg",
            "ConnectionClosed", "ServerTimeout", "TimeUp", "Rejected", "TEAM"]
 
-TEAM = 28888  # the sample agent's team id (spec section 6)
+TEAM = 28888  # the sample agent's team id (docs/agents.md, section 2)
 
 
 class ConnectionClosed(ConnectionError):

@@ -1,4 +1,4 @@
-"""The AIBIRDS trajectory planner: from a target point to a shot, and back (spec section 3).
+"""The AIBIRDS trajectory planner: from a target point to a shot, and back (docs/vision.md, section 6).
 
 The model every original agent assumes is ``vision.planner_model`` (the 2014 planner's
 step tables, exactly; the simulator makes it true): normalised coordinates
@@ -87,7 +87,7 @@ class Hit:
 
 @dataclass(frozen=True)
 class TrajectoryPlanner:
-    """The planner of spec section 3 with its current ``speed_factor``; ``drag`` is the
+    """The planner of docs/vision.md, section 6, with its current ``speed_factor``; ``drag`` is the
     length of the drag in sling-box heights (original agents drag 10 heights; any drag
     of at least 0.4 s gives full speed); ``original`` makes :meth:`release_points` the
     2014 planner's, to the pixel."""
@@ -128,7 +128,7 @@ class TrajectoryPlanner:
 
     def tap_time(self, sling: Sling, release: Release, target: Point, fraction: float) -> int:
         """The original agents' tap time (ms) for a tap at ``fraction`` of the way from the
-        sling to the target (spec section 3): ``tap_x = sling.x + p (target.x - sling.x)``,
+        sling to the target (docs/vision.md, section 6): ``tap_x = sling.x + p (target.x - sling.x)``,
         truncated to a pixel as the 2014 agent's ``Point`` truncates it."""
         sx = sling.bbox[0]
         return self.tap_time_at_x(sling, release, int((int(target[0]) - sx) * fraction + sx))

@@ -32,7 +32,7 @@ from arena.bots.agent import Agent, Observation, Outcome
 from arena.bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
 from arena.vision import segment
 
-RETRIES = 3  # restarts after a loss (spec section 6: up to 3)
+RETRIES = 3  # restarts after a loss (docs/agents.md, section 2: up to 3)
 PATIENCE = 5  # fruitless screenshots before the level restarts
 WAIT = 0.2  # s between them
 MAX_SHOTS = 50  # shots in one attempt before it counts as lost (no level has so many birds)

@@ -71,7 +71,7 @@ class LinearGaussianPrior:
 
     M = 0 (m x k); C = ``precision`` I_k; W = ``scale`` I_m; n = ``dof`` or, when None, m + 2,
     the smallest integer with a finite prior mean of V (E[V] = W / (n - m - 1)). The default
-    precision 1e-3 is the LBRL value of the authors' code (shared/spec/rl-domains.md); the
+    precision 1e-3 is the LBRL value of the authors' code (docs/rl.md, section 5); the
     default scale 1e-3 makes the prior noise small next to any observed residual.
     """
 

@@ -79,7 +79,7 @@ def dynamics_input(states: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class LBRLConfig:
-    """LBRL's hyper-parameters (Sec. 4.3 and the authors' code, shared/spec/rl-domains.md)."""
+    """LBRL's hyper-parameters (Sec. 4.3 and the authors' code, docs/rl.md section 5)."""
 
     gamma: float
     evaluation: str = "lstd"  # "lstd" or "fvi": API's policy-evaluation step

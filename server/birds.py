@@ -245,7 +245,7 @@ class Connection(RecordedConnection):
 
     def release_drag(self, msg: int, x: int, y: int) -> tuple[int, int, int, int]:
         """(fx, fy, dx, dy): from the sling's reference point to the release point (31, 41),
-        or polar (32, 42: x is theta in hundredths of a degree, y is r in px, spec section 10)."""
+        or polar (32, 42: x is theta in hundredths of a degree, y is r in px, docs/protocol.md message 32)."""
         fx, fy = self.game.reference_point
         dx, dy = p.polar_to_drag(y, x) if msg in p.POLAR_SHOTS else (x - fx, y - fy)
         return fx, fy, dx, dy
@@ -282,7 +282,7 @@ class Connection(RecordedConnection):
         return 1
 
     def ready_for_new_set(self, msg: int) -> tuple[int, ...]:
-        """68 without an evaluation harness (spec section 10): the round's time limit in
+        """68 without an evaluation harness (docs/protocol.md, message 68): the round's time limit in
         seconds, the pack's size, training mode, a set, no novelty information."""
         return (math.ceil(self.config.time_limit * 60), 0, len(self.config.levels), 0, 0, 0, 0)
 

@@ -6,11 +6,12 @@ A dialect is one table of :class:`Request` rows. A row names the request's body 
 handler's value is written, and the "no" form a refused request gets, of the same
 size). The game logic is the same for both dialects; only the rows differ.
 
-- :data:`AIBIRDS_2014`: the 2014 ABServer (shared/spec/aibirds.md section 1), plus the
+- :data:`AIBIRDS_2014`: the 2014 ABServer (docs/protocol.md, section 3), plus the
   Science Birds ids 2, 15, 61 and 65, which collide with no 2014 id.
 - :data:`SCIENCE_BIRDS`: the Science Birds / Phy-Q dialect, every id of
-  shared/spec/science-birds.md section 2 from 1 to 69 but 13 (removed in v0.1), with
-  its exact layouts; where the spec is silent (33/43, polar units), its section 10.
+  docs/protocol.md section 4 from 1 to 69 but 13 (removed in v0.1), with
+  its exact layouts; where the sources are silent (33/43, polar units), our choices
+  (docs/protocol.md, messages 32 and 33).
 
 A connection speaks the 2014 dialect until its first configure; a configure followed at
 once by a mode byte fixes the Science Birds dialect, any other the 2014 one.

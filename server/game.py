@@ -88,7 +88,7 @@ class BirdsGame:
     # -- shots ------------------------------------------------------------------
 
     def shot_problem(self, fx: int, fy: int, dx: int, dy: int) -> str | None:
-        """Why a shot is not valid now (spec section 1), or None."""
+        """Why a shot is not valid now (docs/protocol.md, section 7), or None."""
         state = self.state
         if state != GameState.PLAYING:
             return f"the state is {state.name}, not PLAYING"

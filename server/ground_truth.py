@@ -1,5 +1,5 @@
-"""The ground truth of a running game as Science Birds sends it (shared/spec/science-birds.md
-section 4): one GeoJSON-like FeatureCollection, in screenshot pixels (origin top-left, y down).
+"""The ground truth of a running game as Science Birds sends it (docs/protocol.md,
+section 8): one GeoJSON-like FeatureCollection, in screenshot pixels (origin top-left, y down).
 
 Features, in the game's order: Ground (``yindex``: the first pixel row of the ground),
 Slingshot (the sling box the original vision reports, as a 4-corner polygon),

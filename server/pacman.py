@@ -20,7 +20,7 @@ scored unless over), and clients are dropped ``drop_after`` seconds later.
 
 Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread
 plays 25 ticks per second with the agent's latest move (the Essex competition's
-timing, shared/spec/pacman.md section 2).
+timing, docs/pacman.md section 3).
 """
 
 from __future__ import annotations

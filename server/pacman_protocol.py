@@ -1,4 +1,4 @@
-"""The Ms. Pac-Man wire protocol: AIBIRDS framing (shared/spec/aibirds.md section 1) plus new ids.
+"""The Ms. Pac-Man wire protocol: AIBIRDS framing (docs/protocol.md, section 11) plus new ids.
 
 A request is a 1-byte id and a fixed body; every int is a big-endian i32; every
 reply has a fixed size (``[len:i32][json]`` for the symbolic state). The AIBIRDS ids

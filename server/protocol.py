@@ -1,4 +1,4 @@
-"""The AIBIRDS wire protocol (shared/spec/aibirds.md section 1): ids, states, byte layouts.
+"""The AIBIRDS wire protocol (docs/protocol.md, sections 1-5): ids, states, byte layouts.
 
 Plain TCP. A request is a 1-byte message id and a fixed body; a reply has a fixed
 size that depends on the request. Every int is a 4-byte big-endian signed integer.

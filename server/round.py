@@ -1,6 +1,6 @@
 """A competition round, the same for every game server: its number, its clock, its roster.
 
-The AIBIRDS semantics (shared/spec/aibirds.md section 1): configure replies
+The AIBIRDS semantics (docs/protocol.md, section 9): configure replies
 ``[round][time_limit_min][levels]``, or ``[0][0][0]`` for a team id that is not on
 the roster (a connection without a listed team then has every other request
 refused); once the time limit has passed since the server started, every request is

@@ -1,9 +1,9 @@
-"""The Science Birds / Phy-Q dialect's codec (shared/spec/science-birds.md sections 2-6).
+"""The Science Birds / Phy-Q dialect's codec (docs/protocol.md, sections 4-8).
 
 What differs from the 2014 codec in server/protocol.py: configure carries a mode byte,
 levels and counts are 4-byte ints, a shot is the absolute release point
 ``[x][y][t1][t2]`` (four i32), the game states run 0-13, and the ground truth is a
-block ``[len:u32]`` + JSON + a 5-character trailer (five spaces, spec section 10).
+block ``[len:u32]`` + JSON + a 5-character trailer (five spaces, docs/protocol.md section 8).
 Nothing here does I/O.
 
 >>> release_shot(31, 120, 400, 0, 0).hex()
@@ -21,14 +21,14 @@ from typing import Any
 
 from arena.server.protocol import i32
 
-TRAILER = b"     "  # the 5 characters after each ground-truth JSON (spec section 10: five spaces)
+TRAILER = b"     "  # the 5 characters after each ground-truth JSON (docs/protocol.md section 8: five spaces)
 EMPTY_GROUND_TRUTH: list[dict] = [{"type": "FeatureCollection", "features": []}]
 MAX_GT_FRAMES = 300  # the most ground truths one shot-and-record (38) returns (CL v0.5.2)
 RELEASE_SHOTS = (31, 32, 41, 42)  # cartesian safe, polar safe, cartesian fast, polar fast
 
 
 class State(IntEnum):
-    """The game states of the dialect (reply to 12, spec section 6)."""
+    """The game states of the dialect (reply to 12, docs/protocol.md section 6)."""
 
     UNKNOWN = 0
     MAIN_MENU = 1
@@ -91,7 +91,7 @@ def novelty_description(description: str) -> bytes:
 
 
 def gt_block(ground_truth: Any) -> bytes:
-    """``[u32 len]`` then the JSON and the trailer; ``len`` counts both (spec section 4.1)."""
+    """``[u32 len]`` then the JSON and the trailer; ``len`` counts both (docs/protocol.md section 8)."""
     data = json.dumps(ground_truth, separators=(",", ":")).encode("utf-8") + TRAILER
     return u32(len(data)) + data
 

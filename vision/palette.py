@@ -1,7 +1,7 @@
 """The colours of our screenshots: shared by the renderer (sim.birds.render) and vision.
 
 Every colour is chosen for the MBR code an original AIBIRDS vision expects
-(shared/spec/vision-contract.md): ``code = 64*(R>>5) + 8*(G>>5) + (B>>5)``.
+(docs/vision.md, sections 2-3): ``code = 64*(R>>5) + 8*(G>>5) + (B>>5)``.
 The code each colour must have is pinned in tests/vision/test_palette.py.
 
 >>> mbr_code(WOOD), mbr_code(ICE), mbr_code(STONE), mbr_code(PIG)

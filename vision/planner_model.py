@@ -1,5 +1,5 @@
 """The 2014 AIBIRDS trajectory planner's model, exactly as every original agent computes it
-(spec section 3): one definition, imported by the simulator (which makes it true) and by
+(docs/vision.md, section 6): one definition, imported by the simulator (which makes it true) and by
 the agents (which plan with it). It lives beside the palette in ``vision`` because it is,
 like the palette, a fact about what an agent sees: sim may import it, and the agents
 never import sim.

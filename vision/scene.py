@@ -1,7 +1,7 @@
 """What vision sees in a screenshot: a :class:`Scene` of typed objects, the sling and the terrain.
 
 Plain frozen dataclasses, in screenshot pixels (origin top-left, y down). Type ids are
-the ABType ids of the original AIBIRDS vision (shared/spec/aibirds.md section 4), so a
+the ABType ids of the original AIBIRDS vision (docs/vision.md, section 4), so a
 scene can be compared with, or handed to, code written for the original framework.
 Angles are radians, counter-clockwise as seen on the screen (the world's convention:
 y up), like ``sim.birds.objects.GameObject.angle``.
@@ -26,7 +26,7 @@ Box = tuple[int, int, int, int]  # x, y, width, height (pixels), like java.awt.R
 
 
 class ABType(IntEnum):
-    """Object types with the ids of the original vision (spec section 4)."""
+    """Object types with the ids of the original vision (docs/vision.md, section 4)."""
 
     UNKNOWN = 0
     GROUND = 1
@@ -173,7 +173,7 @@ class SceneObject:
 
 @dataclass(frozen=True)
 class Sling:
-    """The sling as the original MBR vision reports it (vision contract, "Geometry").
+    """The sling as the original MBR vision reports it (docs/vision.md, section 5).
 
     ``bbox`` is the enlarged box (x - w/10, y - h/3, 1.2 w, 4 h/3 in integer arithmetic)
     of the post's flood-fill box; ``drawn`` the post as seen (pixels it covers).
@@ -184,12 +184,12 @@ class Sling:
 
     @property
     def scale(self) -> int:
-        """The planner's scene scale s = width + height of the sling box (spec section 2)."""
+        """The planner's scene scale s = width + height of the sling box (docs/vision.md, section 5)."""
         return self.bbox[2] + self.bbox[3]
 
     @property
     def reference_point(self) -> tuple[int, int]:
-        """(int)(x + 0.5 w), (int)(y + 0.65 w): both offsets use the width (spec section 2)."""
+        """(int)(x + 0.5 w), (int)(y + 0.65 w): both offsets use the width (docs/vision.md, section 5)."""
         x, y, w, _ = self.bbox
         return (int(x + 0.5 * w), int(y + 0.65 * w))
 

@@ -7,7 +7,7 @@ The pipeline (each step a small function below):
 2. labels: every pixel's palette class, through one lookup table on its colour for a
    clean frame, by cores and unmixing for a perturbed one (:mod:`vision.colours`);
 3. the sling (:mod:`vision.sling`): its post to the pixel, the MBR box, scale and
-   reference point (spec section 2, vision contract "Geometry");
+   reference point (docs/vision.md, sections 3 and 5);
 4. regions (:mod:`vision.regions`): blocks, pigs and terrain are outlined in a darker
    colour of their own, 1 px wide, so the fills of touching blocks of one material are
    separate 4-connected regions; TNT and birds are plain, with features drawn on them;
@@ -41,7 +41,7 @@ from arena.vision.regions import Region, find_regions, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
 
-SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive: the score digits (spec section 2)
+SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive: the score digits (docs/vision.md, section 1)
 POST_HEIGHT = 1.1  # world units: the renderer's sling post (sim.birds.camera.SLING_HEIGHT)
 DEFAULT_ZOOM = 40.0  # px per world unit when there is no sling to measure (the bundled levels')
 MATERIAL_OF = {C.WOOD: MATERIAL_TYPES["wood"], C.ICE: MATERIAL_TYPES["ice"], C.STONE: MATERIAL_TYPES["stone"]}
@@ -282,7 +282,7 @@ def assign_birds(birds: list[SceneObject], sling: Sling | None
 
 def _trajectory(f: _Frame) -> Iterator[tuple[float, float]]:
     """Centres of the trajectory dots: light-grey blobs (a core and its lighter rim) of at
-    most 6 x 6 px (vision contract)."""
+    most 6 x 6 px (docs/vision.md, section 3)."""
     dots = (f.labels == C.TRAJECTORY) | (f.labels == C.TRAJECTORY_RIM)
     contours, _ = cv2.findContours(dots.view(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     found = []

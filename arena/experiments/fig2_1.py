@@ -1,6 +1,6 @@
 """Fig. 2.1: RVMTD against GPTD in SARSA-style control on mountain car and the pendulum (Sec. 2.3).
 
-Protocol (Sec. 2.3, shared/spec): 1000 learning episodes, sparsity nu = 0.1; a Gaussian state
+Protocol (Sec. 2.3, docs/rl.md section 5): 1000 learning episodes, sparsity nu = 0.1; a Gaussian state
 kernel per dimension (mountain car: RVMTD 0.08 / 0.0008, GPTD 0.04 / 0.0004; pendulum both
 0.01 / 0.25) times an action kernel (1 for the same action, else 0; GPTD on mountain car
 0.6 for adjacent actions); GPTD's noise variance 1 (mountain car) or 0.1 (pendulum);

@@ -1,6 +1,6 @@
 """Fig. 3.3: online EM against online LSPI with N x N RBF grids per action on puddle world (Sec. 3.3).
 
-Protocol (Sec. 3.3.1, shared/spec): gamma 0.999, cluster threshold nu = 0.7, step size
+Protocol (Sec. 3.3.1, docs/rl.md section 5): gamma 0.999, cluster threshold nu = 0.7, step size
 0.09, epsilon 0.1 decaying; online LSPI with an equidistant N x N grid of Gaussian RBFs
 (width: the grid spacing) per action, N in {15, 20, 25} (900, 1600, 2500 basis functions);
 the mean return of the last 30 episodes after each episode. Online EM uses the part-1

@@ -6,7 +6,7 @@ eps ~ N(0, 1/beta) (Eq. 7.3.1) and the prior w ~ N(0, alpha^-1 I) (Eq. 7.3.4); o
 regressor per (target class, bird) pair, all sharing one :class:`GaussianBasis`.
 
 **Hyperparameters** (the thesis gives no values; ours follow from the score scale of our
-levels, spec section 7: a pig 5000, a destroyed block 500; a shot earns from 0 to about
+levels, docs/level-format.md section 5: a pig 5000, a destroyed block 500; a shot earns from 0 to about
 30,000, plus 10,000 per unused bird on the shot that wins the level):
 
 - ``BETA = 1 / 5000^2``: the noise standard deviation is one pig. Two shots at the

@@ -1,9 +1,9 @@
 """The agent's own forward model of Ms. Pac-Man: a small simulation on the maze graph.
 
-The search agents (bots/pacman/mcts.py) may not import the engine (DESIGN: bots never
+The search agents (bots/pacman/mcts.py) may not import the engine (docs/index.md, section 3: bots never
 import sim), so they play out futures in this model, built from nothing but a
 :class:`~bots.pacman.state.View`. It follows the rules the thesis states and the
-"thesis" rules profile (shared/spec/pacman.md sections 1-2):
+"thesis" rules profile (docs/pacman.md, sections 2-3):
 
 - one tick is one tile step of Ms. Pac-Man; she turns to the requested direction when
   that tile is free, else keeps her direction, then steps if she can;

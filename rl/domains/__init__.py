@@ -1,4 +1,4 @@
-"""The benchmark domains (constants per shared/spec/rl-domains.md)."""
+"""The benchmark domains (constants per docs/rl.md, section 3)."""
 
 from arena.rl.domains.boyan import BoyanChain, spike_features
 from arena.rl.domains.mdp import FiniteMDP, random_mdp

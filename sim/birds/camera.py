@@ -11,8 +11,8 @@ W0 x H0 post is ``w = W0 - 1`` by ``h = H0 - 1``; it then adds the rectangle
 ``(x - w/10, y - h/3, w/10*12, h/3*4)`` in integer arithmetic (the vision
 contract's "x - w/10, y - h/3, 1.2 w, 4 h/3"). From the box come the planner's scene
 scale ``s = width + height`` and its reference point ``(int)(x + 0.5 w), (int)(y + 0.65 w)``
-(spec section 2; the planner returns a ``java.awt.Point``), and from those the physics
-constants that make the planner's model true (spec section 3): gravity
+(docs/vision.md, section 5; the planner returns a ``java.awt.Point``), and from those the physics
+constants that make the planner's model true (docs/vision.md, section 6): gravity
 ``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s. Because an original
 agent computes exactly this box, its planner's model is exact for our world.
 
@@ -32,7 +32,7 @@ from arena.sim.birds.level import Level, Sling, World
 
 SCREEN_WIDTH, SCREEN_HEIGHT = 840, 480
 SLING_WIDTH, SLING_HEIGHT = 0.3, 1.1  # world units (ours)
-TIME_UNIT = 0.815  # seconds per normalised planner time unit (spec section 3)
+TIME_UNIT = 0.815  # seconds per normalised planner time unit (docs/vision.md, section 6)
 
 Box = tuple[int, int, int, int]  # x, y, width, height in pixels, origin top-left
 
@@ -75,7 +75,7 @@ class Camera:
 
     @property
     def gravity(self) -> float:
-        """Gravity in world units/s^2: s / 0.815^2 px/s^2 (spec section 3)."""
+        """Gravity in world units/s^2: s / 0.815^2 px/s^2 (docs/vision.md, section 6)."""
         return self.scale / TIME_UNIT**2 / self.ppu
 
     def world_speed(self, v: float) -> float:

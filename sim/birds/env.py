@@ -5,7 +5,7 @@ reference point the level's sling gives (``Camera.of(level)``, as the server's s
 start there). The action is a ``Box`` of three numbers:
 
 - ``release angle``, radians in [-pi/2, pi/2]: the angle of the drag vector,
-  ``theta_r = atan2(dy, -dx)`` (spec section 3; positive launches upwards);
+  ``theta_r = atan2(dy, -dx)`` (docs/vision.md, section 6; positive launches upwards);
 - ``drag``, in [0, 1]: the fraction of the full-speed drag, ``0.4 s`` pixels (``s`` the
   sling's scale); shorter drags launch proportionally slower;
 - ``tap``, in [0, 1]: when the bird's ability fires, as a fraction of its flight time,

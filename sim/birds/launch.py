@@ -1,4 +1,4 @@
-"""A shot in the wire's terms (spec section 3).
+"""A shot in the wire's terms (docs/vision.md, section 6).
 
 A shot presses at (fx, fy) and drags by (dx, dy) screenshot pixels. The release angle
 is the angle of the drag vector, ``theta_r = atan2(dy, -dx)`` (pixels, y down, so a
@@ -26,7 +26,7 @@ class Shot:
 
     @property
     def release_angle(self) -> float:
-        """theta_r = atan2(release.y - ref.y, ref.x - release.x), radians (spec section 3)."""
+        """theta_r = atan2(release.y - ref.y, ref.x - release.x), radians (docs/vision.md, section 6)."""
         return math.atan2(self.dy, -self.dx)
 
     @property

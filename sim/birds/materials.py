@@ -39,7 +39,7 @@ bird use the "black blast" row, the white bird's egg the "egg blast" row):
 Blasts: impulse and damage fall off linearly to zero at the radius (world units):
 black bird radius 2.0, impulse 3.0, damage 120; egg 1.2, 1.2, 60; TNT 2.4, 3.5, 110.
 
-Scores (spec section 7, Science Birds conventions): a pig 5000; a destroyed block
+Scores (docs/level-format.md section 5, Science Birds conventions): a pig 5000; a destroyed block
 500 whatever its size (TNT scores nothing itself); a damaging hit that does not destroy
 ``10 * round(damage)`` points; each unused bird 10,000 when the level is won.
 """

@@ -1,4 +1,4 @@
-"""Which pigs a plain full-speed shot of the 2014 planner can reach (spec section 3).
+"""Which pigs a plain full-speed shot of the 2014 planner can reach (docs/vision.md, section 6).
 
 The planner works in normalised coordinates, ``x_n = (x - ref.x) / s`` and
 ``y_n = -(y - ref.y) / s`` (screen pixels, up positive), with ``s`` the scene scale

@@ -2,7 +2,7 @@
 
 Every pixel is exactly one colour of :mod:`vision.palette` (no antialiasing): the
 original MBR vision classifies pixels by their 9-bit colour code and forms 4-connected
-segments of one code (shared/spec/vision-contract.md). Shapes follow the camera
+segments of one code (docs/vision.md, section 3). Shapes follow the camera
 exactly: a pixel belongs to a shape when its centre ``(i + 0.5, j + 0.5)`` lies inside
 the outline mapped by :meth:`Camera.to_screen` (half-planes for convex polygons, the
 crossing-number rule for hills, distance for circles), computed with numpy on the
@@ -51,7 +51,7 @@ Point = tuple[float, float]
 Box = tuple[int, int, int, int]  # x0, y0, x1, y1 (exclusive), clipped to the frame
 
 TOP_LEFT = (190, 55)  # the original vision ignores what lies inside (0,0)-(190,55)
-SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive (spec section 2)
+SCORE_REGION = (632, 21, 832, 53)  # x0, y0, x1, y1 inclusive (docs/vision.md, section 1)
 DOT_SPACING = 8.0  # px between trajectory dots: separate 4x4 blobs, 2 per 16 px (the 2014 real-shape
 # vision follows the dots from its reference point only while each is within 30 px of the last)
 SLING_BIRD_TOP = 382  # lowest top row of the bird on the sling (lifted to it, at most LIFT_MAX px)

@@ -1,4 +1,4 @@
-"""Import Science Birds level files (XML, spec section 8) as our :class:`Level`.
+"""Import Science Birds level files (XML, docs/level-format.md section 7) as our :class:`Level`.
 
 Repair. Published level packs are often not well-formed: ``Camera``, ``Slingshot``
 and ``Score`` tags are left unclosed, and the declaration says ``encoding="utf-16"``
@@ -108,7 +108,7 @@ from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from arena.sim.birds.settle import SETTLE_SECONDS, lift_out_of_ground, settle
 from arena.sim.birds.shapes import BLOCKS, SB_BIRDS, SB_PIGS
 
-SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (spec)
+SB_GROUND = -3.5  # y of the ground top in Science Birds coordinates (docs/level-format.md, section 7)
 DEFAULT_CAMERA = {"x": 0.0, "y": -1.0, "maxWidth": 20.0}
 MARGIN = 0.5  # world units everything keeps from the frame's edges
 PLATFORM_SIZE = 0.64  # world units per unit of scaleX / scaleY: Science Birds' platform collider

@@ -1,7 +1,7 @@
 """The Science Birds block set and the sizes of pigs, TNT and birds, in world units.
 
-World units are Science Birds units (spec section 8): a RectSmall is 0.85 x 0.22.
-Sizes marked "ours" are not confirmed by the spec and are chosen here.
+World units are Science Birds units (docs/level-format.md, section 3): a RectSmall is 0.85 x 0.22.
+Sizes marked "ours" are not published for Science Birds and are chosen here.
 
 Every block shape has an *outline* (its outer boundary, used for drawing, overlap
 checks and the ground truth) and one or more convex *pieces* (what pymunk simulates).
@@ -27,7 +27,7 @@ Point = tuple[float, float]
 
 # ours: the hollow shapes' bar thickness and the drawn hole diameter
 _HOLE_BAR = 0.2
-_TRIANGLE_LEG = 0.82  # ours: the spec says "about 0.82 on a side"
+_TRIANGLE_LEG = 0.82  # ours: "about 0.82 on a side" (docs/level-format.md, section 3)
 
 
 @dataclass(frozen=True)
@@ -104,7 +104,7 @@ def _shapes(*shapes: BlockShape) -> dict[str, BlockShape]:
     return {s.name: s for s in shapes}
 
 
-#: Spec section 8 sizes; Circle, CircleSmall and the triangles are ours.
+#: The Science Birds sizes of docs/level-format.md, section 3; Circle, CircleSmall and the triangles are ours.
 BLOCKS: dict[str, BlockShape] = _shapes(
     BlockShape("SquareHole", 0.84, 0.84, "rect", hole=0.84 - 2 * _HOLE_BAR),
     BlockShape("RectFat", 0.85, 0.43, "rect"),
@@ -120,7 +120,7 @@ BLOCKS: dict[str, BlockShape] = _shapes(
     BlockShape("TriangleHole", _TRIANGLE_LEG, _TRIANGLE_LEG, "triangle", hole=0.24),
 )
 
-#: Pig radii by size (ours; the spec gives "BasicSmall about 0.5 across").
+#: Pig radii by size (ours; public generators give "BasicSmall about 0.5 across").
 PIG_RADIUS: dict[str, float] = {"small": 0.25, "medium": 0.35, "big": 0.48}
 
 #: Science Birds pig type names and our sizes.

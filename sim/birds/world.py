@@ -287,7 +287,7 @@ class World:
         return True
 
     def launch(self, shot: Shot) -> Entity:
-        """Put the next bird in flight from the reference point (spec section 3).
+        """Put the next bird in flight from the reference point (docs/vision.md, section 6).
 
         The planner's path is the exact parabola from the reference point. pymunk moves
         a body with its velocity before adding gravity's, so after n steps it lies

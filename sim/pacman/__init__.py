@@ -1,8 +1,8 @@
-"""A tile-based Ms. Pac-Man (shared/spec/pacman.md; thesis chapter 6.1).
+"""A tile-based Ms. Pac-Man (docs/pacman.md; thesis chapter 6.1).
 
 One tick is one tile step of Ms. Pac-Man. ``Game(mazes, rules="thesis", seed=0)``
 plays a full game over a cycle of mazes; ``bundled_mazes()`` are our four mazes
-(pink, light blue, orange, dark blue) built after the spec's section 3 facts.
+(pink, light blue, orange, dark blue) built after the arcade mazes' facts (docs/pacman.md, section 5).
 """
 
 from importlib.resources import files

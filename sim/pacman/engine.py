@@ -1,4 +1,4 @@
-"""The Ms. Pac-Man rules engine: one tick is one tile step of Ms. Pac-Man (spec section 2).
+"""The Ms. Pac-Man rules engine: one tick is one tile step of Ms. Pac-Man (docs/pacman.md, section 2).
 
 A tick, in order (thesis 6.1 first, the Essex engine where the thesis is silent):
 
@@ -168,7 +168,7 @@ class Game:
         return ev
 
     def _frighten(self) -> None:
-        """A power pill: ghosts outside the lair turn edible and reverse (spec section 2)."""
+        """A power pill: ghosts outside the lair turn edible and reverse (docs/pacman.md, section 3)."""
         time = self.rules.edible_time(self.level)
         self.ghosts_eaten = 0
         for k in range(self.n_ghosts):

@@ -2,7 +2,7 @@
 
 Actions: Discrete(4), north, west, south, east (thesis 6.1: "the four directions");
 ``noop=True`` adds action 4, keep going. Reward: the score gained in the tick (the
-ALE's convention, spec section 5). Observation: a dict of arrays (default) or the
+ALE's convention, docs/pacman.md section 10). Observation: a dict of arrays (default) or the
 RGB screenshot (``observation="rgb"``)::
 
     maze     (31, 28) uint8   0 floor, 1 wall, 2 pill, 3 power pill, 4 door, 5 lair

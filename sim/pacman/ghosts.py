@@ -18,7 +18,7 @@ corridor it follows the corridor. ``options`` are directions (0 north, 1 west,
 * :class:`EssexStarterGhost` - like the Essex competition's starter ghosts: flee when
   edible or when Ms. Pac-Man is within 4 tiles (15 nodes) of a power pill, else
   chase with probability 0.9, else random.
-* :class:`DirectionalGhost` - CS188's DirectionalGhost (spec section 5): the best
+* :class:`DirectionalGhost` - CS188's DirectionalGhost (docs/pacman.md, section 4): the best
   options by Manhattan distance (closest, or farthest when scared) share
   ``prob_attack`` = 0.8, every option shares the other 0.2; ties broken at random.
 """

@@ -6,7 +6,7 @@ Our format (``levels/pacman/*.txt``) is one character per tile, row 0 at the top
 
 ====  =========================================================
 ``#``  wall
-``.``  pill (10 points, shared/spec/pacman.md section 1)
+``.``  pill (10 points, docs/pacman.md section 2)
 ``o``  power pill (50 points)
 ``_``  floor without a pill (tunnels, the area around the ghost house)
 ``P``  Ms. Pac-Man's start tile (floor, exactly one)
@@ -71,7 +71,7 @@ class Maze:
 
     @property
     def tunnel_rows(self) -> list[int]:
-        """Rows with a horizontal tunnel (shared/spec/pacman.md section 3, last column)."""
+        """Rows with a horizontal tunnel (docs/pacman.md section 5, the tunnel rows)."""
         return sorted({a[1] for a, b in self.tunnels if a[1] == b[1]})
 
     @property
@@ -248,7 +248,7 @@ def parse_maze_file(text: str, path: str | Path) -> Maze:
 
 
 def parse_cs188(text: str, name: str = "cs188", source: str = "<cs188>") -> Maze:
-    """A Berkeley CS188 layout (spec section 5): ``%`` wall, ``.`` food, ``o`` capsule, ``P`` Pac-Man,
+    """A Berkeley CS188 layout (docs/pacman.md, section 5): ``%`` wall, ``.`` food, ``o`` capsule, ``P`` Pac-Man,
     ``G`` or ``1``-``4`` a ghost. CS188 has no ghost house: a ghost's lair is its start tile.
 
     Read as CS188 reads it: every line is stripped of surrounding whitespace, the first

@@ -1,7 +1,7 @@
 """Screenshots of a Ms. Pac-Man game: an RGB array, ``TILE`` pixels per tile (8: 224 x 248).
 
 Drawn with pygame on an off-screen surface (headless: the dummy SDL drivers are
-set before pygame is imported). Walls take the maze's colour (spec section 3: pink,
+set before pygame is imported). Walls take the maze's colour (docs/pacman.md section 5: pink,
 light blue, orange, dark blue); ghosts their arcade colours (thesis 6.1: Blinky red,
 Pinky pink, Inky cyan, Sue orange), blue while edible.
 """

@@ -1,4 +1,4 @@
-"""Rules profiles: speeds, timers and scores (shared/spec/pacman.md sections 1-2).
+"""Rules profiles: speeds, timers and scores (docs/pacman.md, sections 2-3).
 
 The thesis' rules come first (pill 10, power pill 50, ghosts 200 * 2^(n-1), 3 lives,
 an extra life every 10,000 points in its full-game test). Speeds and timers come

@@ -83,7 +83,7 @@ def test_rewards_add_up_to_the_score_and_a_lost_level_terminates():
 
 def test_the_tap_is_a_fraction_of_the_flight_and_bad_levels_are_named():
     """Flight time to the reference height: 2 v sin(phi) units of 815 ms; the tap clock
-    starts pullback_ms = 0.4 * 815 / v before the reference point (spec section 3)."""
+    starts pullback_ms = 0.4 * 815 / v before the reference point (docs/vision.md, section 6)."""
     from arena.vision import planner_model as pm
 
     env = AngryBirdsEnv()

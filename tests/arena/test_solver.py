@@ -63,7 +63,7 @@ def test_first_hit_is_when_the_bird_reaches_the_pig():
 def test_tap_times_by_bird():
     def taps(bird):
         """The tap times, and the first hit on the wire's tap clock (ms after release: the
-        flight time plus the pull-back 0.4 * 815 / v of spec section 3's tap formula)."""
+        flight time plus the pull-back 0.4 * 815 / v of the tap formula (docs/vision.md, section 6))."""
         world = World(from_dict(level_doc([{"size": "medium", "x": 13.0, "y": 1.35}], birds=(bird,))))
         deg = aim(world, (13.0, 1.35))[0]
         shot = shot_at(world, deg)

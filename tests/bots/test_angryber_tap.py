@@ -1,5 +1,5 @@
 """AngryBER's tap timing (thesis Sec. 7.3.5): the fraction of the way by bird, read back
-from the tap time with the planner model written out here (spec section 3's tap formula:
+from the tap time with the planner model written out here (the tap formula of docs/vision.md, section 6:
 the bird starts 0.4 s back along its flight, so ``ms`` after release it is at
 x = ref.x - 0.4 s cos phi + s ux ms / 815), and the white bird's egg falling onto its
 target in the simulator."""

@@ -1,5 +1,5 @@
-"""The naive agent's choices on hand-built scenes, against spec section 6 (the baseline) and
-section 3 (the reach of the planner and the tap formula), written out here."""
+"""The naive agent's choices on hand-built scenes, against docs/agents.md section 2 (the baseline) and
+docs/vision.md section 6 (the reach of the planner and the tap formula), written out here."""
 
 import math
 
@@ -117,8 +117,8 @@ def test_nothing_in_reach_shoots_the_farthest_reachable_point_towards_the_pigs(s
     cross = (tx - RX) * (cy - RY) - (ty - RY) * (cx - RX)
     assert abs(cross) / math.dist((RX, RY), (cx, cy)) < 1e-6
     assert (tx - RX) * (cx - RX) > 0
-    # ... inside the spec's reach, within 10 px of its edge (the planner's speeds near 45
-    # degrees are below the 2.79 of the spec's reach test), and 1 px further along the ray
+    # ... inside the 2014 planner's reach, within 10 px of its edge (the planner's speeds near 45
+    # degrees are below the 2.79 of its reach test, docs/vision.md section 6), and 1 px further along the ray
     # the planner has no release point
     unit = ((cx - RX) / math.dist((RX, RY), (cx, cy)), (cy - RY) / math.dist((RX, RY), (cx, cy)))
     assert spec_reachable((tx, ty))

@@ -1,7 +1,7 @@
-"""The trajectory planner against the spec's formulas (section 3) and against the simulator.
+"""The trajectory planner against the formulas of docs/vision.md (section 6) and against the simulator.
 
-The spec's model is written out independently in ``tests.sim.model`` (the step tables of
-shared/spec/aibirds.md); numbers come from it, not from the planner.
+The 2014 model is written out independently in ``tests.sim.model`` (the step tables of
+docs/vision.md, section 6); numbers come from it, not from the planner.
 """
 
 import math
@@ -21,7 +21,7 @@ S, (RX, RY) = 69, (119, 389)
 
 
 def spec_search(x, y, t, factor):
-    """The spec's search: thetas from t - 0.1 to t + 0.1 by accumulated 0.001 steps, each
+    """The 2014 search: thetas from t - 0.1 to t + 0.1 by accumulated 0.001 steps, each
     taken as a flight angle with the speed looked up by itself; the first least error wins."""
     best, best_err, theta = None, 1000.0, t - 0.1
     while theta <= t + 0.1:
@@ -80,12 +80,12 @@ def test_release_points_are_whole_pixel_drags_through_the_target(target):
         assert length == pytest.approx(10 * SLING.bbox[3], abs=1.5)  # original agents drag 10 sling heights
         assert r.angle == pytest.approx(math.atan2(r.drag[1], -r.drag[0]))
         assert abs(r.angle - theta) <= 0.03 + math.sqrt(2) / length  # near the 2014 angle
-        assert abs(spec_y(r.angle, target[0]) - target[1]) < 1.0  # the spec's path passes through
+        assert abs(spec_y(r.angle, target[0]) - target[1]) < 1.0  # the 2014 model's path passes through
 
 
 def test_ours_hit_where_the_2014_aim_misses():
     """(350, 410) is a target where the 2014 search's release angle crosses a breakpoint:
-    its own path, through the spec's tables, misses by 6.1 px; ours passes within 1 px.
+    its own path, through the 2014 tables, misses by 6.1 px; ours passes within 1 px.
     (575, 310) lies in a gap of the step tables: no release angle at all passes within
     2 px (the nearest path at x = 575 is at y = 316), so we give none."""
     theta = spec_release((350, 410))[0]
@@ -127,7 +127,7 @@ def test_tap_time_formula():
 
 def test_time_at_x_is_the_simulators_tap_clock():
     """Half a simulated second after the bird leaves the reference point, the tap clock
-    reads 500 ms plus the pull-back, 0.4 * 815 / v ms (spec section 3's tap formula)."""
+    reads 500 ms plus the pull-back, 0.4 * 815 / v ms (docs/vision.md section 6's tap formula)."""
     level = load(bundled_levels("tutorial")[0])
     world = World(level)
     sling = segment(screenshot(world)).sling

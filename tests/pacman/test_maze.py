@@ -1,11 +1,11 @@
-"""Maze format, CS188 import, validation errors, and the spec's section 3 facts for our four mazes."""
+"""Maze format, CS188 import, validation errors, and the facts of docs/pacman.md, section 5 for our four mazes."""
 
 import pytest
 
 from arena.sim.pacman import MazeError, bundled_mazes, load_maze, parse_cs188, parse_maze
 from arena.sim.pacman.graph import graph
 
-# shared/spec/pacman.md section 3: (pills, power-pill tiles, tunnel rows)
+# docs/pacman.md section 5: (pills, power-pill tiles, tunnel rows)
 FACTS = {
     "pink": (220, {(1, 2), (26, 2), (1, 27), (26, 27)}, [8, 17]),
     "light-blue": (240, {(1, 4), (26, 4), (1, 26), (26, 26)}, [1, 23]),

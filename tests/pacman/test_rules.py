@@ -1,4 +1,4 @@
-"""Each rule in isolation on tiny hand-made mazes (thesis 6.1, shared/spec/pacman.md sections 1-2)."""
+"""Each rule in isolation on tiny hand-made mazes (thesis 6.1, docs/pacman.md sections 2-3)."""
 
 import random
 

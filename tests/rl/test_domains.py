@@ -1,4 +1,4 @@
-"""Every domain against steps computed by hand from the spec's constants."""
+"""Every domain against steps computed by hand from the constants of docs/rl.md, section 3."""
 
 import dataclasses
 import math

@@ -1,4 +1,4 @@
-"""shared/DESIGN.md's rules for rl/: imports none of the other packages; modules stay small."""
+"""The rules of docs/index.md (section 3) for rl/: imports none of the other packages; modules stay small."""
 
 import ast
 import pathlib

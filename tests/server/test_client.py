@@ -1,5 +1,5 @@
 """bots/client.py against a tiny fake server (127.0.0.1, port 0, one thread) that reads
-exact requests and answers golden replies written by hand from shared/spec/aibirds.md."""
+exact requests and answers golden replies written by hand from docs/protocol.md."""
 
 import socket
 import statistics

@@ -1,5 +1,5 @@
 """The codec of server/protocol.py against golden bytes written by hand from
-shared/spec/aibirds.md section 1 (our encoders are compared with the literals, never
+docs/protocol.md, sections 3 and 5 (our encoders are compared with the literals, never
 the other way round), plus a fuzz test of every decoder."""
 
 import inspect

@@ -7,7 +7,7 @@ from arena.server.round import Round
 
 
 def test_the_clock_runs_from_the_start_and_drops_after_the_grace_period():
-    r = Round(time_limit=1.5, drop_after=180.0, started=1000.0)  # 90 s round, 3 min grace (spec section 1)
+    r = Round(time_limit=1.5, drop_after=180.0, started=1000.0)  # 90 s round, 3 min grace (docs/protocol.md, section 9)
     assert r.ends_at == 1090.0
     assert not r.time_up(now=1089.99) and r.time_up(now=1090.0)
     assert not r.over(now=1269.99) and r.over(now=1270.0)

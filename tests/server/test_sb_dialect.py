@@ -1,7 +1,7 @@
-"""The Science Birds / Phy-Q dialect against shared/spec/science-birds.md section 2.
+"""The Science Birds / Phy-Q dialect against docs/protocol.md, section 4.
 
-Golden bytes are written by hand from the spec's table (never from our encoders); the
-flow test drives a live server with a small client of its own, written from the spec,
+Golden bytes are written by hand from the table of docs/protocol.md (never from our encoders); the
+flow test drives a live server with a small client of its own, written from that page,
 the way the Phy-Q environment does."""
 
 import json
@@ -24,7 +24,7 @@ def hx(text: str) -> bytes:
     return bytes.fromhex(text)
 
 
-# -- the table: every id of spec section 2 that Phy-Q uses, with its sizes -------------
+# -- the table: every id of docs/protocol.md section 4 that Phy-Q uses, with its sizes -------------
 
 # id: (request body bytes after the id, reply bytes) for every fixed layout of section 2;
 # None where the size depends on the content
@@ -83,11 +83,11 @@ def test_golden_replies_decode():
             sb.decode_state(bad)
 
 
-# -- a Phy-Q client of our own, from the spec -----------------------------------------
+# -- a Phy-Q client of our own, from docs/protocol.md--------------------------------------
 
 
 class PhyQ(Raw):
-    """The requests of the Phy-Q agent client, byte for byte from spec section 2."""
+    """The requests of the Phy-Q agent client, byte for byte from docs/protocol.md section 4."""
 
     def send(self, data: bytes) -> None:
         self.sock.sendall(data)
@@ -101,7 +101,7 @@ class PhyQ(Raw):
     def gt(self) -> list:
         n = struct.unpack(">I", self.read(4))[0]
         data = self.read(n)
-        assert data[-5:] == b"     "  # the trailer: five spaces (spec section 10)
+        assert data[-5:] == b"     "  # the trailer: five spaces (docs/protocol.md section 8)
         return json.loads(data[:-5])
 
     def screenshot(self) -> tuple[int, int]:
@@ -132,7 +132,7 @@ def test_the_phyq_environment_flow(phyq):
     c = phyq()
     assert c.ask("01 00000b48 01", 3) == bytes([1, 0x7F, N])  # configure, mode 1 (training)
     assert c.ask("02 00000032", 1) == b"\x01"  # simulation speed 50
-    assert c.ask("44", 19) == struct.pack(">IIIIBBB", 0, 0, N, 0, 0, 0, 0)  # ready for new set (spec section 10)
+    assert c.ask("44", 19) == struct.pack(">IIIIBBB", 0, 0, N, 0, 0, 0, 0)  # ready for new set (docs/protocol.md)
     assert c.u32("35") == 1  # load next available level: the first
     assert c.ask("0c", 1) == b"\x05"  # PLAYING
     assert c.u32("0e") == 1 and c.u32("0f") == N

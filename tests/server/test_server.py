@@ -1,4 +1,4 @@
-"""The Angry Birds server over real sockets on 127.0.0.1, with bytes from the spec's table."""
+"""The Angry Birds server over real sockets on 127.0.0.1, with bytes from the tables of docs/protocol.md."""
 
 import json
 import socket

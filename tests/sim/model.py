@@ -1,14 +1,14 @@
-"""The AIBIRDS planner model written out from the spec (section 3), for tests to aim with.
+"""The AIBIRDS planner model written out from docs/vision.md (section 6), for tests to aim with.
 
 Independent of the simulator's own code: tables and formulas are copied from
-shared/spec/aibirds.md.
+docs/vision.md.
 """
 
 import math
 
 from arena.sim.birds import from_dict
 
-# spec section 3: breakpoints L (rad), corrections C (rad), speeds V (normalised)
+# docs/vision.md section 6: breakpoints L (rad), corrections C (rad), speeds V (normalised)
 L = [0.130, 0.215, 0.296, 0.381, 0.476, 0.567, 0.657, 0.741, 0.832, 0.924, 1.014, 1.106, 1.197]
 C = [0.052, 0.057, 0.063, 0.066, 0.056, 0.054, 0.050, 0.053, 0.042, 0.038, 0.034, 0.029, 0.025]
 V = [2.900, 2.880, 2.866, 2.838, 2.810, 2.800, 2.790, 2.773, 2.763, 2.745, 2.740, 2.735, 2.730]
@@ -41,7 +41,7 @@ def speed(phi, factor=1.005):
 
 
 def sling(box):
-    """Scale and reference point of a sling box (spec section 2)."""
+    """Scale and reference point of a sling box (docs/vision.md, section 5)."""
     x, y, w, h = box
     return w + h, (int(x + 0.5 * w), int(y + 0.65 * w))  # java.awt.Point: truncated
 
@@ -60,7 +60,7 @@ def parabola_rad(theta_r, stretch=1.0):
 
 
 def pullback_ms(release_deg, stretch=1.0):
-    """The tap clock's lead (spec section 3's tap formula): the bird starts 0.4 s back along
+    """The tap clock's lead (docs/vision.md section 6's tap formula): the bird starts 0.4 s back along
     its flight, 0.4 cos(phi) / ux = 0.4 / v time units of 815 ms before the reference point."""
     return 0.4 * 815 / (speed(flight_angle(math.radians(release_deg))) * min(1.0, stretch))
 

@@ -36,7 +36,7 @@ def test_the_packs_ship_as_package_data():
 
 
 def test_every_pig_of_every_bundled_level_is_within_the_planners_full_speed_reach():
-    # otherwise a 2014 agent finds no release point for it and never shoots (spec section 3)
+    # otherwise a 2014 agent finds no release point for it and never shoots (docs/vision.md, section 6)
     assert len(LEVELS) == 49
     out = [f"{_id(path)}: {r.describe()}" for path in LEVELS for r in unreachable_pigs(load(path))]
     assert out == []
@@ -100,7 +100,7 @@ def test_episode_make_up(pack):
 
 def test_the_episodes_use_the_whole_science_birds_block_set():
     shapes = {b.shape for pack in EPISODES for p in bundled_levels(pack) for b in load(p).blocks}
-    assert shapes == set(BLOCKS)  # the 12 types of spec section 8
+    assert shapes == set(BLOCKS)  # the 12 types of docs/level-format.md, section 3
 
 
 def test_the_right_bird_for_the_material_is_in_the_queue():

@@ -1,7 +1,7 @@
-"""The bird flies the 2014 planner's parabola until its first collision (spec section 3).
+"""The bird flies the 2014 planner's parabola until its first collision (docs/vision.md, section 6).
 
-Expected paths come from ``tests.sim.model``, the spec's step tables written out from
-the spec's text, never from the simulator's or the planner's code.
+Expected paths come from ``tests.sim.model``, the 2014 step tables written out from
+docs/vision.md, section 6, never from the simulator's or the planner's code.
 """
 
 import math
@@ -38,7 +38,7 @@ def drag_at(theta, length):
 
 def deviation(world, shot, scale, ref):
     """Largest vertical distance (px) between the simulated path, up to its first contact,
-    and the spec's parabola for the shot's release angle and stretch; and the path length."""
+    and the 2014 parabola for the shot's release angle and stretch; and the path length."""
     a, b = parabola_rad(shot.release_angle, shot.drag / (0.4 * scale))
     world.launch(shot)
     for _ in range(round(6 / DT)):
@@ -60,7 +60,7 @@ SWEEP = [math.radians(2 + 0.25 * k) for k in range(313)]  # 2..80 degrees
 def test_path_lies_within_1px_of_the_2014_parabola(half):
     level = open_level(21.0)
     cam = Camera.of(level)
-    x, y, w, h = cam.sling_box  # spec section 2: scale and reference point of the reported box
+    x, y, w, h = cam.sling_box  # docs/vision.md section 5: scale and reference point of the reported box
     s, ref = w + h, (int(x + 0.5 * w), int(y + 0.65 * w))
     assert cam.scale == s and cam.reference_point == ref
     length = 0.2 * s if half else 10 * h  # original agents drag far past full stretch
@@ -108,8 +108,8 @@ def test_flight_time_is_815_ms_per_normalised_unit():
 
 @pytest.mark.parametrize("release_deg", [20.0, 38.0, 55.0])
 def test_a_2014_tap_fires_where_its_planner_meant(release_deg):
-    """The 2014 tap formula t = ((tap_x - ref.x + 0.4 s cos phi) / s) / ux * 815 (spec
-    section 3): a blue bird tapped at that time splits with the bird at tap_x, to within
+    """The 2014 tap formula t = ((tap_x - ref.x + 0.4 s cos phi) / s) / ux * 815 (docs/vision.md,
+    section 6): a blue bird tapped at that time splits with the bird at tap_x, to within
     one step of flight."""
     level = from_dict({**to_dict(open_level(21.0)), "birds": ["blue"]})
     cam = Camera.of(level)

@@ -1,4 +1,4 @@
-"""The 2014 planner's full-speed envelope (spec section 3), with numbers worked by hand.
+"""The 2014 planner's full-speed envelope (docs/vision.md, section 6), with numbers worked by hand.
 
 The world is 21 x 12 units with the sling at (3, 1): 40 px per unit, screen
 ``px = 40 x``, ``py = 480 - 40 y``; the sling box gives ``s = 69`` and the reference

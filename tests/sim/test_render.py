@@ -1,4 +1,4 @@
-"""The renderer against the vision contract (shared/spec/vision-contract.md).
+"""The renderer against the vision contract (docs/vision.md, section 3).
 
 Every number here comes from the contract or the camera, not from the renderer: MBR
 codes ``64*(R>>5) + 8*(G>>5) + (B>>5)``, 4-connected segments, the sling flood fill

@@ -1,4 +1,4 @@
-"""Importing Science Birds XML levels (spec section 8), including the malformed files real packs hold.
+"""Importing Science Birds XML levels (docs/level-format.md, section 7), including the malformed files real packs hold.
 
 Expected numbers come from the documented mapping (sim/birds/science_birds.py):
 W = Camera maxWidth, H = W * 480 / 840, x = x_sb - cx + W/2, y = y_sb - (cy - H/2),

@@ -5,9 +5,9 @@ overlaps of 0.010-0.169 world units between pigs, blocks and platforms, bodies s
 0.25-0.78 units into the ground, rotated and scaled platforms, ``width ="..."``,
 ``Score highScore``, ``material=""``, unclosed ``Camera``, novelty objects.
 
-Expected numbers come from the spec and the mapping (sim/birds/science_birds.py):
+Expected numbers come from docs/level-format.md and the mapping (sim/birds/science_birds.py):
 camera (0, -1) with maxWidth 20 gives W = 20, H = 20 * 480 / 840, so ours = SB + (10, H/2 + 1)
-and the ground top at -3.5 maps to H/2 - 2.5. Sizes: RectSmall 0.85 x 0.22 (spec); an
+and the ground top at -3.5 maps to H/2 - 2.5. Sizes: RectSmall 0.85 x 0.22 (docs/level-format.md, section 3); an
 imported level plays with Science Birds' bodies (``sim.birds.physics``): a BasicSmall is
 0.45 high, a BasicMedium 0.76, a CircleSmall 0.41 (its colliders); the TNT box from
 ``sim.birds.shapes``.

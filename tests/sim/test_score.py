@@ -1,4 +1,4 @@
-"""Scoring arithmetic and outcomes (spec section 7, Science Birds conventions)."""
+"""Scoring arithmetic and outcomes (docs/level-format.md section 5, Science Birds conventions)."""
 
 import pytest
 

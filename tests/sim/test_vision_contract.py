@@ -1,4 +1,4 @@
-"""Our frames fall inside the filters of the 2014 AIBIRDS visions (shared/spec/vision-contract.md).
+"""Our frames fall inside the filters of the 2014 AIBIRDS visions (docs/vision.md, section 3).
 
 Each test renders a frame and checks it with the published numbers of one filter of the
 2014 MBR vision (9-bit codes ``64 (R >> 5) + 8 (G >> 5) + (B >> 5)``, segment boxes) or

@@ -1,12 +1,12 @@
-"""Every palette colour has the MBR code the original vision expects (vision contract table;
-spec section 5): ``code = 64 (R >> 5) + 8 (G >> 5) + (B >> 5)``."""
+"""Every palette colour has the MBR code the original vision expects (docs/vision.md,
+sections 2-3): ``code = 64 (R >> 5) + 8 (G >> 5) + (B >> 5)``."""
 
 import pytest
 
 from arena.vision import palette
 from arena.vision.colours import CLASSES
 
-CONTRACT = {  # name in vision.palette: code from shared/spec/vision-contract.md
+CONTRACT = {  # name in vision.palette: code from docs/vision.md, section 3
     "SKY": 375, "GROUND": 11, "SLING": 345, "SLING_MARK": 64, "PIG": 376, "PIG_SNOUT": 250,
     "WOOD": 481, "ICE": 311, "STONE": 365, "TNT": 410, "TNT_RED": 457, "TNT_WHITE": 511, "BEAK": 488,
     "YELLOW_MARK": 288, "WHITE_MARK_A": 508, "WHITE_MARK_B": 510, "BLACK_MARK": 64, "TRAJECTORY": 438,

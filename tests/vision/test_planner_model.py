@@ -1,6 +1,6 @@
-"""The 2014 planner's step tables (spec section 3), value by value.
+"""The 2014 planner's step tables (docs/vision.md, section 6), value by value.
 
-Every expected number is read off the spec's table by hand: L (breakpoints, rad),
+Every expected number is read off the table of docs/vision.md by hand: L (breakpoints, rad),
 C (corrections, rad), V (speeds) and the scale factor 1.005.
 """
 

@@ -1,5 +1,5 @@
-"""Scene types: the sling box rule of the vision contract, spec section 2's scale and
-reference point, ABType ids of spec section 4, measures, and the JSON round trip."""
+"""Scene types: the sling box rule, scale and reference point of
+docs/vision.md section 5, ABType ids of its section 4, measures, and the JSON round trip."""
 
 import json
 import math

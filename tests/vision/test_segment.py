@@ -1,7 +1,7 @@
 """Scene extraction on rendered screenshots of hand-built levels with known objects.
 
 Expected values come from the world geometry (``px = x ppu``, ``py = 480 - y ppu``,
-block sizes of spec section 8 and sim.birds.shapes) and the vision contract's sling rule.
+block sizes of docs/level-format.md section 3 and sim.birds.shapes) and the vision contract's sling rule.
 """
 
 import math

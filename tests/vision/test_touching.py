@@ -17,7 +17,7 @@ def count(objects, material="wood"):
 
 @pytest.mark.parametrize("material", ["wood", "ice", "stone"])
 def test_side_by_side_and_stacked(material):
-    w, h = 0.85, 0.22  # RectSmall (spec section 8)
+    w, h = 0.85, 0.22  # RectSmall (docs/level-format.md, section 3)
     objs = [block_object(k, "RectSmall", material, 8.0 + w * k, 1.0 + h / 2, 0.0) for k in range(3)]
     objs += [block_object(3 + k, "RectSmall", material, 12.0, 1.0 + h / 2 + h * k, 0.0) for k in range(4)]
     n, scene = count(objs, material)
