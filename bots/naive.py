@@ -1,4 +1,4 @@
-"""The naive agent: the AIBIRDS competition baseline (shared/spec/aibirds.md section 6).
+"""The naive agent: the AIBIRDS competition baseline (docs/agents.md, section 2).
 
 Per shot it picks a random pig; if the pig's centre is within 10 px of the previous
 target, the aim moves 10 px in a random direction (so a pig that survived a shot is not

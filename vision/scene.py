@@ -1,7 +1,7 @@
 """What vision sees in a screenshot: a :class:`Scene` of typed objects, the sling and the terrain.
 
 Plain frozen dataclasses, in screenshot pixels (origin top-left, y down). Type ids are
-the ABType ids of the original AIBIRDS vision (shared/spec/aibirds.md section 4), so a
+the ABType ids of the original AIBIRDS vision (docs/vision.md, section 4), so a
 scene can be compared with, or handed to, code written for the original framework.
 Angles are radians, counter-clockwise as seen on the screen (the world's convention:
 y up), like ``sim.birds.objects.GameObject.angle``.
@@ -28,7 +28,7 @@ Point = tuple[float, float]
 
 
 class ABType(IntEnum):
-    """Object types with the ids of the original vision (spec section 4)."""
+    """Object types with the ids of the original vision (docs/vision.md, section 4)."""
 
     UNKNOWN = 0
     GROUND = 1
@@ -175,7 +175,7 @@ class SceneObject:
 
 @dataclass(frozen=True)
 class Sling:
-    """The sling as the original MBR vision reports it (vision contract, "Geometry").
+    """The sling as the original MBR vision reports it (docs/vision.md, section 5).
 
     ``bbox`` is the enlarged box of the post's flood-fill box
     (:func:`vision.sling_geometry.mbr_sling_box`); ``drawn`` the post as seen (pixels it

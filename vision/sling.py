@@ -19,7 +19,7 @@ from arena.vision import colours, palette
 from arena.vision.scene import Sling
 from arena.vision.sling_geometry import Box, mbr_sling_box
 
-MIN_WIDTH, MIN_HEIGHT = 6, 8  # vision contract: at least 6 x 8 px
+MIN_WIDTH, MIN_HEIGHT = 6, 8  # docs/vision.md, section 5: at least 6 x 8 px
 _SLING = np.array(palette.SLING, np.float32)
 
 

@@ -20,7 +20,7 @@ module sits below the engine (sim/pacman/engine.py's ``Game`` is a Board).
 * :class:`EssexStarterGhost` - like the Essex competition's starter ghosts: flee when
   edible or when Ms. Pac-Man is within 4 tiles (15 nodes) of a power pill, else
   chase with probability 0.9, else random.
-* :class:`DirectionalGhost` - CS188's DirectionalGhost (spec section 5): the best
+* :class:`DirectionalGhost` - CS188's DirectionalGhost (docs/pacman.md, section 4): the best
   options by Manhattan distance (closest, or farthest when scared) share
   ``prob_attack`` = 0.8, every option shares the other 0.2; ties broken at random.
 """
