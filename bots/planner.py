@@ -262,7 +262,7 @@ def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) 
     through ``toward``, with its release points; None if ``toward`` is not right of the
     reference point (no drag pulling left reaches it).
 
-    The planner's reach (the safety parabola of spec section 3) is convex and holds the
+    The planner's reach (the safety parabola of docs/vision.md, section 6) is convex and holds the
     points just right of the reference point, so the ray's reachable part is one segment
     from the reference point: its far end is found by doubling, then bisection."""
     (rx, ry), (tx, ty) = sling.reference_point, toward

@@ -27,7 +27,7 @@ MAX_GT_FRAMES = 300  # the most ground truths one shot-and-record (38) returns (
 RELEASE_SHOTS = (31, 32, 41, 42)  # cartesian safe, polar safe, cartesian fast, polar fast
 
 
-#: The game states of the dialect (reply to 12, spec section 6): the 2014 ones, 0-7
+#: The game states of the dialect (reply to 12, docs/protocol.md section 6): the 2014 ones, 0-7
 #: (:class:`server.protocol.GameState`), then the Science Birds additions 8-13.
 State = IntEnum("State", [(s.name, s.value) for s in GameState] + [
     ("NEWTESTSET", 8), ("NEWTRAININGSET", 9), ("RESUMETRAINING", 10), ("NEWTRIAL", 11),

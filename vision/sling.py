@@ -7,7 +7,7 @@ membership of each pixel line across the side (the pixel's projection between th
 colour just outside and the sling colour) crosses 1/2 at the side, which a symmetric
 blur, noise and JPEG leave in place. From the drawn box comes the MBR box of the
 vision contract (:func:`vision.sling_geometry.mbr_sling_box`), hence the scale and the
-reference point of spec section 2.
+reference point of docs/vision.md, section 5.
 """
 
 from __future__ import annotations

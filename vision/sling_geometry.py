@@ -6,10 +6,10 @@ planner works in its units (``vision.planner_model``). In screenshot pixels, ori
 top-left, y down:
 
 - the sling box: the post's flood-fill box, enlarged (:func:`mbr_sling_box`);
-- the scene scale ``s = width + height`` of the box (spec section 2, :func:`scale`);
+- the scene scale ``s = width + height`` of the box (docs/vision.md, section 5, :func:`scale`);
 - the reference point, where the bird sits and leaves from,
   ``((int)(x + 0.5 w), (int)(y + 0.65 w))``: both offsets use the width, and the
-  planner returns a ``java.awt.Point`` (spec section 2, :func:`reference_point`).
+  planner returns a ``java.awt.Point`` (docs/vision.md, section 5, :func:`reference_point`).
 
 >>> box = mbr_sling_box((114, 396, 12, 44))
 >>> box, scale(box), reference_point(box)
@@ -37,11 +37,11 @@ def mbr_sling_box(drawn: Box) -> Box:
 
 
 def scale(box: Box) -> int:
-    """The planner's scene scale ``s`` = width + height of the sling box (spec section 2)."""
+    """The planner's scene scale ``s`` = width + height of the sling box (docs/vision.md, section 5)."""
     return box[2] + box[3]
 
 
 def reference_point(box: Box) -> tuple[int, int]:
-    """``((int)(x + 0.5 w), (int)(y + 0.65 w))`` of the sling box (spec section 2)."""
+    """``((int)(x + 0.5 w), (int)(y + 0.65 w))`` of the sling box (docs/vision.md, section 5)."""
     x, y, w, _ = box
     return (int(x + 0.5 * w), int(y + 0.65 * w))

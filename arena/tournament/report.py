@@ -1,7 +1,7 @@
 """A tournament's summary from its result lines: per level and bot the thesis' Table 7.2
 columns (3-star threshold, mean, std, median, IQR, min, max) and the win rate, as
 Markdown and CSV; the competition's ranking (the sum over levels of each bot's best
-score, spec section 7); charts (per pack, the scores of each level as box plots per bot
+score, docs/protocol.md section 9); charts (per pack, the scores of each level as box plots per bot
 with the level's 3-star threshold and, below, the runs each bot won; the wins of each bot).
 
 The statistics of a level and bot are over its runs, a run's score being the level's

@@ -8,7 +8,7 @@ post (whole pixels, at least 11 x 12).
 ``sling_box`` is the box the original AIBIRDS vision (MBR) reports for that post, to
 the pixel, and from it come the planner's scene scale and reference point: the sling's
 geometry of :mod:`vision.sling_geometry`, which vision measures the same way. From those
-come the physics constants that make the planner's model true (spec section 3): gravity
+come the physics constants that make the planner's model true (docs/vision.md, section 6): gravity
 ``s / 0.815^2`` px/s^2 and launch speed ``v * s / 0.815`` px/s, 0.815 s being the
 planner's time unit (:data:`vision.planner_model.TIME_UNIT_MS`). Because an original
 agent computes exactly this box, its planner's model is exact for our world.
@@ -73,7 +73,7 @@ class Camera:
 
     @property
     def gravity(self) -> float:
-        """Gravity in world units/s^2: s / 0.815^2 px/s^2 (spec section 3)."""
+        """Gravity in world units/s^2: s / 0.815^2 px/s^2 (docs/vision.md, section 6)."""
         return self.scale / _TIME_UNIT**2 / self.ppu
 
     def world_speed(self, v: float) -> float:

@@ -76,7 +76,7 @@ def test_golden_ground_truth_block():
 
 def test_golden_replies_decode():
     assert sb.decode_state(hx("0d")) is sb.State.EVALUATION_TERMINATED
-    assert [(s.value, s.name) for s in sb.State] == list(enumerate([  # spec section 6
+    assert [(s.value, s.name) for s in sb.State] == list(enumerate([  # docs/protocol.md section 6
         "UNKNOWN", "MAIN_MENU", "EPISODE_MENU", "LEVEL_SELECTION", "LOADING", "PLAYING", "WON", "LOST", "NEWTESTSET",
         "NEWTRAININGSET", "RESUMETRAINING", "NEWTRIAL", "REQUESTNOVELTYLIKELIHOOD", "EVALUATION_TERMINATED"]))
     assert sb.decode_new_set(hx("00000e10 00000000 00000015 00000000 00 00 00")) == (3600, 0, 21, 0, 0, 0, 0)
