@@ -3,14 +3,16 @@
 An agent is named in three ways wherever arena takes one (``arena play``, ``arena
 tournament --bots``, ``arena check-agent``, the demo):
 
-- one of ours by name: ``naive``, ``angryber1``, ``angryber2`` (Angry Birds);
+- one of ours by name: ``naive``, ``angryber1``, ``angryber2`` (Angry Birds), ``rl-pacman``,
+  ``mcts``, ``ensemble`` (Ms. Pac-Man);
 - a Python file, ``path/to/bot.py`` or ``path/to/bot.py:ClassName``;
 - a class in an importable module, ``package.module:ClassName``.
 
 Without ``:ClassName`` a file must define exactly one agent class: one with the contract's
-methods (``act``, ``observe``, ``level_started``; bots/agent.py, docs/your-bot.md). The
-class is made with ``seed=`` when its constructor takes a seed, and from a model file
-with its ``load`` class method when ``--model`` names one.
+methods (``act``, ``observe``, ``level_started``; bots/agent.py, or bots/pacman/contract.py
+for a class that says ``game = "pacman"``; docs/your-bot.md). The class is made with
+``seed=`` when its constructor takes a seed, and from a model file with its ``load``
+class method when ``--model`` names one.
 
 >>> spec = resolve("naive")
 >>> spec.name, spec.game
@@ -18,7 +20,7 @@ with its ``load`` class method when ``--model`` names one.
 >>> resolve("nobody")
 Traceback (most recent call last):
 ...
-arena.errors.UsageError: unknown agent 'nobody': ours are angryber1, angryber2, naive; or a file path/to/bot.py[:Class], or package.module:Class
+arena.errors.UsageError: unknown agent 'nobody': ours are angryber1, angryber2, ensemble, mcts, naive, rl-pacman; or a file path/to/bot.py[:Class], or package.module:Class
 """
 
 from __future__ import annotations
@@ -36,30 +38,36 @@ from typing import Any
 from arena.bots.agent import Agent
 from arena.bots.angryber.agent import AngryBER, shipped_model
 from arena.bots.naive import NaiveAgent
+from arena.bots.pacman.agent import RLPacman
+from arena.bots.pacman.agent import shipped_model as shipped_model_pacman
+from arena.bots.pacman.ensemble import TacticEnsemble, shipped_ensemble
+from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.errors import UsageError
 
 CONTRACT = ("act", "observe", "level_started")  # the methods every agent has (bots/agent.py)
+GAMES = ("birds", "pacman")
 
 
 @dataclass(frozen=True)
 class AgentSpec:
-    """How to make one agent: its name, its game and ``make(seed, model) -> agent``."""
+    """How to make one agent: its name, its game and ``make(seed, model, **options) -> agent``
+    (``options``: the game's agent options, e.g. MCTS's ``iterations``; others ignore them)."""
 
     name: str
     game: str  # "birds" or "pacman"
-    make: Callable[[int, str | None], Any]
+    make: Callable[..., Any]
     about: str = ""
     learns: bool = False  # whether it has learned state to save (a Learner)
 
 
-def _naive(seed: int, model: str | None) -> Agent:
+def _naive(seed: int, model: str | None, **_: Any) -> Agent:
     if model is not None:
         raise UsageError("--model: the naive agent learns nothing and reads no model file")
     return NaiveAgent(seed=seed)
 
 
 def _angryber(variant: str) -> Callable[[int, str | None], Agent]:
-    def make(seed: int, model: str | None) -> Agent:
+    def make(seed: int, model: str | None, **_: Any) -> Agent:
         agent = AngryBER.load(model or shipped_model(variant), seed=seed)
         if agent.name != variant:
             raise UsageError(f"--model {model}: an {agent.name} model, not {variant}")
@@ -68,12 +76,32 @@ def _angryber(variant: str) -> Callable[[int, str | None], Agent]:
     return make
 
 
+def _rl_pacman(seed: int, model: str | None, **_: Any) -> RLPacman:
+    return RLPacman.load(model or shipped_model_pacman(), seed=seed)
+
+
+def _mcts(seed: int, model: str | None, iterations: int = 0, budget_ms: float = 30.0, act: str = "direct",
+          **_: Any) -> MCTSPacman:
+    """MCTS; with ``act="table"`` RL-PacMan's Q-table (``model``, default the shipped one) acts on its target."""
+    table = RLPacman.load(model or shipped_model_pacman()).q if act == "table" else None
+    return MCTSPacman(MCTSConfig(iterations=iterations, budget_ms=budget_ms, act=act), seed, table)
+
+
+def _ensemble(seed: int, model: str | None, **_: Any) -> TacticEnsemble:
+    return TacticEnsemble.load(model or shipped_ensemble(), seed=seed)
+
+
 AGENTS: dict[str, AgentSpec] = {
     "naive": AgentSpec("naive", "birds", _naive, "the AIBIRDS 2014 naive agent: a random pig, low or high shot"),
     "angryber1": AgentSpec("angryber1", "birds", _angryber("angryber1"),
                            "AngryBER with the thesis' first feature set (Ch. 7)", learns=True),
     "angryber2": AgentSpec("angryber2", "birds", _angryber("angryber2"),
                            "AngryBER with the second feature set (Ch. 7)", learns=True),
+    "rl-pacman": AgentSpec("rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)",
+                           learns=True),
+    "mcts": AgentSpec("mcts", "pacman", _mcts, "RL-PacMan's target (feature s5) chosen by tree search"),
+    "ensemble": AgentSpec("ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1",
+                          learns=True),
 }
 
 
@@ -97,13 +125,17 @@ def resolve(ref: str) -> AgentSpec:
         raise UsageError(f"unknown agent {ref!r}: ours are {', '.join(sorted(AGENTS))}; "
                          "or a file path/to/bot.py[:Class], or package.module:Class")
     cls = load_class(ref)
-    return AgentSpec(getattr(cls, "name", cls.__name__), "birds", lambda seed, model: make_user_agent(cls, seed, model),
+    game = getattr(cls, "game", "birds")
+    if game not in GAMES:
+        raise UsageError(f"agent {ref!r}: game = {game!r}, not one of {', '.join(GAMES)}")
+    return AgentSpec(getattr(cls, "name", cls.__name__), game,
+                     lambda seed, model, **_: make_user_agent(cls, seed, model),
                      (inspect.getdoc(cls) or "").split("\n")[0], learns=callable(getattr(cls, "save", None)))
 
 
-def make_agent(ref: str, seed: int = 0, model: str | None = None) -> Any:
+def make_agent(ref: str, seed: int = 0, model: str | None = None, **options: Any) -> Any:
     """A fresh agent from its name, file or class (see the module doc)."""
-    return resolve(ref).make(seed, model)
+    return resolve(ref).make(seed, model, **options)
 
 
 def load_class(ref: str) -> type:

@@ -63,13 +63,6 @@ def save(fig: Figure, path: str | Path) -> Path:
     return path
 
 
-def pixels(fig: Figure) -> np.ndarray:
-    """``fig`` rendered by Agg as an RGB image (H x W x 3 uint8, ``size`` x ``DPI`` pixels)."""
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
-
-
 def _offsets(n: int) -> tuple[np.ndarray, float]:
     """Where ``n`` side-by-side items sit about their group's centre, and the width of each."""
     width = 0.8 / max(n, 1)

@@ -165,6 +165,10 @@ def check_agent(ref: str, levels: str = LEVELS, seed: int = 0, decision_seconds:
         report.breaches.append(Breach(str(e), "loading the agent"))
         return report
     report.agent = spec.name
+    if spec.game != "birds":
+        report.breaches.append(Breach(f"{spec.name} is a Ms. Pac-Man agent: check-agent plays Angry Birds levels",
+                                      "the agent's game"))
+        return report
     try:
         agent = spec.make(seed, model)
     except Exception as e:

@@ -32,18 +32,23 @@ def run_jobs(jobs: Iterable[Job], work: Callable[[Job], Any], workers: int = 1, 
              address: str | None = None, ordered: bool = False) -> Iterator[Any]:
     """``work(job)`` of every job, yielded as each completes (``ordered``: in the jobs' order,
     each as soon as those before it are done)."""
-    if workers < 1:
-        raise UsageError(f"--workers must be at least 1, got {workers}")
-    if backend not in BACKENDS:
-        raise UsageError(f"--backend must be local or ray, got {backend!r}")
-    if address and backend != "ray":
-        raise UsageError("--ray-address needs --backend ray")
+    check_pool(workers, backend, address)
     todo = list(jobs)
     if ordered:
         return _in_order(run_jobs(enumerate(todo), _Numbered(work), workers, backend, address))
     if backend == "ray":
         return ray_jobs(todo, work, workers, address)
     return local_jobs(todo, work, workers)
+
+
+def check_pool(workers: int, backend: str = "local", address: str | None = None) -> None:
+    """A pool's settings, checked before any work starts."""
+    if workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {workers}")
+    if backend not in BACKENDS:
+        raise UsageError(f"--backend must be local or ray, got {backend!r}")
+    if address and backend != "ray":
+        raise UsageError("--ray-address needs --backend ray")
 
 
 @dataclass(frozen=True)

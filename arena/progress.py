@@ -48,3 +48,33 @@ def progress(total: int, desc: str, unit: str = "it", *, initial: int = 0, strea
     every = max(1, math.ceil(STEP * (total - initial)))
     return _Lines(total=total, desc=desc, unit=unit, initial=initial, file=stream, ascii=True, leave=False,
                   mininterval=0, miniters=every, maxinterval=math.inf)
+
+
+class Tally:
+    """A ``(done, total)`` callback, as tournaments and experiments report their work, that
+    drives a :func:`progress` bar; the first call's ``done`` are the items found already done.
+
+    >>> import io
+    >>> log = io.StringIO()
+    >>> with Tally("units", "unit", stream=log) as tell:
+    ...     for done in (1, 2, 3):
+    ...         tell(done, 3)
+    >>> [line.split("|")[0] for line in log.getvalue().splitlines()]
+    ['units:  33%', 'units:  67%', 'units: 100%']
+    """
+
+    def __init__(self, desc: str, unit: str, stream: TextIO | None = None):
+        self.desc, self.unit, self.stream = desc, unit, stream
+        self.bar: tqdm | None = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None:
+            self.bar = progress(total, self.desc, self.unit, initial=done, stream=self.stream)
+        self.bar.update(done - self.bar.n)
+
+    def __enter__(self) -> Tally:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.bar is not None:
+            self.bar.close()

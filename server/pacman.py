@@ -33,7 +33,6 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from arena.server import protocol as p
 from arena.server import pacman_protocol as pp
@@ -43,9 +42,7 @@ from arena.server.pacman_protocol import PacMsg, TickResult
 from arena.server.protocol import GameState
 from arena.sim.pacman import parse_maze_file, read_maze_file
 from arena.sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
-
-if TYPE_CHECKING:  # the renderer imports pygame: loaded on the first screenshot
-    from arena.sim.pacman.render import Renderer
+from arena.sim.pacman.render import Renderer
 
 log = logging.getLogger("arena.server.pacman")
 NO_TICK = TickResult(0, 0, 0, 0)  # a rejected move or advance: zeros of the tick reply
@@ -261,8 +258,6 @@ class PacmanConnection(RecordedConnection):
     def screenshot(self, msg: int) -> bytes:
         with self.lock:
             if self.renderer is None:
-                from arena.sim.pacman.render import Renderer
-
                 self.renderer = Renderer()
             return p.screenshot_reply(self.renderer.render(self.game))
 

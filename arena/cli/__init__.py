@@ -20,8 +20,24 @@ for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse
 import sys
 
-from arena.cli import (angryber, check_agent, demo, evaluate, figure, levels, pacman, play, render, replay, rl, serve,
-                       sim, tournament, train, vision)
+from arena.cli import (
+    angryber,
+    check_agent,
+    demo,
+    evaluate,
+    figure,
+    levels,
+    pacman,
+    play,
+    render,
+    replay,
+    rl,
+    serve,
+    sim,
+    tournament,
+    train,
+    vision,
+)
 from arena.cli.options import HelpFormatter
 from arena.errors import UsageError
 

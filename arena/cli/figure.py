@@ -1,14 +1,49 @@
 """arena figure rl-pacman fig6.5|fig6.6: RL-PacMan's learning curves, the thesis' Figs. 6.5
-(steps to clear the maze without ghosts) and 6.6 (with ghosts)."""
+(steps to clear the maze without ghosts, a line per lambda) and 6.6 (level completion and
+wins with ghosts), as PNG, SVG or PDF (docs/pacman.md)."""
 
 from __future__ import annotations
 
 import argparse
+import time
 
-from arena.cli.options import add_command, add_subcommands
-from arena.cli.pacman_agents import add_figure_parser
+from arena.charts import save
+from arena.cli.options import add_command, add_seed, add_subcommands
+from arena.pacman.figures import (
+    fig_6_5_curves,
+    fig_6_5_figure,
+    fig_6_6_curves,
+    fig_6_6_figure,
+)
+from arena.sim.pacman import load_maze, resolve_maze
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     f = add_command(subparsers, "figure", "draw a figure of the thesis", __doc__)
-    add_figure_parser(add_subcommands(f, "agent", "AGENT"))
+    sub = add_subcommands(f, "agent", "AGENT")
+    r = add_command(sub, "rl-pacman", "Fig. 6.5 (learning without ghosts) or 6.6 (with ghosts)", __doc__)
+    r.add_argument("figure", choices=("fig6.5", "fig6.6"), help="the figure")
+    r.add_argument("-o", "--out", required=True, metavar="FILE", help="the chart to write (.png, .svg or .pdf)")
+    r.add_argument("--maze", default="pink", help="maze file or bundled maze")
+    r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
+    r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
+    r.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before")
+    add_seed(r)
+    r.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    maze = load_maze(resolve_maze(args.maze))
+    t0 = time.perf_counter()
+    if args.figure == "fig6.5":
+        curves = fig_6_5_curves(maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed)
+        chart = fig_6_5_figure(curves, maze.name)
+        summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)
+    else:
+        pair = fig_6_6_curves(maze, runs=args.runs or 1, episodes_phase1=args.episodes_phase1,
+                              episodes_phase2=args.episodes or 800, seed=args.seed)
+        chart = fig_6_6_figure(pair, maze.name)
+        summary = ", ".join(f"{c.label} at the end {c.mean[-1]:.0f}%" for c in pair)
+    path = save(chart, args.out)
+    print(f"{args.figure}: {summary} ({time.perf_counter() - t0:.0f} s) -> {path}")
+    return 0

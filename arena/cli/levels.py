@@ -34,8 +34,16 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from arena.birds.levels import (generate_one, read_solution, reach_is_required, replay_check, summary, verify,
-                                workers_default, write_solution)
+from arena.birds.levels import (
+    generate_one,
+    reach_is_required,
+    read_solution,
+    replay_check,
+    summary,
+    verify,
+    workers_default,
+    write_solution,
+)
 from arena.birds.solver import Budget, Outcome, calibrated_stars, replay
 from arena.cli.options import add_command, add_seed, add_subcommands
 from arena.files import level_path, level_paths, write_png

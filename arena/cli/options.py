@@ -115,3 +115,19 @@ def add_pacman_game_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rules", choices=["thesis", "essex"], default="thesis", help="the rules profile")
     parser.add_argument("--ghosts", choices=list(POLICIES), default="thesis", help="the ghosts' policy")
     add_seed(parser)
+
+
+def add_mcts_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, iterations: int) -> None:
+    """MCTS's options (bots/pacman/mcts.py), for the agents that take them."""
+    parser.add_argument("--iterations", type=int, default=iterations,
+                        help="MCTS: iterations per move (0: the time budget instead)")
+    parser.add_argument("--budget-ms", type=float, default=30.0,
+                        help="MCTS: time per move when --iterations is 0 (the Essex competition's 40 ms tick "
+                             "less the state's trip through the socket)")
+    parser.add_argument("--act", choices=("direct", "table"), default="direct",
+                        help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
+
+
+def mcts_options(args: argparse.Namespace) -> dict:
+    """The MCTS options of parsed arguments, as agent options (arena.agents)."""
+    return {"iterations": args.iterations, "budget_ms": args.budget_ms, "act": args.act}

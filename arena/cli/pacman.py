@@ -16,8 +16,13 @@ import sys
 import time
 from pathlib import Path
 
+from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
 from arena.cli.options import add_command, add_pacman_game_options, add_subcommands
+from arena.pacman.episodes import GameObserver, run_episode
 from arena.sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
+from arena.sim.pacman.engine import Game
+from arena.sim.pacman.graph import graph
+from arena.sim.pacman.render import Renderer, write_png
 
 
 def _mazes(refs: list[str] | None) -> list[Path]:
@@ -25,14 +30,7 @@ def _mazes(refs: list[str] | None) -> list[Path]:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from arena.sim.pacman.engine import Game
-    from arena.sim.pacman.render import Renderer, write_png
-
-    try:
-        maze = load_maze(resolve_maze(args.maze))
-    except MazeError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    maze = load_maze(resolve_maze(args.maze))
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     write_png(args.output, Renderer(args.tile).render(Game(maze)))
     print(f"{args.output}: {maze.name} {maze.width * args.tile} x {maze.height * args.tile}")
@@ -40,14 +38,12 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from arena.sim.pacman.graph import graph
-
     failed = 0
     for ref in args.maze:
         try:
             m = load_maze(resolve_maze(ref))
         except MazeError as e:
-            print(f"error: {e}", file=sys.stderr)
+            print(f"arena pacman validate: {e}", file=sys.stderr)
             failed += 1
             continue
         print(f"{m.source}: ok: {m.name} {m.width} x {m.height}, {len(m.pills)} pills + {len(m.power_pills)} "
@@ -57,15 +53,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_play(args: argparse.Namespace) -> int:
-    from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
-    from arena.pacman.episodes import GameObserver, run_episode
-    from arena.sim.pacman.engine import Game
-
-    try:
-        mazes = [load_maze(p) for p in _mazes(args.mazes)]
-    except MazeError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    mazes = [load_maze(p) for p in _mazes(args.mazes)]
     agent = (RandomPacman if args.policy == "random" else CorridorPacman)(args.seed)
     observer = GameObserver()
     scores, ticks, levels = [], [], []

@@ -16,9 +16,15 @@ from __future__ import annotations
 
 import argparse
 
+from arena.cli.options import (
+    add_command,
+    add_seed,
+    add_subcommands,
+    add_workers,
+    positive,
+)
 from arena.experiments import FIGURES, SCALES, run_figure
-from arena.cli.options import add_command, add_seed, add_subcommands, add_workers, positive
-from arena.cli.tournament import ProgressBar
+from arena.progress import Tally
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -39,8 +45,9 @@ def run(args: argparse.Namespace) -> int:
     failed = 0
     for figure in figures:
         print(f"{figure} ({args.scale}):", flush=True)
-        done = run_figure(figure, args.out, scale=args.scale, runs=args.runs, workers=args.workers,
-                          backend=args.backend, address=args.ray_address, seed=args.seed, progress=ProgressBar())
+        with Tally(figure, "unit") as tell:
+            done = run_figure(figure, args.out, scale=args.scale, runs=args.runs, workers=args.workers,
+                              backend=args.backend, address=args.ray_address, seed=args.seed, progress=tell)
         for claim in done.claims:
             print("  " + claim.line())
         print(f"  {done.units} units ({done.done_now} now, {done.skipped} found done) in {done.seconds:.1f} s; "

@@ -11,8 +11,15 @@ import argparse
 import logging
 from pathlib import Path
 
-from arena.cli.options import add_address, add_command, add_pacman_game_options, add_round_options, add_seed, \
-    add_subcommands, round_settings
+from arena.cli.options import (
+    add_address,
+    add_command,
+    add_pacman_game_options,
+    add_round_options,
+    add_seed,
+    add_subcommands,
+    round_settings,
+)
 from arena.files import level_paths
 from arena.server.birds import ServerConfig, serve
 from arena.server.pacman import PacmanConfig

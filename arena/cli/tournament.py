@@ -13,36 +13,10 @@ the same command resumes it (docs/tournaments-and-replays.md)."""
 from __future__ import annotations
 
 import argparse
-import sys
-import time
 
 from arena.cli.options import add_command, add_seed, add_workers, positive
+from arena.progress import Tally
 from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_tournament
-
-
-class ProgressBar:
-    """``[#####.....] 12/40 runs  1m05s, ETA 2m10s`` on a stream, redrawn in place."""
-
-    def __init__(self, stream=sys.stderr, width: int = 30):
-        self.stream, self.width = stream, width
-        self.start: float | None = None
-        self.first = 0
-
-    def __call__(self, done: int, total: int) -> None:
-        now = time.monotonic()
-        if self.start is None:
-            self.start, self.first = now, done  # runs already done (resumed) say nothing of the speed
-        elapsed = now - self.start
-        fresh = done - self.first
-        eta = f"ETA {_clock(elapsed / fresh * (total - done))}" if fresh else "ETA -"
-        filled = self.width * done // max(total, 1)
-        print(f"\r[{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} runs  {_clock(elapsed)}, {eta}  ",
-              end="" if done < total else "\n", file=self.stream, flush=True)
-
-
-def _clock(seconds: float) -> str:
-    m, s = divmod(int(round(seconds)), 60)
-    return f"{m}m{s:02d}s"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -69,7 +43,8 @@ def run(args: argparse.Namespace) -> int:
     config = TournamentConfig(tuple(parse_bots(args.bots)), tuple(p for p in args.levels.split(",") if p),
                               args.runs, args.seed, args.time_per_level, args.shot_noise, args.workers,
                               args.backend, args.ray_address)
-    summary = run_tournament(config, args.out, ProgressBar())
+    with Tally("tournament", "run") as tell:
+        summary = run_tournament(config, args.out, tell)
     print(summary.markdown())
     print(f"\n{summary.runs_played} runs played now, {summary.runs_skipped} found done; wrote "
           + ", ".join(str(p) for p in summary.files))

@@ -9,16 +9,25 @@
 from __future__ import annotations
 
 import argparse
-import sys
+import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
+
+from tqdm import tqdm
 
 from arena.birds.training import TRAIN_RETRIES, start_agent, train
 from arena.bots.angryber.features import VARIANTS
+from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
+from arena.bots.pacman.ensemble import DEFAULT_TACTICS
+from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_seed, add_subcommands
-from arena.cli.pacman_agents import add_train_ensemble_parser
-from arena.cli.rl_pacman import add_train_parser
 from arena.files import level_paths
+from arena.pacman.ensemble import train_ensemble
+from arena.pacman.episodes import Episode
+from arena.pacman.episodes import train as train_rl_pacman
+from arena.progress import progress
+from arena.sim.pacman import load_maze, resolve_maze
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -36,8 +45,30 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         add_seed(v)
         v.add_argument("-o", "--out", required=True, metavar="FILE", help="where the model is saved after every pass")
         v.set_defaults(run=run_angryber, kept=kept_angryber)
-    add_train_parser(agents)
-    add_train_ensemble_parser(agents)
+
+    r = add_command(agents, "rl-pacman", "RL-PacMan's two training phases on the engine (Sec. 6.4)")
+    _phases(r)
+    r.add_argument("--alpha", type=float, default=0.01, help="the step size alpha")
+    r.add_argument("--gamma", type=float, default=0.99, help="the discount gamma")
+    r.add_argument("--lam", type=float, default=0.8, help="the trace decay lambda")
+    r.add_argument("--epsilon", type=float, default=0.0, help="epsilon-greedy exploration")
+    add_seed(r)
+    r.add_argument("-o", "--out", required=True, metavar="FILE", help="the Q-table file (.npz) to write")
+    r.set_defaults(run=run_rl_pacman)
+
+    e = add_command(agents, "rl-pacman-ensemble", "one RL-PacMan table per tactic, for the tactic ensemble")
+    e.add_argument("--tactics", nargs="+", choices=tuple(TACTICS), default=list(DEFAULT_TACTICS),
+                   help="the tactics, one table each")
+    _phases(e)
+    add_seed(e)
+    e.add_argument("-o", "--out", required=True, metavar="FILE", help="the ensemble file (.npz) to write")
+    e.set_defaults(run=run_ensemble)
+
+
+def _phases(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--maze", default="pink", help="maze file or bundled maze")
+    p.add_argument("--episodes-phase1", type=int, default=1000, metavar="N", help="episodes without ghosts")
+    p.add_argument("--episodes-phase2", type=int, default=800, metavar="M", help="episodes with ghosts")
 
 
 def run_angryber(args: argparse.Namespace) -> int:
@@ -46,21 +77,70 @@ def run_angryber(args: argparse.Namespace) -> int:
     out = Path(args.out)
     print(f"training {args.variant} on {len(paths)} levels, {args.passes} passes, up to {args.retries} restarts "
           f"a level -> {out}")
-    t0 = time.perf_counter()
+    bars: dict[int, tqdm] = {}
 
-    def progress(k: int, line: str) -> None:  # "level N attempt A ...": a bar of the levels reached
+    def reached(k: int, line: str) -> None:  # "level N attempt A ...": the levels reached in pass k
+        bar = bars.setdefault(k, progress(len(paths), f"pass {k}/{args.passes}", "level"))
         if line.startswith("level "):
-            n = int(line.split()[1])
-            bar = "#" * n + "." * (len(paths) - n)
-            print(f"\rpass {k}/{args.passes} [{bar}] {line[:60]:60}", end="", file=sys.stderr, flush=True)
+            bar.update(int(line.split()[1]) - 1 - bar.n)
+            bar.set_postfix_str(line[:60], refresh=False)
 
-    for k, results in enumerate(train(agent, paths, args.passes, out, args.seed, args.retries, progress), 1):
-        won = sum(r.won for r in results)
-        shots = sum(r.shots for r in results)
-        print(f"\rpass {k}/{args.passes}: won {won}/{len(results)} levels, {shots} shots, "
-              f"total {sum(r.best_score for r in results)}, {agent.ensemble.N} plays learned "
-              f"({time.perf_counter() - t0:.0f} s)", flush=True)
+    t0 = time.perf_counter()
+    for k, results in enumerate(train(agent, paths, args.passes, out, args.seed, args.retries, reached), 1):
+        if k in bars:
+            bars[k].update(len(paths) - bars[k].n)
+            bars.pop(k).close()
+        print(f"pass {k}/{args.passes}: won {sum(r.won for r in results)}/{len(results)} levels, "
+              f"{sum(r.shots for r in results)} shots, total {sum(r.best_score for r in results)}, "
+              f"{agent.ensemble.N} plays learned ({time.perf_counter() - t0:.0f} s)", flush=True)
         t0 = time.perf_counter()
+    return 0
+
+
+def _episodes_bar(label: str) -> Callable[[int, int, int, list[Episode]], None]:
+    """A progress bar per training phase, with the last 100 episodes' steps, completion and wins."""
+    bars: dict[int, tqdm] = {}
+
+    def tell(phase: int, k: int, n: int, episodes: list[Episode]) -> None:
+        bar = bars.setdefault(phase, progress(n, f"{label}phase {phase}", "episode"))
+        last = episodes[-100:]
+        bar.set_postfix_str(f"steps {statistics.fmean(e.steps for e in last):.0f}, completion "
+                            f"{100 * statistics.fmean(e.completion for e in last):.0f}%, "
+                            f"wins {100 * statistics.fmean(e.won for e in last):.0f}%", refresh=False)
+        bar.update()
+        if k == n:
+            bars.pop(phase).close()
+
+    return tell
+
+
+def run_rl_pacman(args: argparse.Namespace) -> int:
+    maze = load_maze(resolve_maze(args.maze))
+    config = RLPacmanConfig(alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon)
+    agent = RLPacman(config, seed=args.seed, learning=True)
+    out = Path(args.out)
+    print(f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
+          f"{args.episodes_phase2} with -> {out}")
+    t0 = time.perf_counter()
+    train_rl_pacman(agent, maze, args.episodes_phase1, args.episodes_phase2, args.seed, _episodes_bar(""))
+    agent.save(out)
+    wall = time.perf_counter() - t0
+    print(f"{agent.episodes} episodes in {wall:.1f} s ({agent.episodes / max(wall, 1e-9):.1f} episodes/s) -> {out}")
+    return 0
+
+
+def run_ensemble(args: argparse.Namespace) -> int:
+    maze = load_maze(resolve_maze(args.maze))
+    t0 = time.perf_counter()
+    tellers: dict[str, Callable[[int, int, int, list[Episode]], None]] = {}
+
+    def tell(name: str, phase: int, k: int, n: int, episodes: list[Episode]) -> None:
+        tellers.setdefault(name, _episodes_bar(f"{name} "))(phase, k, n, episodes)
+
+    ensemble = train_ensemble(args.tactics, maze, args.episodes_phase1, args.episodes_phase2, args.seed, tell)
+    ensemble.save(args.out)
+    print(f"{len(args.tactics)} tactic tables ({', '.join(args.tactics)}) in {time.perf_counter() - t0:.0f} s "
+          f"-> {args.out}")
     return 0
 
 

@@ -30,7 +30,7 @@ from typing import Any, Callable, Iterable, Iterator
 import numpy as np
 
 from arena.files import append_lines, keep_settings, resume_lines
-from arena.jobs import run_jobs
+from arena.jobs import check_pool, run_jobs
 
 
 @dataclass(frozen=True)
@@ -109,6 +109,7 @@ def do_task(task: Task) -> Result:
 def backend(name: str, workers: int, address: str | None = None) -> Callable[[list[Task]], Iterator[Result]]:
     """The units' results as they complete, on a worker pool of :mod:`arena.jobs`: ``local``
     (this process or forked processes) or ``ray``."""
+    check_pool(workers, name, address)
     return lambda todo: run_jobs(todo, do_task, workers, name, address)
 
 

@@ -37,7 +37,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from arena.charts import LINESTYLES, band_line, figure, legend, pixels
+from arena.charts import LINESTYLES, band_line, figure, legend
 from arena.pacman.episodes import GameObserver, run_episode, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.sim.pacman import Maze
@@ -147,15 +147,5 @@ def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int 
     return fig
 
 
-def fig_6_5_image(curves: Sequence[Curve], maze: str = "pink") -> np.ndarray:
-    """:func:`fig_6_5_figure` as an RGB image (H x W x 3 uint8)."""
-    return pixels(fig_6_5_figure(curves, maze))
-
-
-def fig_6_6_image(curves: tuple[Curve, Curve], maze: str = "pink", window: int = 100) -> np.ndarray:
-    """:func:`fig_6_6_figure` as an RGB image (H x W x 3 uint8)."""
-    return pixels(fig_6_6_figure(curves, maze, window))
-
-
-__all__ = ["Curve", "draw_curves", "fig_6_5_curves", "fig_6_5_figure", "fig_6_5_image", "fig_6_6_curves",
-           "fig_6_6_figure", "fig_6_6_image", "trailing_mean"]
+__all__ = ["Curve", "draw_curves", "fig_6_5_curves", "fig_6_5_figure", "fig_6_6_curves", "fig_6_6_figure",
+           "trailing_mean"]

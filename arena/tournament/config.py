@@ -17,6 +17,7 @@ import numpy as np
 from arena.agents import AGENTS, is_user_agent, resolve
 from arena.errors import UsageError
 from arena.files import level_paths, parse_levels
+from arena.jobs import check_pool
 
 LEVEL_MINUTES = 3.0  # the AIBIRDS budget a level
 
@@ -47,8 +48,8 @@ def parse_bots(text: str) -> list[Bot]:
 
     >>> [(b.name, b.command) for b in parse_bots("naive,ext=cmd:java -cp a,b X {host}")]
     [('naive', None), ('ext', 'java -cp a,b X {host}')]
-    >>> [(b.name, b.agent) for b in parse_bots("mine=bots/mine.py:Mine,pkg.bots:Other")]
-    [('mine', 'bots/mine.py:Mine'), ('Other', 'pkg.bots:Other')]
+    >>> [(b.name, b.agent) for b in parse_bots("naive,mine=arena.bots.naive:NaiveAgent")]
+    [('naive', None), ('mine', 'arena.bots.naive:NaiveAgent')]
     """
     bots: list[Bot] = []
     for part in text.split(","):
@@ -75,9 +76,10 @@ def parse_bots(text: str) -> list[Bot]:
     if len(set(names)) < len(names):
         raise UsageError(f"--bots: two bots are called {sorted({n for n in names if names.count(n) > 1})}: "
                          "give them labels, LABEL=AGENT or LABEL=cmd:COMMAND")
-    for bot in bots:
-        if bot.agent:
-            resolve(bot.agent)  # a missing file or class is an error now, not in a worker
+    for bot in bots:  # a missing file or class is an error now, not in a worker
+        if bot.command is None and resolve(bot.agent or bot.name).game != "birds":
+            raise UsageError(f"--bots: {bot.agent or bot.name} is a Ms. Pac-Man agent; a tournament plays "
+                             "Angry Birds level packs")
     return bots
 
 
@@ -102,11 +104,9 @@ class TournamentConfig:
     ray_address: str | None = None
 
     def __post_init__(self) -> None:
-        if self.runs < 1 or self.workers < 1 or self.level_minutes <= 0:
-            raise ValueError(f"runs ({self.runs}) and workers ({self.workers}) must be >= 1 and the time a "
-                             f"level ({self.level_minutes} min) > 0")
-        if self.backend not in ("local", "ray"):
-            raise ValueError(f"--backend: {self.backend!r} is not local or ray")
+        if self.runs < 1 or self.level_minutes <= 0:
+            raise UsageError(f"runs ({self.runs}) must be >= 1 and the time a level ({self.level_minutes} min) > 0")
+        check_pool(self.workers, self.backend, self.ray_address)
         if not self.packs:
             raise ValueError("--levels: no pack named")
         for pack in self.packs:

@@ -18,6 +18,7 @@ when the round's time is up: then without a last outcome, as the server answers 
 
 from __future__ import annotations
 
+import statistics
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -126,3 +127,14 @@ def play_games(agent: Agent, host: str, port: int, games: int = 1, team: int = T
             if r.time_up:
                 break
     return out
+
+
+def summary(results: list[GameResult], realtime: bool = False) -> str:
+    """The games' scores and the decision times (median, p99; late decisions in real time)."""
+    times = sorted(t for r in results for t in r.decision_ms)
+    if not times:
+        return f"{len(results)} games"
+    p99 = times[min(len(times) - 1, int(0.99 * len(times)))]
+    return (f"{len(results)} games, average score {statistics.fmean(r.score for r in results):.0f}, "
+            f"max {max(r.score for r in results)}; decision {statistics.median(times):.2f} ms median, "
+            f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if realtime else ""))

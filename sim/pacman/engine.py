@@ -26,6 +26,7 @@ A tick, in order (thesis 6.1 first, the Essex engine where the thesis is silent)
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 from typing import Any, Sequence
 
 from arena.sim.pacman.ghosts import GhostPolicy, ghost_policies
@@ -59,8 +60,6 @@ class Game:
     def __init__(self, mazes: Maze | Sequence[Maze], rules: str | Rules = "thesis",
                  ghosts: str | GhostPolicy | Sequence[str | GhostPolicy] = "thesis", seed: int = 0,
                  start_maze: int = 0, **rules_overrides: Any):
-        from dataclasses import replace
-
         self.mazes = [mazes] if isinstance(mazes, Maze) else list(mazes)
         if not self.mazes:
             raise ValueError("a game needs at least one maze")

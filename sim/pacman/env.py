@@ -25,17 +25,16 @@ death). It is truncated at the time limit: the level's with
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import Any, Sequence
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from arena.sim.pacman import bundled_mazes
 from arena.sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
 from arena.sim.pacman.maze import Maze
-
-if TYPE_CHECKING:  # the renderer imports pygame: loaded on the first render
-    from arena.sim.pacman.render import Renderer
+from arena.sim.pacman.render import Renderer
 
 FLOOR, WALL, PILL, POWER, DOOR, LAIR = range(6)
 MAX_TIMER = 1 << 15
@@ -51,8 +50,6 @@ class MsPacmanTileEnv(gym.Env):
                  terminate_on_level_clear: bool = False, max_episode_ticks: int | None = 20_000,
                  render_mode: str | None = None, tile: int = 8, **rules_overrides: Any):
         if mazes is None:
-            from arena.sim.pacman import bundled_mazes
-
             mazes = bundled_mazes()
         mazes = list(mazes)
         if len({(m.width, m.height) for m in mazes}) != 1:
@@ -140,8 +137,6 @@ class MsPacmanTileEnv(gym.Env):
 
     def render(self):
         if self._renderer is None:
-            from arena.sim.pacman.render import Renderer
-
             self._renderer = Renderer(self.tile)
         return self._renderer.render(self.game)
 

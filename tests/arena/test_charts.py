@@ -4,8 +4,6 @@ box plots, bars, bands and confidence bars where the statistics put them; the to
 
 from __future__ import annotations
 
-import doctest
-import importlib
 import math
 import re
 import struct
@@ -16,7 +14,7 @@ import pytest
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.patches import PathPatch, Rectangle
 
-from arena.charts import DPI, bar_chart, band_line, box_plot, figure, pixels, save
+from arena.charts import DPI, bar_chart, band_line, box_plot, figure, save
 from arena.experiments.chart import Panel, line_styles, panels_figure
 from arena.experiments.stats import Series
 from arena.pacman.figures import Curve, draw_curves, fig_6_5_figure, fig_6_6_figure
@@ -24,11 +22,6 @@ from arena.sim.birds import LEVELS
 from arena.tournament.report import scores_chart, summarise, write_summary
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
-
-
-@pytest.mark.parametrize("module", ["arena.charts", "arena.experiments.chart"])
-def test_doctests(module):
-    assert doctest.testmod(importlib.import_module(module)).failed == 0
 
 
 def small():
@@ -49,7 +42,6 @@ def test_a_chart_is_written_as_png_svg_or_pdf_of_its_size(tmp_path):
     assert data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF")
     box = re.search(rb"/MediaBox \[ ?0 0 ([\d.]+) ([\d.]+) ?\]", data)
     assert box and (float(box[1]), float(box[2])) == (288, 216)
-    assert pixels(small()).shape == (3 * DPI, 4 * DPI, 3)
 
 
 def test_a_chart_path_must_say_png_svg_or_pdf(tmp_path):

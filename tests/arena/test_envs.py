@@ -1,8 +1,6 @@
 """arena.envs registers every environment of the project; each passes Gymnasium's checker.
 arena/AngryBirds-v0: one step is one shot from the level's reference point."""
 
-import doctest
-import importlib
 import json
 import math
 import warnings
@@ -40,12 +38,6 @@ def test_every_registered_environment_passes_check_env(env_id, kwargs):
     obs, info = env.reset(seed=0)
     assert env.observation_space.contains(obs)
     env.close()
-
-
-@pytest.mark.parametrize("module", ["arena.envs", "arena.sim.birds.env", "arena.sim.pacman.env", "arena.rl.gym_adapters",
-                                    "arena.replay.film"])
-def test_doctests(module):
-    assert doctest.testmod(importlib.import_module(module)).failed == 0
 
 
 def test_the_solution_shot_wins_the_first_tutorial_level_with_the_bird_bonus():

@@ -24,8 +24,9 @@ def test_bad_level_lists_say_which_part(text, why):
         parse_levels(text)
 
 
-def test_the_agent_table_names_the_three_agents():
-    assert set(AGENTS) == {"naive", "angryber1", "angryber2"}
+def test_the_registry_names_every_game_s_agents():
+    assert {n for n, spec in AGENTS.items() if spec.game == "birds"} == {"naive", "angryber1", "angryber2"}
+    assert {n for n, spec in AGENTS.items() if spec.game == "pacman"} == {"rl-pacman", "mcts", "ensemble"}
 
 
 def test_a_missing_or_wrong_model_is_a_clear_error(capsys, tmp_path):

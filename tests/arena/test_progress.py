@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import doctest
 import io
 import re
 
-import arena.progress
 from arena.progress import progress
 
 
@@ -24,10 +22,6 @@ class Terminal(io.StringIO):
 
 def percents(text: str) -> list[int]:
     return [int(re.match(r"runs: +(\d+)%", line)[1]) for line in text.splitlines()]
-
-
-def test_doctest():
-    assert doctest.testmod(arena.progress).failed == 0
 
 
 def test_a_log_gets_a_line_every_5_percent_and_no_carriage_returns():

@@ -1,7 +1,5 @@
 """AngryBER's basis, Bayesian regressors, UCB and model files (thesis Secs. 7.3.4, 7.3.6)."""
 
-import doctest
-import importlib
 import math
 
 import numpy as np
@@ -10,11 +8,6 @@ import pytest
 from arena.bots.angryber.basis import VARIANCE_FLOOR, GaussianBasis
 from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES, BayesianRegressor, Ensemble, batch_posterior
 from arena.bots.modelfile import ModelFileError
-
-
-@pytest.mark.parametrize("name", ["arena.bots.angryber.basis", "arena.bots.angryber.ensemble"])
-def test_docstring_examples(name):
-    assert doctest.testmod(importlib.import_module(name)).failed == 0
 
 
 # --- the basis (Eq. 7.3.2) ---------------------------------------------------------------

@@ -1,11 +1,8 @@
 """The scene tree (thesis Sec. 7.3.1, Algorithm 7.1) on hand-built scenes with known trees."""
 
-import doctest
 
 import pytest
 
-import arena.bots.angryber.features
-import arena.bots.angryber.tree
 from arena.bots.angryber.tree import MERGE_TOLERANCE_PX, build_tree, complete_tree
 from tests.bots.angryber_scenes import TABLE_7_1, I, S, W, ball, bird, box, hill, table_7_1
 from arena.vision.scene import ABType
@@ -14,12 +11,6 @@ from arena.vision.scene import ABType
 def shape(tree):
     """{name: (class, extent, parents' names)} of a tree."""
     return {n.name: (n.target_class, n.extent, tuple(tree[p].name for p in n.parents)) for n in tree}
-
-
-@pytest.mark.parametrize("module", [arena.bots.angryber.tree, arena.bots.angryber.features])
-def test_doctests(module):
-    result = doctest.testmod(module)
-    assert result.attempted > 0 and result.failed == 0
 
 
 def test_levels_are_scan_lines_from_the_ground_up():

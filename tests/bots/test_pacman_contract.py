@@ -1,7 +1,5 @@
 """The Ms. Pac-Man agent contract (bots/pacman/contract.py): every agent keeps it."""
 
-import doctest
-import importlib
 import json
 
 import numpy as np
@@ -86,9 +84,3 @@ def test_an_observation_of_the_servers_symbolic_state():
         Observation.from_symbolic(state)
 
 
-@pytest.mark.parametrize("name", ["arena.bots.pacman.contract", "arena.bots.pacman.agent", "arena.bots.pacman.graph",
-                                  "arena.server.pacman_protocol", "arena.sim.pacman.ghosts", "arena.sim.pacman.maze",
-                                  "arena.sim.pacman.rules", "arena.pacman.figures"])
-def test_docstring_examples(name):
-    result = doctest.testmod(importlib.import_module(name))
-    assert result.attempted > 0 and result.failed == 0

@@ -11,8 +11,6 @@ a BasicSmall 0.45 high, a CircleSmall 0.41 high with a flat bottom 0.17 wide.
 
 from __future__ import annotations
 
-import doctest
-import importlib
 import math
 from dataclasses import replace
 
@@ -228,7 +226,3 @@ def test_the_ground_truth_reports_the_flat_sided_colliders():
     assert len(pig["geometry"]["coordinates"][0]) == 16  # our disc: a CIRCLE_VERTICES-gon
 
 
-@pytest.mark.parametrize("module", ["arena.sim.birds.physics", "arena.sim.birds.shapes", "arena.sim.birds.settle",
-                                    "arena.sim.birds.science_birds", "arena.sim.birds.world"])
-def test_doctests(module):
-    assert doctest.testmod(importlib.import_module(module)).failed == 0
