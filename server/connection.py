@@ -61,15 +61,17 @@ UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its clien
 
 
 class RecordedConnection(socketserver.BaseRequestHandler):
-    """A connection with a number, a team, exact reads and an optional record file.
-
-    ``dialect`` is the connection's table, request id -> its row (each server's own rows:
-    server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
+    """A connection with a number, a team, exact reads and an optional record file."""
 
     server: GameServer
-    dialect: Mapping[int, Any]
     record_file = None
     team: int | None = None  # set by the first accepted configure
+
+    @property
+    def dialect(self) -> Mapping[int, Any]:
+        """The connection's table, request id -> its row: each server's own rows
+        (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
+        raise NotImplementedError
 
     def open_record(self, folder: Path | None, kind: str) -> None:
         self.number = self.server.next_connection()

@@ -27,7 +27,7 @@ from __future__ import annotations
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 from arena.server import protocol as p
 from arena.server import sb_protocol as sb
@@ -104,6 +104,15 @@ def _text(data: bytes) -> str:
 NONE = Fixed("")
 
 # -- replies -------------------------------------------------------------------------
+
+
+class Reply(Protocol):
+    """A reply layout: the handler's value as bytes, and the refusal of the same size
+    (``levels`` the server's level count, ``fields`` the refused request's body)."""
+
+    def encode(self, value: Any) -> bytes: ...
+
+    def refusal(self, levels: int, fields: tuple) -> bytes: ...
 
 
 @dataclass(frozen=True)
@@ -194,7 +203,7 @@ class Request:
     id: int
     handler: str
     body: Fixed | ShotSequence | NoveltyReport | Text
-    reply: Pack | Screenshot | Scores | Acks | GroundTruth | GroundTruthBatch
+    reply: Reply  # a layout of this module, or a server's own (server/pacman.py)
 
 
 def table(*rows: Request) -> dict[int, Request]:

@@ -46,12 +46,26 @@ from enum import IntEnum
 
 from arena.server.protocol import Msg, i32, read_i32s
 
+
+class PacMsg(IntEnum):
+    """Every request of the protocol: the kept AIBIRDS ids (:data:`AIBIRDS_KEPT`), then move (71),
+    advance (72) and getPacmanState (73)."""
+
+    CONFIGURE = Msg.CONFIGURE.value
+    SCREENSHOT = Msg.SCREENSHOT.value
+    GET_STATE = Msg.GET_STATE.value
+    GET_BEST_SCORES = Msg.GET_BEST_SCORES.value
+    GET_MY_SCORE = Msg.GET_MY_SCORE.value
+    LOAD_LEVEL = Msg.LOAD_LEVEL.value
+    RESTART_LEVEL = Msg.RESTART_LEVEL.value
+    GET_SYMBOLIC = Msg.GET_SYMBOLIC.value
+    MOVE = 71
+    ADVANCE = 72
+    GET_PACMAN_STATE = 73
+
+
 #: The AIBIRDS requests the Ms. Pac-Man server keeps (levels are mazes; 61 is 73's alias).
-AIBIRDS_KEPT = (Msg.CONFIGURE, Msg.SCREENSHOT, Msg.GET_STATE, Msg.GET_BEST_SCORES, Msg.GET_MY_SCORE,
-                Msg.LOAD_LEVEL, Msg.RESTART_LEVEL, Msg.GET_SYMBOLIC)
-#: Every request of the protocol: the kept AIBIRDS ids, then move (71), advance (72) and getPacmanState (73).
-PacMsg = IntEnum("PacMsg", [(m.name, m.value) for m in AIBIRDS_KEPT]
-                 + [("MOVE", 71), ("ADVANCE", 72), ("GET_PACMAN_STATE", 73)])
+AIBIRDS_KEPT = tuple(Msg[m.name] for m in PacMsg if m.name in Msg.__members__)
 
 #: The tick reply's event bits: the engine's mask (sim/pacman/engine.py), for the agents' side.
 PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL, GAME_TIMEOUT = (

@@ -27,11 +27,24 @@ MAX_GT_FRAMES = 300  # the most ground truths one shot-and-record (38) returns (
 RELEASE_SHOTS = (31, 32, 41, 42)  # cartesian safe, polar safe, cartesian fast, polar fast
 
 
-#: The game states of the dialect (reply to 12, docs/protocol.md section 6): the 2014 ones, 0-7
-#: (:class:`server.protocol.GameState`), then the Science Birds additions 8-13.
-State = IntEnum("State", [(s.name, s.value) for s in GameState] + [
-    ("NEWTESTSET", 8), ("NEWTRAININGSET", 9), ("RESUMETRAINING", 10), ("NEWTRIAL", 11),
-    ("REQUESTNOVELTYLIKELIHOOD", 12), ("EVALUATION_TERMINATED", 13)], module=__name__)
+class State(IntEnum):
+    """The game states of the dialect (reply to 12, docs/protocol.md section 6): the 2014 ones, 0-7
+    (:class:`server.protocol.GameState`), then the Science Birds additions 8-13."""
+
+    UNKNOWN = GameState.UNKNOWN.value
+    MAIN_MENU = GameState.MAIN_MENU.value
+    EPISODE_MENU = GameState.EPISODE_MENU.value
+    LEVEL_SELECTION = GameState.LEVEL_SELECTION.value
+    LOADING = GameState.LOADING.value
+    PLAYING = GameState.PLAYING.value
+    WON = GameState.WON.value
+    LOST = GameState.LOST.value
+    NEWTESTSET = 8
+    NEWTRAININGSET = 9
+    RESUMETRAINING = 10
+    NEWTRIAL = 11
+    REQUESTNOVELTYLIKELIHOOD = 12
+    EVALUATION_TERMINATED = 13
 
 
 def u32(*values: int) -> bytes:

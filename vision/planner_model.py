@@ -52,6 +52,11 @@ _C = np.array(CORRECTIONS)
 _V = np.array(SPEEDS)
 
 
+@overload
+def normalised(x: float, y: float, reference: tuple[int, int], scale: float) -> tuple[float, float]: ...
+@overload
+def normalised(x: np.ndarray, y: np.ndarray, reference: tuple[int, int],
+               scale: float) -> tuple[np.ndarray, np.ndarray]: ...
 def normalised(x: float | np.ndarray, y: float | np.ndarray, reference: tuple[int, int],
                scale: float) -> tuple[float | np.ndarray, float | np.ndarray]:
     """Screen pixels (y down) -> the planner's normalised coordinates (y up):

@@ -110,7 +110,9 @@ class TacticEnsemble:
             self.start_life()
             self._life_start = observation.score
         self._score = observation.score
-        return Decision(self.members[self.current].greedy(observation.view), self.tactics[self.current])
+        current = self.current
+        assert current is not None  # start_life() chose it
+        return Decision(self.members[current].greedy(observation.view), self.tactics[current])
 
     def observe(self, outcome: Outcome) -> None:
         """A tick that kills her, or the episode's last, ends the life with its score."""
