@@ -47,8 +47,8 @@ def parse_bots(text: str) -> list[Bot]:
 
     >>> [(b.name, b.command) for b in parse_bots("naive,ext=cmd:java -cp a,b X {host}")]
     [('naive', None), ('ext', 'java -cp a,b X {host}')]
-    >>> [(b.name, b.agent) for b in parse_bots("mine=bots/mine.py:Mine,pkg.bots:Other")]
-    [('mine', 'bots/mine.py:Mine'), ('Other', 'pkg.bots:Other')]
+    >>> [(b.name, b.agent) for b in parse_bots("mine=arena.bots.naive:NaiveAgent,arena.bots.naive:NaiveAgent")]
+    [('mine', 'arena.bots.naive:NaiveAgent'), ('NaiveAgent', 'arena.bots.naive:NaiveAgent')]
     """
     bots: list[Bot] = []
     for part in text.split(","):
