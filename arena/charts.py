@@ -7,7 +7,7 @@ with confidence bars (the thesis' Figs. 2.1 and 5.3: methods told apart by the l
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -76,7 +76,7 @@ def _offsets(n: int) -> tuple[np.ndarray, float]:
     return (np.arange(n) - (n - 1) / 2) * width, width
 
 
-def box_plot(ax: Axes, groups: Sequence[str], series: dict[str, Sequence[Sequence[float]]], *,
+def box_plot(ax: Axes, groups: Sequence[str], series: Mapping[str, Sequence[Sequence[float]]], *,
              marks: Sequence[float | None] | None = None, mark_label: str = "") -> None:
     """Per group (x axis) one box per series side by side: the box from Q1 to Q3 (numpy's
     linear percentiles) with the median, whiskers to the furthest values within 1.5 IQR, the
@@ -107,7 +107,7 @@ def box_plot(ax: Axes, groups: Sequence[str], series: dict[str, Sequence[Sequenc
     ax.xaxis.grid(False)
 
 
-def grouped_bars(ax: Axes, groups: Sequence[str], series: dict[str, Sequence[float]]) -> None:
+def grouped_bars(ax: Axes, groups: Sequence[str], series: Mapping[str, Sequence[float]]) -> None:
     """Per group (x axis) one bar per series side by side, in the series' colours (as
     :func:`box_plot` places its boxes); integer ticks on the value axis."""
     offsets, width = _offsets(len(series))

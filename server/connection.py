@@ -40,6 +40,7 @@ class GameServer(socketserver.ThreadingTCPServer):
 
     allow_reuse_address = True
     daemon_threads = True
+    server_address: tuple[str, int]  # an IPv4 server (TCPServer's address family): host, bound port
 
     def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler], config):
         self.started = time.monotonic()

@@ -40,11 +40,14 @@ _EDGE, _PATH, _AIM = (40, 40, 40), (255, 230, 0), (255, 60, 0)
 
 def load_agent(model: str | None, variant: str | None) -> tuple[AngryBER, str]:
     """The agent to explain and a line saying where its model came from."""
-    path = model or shipped_model(variant or DEFAULT_VARIANT)
-    agent = AngryBER.load(path)
+    if model:
+        agent, where = AngryBER.load(model), f"model {model}"
+    else:
+        shipped = shipped_model(variant or DEFAULT_VARIANT)
+        agent, where = AngryBER.load(shipped), f"shipped model {shipped.name}"
     if variant is not None and agent.name != variant:
         raise ValueError(f"--model {model} is an {agent.name} model, not {variant}")
-    return agent, f"model {path}" if model else f"shipped model {path.name}"
+    return agent, where
 
 
 def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberation, dict]:

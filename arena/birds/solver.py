@@ -59,6 +59,10 @@ class Budget:
     tap_angles: int = 6  # best stage-A angles tried with every tap time
     refine: int = 3  # best candidates refined with nearby angles
 
+    def __post_init__(self) -> None:
+        if not self.beams:
+            raise ValueError("a solver budget needs at least one beam width")
+
 
 @dataclass(frozen=True)
 class Outcome:
@@ -158,6 +162,8 @@ def _init_worker(level: Level, seed: int) -> None:
 
 
 def _run_chunk(prefix: tuple[Shot, ...], shots: list[Shot]) -> list[Outcome]:
+    if _WORKER is None:
+        raise RuntimeError("_run_chunk runs in a worker process started with _init_worker")
     return _WORKER.run(prefix, shots)
 
 
@@ -402,13 +408,13 @@ def solve(level: Level, seed: int = 0, budget: Budget = Budget(), workers: int =
     start = time.perf_counter()
     with Evaluator(level, seed, workers) as ev:
         search = _Search(level, ev, budget)
-        best = None
-        for width in budget.beams:
-            node = search.beam(width)
-            if best is None or node.value > best.value:
-                best = node
+        best = search.beam(budget.beams[0])
+        for width in budget.beams[1:]:
             if best.outcome.state == WON or search.spent:
                 break
+            node = search.beam(width)
+            if node.value > best.value:
+                best = node
         evaluations = len(ev.cache)
     return Solution(name or level.name, seed, best.prefix, best.outcome.score, best.outcome.state, evaluations,
                     time.perf_counter() - start)

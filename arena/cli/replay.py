@@ -87,4 +87,5 @@ def _game_difference(g: ReplayedGame, game: bool = True) -> str:
     where = f"game {g.number} " if game else ""
     if g.difference is not None:
         return where + g.difference.describe()
+    assert g.recorded_end is not None  # no tick differs: the game differs at its recorded end
     return f"{where}the end: recorded {g.recorded_end[0]} ticks, score {g.recorded_end[1]}"

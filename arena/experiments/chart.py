@@ -46,7 +46,7 @@ def line_styles(methods: Sequence[str]) -> dict[str, str]:
     """
     taken = {CAPTION_STYLES[m] for m in methods if m in CAPTION_STYLES}
     free = iter([s for s in LINESTYLES if s not in taken] or LINESTYLES)
-    out = {}
+    out: dict[str, str] = {}
     for m in methods:
         out[m] = CAPTION_STYLES.get(m) or next(free, LINESTYLES[len(out) % len(LINESTYLES)])
     return out

@@ -103,7 +103,9 @@ def evaluation_curve(p: Protocol, n: int, method: str, unit: Unit) -> tuple[list
         s, states, nexts, rewards = chain.reset(), [], [], []
         while True:
             step = chain.step(policy(s))
-            states.append(s), nexts.append(step.state), rewards.append(step.reward)
+            states.append(s)
+            nexts.append(step.state)
+            rewards.append(step.reward)
             s = step.state
             if step.terminated or step.truncated:
                 break
@@ -125,6 +127,7 @@ def trailing_mean(values: list[float], window: int) -> list[float]:
 def control_curve(p: Protocol, n: int, method: str, unit: Unit) -> tuple[list, dict]:
     chain = BoyanChain(n, max_steps=10 * n)
     chain.reset(seed=unit.data_seed)
+    agent: OnlineEMAgent | OnlineLSPI
     if method == "online EM":
         agent = OnlineEMAgent(1, 2, em_config(p, solve_every=5, max_clusters=2 * n), seed=unit.agent_seed)
     else:
@@ -133,7 +136,7 @@ def control_curve(p: Protocol, n: int, method: str, unit: Unit) -> tuple[list, d
     returns = [run_episode(chain, agent).total_reward for _ in range(p.control_episodes)]
     greedy = run_episode(chain, agent, learn=False).total_reward
     extra = {"greedy_return": greedy}
-    if method == "online EM":
+    if isinstance(agent, OnlineEMAgent):
         extra["clusters"] = agent.mixture.size
     return list(zip(range(1, p.control_episodes + 1), trailing_mean(returns, p.window))), extra
 

@@ -63,11 +63,11 @@ def units(p: Protocol, seed: int) -> list[Unit]:
     return [Unit(NAME, PANEL, m, "", r, seed) for m in methods(p) for r in range(p.runs)]
 
 
-def agent_for(p: Protocol, method: str, seed: int):
+def agent_for(p: Protocol, method: str, seed: int) -> OnlineEMAgent | OnlineLSPI:
     if method == "online EM":
-        config = OnlineEMConfig(gamma=0.999, nu=0.7, step_size=0.09, initial_var=0.04, min_var=0.01, winner="kernel",
-                                epsilon=p.epsilon, epsilon_decay=p.epsilon_decay, solve_every=p.em_solve_every)
-        return OnlineEMAgent(2, 4, config, seed=seed)
+        em = OnlineEMConfig(gamma=0.999, nu=0.7, step_size=0.09, initial_var=0.04, min_var=0.01, winner="kernel",
+                            epsilon=p.epsilon, epsilon_decay=p.epsilon_decay, solve_every=p.em_solve_every)
+        return OnlineEMAgent(2, 4, em, seed=seed)
     n = int(method.split()[1].split("x")[0])
     grid = RBFGrid.grid([(0.0, 1.0), (0.0, 1.0)], [n, n], sigma=1.0 / (n - 1))
     config = OnlineLSPIConfig(gamma=0.999, epsilon0=p.epsilon, epsilon_decay=p.epsilon_decay,
@@ -80,7 +80,7 @@ def run_unit(p: Protocol, unit: Unit):
     env.reset(seed=unit.data_seed)
     agent = agent_for(p, unit.method, unit.agent_seed)
     returns = [run_episode(env, agent).total_reward for _ in range(p.episodes)]
-    extra = {"clusters": agent.mixture.size} if unit.method == "online EM" else {}
+    extra = {"clusters": agent.mixture.size} if isinstance(agent, OnlineEMAgent) else {}
     return list(zip(range(1, p.episodes + 1), trailing_mean(returns, p.window))), extra
 
 

@@ -83,7 +83,7 @@ def band_width(series) -> float:
 
 def stability_claim(curves, domain: str, methods: tuple[str, ...], most: str, least: str, text: str) -> Claim:
     widths = {m: band_width(curves[domain, m]) for m in methods}
-    held = min(widths, key=widths.get) == most and max(widths, key=widths.get) == least
+    held = min(widths, key=widths.__getitem__) == most and max(widths, key=widths.__getitem__) == least
     numbers = ", ".join(f"{m} {w:.0f}" for m, w in widths.items())
     return Claim(text, held, f"mean 5-95 % band width (steps): {numbers}")
 

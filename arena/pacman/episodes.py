@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import statistics
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -42,8 +42,10 @@ class GameObserver:
         self._graphs: dict[int, tuple[Maze, MazeGraph]] = {}  # id(maze) -> (the maze, kept alive: its id stays its own)
 
     def __call__(self, game: Game) -> Observation:
-        maze, g = self._graphs.get(id(game.maze), (None, None))
-        if maze is not game.maze:
+        kept = self._graphs.get(id(game.maze))
+        if kept is not None and kept[0] is game.maze:
+            g = kept[1]
+        else:
             g = maze_graph(tuple(game.maze.floor_rows))
             if g.tiles != game.graph.tiles:
                 raise AssertionError(f"{game.maze.name}: the agent's graph numbers the tiles differently")
@@ -67,7 +69,7 @@ class Episode:
 
 def single_life_game(maze: Maze, seed: int, ghosts: bool = True) -> Game:
     """One life on one maze, the thesis' episode (no extra life; no ghosts for phase 1)."""
-    overrides = {} if ghosts else {"lair_base": (NEVER,) * 4}
+    overrides: dict[str, Any] = {} if ghosts else {"lair_base": (NEVER,) * 4}
     return Game(maze, rules="thesis", ghosts="thesis", seed=seed, lives=1, extra_life_every=None, **overrides)
 
 
@@ -199,14 +201,14 @@ def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> str:
 
 def csv_rows(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> list[list[object]]:
     """Both tables as CSV rows (one header, one row per table row, blanks where a table has no value)."""
-    head = ["table", "maze", "n", "completion_pct", "completion_std", "wins_pct", "steps", "steps_std",
-            "score", "score_std", "max_score"]
+    head: list[object] = ["table", "maze", "n", "completion_pct", "completion_std", "wins_pct", "steps",
+                          "steps_std", "score", "score_std", "max_score"]
     rows: list[list[object]] = [head]
     for r in t63:
         rows.append(["6.3", r.maze, r.episodes, round(r.completion, 2), round(r.completion_std, 2), round(r.wins, 2),
                      round(r.steps, 2), round(r.steps_std, 2), round(r.score, 2), round(r.score_std, 2), ""])
-    for r in t64:
-        rows.append(["6.4", r.maze, r.games, "", "", "", "", "", round(r.average, 2), "", r.max])
+    for g in t64:
+        rows.append(["6.4", g.maze, g.games, "", "", "", "", "", round(g.average, 2), "", g.max])
     return rows
 
 

@@ -8,6 +8,7 @@ socket play them as they are.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Callable, Sequence
 
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
@@ -23,7 +24,7 @@ def train_ensemble(tactics: Sequence[str], maze: Maze, episodes_phase1: int, epi
     for name in tactics:
         agent = TacticPacman(tactic_named(name), seed=seed, learning=True)
         train(agent, maze, episodes_phase1, episodes_phase2, seed,
-              (lambda phase, k, n, eps, name=name: progress(name, phase, k, n, eps)) if progress else None)
+              partial(progress, name) if progress else None)
         members.append(agent)
     return TacticEnsemble(members)
 

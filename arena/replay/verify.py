@@ -121,6 +121,7 @@ def _shoot(world: World, shot: Shot, watch: Watch | None, level: int, number: in
         over = world.advance()
         step += 1
         watch(world, level, number, step, over)
+    assert world.last_result is not None  # advance() sets it as the shot ends
     return world.last_result
 
 
