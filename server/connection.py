@@ -40,6 +40,7 @@ class GameServer(socketserver.ThreadingTCPServer):
 
     allow_reuse_address = True
     daemon_threads = True
+    server_address: tuple[str, int]  # an IPv4 server (TCPServer's address family): host, bound port
 
     def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler], config):
         self.started = time.monotonic()
@@ -61,15 +62,17 @@ UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its clien
 
 
 class RecordedConnection(socketserver.BaseRequestHandler):
-    """A connection with a number, a team, exact reads and an optional record file.
-
-    ``dialect`` is the connection's table, request id -> its row (each server's own rows:
-    server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
+    """A connection with a number, a team, exact reads and an optional record file."""
 
     server: GameServer
-    dialect: Mapping[int, Any]
     record_file = None
     team: int | None = None  # set by the first accepted configure
+
+    @property
+    def dialect(self) -> Mapping[int, Any]:
+        """The connection's table, request id -> its row: each server's own rows
+        (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
+        raise NotImplementedError
 
     def open_record(self, folder: Path | None, kind: str) -> None:
         self.number = self.server.next_connection()
