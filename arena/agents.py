@@ -187,9 +187,10 @@ def _load_file(path: Path) -> Any:
 def make_user_agent(cls: type, seed: int, model: str | None) -> Any:
     """A user's agent: ``cls.load(model)`` with a model file, else ``cls(seed=seed)`` or ``cls()``."""
     if model is not None:
-        if not callable(getattr(cls, "load", None)):
+        load = getattr(cls, "load", None)
+        if not callable(load):
             raise UsageError(f"--model: {cls.__name__} has no load(path) class method")
-        return cls.load(model)
+        return load(model)
     try:
         takes_seed = "seed" in inspect.signature(cls).parameters
     except (TypeError, ValueError):
