@@ -20,7 +20,7 @@ class method when ``--model`` names one.
 >>> resolve("nobody")
 Traceback (most recent call last):
 ...
-arena.errors.UsageError: unknown agent 'nobody': ours are angryber1, angryber2, ensemble, mcts, naive, rl-pacman; or a file path/to/bot.py[:Class], or package.module:Class
+arena.errors.UsageError: unknown agent 'nobody': ours are ... or a file path/to/bot.py[:Class], or package.module:Class
 """
 
 from __future__ import annotations
@@ -80,8 +80,9 @@ def _rl_pacman(seed: int, model: str | None, **_: Any) -> RLPacman:
     return RLPacman.load(model or shipped_model_pacman(), seed=seed)
 
 
-def _mcts(seed: int, model: str | None, iterations: int = 0, budget_ms: float = 30.0, act: str = "direct",
-          **_: Any) -> MCTSPacman:
+def _mcts(
+    seed: int, model: str | None, iterations: int = 0, budget_ms: float = 30.0, act: str = "direct", **_: Any
+) -> MCTSPacman:
     """MCTS; with ``act="table"`` RL-PacMan's Q-table (``model``, default the shipped one) acts on its target."""
     table = RLPacman.load(model or shipped_model_pacman()).q if act == "table" else None
     return MCTSPacman(MCTSConfig(iterations=iterations, budget_ms=budget_ms, act=act), seed, table)
@@ -93,15 +94,19 @@ def _ensemble(seed: int, model: str | None, **_: Any) -> TacticEnsemble:
 
 AGENTS: dict[str, AgentSpec] = {
     "naive": AgentSpec("naive", "birds", _naive, "the AIBIRDS 2014 naive agent: a random pig, low or high shot"),
-    "angryber1": AgentSpec("angryber1", "birds", _angryber("angryber1"),
-                           "AngryBER with the thesis' first feature set (Ch. 7)", learns=True),
-    "angryber2": AgentSpec("angryber2", "birds", _angryber("angryber2"),
-                           "AngryBER with the second feature set (Ch. 7)", learns=True),
-    "rl-pacman": AgentSpec("rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)",
-                           learns=True),
+    "angryber1": AgentSpec(
+        "angryber1", "birds", _angryber("angryber1"), "AngryBER with the thesis' first feature set (Ch. 7)", learns=True
+    ),
+    "angryber2": AgentSpec(
+        "angryber2", "birds", _angryber("angryber2"), "AngryBER with the second feature set (Ch. 7)", learns=True
+    ),
+    "rl-pacman": AgentSpec(
+        "rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)", learns=True
+    ),
     "mcts": AgentSpec("mcts", "pacman", _mcts, "RL-PacMan's target (feature s5) chosen by tree search"),
-    "ensemble": AgentSpec("ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1",
-                          learns=True),
+    "ensemble": AgentSpec(
+        "ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1", learns=True
+    ),
 }
 
 
@@ -122,15 +127,21 @@ def resolve(ref: str) -> AgentSpec:
     if ref in AGENTS:
         return AGENTS[ref]
     if not is_user_agent(ref):
-        raise UsageError(f"unknown agent {ref!r}: ours are {', '.join(sorted(AGENTS))}; "
-                         "or a file path/to/bot.py[:Class], or package.module:Class")
+        raise UsageError(
+            f"unknown agent {ref!r}: ours are {', '.join(sorted(AGENTS))}; "
+            "or a file path/to/bot.py[:Class], or package.module:Class"
+        )
     cls = load_class(ref)
     game = getattr(cls, "game", "birds")
     if game not in GAMES:
         raise UsageError(f"agent {ref!r}: game = {game!r}, not one of {', '.join(GAMES)}")
-    return AgentSpec(getattr(cls, "name", cls.__name__), game,
-                     lambda seed, model, **_: make_user_agent(cls, seed, model),
-                     (inspect.getdoc(cls) or "").split("\n")[0], learns=callable(getattr(cls, "save", None)))
+    return AgentSpec(
+        getattr(cls, "name", cls.__name__),
+        game,
+        lambda seed, model, **_: make_user_agent(cls, seed, model),
+        (inspect.getdoc(cls) or "").split("\n")[0],
+        learns=callable(getattr(cls, "save", None)),
+    )
 
 
 def make_agent(ref: str, seed: int = 0, model: str | None = None, **options: Any) -> Any:
@@ -153,12 +164,17 @@ def load_class(ref: str) -> type:
         if not inspect.isclass(cls):
             raise UsageError(f"agent {ref!r}: {module.__name__} has no class {name!r}")
         return cls
-    found = [c for _, c in inspect.getmembers(module, inspect.isclass)
-             if c.__module__ == module.__name__ and all(callable(getattr(c, m, None)) for m in CONTRACT)]
+    found = [
+        c
+        for _, c in inspect.getmembers(module, inspect.isclass)
+        if c.__module__ == module.__name__ and all(callable(getattr(c, m, None)) for m in CONTRACT)
+    ]
     if len(found) != 1:
         names = ", ".join(c.__name__ for c in found) or "none"
-        raise UsageError(f"agent {ref!r}: the file must define exactly one agent class (with "
-                         f"{', '.join(CONTRACT)}); it defines {names}: name one as {ref}:ClassName")
+        raise UsageError(
+            f"agent {ref!r}: the file must define exactly one agent class (with "
+            f"{', '.join(CONTRACT)}); it defines {names}: name one as {ref}:ClassName"
+        )
     return found[0]
 
 

@@ -26,8 +26,14 @@ def colour(k: int) -> str:
     return f"C{k % 10}"
 
 
-def figure(rows: int = 1, columns: int = 1, *, size: tuple[float, float] = (6.4, 4.0), sharex: bool = False,
-           height_ratios: Sequence[float] | None = None) -> tuple[Figure, list[Axes]]:
+def figure(
+    rows: int = 1,
+    columns: int = 1,
+    *,
+    size: tuple[float, float] = (6.4, 4.0),
+    sharex: bool = False,
+    height_ratios: Sequence[float] | None = None,
+) -> tuple[Figure, list[Axes]]:
     """A figure of ``rows`` x ``columns`` axes (row by row), ``size`` in inches, laid out by
     matplotlib's constrained layout: light grid lines, no top or right frame."""
     fig = Figure(figsize=size, dpi=DPI, layout="constrained")
@@ -69,23 +75,36 @@ def _offsets(n: int) -> tuple[np.ndarray, float]:
     return (np.arange(n) - (n - 1) / 2) * width, width
 
 
-def box_plot(ax: Axes, groups: Sequence[str], series: Mapping[str, Sequence[Sequence[float]]], *,
-             marks: Sequence[float | None] | None = None, mark_label: str = "") -> None:
+def box_plot(
+    ax: Axes,
+    groups: Sequence[str],
+    series: Mapping[str, Sequence[Sequence[float]]],
+    *,
+    marks: Sequence[float | None] | None = None,
+    mark_label: str = "",
+) -> None:
     """Per group (x axis) one box per series side by side: the box from Q1 to Q3 (numpy's
     linear percentiles) with the median, whiskers to the furthest values within 1.5 IQR, the
     values beyond as dots (a box of no height: its median in the series' colour);
-    ``series[name][g]`` are group g's values (an empty group draws no box). ``marks[g]`` (None: none) is drawn as a dashed black line across group g's boxes."""
+    ``series[name][g]`` are group g's values (an empty group draws no box). ``marks[g]``
+    (None: none) is drawn as a dashed black line across group g's boxes."""
     offsets, width = _offsets(len(series))
     for k, (name, per_group) in enumerate(series.items()):
         filled = [(g, np.asarray(v, float)) for g, v in enumerate(per_group) if len(v)]
         if not filled:
             continue
-        drawn = ax.boxplot([v for _, v in filled], positions=[g + offsets[k] for g, _ in filled],
-                           widths=0.85 * width, patch_artist=True, manage_ticks=False,
-                           boxprops={"facecolor": colour(k), "edgecolor": "0.2", "alpha": 0.85},
-                           medianprops={"color": "black", "linewidth": 1.5},
-                           whiskerprops={"color": "0.2"}, capprops={"color": "0.2"},
-                           flierprops={"marker": ".", "markerfacecolor": colour(k), "markeredgecolor": colour(k)})
+        drawn = ax.boxplot(
+            [v for _, v in filled],
+            positions=[g + offsets[k] for g, _ in filled],
+            widths=0.85 * width,
+            patch_artist=True,
+            manage_ticks=False,
+            boxprops={"facecolor": colour(k), "edgecolor": "0.2", "alpha": 0.85},
+            medianprops={"color": "black", "linewidth": 1.5},
+            whiskerprops={"color": "0.2"},
+            capprops={"color": "0.2"},
+            flierprops={"marker": ".", "markerfacecolor": colour(k), "markeredgecolor": colour(k)},
+        )
         drawn["boxes"][0].set_label(name)
         for (_, v), median in zip(filled, drawn["medians"]):
             if np.ptp(np.percentile(v, [25, 75])) == 0:  # one run, or all alike: no box, the median in colour
@@ -125,16 +144,26 @@ def bar_chart(labels: Sequence[str], values: Sequence[float], title: str, ylabel
     return fig
 
 
-def band_line(ax: Axes, x: np.ndarray, mean: np.ndarray, band: tuple[np.ndarray, np.ndarray], *, label: str,
-              k: int = 0, linestyle: str = "-", errors: tuple[np.ndarray, np.ndarray] | None = None,
-              bars: int = 12) -> None:
+def band_line(
+    ax: Axes,
+    x: np.ndarray,
+    mean: np.ndarray,
+    band: tuple[np.ndarray, np.ndarray],
+    *,
+    label: str,
+    k: int = 0,
+    linestyle: str = "-",
+    errors: tuple[np.ndarray, np.ndarray] | None = None,
+    bars: int = 12,
+) -> None:
     """A mean line in colour ``k`` and ``linestyle`` over its band ``(low, high)`` shaded, and
     if ``errors`` are given ``(low, high)`` as error bars at about ``bars`` of the x positions
     (staggered by ``k``, so the bars of several lines do not overlap). A single point is marked."""
     x, mean = np.asarray(x, float), np.asarray(mean, float)
     ax.fill_between(x, band[0], band[1], color=colour(k), alpha=0.15, linewidth=0)
-    ax.plot(x, mean, color=colour(k), linestyle=linestyle, linewidth=1.6, label=label,
-            marker="o" if len(x) == 1 else None)
+    ax.plot(
+        x, mean, color=colour(k), linestyle=linestyle, linewidth=1.6, label=label, marker="o" if len(x) == 1 else None
+    )
     if errors is not None:
         step = max(1, len(x) // bars)
         i = np.arange(k % step, len(x), step)

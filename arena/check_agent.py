@@ -72,15 +72,19 @@ class Report:
 
     def text(self) -> str:
         won = sum(r.won for r in self.results)
-        played = (f"{self.agent}: {len(self.results)} level(s) played, {won} won, {self.decisions} decision(s), "
-                  f"the slowest {self.slowest:.2f} s")
+        played = (
+            f"{self.agent}: {len(self.results)} level(s) played, {won} won, {self.decisions} decision(s), "
+            f"the slowest {self.slowest:.2f} s"
+        )
         if self.ok:
             return f"{played}\nok: no breach of the agent contract"
         rules: dict[str, list[Breach]] = {}
         for b in self.breaches:
             rules.setdefault(b.rule, []).append(b)
-        lines = [f"  - {same[0].line()}" + (f", and {len(same) - 1} more time(s)" if len(same) > 1 else "")
-                 for same in rules.values()]
+        lines = [
+            f"  - {same[0].line()}" + (f", and {len(same) - 1} more time(s)" if len(same) > 1 else "")
+            for same in rules.values()
+        ]
         return "\n".join([played, f"{len(self.breaches)} breach(es) of the agent contract:", *lines])
 
 
@@ -124,8 +128,13 @@ class Checked:
             return True, getattr(self.agent, method)(*args)
         except Exception as e:
             frame = traceback.extract_tb(e.__traceback__)[-1]
-            self.report.breaches.append(Breach(f"{method} raised {type(e).__name__}: {e}", self._where(),
-                                               f"{Path(frame.filename).name}:{frame.lineno}"))
+            self.report.breaches.append(
+                Breach(
+                    f"{method} raised {type(e).__name__}: {e}",
+                    self._where(),
+                    f"{Path(frame.filename).name}:{frame.lineno}",
+                )
+            )
             return False, None
 
     def level_started(self, level: int) -> None:
@@ -139,8 +148,9 @@ class Checked:
         self.report.decisions += 1
         self.report.slowest = max(self.report.slowest, seconds)
         if seconds > self.limit:
-            self.report.breaches.append(Breach(f"act took {seconds:.1f} s, more than the {self.limit:g} s a "
-                                               "decision may take", self._where()))
+            self.report.breaches.append(
+                Breach(f"act took {seconds:.1f} s, more than the {self.limit:g} s a decision may take", self._where())
+            )
         if not ok or decision is None:
             return None
         problem = shot_problem(decision)
@@ -154,8 +164,9 @@ class Checked:
         self._call("observe", outcome)
 
 
-def check_agent(ref: str, levels: str = LEVELS, seed: int = 0, decision_seconds: float = DECISION_SECONDS,
-                model: str | None = None) -> Report:
+def check_agent(
+    ref: str, levels: str = LEVELS, seed: int = 0, decision_seconds: float = DECISION_SECONDS, model: str | None = None
+) -> Report:
     """Play the agent ``ref`` names (arena.agents) on ``levels`` against a server of our own
     on a free port; the report of every breach."""
     report = Report(ref)
@@ -166,8 +177,9 @@ def check_agent(ref: str, levels: str = LEVELS, seed: int = 0, decision_seconds:
         return report
     report.agent = spec.name
     if spec.game != "birds":
-        report.breaches.append(Breach(f"{spec.name} is a Ms. Pac-Man agent: check-agent plays Angry Birds levels",
-                                      "the agent's game"))
+        report.breaches.append(
+            Breach(f"{spec.name} is a Ms. Pac-Man agent: check-agent plays Angry Birds levels", "the agent's game")
+        )
         return report
     try:
         agent = spec.make(seed, model)
@@ -178,13 +190,19 @@ def check_agent(ref: str, levels: str = LEVELS, seed: int = 0, decision_seconds:
     if not isinstance(getattr(agent, "name", None), str):
         missing.append("name (a str)")
     if missing:
-        report.breaches.append(Breach(f"the agent lacks {', '.join(missing)}", "the agent",
-                                      f"every agent has a name and the methods {', '.join(CONTRACT)}"))
+        report.breaches.append(
+            Breach(
+                f"the agent lacks {', '.join(missing)}",
+                "the agent",
+                f"every agent has a name and the methods {', '.join(CONTRACT)}",
+            )
+        )
         return report
     paths = pack_levels(levels)
     with local_birds_server(paths, seed=seed) as (host, port):
-        report.results = play(Checked(agent, report, decision_seconds), host, port, retries=0, patience=2,
-                              wait=0.05, log=None)
+        report.results = play(
+            Checked(agent, report, decision_seconds), host, port, retries=0, patience=2, wait=0.05, log=None
+        )
     if callable(getattr(agent, "save", None)):
         _check_save(agent, report)
     return report
@@ -197,5 +215,8 @@ def _check_save(agent: Any, report: Report) -> None:
             agent.save(path)
             type(agent).load(path)
         except Exception as e:
-            report.breaches.append(Breach(f"save then {type(agent).__name__}.load raised {type(e).__name__}: {e}",
-                                          "saving what it learned"))
+            report.breaches.append(
+                Breach(
+                    f"save then {type(agent).__name__}.load raised {type(e).__name__}: {e}", "saving what it learned"
+                )
+            )

@@ -34,8 +34,10 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
         levels = QUICK_LEVELS
     out_dir = Path(out) if out else Path(tempfile.mkdtemp(prefix="arena-demo-"))
     config = TournamentConfig(tuple(Bot(b) for b in BOTS), (levels,), runs=1, seed=seed, workers=len(BOTS))
-    print(f"arena demo: naive and AngryBER2 (its shipped model) play {levels} through the AIBIRDS socket,\n"
-          f"each against a local server of its own, {config.level_minutes:g} minutes of simulated play a level\n")
+    print(
+        f"arena demo: naive and AngryBER2 (its shipped model) play {levels} through the AIBIRDS socket,\n"
+        f"each against a local server of its own, {config.level_minutes:g} minutes of simulated play a level\n"
+    )
     start = time.perf_counter()
     summary = run_tournament(config, out_dir)
     lines = read_lines(out_dir / "results.jsonl")
@@ -46,11 +48,13 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
     record = next((out_dir / "records" / "angryber2" / "0").glob("*/*.jsonl"))
     gif = out_dir / "angryber2.gif"
     render_record(read_lines(record), gif, every=EVERY * (4 if quick else 1))
-    print(f"\nfiles in {out_dir}/:\n"
-          f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"
-          f"  plots/                   score per level, levels won\n"
-          f"  records/                 every game, for 'arena replay RECORD [--render OUT.gif]'\n"
-          f"  {gif.name:<24} AngryBER2's game on {label}, replayed")
+    print(
+        f"\nfiles in {out_dir}/:\n"
+        f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"
+        f"  plots/                   score per level, levels won\n"
+        f"  records/                 every game, for 'arena replay RECORD [--render OUT.gif]'\n"
+        f"  {gif.name:<24} AngryBER2's game on {label}, replayed"
+    )
     return 0
 
 
@@ -65,13 +69,18 @@ def side_by_side(lines: list[dict], rows) -> str:
         row = f"{name[:24]:<24} {three.get(number) or '-':>7}"
         for bot in BOTS:
             line = by.get((bot, number))
-            row += (f"   {line['score']:>10,} {'WON' if line['won'] else 'lost':>4} {line['shots']:>5}" if line
-                    else f"   {'-':>10} {'':>4} {'':>5}")
+            row += (
+                f"   {line['score']:>10,} {'WON' if line['won'] else 'lost':>4} {line['shots']:>5}"
+                if line
+                else f"   {'-':>10} {'':>4} {'':>5}"
+            )
         out.append(row)
     total = f"{'total':<24} {'':>7}"
     for bot in BOTS:
         mine = [line for line in lines if line["bot"] == bot]
         won = sum(line["won"] for line in mine)
-        total += f"   {sum(line['score'] for line in mine):>10,} {f'{won}/{len(mine)}':>4} " \
-                 f"{sum(line['shots'] for line in mine):>5}"
+        total += (
+            f"   {sum(line['score'] for line in mine):>10,} {f'{won}/{len(mine)}':>4} "
+            f"{sum(line['shots'] for line in mine):>5}"
+        )
     return "\n".join([*out, "-" * len(head), total])

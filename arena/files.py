@@ -94,8 +94,10 @@ def keep_settings(stored: Path, settings: dict, what: str, retry: str) -> None:
         old = json.loads(stored.read_text(encoding="utf-8"))
         if old != settings:
             differ = sorted(k for k in settings.keys() | old.keys() if settings.get(k) != old.get(k))
-            raise ValueError(f"{stored.parent} holds a {what} with other settings ({', '.join(differ)} differ): "
-                             f"re-run it with {retry} or choose another -o DIR")
+            raise ValueError(
+                f"{stored.parent} holds a {what} with other settings ({', '.join(differ)} differ): "
+                f"re-run it with {retry} or choose another -o DIR"
+            )
     else:
         stored.parent.mkdir(parents=True, exist_ok=True)
         stored.write_text(json.dumps(settings, indent=1) + "\n", encoding="utf-8")

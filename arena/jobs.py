@@ -28,8 +28,14 @@ Job = TypeVar("Job")
 BACKENDS = ("local", "ray")
 
 
-def run_jobs(jobs: Iterable[Job], work: Callable[[Job], Any], workers: int = 1, backend: str = "local",
-             address: str | None = None, ordered: bool = False) -> Iterator[Any]:
+def run_jobs(
+    jobs: Iterable[Job],
+    work: Callable[[Job], Any],
+    workers: int = 1,
+    backend: str = "local",
+    address: str | None = None,
+    ordered: bool = False,
+) -> Iterator[Any]:
     """``work(job)`` of every job, yielded as each completes (``ordered``: in the jobs' order,
     each as soon as those before it are done)."""
     check_pool(workers, backend, address)
@@ -103,8 +109,12 @@ def ray_jobs(todo: list, work: Callable, workers: int, address: str | None = Non
     if started and address:
         ray.init(address=address, log_to_driver=False)
     elif started:
-        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
-                 runtime_env={"env_vars": {"OPENBLAS_NUM_THREADS": "1"}})
+        ray.init(
+            num_cpus=workers,
+            include_dashboard=False,
+            log_to_driver=False,
+            runtime_env={"env_vars": {"OPENBLAS_NUM_THREADS": "1"}},
+        )
     try:
         task = ray.remote(num_cpus=1)(work)
         pending = [task.remote(job) for job in todo]

@@ -20,13 +20,28 @@ from arena.server.birds import BirdsServer, ServerConfig
 
 
 @contextmanager
-def birds_server(levels: list[Path], seed: int = 0, record_dir: Path | None = None,
-                 port: int = 0, shot_noise: float = 0.0, play_seconds: float = 0.0) -> Iterator[BirdsServer]:
+def birds_server(
+    levels: list[Path],
+    seed: int = 0,
+    record_dir: Path | None = None,
+    port: int = 0,
+    shot_noise: float = 0.0,
+    play_seconds: float = 0.0,
+) -> Iterator[BirdsServer]:
     """An Angry Birds server over ``levels`` (simulated time) serving on 127.0.0.1 while the
     block runs (``port`` 0: a free one; ``server_address`` has it); shut down after it.
     ``play_seconds``: the round's time, counted in simulated seconds of shots (0: none)."""
-    server = BirdsServer(ServerConfig(levels=list(levels), host="127.0.0.1", port=port, seed=seed,
-                                      record_dir=record_dir, shot_noise=shot_noise, play_seconds=play_seconds))
+    server = BirdsServer(
+        ServerConfig(
+            levels=list(levels),
+            host="127.0.0.1",
+            port=port,
+            seed=seed,
+            record_dir=record_dir,
+            shot_noise=shot_noise,
+            play_seconds=play_seconds,
+        )
+    )
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
     try:
         yield server
@@ -36,8 +51,9 @@ def birds_server(levels: list[Path], seed: int = 0, record_dir: Path | None = No
 
 
 @contextmanager
-def local_birds_server(levels: list[Path], seed: int = 0, record_dir: Path | None = None,
-                       port: int = 0, shot_noise: float = 0.0) -> Iterator[tuple[str, int]]:
+def local_birds_server(
+    levels: list[Path], seed: int = 0, record_dir: Path | None = None, port: int = 0, shot_noise: float = 0.0
+) -> Iterator[tuple[str, int]]:
     """``(host, port)`` of :func:`birds_server` while the block runs."""
     with birds_server(levels, seed, record_dir, port, shot_noise) as server:
         yield server.server_address[:2]

@@ -46,8 +46,18 @@ def progress(total: int, desc: str, unit: str = "it", *, initial: int = 0, strea
     if stream.isatty():
         return tqdm(total=total, desc=desc, unit=unit, initial=initial, file=stream, dynamic_ncols=True)
     every = max(1, math.ceil(STEP * (total - initial)))
-    return _Lines(total=total, desc=desc, unit=unit, initial=initial, file=stream, ascii=True, leave=False,
-                  mininterval=0, miniters=every, maxinterval=math.inf)
+    return _Lines(
+        total=total,
+        desc=desc,
+        unit=unit,
+        initial=initial,
+        file=stream,
+        ascii=True,
+        leave=False,
+        mininterval=0,
+        miniters=every,
+        maxinterval=math.inf,
+    )
 
 
 class Tally:

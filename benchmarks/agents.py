@@ -39,12 +39,15 @@ from pathlib import Path
 for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # small matrices, many processes
     os.environ.setdefault(_threads, "1")
 
-import numpy as np
+import numpy as np  # noqa: E402 (after the BLAS threads are set)
 
-
-from arena.files import level_paths
-from arena.local import local_birds_server
-from arena.tournament.run import folder_visits
+from arena.agents import make_agent  # noqa: E402
+from arena.birds.levels import generate_verified  # noqa: E402
+from arena.bots.play import play  # noqa: E402
+from arena.files import level_paths  # noqa: E402
+from arena.local import local_birds_server  # noqa: E402
+from arena.sim.birds import save  # noqa: E402
+from arena.tournament.run import folder_visits  # noqa: E402
 
 AGENTS = ("naive", "angryber1", "angryber2")
 SHOTS = 18  # 3 minutes of play at about 10 s a shot
@@ -61,28 +64,26 @@ class Runs:
     def stats(self) -> dict:
         s = np.array(self.scores, float)
         q1, q3 = np.percentile(s, [25, 75]) if len(s) else (0, 0)
-        return {"runs": len(s), "passed": float((s > 0).mean()) if len(s) else 0.0,
-                "mean": float(s.mean()) if len(s) else 0.0, "std": float(s.std(ddof=1)) if len(s) > 1 else 0.0,
-                "median": float(np.median(s)) if len(s) else 0.0, "iqr": float(q3 - q1),
-                "min": float(s.min()) if len(s) else 0.0, "max": float(s.max()) if len(s) else 0.0}
-
-
-def make_agent(name: str, seed: int, model: str | None):
-    from arena.cli.play import AGENTS as FACTORIES
-
-    return FACTORIES[name](seed, model if name != "naive" else None)
+        return {
+            "runs": len(s),
+            "passed": float((s > 0).mean()) if len(s) else 0.0,
+            "mean": float(s.mean()) if len(s) else 0.0,
+            "std": float(s.std(ddof=1)) if len(s) > 1 else 0.0,
+            "median": float(np.median(s)) if len(s) else 0.0,
+            "iqr": float(q3 - q1),
+            "min": float(s.min()) if len(s) else 0.0,
+            "max": float(s.max()) if len(s) else 0.0,
+        }
 
 
 def level_runs(job: tuple[str, str, str | None, list[int], int, float]) -> tuple[str, str, Runs]:
     """Every run of one agent on one level, against a server of its own (with shot noise,
     run k of every agent meets the same noise: its k-th connection's)."""
-    from arena.bots.play import play
-
     name, path, model, seeds, shots, shot_noise = job
     out = Runs()
     with local_birds_server([Path(path)], shot_noise=shot_noise) as (host, port):
         for seed in seeds:
-            agent = make_agent(name, seed, model)
+            agent = make_agent(name, seed, model if name != "naive" else None)
             (result,) = play(agent, host, port, levels=[1], retries=shots, log=None, shot_budget=shots)
             out.scores.append(result.best_score if result.won else 0)
             out.decision_ms += result.decision_ms
@@ -90,14 +91,18 @@ def level_runs(job: tuple[str, str, str | None, list[int], int, float]) -> tuple
     return name, path, out
 
 
-def external_runs(command: str, paths: list[Path], minutes: float, port: int,
-                  shot_noise: float = 0.0) -> dict[str, Runs]:
+def external_runs(
+    command: str, paths: list[Path], minutes: float, port: int, shot_noise: float = 0.0
+) -> dict[str, Runs]:
     """An external agent plays the pack for ``minutes``; its visits of each level, from the record."""
     out = {str(p): Runs() for p in paths}
     with tempfile.TemporaryDirectory() as folder:
         with local_birds_server(paths, record_dir=Path(folder), port=port, shot_noise=shot_noise) as (host, bound):
-            proc = subprocess.Popen(shlex.split(command.format(host=host, port=bound, team=28888)),
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            proc = subprocess.Popen(
+                shlex.split(command.format(host=host, port=bound, team=28888)),
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
             try:
                 proc.wait(timeout=minutes * 60)
             except subprocess.TimeoutExpired:
@@ -114,15 +119,20 @@ def three_star(path: str) -> int:
 
 
 def markdown(title: str, results: dict[str, dict[str, Runs]], names: list[str], paths: list[str]) -> str:
-    lines = [f"### {title}", "", "| level | 3 stars | " + " | ".join(
-        f"{n} pass / mean / std / median / IQR / min / max" for n in names) + " |",
-        "|---|---|" + "---|" * len(names)]
+    lines = [
+        f"### {title}",
+        "",
+        "| level | 3 stars | " + " | ".join(f"{n} pass / mean / std / median / IQR / min / max" for n in names) + " |",
+        "|---|---|" + "---|" * len(names),
+    ]
     for path in paths:
         cells = []
         for n in names:
             s = results[n][path].stats()
-            cells.append(f"{s['passed']:.0%} / {s['mean']:.0f} / {s['std']:.0f} / {s['median']:.0f} / "
-                         f"{s['iqr']:.0f} / {s['min']:.0f} / {s['max']:.0f}")
+            cells.append(
+                f"{s['passed']:.0%} / {s['mean']:.0f} / {s['std']:.0f} / {s['median']:.0f} / "
+                f"{s['iqr']:.0f} / {s['min']:.0f} / {s['max']:.0f}"
+            )
         lines.append(f"| {Path(path).stem} | {three_star(path)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -134,25 +144,29 @@ def targets(results: dict[str, dict[str, Runs]], paths: list[str]) -> list[str]:
     out = []
     for n in results:
         st = [results[n][p].stats() for p in paths]
-        out.append(f"{n}: total of means {sum(s['mean'] for s in st):.0f}, levels passed in >= 90 % of runs "
-                   f"{sum(s['passed'] >= 0.9 for s in st)}/{len(paths)}, 3 stars reached (max) "
-                   f"{sum(s['max'] >= three_star(p) for s, p in zip(st, paths))}/{len(paths)}, "
-                   f"(median) {sum(s['median'] >= three_star(p) for s, p in zip(st, paths))}/{len(paths)}")
+        out.append(
+            f"{n}: total of means {sum(s['mean'] for s in st):.0f}, levels passed in >= 90 % of runs "
+            f"{sum(s['passed'] >= 0.9 for s in st)}/{len(paths)}, 3 stars reached (max) "
+            f"{sum(s['max'] >= three_star(p) for s, p in zip(st, paths))}/{len(paths)}, "
+            f"(median) {sum(s['median'] >= three_star(p) for s, p in zip(st, paths))}/{len(paths)}"
+        )
+
+    def total(name: str) -> float:
+        return sum(mean(name, p) for p in paths)
+
     for a in ("angryber1", "angryber2"):
         for b in [n for n in results if n not in ("angryber1", "angryber2")]:
             if a in results:
                 better = sum(mean(a, p) > mean(b, p) for p in paths)
-                ratio = sum(mean(a, p) for p in paths) / max(1.0, sum(mean(b, p) for p in paths))
+                ratio = total(a) / max(1.0, total(b))
                 out.append(f"{a} vs {b}: higher mean on {better}/{len(paths)} levels, total {ratio - 1:+.1%}")
     if "angryber1" in results and "angryber2" in results:
-        out.append(f"angryber2 vs angryber1: total {sum(mean('angryber2', p) for p in paths) / max(1.0, sum(mean('angryber1', p) for p in paths)) - 1:+.1%}")
+        out.append(f"angryber2 vs angryber1: total {total('angryber2') / max(1.0, total('angryber1')) - 1:+.1%}")
     return out
 
 
 def generated_levels(count: int, folder: Path) -> list[str]:
     """``count`` generated levels (seeds 1000.., difficulties 1..5 in turn), never trained on."""
-    from arena.cli.levels import generate_verified
-    from arena.sim.birds import save
 
     paths = []
     for k in range(count):
@@ -168,15 +182,25 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=30)
     ap.add_argument("--packs", nargs="+", default=["episode-1", "episode-2"])
     ap.add_argument("--agents", nargs="+", default=list(AGENTS), choices=AGENTS)
-    ap.add_argument("--model", action="append", default=[], metavar="VARIANT=FILE",
-                    help="an AngryBER model other than the shipped one, e.g. angryber2=model.npz")
+    ap.add_argument(
+        "--model",
+        action="append",
+        default=[],
+        metavar="VARIANT=FILE",
+        help="an AngryBER model other than the shipped one, e.g. angryber2=model.npz",
+    )
     ap.add_argument("--shots", type=int, default=SHOTS, help=f"a run's budget in shots (default {SHOTS})")
     ap.add_argument("--generated", type=int, default=20, help="generated levels to play too (0: none)")
     ap.add_argument("--external", metavar="CMD", help="an external agent's command line")
     ap.add_argument("--external-minutes", type=float, default=20.0, help="its play time per pack")
     ap.add_argument("--external-port", type=int, default=2004)
-    ap.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
-                    help="the server's launch-angle noise (std, degrees; default 0: exact)")
+    ap.add_argument(
+        "--shot-noise",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="the server's launch-angle noise (std, degrees; default 0: exact)",
+    )
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--markdown", metavar="OUT.md", help="write the tables here too")
     args = ap.parse_args()
@@ -188,15 +212,19 @@ def main() -> None:
         if args.generated:
             sets.append((f"{args.generated} generated levels", generated_levels(args.generated, Path(gen_folder))))
         for title, paths in sets:
-            jobs = [(n, p, models.get(n), list(range(args.runs)), args.shots, args.shot_noise)
-                    for n in args.agents for p in paths]
+            jobs = [
+                (n, p, models.get(n), list(range(args.runs)), args.shots, args.shot_noise)
+                for n in args.agents
+                for p in paths
+            ]
             results: dict[str, dict[str, Runs]] = {n: {} for n in args.agents}
             with ProcessPoolExecutor(args.workers) as pool:
                 for name, path, runs in pool.map(level_runs, jobs):
                     results[name][path] = runs
             if args.external and not title.endswith("generated levels"):
-                results["external"] = external_runs(args.external, [Path(p) for p in paths], args.external_minutes,
-                                                    args.external_port, args.shot_noise)
+                results["external"] = external_runs(
+                    args.external, [Path(p) for p in paths], args.external_minutes, args.external_port, args.shot_noise
+                )
             names = list(results)
             sections.append(markdown(title, results, names, paths))
             report.append(f"## {title}")
@@ -204,14 +232,18 @@ def main() -> None:
             for n in args.agents:
                 d = [t for r in results[n].values() for t in r.decision_ms]
                 v = [t for r in results[n].values() for t in r.vision_ms]
-                report.append(f"{n}: decision median {statistics.median(d):.1f} ms (p90 {np.percentile(d, 90):.1f}), "
-                              f"vision median {statistics.median(v):.1f} ms ({statistics.median(v) / statistics.median(d):.0%})")
+                report.append(
+                    f"{n}: decision median {statistics.median(d):.1f} ms (p90 {np.percentile(d, 90):.1f}), "
+                    f"vision median {statistics.median(v):.1f} ms ({statistics.median(v) / statistics.median(d):.0%})"
+                )
     text = "\n\n".join(sections)
     print(text)
     print()
     print("\n".join(report))
-    print(f"\n{time.perf_counter() - t0:.0f} s wall, {args.runs} runs per level and agent, {args.shots} shots a run, "
-          f"shot noise {args.shot_noise:g} degrees")
+    print(
+        f"\n{time.perf_counter() - t0:.0f} s wall, {args.runs} runs per level and agent, {args.shots} shots a run, "
+        f"shot noise {args.shot_noise:g} degrees"
+    )
     if args.markdown:
         Path(args.markdown).write_text(text + "\n\n" + "\n".join(report) + "\n")
 

@@ -20,8 +20,7 @@ import os
 import statistics
 import time
 
-
-from arena.cli.levels import generate_verified, verify
+from arena.birds.levels import generate_verified, verify
 from arena.birds.solver import solve
 from arena.sim.birds import bundled_levels, load
 
@@ -52,23 +51,29 @@ def main() -> None:
     args = parser.parse_args()
 
     print("1. solver, one level at a time on one core")
-    print(f"{'pack':<10} {'levels':>6} {'median':>8} {'max':>8} {'cpu med':>8} {'cpu max':>8} {'slowest':<27} "
-          f"{'shots':>5} {'cands/cpu s':>11}")
+    print(
+        f"{'pack':<10} {'levels':>6} {'median':>8} {'max':>8} {'cpu med':>8} {'cpu max':>8} {'slowest':<27} "
+        f"{'shots':>5} {'cands/cpu s':>11}"
+    )
     rows = solver_per_level()
     for pack, r in rows.items():
         walls, cpus = [x[1] for x in r], [x[2] for x in r]
         slowest = max(r, key=lambda x: x[1])
         rate = sum(x[4] for x in r) / sum(cpus)
-        print(f"{pack:<10} {len(r):>6} {statistics.median(walls):>7.2f}s {max(walls):>7.2f}s "
-              f"{statistics.median(cpus):>7.2f}s {max(cpus):>7.2f}s {slowest[0]:<27} "
-              f"{statistics.mean(x[3] for x in r):>5.2f} {rate:>11.0f}")
+        print(
+            f"{pack:<10} {len(r):>6} {statistics.median(walls):>7.2f}s {max(walls):>7.2f}s "
+            f"{statistics.median(cpus):>7.2f}s {max(cpus):>7.2f}s {slowest[0]:<27} "
+            f"{statistics.mean(x[3] for x in r):>5.2f} {rate:>11.0f}"
+        )
 
     paths = [p for pack in EPISODES for p in bundled_levels(pack)]
     serial = sum(x[1] for r in rows.values() for x in r)
     t0 = time.perf_counter()
     won = sum(sol.won for _, sol in verify(paths, workers=args.workers))
-    print(f"\n2. verify both episodes, one level per process: {won}/{len(paths)} won in "
-          f"{time.perf_counter() - t0:.1f} s wall on {args.workers} process(es) ({serial:.1f} s one by one in 1.)")
+    print(
+        f"\n2. verify both episodes, one level per process: {won}/{len(paths)} won in "
+        f"{time.perf_counter() - t0:.1f} s wall on {args.workers} process(es) ({serial:.1f} s one by one in 1.)"
+    )
 
     name = max((x for r in rows.values() for x in r), key=lambda x: x[2])[0]
     level = load(bundled_levels(name.split("/")[0])[int(name.split("/")[1][:2]) - 1])
@@ -77,12 +82,13 @@ def main() -> None:
         t0 = time.perf_counter()
         solve(level, workers=workers)
         walls[workers] = time.perf_counter() - t0
-    print(f"\n3. candidate parallelism on {name}: "
-          + ", ".join(f"{w} process(es) {s:.2f} s" for w, s in walls.items()))
+    print(f"\n3. candidate parallelism on {name}: " + ", ".join(f"{w} process(es) {s:.2f} s" for w, s in walls.items()))
 
     print(f"\n4. generator on one core, {args.gen_count} seeds per difficulty")
-    print(f"{'difficulty':>10} {'levels':>6} {'attempts':>8} {'shots':>5} {'wall':>7} {'cpu':>7} {'per minute':>10} "
-          f"{'per cpu min':>11}")
+    print(
+        f"{'difficulty':>10} {'levels':>6} {'attempts':>8} {'shots':>5} {'wall':>7} {'cpu':>7} {'per minute':>10} "
+        f"{'per cpu min':>11}"
+    )
     total, total_wall, total_cpu = 0, 0.0, 0.0
     for difficulty in range(1, 6):
         t0, c0 = time.perf_counter(), time.process_time()
@@ -93,10 +99,14 @@ def main() -> None:
             shots += len(sol.shots)
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         total, total_wall, total_cpu = total + args.gen_count, total_wall + wall, total_cpu + cpu
-        print(f"{difficulty:>10} {args.gen_count:>6} {attempts:>8} {shots / args.gen_count:>5.2f} {wall:>6.1f}s "
-              f"{cpu:>6.1f}s {60 * args.gen_count / wall:>10.1f} {60 * args.gen_count / cpu:>11.1f}")
-    print(f"{'all':>10} {total:>6} {'':>8} {'':>5} {total_wall:>6.1f}s {total_cpu:>6.1f}s "
-          f"{60 * total / total_wall:>10.1f} {60 * total / total_cpu:>11.1f}")
+        print(
+            f"{difficulty:>10} {args.gen_count:>6} {attempts:>8} {shots / args.gen_count:>5.2f} {wall:>6.1f}s "
+            f"{cpu:>6.1f}s {60 * args.gen_count / wall:>10.1f} {60 * args.gen_count / cpu:>11.1f}"
+        )
+    print(
+        f"{'all':>10} {total:>6} {'':>8} {'':>5} {total_wall:>6.1f}s {total_cpu:>6.1f}s "
+        f"{60 * total / total_wall:>10.1f} {60 * total / total_cpu:>11.1f}"
+    )
 
 
 if __name__ == "__main__":

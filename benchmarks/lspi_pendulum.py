@@ -50,8 +50,11 @@ def main() -> None:
         failed = [not (steps >= 3000) for steps, _ in runs]
         capped = [not converged for _, converged in runs]
         both = sum(f and c for f, c in zip(failed, capped))
-        print(f"{k:>5} {sum(failed):>4}/{args.seeds:<3} {sum(capped):>4}/{args.seeds:<3} {both:>14} "
-              f"{time.perf_counter() - t0:>8.1f}", flush=True)
+        print(
+            f"{k:>5} {sum(failed):>4}/{args.seeds:<3} {sum(capped):>4}/{args.seeds:<3} {both:>14} "
+            f"{time.perf_counter() - t0:>8.1f}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

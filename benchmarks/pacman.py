@@ -13,7 +13,6 @@ import socket
 import threading
 import time
 
-
 from arena.server import pacman_protocol as pp
 from arena.server.pacman import PacmanConfig, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
@@ -22,7 +21,7 @@ from arena.sim.pacman.engine import Game
 
 def engine_ticks(seconds: float) -> dict:
     """A long-lived agent (keeps going, random turns) so that ticks, not resets, are timed."""
-    game = Game(bundled_mazes(), ghosts="thesis", seed=0, lives=10 ** 9, extra_life_every=None)
+    game = Game(bundled_mazes(), ghosts="thesis", seed=0, lives=10**9, extra_life_every=None)
     rng = random.Random(0)
     ticks, start = 0, time.perf_counter()
     while (elapsed := time.perf_counter() - start) < seconds:
@@ -75,8 +74,11 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=3.0)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    results = {"engine": engine_ticks(args.seconds), "random_agent": random_games(args.seconds),
-               "socket_lock_step": socket_ticks(args.seconds)}
+    results = {
+        "engine": engine_ticks(args.seconds),
+        "random_agent": random_games(args.seconds),
+        "socket_lock_step": socket_ticks(args.seconds),
+    }
     results["engine"]["target_met"] = results["engine"]["ticks_per_second"] >= 20_000
     if args.json:
         print(json.dumps(results))

@@ -39,10 +39,16 @@ def sweep(half: bool) -> dict:
     s, ref, h = cam.scale, cam.reference_point, cam.sling_box[3]
     length = 0.2 * s if half else 10 * h
     dev = np.array([deviation(World(level), Shot(ref[0], ref[1], *drag_at(t, length)), s, ref)[0] for t in SWEEP])
-    return {"drag": "half" if half else "full", "median_px": float(np.median(dev)),
-            "p90_px": float(np.percentile(dev, 90)), "max_px": float(dev.max()),
-            "worst_deg": float(math.degrees(SWEEP[int(dev.argmax())])),
-            "over_1px": int((dev > 1).sum()), "over_5px": int((dev > 5).sum()), "angles": len(dev)}
+    return {
+        "drag": "half" if half else "full",
+        "median_px": float(np.median(dev)),
+        "p90_px": float(np.percentile(dev, 90)),
+        "max_px": float(dev.max()),
+        "worst_deg": float(math.degrees(SWEEP[int(dev.argmax())])),
+        "over_1px": int((dev > 1).sum()),
+        "over_5px": int((dev > 5).sum()),
+        "angles": len(dev),
+    }
 
 
 def miss_at(world: World, shot: Shot, tx: float) -> float:
@@ -71,10 +77,16 @@ def aims(n: int) -> dict:
             if not releases:
                 break
             out[name].append(abs(miss_at(World(level), Shot(*releases[0].shot(sling)), tx) - ty))
-        out["original"] = out["original"][:len(out["ours"])]
-    return {name: {"median_px": float(np.median(v)), "p90_px": float(np.percentile(v, 90)),
-                   "max_px": float(np.max(v)), "within_2px": float(np.mean(np.array(v) <= 2))}
-            for name, v in out.items()}
+        out["original"] = out["original"][: len(out["ours"])]
+    return {
+        name: {
+            "median_px": float(np.median(v)),
+            "p90_px": float(np.percentile(v, 90)),
+            "max_px": float(np.max(v)),
+            "within_2px": float(np.mean(np.array(v) <= 2)),
+        }
+        for name, v in out.items()
+    }
 
 
 def main() -> None:
@@ -89,12 +101,16 @@ def main() -> None:
     print("simulated path vs the 2014 parabola, release 2..80 deg in 0.25-deg steps")
     print(f"{'drag':5} {'median':>10} {'p90':>10} {'max':>10} {'worst at':>9} {'>1px':>5} {'>5px':>5}")
     for r in result["sweep"]:
-        print(f"{r['drag']:5} {r['median_px']:10.3g} {r['p90_px']:10.3g} {r['max_px']:10.3g} "
-              f"{r['worst_deg']:8.2f}d {r['over_1px']:5d} {r['over_5px']:5d}")
+        print(
+            f"{r['drag']:5} {r['median_px']:10.3g} {r['p90_px']:10.3g} {r['max_px']:10.3g} "
+            f"{r['worst_deg']:8.2f}d {r['over_1px']:5d} {r['over_5px']:5d}"
+        )
     print(f"\nvertical miss at the target's x, {args.targets} random targets in reach (low release)")
     for name, r in result["aim"].items():
-        print(f"{name:9} median {r['median_px']:.2f} px, p90 {r['p90_px']:.2f}, max {r['max_px']:.2f}, "
-              f"within 2 px {r['within_2px']:.1%}")
+        print(
+            f"{name:9} median {r['median_px']:.2f} px, p90 {r['p90_px']:.2f}, max {r['max_px']:.2f}, "
+            f"within 2 px {r['within_2px']:.1%}"
+        )
 
 
 if __name__ == "__main__":

@@ -56,8 +56,10 @@ def ctbrl_table(sizes: list[int], timed: int, rng: np.random.Generator) -> Conte
     tree = ContextTree(2, config.prior(2), config.zeta)
     gp = SparseGP([0.25, 0.25], [1e-2, 1e-2], nu=0.05)
     print("CTBRL context tree (one action) against t; sparse GP-RL on the same stream")
-    print(f"{'t':>8} {'observe us':>11} {'us / ln t':>10} {'path':>5} {'sample ms':>10} {'us / t':>7} "
-          f"{'GP update us':>13} {'|D|':>5}")
+    print(
+        f"{'t':>8} {'observe us':>11} {'us / ln t':>10} {'path':>5} {'sample ms':>10} {'us / t':>7} "
+        f"{'GP update us':>13} {'|D|':>5}"
+    )
     done = 0
     for t in sizes:
         S, S_next = stream(t - done - timed, rng)
@@ -72,8 +74,10 @@ def ctbrl_table(sizes: list[int], timed: int, rng: np.random.Generator) -> Conte
         t0 = time.perf_counter()
         tree.sample(rng)
         sample = time.perf_counter() - t0
-        print(f"{t:8d} {observe * 1e6:11.0f} {observe * 1e6 / math.log(t):10.1f} {path:5.1f} {sample * 1e3:10.1f} "
-              f"{sample * 1e6 / t:7.2f} {gp_update * 1e6:13.0f} {gp.size:5d}")
+        print(
+            f"{t:8d} {observe * 1e6:11.0f} {observe * 1e6 / math.log(t):10.1f} {path:5.1f} {sample * 1e3:10.1f} "
+            f"{sample * 1e6 / t:7.2f} {gp_update * 1e6:13.0f} {gp.size:5d}"
+        )
     return tree
 
 
@@ -137,19 +141,23 @@ def best_of(repeats: int, fn) -> float:
 def lookup_table(sizes: list[int], rng: np.random.Generator, states: int = 3000) -> None:
     """The deepest node of the path of 3000 uniform states in a cover tree of t uniform 2-D points."""
     print(f"\nContext lookup of {states} states (cover tree of t uniform 2-D points, best of 3)")
-    print(f"{'t':>8} {'path ms':>9} {'batched ms':>11} {'us / state':>11} {'us / ln t':>10} {'speed-up':>9} "
-          f"{'first call ms':>14}")
+    print(
+        f"{'t':>8} {'path ms':>9} {'batched ms':>11} {'us / state':>11} {'us / ln t':>10} {'speed-up':>9} "
+        f"{'first call ms':>14}"
+    )
     tree, done = CoverTree(), 0
     for t in sizes:
         for s in rng.uniform(-1, 1, (t - done, 2)):
             tree.insert(s)
         done = t
         S = rng.uniform(-1, 1, (states, 2))
-        first = best_of(1, lambda: tree.deepest(S))  # includes the children table, O(t), built once per tree size
-        per_row = best_of(3, lambda: [tree.path(s)[-1].index for s in S])
-        batched = best_of(3, lambda: tree.deepest(S))
-        print(f"{t:8d} {per_row * 1e3:9.0f} {batched * 1e3:11.1f} {batched * 1e6 / states:11.1f} "
-              f"{batched * 1e6 / states / math.log(t):10.2f} {per_row / batched:9.1f} {first * 1e3:14.1f}")
+        first = best_of(1, lambda S=S: tree.deepest(S))  # includes the children table, O(t), built once per tree size
+        per_row = best_of(3, lambda S=S: [tree.path(s)[-1].index for s in S])
+        batched = best_of(3, lambda S=S: tree.deepest(S))
+        print(
+            f"{t:8d} {per_row * 1e3:9.0f} {batched * 1e3:11.1f} {batched * 1e6 / states:11.1f} "
+            f"{batched * 1e6 / states / math.log(t):10.2f} {per_row / batched:9.1f} {first * 1e3:14.1f}"
+        )
 
 
 def _three(posterior: DynamicsPosterior) -> DynamicsPosterior:

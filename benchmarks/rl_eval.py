@@ -35,8 +35,10 @@ def policies(seed: int):
     features = pendulum_features()
     yield "LSPI", greedy_policy(features, lspi(data, features, LSPIConfig(gamma=0.95, reg=1e-2)).w)
     config = LBRLConfig(gamma=0.95, evaluation="lstd")
-    yield "LBRL", offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed,
-                                 box=PENDULUM_BOX)
+    yield (
+        "LBRL",
+        offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX),
+    )
 
 
 def main() -> None:
@@ -48,8 +50,10 @@ def main() -> None:
     args = parser.parse_args()
     env = InvertedPendulum(PendulumConfig(max_steps=args.steps))
     print(f"{args.episodes} pendulum episodes capped at {args.steps} steps")
-    print(f"{'policy':<7} {'mean steps':>10} {'batched s':>10} {'scalar us/step':>15} {'scalar s (est.)':>16} "
-          f"{'ratio':>7}")
+    print(
+        f"{'policy':<7} {'mean steps':>10} {'batched s':>10} {'scalar us/step':>15} {'scalar s (est.)':>16} "
+        f"{'ratio':>7}"
+    )
     for name, policy in policies(args.seed):
         t0 = time.perf_counter()
         batch = evaluate_batch(env, policy.actions, args.episodes, seed=args.seed + 1)
@@ -59,8 +63,11 @@ def main() -> None:
         scalar_steps = sum(run_episode(env, policy).steps for _ in range(args.scalar_episodes))
         per_step = (time.perf_counter() - t0) / scalar_steps
         scalar_s = per_step * int(batch.steps.sum())
-        print(f"{name:<7} {np.mean(batch.steps):>10.1f} {batched_s:>10.2f} {1e6 * per_step:>15.1f} "
-              f"{scalar_s:>16.1f} {scalar_s / batched_s:>7.1f}", flush=True)
+        print(
+            f"{name:<7} {np.mean(batch.steps):>10.1f} {batched_s:>10.2f} {1e6 * per_step:>15.1f} "
+            f"{scalar_s:>16.1f} {scalar_s / batched_s:>7.1f}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

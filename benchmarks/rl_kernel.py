@@ -61,7 +61,10 @@ def kernel_table(sizes: list[int], steps: int) -> None:
         "RVMTD": lambda: RVMTD(kernel, RVMTDConfig(nu=0.1, gamma=0.99, fit_every=10**9)),
     }
     print("Kernel TD, one online update (median), |D| fixed during the timed steps")
-    print(f"{'|D|':>6} {'GPTD us':>10} {'x prev':>7} {'RVMTD us':>10} {'x prev':>7} {'RVM fit ms':>10} {'iter':>5} {'RVs':>5}")
+    print(
+        f"{'|D|':>6} {'GPTD us':>10} {'x prev':>7} {'RVMTD us':>10} {'x prev':>7} "
+        f"{'RVM fit ms':>10} {'iter':>5} {'RVs':>5}"
+    )
     prev: dict[str, float] = {}
     rng = np.random.default_rng(0)
     for size in sizes:
@@ -84,9 +87,12 @@ def kernel_sarsa_table(episodes: int) -> None:
     """Sec. 2.3's mountain-car control as run: SARSA over (s, a), RVMTD re-fitting every 5 transitions."""
     car = MountainCar(THESIS)
     engines = {
-        "GPTD": GPTD(StateActionKernel(GaussianKernel([0.04, 0.0004]), action_kernel(3)), GPTDConfig(nu=0.1, gamma=0.99)),
-        "RVMTD": RVMTD(StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)),
-                       RVMTDConfig(nu=0.1, gamma=0.99)),
+        "GPTD": GPTD(
+            StateActionKernel(GaussianKernel([0.04, 0.0004]), action_kernel(3)), GPTDConfig(nu=0.1, gamma=0.99)
+        ),
+        "RVMTD": RVMTD(
+            StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)), RVMTDConfig(nu=0.1, gamma=0.99)
+        ),
     }
     print(f"\nKernel SARSA on mountain car, {episodes} episodes (seed 0), learning and re-fits included")
     print(f"{'engine':8} {'ms/step':>8} {'steps':>7} {'|D|':>5}")
@@ -114,16 +120,38 @@ def td_table(episodes_car: int) -> None:
     small = StateAction(TileCoding([-1.2, -0.07], [0.5, 0.07], [6, 6], n_tilings=4), 3)
     cfg = TDConfig(alpha=0.1 / 8, lam=0.9, gamma=0.99, epsilon=0.05, trace="replacing")
     rows = [
-        ("TD(0) tabular, Boyan 98", TDLambda(OneHot(98), TDConfig(alpha=0.1, gamma=1.0), seed=0), lambda: BoyanChain(98), 200),
-        ("TD(0.9) tabular, Boyan 98", TDLambda(OneHot(98), TDConfig(alpha=0.1, lam=0.9, gamma=1.0), seed=0),
-         lambda: BoyanChain(98), 200),
-        (f"TD(0.9) tile coding ({tiles.dim} f.), car", TDLambda(tiles, TDConfig(alpha=0.01, lam=0.9), policy=uniform_policy(3, 0), seed=0),
-         lambda: MountainCar(THESIS), 5),
-        (f"SARSA(0.9) tiles ({sa.dim} f.), car", SarsaLambda(sa, cfg, seed=0), lambda: MountainCar(THESIS), episodes_car),
+        (
+            "TD(0) tabular, Boyan 98",
+            TDLambda(OneHot(98), TDConfig(alpha=0.1, gamma=1.0), seed=0),
+            lambda: BoyanChain(98),
+            200,
+        ),
+        (
+            "TD(0.9) tabular, Boyan 98",
+            TDLambda(OneHot(98), TDConfig(alpha=0.1, lam=0.9, gamma=1.0), seed=0),
+            lambda: BoyanChain(98),
+            200,
+        ),
+        (
+            f"TD(0.9) tile coding ({tiles.dim} f.), car",
+            TDLambda(tiles, TDConfig(alpha=0.01, lam=0.9), policy=uniform_policy(3, 0), seed=0),
+            lambda: MountainCar(THESIS),
+            5,
+        ),
+        (
+            f"SARSA(0.9) tiles ({sa.dim} f.), car",
+            SarsaLambda(sa, cfg, seed=0),
+            lambda: MountainCar(THESIS),
+            episodes_car,
+        ),
         ("Q-learning tiles, car", QLearning(sa, cfg, seed=0), lambda: MountainCar(THESIS), episodes_car),
         ("Watkins Q(0.9) tiles, car", WatkinsQLambda(sa, cfg, seed=0), lambda: MountainCar(THESIS), episodes_car),
-        (f"online LSPI tiles ({small.dim} f.), car", OnlineLSPI(small, OnlineLSPIConfig(gamma=0.99, improve_every=100), seed=0),
-         lambda: MountainCar(THESIS), 3),
+        (
+            f"online LSPI tiles ({small.dim} f.), car",
+            OnlineLSPI(small, OnlineLSPIConfig(gamma=0.99, improve_every=100), seed=0),
+            lambda: MountainCar(THESIS),
+            3,
+        ),
     ]
     domain_only, _ = steps_per_second(uniform_policy(3, 0), lambda: MountainCar(THESIS), 5)
     print("\nTD methods, environment steps per second (learning included)")

@@ -14,19 +14,21 @@ import statistics
 import threading
 import time
 
-
-from arena.pacman.episodes import GameObserver, single_life_game, train
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games
+from arena.pacman.episodes import GameObserver, single_life_game, train
 from arena.server.pacman import PacmanConfig, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
 
 def percentiles(ms: list[float]) -> dict:
     ms = sorted(ms)
-    return {"moves": len(ms), "median_ms": round(statistics.median(ms), 4),
-            "p99_ms": round(ms[min(len(ms) - 1, int(0.99 * len(ms)))], 4)}
+    return {
+        "moves": len(ms),
+        "median_ms": round(statistics.median(ms), 4),
+        "p99_ms": round(ms[min(len(ms) - 1, int(0.99 * len(ms)))], 4),
+    }
 
 
 def training(n1: int, n2: int) -> dict:
@@ -35,8 +37,12 @@ def training(n1: int, n2: int) -> dict:
     p1, p2 = train(agent, bundled_mazes()[0], n1, n2, seed=0)
     wall = time.perf_counter() - t0
     steps = sum(e.steps for e in p1 + p2)
-    return {"episodes": n1 + n2, "seconds": round(wall, 2), "episodes_per_s": round((n1 + n2) / wall, 1),
-            "steps_per_s": round(steps / wall)}
+    return {
+        "episodes": n1 + n2,
+        "seconds": round(wall, 2),
+        "episodes_per_s": round((n1 + n2) / wall, 1),
+        "steps_per_s": round(steps / wall),
+    }
 
 
 def engine_decisions(episodes: int = 30, agent=None) -> dict:
@@ -75,8 +81,11 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--mcts-episodes", type=int, default=3, help="single-life episodes timed per MCTS setting")
     args = ap.parse_args()
-    report = {"training": training(args.episodes_phase1, args.episodes_phase2),
-              "decision_engine": engine_decisions(), "decision_socket_lockstep": socket_decisions()}
+    report = {
+        "training": training(args.episodes_phase1, args.episodes_phase2),
+        "decision_engine": engine_decisions(),
+        "decision_socket_lockstep": socket_decisions(),
+    }
     for name, config in (("mcts_50_iterations", MCTSConfig(iterations=50)), ("mcts_40ms", MCTSConfig(budget_ms=40))):
         report[f"decision_engine_{name}"] = engine_decisions(args.mcts_episodes, MCTSPacman(config))
     print(json.dumps(report) if args.json else json.dumps(report, indent=2))

@@ -22,12 +22,11 @@ import threading
 import time
 from pathlib import Path
 
+from sim_birds import tower_level  # benchmarks/sim_birds.py
 
 from arena.server import sb_protocol as sb
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.server.game import BirdsGame
-
-from sim_birds import tower_level  # benchmarks/sim_birds.py
 
 
 def read(sock: socket.socket, n: int) -> bytes:
@@ -78,17 +77,24 @@ def main() -> None:
                 read(sock, 3)
                 sock.sendall(bytes([51]) + struct.pack(">I", 1))
                 assert read(sock, 1) == b"\x01"
-                for msg, what in ((62, "exact, no screenshot"), (64, "noisy, no screenshot"),
-                                  (61, "exact, with screenshot")):
+                for msg, what in (
+                    (62, "exact, no screenshot"),
+                    (64, "noisy, no screenshot"),
+                    (61, "exact, with screenshot"),
+                ):
                     times, size = timed(sock, msg, args.requests)
-                    print(f"{msg} ({what}): ground truth {size} bytes; round trip median "
-                          f"{statistics.median(times) * 1000:.2f} ms, p95 {times[int(0.95 * len(times))] * 1000:.2f} ms")
+                    print(
+                        f"{msg} ({what}): ground truth {size} bytes; round trip median "
+                        f"{statistics.median(times) * 1000:.2f} ms, p95 {times[int(0.95 * len(times))] * 1000:.2f} ms"
+                    )
                 sock.sendall(sb.record_shot(-200, 600, 0, 0, 1))
                 t0 = time.perf_counter()
                 count = struct.unpack(">I", read(sock, 4))[0]
                 total = sum(gt_reply(sock, False) for _ in range(count))
-                print(f"38 every frame: {count} ground truths, {total / 1e6:.2f} MB, "
-                      f"{(time.perf_counter() - t0) * 1000:.0f} ms to the last byte")
+                print(
+                    f"38 every frame: {count} ground truths, {total / 1e6:.2f} MB, "
+                    f"{(time.perf_counter() - t0) * 1000:.0f} ms to the last byte"
+                )
         finally:
             server.shutdown()
             server.server_close()

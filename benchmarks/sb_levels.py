@@ -31,7 +31,6 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
-
 from arena.sim.birds.camera import Camera
 from arena.sim.birds.generator import rest_problem
 from arena.sim.birds.level import LevelError
@@ -47,7 +46,7 @@ SHAPES = {
     'material=""': re.compile(r'<(Pig|Platform)\b[^>]*material=""'),
     "scaled Platform": re.compile(r'<Platform\b[^>]*scale[XY]="(?!1"|1\.0")'),
     "rotated Platform": re.compile(r'<Platform\b[^>]*rotation="(?!0"|0\.0")'),
-    "scaled Block": re.compile(r'<Block\b[^>]*scale[XY]='),
+    "scaled Block": re.compile(r"<Block\b[^>]*scale[XY]="),
     "novelty object": re.compile(r"novel_object"),
 }
 
@@ -59,18 +58,22 @@ def fold(problem: str) -> str:
 
 def body_points(level) -> list[tuple]:
     """Points that follow each body: polygon vertices, a circle's centre and rim point."""
+
     def points(o):
         if o.vertices:
             return o.vertices
         return ((o.x, o.y), (o.x + o.radius * math.cos(o.angle), o.y + o.radius * math.sin(o.angle)))
+
     return [points(o) for o in level_objects(level)]
 
 
 def settle_shift(written, settled) -> float:
     """The largest distance (pixels) any body point moved while the level settled."""
     ppu = Camera.of(settled).ppu
-    return max((math.dist(p, q) * ppu for a, b in zip(body_points(written), body_points(settled))
-                for p, q in zip(a, b)), default=0.0)
+    return max(
+        (math.dist(p, q) * ppu for a, b in zip(body_points(written), body_points(settled)) for p, q in zip(a, b)),
+        default=0.0,
+    )
 
 
 def measure(path: Path, seconds: float, tolerance: float) -> tuple[str, str | None, float | None]:
@@ -92,7 +95,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("folder", type=Path)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds of the rest check")
     parser.add_argument("--tolerance", type=float, default=2.0, help="pixels a body may move at rest")
-    parser.add_argument("--fall", type=float, default=24.0, help="pixels a body moves while settling to count as fallen")
+    parser.add_argument(
+        "--fall", type=float, default=24.0, help="pixels a body moves while settling to count as fallen"
+    )
     parser.add_argument("--show", type=int, default=8, help="failure reasons listed per kind")
     args = parser.parse_args(argv)
     files = sorted(args.folder.rglob("*.xml"), key=str)
@@ -122,8 +127,10 @@ def main(argv: list[str] | None = None) -> int:
     def pct(a: int, b: int) -> str:
         return f"{100 * a / b:5.1f} %" if b else "    -  "
 
-    print(f"{'source':<26} {'files':>5} {'novelty':>7} {'no pig':>6} {'loaded':>16} {'at rest':>16} "
-          f"{'settle moved':>16} {'settle fell':>16}")
+    print(
+        f"{'source':<26} {'files':>5} {'novelty':>7} {'no pig':>6} {'loaded':>16} {'at rest':>16} "
+        f"{'settle moved':>16} {'settle fell':>16}"
+    )
     total: Counter = Counter()
     for source in sorted(rows) + ["all"]:
         c = rows[source] if source != "all" else total
@@ -132,17 +139,25 @@ def main(argv: list[str] | None = None) -> int:
         loaded, rest = c["moves"] + c["rest"], c["rest"]
         if source != "all":
             total.update(c)
-        print(f"{source:<26} {n:>5} {c['novelty']:>7} {c['no pig']:>6} {loaded:>5}/{levels:<4}{pct(loaded, levels)} "
-              f"{rest:>5}/{loaded:<4}{pct(rest, loaded)} {c['shifted']:>5}/{loaded:<4}{pct(c['shifted'], loaded)} "
-              f"{c['fell']:>5}/{loaded:<4}{pct(c['fell'], loaded)}")
-    print(f"\n{len(files)} files in {elapsed:.1f} s (rest check {args.seconds:g} s simulated, {args.tolerance:g} px; "
-          f"fell: more than {args.fall:g} px)")
+        print(
+            f"{source:<26} {n:>5} {c['novelty']:>7} {c['no pig']:>6} {loaded:>5}/{levels:<4}{pct(loaded, levels)} "
+            f"{rest:>5}/{loaded:<4}{pct(rest, loaded)} {c['shifted']:>5}/{loaded:<4}{pct(c['shifted'], loaded)} "
+            f"{c['fell']:>5}/{loaded:<4}{pct(c['fell'], loaded)}"
+        )
+    print(
+        f"\n{len(files)} files in {elapsed:.1f} s (rest check {args.seconds:g} s simulated, {args.tolerance:g} px; "
+        f"fell: more than {args.fall:g} px)"
+    )
     print("\nshapes (files of each source written so):")
     print(f"{'source':<26} " + " ".join(f"{name:>{max(7, len(name))}}" for name in SHAPES))
     for source in sorted(shapes):
         print(f"{source:<26} " + " ".join(f"{shapes[source][name]:>{max(7, len(name))}}" for name in SHAPES))
-    kinds = (("refused", "not loaded"), ("moves", "not at rest"), ("novelty", "novelty, refused"),
-             ("no pig", "no pig (structures, not levels), refused"))
+    kinds = (
+        ("refused", "not loaded"),
+        ("moves", "not at rest"),
+        ("novelty", "novelty, refused"),
+        ("no pig", "no pig (structures, not levels), refused"),
+    )
     for outcome, title in kinds:
         if reasons[outcome]:
             print(f"\n{title} ({sum(reasons[outcome].values())}):")

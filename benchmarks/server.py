@@ -26,15 +26,17 @@ import threading
 import time
 from pathlib import Path
 
+from sim_birds import tower_level  # benchmarks/sim_birds.py
+
 from arena.bots.client import BirdsClient
 from arena.server.protocol import GameState
 
-from sim_birds import tower_level  # benchmarks/sim_birds.py
-
 
 def start_server(levels: Path, port: int) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-m", "arena", "serve", "birds", "--port", str(port),
-                             "--levels", str(levels)], stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "arena", "serve", "birds", "--port", str(port), "--levels", str(levels)],
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline:
         try:
@@ -78,8 +80,10 @@ def screenshot_latency(port: int, n: int) -> None:
                 c.screenshot()
                 times.append(time.perf_counter() - t0)
             times.sort()
-            print(f"screenshot round trip, {label}: median {statistics.median(times) * 1000:.2f} ms, "
-                  f"p95 {times[int(0.95 * len(times))] * 1000:.2f} ms, {len(times) / sum(times):.0f} frames/s")
+            print(
+                f"screenshot round trip, {label}: median {statistics.median(times) * 1000:.2f} ms, "
+                f"p95 {times[int(0.95 * len(times))] * 1000:.2f} ms, {len(times) / sum(times):.0f} frames/s"
+            )
 
 
 def fast_shot_latency(port: int, level: int, n: int = 5) -> None:
@@ -94,9 +98,11 @@ def fast_shot_latency(port: int, level: int, n: int = 5) -> None:
             replies.append(time.perf_counter() - t0)
             c.state()  # answered once the shot has been simulated to its end
             settled.append(time.perf_counter() - t0)
-    print(f"fast shot on the 60-body level: reply after median {statistics.median(replies) * 1000:.2f} ms; "
-          f"next request answered after median {statistics.median(settled) * 1000:.0f} ms "
-          f"(the whole shot simulated), max {max(settled) * 1000:.0f} ms")
+    print(
+        f"fast shot on the 60-body level: reply after median {statistics.median(replies) * 1000:.2f} ms; "
+        f"next request answered after median {statistics.median(settled) * 1000:.0f} ms "
+        f"(the whole shot simulated), max {max(settled) * 1000:.0f} ms"
+    )
 
 
 def many_clients(port: int, pid: int, levels: int, clients: int = 64) -> None:
@@ -129,8 +135,10 @@ def many_clients(port: int, pid: int, levels: int, clients: int = 64) -> None:
     for t in threads:
         t.join()
     wall = time.perf_counter() - t0
-    print(f"{clients} clients, each playing one level to its end: {len(errors)} errors, {wall:.1f} s wall, "
-          f"server resident memory with {clients} live games {peak[0]:.0f} MB (after: {rss_mb(pid):.0f} MB)")
+    print(
+        f"{clients} clients, each playing one level to its end: {len(errors)} errors, {wall:.1f} s wall, "
+        f"server resident memory with {clients} live games {peak[0]:.0f} MB (after: {rss_mb(pid):.0f} MB)"
+    )
     for e in errors[:5]:
         print("  ", e)
 

@@ -2,9 +2,9 @@
 
 For levels of about 20, 60 and 150 bodies (towers of wood / ice / stone with pigs),
 several shots each (release angles 15..60 degrees, full stretch; the fastest of
-``--repeat`` runs of each): the wall time from launch to settled, the real-time factor (simulated / wall seconds), and our cost per
-step against bare ``pymunk.Space.step`` on the same bodies (same shapes, materials,
-gravity, solver settings and launched bird, no damage, abilities or bookkeeping),
+``--repeat`` runs of each): the wall time from launch to settled, the real-time factor
+(simulated / wall seconds), and our cost per step against bare ``pymunk.Space.step`` on the
+same bodies (same shapes, materials, gravity, solver settings and launched bird, no damage, abilities or bookkeeping),
 stepped as many times, in the same run.
 
     python benchmarks/sim_birds.py [--repeat 3]
@@ -22,7 +22,7 @@ import pymunk
 from arena.sim.birds import Shot, World, from_dict
 from arena.sim.birds.geometry import object_shapes, terrain_shapes
 from arena.sim.birds.materials import BIRD, MATERIALS, PIG, TERRAIN, TNT
-from arena.sim.birds.world import DT, SLEEP_TIME, SETTLED_SPEED
+from arena.sim.birds.world import DT, SETTLED_SPEED, SLEEP_TIME
 
 ANGLES = (15, 25, 35, 45, 60)
 
@@ -36,14 +36,24 @@ def tower_level(towers: int, floors: int) -> dict:
         for f in range(floors):
             material = ("wood", "ice", "stone")[(t + f) % 3]
             for dx in (-0.6, 0.6):
-                blocks.append({"shape": "RectSmall", "material": material, "x": cx + dx, "y": y + 0.425, "rotation": 90})
+                blocks.append(
+                    {"shape": "RectSmall", "material": material, "x": cx + dx, "y": y + 0.425, "rotation": 90}
+                )
             blocks.append({"shape": "RectMedium", "material": "wood", "x": cx, "y": y + 0.96, "rotation": 0})
             if f == 0:
                 pigs.append({"size": "small", "x": cx, "y": y + 0.25})
             y += 1.07
-    return {"format": "arena-birds-level", "version": 1, "name": f"towers-{towers}x{floors}",
-            "world": {"width": width, "height": width * 480 / 840, "ground": 1.0}, "sling": {"x": 3.0, "y": 1.0},
-            "birds": ["red", "red", "red"], "stars": [5000, 10000, 20000], "blocks": blocks, "pigs": pigs}
+    return {
+        "format": "arena-birds-level",
+        "version": 1,
+        "name": f"towers-{towers}x{floors}",
+        "world": {"width": width, "height": width * 480 / 840, "ground": 1.0},
+        "sling": {"x": 3.0, "y": 1.0},
+        "birds": ["red", "red", "red"],
+        "stars": [5000, 10000, 20000],
+        "blocks": blocks,
+        "pigs": pigs,
+    }
 
 
 def bare_space(world: World, bird_velocity) -> pymunk.Space:
@@ -101,23 +111,32 @@ def measure(level_doc: dict, repeat: int) -> dict:
         sims.append(result.sim_seconds)
         ours.append(best_ours / steps)
         bare.append(best_bare / steps)
-    return {"name": level.name, "bodies": len(level.blocks) + len(level.pigs) + len(level.tnt),
-            "wall_median": statistics.median(walls), "wall_max": max(walls),
-            "realtime": sum(sims) / sum(walls), "ours_us": statistics.median(ours) * 1e6,
-            "bare_us": statistics.median(bare) * 1e6,
-            "ratio": sum(w for w in walls) / sum(b * round(s / DT) for b, s in zip(bare, sims))}
+    return {
+        "name": level.name,
+        "bodies": len(level.blocks) + len(level.pigs) + len(level.tnt),
+        "wall_median": statistics.median(walls),
+        "wall_max": max(walls),
+        "realtime": sum(sims) / sum(walls),
+        "ours_us": statistics.median(ours) * 1e6,
+        "bare_us": statistics.median(bare) * 1e6,
+        "ratio": sum(w for w in walls) / sum(b * round(s / DT) for b, s in zip(bare, sims)),
+    }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
-    print(f"{'level':>16} {'bodies':>6} {'shot wall median':>16} {'max':>7} {'real-time x':>11} "
-          f"{'ours us/step':>12} {'bare us/step':>12} {'ratio':>6}")
+    print(
+        f"{'level':>16} {'bodies':>6} {'shot wall median':>16} {'max':>7} {'real-time x':>11} "
+        f"{'ours us/step':>12} {'bare us/step':>12} {'ratio':>6}"
+    )
     for towers, floors in ((2, 3), (4, 5), (10, 5)):
         m = measure(tower_level(towers, floors), args.repeat)
-        print(f"{m['name']:>16} {m['bodies']:>6} {m['wall_median'] * 1000:>13.1f} ms {m['wall_max'] * 1000:>4.0f} ms "
-              f"{m['realtime']:>11.0f} {m['ours_us']:>12.1f} {m['bare_us']:>12.1f} {m['ratio']:>6.2f}")
+        print(
+            f"{m['name']:>16} {m['bodies']:>6} {m['wall_median'] * 1000:>13.1f} ms {m['wall_max'] * 1000:>4.0f} ms "
+            f"{m['realtime']:>11.0f} {m['ours_us']:>12.1f} {m['bare_us']:>12.1f} {m['ratio']:>6.2f}"
+        )
 
 
 if __name__ == "__main__":

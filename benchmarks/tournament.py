@@ -25,7 +25,7 @@ for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_threads, "1")
 
 
-from arena.tournament.run import Bot, TournamentConfig, run_tournament
+from arena.tournament import Bot, TournamentConfig, run_tournament  # noqa: E402
 
 TARGET = 60.0  # level plays per minute per core, naive agent
 
@@ -38,8 +38,15 @@ def measure(bot: str, pack: str, runs: int, workers: int) -> dict:
         wall = time.perf_counter() - start
         plays = len((Path(out) / "results.jsonl").read_text().splitlines())
     per_minute = plays / wall * 60
-    return {"bot": bot, "workers": workers, "runs": runs, "level_plays": plays, "wall_s": round(wall, 2),
-            "plays_per_min": round(per_minute, 1), "plays_per_min_per_core": round(per_minute / workers, 1)}
+    return {
+        "bot": bot,
+        "workers": workers,
+        "runs": runs,
+        "level_plays": plays,
+        "wall_s": round(wall, 2),
+        "plays_per_min": round(per_minute, 1),
+        "plays_per_min_per_core": round(per_minute / workers, 1),
+    }
 
 
 def main() -> None:
@@ -49,20 +56,24 @@ def main() -> None:
     ap.add_argument("--json", metavar="OUT.json", help="write the figures here too")
     args = ap.parse_args()
     for bot in ("naive", "angryber2"):  # untimed: imports, models and level files loaded once, as the
-        measure(bot, args.pack, 1, 1)     # forked workers inherit them from this process
+        measure(bot, args.pack, 1, 1)  # forked workers inherit them from this process
     rows = [measure(bot, args.pack, args.runs, workers) for bot in ("naive", "angryber2") for workers in (1, 2)]
     print(f"{'bot':10} {'workers':>7} {'plays':>6} {'wall s':>7} {'plays/min':>10} {'per core':>9}")
     for r in rows:
-        print(f"{r['bot']:10} {r['workers']:7d} {r['level_plays']:6d} {r['wall_s']:7.1f} {r['plays_per_min']:10.1f} "
-              f"{r['plays_per_min_per_core']:9.1f}")
+        print(
+            f"{r['bot']:10} {r['workers']:7d} {r['level_plays']:6d} {r['wall_s']:7.1f} {r['plays_per_min']:10.1f} "
+            f"{r['plays_per_min_per_core']:9.1f}"
+        )
     speedups = {}
     for bot in ("naive", "angryber2"):
         one, two = (r for r in rows if r["bot"] == bot)
         speedups[bot] = round(two["plays_per_min"] / one["plays_per_min"], 2)
         print(f"{bot}: speed-up from 1 to 2 workers x{speedups[bot]:.2f}")
     naive = rows[0]["plays_per_min_per_core"]
-    print(f"target: naive >= {TARGET:g} level plays/min/core: {naive:.1f} ({'met' if naive >= TARGET else 'MISSED'}); "
-          f"{os.cpu_count()} cores on this machine")
+    print(
+        f"target: naive >= {TARGET:g} level plays/min/core: {naive:.1f} ({'met' if naive >= TARGET else 'MISSED'}); "
+        f"{os.cpu_count()} cores on this machine"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps({"rows": rows, "speedup": speedups}, indent=1) + "\n")
 

@@ -31,12 +31,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-
 from arena.sim.birds import Level, Shot, World, bundled_levels, bundled_packs, load
 from arena.sim.birds.geometry import validate
 from arena.sim.birds.level import World as LevelWorld
-from arena.sim.birds.render import bird_radius_px, queue_layout, screenshot
 from arena.sim.birds.objects import GameObject, terrain_objects
+from arena.sim.birds.render import bird_radius_px, queue_layout, screenshot
 from arena.sim.birds.shapes import BLOCKS
 from arena.vision import segment
 from arena.vision.perturb import PERTURBATIONS
@@ -45,7 +44,15 @@ from arena.vision.scene import Scene, Shape
 IOU = 0.7
 ZOOMS = (30.0, 24.0)  # px per world unit of the zoomed-out variants (the bundled levels are at 40)
 TYPES = ("wood", "ice", "stone", "pig", "tnt", "bird", "hill")
-KIND_OF = {"wood": "block", "ice": "block", "stone": "block", "pig": "pig", "tnt": "tnt", "bird": "bird", "hill": "hill"}
+KIND_OF = {
+    "wood": "block",
+    "ice": "block",
+    "stone": "block",
+    "pig": "pig",
+    "tnt": "tnt",
+    "bird": "bird",
+    "hill": "hill",
+}
 
 
 @dataclass
@@ -192,8 +199,11 @@ def collect(screens: int, seed: int, zooms: tuple[float, ...] = ZOOMS) -> list[t
         for name, level in levels:
             if len(out) >= screens:
                 break
-            out.extend(_sequence(World(level, seed=int(rng.integers(1 << 30))), f"{name}#{round_}",
-                                 int(rng.integers(1, 4)), rng))
+            out.extend(
+                _sequence(
+                    World(level, seed=int(rng.integers(1 << 30))), f"{name}#{round_}", int(rng.integers(1, 4)), rng
+                )
+            )
         round_ += 1
     for ppu in zooms:
         for name, level in levels:
@@ -202,13 +212,16 @@ def collect(screens: int, seed: int, zooms: tuple[float, ...] = ZOOMS) -> list[t
                 continue
             world = World(z, seed=0)
             out.append((screenshot(world), truth_of(world, f"{name}@rest/zoom{ppu:g}")))
-            out.extend((img, dataclasses.replace(t, name=t.name + f"/zoom{ppu:g}"))
-                       for img, t in _sequence(World(z, seed=int(rng.integers(1 << 30))), name, 1, rng, flight=False))
+            out.extend(
+                (img, dataclasses.replace(t, name=t.name + f"/zoom{ppu:g}"))
+                for img, t in _sequence(World(z, seed=int(rng.integers(1 << 30))), name, 1, rng, flight=False)
+            )
     return out
 
 
-def _sequence(world: World, name: str, shots: int, rng: np.random.Generator, flight: bool = True
-              ) -> list[tuple[np.ndarray, Truth]]:
+def _sequence(
+    world: World, name: str, shots: int, rng: np.random.Generator, flight: bool = True
+) -> list[tuple[np.ndarray, Truth]]:
     """Screenshots after each of up to ``shots`` random shots (and one in flight)."""
     out = []
     for k in range(shots):
@@ -312,12 +325,14 @@ def run(screens: int, seed: int, threads: int, verbose: int, only: list[str] | N
     levels = len({t.name.split("#")[0].split("@")[0].split(".")[0] for _, t in data})
     zooms = sorted({zoom_of(t) for _, t in data}, key=float, reverse=True)
     native = [t for _, t in data if zoom_of(t) == "40"]
-    print(f"vision accuracy: {len(native)} screenshots of the {levels} bundled levels at their own zoom (40 px/unit): "
-          f"{sum('@rest' in t.name for t in native)} at rest, {sum(t.name.endswith('@flight') for t in native)} "
-          f"with a bird in flight, the rest mid-game after 1-3 random shots; plus "
-          + ", ".join(f"{sum(zoom_of(t) == z for _, t in data)} zoomed out to {z} px/unit" for z in zooms if z != "40")
-          + f" (at rest and after a shot). Made in {made:.1f} s; IoU >= {IOU}; OpenCV {cv2.__version__}, "
-          f"{cv2.getNumThreads()} thread(s). Tables: the bundled zoom; 'zoomed out' lines: beyond the targets.")
+    print(
+        f"vision accuracy: {len(native)} screenshots of the {levels} bundled levels at their own zoom (40 px/unit): "
+        f"{sum('@rest' in t.name for t in native)} at rest, {sum(t.name.endswith('@flight') for t in native)} "
+        f"with a bird in flight, the rest mid-game after 1-3 random shots; plus "
+        + ", ".join(f"{sum(zoom_of(t) == z for _, t in data)} zoomed out to {z} px/unit" for z in zooms if z != "40")
+        + f" (at rest and after a shot). Made in {made:.1f} s; IoU >= {IOU}; OpenCV {cv2.__version__}, "
+        f"{cv2.getNumThreads()} thread(s). Tables: the bundled zoom; 'zoomed out' lines: beyond the targets."
+    )
     for name, perturb in conditions.items():
         by_zoom = {z: Tally() for z in zooms}
         for k, (img, truth) in enumerate(data):
@@ -334,9 +349,11 @@ def run(screens: int, seed: int, threads: int, verbose: int, only: list[str] | N
                 continue
             rows = {typ: f1(t.tp[typ], t.fp[typ], t.fn[typ])[2] for typ in TYPES}
             report["conditions"][name]["zooms"][z] = {"f1": rows, "sling_max": max(t.scale) if t.scale else None}
-            print(f"{'':{len(name) + 3}} zoomed out to {z} px/unit ({len(t.seconds)} screenshots): F1 "
-                  + " ".join(f"{typ} {v:.3f}" for typ, v in rows.items())
-                  + f"; sling scale error max {max(t.scale) if t.scale else None} px")
+            print(
+                f"{'':{len(name) + 3}} zoomed out to {z} px/unit ({len(t.seconds)} screenshots): F1 "
+                + " ".join(f"{typ} {v:.3f}" for typ, v in rows.items())
+                + f"; sling scale error max {max(t.scale) if t.scale else None} px"
+            )
         for line in by_zoom["40"].failures[:verbose]:
             print("    ", line)
     return report
@@ -353,21 +370,33 @@ def summarise(name: str, t: Tally) -> dict:
     pct = lambda xs: 100 * sum(xs) / len(xs) if xs else float("nan")  # noqa: E731
     ang = sorted(t.angle)
     out = {
-        "types": rows, "min_f1": min(r["f1"] for r in rows.values()),
-        "material_accuracy": pct(t.material), "bird_colour_accuracy": pct(t.colour), "shape_accuracy": pct(t.shape),
-        "angle_error_deg": {"median": statistics.median(ang) if ang else None,
-                            "p95": ang[int(0.95 * (len(ang) - 1))] if ang else None, "max": ang[-1] if ang else None},
-        "sling_scale_error_px": {"max": max(t.scale) if t.scale else None,
-                                 "mean": statistics.fmean(t.scale) if t.scale else None, "missing": t.no_sling},
-        "ms_median": 1000 * statistics.median(t.seconds), "ms_p95": 1000 * sorted(t.seconds)[int(0.95 * (len(t.seconds) - 1))],
+        "types": rows,
+        "min_f1": min(r["f1"] for r in rows.values()),
+        "material_accuracy": pct(t.material),
+        "bird_colour_accuracy": pct(t.colour),
+        "shape_accuracy": pct(t.shape),
+        "angle_error_deg": {
+            "median": statistics.median(ang) if ang else None,
+            "p95": ang[int(0.95 * (len(ang) - 1))] if ang else None,
+            "max": ang[-1] if ang else None,
+        },
+        "sling_scale_error_px": {
+            "max": max(t.scale) if t.scale else None,
+            "mean": statistics.fmean(t.scale) if t.scale else None,
+            "missing": t.no_sling,
+        },
+        "ms_median": 1000 * statistics.median(t.seconds),
+        "ms_p95": 1000 * sorted(t.seconds)[int(0.95 * (len(t.seconds) - 1))],
     }
     a = out["angle_error_deg"]
     s = out["sling_scale_error_px"]
-    print(f"{'':{len(name) + 3}} min F1 {out['min_f1']:.4f}; material {out['material_accuracy']:.2f} %, "
-          f"bird colour {out['bird_colour_accuracy']:.2f} %, shape {out['shape_accuracy']:.2f} %; "
-          f"rectangle angle error median {a['median']:.2f} deg, p95 {a['p95']:.2f}, max {a['max']:.2f}; "
-          f"sling scale error max {s['max']} px, mean {s['mean']:.3f} px, missing {s['missing']}; "
-          f"time median {out['ms_median']:.2f} ms, p95 {out['ms_p95']:.2f} ms")
+    print(
+        f"{'':{len(name) + 3}} min F1 {out['min_f1']:.4f}; material {out['material_accuracy']:.2f} %, "
+        f"bird colour {out['bird_colour_accuracy']:.2f} %, shape {out['shape_accuracy']:.2f} %; "
+        f"rectangle angle error median {a['median']:.2f} deg, p95 {a['p95']:.2f}, max {a['max']:.2f}; "
+        f"sling scale error max {s['max']} px, mean {s['mean']:.3f} px, missing {s['missing']}; "
+        f"time median {out['ms_median']:.2f} ms, p95 {out['ms_p95']:.2f} ms"
+    )
     return out
 
 
@@ -378,8 +407,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="OpenCV threads (default 1: the single-core figure)")
     ap.add_argument("--verbose", type=int, default=0, help="print up to this many failing screenshots per condition")
     ap.add_argument("--json", help="also write the report as JSON here")
-    ap.add_argument("--only", nargs="+", metavar="CONDITION", help="run only these conditions (clean, "
-                    + ", ".join(PERTURBATIONS) + ")")
+    ap.add_argument(
+        "--only",
+        nargs="+",
+        metavar="CONDITION",
+        help="run only these conditions (clean, " + ", ".join(PERTURBATIONS) + ")",
+    )
     args = ap.parse_args(argv)
     report = run(args.screens, args.seed, args.threads, args.verbose, args.only)
     c = report["conditions"]
@@ -388,9 +421,11 @@ def main(argv: list[str] | None = None) -> int:
     clean_ok = c["clean"]["min_f1"] >= 0.98 and (c["clean"]["sling_scale_error_px"]["max"] or 0) <= 1
     perturbed_ok = all(v["min_f1"] >= 0.93 for k, v in c.items() if k != "clean")
     fast = c["clean"]["ms_median"] <= 15.0
-    print(f"\ntargets (bundled zoom): clean F1 >= 0.98 and sling <= 1 px: {'met' if clean_ok else 'NOT met'}; "
-          f"perturbed F1 >= 0.93: {'met' if perturbed_ok else 'NOT met'}; "
-          f"median <= 15 ms ({report['threads']} thread): {'met' if fast else 'NOT met'}")
+    print(
+        f"\ntargets (bundled zoom): clean F1 >= 0.98 and sling <= 1 px: {'met' if clean_ok else 'NOT met'}; "
+        f"perturbed F1 >= 0.93: {'met' if perturbed_ok else 'NOT met'}; "
+        f"median <= 15 ms ({report['threads']} thread): {'met' if fast else 'NOT met'}"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     return 0 if clean_ok and perturbed_ok and fast else 1

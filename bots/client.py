@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import socket
 import time
-from typing import Any, Self, Sequence
+from collections.abc import Sequence
+from typing import Any, Self
 
 import numpy as np
 
@@ -32,8 +33,17 @@ from arena.server import protocol as p
 from arena.server import sb_protocol as sb
 from arena.server.protocol import Configuration, GameState, Msg
 
-__all__ = ["BirdsClient", "Configuration", "GameState", "Msg",
-           "ConnectionClosed", "ServerTimeout", "TimeUp", "Rejected", "TEAM"]
+__all__ = [
+    "BirdsClient",
+    "Configuration",
+    "GameState",
+    "Msg",
+    "ConnectionClosed",
+    "ServerTimeout",
+    "TimeUp",
+    "Rejected",
+    "TEAM",
+]
 
 TEAM = 28888  # the sample agent's team id (docs/agents.md, section 2)
 
@@ -119,13 +129,11 @@ class BirdsClient:
                     sock.settimeout(left)
                 k = sock.recv_into(view[got:], n - got)
                 if k == 0:
-                    raise ConnectionClosed(f"{what}: server closed the connection after "
-                                           f"{got} of {n} bytes")
+                    raise ConnectionClosed(f"{what}: server closed the connection after {got} of {n} bytes")
                 got += k
         except TimeoutError as e:
             self.close()
-            raise ServerTimeout(f"{what}: no full reply within {self.timeout} s "
-                                f"({got} of {n} bytes)") from e
+            raise ServerTimeout(f"{what}: no full reply within {self.timeout} s ({got} of {n} bytes)") from e
         except ConnectionClosed:
             self.close()
             raise
@@ -220,16 +228,15 @@ class BirdsClient:
             raise ValueError("a Science Birds connection shoots by release point, not by the 2014 drag")
         return p.decode_ack(self._request(p.shoot(msg, a, b, c, d, t1, t2), 1, msg.name.lower()))
 
-    def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int = 0, t2: int = 0,
-              fast: bool = False) -> bool:
+    def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int = 0, t2: int = 0, fast: bool = False) -> bool:
         """Cartesian shot (31, or 41 if fast): press at (fx, fy), release at (fx+dx, fy+dy)."""
         return self._shot(Msg.CFAST_SHOOT if fast else Msg.CSHOOT, fx, fy, dx, dy, t1, t2)
 
-    def shoot_polar(self, fx: int, fy: int, r: int, theta_hundredths: int, t1: int = 0,
-                    t2: int = 0, fast: bool = False) -> bool:
+    def shoot_polar(
+        self, fx: int, fy: int, r: int, theta_hundredths: int, t1: int = 0, t2: int = 0, fast: bool = False
+    ) -> bool:
         """Polar shot (32, or 42 if fast); theta in hundredths of a degree."""
-        return self._shot(Msg.PFAST_SHOOT if fast else Msg.PSHOOT, fx, fy, r, theta_hundredths,
-                          t1, t2)
+        return self._shot(Msg.PFAST_SHOOT if fast else Msg.PSHOOT, fx, fy, r, theta_hundredths, t1, t2)
 
     def shoot_sequence(self, shots: Sequence[Sequence[int]], fast: bool = False) -> list[bool]:
         """Message 33 (43 if fast): shots are (Msg.CSHOOT or Msg.PSHOOT, six ints), 1..16."""

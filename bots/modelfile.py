@@ -56,8 +56,9 @@ def read(path: str | Path, fmt: str, version: int) -> dict[str, np.ndarray]:
     return entries
 
 
-def entry(entries: dict[str, np.ndarray], name: str, shape: tuple[int, ...], path: str | Path,
-          kind: str = "f") -> np.ndarray:
+def entry(
+    entries: dict[str, np.ndarray], name: str, shape: tuple[int, ...], path: str | Path, kind: str = "f"
+) -> np.ndarray:
     """The entry ``name`` with exactly ``shape`` (-1 = any length), of dtype kind ``kind``
     ('f' float, 'i' integer, 'U' text) and, for numbers, finite."""
     if name not in entries:

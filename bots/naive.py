@@ -80,8 +80,10 @@ class NaiveAgent:
         percent = tap_percent(colour, self.rng)
         tap_ms = self.planner.tap_time(sling, release, target, percent / 100) if percent else 0
         self.first_shot, self.previous_target, self._last = False, target, (sling, release)
-        note = (f"{what} at ({target[0]:.0f}, {target[1]:.0f}), {'high' if high else 'low'}, "
-                f"{colour or 'unknown'} tap {percent} % = {tap_ms} ms")
+        note = (
+            f"{what} at ({target[0]:.0f}, {target[1]:.0f}), {'high' if high else 'low'}, "
+            f"{colour or 'unknown'} tap {percent} % = {tap_ms} ms"
+        )
         return Decision(release.shot(sling, tap_ms), target, note)
 
     def _aim(self, sling: Sling, pigs: Sequence[Point]) -> tuple[Point, list[Release], str] | None:

@@ -191,14 +191,18 @@ class TrajectoryPlanner:
     def _integer_drag(self, sling: Sling, target: Point, theta: float) -> Release:
         length = self.drag * sling.bbox[3]
         fx, fy = -length * math.cos(theta), length * math.sin(theta)
-        candidates = [self.release(sling, dx, dy) for dx in (math.floor(fx), math.ceil(fx))
-                      for dy in (math.floor(fy), math.ceil(fy))]
+        candidates = [
+            self.release(sling, dx, dy)
+            for dx in (math.floor(fx), math.ceil(fx))
+            for dy in (math.floor(fy), math.ceil(fy))
+        ]
         return min(candidates, key=lambda r: abs(self.y_at(sling, r, target[0]) - target[1]))
 
     # -- what the path meets ------------------------------------------------------------
 
-    def first_hit(self, scene: Scene, release: Release, radius: float | None = None,
-                  objects: Iterable[SceneObject] | None = None) -> Hit | None:
+    def first_hit(
+        self, scene: Scene, release: Release, radius: float | None = None, objects: Iterable[SceneObject] | None = None
+    ) -> Hit | None:
         """The first object (of ``objects``, default the scene's objects and hills) the
         bird, a disc of ``radius`` px (default: the sling bird's), touches on the predicted
         path; None if the path reaches the ground or leaves the frame first."""
@@ -215,7 +219,7 @@ class TrajectoryPlanner:
         end = int(below[0]) + 1 if len(below) else len(xs)
         pts = np.stack([xs[:end], ys[:end]], 1)
         best: tuple[int, SceneObject] | None = None
-        for o in (objects if objects is not None else (*scene.objects, *scene.hills)):
+        for o in objects if objects is not None else (*scene.objects, *scene.hills):
             i = _first_touch(pts, o, r)
             if i is not None and (best is None or i < best[0]):
                 best = (i, o)
@@ -227,7 +231,7 @@ class TrajectoryPlanner:
 
     # -- learning from what was seen ----------------------------------------------------
 
-    def refit(self, sling: Sling, release: Release, points: Sequence[Point]) -> "TrajectoryPlanner":
+    def refit(self, sling: Sling, release: Release, points: Sequence[Point]) -> TrajectoryPlanner:
         """A planner whose speed factor fits observed path points (e.g. the trajectory dots
         of the last shot), by least squares on ``y_n - b x_n = -x_n^2 / (2 (v cos phi)^2) / f^2``
         after dropping points more than 3 px off (bounces); clamped to +-10 %. Too few
@@ -274,7 +278,7 @@ def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) 
 
     lo, found = 0.0, None
     hi = 1.0
-    while (releases := planner.release_points(sling, at(hi))):  # bounded: the reach is
+    while releases := planner.release_points(sling, at(hi)):  # bounded: the reach is
         lo, found, hi = hi, releases, 2 * hi  # a few screens wide at most
     for _ in range(BISECTIONS):
         mid = (lo + hi) / 2
@@ -291,8 +295,9 @@ def pulling_left(releases: list[Release]) -> list[Release]:
     return [r for r in releases if r.drag[0] < 0]
 
 
-def reachable_aim(planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point],
-                  pigs: Sequence[Point]) -> tuple[Point, list[Release], bool] | None:
+def reachable_aim(
+    planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point], pigs: Sequence[Point]
+) -> tuple[Point, list[Release], bool] | None:
     """The first of ``aims`` (taken one at a time) with a release pulling left, else the
     farthest reachable point towards the pigs' centroid (:func:`farthest_reachable`): the
     point, its releases pulling left, and whether it is one of ``aims``; None if no pig."""
@@ -333,6 +338,8 @@ def _polygon_distance(p: np.ndarray, v: np.ndarray) -> np.ndarray:
     d = np.hypot(*(p[:, None, :] - closest).transpose(2, 0, 1)).min(1)
     ay, by = a[:, 1][None], b[:, 1][None]
     py, px = p[:, 1][:, None], p[:, 0][:, None]
-    crosses = ((ay > py) != (by > py)) & (px < a[:, 0][None] + (py - ay) * ab[:, 0][None] / np.where(ab[:, 1] == 0, 1e-12, ab[:, 1])[None])
+    crosses = ((ay > py) != (by > py)) & (
+        px < a[:, 0][None] + (py - ay) * ab[:, 0][None] / np.where(ab[:, 1] == 0, 1e-12, ab[:, 1])[None]
+    )
     inside = crosses.sum(1) % 2 == 1
     return np.where(inside, 0.0, d)

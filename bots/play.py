@@ -58,11 +58,21 @@ class _Stop(Exception):
     """The round is over (time up or connection gone): end play, keep the results."""
 
 
-def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TEAM,
-         levels: Iterable[int] | None = None, retries: int = RETRIES, patience: int = PATIENCE,
-         wait: float = WAIT, timeout: float | None = 60.0,
-         log: Callable[[str], None] | None = print, shot_budget: int | None = None,
-         clock: Callable[[], float] | None = None, level_seconds: float | None = None) -> list[LevelResult]:
+def play(
+    agent: Agent,
+    host: str = "127.0.0.1",
+    port: int = 2004,
+    team: int = TEAM,
+    levels: Iterable[int] | None = None,
+    retries: int = RETRIES,
+    patience: int = PATIENCE,
+    wait: float = WAIT,
+    timeout: float | None = 60.0,
+    log: Callable[[str], None] | None = print,
+    shot_budget: int | None = None,
+    clock: Callable[[], float] | None = None,
+    level_seconds: float | None = None,
+) -> list[LevelResult]:
     """Play ``levels`` (1-based; default every level the server has) and return a result
     per level begun. ``log`` gets a line per shot (None: quiet)."""
     if retries < 0 or patience < 1:
@@ -97,8 +107,13 @@ def play(agent: Agent, host: str = "127.0.0.1", port: int = 2004, team: int = TE
     return results
 
 
-def _budget(result: LevelResult, shot_budget: int | None, retries: int, clock: Callable[[], float] | None,
-            level_seconds: float | None) -> Callable[[], bool]:
+def _budget(
+    result: LevelResult,
+    shot_budget: int | None,
+    retries: int,
+    clock: Callable[[], float] | None,
+    level_seconds: float | None,
+) -> Callable[[], bool]:
     """Whether the level's budget is spent: its shots, and its time on ``clock`` from now."""
     shots = MAX_SHOTS * (retries + 1) if shot_budget is None else shot_budget
     if clock is None or level_seconds is None:
@@ -107,8 +122,16 @@ def _budget(result: LevelResult, shot_budget: int | None, retries: int, clock: C
     return lambda: result.shots >= shots or clock() - start >= level_seconds
 
 
-def _play_level(client: BirdsClient, agent: Agent, result: LevelResult, retries: int, patience: int,
-                wait: float, say: Callable[[str], None], spent: Callable[[], bool]) -> None:
+def _play_level(
+    client: BirdsClient,
+    agent: Agent,
+    result: LevelResult,
+    retries: int,
+    patience: int,
+    wait: float,
+    say: Callable[[str], None],
+    spent: Callable[[], bool],
+) -> None:
     level = result.level
     if not client.load_level(level):
         raise _Stop(f"the server refused to load level {level}")
@@ -123,8 +146,15 @@ def _play_level(client: BirdsClient, agent: Agent, result: LevelResult, retries:
         say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
 
 
-def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: int, wait: float,
-             say: Callable[[str], None], spent: Callable[[], bool]) -> tuple[GameState, int]:
+def _attempt(
+    client: BirdsClient,
+    agent: Agent,
+    result: LevelResult,
+    patience: int,
+    wait: float,
+    say: Callable[[str], None],
+    spent: Callable[[], bool],
+) -> tuple[GameState, int]:
     """One attempt at the level, to WON, LOST, a stall or the level's budget spent;
     the final state and score."""
     shots, score, fruitless = 0, 0, 0
@@ -151,9 +181,11 @@ def _attempt(client: BirdsClient, agent: Agent, result: LevelResult, patience: i
                 result.vision_ms.append((vision_done - seen) * 1000)
                 new_score, state = client.level_score(), client.state()
                 agent.observe(Outcome(new_score - score, state, new_score))
-                say(f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
+                say(
+                    f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
                     f"+{new_score - score} = {new_score}, {state.name} "
-                    f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)")
+                    f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
+                )
                 score = new_score
                 continue
         fruitless += 1
@@ -174,13 +206,30 @@ def summary(results: list[LevelResult]) -> str:
     and vision ms; then the totals."""
     rows = [("level", "score", "won", "shots", "attempts", "decision ms", "vision ms")]
     for r in results:
-        rows.append((str(r.level), str(r.best_score), "yes" if r.won else "no", str(r.shots), str(r.attempts),
-                     _median(r.decision_ms), _median(r.vision_ms)))
+        rows.append(
+            (
+                str(r.level),
+                str(r.best_score),
+                "yes" if r.won else "no",
+                str(r.shots),
+                str(r.attempts),
+                _median(r.decision_ms),
+                _median(r.vision_ms),
+            )
+        )
     decisions = [t for r in results for t in r.decision_ms]
     visions = [t for r in results for t in r.vision_ms]
-    rows.append(("total", str(sum(r.best_score for r in results)), f"{sum(r.won for r in results)}/{len(results)}",
-                 str(sum(r.shots for r in results)), str(sum(r.attempts for r in results)),
-                 _median(decisions), _median(visions)))
+    rows.append(
+        (
+            "total",
+            str(sum(r.best_score for r in results)),
+            f"{sum(r.won for r in results)}/{len(results)}",
+            str(sum(r.shots for r in results)),
+            str(sum(r.attempts for r in results)),
+            _median(decisions),
+            _median(visions),
+        )
+    )
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(cell.rjust(w) for cell, w in zip(row, widths)) for row in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))

@@ -83,14 +83,17 @@ class LinearGaussianPrior:
 
     def __post_init__(self) -> None:
         if self.n_inputs < 1 or self.n_outputs < 1:
-            raise ValueError(f"LinearGaussianPrior: n_inputs and n_outputs must be >= 1, "
-                             f"got {self.n_inputs}, {self.n_outputs}")
+            raise ValueError(
+                f"LinearGaussianPrior: n_inputs and n_outputs must be >= 1, got {self.n_inputs}, {self.n_outputs}"
+            )
         if self.precision <= 0 or self.scale <= 0:
-            raise ValueError(f"LinearGaussianPrior: precision and scale must be > 0, "
-                             f"got {self.precision}, {self.scale}")
+            raise ValueError(
+                f"LinearGaussianPrior: precision and scale must be > 0, got {self.precision}, {self.scale}"
+            )
         if self.dof is not None and self.dof <= self.n_outputs - 1:
-            raise ValueError(f"LinearGaussianPrior: dof must exceed n_outputs - 1 = {self.n_outputs - 1}, "
-                             f"got {self.dof}")
+            raise ValueError(
+                f"LinearGaussianPrior: dof must exceed n_outputs - 1 = {self.n_outputs - 1}, got {self.dof}"
+            )
 
     def model(self) -> BayesianLinearRegression:
         """The prior as a ``BayesianLinearRegression`` ready for updates."""
@@ -124,8 +127,13 @@ class StudentT:
         L = np.linalg.cholesky(self.scale) if self.scale_cholesky is None else self.scale_cholesky
         u = solve_triangular(L, y - self.mean, lower=True, check_finite=False)
         log_det = 2.0 * float(np.log(np.diag(L)).sum())
-        return (lgamma((nu + m) / 2) - lgamma(nu / 2) - m / 2 * log(nu * pi) - log_det / 2
-                - (nu + m) / 2 * log(1.0 + float(u @ u) / nu))
+        return (
+            lgamma((nu + m) / 2)
+            - lgamma(nu / 2)
+            - m / 2 * log(nu * pi)
+            - log_det / 2
+            - (nu + m) / 2 * log(1.0 + float(u @ u) / nu)
+        )
 
 
 class BayesianLinearRegression:
@@ -134,16 +142,19 @@ class BayesianLinearRegression:
     Immutable: ``update`` returns the posterior after the observations.
     """
 
-    def __init__(self, M: np.ndarray, C: np.ndarray, W: np.ndarray, n: float,
-                 _chol_C: np.ndarray | None = None) -> None:
+    def __init__(
+        self, M: np.ndarray, C: np.ndarray, W: np.ndarray, n: float, _chol_C: np.ndarray | None = None
+    ) -> None:
         self.M = np.array(M, float)
         self.C = np.array(C, float)
         self.W = np.array(W, float)
         self.n = float(n)
         m, k = self.M.shape if self.M.ndim == 2 else (0, 0)
         if self.M.ndim != 2 or self.C.shape != (k, k) or self.W.shape != (m, m):
-            raise ValueError(f"BayesianLinearRegression: need M (m x k), C (k x k), W (m x m); "
-                             f"got {self.M.shape}, {self.C.shape}, {self.W.shape}")
+            raise ValueError(
+                f"BayesianLinearRegression: need M (m x k), C (k x k), W (m x m); "
+                f"got {self.M.shape}, {self.C.shape}, {self.W.shape}"
+            )
         if self.n <= m - 1:
             raise ValueError(f"BayesianLinearRegression: n must exceed m - 1 = {m - 1}, got {self.n}")
         try:
@@ -171,8 +182,9 @@ class BayesianLinearRegression:
             Y = Y[:, None]
         k, m = self.n_inputs, self.n_outputs
         if X.shape[0] != k or Y.shape[0] != m or X.shape[1] != Y.shape[1]:
-            raise ValueError(f"BayesianLinearRegression.update: need X ({k} x N) and Y ({m} x N), "
-                             f"got {X.shape} and {Y.shape}")
+            raise ValueError(
+                f"BayesianLinearRegression.update: need X ({k} x N) and Y ({m} x N), got {X.shape} and {Y.shape}"
+            )
         if not (np.isfinite(X).all() and np.isfinite(Y).all()):
             raise ValueError("BayesianLinearRegression.update: X and Y must be finite")
         C_post = self.C + X @ X.T
@@ -193,8 +205,9 @@ class BayesianLinearRegression:
         """p(y | x) with A and V integrated out: Student-t(M x, W (1 + x^T C^-1 x) / nu, nu = n - m + 1)."""
         x = np.asarray(x, float)
         if x.shape != (self.n_inputs,):
-            raise ValueError(f"BayesianLinearRegression.predictive: x must have shape ({self.n_inputs},), "
-                             f"got {x.shape}")
+            raise ValueError(
+                f"BayesianLinearRegression.predictive: x must have shape ({self.n_inputs},), got {x.shape}"
+            )
         u = solve_triangular(self._chol_C, x, lower=True, check_finite=False)
         nu = self.n - self.n_outputs + 1
         factor = (1.0 + float(u @ u)) / nu

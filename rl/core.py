@@ -22,8 +22,9 @@ over many episodes in lock-step, which is how the offline figures evaluate their
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable, NamedTuple, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -90,8 +91,9 @@ class BatchDomain(Domain, Protocol):
 
     def start_states(self, n: int, rng: np.random.Generator) -> np.ndarray: ...
 
-    def step_batch(self, states: np.ndarray, actions: np.ndarray,
-                   rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    def step_batch(
+        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
 
 def check_batch(where: str, states, actions, state_dim: int, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
@@ -102,8 +104,10 @@ def check_batch(where: str, states, actions, state_dim: int, n_actions: int) -> 
     if states.ndim != 2 or states.shape[1] != state_dim:
         raise ValueError(f"{where}: states must be an N x {state_dim} array, got shape {states.shape}")
     if actions.shape != (len(states),) or not np.issubdtype(actions.dtype, np.integer):
-        raise ValueError(f"{where}: actions must be {len(states)} integers (one per state), "
-                         f"got {actions.dtype} of shape {actions.shape}")
+        raise ValueError(
+            f"{where}: actions must be {len(states)} integers (one per state), "
+            f"got {actions.dtype} of shape {actions.shape}"
+        )
     if len(actions) and (actions.min() < 0 or actions.max() >= n_actions):
         raise ValueError(f"{where}: actions must be in 0..{n_actions - 1}, got {sorted(set(actions.tolist()))}")
     return states, actions

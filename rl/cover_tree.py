@@ -35,7 +35,7 @@ non-root node i on it has psi(z_i, z) <= zeta^(level_i + 1) max(1, 1/(zeta - 1))
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -120,7 +120,7 @@ class CoverTree:
 
     def radius(self, level: float) -> float:
         """zeta^level, the separation radius of level ``level``."""
-        return self.zeta ** level
+        return self.zeta**level
 
     def insert(self, point: Sequence[float] | np.ndarray) -> CoverTreeNode:
         """Add ``point``; return its node (the existing one if the point is a duplicate).
@@ -216,7 +216,9 @@ class CoverTree:
             first, count = table.children_at(nodes, level - 1)
             pair = np.repeat(np.arange(len(rows)), count)
             child_rows = rows[pair]
-            child_nodes = table.children[first[pair] + np.arange(len(pair)) - np.repeat(np.cumsum(count) - count, count)]
+            child_nodes = table.children[
+                first[pair] + np.arange(len(pair)) - np.repeat(np.cumsum(count) - count, count)
+            ]
             child_dist = norm(Z[child_rows] - table.points[child_nodes])
             duplicate = child_dist == 0.0
             result[child_rows[duplicate]] = child_nodes[duplicate]
@@ -377,8 +379,9 @@ class _ChildrenTable:
         return first, np.searchsorted(self._keys, key, side="right") - first
 
 
-def _nearest_per_row(n_rows: int, rows: np.ndarray, nodes: np.ndarray,
-                     dist: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _nearest_per_row(
+    n_rows: int, rows: np.ndarray, nodes: np.ndarray, dist: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """For each of ``n_rows`` rows, from its (node, distance) pairs: the least distance (inf if
     it has none) and the lowest node index at that distance (``_descend``'s tie-breaking)."""
     least = np.full(n_rows, np.inf)
@@ -393,6 +396,6 @@ def _nearest_per_row(n_rows: int, rows: np.ndarray, nodes: np.ndarray,
 #: difference array, computed as the scalar metric computes it
 _ROW_NORMS: dict = {
     l1_distance: lambda diff: np.abs(diff).sum(axis=1),
-    l2_distance: lambda diff: np.sqrt((diff ** 2).sum(axis=1)),
+    l2_distance: lambda diff: np.sqrt((diff**2).sum(axis=1)),
     linf_distance: lambda diff: np.abs(diff).max(axis=1),
 }

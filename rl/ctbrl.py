@@ -37,8 +37,8 @@ contexts of a batch of states are found at once (``CoverTree.deepest``) and cach
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -67,15 +67,23 @@ class ContextTree:
     ``prior`` the (M, C, W, n) of every node's linear model on x = [s, 1].
     """
 
-    def __init__(self, state_dim: int, prior: LinearGaussianPrior, zeta: float = 2.0,
-                 metric: Metric = l1_distance, min_observations: int = 0):
+    def __init__(
+        self,
+        state_dim: int,
+        prior: LinearGaussianPrior,
+        zeta: float = 2.0,
+        metric: Metric = l1_distance,
+        min_observations: int = 0,
+    ):
         if int(state_dim) != state_dim or state_dim < 1:
             raise ValueError(f"ContextTree: state_dim must be a positive integer, got {state_dim!r}")
         if not isinstance(prior, LinearGaussianPrior):
             raise ValueError(f"ContextTree: prior must be a LinearGaussianPrior, got {type(prior).__name__}")
         if (prior.n_inputs, prior.n_outputs) != (state_dim + 1, state_dim):
-            raise ValueError(f"ContextTree: the prior must map x = [s, 1] ({state_dim + 1} inputs) to s' "
-                             f"({state_dim} outputs), got {prior.n_inputs} inputs and {prior.n_outputs} outputs")
+            raise ValueError(
+                f"ContextTree: the prior must map x = [s, 1] ({state_dim + 1} inputs) to s' "
+                f"({state_dim} outputs), got {prior.n_inputs} inputs and {prior.n_outputs} outputs"
+            )
         if not (isinstance(zeta, (int, float)) and math.isfinite(zeta) and zeta > 1.0):
             raise ValueError(f"ContextTree: zeta must be a finite number > 1, got {zeta!r}")
         self.state_dim, self.prior = int(state_dim), prior
@@ -93,16 +101,17 @@ class ContextTree:
     def _state(self, s, what: str = "state") -> np.ndarray:
         s = np.asarray(s, float)
         if s.shape != (self.state_dim,) or not np.all(np.isfinite(s)):
-            raise ValueError(f"ContextTree: {what} must be a finite vector of shape ({self.state_dim},), "
-                             f"got shape {s.shape}")
+            raise ValueError(
+                f"ContextTree: {what} must be a finite vector of shape ({self.state_dim},), got shape {s.shape}"
+            )
         return s
 
     def _grow(self) -> None:
         """Statistics for nodes the cover tree created since: the prior, w = 2^-depth (root 1)."""
-        for node in self.tree.nodes[len(self.models):]:
+        for node in self.tree.nodes[len(self.models) :]:
             self.models.append(self._prior_model)
             self.log_w.append(-node.depth * _LOG2)
-            self.log_1mw.append(-math.inf if node.depth == 0 else math.log1p(-2.0 ** -node.depth))
+            self.log_1mw.append(-math.inf if node.depth == 0 else math.log1p(-(2.0**-node.depth)))
             self.counts.append(0)
 
     def add_point(self, s) -> CoverTreeNode:
@@ -260,8 +269,10 @@ class CTBRLConfig(LBRLConfig):
         if not (math.isfinite(self.zeta) and self.zeta > 1.0):
             raise ValueError(f"CTBRLConfig.zeta must be a finite number > 1, got {self.zeta}")
         if not (self.prior_precision > 0 and self.prior_scale > 0):
-            raise ValueError(f"CTBRLConfig: prior_precision and prior_scale must be > 0, "
-                             f"got {self.prior_precision}, {self.prior_scale}")
+            raise ValueError(
+                f"CTBRLConfig: prior_precision and prior_scale must be > 0, "
+                f"got {self.prior_precision}, {self.prior_scale}"
+            )
 
     def prior(self, state_dim: int) -> LinearGaussianPrior:
         return LinearGaussianPrior(state_dim + 1, state_dim, self.prior_precision, self.prior_scale, self.prior_dof)
@@ -273,8 +284,10 @@ class DynamicsTrees:
     def __init__(self, state_dim: int, n_actions: int, config: CTBRLConfig):
         prior = config.prior(state_dim)
         self.state_dim, self.n_actions = state_dim, n_actions
-        self.trees = [ContextTree(state_dim, prior, config.zeta, min_observations=config.min_observations)
-                      for _ in range(n_actions)]
+        self.trees = [
+            ContextTree(state_dim, prior, config.zeta, min_observations=config.min_observations)
+            for _ in range(n_actions)
+        ]
         self.low = np.full(state_dim, np.inf)
         self.high = np.full(state_dim, -np.inf)
 
@@ -303,8 +316,15 @@ class SampledPiecewiseMDP:
         return self.trees[action].next_states(states, samples, rng)
 
 
-def offline_policy(transitions: Sequence[Transition], n_actions: int, outcome: Outcome, features: RBFGrid,
-                   config: CTBRLConfig, seed: int | None = None, box: Box | None = None) -> ModelPolicy:
+def offline_policy(
+    transitions: Sequence[Transition],
+    n_actions: int,
+    outcome: Outcome,
+    features: RBFGrid,
+    config: CTBRLConfig,
+    seed: int | None = None,
+    box: Box | None = None,
+) -> ModelPolicy:
     """Offline CTBRL (Sec. 5.3): the trees from a fixed batch, one sampled MDP, its ADP policy.
 
     ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
@@ -317,8 +337,16 @@ class CTBRLAgent(EpisodicModelAgent):
     Every step updates the action's tree (lines 10-11, O(path length)); every episode end
     samples mu_k and plans pi_k with ADP (lines 2-5)."""
 
-    def __init__(self, state_dim: int, n_actions: int, outcome: Outcome, features: RBFGrid,
-                 config: CTBRLConfig, seed: int | None = None, box: Box | None = None):
+    def __init__(
+        self,
+        state_dim: int,
+        n_actions: int,
+        outcome: Outcome,
+        features: RBFGrid,
+        config: CTBRLConfig,
+        seed: int | None = None,
+        box: Box | None = None,
+    ):
         super().__init__(n_actions, outcome, features, config, seed, box)
         self.posterior = DynamicsTrees(state_dim, n_actions, config)
 

@@ -48,7 +48,9 @@ class ValueIterationResult:
     loss_bound: float  # ||V^policy - V*||_inf < 2 epsilon gamma / (1 - gamma)
 
 
-def value_iteration(mdp, epsilon: float = 1e-6, max_iterations: int = 100_000, V0: np.ndarray | None = None) -> ValueIterationResult:
+def value_iteration(
+    mdp, epsilon: float = 1e-6, max_iterations: int = 100_000, V0: np.ndarray | None = None
+) -> ValueIterationResult:
     """Apply the Bellman optimality operator until successive values differ by < epsilon.
 
     Sec. 1.4.1's stopping rule: once max_s |V_{k+1}(s) - V_k(s)| < epsilon, the greedy
@@ -56,7 +58,7 @@ def value_iteration(mdp, epsilon: float = 1e-6, max_iterations: int = 100_000, V
     """
     terminal = list(getattr(mdp, "terminal", ()))
     V = np.zeros(mdp.R.shape[0]) if V0 is None else np.array(V0, dtype=float)
-    for k in range(1, max_iterations + 1):
+    for k in range(1, max_iterations + 1):  # noqa: B007 (k: the sweeps done, returned)
         V_new = q_from_v(mdp, V).max(axis=1)
         V_new[terminal] = 0.0
         diff = np.abs(V_new - V).max()
@@ -67,7 +69,9 @@ def value_iteration(mdp, epsilon: float = 1e-6, max_iterations: int = 100_000, V
     return ValueIterationResult(V, q_from_v(mdp, V).argmax(axis=1), k, bound)
 
 
-def policy_iteration(mdp, policy: np.ndarray | None = None, max_iterations: int = 10_000) -> tuple[np.ndarray, np.ndarray, int]:
+def policy_iteration(
+    mdp, policy: np.ndarray | None = None, max_iterations: int = 10_000
+) -> tuple[np.ndarray, np.ndarray, int]:
     """Alternate exact evaluation (Eq. 1.4.1) and greedy improvement until the policy is stable.
 
     The improvement keeps the current action on ties, so the loop cannot cycle.

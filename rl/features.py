@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Protocol, Sequence
+from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 
@@ -121,7 +122,9 @@ class RBFGrid:
         self.dim = len(self.centres) + int(constant)
 
     @classmethod
-    def grid(cls, ranges: Sequence[tuple[float, float]], counts: Sequence[int], sigma, constant: bool = False) -> "RBFGrid":
+    def grid(
+        cls, ranges: Sequence[tuple[float, float]], counts: Sequence[int], sigma, constant: bool = False
+    ) -> RBFGrid:
         """Centres on the product grid of ``counts[d]`` equidistant points per range."""
         axes = [np.linspace(lo, hi, n) for (lo, hi), n in zip(ranges, counts)]
         return cls(np.array(list(itertools.product(*axes))), sigma, constant)
@@ -140,8 +143,10 @@ class RBFGrid:
         n_dims = self.centres.shape[1]
         if s.ndim != 1 or len(s) != n_dims:
             expected = "a scalar or shape (1,)" if n_dims == 1 else f"shape ({n_dims},)"
-            raise ValueError(f"RBFGrid: the centres have {n_dims} dimension(s), so a state must be {expected}; "
-                             f"got {state!r} of shape {shape}")
+            raise ValueError(
+                f"RBFGrid: the centres have {n_dims} dimension(s), so a state must be {expected}; "
+                f"got {state!r} of shape {shape}"
+            )
         return s
 
     def __call__(self, state) -> np.ndarray:
@@ -151,8 +156,10 @@ class RBFGrid:
         """The features of every row of ``states`` (N x n_dims) as an N x dim matrix (Eq. 1.2.7)."""
         states = np.asarray(states, dtype=float)
         if states.ndim != 2 or states.shape[1] != self.centres.shape[1]:
-            raise ValueError(f"RBFGrid.batch: the centres have {self.centres.shape[1]} dimension(s), so states must "
-                             f"be an N x {self.centres.shape[1]} array; got shape {states.shape}")
+            raise ValueError(
+                f"RBFGrid.batch: the centres have {self.centres.shape[1]} dimension(s), so states must "
+                f"be an N x {self.centres.shape[1]} array; got shape {states.shape}"
+            )
         return self._phi(states)
 
     def _phi(self, s: np.ndarray) -> np.ndarray:
@@ -162,7 +169,7 @@ class RBFGrid:
             q += ((s[..., None, k] - self.centres[:, k]) / self.sigma[k]) ** 2
         phi = np.empty((*s.shape[:-1], self.dim))
         phi[..., 0] = 1.0  # the constant, overwritten below if there is none
-        np.exp(-0.5 * q, out=phi[..., int(self.constant):])
+        np.exp(-0.5 * q, out=phi[..., int(self.constant) :])
         return phi
 
 

@@ -37,8 +37,8 @@ iterations on single-step transitions from 3000 uniform states, LSTD with 1e-2 I
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -116,8 +116,10 @@ class SparseGP:
         x = np.atleast_1d(np.asarray(x, float))
         y = np.atleast_1d(np.asarray(y, float))
         if x.shape != (self.in_dim,) or y.shape != (self.out_dim,):
-            raise ValueError(f"SparseGP.update: x must have shape ({self.in_dim},) and y ({self.out_dim},), "
-                             f"got {x.shape} and {y.shape}")
+            raise ValueError(
+                f"SparseGP.update: x must have shape ({self.in_dim},) and y ({self.out_dim},), "
+                f"got {x.shape} and {y.shape}"
+            )
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
             raise ValueError(f"SparseGP.update: x and y must be finite, got {x} and {y}")
         alpha, delta, added = self.dictionary.observe(x)
@@ -188,19 +190,32 @@ class GPRLConfig(LBRLConfig):
             raise ValueError(f"GPRLConfig.nu must be in [0, 1) (the ALD residual of a unit kernel), got {self.nu}")
 
     @classmethod
-    def pendulum(cls, **changes) -> "GPRLConfig":
+    def pendulum(cls, **changes) -> GPRLConfig:
         """The pendulum (theta, theta_dot), gamma 0.95. Tuned offline on seeds 0-4 from 5 random
         rollouts: kernel (0.25, 4) balances 4/5, (1, 4) 4/5, (0.1, 1) 0/5; nu 0.01 3/5."""
-        return cls(**{**dict(gamma=0.95, kernel_variances=PENDULUM_KERNEL, noise_variances=PENDULUM_NOISE,
-                             nu=PENDULUM_NU), **changes})
+        return cls(
+            **{
+                **dict(gamma=0.95, kernel_variances=PENDULUM_KERNEL, noise_variances=PENDULUM_NOISE, nu=PENDULUM_NU),
+                **changes,
+            }
+        )
 
     @classmethod
-    def mountain_car(cls, **changes) -> "GPRLConfig":
+    def mountain_car(cls, **changes) -> GPRLConfig:
         """The thesis' mountain car (p, u), gamma 0.999. Tuned offline on seeds 0-4 from 100
         random rollouts of horizon 40, 20 uniform starts each: mean 60 steps with nu 0.01, 78
         with nu 0.05 (an optimal policy: about 50); kernels (0.02, 5e-4) and (0.1, 2e-3) worse."""
-        return cls(**{**dict(gamma=0.999, kernel_variances=MOUNTAIN_CAR_KERNEL,
-                             noise_variances=MOUNTAIN_CAR_NOISE, nu=MOUNTAIN_CAR_NU), **changes})
+        return cls(
+            **{
+                **dict(
+                    gamma=0.999,
+                    kernel_variances=MOUNTAIN_CAR_KERNEL,
+                    noise_variances=MOUNTAIN_CAR_NOISE,
+                    nu=MOUNTAIN_CAR_NU,
+                ),
+                **changes,
+            }
+        )
 
 
 PENDULUM_KERNEL, PENDULUM_NOISE, PENDULUM_NU = (0.25, 4.0), (1e-4, 1e-2), 0.05
@@ -226,8 +241,10 @@ class GPDynamics:
 
     def __init__(self, state_dim: int, n_actions: int, config: GPRLConfig):
         if len(config.kernel_variances) != state_dim:
-            raise ValueError(f"GPDynamics: config.kernel_variances needs one variance per state dimension "
-                             f"({state_dim}), got {config.kernel_variances}")
+            raise ValueError(
+                f"GPDynamics: config.kernel_variances needs one variance per state dimension "
+                f"({state_dim}), got {config.kernel_variances}"
+            )
         if n_actions < 1:
             raise ValueError(f"GPDynamics: n_actions must be >= 1, got {n_actions}")
         self.state_dim, self.n_actions, self.increments = state_dim, n_actions, config.increments
@@ -241,8 +258,9 @@ class GPDynamics:
         s_next = np.atleast_1d(np.asarray(transition.next_state, float))
         a = transition.action
         if s.shape != (self.state_dim,) or s_next.shape != s.shape:
-            raise ValueError(f"GPDynamics.observe: states must have shape ({self.state_dim},), "
-                             f"got {s.shape} and {s_next.shape}")
+            raise ValueError(
+                f"GPDynamics.observe: states must have shape ({self.state_dim},), got {s.shape} and {s_next.shape}"
+            )
         if not (isinstance(a, (int, np.integer)) and 0 <= a < self.n_actions):
             raise ValueError(f"GPDynamics.observe: the action must be in 0..{self.n_actions - 1}, got {a!r}")
         self.gps[a].update(s, s_next - s if self.increments else s_next)
@@ -254,8 +272,15 @@ class GPDynamics:
         return GPMeanMDP([gp.predictor() for gp in self.gps], self.increments)
 
 
-def offline_policy(transitions: Sequence[Transition], n_actions: int, outcome: Outcome, features: RBFGrid,
-                   config: GPRLConfig, seed: int | None = None, box: Box | None = None) -> ModelPolicy:
+def offline_policy(
+    transitions: Sequence[Transition],
+    n_actions: int,
+    outcome: Outcome,
+    features: RBFGrid,
+    config: GPRLConfig,
+    seed: int | None = None,
+    box: Box | None = None,
+) -> ModelPolicy:
     """Offline GP-RL (Sec. 5.3): the GPs from a fixed batch, ADP on their mean model.
 
     ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
@@ -268,8 +293,16 @@ class GPRLAgent(EpisodicModelAgent):
     The first episode acts uniformly at random; every later one follows the ADP policy of the
     mean model given all earlier episodes (LBRLAgent's loop with the mean for the sample)."""
 
-    def __init__(self, state_dim: int, n_actions: int, outcome: Outcome, features: RBFGrid,
-                 config: GPRLConfig, seed: int | None = None, box: Box | None = None):
+    def __init__(
+        self,
+        state_dim: int,
+        n_actions: int,
+        outcome: Outcome,
+        features: RBFGrid,
+        config: GPRLConfig,
+        seed: int | None = None,
+        box: Box | None = None,
+    ):
         super().__init__(n_actions, outcome, features, config, seed, box)
         self.dynamics = GPDynamics(state_dim, n_actions, config)
 

@@ -13,12 +13,14 @@ Gymnasium id (``arena.envs`` registers them with the project's other environment
 from __future__ import annotations
 
 import importlib
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import gymnasium
 import numpy as np
-from arena.rl.core import Step
 from gymnasium import spaces
+
+from arena.rl.core import Step
 
 # id -> factory 'module:callable'; every domain applies its own time limit (truncation)
 DOMAIN_IDS: dict[str, str] = {
@@ -51,7 +53,9 @@ class DomainEnv(gymnasium.Env):
         if domain.n_states is not None:
             self.observation_space = spaces.Discrete(domain.n_states)
         else:
-            self.observation_space = spaces.Box(np.asarray(domain.low, np.float64), np.asarray(domain.high, np.float64), dtype=np.float64)
+            self.observation_space = spaces.Box(
+                np.asarray(domain.low, np.float64), np.asarray(domain.high, np.float64), dtype=np.float64
+            )
 
     def _obs(self, state):
         return int(state) if self.domain.n_states is not None else np.asarray(state, dtype=np.float64)
@@ -100,4 +104,3 @@ class GymDomain:
     def step(self, action: int) -> Step:
         obs, reward, terminated, truncated, _ = self.env.step(action)
         return Step(self._state(obs), float(reward), bool(terminated), bool(truncated))
-

@@ -19,7 +19,8 @@ transitions are between consecutive state-action pairs.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -30,8 +31,9 @@ from arena.rl.kernels import as_point, sa_point
 class KernelEvaluation:
     """Policy evaluation of ``policy`` (uniform when None) with a kernel engine over states."""
 
-    def __init__(self, engine: Any, *, policy: Callable[[State], int] | None = None, n_actions: int = 2,
-                 seed: int | None = None):
+    def __init__(
+        self, engine: Any, *, policy: Callable[[State], int] | None = None, n_actions: int = 2, seed: int | None = None
+    ):
         self.engine, self.policy, self.n_actions = engine, policy, n_actions
         self.rng = np.random.default_rng(seed)
 
@@ -58,8 +60,9 @@ class KernelSarsa(EpsilonGreedy):
     decreasing epsilon toward zero", Sec. 2.3).
     """
 
-    def __init__(self, engine: Any, n_actions: int, *, epsilon: float = 0.1, epsilon_decay: float = 1.0,
-                 seed: int | None = None):
+    def __init__(
+        self, engine: Any, n_actions: int, *, epsilon: float = 0.1, epsilon_decay: float = 1.0, seed: int | None = None
+    ):
         self.engine, self.n_actions = engine, n_actions
         self.epsilon, self.epsilon_decay = epsilon, epsilon_decay
         self.rng = np.random.default_rng(seed)

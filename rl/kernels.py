@@ -15,7 +15,8 @@ within squared feature-space distance nu of the span of the dictionary (Eq. 2.1.
 
 from __future__ import annotations
 
-from typing import Protocol, Sequence
+from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 

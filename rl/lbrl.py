@@ -36,8 +36,9 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Protocol, Sequence, TypeVar
+from typing import Protocol, TypeVar
 
 import numpy as np
 
@@ -121,11 +122,15 @@ class DynamicsPosterior:
         S_next = np.array([np.asarray(t.next_state, float) for t in transitions])
         actions = np.array([t.action for t in transitions])
         if S.shape[1:] != (self.state_dim,) or S_next.shape != S.shape:
-            raise ValueError(f"DynamicsPosterior.update: states must have shape ({self.state_dim},), "
-                             f"got {S.shape[1:]} and {S_next.shape[1:]}")
+            raise ValueError(
+                f"DynamicsPosterior.update: states must have shape ({self.state_dim},), "
+                f"got {S.shape[1:]} and {S_next.shape[1:]}"
+            )
         if actions.min() < 0 or actions.max() >= len(self.models):
-            raise ValueError(f"DynamicsPosterior.update: actions must be in 0..{len(self.models) - 1}, "
-                             f"got {sorted(set(actions.tolist()))}")
+            raise ValueError(
+                f"DynamicsPosterior.update: actions must be in 0..{len(self.models) - 1}, "
+                f"got {sorted(set(actions.tolist()))}"
+            )
         for a in np.unique(actions):
             rows = actions == a
             self.models[a] = self.models[a].update(dynamics_input(S[rows]), S_next[rows].T)
@@ -169,8 +174,16 @@ class SampledMDP:
 class ModelPolicy:
     """The greedy policy of q_w(s, a) = mean_i [r(s'_i) + gamma v_w(s'_i)] on a model (Eq. 5.2.8)."""
 
-    def __init__(self, mdp: Model, features: RBFGrid, w: np.ndarray | None, outcome: Outcome,
-                 gamma: float, samples: int, rng: np.random.Generator):
+    def __init__(
+        self,
+        mdp: Model,
+        features: RBFGrid,
+        w: np.ndarray | None,
+        outcome: Outcome,
+        gamma: float,
+        samples: int,
+        rng: np.random.Generator,
+    ):
         self.mdp, self.features, self.w, self.outcome = mdp, features, w, outcome
         self.gamma, self.samples, self.rng = gamma, samples, rng
 
@@ -197,8 +210,9 @@ class ModelPolicy:
         return int(self.actions(np.asarray(state, float)[None])[0])
 
 
-def evaluate_policy(transitions: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], features: RBFGrid,
-                    config: LBRLConfig) -> np.ndarray:
+def evaluate_policy(
+    transitions: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], features: RBFGrid, config: LBRLConfig
+) -> np.ndarray:
     """v_w of the policy that generated (S, S', r, absorbing): regularised LSTD or FVI (Eq. 5.2.7)."""
     S, S_next, r, absorbing = transitions
     K = len(S_next) // len(S)
@@ -213,8 +227,9 @@ def evaluate_policy(transitions: tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
     return w
 
 
-def uniform_live_states(outcome: Outcome, low: np.ndarray, high: np.ndarray, n: int,
-                        rng: np.random.Generator) -> np.ndarray:
+def uniform_live_states(
+    outcome: Outcome, low: np.ndarray, high: np.ndarray, n: int, rng: np.random.Generator
+) -> np.ndarray:
     """``n`` states uniform on the non-absorbing part of the box [low, high] (by rejection)."""
     out: list[np.ndarray] = []
     for _ in range(100):
@@ -225,8 +240,15 @@ def uniform_live_states(outcome: Outcome, low: np.ndarray, high: np.ndarray, n: 
     raise ValueError(f"uniform_live_states: almost all of the box [{low}, {high}] is absorbing")
 
 
-def plan(mdp: Model, outcome: Outcome, features: RBFGrid, low: np.ndarray, high: np.ndarray,
-         config: LBRLConfig, rng: np.random.Generator) -> ModelPolicy:
+def plan(
+    mdp: Model,
+    outcome: Outcome,
+    features: RBFGrid,
+    low: np.ndarray,
+    high: np.ndarray,
+    config: LBRLConfig,
+    rng: np.random.Generator,
+) -> ModelPolicy:
     """ADP(mu, P) of Alg. 4.1 line 3: approximate policy iteration on single-step transitions of
     ``mdp`` from ``config.n_states`` states drawn uniformly from the box [low, high]."""
     S = uniform_live_states(outcome, low, high, config.n_states, rng)
@@ -250,8 +272,15 @@ Box = tuple[np.ndarray, np.ndarray]
 PENDULUM_BOX: Box = (np.array([-math.pi / 2, -1.0]), np.array([math.pi / 2, 1.0]))
 
 
-def offline_policy(transitions: Sequence[Transition], n_actions: int, outcome: Outcome, features: RBFGrid,
-                   config: LBRLConfig, seed: int | None = None, box: Box | None = None) -> ModelPolicy:
+def offline_policy(
+    transitions: Sequence[Transition],
+    n_actions: int,
+    outcome: Outcome,
+    features: RBFGrid,
+    config: LBRLConfig,
+    seed: int | None = None,
+    box: Box | None = None,
+) -> ModelPolicy:
     """Offline LBRL (Sec. 4.2.3): the posterior from a fixed batch, one sampled MDP, its ADP policy.
 
     ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
@@ -261,10 +290,16 @@ def offline_policy(transitions: Sequence[Transition], n_actions: int, outcome: O
 ConfigT = TypeVar("ConfigT", bound=LBRLConfig)
 
 
-def learn_offline(agent_type: Callable[[int, int, Outcome, RBFGrid, ConfigT, int | None, Box | None],
-                                       EpisodicModelAgent],
-                  transitions: Sequence[Transition], n_actions: int, outcome: Outcome, features: RBFGrid,
-                  config: ConfigT, seed: int | None, box: Box | None) -> ModelPolicy:
+def learn_offline(
+    agent_type: Callable[[int, int, Outcome, RBFGrid, ConfigT, int | None, Box | None], EpisodicModelAgent],
+    transitions: Sequence[Transition],
+    n_actions: int,
+    outcome: Outcome,
+    features: RBFGrid,
+    config: ConfigT,
+    seed: int | None,
+    box: Box | None,
+) -> ModelPolicy:
     """The offline mode of LBRL, CTBRL and GP-RL: the agent's model learns the whole batch, then
     one model (sampled, or the mean) is planned, as at the end of an episode. ``agent_type`` is
     called as ``(state_dim, n_actions, outcome, features, config, seed, box)``."""
@@ -285,8 +320,15 @@ class EpisodicModelAgent(ABC):
     evaluated (``greedy``; Secs. 4.3 and 5.3, online case). A subclass gives ``learn(transitions)``
     (update the model, no planning) and ``end_episode()`` (choose a model, ``replan`` on it)."""
 
-    def __init__(self, n_actions: int, outcome: Outcome, features: RBFGrid, config: LBRLConfig,
-                 seed: int | None = None, box: Box | None = None):
+    def __init__(
+        self,
+        n_actions: int,
+        outcome: Outcome,
+        features: RBFGrid,
+        config: LBRLConfig,
+        seed: int | None = None,
+        box: Box | None = None,
+    ):
         self.config, self.outcome, self.features, self.box = config, outcome, features, box
         self.n_actions = n_actions
         self.rng = np.random.default_rng(seed)
@@ -318,8 +360,16 @@ class LBRLAgent(EpisodicModelAgent):
     policy of an MDP sampled from the posterior given all earlier episodes.
     """
 
-    def __init__(self, state_dim: int, n_actions: int, outcome: Outcome, features: RBFGrid,
-                 config: LBRLConfig, seed: int | None = None, box: Box | None = None):
+    def __init__(
+        self,
+        state_dim: int,
+        n_actions: int,
+        outcome: Outcome,
+        features: RBFGrid,
+        config: LBRLConfig,
+        seed: int | None = None,
+        box: Box | None = None,
+    ):
         super().__init__(n_actions, outcome, features, config, seed, box)
         self.posterior = DynamicsPosterior(state_dim, n_actions, config.prior_precision, config.prior_scale)
         self._episode: list[Transition] = []

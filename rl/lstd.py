@@ -20,8 +20,8 @@ greedy improvement on a fixed batch until the weights stop changing.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -29,8 +29,9 @@ from arena.rl.core import EpsilonGreedy, State, Transition
 from arena.rl.features import FeatureMap, StateAction
 
 
-def lstd_system(phi: np.ndarray, phi_next: np.ndarray, rewards: np.ndarray, gamma: float,
-                weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def lstd_system(
+    phi: np.ndarray, phi_next: np.ndarray, rewards: np.ndarray, gamma: float, weights: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """A and b of Eqs. 1.3.8-1.3.9 from stacked features (rows: samples), optionally weighted."""
     w = np.ones(len(rewards)) if weights is None else np.asarray(weights, float)
     A = (phi * w[:, None]).T @ (phi - gamma * phi_next)
@@ -47,8 +48,14 @@ def solve(A: np.ndarray, b: np.ndarray, reg: float = 0.0) -> np.ndarray:
         return np.linalg.lstsq(A, b, rcond=None)[0]
 
 
-def lstd(transitions: Sequence[Transition], features: FeatureMap, gamma: float, *, reg: float = 0.0,
-         weights: np.ndarray | None = None) -> np.ndarray:
+def lstd(
+    transitions: Sequence[Transition],
+    features: FeatureMap,
+    gamma: float,
+    *,
+    reg: float = 0.0,
+    weights: np.ndarray | None = None,
+) -> np.ndarray:
     """The LSTD weights w = A^-1 b (Eq. 1.3.8) of the policy that generated ``transitions``."""
     phi = np.array([features(t.state) for t in transitions])
     phi_next = np.array([np.zeros(features.dim) if t.terminated else features(t.next_state) for t in transitions])
@@ -74,16 +81,23 @@ class _Batch:
         self.live = np.array([not t.terminated for t in transitions], float)
 
 
-def lstdq(transitions: Sequence[Transition], features: StateAction, policy: Callable[[State], int], gamma: float,
-          reg: float = 0.0, weights: np.ndarray | None = None) -> np.ndarray:
+def lstdq(
+    transitions: Sequence[Transition],
+    features: StateAction,
+    policy: Callable[[State], int],
+    gamma: float,
+    reg: float = 0.0,
+    weights: np.ndarray | None = None,
+) -> np.ndarray:
     """LSTD-Q (Eqs. 1.4.5-1.4.7): the weights of Q^pi for the policy ``pi``."""
     batch = _Batch(transitions, features)
     actions = np.array([policy(t.next_state) for t in transitions])
     return _lstdq_batch(batch, actions, gamma, reg, weights)
 
 
-def _lstdq_batch(batch: _Batch, next_actions: np.ndarray, gamma: float, reg: float,
-                 weights: np.ndarray | None = None) -> np.ndarray:
+def _lstdq_batch(
+    batch: _Batch, next_actions: np.ndarray, gamma: float, reg: float, weights: np.ndarray | None = None
+) -> np.ndarray:
     phi_next = batch.phi_next_all[np.arange(len(next_actions)), next_actions] * batch.live[:, None]
     return solve(*lstd_system(batch.phi, phi_next, batch.rewards, gamma, weights), reg)
 
@@ -95,8 +109,12 @@ class LSPIResult:
     converged: bool
 
 
-def lspi(transitions: Sequence[Transition], features: StateAction, config: LSPIConfig = LSPIConfig(),
-         w0: np.ndarray | None = None) -> LSPIResult:
+def lspi(
+    transitions: Sequence[Transition],
+    features: StateAction,
+    config: LSPIConfig = LSPIConfig(),
+    w0: np.ndarray | None = None,
+) -> LSPIResult:
     """Offline LSPI: LSTD-Q of the greedy policy of the last weights, until they settle.
 
     As in Lagoudakis & Parr (2003) and the thesis, the *last* iterate is returned, also
@@ -140,7 +158,9 @@ class GreedyPolicy:
 
     def __init__(self, features: StateAction, w: np.ndarray):
         if np.shape(w) != (features.dim,):
-            raise ValueError(f"GreedyPolicy: w must have the features' dimension {features.dim}, got shape {np.shape(w)}")
+            raise ValueError(
+                f"GreedyPolicy: w must have the features' dimension {features.dim}, got shape {np.shape(w)}"
+            )
         self.features, self.w = features, np.asarray(w, float)
 
     def __call__(self, state: State) -> int:
@@ -193,7 +213,9 @@ class OnlineLSPI(EpsilonGreedy):
 
     def observe(self, t: Transition) -> None:
         phi = self.phi(t.state, t.action)
-        phi_next = np.zeros_like(phi) if t.terminated else self.phi(t.next_state, int(np.argmax(self.q_values(t.next_state))))
+        phi_next = (
+            np.zeros_like(phi) if t.terminated else self.phi(t.next_state, int(np.argmax(self.q_values(t.next_state))))
+        )
         self.A += np.outer(phi, phi - self.config.gamma * phi_next)  # Eq. 1.4.5, one sample
         self.b += phi * t.reward  # Eq. 1.4.6
         self.steps += 1

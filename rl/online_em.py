@@ -38,6 +38,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
+
 from arena.rl.core import State, Transition, argmax_random, epsilon_greedy
 from arena.rl.kernels import as_point
 
@@ -234,8 +235,15 @@ class ClusterModel:
 class OnlineEMAgent:
     """Policy evaluation (``n_actions`` = 1 inputs, or a given ``policy``) and epsilon-greedy control."""
 
-    def __init__(self, state_dim: int, n_actions: int, config: OnlineEMConfig = OnlineEMConfig(), *,
-                 policy=None, seed: int | None = None):
+    def __init__(
+        self,
+        state_dim: int,
+        n_actions: int,
+        config: OnlineEMConfig = OnlineEMConfig(),
+        *,
+        policy=None,
+        seed: int | None = None,
+    ):
         self.config, self.n_actions, self.policy = config, n_actions, policy
         inputs = 1 if policy is not None else n_actions  # evaluation clusters states only
         self.mixture = OnlineMixture(state_dim, inputs, config)

@@ -84,8 +84,15 @@ def _posterior(PhiTPhi_aa: np.ndarray, PhiTy_a: np.ndarray, xi_a: np.ndarray, be
     return Sigma, beta * Sigma @ PhiTy_a
 
 
-def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *, xi0: np.ndarray | None = None,
-             beta0: float | None = None, gram: np.ndarray | None = None) -> RVMResult:
+def fast_rvm(
+    Phi: np.ndarray,
+    y: np.ndarray,
+    config: RVMConfig = RVMConfig(),
+    *,
+    xi0: np.ndarray | None = None,
+    beta0: float | None = None,
+    gram: np.ndarray | None = None,
+) -> RVMResult:
     """Fit the sparse Bayesian model; ``xi0`` / ``beta0`` warm-start from an earlier fit.
 
     ``gram`` is Phi^T Phi when the caller keeps it (O(N M^2) to form, and a repeated fit on a
@@ -107,7 +114,7 @@ def fast_rvm(Phi: np.ndarray, y: np.ndarray, config: RVMConfig = RVMConfig(), *,
         quality = PhiTy[i] ** 2 / diag[i]
         xi[i] = diag[i] / max(quality - 1.0 / beta, 1e-12 * diag[i])
     converged = False
-    for it in range(1, config.max_iterations + 1):
+    for it in range(1, config.max_iterations + 1):  # noqa: B007 (it: the iterations done, returned)
         in_model = np.isfinite(xi)
         act = np.flatnonzero(in_model)
         B = PhiTPhi[:, act]

@@ -22,8 +22,8 @@ Tabular methods are the special case ``OneHot`` features. Every class here is an
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -92,8 +92,15 @@ class _Linear:
 class TDLambda(_Linear):
     """TD(lambda) evaluation of ``policy`` (uniform over ``n_actions`` when not given)."""
 
-    def __init__(self, features: FeatureMap, config: TDConfig = TDConfig(), *, policy: Callable[[State], int] | None = None,
-                 n_actions: int = 2, seed: int | None = None):
+    def __init__(
+        self,
+        features: FeatureMap,
+        config: TDConfig = TDConfig(),
+        *,
+        policy: Callable[[State], int] | None = None,
+        n_actions: int = 2,
+        seed: int | None = None,
+    ):
         super().__init__(features.dim, config, seed)
         self.phi, self.n_actions = features, n_actions
         self.policy = policy
@@ -213,8 +220,14 @@ class TabularSarsaLambda(EpsilonGreedy):
     [[0.0, 0.5], [0.0, 0.0]]
     """
 
-    def __init__(self, n_states: int, n_actions: int, config: TDConfig = TDConfig(trace="replacing"),
-                 seed: int | None = None, q: np.ndarray | None = None):
+    def __init__(
+        self,
+        n_states: int,
+        n_actions: int,
+        config: TDConfig = TDConfig(trace="replacing"),
+        seed: int | None = None,
+        q: np.ndarray | None = None,
+    ):
         if config.trace not in ("replacing", "accumulating"):
             raise ValueError(f"trace must be 'accumulating' or 'replacing', got {config.trace!r}")
         self.config = config

@@ -111,11 +111,16 @@ class Connection(RecordedConnection):
         self.config = self.server.config
         self.open_record(self.config.record_dir, "")
         self.science_birds: bool | None = None  # the dialect, set by the first configure
-        self.game = BirdsGame(self.config.levels, self.config.seed, self.config.realtime, self.config.shot_noise,
-                              stream=self.number)
-        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
-                    levels=[str(path) for path in self.config.levels], seed=self.config.seed,
-                    shot_noise=self.config.shot_noise)
+        self.game = BirdsGame(
+            self.config.levels, self.config.seed, self.config.realtime, self.config.shot_noise, stream=self.number
+        )
+        self.record(
+            "connect",
+            peer=f"{self.client_address[0]}:{self.client_address[1]}",
+            levels=[str(path) for path in self.config.levels],
+            seed=self.config.seed,
+            shot_noise=self.config.shot_noise,
+        )
 
     def finish(self) -> None:
         self.game.settle()  # a shot in flight still counts
@@ -142,8 +147,9 @@ class Connection(RecordedConnection):
             try:
                 fields = self._read_fields(sock, row)
             except (TimeoutError, ConnectionError) as e:
-                log.warning("team %s (connection %d): dropped in the body of %s: %s", self.team, self.number,
-                            _name(msg), e)
+                log.warning(
+                    "team %s (connection %d): dropped in the body of %s: %s", self.team, self.number, _name(msg), e
+                )
                 return
             except BadBody as e:
                 log.warning("team %s (connection %d): %s: %s", self.team, self.number, _name(msg), e)
@@ -153,8 +159,9 @@ class Connection(RecordedConnection):
             try:
                 sock.sendall(reply)
             except OSError as e:
-                log.warning("team %s (connection %d): gone before the reply to %s: %s", self.team, self.number,
-                            _name(msg), e)
+                log.warning(
+                    "team %s (connection %d): gone before the reply to %s: %s", self.team, self.number, _name(msg), e
+                )
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
 
@@ -257,18 +264,35 @@ class Connection(RecordedConnection):
         if why:
             self._refuse_shot(msg, fx, fy, dx, dy, t1, t2, why)
             return []
-        return self.game.record_shot(fx, fy, dx, dy, t1, t2, every, self.config.dev, not self.config.dev,
-                                     self._shot_done(msg, fx, fy, dx, dy, t1, t2))
+        return self.game.record_shot(
+            fx,
+            fy,
+            dx,
+            dy,
+            t1,
+            t2,
+            every,
+            self.config.dev,
+            not self.config.dev,
+            self._shot_done(msg, fx, fy, dx, dy, t1, t2),
+        )
 
     def load_next_level(self, msg: int) -> int:
         """53: the level after the current one (level 1 if none is loaded); 0 past the last."""
         level = self.game.level_number + 1 if self.game.world is not None else 1
         return level if level <= len(self.config.levels) and self.load(level) else 0
 
-    def novelty_likelihood(self, msg: int, novel: float, not_novel: float, ids: list[int], level: int,
-                           description: str) -> int:
-        self.record("novelty_likelihood", novel=novel, not_novel=not_novel, ids=ids, novelty_level=level,
-                    description=description)
+    def novelty_likelihood(
+        self, msg: int, novel: float, not_novel: float, ids: list[int], level: int, description: str
+    ) -> int:
+        self.record(
+            "novelty_likelihood",
+            novel=novel,
+            not_novel=not_novel,
+            ids=ids,
+            novelty_level=level,
+            description=description,
+        )
         return 1
 
     def novelty_description(self, msg: int, description: str) -> int:
@@ -288,11 +312,19 @@ class Connection(RecordedConnection):
     def load(self, level: int, restart: bool = False) -> int:
         level = level or self.game.level_number
         if not 1 <= level <= len(self.config.levels):
-            self.reject(Msg.RESTART_LEVEL if restart else Msg.LOAD_LEVEL, f"no level {level} (1..{len(self.config.levels)})")
+            self.reject(
+                Msg.RESTART_LEVEL if restart else Msg.LOAD_LEVEL, f"no level {level} (1..{len(self.config.levels)})"
+            )
             return 0
         self.game.load(level)
-        self.record("restart" if restart else "load_level", level=level, file=str(self.config.levels[level - 1]),
-                    sha256=self.game.level_sha256, seed=self.game.world_seed, shot_noise=self.config.shot_noise)
+        self.record(
+            "restart" if restart else "load_level",
+            level=level,
+            file=str(self.config.levels[level - 1]),
+            sha256=self.game.level_sha256,
+            seed=self.game.world_seed,
+            shot_noise=self.config.shot_noise,
+        )
         return 1
 
     def keep_score(self) -> None:
@@ -304,18 +336,44 @@ class Connection(RecordedConnection):
 
     def _refuse_shot(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, why: str) -> int:
         self.reject(msg, why)
-        self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
-                    t2=t2, accepted=False, reason=why)
+        self.record(
+            "shot",
+            level=self.game.level_number,
+            msg=_name(msg),
+            fx=fx,
+            fy=fy,
+            dx=dx,
+            dy=dy,
+            t1=t1,
+            t2=t2,
+            accepted=False,
+            reason=why,
+        )
         return 0
 
     def _shot_done(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int):
         """What happens once an accepted shot has played out: record, play time, score."""
+
         def done(result) -> None:
-            self.record("shot", level=self.game.level_number, msg=_name(msg), fx=fx, fy=fy, dx=dx, dy=dy, t1=t1,
-                        t2=t2, accepted=True, score=result.score, outcome=result.outcome,
-                        destroyed=len(result.destroyed), sim_seconds=round(result.sim_seconds, 4))
+            self.record(
+                "shot",
+                level=self.game.level_number,
+                msg=_name(msg),
+                fx=fx,
+                fy=fy,
+                dx=dx,
+                dy=dy,
+                t1=t1,
+                t2=t2,
+                accepted=True,
+                score=result.score,
+                outcome=result.outcome,
+                destroyed=len(result.destroyed),
+                sim_seconds=round(result.sim_seconds, 4),
+            )
             self.server.played(result.sim_seconds)
             self.keep_score()
+
         return done
 
     def shot(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int) -> int:
@@ -360,12 +418,15 @@ def _name(msg: int) -> str:
 
 
 def serve(config: ServerConfig) -> None:
-    """Run the server until interrupted."""
+    """Run the server until interrupted (KeyboardInterrupt, after the server is closed)."""
     with BirdsServer(config) as server:
         host, port = server.server_address[:2]
-        log.info("arena birds server on %s:%d, %d levels, round %d%s", host, port, len(config.levels), config.round,
-                 f", {config.time_limit} min" if config.time_limit else "")
-        try:
-            server.serve_forever()
-        except KeyboardInterrupt:
-            pass
+        log.info(
+            "arena birds server on %s:%d, %d levels, round %d%s",
+            host,
+            port,
+            len(config.levels),
+            config.round,
+            f", {config.time_limit} min" if config.time_limit else "",
+        )
+        server.serve_forever()  # until Ctrl-C: the caller says what the records kept

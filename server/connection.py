@@ -80,7 +80,7 @@ class RecordedConnection(socketserver.BaseRequestHandler):
         if folder is not None:
             folder.mkdir(parents=True, exist_ok=True)
             name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
-            self.record_file = open(folder / name, "w", encoding="utf-8")
+            self.record_file = open(folder / name, "w", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
             self._record_lock = threading.Lock()
 
     def record(self, event: str, **fields) -> None:
@@ -162,8 +162,13 @@ class RecordedConnection(socketserver.BaseRequestHandler):
         Nothing after the id is interpreted: the unread bytes are discarded (for at most
         UNKNOWN_ID_DRAIN s) so that the close is a clean end of stream after the reply,
         not a reset that could destroy the reply on the way."""
-        log.warning("team %s (connection %d): unknown request id %d: answered %s and closed", self.team,
-                    self.number, msg, reply.hex())
+        log.warning(
+            "team %s (connection %d): unknown request id %d: answered %s and closed",
+            self.team,
+            self.number,
+            msg,
+            reply.hex(),
+        )
         self.record("unknown_id", team=self.team, id=msg)
         sock = self.request
         with contextlib.suppress(OSError):  # the client is gone: the close follows all the same
@@ -181,8 +186,9 @@ class RecordedConnection(socketserver.BaseRequestHandler):
         team is logged and recorded here; the caller answers it as a refused configure."""
         if self.team is None or team == self.team:
             return True
-        log.warning("team %s (connection %d): configure with team id %d refused: the team is set", self.team,
-                    self.number, team)
+        log.warning(
+            "team %s (connection %d): configure with team id %d refused: the team is set", self.team, self.number, team
+        )
         self.record("configure", team=team, accepted=False, reason=f"already configured as team {self.team}")
         return False
 

@@ -68,7 +68,9 @@ class ShotSequence:
         n = read(1)[0]
         data = read(n * (1 + 4 * self.ints))
         step = 1 + 4 * self.ints
-        return ([(data[k], *struct.unpack(f">{self.ints}i", data[k + 1:k + step])) for k in range(0, len(data), step)],)
+        return (
+            [(data[k], *struct.unpack(f">{self.ints}i", data[k + 1 : k + step])) for k in range(0, len(data), step)],
+        )
 
 
 @dataclass(frozen=True)

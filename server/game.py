@@ -22,8 +22,9 @@ REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progr
 class BirdsGame:
     """The game behind one connection. Shots run in simulated time unless ``realtime``."""
 
-    def __init__(self, levels: list[Path], seed: int = 0, realtime: bool = False, shot_noise: float = 0.0,
-                 stream: int = 0):
+    def __init__(
+        self, levels: list[Path], seed: int = 0, realtime: bool = False, shot_noise: float = 0.0, stream: int = 0
+    ):
         self.paths = levels
         self.seed = seed
         self.realtime = realtime
@@ -107,8 +108,9 @@ class BirdsGame:
             return f"fy = {fy}, fy + dy = {fy + dy}: both must be >= 100"
         return None
 
-    def shoot(self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, safe: bool,
-              done: Callable[[ShotResult], None]) -> None:
+    def shoot(
+        self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, safe: bool, done: Callable[[ShotResult], None]
+    ) -> None:
         """Start a valid shot; a safe one is finished before returning, ``done`` gets its result."""
         world = self._loaded
         bird = world.begin_shot(Shot(fx, fy, dx, dy, t1, t2))
@@ -176,8 +178,19 @@ class BirdsGame:
         self._catch_up()
         return ground_truth(self.world, self._level_birds, dev, self._noise if noisy else None)
 
-    def record_shot(self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, every: int, dev: bool, noisy: bool,
-                    done: Callable[[ShotResult], None]) -> list[list[dict]]:
+    def record_shot(
+        self,
+        fx: int,
+        fy: int,
+        dx: int,
+        dy: int,
+        t1: int,
+        t2: int,
+        every: int,
+        dev: bool,
+        noisy: bool,
+        done: Callable[[ShotResult], None],
+    ) -> list[list[dict]]:
         """A valid shot played to its end at once, with a ground truth after every ``every``
         simulation steps from the release (at most MAX_GT_FRAMES)."""
         self.shoot(fx, fy, dx, dy, t1, t2, False, done)

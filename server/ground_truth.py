@@ -36,7 +36,15 @@ import numpy as np
 from arena.sim.birds.camera import SCREEN_WIDTH, Camera
 from arena.sim.birds.level import Level
 from arena.sim.birds.materials import PIG_HIT_POINTS, block_hit_points
-from arena.sim.birds.objects import GameObject, bird_object, block_object, egg_object, pig_object, terrain_objects, tnt_object
+from arena.sim.birds.objects import (
+    GameObject,
+    bird_object,
+    block_object,
+    egg_object,
+    pig_object,
+    terrain_objects,
+    tnt_object,
+)
 from arena.sim.birds.render import colour_shares, queue_layout, trajectory_dots
 from arena.sim.birds.shapes import BLOCKS
 from arena.sim.birds.world import World
@@ -44,10 +52,20 @@ from arena.sim.birds.world import World
 CIRCLE_VERTICES = 16
 UNBREAKABLE = 3.402823e38  # C#'s float.MaxValue as the game prints it
 COLOUR_NOISE = 0.1
-SHAPE_LABELS = {"RectBig": "rect_big", "RectFat": "rect_fat", "RectMedium": "rect_medium", "RectSmall": "rect_small",
-                "RectTiny": "rect_tiny", "SquareHole": "square_hole", "SquareSmall": "square_small",
-                "SquareTiny": "square_tiny", "Circle": "circle", "CircleSmall": "circle_small", "Triangle": "triang",
-                "TriangleHole": "triang_hole"}
+SHAPE_LABELS = {
+    "RectBig": "rect_big",
+    "RectFat": "rect_fat",
+    "RectMedium": "rect_medium",
+    "RectSmall": "rect_small",
+    "RectTiny": "rect_tiny",
+    "SquareHole": "square_hole",
+    "SquareSmall": "square_small",
+    "SquareTiny": "square_tiny",
+    "Circle": "circle",
+    "CircleSmall": "circle_small",
+    "Triangle": "triang",
+    "TriangleHole": "triang_hole",
+}
 LEVEL_BIRD_ID = -1000  # the level's k-th bird is LEVEL_BIRD_ID - k
 
 
@@ -70,8 +88,9 @@ def polygon(contour: list[list[int]]) -> dict:
     return {"type": "Polygon", "coordinates": [contour]}
 
 
-def ground_truth(world: World | None, level_birds: dict[int, int], dev: bool = False,
-                 rng: np.random.Generator | None = None) -> list[dict]:
+def ground_truth(
+    world: World | None, level_birds: dict[int, int], dev: bool = False, rng: np.random.Generator | None = None
+) -> list[dict]:
     """The FeatureCollection (in its one-element list) of ``world``; ``level_birds`` maps the
     world id of a launched bird to its index in the level's birds; ``rng`` adds the noise."""
     if world is None:
@@ -80,8 +99,10 @@ def ground_truth(world: World | None, level_birds: dict[int, int], dev: bool = F
     ground = math.ceil(cam.to_screen(0.0, level.world.ground)[1] - 0.5)
     life = {"currentLife": UNBREAKABLE} if dev else {}
     x, y, w, h = cam.sling_box
-    features = [feature("-1", "Ground", {}, yindex=ground, colormap=[]),
-                feature("-2", "Slingshot", polygon([[x, y], [x, y + h], [x + w, y + h], [x + w, y]]), colormap=[], **life)]
+    features = [
+        feature("-1", "Ground", {}, yindex=ground, colormap=[]),
+        feature("-2", "Slingshot", polygon([[x, y], [x, y + h], [x + w, y + h], [x + w, y]]), colormap=[], **life),
+    ]
     if world.trajectory:
         dots = [[round(px), round(py)] for px, py in trajectory_dots(cam, world.trajectory)]
         features.append(feature("-3", "Trajectory", {"type": "MultiPoint", "coordinates": dots}, colormap=[]))
@@ -102,8 +123,15 @@ def ground_truth(world: World | None, level_birds: dict[int, int], dev: bool = F
         if noisy is not None:
             colours = _perturbed(colours, noisy)
         extra = {"currentLife": UNBREAKABLE if math.isinf(hp) else float(hp)} if dev else {}
-        features.append(feature(fid, _label(o, hp) if dev else "Object", polygon(contour),
-                                colormap=[{"color": c, "percent": share} for c, share in colours], **extra))
+        features.append(
+            feature(
+                fid,
+                _label(o, hp) if dev else "Object",
+                polygon(contour),
+                colormap=[{"color": c, "percent": share} for c, share in colours],
+                **extra,
+            )
+        )
     return [{"type": "FeatureCollection", "features": features}]
 
 
@@ -142,8 +170,10 @@ def _outline(o: GameObject, cam: Camera) -> list[tuple[float, float]]:
         return [cam.to_screen(x, y) for x, y in o.vertices]
     cx, cy = cam.to_screen(o.x, o.y)
     r = o.radius * cam.ppu
-    return [(cx + r * math.cos(2 * math.pi * k / CIRCLE_VERTICES), cy - r * math.sin(2 * math.pi * k / CIRCLE_VERTICES))
-            for k in range(CIRCLE_VERTICES)]
+    return [
+        (cx + r * math.cos(2 * math.pi * k / CIRCLE_VERTICES), cy - r * math.sin(2 * math.pi * k / CIRCLE_VERTICES))
+        for k in range(CIRCLE_VERTICES)
+    ]
 
 
 def _off_screen(contour: list[list[int]], ground: int) -> bool:
@@ -179,10 +209,13 @@ def _sprite_colours(kind: str, type_: str, shape: str, ppu: float, physics: str)
     """The colour map of a kind of body: one drawn alone, unrotated, mid-frame (as ``physics`` builds it)."""
     cam = Camera(ppu, (0, 0, 0, 0), (0, 0, 0, 0))
     x, y = cam.to_world(420, 240)
-    make = {"block": lambda: block_object(0, shape, type_, x, y, 0.0, physics),
-            "pig": lambda: pig_object(0, type_, x, y, 0.0, physics),
-            "tnt": lambda: tnt_object(0, x, y, 0.0), "bird": lambda: bird_object(0, type_, x, y),
-            "egg": lambda: egg_object(0, x, y)}[kind]
+    make = {
+        "block": lambda: block_object(0, shape, type_, x, y, 0.0, physics),
+        "pig": lambda: pig_object(0, type_, x, y, 0.0, physics),
+        "tnt": lambda: tnt_object(0, x, y, 0.0),
+        "bird": lambda: bird_object(0, type_, x, y),
+        "egg": lambda: egg_object(0, x, y),
+    }[kind]
     return _codes(colour_shares(make(), cam))
 
 
@@ -204,4 +237,3 @@ def _perturbed(colours: list[tuple[int, float]], rng: np.random.Generator) -> li
     shares = np.maximum(0.0, np.array([s for _, s in colours]) * (1 + rng.normal(0.0, COLOUR_NOISE, len(colours))))
     total = shares.sum() or 1.0
     return [(c, round(float(s / total), 4)) for (c, _), s in zip(colours, shares)]
-

@@ -34,8 +34,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from arena.server import protocol as p
 from arena.server import pacman_protocol as pp
+from arena.server import protocol as p
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
 from arena.server.dialects import ACK, NONE, Fixed, Pack, Request, Scores, Screenshot, table
 from arena.server.pacman_protocol import PacMsg, TickResult
@@ -131,9 +131,15 @@ class PacmanConnection(RecordedConnection):
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer: Renderer | None = None
-        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}",
-                    mazes=[str(m) for m in self.config.mazes], maze_texts=self.server.maze_texts,
-                    rules=self.config.rules, ghosts=self.config.ghosts, realtime=self.config.realtime)
+        self.record(
+            "connect",
+            peer=f"{self.client_address[0]}:{self.client_address[1]}",
+            mazes=[str(m) for m in self.config.mazes],
+            maze_texts=self.server.maze_texts,
+            rules=self.config.rules,
+            ghosts=self.config.ghosts,
+            realtime=self.config.realtime,
+        )
         self.new_game(0)
         self.closed = threading.Event()
         if self.config.realtime:
@@ -152,8 +158,9 @@ class PacmanConnection(RecordedConnection):
         """A new game from 0-based ``start_maze`` with the connection's next seed."""
         seed = self.config.seed + self.games
         self.games += 1
-        self.game = Game(self.server.mazes, rules=self.config.rules, ghosts=self.config.ghosts, seed=seed,
-                         start_maze=start_maze)
+        self.game = Game(
+            self.server.mazes, rules=self.config.rules, ghosts=self.config.ghosts, seed=seed, start_maze=start_maze
+        )
         self.moves: list[int] = []
         self.unrecorded: list[list[int]] = []  # [tick, move, score, lives, events] not yet in the record
         self.kept = False
@@ -169,9 +176,18 @@ class PacmanConnection(RecordedConnection):
         best = None
         if game.game_over and self.team is not None:
             best = self.server.scoreboard.record(self.team, game.start_maze + 1, game.score)
-        self.record("game", why=why, seed=game.seed, start_maze=game.start_maze + 1, score=game.score,
-                    ticks=game.tick, level=game.level, game_over=game.game_over, best=best,
-                    moves="".join(map(str, self.moves)))
+        self.record(
+            "game",
+            why=why,
+            seed=game.seed,
+            start_maze=game.start_maze + 1,
+            score=game.score,
+            ticks=game.tick,
+            level=game.level,
+            game_over=game.game_over,
+            best=best,
+            moves="".join(map(str, self.moves)),
+        )
 
     def play(self, direction: int) -> int:
         """One tick (the lock is held)."""
@@ -332,10 +348,14 @@ def serve(config: PacmanConfig) -> None:
     """Run the server until interrupted."""
     with PacmanServer(config) as server:
         host, port = server.server_address[:2]
-        log.info("arena pacman server on %s:%d, %d mazes, %s, %s, round %d%s", host, port, len(config.mazes),
-                 config.rules, "real time" if config.realtime else "lock-step", config.round,
-                 f", {config.time_limit} min" if config.time_limit else "")
-        try:
-            server.serve_forever()
-        except KeyboardInterrupt:
-            pass
+        log.info(
+            "arena pacman server on %s:%d, %d mazes, %s, %s, round %d%s",
+            host,
+            port,
+            len(config.mazes),
+            config.rules,
+            "real time" if config.realtime else "lock-step",
+            config.round,
+            f", {config.time_limit} min" if config.time_limit else "",
+        )
+        server.serve_forever()  # until Ctrl-C: the caller says what the records kept

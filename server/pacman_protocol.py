@@ -69,7 +69,8 @@ AIBIRDS_KEPT = tuple(Msg[m.name] for m in PacMsg if m.name in Msg.__members__)
 
 #: The tick reply's event bits: the engine's mask (sim/pacman/engine.py), for the agents' side.
 PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL, GAME_TIMEOUT = (
-    1 << k for k in range(10))
+    1 << k for k in range(10)
+)
 TICK_REPLY_BYTES = 16
 MAX_ADVANCE = 100_000
 NOOP = 4

@@ -66,12 +66,27 @@ class GameState(IntEnum):
 #: is variable: ``[n:u8]`` then n x 25 bytes. The Science Birds additions 2, 15, 61 and 65
 #: collide with no 2014 id, so a 2014 agent never sends them by mistake, and our own bots use them.
 BODY_LENGTH: dict[int, int] = {
-    Msg.CONFIGURE: 4, Msg.SET_SPEED: 4, Msg.SCREENSHOT: 0, Msg.GET_STATE: 0, Msg.GET_BEST_SCORES: 0,
-    Msg.GET_CURRENT_LEVEL: 0, Msg.GET_LEVEL_COUNT: 0, Msg.GET_MY_SCORE: 0,
-    Msg.CSHOOT: 24, Msg.PSHOOT: 24, Msg.CFAST_SHOOT: 24, Msg.PFAST_SHOOT: 24,
-    Msg.SHOOT_SEQ: 1, Msg.SHOOT_SEQ_FAST: 1,
-    Msg.FULLY_ZOOM_OUT: 0, Msg.FULLY_ZOOM_IN: 0, Msg.CLICK_IN_CENTRE: 0,
-    Msg.LOAD_LEVEL: 1, Msg.RESTART_LEVEL: 0, Msg.GET_SYMBOLIC: 0, Msg.GET_LEVEL_SCORE: 0,
+    Msg.CONFIGURE: 4,
+    Msg.SET_SPEED: 4,
+    Msg.SCREENSHOT: 0,
+    Msg.GET_STATE: 0,
+    Msg.GET_BEST_SCORES: 0,
+    Msg.GET_CURRENT_LEVEL: 0,
+    Msg.GET_LEVEL_COUNT: 0,
+    Msg.GET_MY_SCORE: 0,
+    Msg.CSHOOT: 24,
+    Msg.PSHOOT: 24,
+    Msg.CFAST_SHOOT: 24,
+    Msg.PFAST_SHOOT: 24,
+    Msg.SHOOT_SEQ: 1,
+    Msg.SHOOT_SEQ_FAST: 1,
+    Msg.FULLY_ZOOM_OUT: 0,
+    Msg.FULLY_ZOOM_IN: 0,
+    Msg.CLICK_IN_CENTRE: 0,
+    Msg.LOAD_LEVEL: 1,
+    Msg.RESTART_LEVEL: 0,
+    Msg.GET_SYMBOLIC: 0,
+    Msg.GET_LEVEL_SCORE: 0,
 }
 MAX_SEQUENCE = 16
 TIME_UP = b"\xff"  # the reply to every request once the round's time is up

@@ -44,8 +44,9 @@ class Round:
     def of(cls, config, started: float) -> Round:
         """The round of a server's config (``round``, ``time_limit``, ``teams``, ``drop_after``)."""
         teams: Iterable[int] | None = config.teams
-        return cls(config.round, config.time_limit, None if teams is None else frozenset(teams), config.drop_after,
-                   started)
+        return cls(
+            config.round, config.time_limit, None if teams is None else frozenset(teams), config.drop_after, started
+        )
 
     @property
     def ends_at(self) -> float | None:

@@ -78,8 +78,7 @@ def record_shot(x: int, y: int, t1: int, t2: int, every: int) -> bytes:
 def novelty_likelihood(novel: float, not_novel: float, ids: list[int], level: int, description: str) -> bytes:
     """66: ``[f32][f32][i32 n][n x i32][i32 level][i32 len][len bytes]``."""
     text = description.encode("utf-8")
-    return (bytes([66]) + struct.pack(">ffi", novel, not_novel, len(ids)) + i32(*ids) + i32(level, len(text))
-            + text)
+    return bytes([66]) + struct.pack(">ffi", novel, not_novel, len(ids)) + i32(*ids) + i32(level, len(text)) + text
 
 
 def novelty_description(description: str) -> bytes:

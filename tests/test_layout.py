@@ -31,8 +31,13 @@ MAY_IMPORT = {
     "arena.levels": set(),
     "arena.sim": {"arena.vision"},
     "arena.server": {"arena.sim", "arena.vision"},
-    "arena.bots": {"arena.vision", "arena.rl", "arena.server.protocol", "arena.server.sb_protocol",
-                   "arena.server.pacman_protocol"},
+    "arena.bots": {
+        "arena.vision",
+        "arena.rl",
+        "arena.server.protocol",
+        "arena.server.sb_protocol",
+        "arena.server.pacman_protocol",
+    },
 }
 OPTIONAL = {"ray"}  # the only imports allowed inside a function: an optional extra
 LONG_MODULES = {  # over 400 lines, and why
@@ -41,6 +46,8 @@ LONG_MODULES = {  # over 400 lines, and why
     "sim/birds/science_birds.py": "the whole Science Birds XML format, both directions, beside its checks",
     "sim/birds/generator.py": "the level generator's structures and its acceptance test together",
     "arena/birds/solver.py": "the beam search and its candidate shots, one algorithm",
+    "server/birds.py": "the birds server's connection: one handler per message of both dialects",
+    "rl/cover_tree.py": "the cover tree (Beygelzimer et al.) and its batched walk, one data structure",
 }
 
 
@@ -126,8 +133,9 @@ def test_imports_follow_the_layers(path):
             continue
         if layer == "arena":
             command_line = name.startswith("arena.cli") or name == "arena.__main__"
-            assert command_line or not target.startswith("arena.cli"), \
+            assert command_line or not target.startswith("arena.cli"), (
                 f"{where}: a service never imports the command line"
+            )
             continue
         other = package_of(target)
         allowed = other == layer or any(target == a or target.startswith(a + ".") for a in MAY_IMPORT[layer])
@@ -174,8 +182,9 @@ def test_no_import_circles():
 @pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_modules_stay_small(path):
     rel = str(path.relative_to(ROOT))
-    assert rel in LONG_MODULES or len(path.read_text(encoding="utf-8").splitlines()) <= 400, \
+    assert rel in LONG_MODULES or len(path.read_text(encoding="utf-8").splitlines()) <= 400, (
         f"{rel} is over 400 lines: split it, or say why in LONG_MODULES"
+    )
 
 
 def test_nothing_points_outside_the_repository():
@@ -183,9 +192,13 @@ def test_nothing_points_outside_the_repository():
     texts = [ROOT / t for t in tracked if t.endswith((".py", ".md", ".toml", ".txt", ".cfg")) or t.startswith(".ci/")]
     if not texts:  # not a git checkout (an sdist): read the folders themselves
         texts = [p for p in ROOT.rglob("*") if p.suffix in (".py", ".md", ".toml") and ".venv" not in p.parts]
-    bad = [f"{p.relative_to(ROOT)}:{n}" for p in texts if p.is_file() and p != Path(__file__)
-           for n, line in enumerate(p.read_text(encoding="utf-8", errors="replace").splitlines(), 1)
-           if "shared/" in line or "/work/" in line]
+    bad = [
+        f"{p.relative_to(ROOT)}:{n}"
+        for p in texts
+        if p.is_file() and p != Path(__file__)
+        for n, line in enumerate(p.read_text(encoding="utf-8", errors="replace").splitlines(), 1)
+        if "shared/" in line or "/work/" in line
+    ]
     assert not bad, f"these lines point outside the repository (cite docs/ instead): {bad}"
 
 

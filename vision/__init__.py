@@ -14,9 +14,15 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-_EXPORTS = {"segment": "arena.vision.segmentation", "ABType": "arena.vision.scene", "Scene": "arena.vision.scene",
-            "SceneObject": "arena.vision.scene", "Shape": "arena.vision.scene", "Sling": "arena.vision.scene",
-            "mbr_sling_box": "arena.vision.sling_geometry"}
+_EXPORTS = {
+    "segment": "arena.vision.segmentation",
+    "ABType": "arena.vision.scene",
+    "Scene": "arena.vision.scene",
+    "SceneObject": "arena.vision.scene",
+    "Shape": "arena.vision.scene",
+    "Sling": "arena.vision.scene",
+    "mbr_sling_box": "arena.vision.sling_geometry",
+}
 __all__ = sorted(_EXPORTS)
 
 

@@ -29,22 +29,75 @@ from arena.vision import palette
 
 # class ids (uint8 labels); SKY first so an all-zero label image is empty sky
 CLASSES: tuple[tuple[str, palette.RGB], ...] = (
-    ("sky", palette.SKY), ("ground", palette.GROUND), ("terrain", palette.TERRAIN),
-    ("terrain_edge", palette.TERRAIN_EDGE), ("sling", palette.SLING), ("sling_mark", palette.SLING_MARK),
-    ("wood", palette.WOOD), ("wood_edge", palette.WOOD_EDGE), ("ice", palette.ICE), ("ice_edge", palette.ICE_EDGE),
-    ("stone", palette.STONE), ("stone_edge", palette.STONE_EDGE), ("pig", palette.PIG),
-    ("pig_snout", palette.PIG_SNOUT), ("pig_edge", palette.PIG_EDGE), ("pig_eye", palette.PIG_EYE),
-    ("tnt", palette.TNT), ("tnt_red", palette.TNT_RED), ("white", palette.TNT_WHITE), ("beak", palette.BEAK),
-    ("red", palette.BIRD["red"]), ("blue", palette.BIRD["blue"]), ("yellow", palette.BIRD["yellow"]),
-    ("white_bird", palette.BIRD["white"]), ("black", palette.BIRD["black"]), ("yellow_mark", palette.YELLOW_MARK),
-    ("white_mark_a", palette.WHITE_MARK_A), ("white_mark_b", palette.WHITE_MARK_B), ("egg", palette.EGG),
-    ("trajectory", palette.TRAJECTORY), ("black_core", palette.BLACK_CORE), ("trajectory_rim", palette.TRAJECTORY_RIM),
+    ("sky", palette.SKY),
+    ("ground", palette.GROUND),
+    ("terrain", palette.TERRAIN),
+    ("terrain_edge", palette.TERRAIN_EDGE),
+    ("sling", palette.SLING),
+    ("sling_mark", palette.SLING_MARK),
+    ("wood", palette.WOOD),
+    ("wood_edge", palette.WOOD_EDGE),
+    ("ice", palette.ICE),
+    ("ice_edge", palette.ICE_EDGE),
+    ("stone", palette.STONE),
+    ("stone_edge", palette.STONE_EDGE),
+    ("pig", palette.PIG),
+    ("pig_snout", palette.PIG_SNOUT),
+    ("pig_edge", palette.PIG_EDGE),
+    ("pig_eye", palette.PIG_EYE),
+    ("tnt", palette.TNT),
+    ("tnt_red", palette.TNT_RED),
+    ("white", palette.TNT_WHITE),
+    ("beak", palette.BEAK),
+    ("red", palette.BIRD["red"]),
+    ("blue", palette.BIRD["blue"]),
+    ("yellow", palette.BIRD["yellow"]),
+    ("white_bird", palette.BIRD["white"]),
+    ("black", palette.BIRD["black"]),
+    ("yellow_mark", palette.YELLOW_MARK),
+    ("white_mark_a", palette.WHITE_MARK_A),
+    ("white_mark_b", palette.WHITE_MARK_B),
+    ("egg", palette.EGG),
+    ("trajectory", palette.TRAJECTORY),
+    ("black_core", palette.BLACK_CORE),
+    ("trajectory_rim", palette.TRAJECTORY_RIM),
 )
 NAMES = tuple(name for name, _ in CLASSES)
 COLOURS = np.array([rgb for _, rgb in CLASSES], np.float32)
-(SKY, GROUND, TERRAIN, TERRAIN_EDGE, SLING, SLING_MARK, WOOD, WOOD_EDGE, ICE, ICE_EDGE, STONE, STONE_EDGE, PIG,
- PIG_SNOUT, PIG_EDGE, PIG_EYE, TNT, TNT_RED, WHITE, BEAK, RED, BLUE, YELLOW, WHITE_BIRD, BLACK, YELLOW_MARK,
- WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY, BLACK_CORE, TRAJECTORY_RIM) = range(len(CLASSES))
+(
+    SKY,
+    GROUND,
+    TERRAIN,
+    TERRAIN_EDGE,
+    SLING,
+    SLING_MARK,
+    WOOD,
+    WOOD_EDGE,
+    ICE,
+    ICE_EDGE,
+    STONE,
+    STONE_EDGE,
+    PIG,
+    PIG_SNOUT,
+    PIG_EDGE,
+    PIG_EYE,
+    TNT,
+    TNT_RED,
+    WHITE,
+    BEAK,
+    RED,
+    BLUE,
+    YELLOW,
+    WHITE_BIRD,
+    BLACK,
+    YELLOW_MARK,
+    WHITE_MARK_A,
+    WHITE_MARK_B,
+    EGG,
+    TRAJECTORY,
+    BLACK_CORE,
+    TRAJECTORY_RIM,
+) = range(len(CLASSES))
 BIRD_CLASSES = {"red": RED, "blue": BLUE, "yellow": YELLOW, "white": WHITE_BIRD, "black": BLACK}
 MATERIAL_CLASSES = {"wood": WOOD, "ice": ICE, "stone": STONE}
 
@@ -67,9 +120,35 @@ def _tables() -> tuple[np.ndarray, np.ndarray]:
 
 TABLE, DISTANCE = _tables()
 REGION = np.zeros(256, bool)  # classes of objects and of the features drawn on them (not sky, ground, outlines)
-REGION[[TERRAIN, SLING, SLING_MARK, WOOD, ICE, STONE, PIG, PIG_SNOUT, PIG_EYE, TNT, TNT_RED, WHITE, BEAK, RED, BLUE,
-        YELLOW, WHITE_BIRD, BLACK, YELLOW_MARK, WHITE_MARK_A, WHITE_MARK_B, EGG, TRAJECTORY, BLACK_CORE,
-        TRAJECTORY_RIM]] = True
+REGION[
+    [
+        TERRAIN,
+        SLING,
+        SLING_MARK,
+        WOOD,
+        ICE,
+        STONE,
+        PIG,
+        PIG_SNOUT,
+        PIG_EYE,
+        TNT,
+        TNT_RED,
+        WHITE,
+        BEAK,
+        RED,
+        BLUE,
+        YELLOW,
+        WHITE_BIRD,
+        BLACK,
+        YELLOW_MARK,
+        WHITE_MARK_A,
+        WHITE_MARK_B,
+        EGG,
+        TRAJECTORY,
+        BLACK_CORE,
+        TRAJECTORY_RIM,
+    ]
+] = True
 _REGION_LUT = REGION.astype(np.uint8)
 NEAR = 32  # robust labelling: max colour distance of a core pixel
 GROW_STEPS = 2  # rows a region may grow back from its core
@@ -135,7 +214,6 @@ def _lookup(img: np.ndarray) -> np.ndarray:
     """_table24 per pixel: fastest for a clean frame's few colours, which stay in cache."""
     packed = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_RGB2RGBA).view("<u4")[..., 0]  # bytes R, G, B, A
     return np.take(_table24(), packed & 0xFFFFFF)
-
 
 
 def label_image(img: np.ndarray) -> np.ndarray:
@@ -209,8 +287,9 @@ def _unthin(nearest: np.ndarray) -> np.ndarray:
 _STEPS = np.array([(-1, 0), (1, 0), (0, -1), (0, 1)])  # (dy, dx) to the four neighbours
 
 
-def _grow_step(pad: np.ndarray, nearest: np.ndarray, pixels: np.ndarray, ys: np.ndarray, xs: np.ndarray,
-               residual_max: float) -> tuple[np.ndarray, np.ndarray]:
+def _grow_step(
+    pad: np.ndarray, nearest: np.ndarray, pixels: np.ndarray, ys: np.ndarray, xs: np.ndarray, residual_max: float
+) -> tuple[np.ndarray, np.ndarray]:
     """One synchronous growth step of :func:`robust_labels` on the VOID pixels (ys, xs)
     of the padded label image (in place); returns the next frontier (unpadded)."""
     h, w = nearest.shape
@@ -239,7 +318,7 @@ def _grow_step(pad: np.ndarray, nearest: np.ndarray, pixels: np.ndarray, ys: np.
 
 
 COLOUR_OF = np.full((256, 3), 1e4, np.float32)  # per label its colour (VOID: far from everything)
-COLOUR_OF[:len(CLASSES)] = COLOURS
+COLOUR_OF[: len(CLASSES)] = COLOURS
 
 
 @dataclass(frozen=True)

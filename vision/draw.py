@@ -16,8 +16,15 @@ import numpy as np
 
 from arena.vision.scene import Scene, SceneObject
 
-_COLOUR = {"wood": (255, 0, 255), "ice": (0, 0, 255), "stone": (255, 255, 0), "pig": (255, 0, 0), "tnt": (0, 255, 0),
-           "bird": (255, 128, 0), "hill": (255, 255, 255)}
+_COLOUR = {
+    "wood": (255, 0, 255),
+    "ice": (0, 0, 255),
+    "stone": (255, 255, 0),
+    "pig": (255, 0, 0),
+    "tnt": (0, 255, 0),
+    "bird": (255, 128, 0),
+    "hill": (255, 255, 255),
+}
 _LABEL = {"wood": "W", "ice": "I", "stone": "S", "pig": "P", "tnt": "T", "hill": "H"}
 
 

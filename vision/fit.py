@@ -128,8 +128,7 @@ def _edge_insets(pts: np.ndarray) -> np.ndarray:
     return np.maximum(np.abs(edges[:, 0]), np.abs(edges[:, 1])) / np.maximum(np.hypot(edges[:, 0], edges[:, 1]), 1e-9)
 
 
-def fit_polygon(contour: np.ndarray, inset: bool, vertices: int | None = None,
-                epsilon: float = 1.0) -> np.ndarray:
+def fit_polygon(contour: np.ndarray, inset: bool, vertices: int | None = None, epsilon: float = 1.0) -> np.ndarray:
     """The polygon drawn (float (n, 2), pixel coordinates): a simplified boundary offset
     outward to restore the pixel area, then by each side's inset.
 

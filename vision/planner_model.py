@@ -55,10 +55,12 @@ _V = np.array(SPEEDS)
 @overload
 def normalised(x: float, y: float, reference: tuple[int, int], scale: float) -> tuple[float, float]: ...
 @overload
-def normalised(x: np.ndarray, y: np.ndarray, reference: tuple[int, int],
-               scale: float) -> tuple[np.ndarray, np.ndarray]: ...
-def normalised(x: float | np.ndarray, y: float | np.ndarray, reference: tuple[int, int],
-               scale: float) -> tuple[float | np.ndarray, float | np.ndarray]:
+def normalised(
+    x: np.ndarray, y: np.ndarray, reference: tuple[int, int], scale: float
+) -> tuple[np.ndarray, np.ndarray]: ...
+def normalised(
+    x: float | np.ndarray, y: float | np.ndarray, reference: tuple[int, int], scale: float
+) -> tuple[float | np.ndarray, float | np.ndarray]:
     """Screen pixels (y down) -> the planner's normalised coordinates (y up):
     ``x_n = (x - ref.x) / s``, ``y_n = -(y - ref.y) / s``."""
     return (x - reference[0]) / scale, -(y - reference[1]) / scale
@@ -164,8 +166,9 @@ def launch_angles(x: float, y: float, factor: float = SPEED_FACTOR) -> list[floa
         return []
     v2 = (factor * REACH_SPEED) ** 2
     root = math.sqrt(discriminant(x, y, factor))
-    low, high = (release_angle(_search(x, y, release_angle(math.atan((v2 + sign * root) / x)), factor))
-                 for sign in (-1.0, 1.0))
+    low, high = (
+        release_angle(_search(x, y, release_angle(math.atan((v2 + sign * root) / x)), factor)) for sign in (-1.0, 1.0)
+    )
     return [low, high] if high < HIGHEST and high != low else [low]
 
 

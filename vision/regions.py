@@ -10,6 +10,7 @@ fills), so masks are first cut where two pixels touch only at a corner
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import cv2
 import numpy as np
 
@@ -73,8 +74,14 @@ def cut_between(mask: np.ndarray, labels: np.ndarray) -> None:
     m[:-1][down] = False
 
 
-def find_regions(labels: np.ndarray, classes: tuple[int, ...], min_area: float, body: tuple[int, ...] = (),
-                 close: int = 0, separate: bool = False) -> list[Region]:
+def find_regions(
+    labels: np.ndarray,
+    classes: tuple[int, ...],
+    min_area: float,
+    body: tuple[int, ...] = (),
+    close: int = 0,
+    separate: bool = False,
+) -> list[Region]:
     """The regions of the union of ``classes`` with at least ``min_area`` pixels.
 
     ``body``: the classes an object is made of (the others are features drawn on it,
@@ -126,7 +133,7 @@ def _majority(labels: np.ndarray, c: np.ndarray, body: tuple[int, ...]) -> tuple
     x, y, w, h = cv2.boundingRect(c)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [c], -1, 1, -1, offset=(-x, -y))
-    values = labels[y:y + h, x:x + w][inside.view(bool)]
+    values = labels[y : y + h, x : x + w][inside.view(bool)]
     counts = np.bincount(values, minlength=256)
     best = max(body, key=lambda k: counts[k])
     return best, float(counts[best]) / max(1, len(values))

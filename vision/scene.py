@@ -52,13 +52,18 @@ class ABType(IntEnum):
 
 
 MATERIAL_TYPES = {"wood": ABType.WOOD, "ice": ABType.ICE, "stone": ABType.STONE}
-BIRD_TYPES = {"red": ABType.RED_BIRD, "yellow": ABType.YELLOW_BIRD, "blue": ABType.BLUE_BIRD,
-              "black": ABType.BLACK_BIRD, "white": ABType.WHITE_BIRD}
+BIRD_TYPES = {
+    "red": ABType.RED_BIRD,
+    "yellow": ABType.YELLOW_BIRD,
+    "blue": ABType.BLUE_BIRD,
+    "black": ABType.BLACK_BIRD,
+    "white": ABType.WHITE_BIRD,
+}
 _MATERIAL_OF = {v: k for k, v in MATERIAL_TYPES.items()}
 _COLOUR_OF = {v: k for k, v in BIRD_TYPES.items()}
 
 
-class Shape(str, Enum):
+class Shape(str, Enum):  # noqa: UP042 (its str() and JSON stay those of a str-valued Enum)
     """Outline kinds of the original real-shape vision: Rect (with angle), Circle, Triangle, Poly."""
 
     RECT = "rect"
@@ -150,14 +155,23 @@ class SceneObject:
         """The outline as a polygon (a circle as a regular ``segments``-gon)."""
         if self.shape is Shape.CIRCLE:
             (x, y), r = self.centre, self.radius
-            return tuple((x + r * math.cos(2 * math.pi * k / segments), y - r * math.sin(2 * math.pi * k / segments))
-                         for k in range(segments))
+            return tuple(
+                (x + r * math.cos(2 * math.pi * k / segments), y - r * math.sin(2 * math.pi * k / segments))
+                for k in range(segments)
+            )
         return self.vertices
 
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"type": self.type.label, "ab_type": int(self.type), "shape": self.shape.value,
-                             "bbox": list(self.bbox), "centre": _r(self.centre), "size": _r(self.size),
-                             "angle": round(self.angle, 4), "area": round(self.area, 1)}
+        d: dict[str, Any] = {
+            "type": self.type.label,
+            "ab_type": int(self.type),
+            "shape": self.shape.value,
+            "bbox": list(self.bbox),
+            "centre": _r(self.centre),
+            "size": _r(self.size),
+            "angle": round(self.angle, 4),
+            "area": round(self.area, 1),
+        }
         if self.shape is Shape.CIRCLE:
             d["radius"] = round(self.radius, 2)
         else:
@@ -167,10 +181,17 @@ class SceneObject:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "SceneObject":
-        return cls(ABType(d["ab_type"]), Shape(d["shape"]), tuple(d["centre"]), tuple(d["size"]),
-                   d.get("angle", 0.0), d.get("radius", 0.0), tuple(tuple(v) for v in d.get("vertices", ())),
-                   d.get("hollow", False))
+    def from_dict(cls, d: dict[str, Any]) -> SceneObject:
+        return cls(
+            ABType(d["ab_type"]),
+            Shape(d["shape"]),
+            tuple(d["centre"]),
+            tuple(d["size"]),
+            d.get("angle", 0.0),
+            d.get("radius", 0.0),
+            tuple(tuple(v) for v in d.get("vertices", ())),
+            d.get("hollow", False),
+        )
 
 
 @dataclass(frozen=True)
@@ -196,8 +217,12 @@ class Sling:
         return sling_geometry.reference_point(self.bbox)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"bbox": list(self.bbox), "drawn": list(self.drawn) if self.drawn else None,
-                "scale": self.scale, "reference_point": list(self.reference_point)}
+        return {
+            "bbox": list(self.bbox),
+            "drawn": list(self.drawn) if self.drawn else None,
+            "scale": self.scale,
+            "reference_point": list(self.reference_point),
+        }
 
 
 @dataclass(frozen=True)
@@ -244,24 +269,36 @@ class Scene:
         return ((self.sling_bird,) if self.sling_bird else ()) + self.queue + self.flying
 
     def to_dict(self) -> dict[str, Any]:
-        return {"reason": self.reason, "sling": self.sling.to_dict() if self.sling else None, "ground": self.ground,
-                "hills": [h.to_dict() for h in self.hills], "objects": [o.to_dict() for o in self.objects],
-                "sling_bird": self.sling_bird.to_dict() if self.sling_bird else None,
-                "queue": [b.to_dict() for b in self.queue], "flying": [b.to_dict() for b in self.flying],
-                "trajectory": [_r(p) for p in self.trajectory]}
+        return {
+            "reason": self.reason,
+            "sling": self.sling.to_dict() if self.sling else None,
+            "ground": self.ground,
+            "hills": [h.to_dict() for h in self.hills],
+            "objects": [o.to_dict() for o in self.objects],
+            "sling_bird": self.sling_bird.to_dict() if self.sling_bird else None,
+            "queue": [b.to_dict() for b in self.queue],
+            "flying": [b.to_dict() for b in self.flying],
+            "trajectory": [_r(p) for p in self.trajectory],
+        }
 
     def to_json(self, **kw: Any) -> str:
         return json.dumps(self.to_dict(), **kw)
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "Scene":
+    def from_dict(cls, d: dict[str, Any]) -> Scene:
         obj = SceneObject.from_dict
         sling = d.get("sling")
-        return cls(Sling(tuple(sling["bbox"]), tuple(sling["drawn"]) if sling.get("drawn") else None) if sling else None,
-                   d.get("ground"), tuple(map(obj, d.get("hills", ()))), tuple(map(obj, d.get("objects", ()))),
-                   obj(d["sling_bird"]) if d.get("sling_bird") else None, tuple(map(obj, d.get("queue", ()))),
-                   tuple(map(obj, d.get("flying", ()))), tuple(tuple(p) for p in d.get("trajectory", ())),
-                   d.get("reason", ""))
+        return cls(
+            Sling(tuple(sling["bbox"]), tuple(sling["drawn"]) if sling.get("drawn") else None) if sling else None,
+            d.get("ground"),
+            tuple(map(obj, d.get("hills", ()))),
+            tuple(map(obj, d.get("objects", ()))),
+            obj(d["sling_bird"]) if d.get("sling_bird") else None,
+            tuple(map(obj, d.get("queue", ()))),
+            tuple(map(obj, d.get("flying", ()))),
+            tuple(tuple(p) for p in d.get("trajectory", ())),
+            d.get("reason", ""),
+        )
 
 
 # --------------------------------------------------------------------------- geometry

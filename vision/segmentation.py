@@ -35,7 +35,8 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from arena.vision import colours as C, palette
+from arena.vision import colours as C
+from arena.vision import palette
 from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
 from arena.vision.regions import Region, find_regions, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
@@ -48,8 +49,10 @@ MATERIAL_OF = {C.WOOD: MATERIAL_TYPES["wood"], C.ICE: MATERIAL_TYPES["ice"], C.S
 BIRD_OF = {cls: BIRD_TYPES[colour] for colour, cls in C.BIRD_CLASSES.items()}
 BIRD_OF[C.BLACK_CORE] = BIRD_TYPES["black"]  # the black bird's core (for the real-shape vision)
 # features drawn on bird bodies; the black bird's fuse (beak colour) stands above its body, so it is kept apart
-BIRD_FEATURES = {(C.RED, C.BLUE, C.YELLOW, C.WHITE_BIRD): (C.BEAK, C.YELLOW_MARK, C.WHITE_MARK_A, C.WHITE_MARK_B),
-                 (C.BLACK, C.BLACK_CORE): (C.SLING_MARK,)}
+BIRD_FEATURES = {
+    (C.RED, C.BLUE, C.YELLOW, C.WHITE_BIRD): (C.BEAK, C.YELLOW_MARK, C.WHITE_MARK_A, C.WHITE_MARK_B),
+    (C.BLACK, C.BLACK_CORE): (C.SLING_MARK,),
+}
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
 
@@ -65,14 +68,17 @@ def segment(screenshot: np.ndarray) -> Scene:
         return Scene(reason=reason, seconds=time.perf_counter() - start)
     photo = C.measure(img)
     if photo.matched < 0.6:
-        return Scene(reason=f"only {photo.matched:.0%} of the pixels show palette colours: "
-                            "not a screenshot of the arena renderer", seconds=time.perf_counter() - start)
+        return Scene(
+            reason=f"only {photo.matched:.0%} of the pixels show palette colours: "
+            "not a screenshot of the arena renderer",
+            seconds=time.perf_counter() - start,
+        )
     if photo.sky < 0.05:
         return Scene(reason="no sky: not a screenshot of the arena renderer", seconds=time.perf_counter() - start)
     img = C.normalise(img, photo.gain)
     labels = C.label_image(img) if photo.clean else C.robust_labels(img)
     x0, y0, x1, y1 = SCORE_REGION
-    labels[y0:y1 + 1, x0:x1 + 1] = C.SKY
+    labels[y0 : y1 + 1, x0 : x1 + 1] = C.SKY
     sling = find_sling(labels, img, refine=not photo.clean)
     f = _Frame(labels, photo.clean, img, zoom(sling))
     birds = list(_birds(f))
@@ -82,8 +88,18 @@ def segment(screenshot: np.ndarray) -> Scene:
     objects.sort(key=lambda o: (o.centre[0], o.centre[1]))
     sling_bird, queue, flying = assign_birds(birds, sling)
     ground = _ground(labels, None if photo.clean else img)
-    return Scene(sling, ground, tuple(_terrain(f)), tuple(objects), sling_bird, queue, flying, tuple(_trajectory(f)),
-                 "" if sling else "no sling found", seconds=time.perf_counter() - start)
+    return Scene(
+        sling,
+        ground,
+        tuple(_terrain(f)),
+        tuple(objects),
+        sling_bird,
+        queue,
+        flying,
+        tuple(_trajectory(f)),
+        "" if sling else "no sling found",
+        seconds=time.perf_counter() - start,
+    )
 
 
 def _check(screenshot: object) -> tuple[np.ndarray | None, str]:
@@ -174,9 +190,14 @@ def polygon_object(kind: ABType, shape: Shape, pts: np.ndarray, hollow: bool = F
     xs, ys = pts[:, 0], pts[:, 1]
     m = cv2.moments(pts.astype(np.float32))
     centre = (m["m10"] / m["m00"], m["m01"] / m["m00"]) if m["m00"] else (float(xs.mean()), float(ys.mean()))
-    return SceneObject(kind, shape, (float(centre[0]), float(centre[1])),
-                       (float(xs.max() - xs.min()), float(ys.max() - ys.min())),
-                       vertices=tuple((float(x), float(y)) for x, y in pts), hollow=hollow)
+    return SceneObject(
+        kind,
+        shape,
+        (float(centre[0]), float(centre[1])),
+        (float(xs.max() - xs.min()), float(ys.max() - ys.min())),
+        vertices=tuple((float(x), float(y)) for x, y in pts),
+        hollow=hollow,
+    )
 
 
 # --------------------------------------------------------------------------- blocks, pigs, TNT
@@ -254,13 +275,14 @@ def _body_contour(labels: np.ndarray, r: Region, bodies: tuple[int, ...]) -> np.
     x, y, w, h = cv2.boundingRect(r.contour)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x, -y))
-    body = inside & np.isin(labels[y:y + h, x:x + w], bodies).view(np.uint8)
+    body = inside & np.isin(labels[y : y + h, x : x + w], bodies).view(np.uint8)
     contours, _ = cv2.findContours(body, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x, y))
     return max(contours, key=cv2.contourArea) if contours else r.contour
 
 
-def assign_birds(birds: list[SceneObject], sling: Sling | None
-                 ) -> tuple[SceneObject | None, tuple[SceneObject, ...], tuple[SceneObject, ...]]:
+def assign_birds(
+    birds: list[SceneObject], sling: Sling | None
+) -> tuple[SceneObject | None, tuple[SceneObject, ...], tuple[SceneObject, ...]]:
     """(on the sling, the queue, in flight): the sling bird sits on the reference point,
     the queue stands left of the post, lower than the sling bird's top (nearest first)."""
     if sling is None:

@@ -64,7 +64,7 @@ def _solid_box(mask: np.ndarray, box: Box) -> Box:
     """Shrink a box to the rows and columns that are at least half sling-coloured
     (a speckle touching the post must not widen it)."""
     x, y, w, h = box
-    roi = mask[y:y + h, x:x + w].astype(np.float32)
+    roi = mask[y : y + h, x : x + w].astype(np.float32)
     cols = np.nonzero(roi.mean(0) >= 0.5)[0]
     rows = np.nonzero(roi.mean(1) >= 0.5)[0]
     if len(cols) < 2 or len(rows) < 2:
@@ -92,7 +92,7 @@ def _top(f: np.ndarray, cols: np.ndarray, start: int, stop: int) -> float | None
         return None
     tops = []
     for x in cols:
-        col = f[stop - 2:start + 1, x]  # rows stop-2 .. start
+        col = f[stop - 2 : start + 1, x]  # rows stop-2 .. start
         top = None
         for i in range(len(col) - 1, 1, -1):
             o = col[i - 2]
@@ -117,7 +117,7 @@ def refine_box(img: np.ndarray, box: Box, reach: int = 3) -> Box:
     x, y, w, h = box
     m = reach + h // 4 + 4
     ox, oy = max(0, x - m), max(0, y - m)
-    roi = img[oy:y + h + m, ox:x + w + m].astype(np.float32)
+    roi = img[oy : y + h + m, ox : x + w + m].astype(np.float32)
     rx, ry, rw, rh = _refine(roi, (x - ox, y - oy, w, h), reach)
     return (rx + ox, ry + oy, rw, rh)
 
@@ -129,7 +129,7 @@ def _refine(f: np.ndarray, box: Box, reach: int) -> Box:
     rows = slice(y + max(2, h // 4), y + h - 2)  # below the band and the bird, above the ground
     cols = slice(x + 2, x + w - 2)
     band = max(1, w // 4)  # the dark band spans columns [x + band, x + w - band)
-    top_cols = np.r_[x + 1:x + band, x + w - band:x + w - 1]
+    top_cols = np.r_[x + 1 : x + band, x + w - band : x + w - 1]
 
     def profile(lines: np.ndarray, outside: np.ndarray) -> np.ndarray:
         # lines: (n, k, 3) pixels along n lines from outside in; outside: (k, 3)
@@ -138,17 +138,17 @@ def _refine(f: np.ndarray, box: Box, reach: int) -> Box:
         return np.clip(t, 0, 1).mean(1)
 
     if x - reach - 1 >= 0 and rows.start < rows.stop:
-        lines = f[rows, x - reach:x + reach].transpose(1, 0, 2)
+        lines = f[rows, x - reach : x + reach].transpose(1, 0, 2)
         c = _crossing(profile(lines, f[rows, x - reach - 1]), x - reach)
         x0 = c if c is not None else x0
     if x + w + reach < W and rows.start < rows.stop:
-        lines = f[rows, x + w - reach:x + w + reach][:, ::-1].transpose(1, 0, 2)
+        lines = f[rows, x + w - reach : x + w + reach][:, ::-1].transpose(1, 0, 2)
         c = _crossing(profile(lines, f[rows, x + w + reach]), 0)
         x1 = x + w + reach - c if c is not None else x1
     top = _top(f, top_cols, y + 2, max(2, y - h // 4 - reach))
     y0 = top if top is not None else y0
     if y + h + reach < H and cols.start < cols.stop:
-        lines = f[y + h - reach:y + h + reach, cols][::-1]
+        lines = f[y + h - reach : y + h + reach, cols][::-1]
         c = _crossing(profile(lines, f[y + h + reach, cols]), 0)
         y1 = y + h + reach - c if c is not None else y1
     nx0, ny0, nx1, ny1 = round(x0), round(y0), round(x1), round(y1)

@@ -33,8 +33,15 @@ DEFAULT_VARIANT = "angryber2"
 FADED = 0.35  # opacity of infeasible nodes and their edges in the drawing
 ROOT_RISE_PX = 40  # the virtual root's height above the highest roof's top
 
-_COLOUR = {"wood": (255, 0, 255), "rolling_wood": (255, 0, 255), "ice": (0, 160, 255), "stone": (255, 255, 0),
-           "rolling_stone": (255, 255, 0), "pig": (255, 0, 0), "tnt": (0, 255, 0)}  # RGB, as vision.draw
+_COLOUR = {
+    "wood": (255, 0, 255),
+    "rolling_wood": (255, 0, 255),
+    "ice": (0, 160, 255),
+    "stone": (255, 255, 0),
+    "rolling_stone": (255, 255, 0),
+    "pig": (255, 0, 0),
+    "tnt": (0, 255, 0),
+}  # RGB, as vision.draw
 _EDGE, _PATH, _AIM = (40, 40, 40), (255, 230, 0), (255, 60, 0)
 
 
@@ -55,41 +62,72 @@ def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberat
     about it as plain data (the ``--json`` object)."""
     d = agent.deliberate(scene)
     seen = scene.sling_bird is not None and scene.sling_bird.colour == d.bird
-    facts: dict = {"variant": agent.name, "bird": d.bird, "bird_seen": seen, "N": agent.ensemble.N, "C": agent.ensemble.C,
-                   "sling": scene.sling is not None, "reason": scene.reason,
-                   "complete_size": d.tree.complete_size, "roofs": [d.tree[i].name for i in d.tree.roofs]}
+    facts: dict = {
+        "variant": agent.name,
+        "bird": d.bird,
+        "bird_seen": seen,
+        "N": agent.ensemble.N,
+        "C": agent.ensemble.C,
+        "sling": scene.sling is not None,
+        "reason": scene.reason,
+        "complete_size": d.tree.complete_size,
+        "roofs": [d.tree[i].name for i in d.tree.roofs],
+    }
     slot = {t.node.id: k for k, t in enumerate(d.targets)}
     nodes = []
     for node in d.tree:
-        row = {"name": node.name, "level": node.level, "type": node.target_class,
-               "extent": [round(v, 1) for v in node.extent],
-               "parents": [d.tree[p].name for p in node.parents], "children": [d.tree[c].name for c in node.children],
-               **{f"x{j + 1}": round(float(d.features[node.id, j]), 3) for j in range(4)},
-               "feasible": node.id in slot, "chosen": d.chosen is not None and slot.get(node.id) == d.chosen}
+        row = {
+            "name": node.name,
+            "level": node.level,
+            "type": node.target_class,
+            "extent": [round(v, 1) for v in node.extent],
+            "parents": [d.tree[p].name for p in node.parents],
+            "children": [d.tree[c].name for c in node.children],
+            **{f"x{j + 1}": round(float(d.features[node.id, j]), 3) for j in range(4)},
+            "feasible": node.id in slot,
+            "chosen": d.chosen is not None and slot.get(node.id) == d.chosen,
+        }
         if node.id in slot:
             k, t = slot[node.id], d.targets[slot[node.id]]
-            row.update(trajectory=t.trajectory, egg=t.egg, aim=[round(v, 1) for v in t.aim], drag=list(t.release.drag),
-                       plays=agent.ensemble.regressor(node.target_class, d.bird).n,
-                       mean=float(d.mean[k]), std=math.sqrt(max(float(d.variance[k]), 0.0)),
-                       ucb=float(d.ucb[k]) if math.isfinite(d.ucb[k]) else None)
+            row.update(
+                trajectory=t.trajectory,
+                egg=t.egg,
+                aim=[round(v, 1) for v in t.aim],
+                drag=list(t.release.drag),
+                plays=agent.ensemble.regressor(node.target_class, d.bird).n,
+                mean=float(d.mean[k]),
+                std=math.sqrt(max(float(d.variance[k]), 0.0)),
+                ucb=float(d.ucb[k]) if math.isfinite(d.ucb[k]) else None,
+            )
         nodes.append(row)
     facts["nodes"] = nodes
     decision = agent.act(Observation(frame, scene, 1, 0)) if scene.sling is not None else None
-    facts["shot"] = None if decision is None else {
-        "node": d.targets[d.chosen].node.name if d.chosen is not None else None,
-        "drag": list(decision.shot[2:4]), "tap_ms": decision.shot[5],
-        "aim": [round(v, 1) for v in decision.target] if decision.target else None, "note": decision.note}
+    facts["shot"] = (
+        None
+        if decision is None
+        else {
+            "node": d.targets[d.chosen].node.name if d.chosen is not None else None,
+            "drag": list(decision.shot[2:4]),
+            "tap_ms": decision.shot[5],
+            "aim": [round(v, 1) for v in decision.target] if decision.target else None,
+            "note": decision.note,
+        }
+    )
     return d, facts
 
 
 def table(facts: dict) -> str:
     """The nodes as the thesis' Table 7.1, with the decision's columns."""
-    head = (f"{'Node':6} {'Level':>5}  {'Type':13} {'x1':>7} {'x2':>6} {'x3':>7} {'x4':>6}  "
-            f"{'Feasible':8} {'Trajectory':10} {'n':>4} {'Mean':>8} {'Std':>7} {'UCB':>8}")
+    head = (
+        f"{'Node':6} {'Level':>5}  {'Type':13} {'x1':>7} {'x2':>6} {'x3':>7} {'x4':>6}  "
+        f"{'Feasible':8} {'Trajectory':10} {'n':>4} {'Mean':>8} {'Std':>7} {'UCB':>8}"
+    )
     lines = [head, "-" * len(head)]
     for r in facts["nodes"]:
-        cells = (f"{r['name']:6} {r['level']:>5}  {r['type']:13} {r['x1']:>7.0f} {r['x2']:>6.3f} {r['x3']:>7.0f} "
-                 f"{r['x4']:>6.3f}  ")
+        cells = (
+            f"{r['name']:6} {r['level']:>5}  {r['type']:13} {r['x1']:>7.0f} {r['x2']:>6.3f} {r['x3']:>7.0f} "
+            f"{r['x4']:>6.3f}  "
+        )
         if r["feasible"]:
             ucb = "inf" if r["ucb"] is None else f"{r['ucb']:.0f}"
             path = r["trajectory"] + (" egg" if r["egg"] else "")
@@ -108,16 +146,22 @@ def describe(facts: dict, origin: str) -> str:
         out.append(f"no sling in the screenshot ({facts['reason'] or 'nothing found'}): nothing to decide")
     nodes = facts["nodes"]
     feasible = [r for r in nodes if r["feasible"]]
-    out.append(f"scene tree: {len(nodes)} nodes ({facts['complete_size']} before the reduction), virtual root "
-               f"over {', '.join(facts['roofs'])}; {len(feasible)} feasible" if nodes else "scene tree: empty")
+    out.append(
+        f"scene tree: {len(nodes)} nodes ({facts['complete_size']} before the reduction), virtual root "
+        f"over {', '.join(facts['roofs'])}; {len(feasible)} feasible"
+        if nodes
+        else "scene tree: empty"
+    )
     if nodes:
         out += ["", table(facts), ""]
     if facts["sling"]:
         bird = facts["bird"] + ("" if facts["bird_seen"] else " (no bird of a known colour seen: planned as one)")
         out.append(f"sling bird: {bird}; N = {facts['N']} plays; C = {facts['C']:g}")
     if any(r["ucb"] is None for r in feasible):
-        out.append("UCB inf: the node's regressor (type, bird) has never been played (n = 0), so Eq. 7.3.10's "
-                   "exploration term is infinite; ties go to the larger mean, then the first node")
+        out.append(
+            "UCB inf: the node's regressor (type, bird) has never been played (n = 0), so Eq. 7.3.10's "
+            "exploration term is infinite; ties go to the larger mean, then the first node"
+        )
     shot = facts["shot"]
     if shot is not None:
         what = f"chosen: {shot['node']}" if shot["node"] else "no feasible node: the fallback shot"
@@ -127,8 +171,14 @@ def describe(facts: dict, origin: str) -> str:
     return "\n".join(out)
 
 
-def draw(frame: np.ndarray, scene: Scene, d: Deliberation, release: Release | None, aim: tuple | None,
-         planner: TrajectoryPlanner) -> np.ndarray:
+def draw(
+    frame: np.ndarray,
+    scene: Scene,
+    d: Deliberation,
+    release: Release | None,
+    aim: tuple | None,
+    planner: TrajectoryPlanner,
+) -> np.ndarray:
     """``frame`` (RGB) with the objects' outlines, the tree and the chosen path drawn over it."""
     out = draw_scene(frame, scene, labels=False)
     faded = out.copy()

@@ -39,10 +39,18 @@ def workers_default(n: int | None) -> int:
 
 def summary(level: Level) -> dict:
     """Counts that describe a level (for ``list`` and ``show``)."""
-    return {"name": level.name, "birds": list(level.birds), "pigs": dict(Counter(p.size for p in level.pigs)),
-            "blocks": dict(Counter(b.material for b in level.blocks)), "shapes": dict(Counter(b.shape for b in level.blocks)),
-            "tnt": len(level.tnt), "hills": len(level.hills), "platforms": len(level.platforms),
-            "stars": list(level.stars), "physics": level.physics}
+    return {
+        "name": level.name,
+        "birds": list(level.birds),
+        "pigs": dict(Counter(p.size for p in level.pigs)),
+        "blocks": dict(Counter(b.material for b in level.blocks)),
+        "shapes": dict(Counter(b.shape for b in level.blocks)),
+        "tnt": len(level.tnt),
+        "hills": len(level.hills),
+        "platforms": len(level.platforms),
+        "stars": list(level.stars),
+        "physics": level.physics,
+    }
 
 
 def reach_is_required(path: Path, level: Level) -> bool:
@@ -57,7 +65,9 @@ def _solve_file(path: Path, seed: int, budget: Budget, workers: int) -> tuple[Pa
     return path, solve(level, seed, budget, workers, name=path.stem)
 
 
-def verify(paths: list[Path], seed: int = 0, budget: Budget = Budget(), workers: int = 1) -> Iterator[tuple[Path, Solution]]:
+def verify(
+    paths: list[Path], seed: int = 0, budget: Budget = Budget(), workers: int = 1
+) -> Iterator[tuple[Path, Solution]]:
     """Solve every level: one process per level when there are enough levels, else the
     candidates of each level in parallel. Yields (path, solution) in order."""
     if workers > 1 and len(paths) > 1:
@@ -82,8 +92,9 @@ def replay_check(path: Path) -> tuple[bool, str]:
     return ok, f"{got.state} {got.score} (recorded {sol.outcome} {sol.score}) in {len(sol.shots)} shot(s)"
 
 
-def generate_verified(seed: int, difficulty: int, budget: Budget = Budget(), attempts: int = 20,
-                      workers: int = 1) -> tuple[Level, Solution, int]:
+def generate_verified(
+    seed: int, difficulty: int, budget: Budget = Budget(), attempts: int = 20, workers: int = 1
+) -> tuple[Level, Solution, int]:
     """The first of ``generate(seed, difficulty, attempt)`` for attempt 0, 1, ... that is
     valid, at rest for 10 s and won by the solver; its stars calibrated. Also returns
     how many attempts it took. Deterministic: the same seed gives the same level."""
@@ -110,5 +121,3 @@ def generate_one(job: tuple[int, int, Budget, Path]) -> tuple[Path, Level, Solut
     solution.level = path.stem
     write_solution(path, solution)
     return path, level, solution, attempts
-
-

@@ -73,7 +73,7 @@ class Outcome:
     state: str
 
     @classmethod
-    def of(cls, result: ShotResult) -> "Outcome":
+    def of(cls, result: ShotResult) -> Outcome:
         return cls(result.score, result.pigs_left, result.outcome)
 
 
@@ -95,12 +95,19 @@ class Solution:
 
     def record(self) -> dict:
         """The JSON document of ``solutions/<level>.json``."""
-        return {"level": self.level, "seed": self.seed, "score": self.score, "outcome": self.outcome,
-                "shots": [{"fx": int(s.fx), "fy": int(s.fy), "dx": int(s.dx), "dy": int(s.dy), "t1": s.t1,
-                           "t2": s.t2} for s in self.shots]}
+        return {
+            "level": self.level,
+            "seed": self.seed,
+            "score": self.score,
+            "outcome": self.outcome,
+            "shots": [
+                {"fx": int(s.fx), "fy": int(s.fy), "dx": int(s.dx), "dy": int(s.dy), "t1": s.t1, "t2": s.t2}
+                for s in self.shots
+            ],
+        }
 
     @classmethod
-    def from_record(cls, data: dict) -> "Solution":
+    def from_record(cls, data: dict) -> Solution:
         shots = tuple(Shot(s["fx"], s["fy"], s["dx"], s["dy"], s.get("t1", 0), s.get("t2", 0)) for s in data["shots"])
         return cls(data["level"], data.get("seed", 0), shots, data["score"], data["outcome"])
 
@@ -174,10 +181,11 @@ class Evaluator:
     def __init__(self, level: Level, seed: int = 0, workers: int = 1):
         self.states = States(level, seed)
         self.cache: dict[tuple[tuple[Shot, ...], Shot], Outcome] = {}
-        self.pool = ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(level, seed)) \
-            if workers > 1 else None
+        self.pool = (
+            ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(level, seed)) if workers > 1 else None
+        )
 
-    def __enter__(self) -> "Evaluator":
+    def __enter__(self) -> Evaluator:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -193,8 +201,11 @@ class Evaluator:
             groups: dict[tuple[Shot, ...], list[Shot]] = {}
             for prefix, shot in todo:
                 groups.setdefault(prefix, []).append(shot)
-            futures = [(prefix, shots[i:i + CHUNK], self.pool.submit(_run_chunk, prefix, shots[i:i + CHUNK]))
-                       for prefix, shots in groups.items() for i in range(0, len(shots), CHUNK)]
+            futures = [
+                (prefix, shots[i : i + CHUNK], self.pool.submit(_run_chunk, prefix, shots[i : i + CHUNK]))
+                for prefix, shots in groups.items()
+                for i in range(0, len(shots), CHUNK)
+            ]
             for prefix, shots, future in futures:
                 for shot, outcome in zip(shots, future.result()):
                     self.cache[prefix, shot] = outcome
@@ -227,7 +238,7 @@ class Flight:
     g: float
 
     @classmethod
-    def of(cls, world: World, release_angle: float, drag: float) -> "Flight":
+    def of(cls, world: World, release_angle: float, drag: float) -> Flight:
         cam = world.camera
         phi = planner_model.flight_angle(release_angle)
         v = cam.world_speed(planner_model.launch_speed(release_angle, drag, cam.scale))
@@ -326,7 +337,7 @@ class Node:
 
     prefix: tuple[Shot, ...]
     outcome: Outcome
-    children: list["Node"] = field(default_factory=list)
+    children: list[Node] = field(default_factory=list)
 
     @property
     def value(self) -> tuple[int, int]:
@@ -373,15 +384,20 @@ class _Search:
         for node in nodes:
             for child in _best(node.children, self.budget.tap_angles):
                 shot = child.prefix[-1]
-                stage_b += [(node, Shot(shot.fx, shot.fy, shot.dx, shot.dy, 0, t))
-                            for t in alternatives.get((node.prefix, shot), [])]
+                stage_b += [
+                    (node, Shot(shot.fx, shot.fy, shot.dx, shot.dy, 0, t))
+                    for t in alternatives.get((node.prefix, shot), [])
+                ]
         if stage_b and not self.spent:
             self._run(stage_b)
         stage_c = []
         for node in nodes:
             world = self.ev.states.world(node.prefix)
-            stage_c += [(node, shot_at(world, math.degrees(c.prefix[-1].release_angle) + d, c.prefix[-1].t2))
-                        for c in _best(node.children, self.budget.refine) for d in REFINE_DEG]
+            stage_c += [
+                (node, shot_at(world, math.degrees(c.prefix[-1].release_angle) + d, c.prefix[-1].t2))
+                for c in _best(node.children, self.budget.refine)
+                for d in REFINE_DEG
+            ]
         if stage_c and not self.spent:
             self._run(stage_c)
         return [c for node in nodes for c in node.children]
@@ -402,8 +418,9 @@ class _Search:
         return best
 
 
-def solve(level: Level, seed: int = 0, budget: Budget = Budget(), workers: int = 1,
-          name: str | None = None) -> Solution:
+def solve(
+    level: Level, seed: int = 0, budget: Budget = Budget(), workers: int = 1, name: str | None = None
+) -> Solution:
     """Search a winning shot sequence for ``level`` (see the module docstring)."""
     start = time.perf_counter()
     with Evaluator(level, seed, workers) as ev:
@@ -416,5 +433,12 @@ def solve(level: Level, seed: int = 0, budget: Budget = Budget(), workers: int =
             if node.value > best.value:
                 best = node
         evaluations = len(ev.cache)
-    return Solution(name or level.name, seed, best.prefix, best.outcome.score, best.outcome.state, evaluations,
-                    time.perf_counter() - start)
+    return Solution(
+        name or level.name,
+        seed,
+        best.prefix,
+        best.outcome.score,
+        best.outcome.state,
+        evaluations,
+        time.perf_counter() - start,
+    )

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -56,11 +57,15 @@ def sample_features(paths: list[Path], seeds: int = SAMPLE_SEEDS, shots: int = S
                     break
                 cam = world.camera
                 theta, length = math.radians(rng.uniform(5, 70)), 10 * cam.sling_box[3]
-                world.shoot(Shot(*cam.reference_point, round(-length * math.cos(theta)), round(length * math.sin(theta))))
+                world.shoot(
+                    Shot(*cam.reference_point, round(-length * math.cos(theta)), round(length * math.sin(theta)))
+                )
     return np.concatenate(rows) if rows else np.zeros((0, 4))
 
 
-def fit_bases(X: np.ndarray, size: int = BASIS_SIZE, folder: Path | None = None) -> Iterator[tuple[str, GaussianBasis, Path]]:
+def fit_bases(
+    X: np.ndarray, size: int = BASIS_SIZE, folder: Path | None = None
+) -> Iterator[tuple[str, GaussianBasis, Path]]:
     """Each variant's basis of ``size`` functions fitted to the node features ``X`` and
     saved (default: the package's models folder); yields (variant, basis, path)."""
     if folder:
@@ -83,12 +88,19 @@ def start_agent(variant: str, seed: int, model: str | None = None, basis: str | 
     return AngryBER.untrained(variant, GaussianBasis.load(basis or basis_path(variant)), seed)
 
 
-def train(agent: AngryBER, paths: list[Path], passes: int, out: Path, seed: int = 0, retries: int = TRAIN_RETRIES,
-          log: Callable[[int, str], None] | None = None) -> Iterator[list[LevelResult]]:
+def train(
+    agent: AngryBER,
+    paths: list[Path],
+    passes: int,
+    out: Path,
+    seed: int = 0,
+    retries: int = TRAIN_RETRIES,
+    log: Callable[[int, str], None] | None = None,
+) -> Iterator[list[LevelResult]]:
     """Sec. 7.4's passes over ``paths``; after each, the model is saved to ``out`` and the
     pass's level results are yielded. ``log(pass, line)`` gets a line per shot."""
     with local_birds_server(paths, seed=seed) as (host, port):
         for k in range(1, passes + 1):
-            results = play(agent, host, port, retries=retries, log=(lambda line: log(k, line)) if log else None)
+            results = play(agent, host, port, retries=retries, log=partial(log, k) if log else None)
             agent.save(out)
             yield results

@@ -41,8 +41,24 @@ from arena.cli import (
 from arena.cli.options import HelpFormatter
 from arena.errors import UsageError
 
-COMMANDS = (demo, play, tournament, replay, serve, check_agent, sim, render, levels, vision, angryber, train,
-            pacman, evaluate, figure, rl)
+COMMANDS = (
+    demo,
+    play,
+    tournament,
+    replay,
+    serve,
+    check_agent,
+    sim,
+    render,
+    levels,
+    vision,
+    angryber,
+    train,
+    pacman,
+    evaluate,
+    figure,
+    rl,
+)
 
 DESCRIPTION = """A framework for game-AI competitions: Angry Birds and Ms. Pac-Man behind the AIBIRDS
 protocol, their agents, tournaments, replays and the thesis' RL experiments.

@@ -38,8 +38,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     ab = add_command(subparsers, "angryber", "AngryBER's basis functions and decisions", __doc__)
     sub = add_subcommands(ab, "angryber_command")
     b = add_command(sub, "basis", "cluster node features of our levels into the basis functions (Sec. 7.3.4)")
-    b.add_argument("--levels", nargs="+", default=["tutorial", "episode-1", "episode-2"], metavar="PACK_OR_LEVEL",
-                   help="the levels whose scenes are sampled")
+    b.add_argument(
+        "--levels",
+        nargs="+",
+        default=["tutorial", "episode-1", "episode-2"],
+        metavar="PACK_OR_LEVEL",
+        help="the levels whose scenes are sampled",
+    )
     b.add_argument("--seeds", type=int, default=SAMPLE_SEEDS, help="passes with random shots")
     b.add_argument("--shots", type=int, default=SHOTS_PER_LEVEL, help="random shots a level and pass")
     b.add_argument("--size", type=int, default=BASIS_SIZE, help="M, the number of basis functions")
@@ -52,19 +57,27 @@ def run_basis(args: argparse.Namespace) -> int:
     paths = level_paths(args.levels)
     t0 = time.perf_counter()
     X = sample_features(paths, args.seeds, args.shots)
-    print(f"{len(X)} node feature vectors from {len(paths)} levels x {args.seeds} seeds "
-          f"({time.perf_counter() - t0:.1f} s)")
+    print(
+        f"{len(X)} node feature vectors from {len(paths)} levels x {args.seeds} seeds "
+        f"({time.perf_counter() - t0:.1f} s)"
+    )
     for variant, basis, path in fit_bases(X, args.size, Path(args.out) if args.out else None):
         print(f"{variant}: {basis.M} basis functions over {basis.D} features -> {path}")
     return 0
 
 
 def _add_explain(sub: argparse._SubParsersAction) -> None:
-    p = add_command(sub, "explain", "print AngryBER's scene tree, feasibility and UCB for a screenshot "
-                                    "(thesis Table 7.1) and draw it", EXPLAIN)
+    p = add_command(
+        sub,
+        "explain",
+        "print AngryBER's scene tree, feasibility and UCB for a screenshot (thesis Table 7.1) and draw it",
+        EXPLAIN,
+    )
     p.add_argument("image", metavar="SCREENSHOT", help="a screenshot (PNG, ...), normally 840 x 480")
     p.add_argument("--model", metavar="FILE", help="a learned model (default: the shipped one of --variant)")
-    p.add_argument("--variant", choices=sorted(VARIANTS), help=f"the agent (default: the model's, else {DEFAULT_VARIANT})")
+    p.add_argument(
+        "--variant", choices=sorted(VARIANTS), help=f"the agent (default: the model's, else {DEFAULT_VARIANT})"
+    )
     p.add_argument("--draw", metavar="OUT.png", help="write the screenshot with the tree and the chosen path drawn")
     p.add_argument("--json", action="store_true", help="print the facts as one JSON object")
     p.set_defaults(run=run_explain)
@@ -83,8 +96,13 @@ def run_explain(args: argparse.Namespace) -> int:
         print(describe(facts, origin))
     if args.draw:
         shot = facts["shot"]
-        release = (d.targets[d.chosen].release if d.chosen is not None
-                   else agent.planner.release(scene.sling, *shot["drag"]) if shot else None)
+        release = (
+            d.targets[d.chosen].release
+            if d.chosen is not None
+            else agent.planner.release(scene.sling, *shot["drag"])
+            if shot
+            else None
+        )
         write_png(args.draw, draw(frame, scene, d, release, shot["aim"] if shot else None, agent.planner))
         if not args.json:
             print(f"wrote {args.draw}")

@@ -13,12 +13,17 @@ from arena.cli.options import add_command, add_seed
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(subparsers, "check-agent", "play an agent for a few levels and report every breach of the "
-                                               "agent contract", __doc__)
+    p = add_command(
+        subparsers,
+        "check-agent",
+        "play an agent for a few levels and report every breach of the agent contract",
+        __doc__,
+    )
     p.add_argument("agent", metavar="AGENT", help="path/to/bot.py[:Class], package.module:Class, or one of ours")
     p.add_argument("--levels", default=LEVELS, metavar="PACK[:LEVELS]", help="the levels played")
-    p.add_argument("--decision-seconds", type=float, default=DECISION_SECONDS, metavar="S",
-                   help="the longest a decision may take")
+    p.add_argument(
+        "--decision-seconds", type=float, default=DECISION_SECONDS, metavar="S", help="the longest a decision may take"
+    )
     p.add_argument("--model", metavar="FILE", help="a model file the agent's load() reads")
     add_seed(p, "the agent's and the server's seed")
     p.set_defaults(run=run)

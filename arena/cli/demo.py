@@ -11,10 +11,13 @@ from arena.demo import LEVELS, QUICK_LEVELS, run_demo
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(subparsers, "demo", "the naive agent and AngryBER2 play a few bundled levels through the socket",
-                    __doc__)
+    p = add_command(
+        subparsers, "demo", "the naive agent and AngryBER2 play a few bundled levels through the socket", __doc__
+    )
     p.add_argument("--levels", default=LEVELS, metavar="PACK[:LEVELS]", help="a pack and the levels to play")
-    p.add_argument("--out", metavar="DIR", help="where the results, records and GIF go (default: a new temporary folder)")
+    p.add_argument(
+        "--out", metavar="DIR", help="where the results, records and GIF go (default: a new temporary folder)"
+    )
     add_seed(p)
     p.add_argument("--quick", action="store_true", help=f"two tutorial levels ({QUICK_LEVELS}) and a coarser GIF")
     p.set_defaults(run=run)

@@ -35,14 +35,23 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e = add_command(subparsers, "eval", "evaluate an agent with the thesis' tables", __doc__)
     sub = add_subcommands(e, "evaluated", "AGENT")
     r = add_command(sub, "rl-pacman", "Tables 6.3 and 6.4 on pink, light blue and orange", __doc__)
-    r.add_argument("--agent", choices=PACMAN_AGENTS, default="rl-pacman",
-                   help="rl-pacman, mcts (its target by tree search) or ensemble (tactics by UCB1)")
+    r.add_argument(
+        "--agent",
+        choices=PACMAN_AGENTS,
+        default="rl-pacman",
+        help="rl-pacman, mcts (its target by tree search) or ensemble (tactics by UCB1)",
+    )
     r.add_argument("--model", metavar="FILE", help="RL-PacMan's Q-table (default: the one that ships)")
     r.add_argument("--ensemble", metavar="FILE", help="the ensemble file (default: the one that ships)")
     r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")
     r.add_argument("--games", type=int, default=50, help="full games per maze (Table 6.4)")
-    r.add_argument("--max-ticks", type=int, default=FULL_GAME_TICKS, metavar="N",
-                   help="end a full game after N ticks (a strong agent's game can last for ever)")
+    r.add_argument(
+        "--max-ticks",
+        type=int,
+        default=FULL_GAME_TICKS,
+        metavar="N",
+        help="end a full game after N ticks (a strong agent's game can last for ever)",
+    )
     add_seed(r)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
@@ -69,9 +78,14 @@ def run(args: argparse.Namespace) -> int:
     print(text, end="")
     print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
     if args.agent == "ensemble":
-        print("ensemble lives per tactic: " + ", ".join(
-            f"{n} {c} (mean {s / max(c, 1):.2f})" for n, c, s in zip(ensemble.tactics, ensemble.counts, ensemble.sums)),
-            file=sys.stderr)
+        print(
+            "ensemble lives per tactic: "
+            + ", ".join(
+                f"{n} {c} (mean {s / max(c, 1):.2f})"
+                for n, c, s in zip(ensemble.tactics, ensemble.counts, ensemble.sums)
+            ),
+            file=sys.stderr,
+        )
         if args.save_ensemble:
             ensemble.save(args.save_ensemble)
     if args.markdown:

@@ -40,8 +40,13 @@ def run(args: argparse.Namespace) -> int:
         chart = fig_6_5_figure(curves, maze.name)
         summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)
     else:
-        pair = fig_6_6_curves(maze, runs=args.runs or 1, episodes_phase1=args.episodes_phase1,
-                              episodes_phase2=args.episodes or 800, seed=args.seed)
+        pair = fig_6_6_curves(
+            maze,
+            runs=args.runs or 1,
+            episodes_phase1=args.episodes_phase1,
+            episodes_phase2=args.episodes or 800,
+            seed=args.seed,
+        )
         chart = fig_6_6_figure(pair, maze.name)
         summary = ", ".join(f"{c.label} at the end {c.mean[-1]:.0f}%" for c in pair)
     path = save(chart, args.out)

@@ -64,8 +64,10 @@ def cmd_list(args: argparse.Namespace) -> int:
             sol = read_solution(path)
             ref = f"{pack}/{path.stem}" if not Path(pack).is_dir() else str(path)
             solved = f"{sol.outcome} {sol.score} in {len(sol.shots)}" if sol else "-"
-            print(f"{ref:<34} {level.name[:22]:<22} {' '.join(level.birds):<28} {len(level.pigs):>4} "
-                  f"{len(level.blocks):>6} {len(level.tnt):>3} {'/'.join(map(str, level.stars)):<20} {solved}")
+            print(
+                f"{ref:<34} {level.name[:22]:<22} {' '.join(level.birds):<28} {len(level.pigs):>4} "
+                f"{len(level.blocks):>6} {len(level.tnt):>3} {'/'.join(map(str, level.stars)):<20} {solved}"
+            )
     return 0
 
 
@@ -75,13 +77,22 @@ def cmd_show(args: argparse.Namespace) -> int:
     s = summary(level)
     w = level.world
     print(f"{s['name']}  ({path})")
-    print(f"  world {w.width} x {w.height}, ground at {w.ground}, sling at ({level.sling.x}, {level.sling.y}), "
-          f"{s['physics']} physics")
+    print(
+        f"  world {w.width} x {w.height}, ground at {w.ground}, sling at ({level.sling.x}, {level.sling.y}), "
+        f"{s['physics']} physics"
+    )
     print(f"  birds  {', '.join(s['birds'])}")
     print(f"  pigs   {len(level.pigs)}: " + ", ".join(f"{n} {k}" for k, n in s["pigs"].items()))
-    print(f"  blocks {len(level.blocks)}: " + ", ".join(f"{n} {k}" for k, n in s["blocks"].items())
-          + "  (" + ", ".join(f"{n} {k}" for k, n in sorted(s["shapes"].items())) + ")")
-    print(f"  tnt {s['tnt']}, hills {s['hills']}, platforms {s['platforms']}, stars {' / '.join(map(str, level.stars))}")
+    print(
+        f"  blocks {len(level.blocks)}: "
+        + ", ".join(f"{n} {k}" for k, n in s["blocks"].items())
+        + "  ("
+        + ", ".join(f"{n} {k}" for k, n in sorted(s["shapes"].items()))
+        + ")"
+    )
+    print(
+        f"  tnt {s['tnt']}, hills {s['hills']}, platforms {s['platforms']}, stars {' / '.join(map(str, level.stars))}"
+    )
     sol = read_solution(path)
     if sol:
         print(f"  solution: {sol.outcome} with {len(sol.shots)} shot(s), score {sol.score}")
@@ -141,11 +152,16 @@ def cmd_verify(args: argparse.Namespace) -> int:
         if sol.won and args.record:
             write_solution(path, sol)
         failed += [] if sol.won else [path]
-        print(f"{path.parent.name + '/' + path.stem:<28} {'WON' if sol.won else 'LOST':>6} {sol.score:>7} "
-              f"{len(sol.shots):>5} {len(level.birds):>5} {sol.evaluations:>6} {sol.wall:>6.1f}s  "
-              f"{'/'.join(map(str, stars))}", flush=True)
-    print(f"\n{len(paths) - len(failed)}/{len(paths)} levels won, {time.perf_counter() - start:.1f} s wall "
-          f"on {workers} process(es)")
+        print(
+            f"{path.parent.name + '/' + path.stem:<28} {'WON' if sol.won else 'LOST':>6} {sol.score:>7} "
+            f"{len(sol.shots):>5} {len(level.birds):>5} {sol.evaluations:>6} {sol.wall:>6.1f}s  "
+            f"{'/'.join(map(str, stars))}",
+            flush=True,
+        )
+    print(
+        f"\n{len(paths) - len(failed)}/{len(paths)} levels won, {time.perf_counter() - start:.1f} s wall "
+        f"on {workers} process(es)"
+    )
     for path in failed:
         print(f"cannot win {path}", file=sys.stderr)
     return 1 if failed else 0
@@ -160,9 +176,12 @@ def cmd_generate(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     jobs = [(seed, args.difficulty, budget, out) for seed in seeds]
     for path, level, sol, attempts in run_jobs(jobs, generate_one, workers, ordered=True):
-        print(f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
-              f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
-              f"{attempts} attempt(s)", flush=True)
+        print(
+            f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
+            f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
+            f"{attempts} attempt(s)",
+            flush=True,
+        )
     print(f"{len(seeds)} level(s) in {out}/ in {time.perf_counter() - start:.1f} s")
     return 0
 
@@ -196,7 +215,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     sub = add_subcommands(levels, "levels_command", "LEVELS_COMMAND")
 
     p = add_command(sub, "list", "the bundled packs (or these packs / folders) and their levels")
-    p.add_argument("packs", nargs="*", metavar="PACK", help="bundled pack names or level folders (default: every bundled pack)")
+    p.add_argument(
+        "packs", nargs="*", metavar="PACK", help="bundled pack names or level folders (default: every bundled pack)"
+    )
     p.set_defaults(run=cmd_list)
 
     p = add_command(sub, "show", "a level's summary and its first screenshot as PNG")
@@ -204,11 +225,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", help="PNG file to write (default: <level>.png)")
     p.set_defaults(run=cmd_show)
 
-    p = add_command(sub, "validate", "check level files and that every pig is in the planner's reach; "
-                                        "exit status 1 if any is bad")
+    p = add_command(
+        sub, "validate", "check level files and that every pig is in the planner's reach; exit status 1 if any is bad"
+    )
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
-    p.add_argument("--strict", action="store_true",
-                   help="take Science Birds XML exactly as written: any start overlap fails (no settling)")
+    p.add_argument(
+        "--strict",
+        action="store_true",
+        help="take Science Birds XML exactly as written: any start overlap fails (no settling)",
+    )
     p.add_argument("--rest", action="store_true", help="also check every level stays at rest for 10 s")
     p.set_defaults(run=cmd_validate)
 
@@ -225,8 +250,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
     p = add_command(sub, "generate", "procedural levels, each checked valid, at rest and winnable")
     p.add_argument("--seed", type=int, required=True, help="the first level's seed (the same seed, the same level)")
-    p.add_argument("--difficulty", type=int, required=True, choices=range(1, 6), metavar="1..5",
-                   help="how hard the level is, 1 (easiest) to 5")
+    p.add_argument(
+        "--difficulty",
+        type=int,
+        required=True,
+        choices=range(1, 6),
+        metavar="1..5",
+        help="how hard the level is, 1 (easiest) to 5",
+    )
     p.add_argument("--count", type=int, default=1, help="levels for seeds N, N+1, ... (default 1)")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="the folder for the levels and their solutions")
     p.add_argument("--workers", type=int, help="processes (default: all cores)")

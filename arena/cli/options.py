@@ -35,19 +35,21 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return text
 
 
-def add_command(subparsers: argparse._SubParsersAction, name: str, help: str,
-                description: str | None = None) -> argparse.ArgumentParser:
+def add_command(
+    subparsers: argparse._SubParsersAction, name: str, help: str, description: str | None = None
+) -> argparse.ArgumentParser:
     """A (sub)command's parser, the same way everywhere: a one-line help for the list of
     commands, the description (a module docstring) in plain text, our help format."""
-    return subparsers.add_parser(name, help=help, description=plain(description or help),
-                                 formatter_class=HelpFormatter)
+    return subparsers.add_parser(name, help=help, description=plain(description or help), formatter_class=HelpFormatter)
 
 
 def add_subcommands(parser: argparse.ArgumentParser, dest: str, metavar: str = "COMMAND") -> argparse._SubParsersAction:
     return parser.add_subparsers(dest=dest, required=True, metavar=metavar)
 
 
-def add_seed(parser: argparse.ArgumentParser, what: str = "the random seed: the same seed gives the same results") -> None:
+def add_seed(
+    parser: argparse.ArgumentParser, what: str = "the random seed: the same seed gives the same results"
+) -> None:
     parser.add_argument("--seed", type=int, default=0, help=what)
 
 
@@ -58,8 +60,12 @@ def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the gam
 
 def add_workers(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--workers", type=positive, default=1, help=f"{what} done at once (processes or Ray tasks)")
-    parser.add_argument("--backend", choices=BACKENDS, default="local",
-                        help="local: this machine's processes; ray: Ray tasks (pip install 'arena[ray]')")
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="local: this machine's processes; ray: Ray tasks (pip install 'arena[ray]')",
+    )
     parser.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster (default: a local Ray)")
 
 
@@ -83,18 +89,27 @@ def level_numbers(text: str) -> list[int]:
 
 
 def add_round_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--time-limit", type=float, default=0.0, metavar="MIN",
-                        help="round time in minutes, fractions allowed (0: none); then every request gets 0xFF "
-                             "and clients are dropped 3 minutes later")
-    parser.add_argument("--round", type=int, default=1, choices=(1, 2, 3, 4),
-                        help="the round the configure reply names: 1, 2 qualification, 3 group, 4 knock-out")
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        default=0.0,
+        metavar="MIN",
+        help="round time in minutes, fractions allowed (0: none); then every request gets 0xFF "
+        "and clients are dropped 3 minutes later",
+    )
+    parser.add_argument(
+        "--round",
+        type=int,
+        default=1,
+        choices=(1, 2, 3, 4),
+        help="the round the configure reply names: 1, 2 qualification, 3 group, 4 knock-out",
+    )
     parser.add_argument("--teams", metavar="FILE", help="accept only these team ids (one per line, '#' comments)")
 
 
 def round_settings(args: argparse.Namespace) -> dict:
     """The server config's round fields from the parsed options."""
-    return {"time_limit": args.time_limit, "round": args.round,
-            "teams": read_teams(args.teams) if args.teams else None}
+    return {"time_limit": args.time_limit, "round": args.round, "teams": read_teams(args.teams) if args.teams else None}
 
 
 def read_teams(path: str) -> set[int]:
@@ -119,13 +134,22 @@ def add_pacman_game_options(parser: argparse.ArgumentParser) -> None:
 
 def add_mcts_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, iterations: int) -> None:
     """MCTS's options (bots/pacman/mcts.py), for the agents that take them."""
-    parser.add_argument("--iterations", type=int, default=iterations,
-                        help="MCTS: iterations per move (0: the time budget instead)")
-    parser.add_argument("--budget-ms", type=float, default=30.0,
-                        help="MCTS: time per move when --iterations is 0 (the Essex competition's 40 ms tick "
-                             "less the state's trip through the socket)")
-    parser.add_argument("--act", choices=("direct", "table"), default="direct",
-                        help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it")
+    parser.add_argument(
+        "--iterations", type=int, default=iterations, help="MCTS: iterations per move (0: the time budget instead)"
+    )
+    parser.add_argument(
+        "--budget-ms",
+        type=float,
+        default=30.0,
+        help="MCTS: time per move when --iterations is 0 (the Essex competition's 40 ms tick "
+        "less the state's trip through the socket)",
+    )
+    parser.add_argument(
+        "--act",
+        choices=("direct", "table"),
+        default="direct",
+        help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it",
+    )
 
 
 def mcts_options(args: argparse.Namespace) -> dict:

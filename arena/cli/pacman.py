@@ -46,9 +46,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
             print(f"arena pacman validate: {e}", file=sys.stderr)
             failed += 1
             continue
-        print(f"{m.source}: ok: {m.name} {m.width} x {m.height}, {len(m.pills)} pills + {len(m.power_pills)} "
-              f"power pills at {sorted(m.power_pills)}, tunnel rows {m.tunnel_rows}, {len(m.ghost_homes)} ghosts, "
-              f"{graph(m).junctions} junctions")
+        print(
+            f"{m.source}: ok: {m.name} {m.width} x {m.height}, {len(m.pills)} pills + {len(m.power_pills)} "
+            f"power pills at {sorted(m.power_pills)}, tunnel rows {m.tunnel_rows}, {len(m.ghost_homes)} ghosts, "
+            f"{graph(m).junctions} junctions"
+        )
     return 1 if failed else 0
 
 
@@ -66,10 +68,16 @@ def cmd_play(args: argparse.Namespace) -> int:
         levels.append(episode.level)
     wall = time.perf_counter() - start
     summary = {
-        "episodes": args.episodes, "policy": args.policy, "rules": args.rules, "ghosts": args.ghosts,
-        "score_mean": round(statistics.fmean(scores), 1), "score_std": round(statistics.pstdev(scores), 1),
-        "score_max": max(scores), "ticks_mean": round(statistics.fmean(ticks), 1),
-        "levels_cleared_mean": round(statistics.fmean(levels), 3), "wall_seconds": round(wall, 3),
+        "episodes": args.episodes,
+        "policy": args.policy,
+        "rules": args.rules,
+        "ghosts": args.ghosts,
+        "score_mean": round(statistics.fmean(scores), 1),
+        "score_std": round(statistics.pstdev(scores), 1),
+        "score_max": max(scores),
+        "ticks_mean": round(statistics.fmean(ticks), 1),
+        "levels_cleared_mean": round(statistics.fmean(levels), 3),
+        "wall_seconds": round(wall, 3),
     }
     if args.json:
         print(json.dumps(summary))
@@ -91,8 +99,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     v.add_argument("maze", nargs="+", help="maze files (ours or CS188 .lay) or bundled mazes")
     v.set_defaults(run=cmd_validate)
     pl = add_command(sub, "play", "play games with a simple agent and print summary statistics")
-    pl.add_argument("--policy", choices=["random", "corridor"], default="random",
-                    help="random moves, or along corridors with a random turn at junctions")
+    pl.add_argument(
+        "--policy",
+        choices=["random", "corridor"],
+        default="random",
+        help="random moves, or along corridors with a random turn at junctions",
+    )
     pl.add_argument("-n", "--episodes", type=int, default=10, help="games to play")
     pl.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
     pl.add_argument("--max-ticks", type=int, default=20_000, help="end a game after this many ticks")

@@ -33,14 +33,24 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = add_command(subparsers, "play", "an agent (ours, or your own file) plays a running game server", __doc__)
     p.add_argument("agent", metavar="AGENT", help=f"{', '.join(AGENTS)}, or path/to/bot.py[:Class] or module:Class")
     p.add_argument("--host", default="127.0.0.1", help="the game server's host")
-    p.add_argument("--port", type=int, help="the game server's port (default: 2004 for Angry Birds, 2005 for Ms. Pac-Man)")
+    p.add_argument(
+        "--port", type=int, help="the game server's port (default: 2004 for Angry Birds, 2005 for Ms. Pac-Man)"
+    )
     p.add_argument("--team", type=int, default=TEAM, help="the team id the agent gives (the sample agent's)")
-    p.add_argument("--model", metavar="FILE", help="the learned model a learning agent starts from (default: the shipped one)")
+    p.add_argument(
+        "--model", metavar="FILE", help="the learned model a learning agent starts from (default: the shipped one)"
+    )
     add_seed(p, "the agent's random seed")
     birds = p.add_argument_group("Angry Birds")
-    birds.add_argument("--levels", type=level_numbers, metavar="LIST",
-                       help='levels to play, e.g. "1-21", "3" or "1,4,7-9" (default: all the server has)')
-    birds.add_argument("--retries", type=int, default=RETRIES, metavar="N", help="restarts of a lost level before moving on")
+    birds.add_argument(
+        "--levels",
+        type=level_numbers,
+        metavar="LIST",
+        help='levels to play, e.g. "1-21", "3" or "1,4,7-9" (default: all the server has)',
+    )
+    birds.add_argument(
+        "--retries", type=int, default=RETRIES, metavar="N", help="restarts of a lost level before moving on"
+    )
     birds.add_argument("--save", metavar="FILE", help="save what a learning agent learned while playing")
     pacman = p.add_argument_group("Ms. Pac-Man")
     pacman.add_argument("--games", type=int, default=1, help="games to play")
@@ -58,8 +68,16 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--save: the {spec.name} agent learns nothing (it has no save method)")
     port = args.port or PORTS[spec.game]
     if spec.game == "pacman":
-        results = pacman_play.play_games(agent, args.host, port, args.games, args.team, args.maze, args.realtime,
-                                         log=lambda line: print(line, flush=True))
+        results = pacman_play.play_games(
+            agent,
+            args.host,
+            port,
+            args.games,
+            args.team,
+            args.maze,
+            args.realtime,
+            log=lambda line: print(line, flush=True),
+        )
         print(pacman_play.summary(results, args.realtime))
     else:
         print(summary(play(agent, args.host, port, args.team, args.levels, retries=args.retries)))

@@ -21,15 +21,31 @@ from arena.replay.verify import (
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(subparsers, "replay", "re-simulate a game server's record, list every shot and report what "
-                                          "differs (exit 1)", __doc__)
-    p.add_argument("record", help="a .jsonl record of 'arena serve birds --record DIR' or "
-                                  "'arena serve pacman --record DIR' (told apart by its content)")
-    p.add_argument("--verify", action="store_true",
-                   help="print only the first shot (game, tick) that differs, or a one-line summary")
-    p.add_argument("--render", metavar="OUT.gif|DIR", help="also film the game: an animated GIF, or PNG frames in a folder")
-    p.add_argument("--fps", type=float, help=f"frames per second of the animation (default {FPS:g}; Angry Birds: "
-                                             "a frame every 15 physics steps, 2.5 x the game's speed)")
+    p = add_command(
+        subparsers,
+        "replay",
+        "re-simulate a game server's record, list every shot and report what differs (exit 1)",
+        __doc__,
+    )
+    p.add_argument(
+        "record",
+        help="a .jsonl record of 'arena serve birds --record DIR' or "
+        "'arena serve pacman --record DIR' (told apart by its content)",
+    )
+    p.add_argument(
+        "--verify",
+        action="store_true",
+        help="print only the first shot (game, tick) that differs, or a one-line summary",
+    )
+    p.add_argument(
+        "--render", metavar="OUT.gif|DIR", help="also film the game: an animated GIF, or PNG frames in a folder"
+    )
+    p.add_argument(
+        "--fps",
+        type=float,
+        help=f"frames per second of the animation (default {FPS:g}; Angry Birds: "
+        "a frame every 15 physics steps, 2.5 x the game's speed)",
+    )
     p.set_defaults(run=run)
 
 
@@ -41,8 +57,11 @@ def run(args: argparse.Namespace) -> int:
         return _run_pacman(path, verify, render, fps)
     unhashed = unhashed_levels(events)
     if unhashed:
-        print(f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
-              f"the server kept them): replayed without checking that their files are unchanged", file=sys.stderr)
+        print(
+            f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
+            f"the server kept them): replayed without checking that their files are unchanged",
+            file=sys.stderr,
+        )
     if render:
         film, results = film_record(events)
         written = film.write(render, fps or FPS)
@@ -55,13 +74,17 @@ def run(args: argparse.Namespace) -> int:
         if differing:
             print(f"{path}: DIFFERS at {differing[0].describe()}")
         else:
-            print(f"{path}: verified, {len(results)} shots on {levels} level(s) replay to the recorded scores "
-                  f"and outcomes")
+            print(
+                f"{path}: verified, {len(results)} shots on {levels} level(s) replay to the recorded scores "
+                f"and outcomes"
+            )
         return 1 if differing else 0
     for r in results:
         mark = "ok" if r.matches else "DIFFERS"
-        print(f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
-              f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} {r.simulated[1]:<7} {mark}")
+        print(
+            f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
+            f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} {r.simulated[1]:<7} {mark}"
+        )
     print(f"{len(results)} shots replayed, {len(differing)} differ")
     return 1 if differing else 0
 
@@ -82,8 +105,10 @@ def _run_pacman(path: str, verify: bool, render: str | None, fps: float | None) 
     for g in games:
         ticks, score = g.replayed_end
         recorded = f"{g.recorded_end[1]:>6}" if g.recorded_end else "     -"
-        line = (f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
-                f"replayed {score:>6}  ")
+        line = (
+            f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
+            f"replayed {score:>6}  "
+        )
         print(line + ("ok" if g.matches else f"DIFFERS at {_game_difference(g, game=False)}"))
     print(f"{len(games)} games replayed, {len(differing)} differ")
     return 1 if differing else 0

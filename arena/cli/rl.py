@@ -32,9 +32,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     sub = add_subcommands(rl, "rl_command", "RL_COMMAND")
     e = add_command(sub, "experiment", "reproduce one of the thesis' RL figures (or all), resumable", __doc__)
     e.add_argument("figure", choices=(*FIGURES, "all"), metavar="FIGURE", help=f"{', '.join(FIGURES)} or all")
-    e.add_argument("--runs", type=positive, help="independent runs (default: the scale's; paper: the thesis' 30 or 100)")
+    e.add_argument(
+        "--runs", type=positive, help="independent runs (default: the scale's; paper: the thesis' 30 or 100)"
+    )
     add_workers(e, "units")
-    e.add_argument("--scale", choices=SCALES, default="smoke", help="smoke: about a minute a figure; paper: the thesis'")
+    e.add_argument(
+        "--scale", choices=SCALES, default="smoke", help="smoke: about a minute a figure; paper: the thesis'"
+    )
     add_seed(e, "the experiment's seed; every unit's is drawn from it")
     e.add_argument("-o", "--out", required=True, metavar="DIR", help="the figures' folder (made, or resumed)")
     e.set_defaults(run=run, kept=kept)
@@ -46,12 +50,24 @@ def run(args: argparse.Namespace) -> int:
     for figure in figures:
         print(f"{figure} ({args.scale}):", flush=True)
         with Tally(figure, "unit") as tell:
-            done = run_figure(figure, args.out, scale=args.scale, runs=args.runs, workers=args.workers,
-                              backend=args.backend, address=args.ray_address, seed=args.seed, progress=tell)
+            done = run_figure(
+                figure,
+                args.out,
+                scale=args.scale,
+                runs=args.runs,
+                workers=args.workers,
+                backend=args.backend,
+                address=args.ray_address,
+                seed=args.seed,
+                progress=tell,
+            )
         for claim in done.claims:
             print("  " + claim.line())
-        print(f"  {done.units} units ({done.done_now} now, {done.skipped} found done) in {done.seconds:.1f} s; "
-              f"wrote {', '.join(str(p) for p in done.files)}", flush=True)
+        print(
+            f"  {done.units} units ({done.done_now} now, {done.skipped} found done) in {done.seconds:.1f} s; "
+            f"wrote {', '.join(str(p) for p in done.files)}",
+            flush=True,
+        )
         failed += sum(not c.held for c in done.claims)
     if len(figures) > 1:
         print(f"{len(figures)} figures done; {failed} claim(s) not held")

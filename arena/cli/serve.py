@@ -39,12 +39,19 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     birds.add_argument("--realtime", action="store_true", help="run the world with the wall clock")
     birds.add_argument("--record", metavar="DIR", help="write a JSON-lines record per connection here")
     add_seed(birds, "the server's seed (its shot noise)")
-    birds.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
-                       help="std of a Gaussian error on each launch's angle, degrees (0: exact, "
-                            "every attempt the same game)")
-    birds.add_argument("--dev", action="store_true",
-                       help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
-                            "currentLife, and exact (not noisy) 61 and 62")
+    birds.add_argument(
+        "--shot-noise",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="std of a Gaussian error on each launch's angle, degrees (0: exact, every attempt the same game)",
+    )
+    birds.add_argument(
+        "--dev",
+        action="store_true",
+        help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
+        "currentLife, and exact (not noisy) 61 and 62",
+    )
     birds.set_defaults(run=run_birds, kept=kept)
 
     pacman = add_command(games, "pacman", "the Ms. Pac-Man server (AIBIRDS framing)", __doc__)
@@ -66,18 +73,38 @@ def run_birds(args: argparse.Namespace) -> int:
     for path in levels:  # a bad level is reported now, not when a client loads it
         load_any(path)
     _logging()
-    serve(ServerConfig(levels=levels, host=args.host, port=args.port, realtime=args.realtime,
-                       record_dir=Path(args.record) if args.record else None, seed=args.seed,
-                       shot_noise=args.shot_noise, dev=args.dev, **round_settings(args)))
+    serve(
+        ServerConfig(
+            levels=levels,
+            host=args.host,
+            port=args.port,
+            realtime=args.realtime,
+            record_dir=Path(args.record) if args.record else None,
+            seed=args.seed,
+            shot_noise=args.shot_noise,
+            dev=args.dev,
+            **round_settings(args),
+        )
+    )
     return 0
 
 
 def run_pacman(args: argparse.Namespace) -> int:
     mazes = [resolve_maze(r) for r in args.mazes] if args.mazes else bundled_maze_paths()
     _logging()
-    serve_pacman(PacmanConfig(mazes=mazes, host=args.host, port=args.port, realtime=args.realtime,
-                              record_dir=Path(args.record) if args.record else None, seed=args.seed,
-                              rules=args.rules, ghosts=args.ghosts, **round_settings(args)))
+    serve_pacman(
+        PacmanConfig(
+            mazes=mazes,
+            host=args.host,
+            port=args.port,
+            realtime=args.realtime,
+            record_dir=Path(args.record) if args.record else None,
+            seed=args.seed,
+            rules=args.rules,
+            ghosts=args.ghosts,
+            **round_settings(args),
+        )
+    )
     return 0
 
 

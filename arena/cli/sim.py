@@ -35,16 +35,24 @@ def run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - start
     x, y, w, h = cam.sling_box
     report = {
-        "level": level.name, "score": result.score, "outcome": result.outcome,
-        "pigs_left": result.pigs_left, "birds_left": result.birds_left, "destroyed": result.destroyed,
+        "level": level.name,
+        "score": result.score,
+        "outcome": result.outcome,
+        "pigs_left": result.pigs_left,
+        "birds_left": result.birds_left,
+        "destroyed": result.destroyed,
         "trajectory": [[round(px, 2), round(py, 2)] for px, py in result.trajectory],
-        "sling": {"x": x, "y": y, "w": w, "h": h}, "reference_point": [fx, fy],
-        "sim_seconds": round(result.sim_seconds, 4), "wall_seconds": round(wall, 4),
+        "sling": {"x": x, "y": y, "w": w, "h": h},
+        "reference_point": [fx, fy],
+        "sim_seconds": round(result.sim_seconds, 4),
+        "wall_seconds": round(wall, 4),
     }
     if args.json:
         print(json.dumps(report))
     else:
-        print(f"{level.name}: {result.outcome}, score {result.score}, {result.pigs_left} pig(s) and "
-              f"{result.birds_left} bird(s) left, {len(result.destroyed)} destroyed; "
-              f"{result.sim_seconds:.2f} s simulated in {wall * 1000:.0f} ms")
+        print(
+            f"{level.name}: {result.outcome}, score {result.score}, {result.pigs_left} pig(s) and "
+            f"{result.birds_left} bird(s) left, {len(result.destroyed)} destroyed; "
+            f"{result.sim_seconds:.2f} s simulated in {wall * 1000:.0f} ms"
+        )
     return 0

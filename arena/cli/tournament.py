@@ -20,37 +20,68 @@ from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_to
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    t = add_command(subparsers, "tournament", "bots against each other over level packs, resumable (Tables 7.2-7.3)",
-                    __doc__)
-    t.add_argument("--bots", required=True, metavar="LIST",
-                   help='naive, angryber1, angryber2, LABEL=path/to/bot.py[:Class], cmd:"COMMAND" or '
-                        'LABEL=cmd:"COMMAND", comma-separated (COMMAND may use {host}, {port}, {team}; '
-                        "without {port} it gets port 2004)")
-    t.add_argument("--levels", required=True, metavar="PACK[,PACK...]",
-                   help="bundled packs, level folders or files; a pack may name its levels: episode-1:1-5")
+    t = add_command(
+        subparsers, "tournament", "bots against each other over level packs, resumable (Tables 7.2-7.3)", __doc__
+    )
+    t.add_argument(
+        "--bots",
+        required=True,
+        metavar="LIST",
+        help='naive, angryber1, angryber2, LABEL=path/to/bot.py[:Class], cmd:"COMMAND" or '
+        'LABEL=cmd:"COMMAND", comma-separated (COMMAND may use {host}, {port}, {team}; '
+        "without {port} it gets port 2004)",
+    )
+    t.add_argument(
+        "--levels",
+        required=True,
+        metavar="PACK[,PACK...]",
+        help="bundled packs, level folders or files; a pack may name its levels: episode-1:1-5",
+    )
     t.add_argument("--runs", type=positive, default=30, help="runs of each bot on each pack")
     add_workers(t, "runs")
     add_seed(t, "the tournament's seed; each run's is drawn from it")
-    t.add_argument("--time-per-level", type=float, default=LEVEL_MINUTES, metavar="MIN",
-                   help="minutes of simulated play a level (the AIBIRDS 3)")
-    t.add_argument("--shot-noise", type=float, default=0.0, metavar="DEG",
-                   help="the servers' launch-angle noise (std, degrees; 0: exact)")
+    t.add_argument(
+        "--time-per-level",
+        type=float,
+        default=LEVEL_MINUTES,
+        metavar="MIN",
+        help="minutes of simulated play a level (the AIBIRDS 3)",
+    )
+    t.add_argument(
+        "--shot-noise",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="the servers' launch-angle noise (std, degrees; 0: exact)",
+    )
     t.add_argument("-o", "--out", required=True, metavar="DIR", help="the tournament's folder (made, or resumed)")
     t.set_defaults(run=run, kept=kept)
 
 
 def run(args: argparse.Namespace) -> int:
-    config = TournamentConfig(tuple(parse_bots(args.bots)), tuple(p for p in args.levels.split(",") if p),
-                              args.runs, args.seed, args.time_per_level, args.shot_noise, args.workers,
-                              args.backend, args.ray_address)
+    config = TournamentConfig(
+        tuple(parse_bots(args.bots)),
+        tuple(p for p in args.levels.split(",") if p),
+        args.runs,
+        args.seed,
+        args.time_per_level,
+        args.shot_noise,
+        args.workers,
+        args.backend,
+        args.ray_address,
+    )
     with Tally("tournament", "run") as tell:
         summary = run_tournament(config, args.out, tell)
     print(summary.markdown())
-    print(f"\n{summary.runs_played} runs played now, {summary.runs_skipped} found done; wrote "
-          + ", ".join(str(p) for p in summary.files))
+    print(
+        f"\n{summary.runs_played} runs played now, {summary.runs_skipped} found done; wrote "
+        + ", ".join(str(p) for p in summary.files)
+    )
     return 0
 
 
 def kept(args: argparse.Namespace) -> str:
-    return (f"every finished run is kept in {args.out}/results.jsonl; run the same command to resume "
-            "(a run cut short is played again)")
+    return (
+        f"every finished run is kept in {args.out}/results.jsonl; run the same command to resume "
+        "(a run cut short is played again)"
+    )

@@ -1,10 +1,10 @@
 """arena train AGENT: train one of our learning agents.
 
-  angryber1, angryber2   the thesis' procedure (Sec. 7.4): passes over the levels through the
-                         socket, the model saved after every pass (a killed training keeps
-                         every finished pass; --model FILE goes on from it)
-  rl-pacman              RL-PacMan's two training phases on the engine (Sec. 6.4)
-  rl-pacman-ensemble     one RL-PacMan table per tactic, for the tactic ensemble"""
+angryber1, angryber2   the thesis' procedure (Sec. 7.4): passes over the levels through the
+                       socket, the model saved after every pass (a killed training keeps
+                       every finished pass; --model FILE goes on from it)
+rl-pacman              RL-PacMan's two training phases on the engine (Sec. 6.4)
+rl-pacman-ensemble     one RL-PacMan table per tactic, for the tactic ensemble"""
 
 from __future__ import annotations
 
@@ -31,13 +31,19 @@ from arena.sim.pacman import load_maze, resolve_maze
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    t = add_command(subparsers, "train", "train an agent: angryber1/angryber2 (Sec. 7.4), rl-pacman (Sec. 6.4)",
-                    __doc__)
+    t = add_command(
+        subparsers, "train", "train an agent: angryber1/angryber2 (Sec. 7.4), rl-pacman (Sec. 6.4)", __doc__
+    )
     agents = add_subcommands(t, "variant", "AGENT")
     for variant in sorted(VARIANTS):
         v = add_command(agents, variant, f"train {variant} through the socket, the thesis' procedure (Sec. 7.4)")
-        v.add_argument("--levels", nargs="+", default=["episode-1", "episode-2"], metavar="PACK_OR_LEVEL",
-                       help="the levels of every pass")
+        v.add_argument(
+            "--levels",
+            nargs="+",
+            default=["episode-1", "episode-2"],
+            metavar="PACK_OR_LEVEL",
+            help="the levels of every pass",
+        )
         v.add_argument("--passes", type=int, default=10, help="complete passes over the levels")
         v.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
         v.add_argument("--model", metavar="FILE", help="go on from this model instead of an untrained one")
@@ -57,8 +63,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.set_defaults(run=run_rl_pacman)
 
     e = add_command(agents, "rl-pacman-ensemble", "one RL-PacMan table per tactic, for the tactic ensemble")
-    e.add_argument("--tactics", nargs="+", choices=tuple(TACTICS), default=list(DEFAULT_TACTICS),
-                   help="the tactics, one table each")
+    e.add_argument(
+        "--tactics",
+        nargs="+",
+        choices=tuple(TACTICS),
+        default=list(DEFAULT_TACTICS),
+        help="the tactics, one table each",
+    )
     _phases(e)
     add_seed(e)
     e.add_argument("-o", "--out", required=True, metavar="FILE", help="the ensemble file (.npz) to write")
@@ -75,8 +86,10 @@ def run_angryber(args: argparse.Namespace) -> int:
     paths = level_paths(args.levels)
     agent = start_agent(args.variant, args.seed, args.model, args.basis)
     out = Path(args.out)
-    print(f"training {args.variant} on {len(paths)} levels, {args.passes} passes, up to {args.retries} restarts "
-          f"a level -> {out}")
+    print(
+        f"training {args.variant} on {len(paths)} levels, {args.passes} passes, up to {args.retries} restarts "
+        f"a level -> {out}"
+    )
     bars: dict[int, tqdm] = {}
 
     def reached(k: int, line: str) -> None:  # "level N attempt A ...": the levels reached in pass k
@@ -90,9 +103,12 @@ def run_angryber(args: argparse.Namespace) -> int:
         if k in bars:
             bars[k].update(len(paths) - bars[k].n)
             bars.pop(k).close()
-        print(f"pass {k}/{args.passes}: won {sum(r.won for r in results)}/{len(results)} levels, "
-              f"{sum(r.shots for r in results)} shots, total {sum(r.best_score for r in results)}, "
-              f"{agent.ensemble.N} plays learned ({time.perf_counter() - t0:.0f} s)", flush=True)
+        print(
+            f"pass {k}/{args.passes}: won {sum(r.won for r in results)}/{len(results)} levels, "
+            f"{sum(r.shots for r in results)} shots, total {sum(r.best_score for r in results)}, "
+            f"{agent.ensemble.N} plays learned ({time.perf_counter() - t0:.0f} s)",
+            flush=True,
+        )
         t0 = time.perf_counter()
     return 0
 
@@ -104,9 +120,12 @@ def _episodes_bar(label: str) -> Callable[[int, int, int, list[Episode]], None]:
     def tell(phase: int, k: int, n: int, episodes: list[Episode]) -> None:
         bar = bars.setdefault(phase, progress(n, f"{label}phase {phase}", "episode"))
         last = episodes[-100:]
-        bar.set_postfix_str(f"steps {statistics.fmean(e.steps for e in last):.0f}, completion "
-                            f"{100 * statistics.fmean(e.completion for e in last):.0f}%, "
-                            f"wins {100 * statistics.fmean(e.won for e in last):.0f}%", refresh=False)
+        bar.set_postfix_str(
+            f"steps {statistics.fmean(e.steps for e in last):.0f}, completion "
+            f"{100 * statistics.fmean(e.completion for e in last):.0f}%, "
+            f"wins {100 * statistics.fmean(e.won for e in last):.0f}%",
+            refresh=False,
+        )
         bar.update()
         if k == n:
             bars.pop(phase).close()
@@ -119,8 +138,10 @@ def run_rl_pacman(args: argparse.Namespace) -> int:
     config = RLPacmanConfig(alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon)
     agent = RLPacman(config, seed=args.seed, learning=True)
     out = Path(args.out)
-    print(f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
-          f"{args.episodes_phase2} with -> {out}")
+    print(
+        f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
+        f"{args.episodes_phase2} with -> {out}"
+    )
     t0 = time.perf_counter()
     train_rl_pacman(agent, maze, args.episodes_phase1, args.episodes_phase2, args.seed, _episodes_bar(""))
     agent.save(out)
@@ -139,11 +160,15 @@ def run_ensemble(args: argparse.Namespace) -> int:
 
     ensemble = train_ensemble(args.tactics, maze, args.episodes_phase1, args.episodes_phase2, args.seed, tell)
     ensemble.save(args.out)
-    print(f"{len(args.tactics)} tactic tables ({', '.join(args.tactics)}) in {time.perf_counter() - t0:.0f} s "
-          f"-> {args.out}")
+    print(
+        f"{len(args.tactics)} tactic tables ({', '.join(args.tactics)}) in {time.perf_counter() - t0:.0f} s "
+        f"-> {args.out}"
+    )
     return 0
 
 
 def kept_angryber(args: argparse.Namespace) -> str:
-    return (f"{args.out} holds the model of the last finished pass; go on from it with "
-            f"arena train {args.variant} --model {args.out} -o {args.out}")
+    return (
+        f"{args.out} holds the model of the last finished pass; go on from it with "
+        f"arena train {args.variant} --model {args.out} -o {args.out}"
+    )

@@ -55,17 +55,23 @@ def describe(scene: Scene) -> str:
         lines.append(f"sling: none ({scene.reason})")
     lines.append(f"ground: y = {scene.ground}" if scene.ground is not None else "ground: none")
     if scene.sling_bird:
-        lines.append(f"bird on the sling: {scene.sling_bird.colour}; queue: "
-                     + (", ".join(b.colour for b in scene.queue) or "empty"))
+        lines.append(
+            f"bird on the sling: {scene.sling_bird.colour}; queue: "
+            + (", ".join(b.colour for b in scene.queue) or "empty")
+        )
     for b in scene.flying:
         lines.append(f"bird in flight: {b.colour} at ({b.centre[0]:.1f}, {b.centre[1]:.1f})")
     for o in (*scene.hills, *scene.objects):
         extra = f" r {o.radius:.1f}" if o.radius else f" {o.size[0]:.1f} x {o.size[1]:.1f}"
         angle = f" angle {math.degrees(o.angle):.1f} deg" if o.shape.value == "rect" else ""
-        lines.append(f"{o.type.label:10} {o.shape.value:8} box {o.bbox} centre ({o.centre[0]:.1f}, {o.centre[1]:.1f})"
-                     f"{extra}{angle} area {o.area:.0f}{' hollow' if o.hollow else ''}")
+        lines.append(
+            f"{o.type.label:10} {o.shape.value:8} box {o.bbox} centre ({o.centre[0]:.1f}, {o.centre[1]:.1f})"
+            f"{extra}{angle} area {o.area:.0f}{' hollow' if o.hollow else ''}"
+        )
     if scene.trajectory:
         lines.append(f"trajectory: {len(scene.trajectory)} dots")
-    lines.append(f"{len(scene.objects)} objects, {len(scene.hills)} terrain pieces, {len(scene.birds)} birds "
-                 f"in {scene.seconds * 1000:.1f} ms")
+    lines.append(
+        f"{len(scene.objects)} objects, {len(scene.hills)} terrain pieces, {len(scene.birds)} birds "
+        f"in {scene.seconds * 1000:.1f} ms"
+    )
     return "\n".join(lines)

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import importlib
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from arena.charts import format_of, save
 from arena.experiments.chart import panels_figure
@@ -68,9 +69,19 @@ class FigureRun:
     seconds: float
 
 
-def run_figure(figure: str, out_dir: str | Path, *, scale: str = "smoke", runs: int | None = None,
-               workers: int = 1, backend: str = "local", address: str | None = None, seed: int = 0,
-               progress: Callable[[int, int], None] | None = None, chart: str = ".png") -> FigureRun:
+def run_figure(
+    figure: str,
+    out_dir: str | Path,
+    *,
+    scale: str = "smoke",
+    runs: int | None = None,
+    workers: int = 1,
+    backend: str = "local",
+    address: str | None = None,
+    seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+    chart: str = ".png",
+) -> FigureRun:
     """Do (or resume) ``figure``'s units in ``out_dir``; write DIR/<fig>.csv, the chart DIR/<fig>.png
     (``chart``: its suffix, .png, .svg or .pdf) and DIR/<fig>.claims.txt."""
     format_of(f"{figure}{chart}")  # a wrong suffix is refused before the work, not after it
@@ -81,14 +92,19 @@ def run_figure(figure: str, out_dir: str | Path, *, scale: str = "smoke", runs: 
     settings = {k: v for k, v in asdict(proto).items() if k != "runs"}
     settings["scale"] = scale
     t0 = time.perf_counter()
-    outcome = run_units(module.__name__, figure, proto, module.units(proto, seed), out_dir, run, progress,
-                        settings)
+    outcome = run_units(module.__name__, figure, proto, module.units(proto, seed), out_dir, run, progress, settings)
     curves = series(outcome.results)
     files = [out_dir / f"{figure}.csv", out_dir / f"{figure}{chart}", out_dir / f"{figure}.claims.txt"]
     write_csv(files[0], figure, curves)
-    save(panels_figure(module.panels(curves, proto), f"{module.TITLE} ({scale} scale, {proto.runs} runs; "
-                       "lines: mean, bars: 95% CI, bands: 5-95%)"), files[1])
+    save(
+        panels_figure(
+            module.panels(curves, proto),
+            f"{module.TITLE} ({scale} scale, {proto.runs} runs; lines: mean, bars: 95% CI, bands: 5-95%)",
+        ),
+        files[1],
+    )
     claims = module.claims(curves, outcome.results, proto)
     files[2].write_text("".join(c.line() + "\n" for c in claims), encoding="utf-8")
-    return FigureRun(figure, claims, files, len(outcome.results), outcome.done_now, outcome.skipped,
-                     time.perf_counter() - t0)
+    return FigureRun(
+        figure, claims, files, len(outcome.results), outcome.done_now, outcome.skipped, time.perf_counter() - t0
+    )

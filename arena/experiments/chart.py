@@ -63,9 +63,17 @@ def draw_panel(ax: Axes, panel: Panel, order: Sequence[str], bars: int = 12) -> 
         st = s.summaries()
         mean = np.array([v.mean for v in st])
         p5, p95 = np.array([v.p5 for v in st]), np.array([v.p95 for v in st])
-        band_line(ax, s.x, mean, (p5, p95), label=s.method, k=list(order).index(s.method),
-                  linestyle=styles[s.method], errors=(np.array([v.ci_low for v in st]),
-                                                      np.array([v.ci_high for v in st])), bars=bars)
+        band_line(
+            ax,
+            s.x,
+            mean,
+            (p5, p95),
+            label=s.method,
+            k=list(order).index(s.method),
+            linestyle=styles[s.method],
+            errors=(np.array([v.ci_low for v in st]), np.array([v.ci_high for v in st])),
+            bars=bars,
+        )
         lo, hi = min(lo, p5.min(), mean.min()), max(hi, p95.max(), mean.max())
     if panel.series:
         pad = 0.05 * max(hi - lo, 1e-6)
@@ -90,7 +98,7 @@ def panels_figure(panels: Sequence[Panel], title: str, columns: int = 2) -> Figu
     order = list(dict.fromkeys(s.method for p in panels for s in p.series))
     for ax, panel in zip(axes, panels):
         draw_panel(ax, panel, order)
-    for ax in axes[len(panels):]:
+    for ax in axes[len(panels) :]:
         ax.set_visible(False)
     fig.suptitle(textwrap.fill(title, int(11 * w * columns)), fontsize="medium")
     return fig

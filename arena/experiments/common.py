@@ -9,16 +9,22 @@ is better, the cap counts as balanced: 3000 in the thesis).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from arena.rl.core import batched, evaluate_batch, rollout_transitions, run_episode, uniform_policy
 from arena.rl.domains import THESIS, InvertedPendulum, MountainCar, PendulumConfig
 from arena.rl.features import StateAction
-from arena.rl.lbrl import (PENDULUM_BOX, mountain_car_outcome, mountain_car_value_features, pendulum_outcome,
-                     pendulum_value_features)
+from arena.rl.lbrl import (
+    PENDULUM_BOX,
+    mountain_car_outcome,
+    mountain_car_value_features,
+    pendulum_outcome,
+    pendulum_value_features,
+)
 from arena.rl.lstd import LSPIConfig, OnlineLSPI, OnlineLSPIConfig, greedy_policy, lspi
 
 DOMAINS = ("mountain car", "pendulum")
@@ -46,12 +52,19 @@ def setup(domain: str, pendulum_steps: int = 3000) -> Setup:
     rl.lbrl.PENDULUM_BOX), its episodes capped at ``pendulum_steps`` (the thesis: 3000)."""
     if domain == "mountain car":
         car = MountainCar(THESIS, gamma=0.999)
-        return Setup(domain, lambda: MountainCar(THESIS, gamma=0.999), mountain_car_outcome,
-                     mountain_car_value_features, 0.999, (car.low.copy(), car.high.copy()))
+        return Setup(
+            domain,
+            lambda: MountainCar(THESIS, gamma=0.999),
+            mountain_car_outcome,
+            mountain_car_value_features,
+            0.999,
+            (car.low.copy(), car.high.copy()),
+        )
     if domain == "pendulum":
         config = PendulumConfig(max_steps=pendulum_steps)
-        return Setup(domain, lambda: InvertedPendulum(config), pendulum_outcome, pendulum_value_features, 0.95,
-                     PENDULUM_BOX)
+        return Setup(
+            domain, lambda: InvertedPendulum(config), pendulum_outcome, pendulum_value_features, 0.95, PENDULUM_BOX
+        )
     raise ValueError(f"unknown domain {domain!r}: choose one of {', '.join(DOMAINS)}")
 
 
@@ -74,8 +87,9 @@ def offline_lspi(s: Setup, data: list, reg: float = 1e-2) -> Callable:
 
 def online_lspi(s: Setup, epsilon_decay: float, seed: int) -> OnlineLSPI:
     """Online LSPI (Busoniu et al.), epsilon_t = epsilon_d^t with epsilon_0 = 1 (Secs. 4.3, 5.3)."""
-    return OnlineLSPI(s.lspi_features(), OnlineLSPIConfig(gamma=s.gamma, epsilon0=1.0, epsilon_decay=epsilon_decay),
-                      seed=seed)
+    return OnlineLSPI(
+        s.lspi_features(), OnlineLSPIConfig(gamma=s.gamma, epsilon0=1.0, epsilon_decay=epsilon_decay), seed=seed
+    )
 
 
 def learning_curve(s: Setup, agent, episodes: int, seed: int) -> list[tuple[float, float]]:

@@ -62,10 +62,13 @@ def engine(domain: str, method: str, nu: float):
     """The kernel model with Sec. 2.3's settings for ``domain``."""
     if domain == "mountain car":
         if method == "RVMTD":
-            return RVMTD(StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)),
-                         RVMTDConfig(nu=nu, gamma=0.99))
-        return GPTD(StateActionKernel(GaussianKernel([0.04, 0.0004]), action_kernel(3, adjacent=0.6)),
-                    GPTDConfig(nu=nu, sigma2=1.0, gamma=0.99))
+            return RVMTD(
+                StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)), RVMTDConfig(nu=nu, gamma=0.99)
+            )
+        return GPTD(
+            StateActionKernel(GaussianKernel([0.04, 0.0004]), action_kernel(3, adjacent=0.6)),
+            GPTDConfig(nu=nu, sigma2=1.0, gamma=0.99),
+        )
     kernel = StateActionKernel(GaussianKernel([0.01, 0.25]), action_kernel(3))
     if method == "RVMTD":
         return RVMTD(kernel, RVMTDConfig(nu=nu, gamma=0.95))
@@ -73,8 +76,11 @@ def engine(domain: str, method: str, nu: float):
 
 
 def run_unit(p: Protocol, unit: Unit):
-    env = MountainCar(THESIS) if unit.panel == "mountain car" else InvertedPendulum(
-        PendulumConfig(max_steps=p.pendulum_steps))
+    env = (
+        MountainCar(THESIS)
+        if unit.panel == "mountain car"
+        else InvertedPendulum(PendulumConfig(max_steps=p.pendulum_steps))
+    )
     env.reset(seed=unit.data_seed)
     model = engine(unit.panel, unit.method, p.nu)
     agent = KernelSarsa(model, 3, epsilon=p.epsilon, epsilon_decay=p.epsilon_decay, seed=unit.agent_seed)
@@ -98,22 +104,47 @@ def claims(curves, results, p: Protocol) -> list[Claim]:
     if "mountain car" in p.domains:
         rv, gp = tail(curves["mountain car", "RVMTD"], p.tail), tail(curves["mountain car", "GPTD"], p.tail)
         k = max(1, int(round(p.tail * p.episodes)))
-        out.append(Claim("mountain car: RVMTD outperforms GPTD", rv.mean() < gp.mean(),
-                         f"mean steps over the last {k} episodes: RVMTD {rv.mean():.0f}, GPTD {gp.mean():.0f}"))
-        spread = {m: float(np.mean([v.p95 - v.p5 for v in curves["mountain car", m].summaries()[-k:]]))
-                  for m in METHODS}
-        out.append(Claim("mountain car: RVMTD is more robust (a narrower 90 % band)", spread["RVMTD"] < spread["GPTD"],
-                         f"5-95 % band width over the last {k} episodes: RVMTD {spread['RVMTD']:.0f}, "
-                         f"GPTD {spread['GPTD']:.0f}"))
-        size = {m: float(np.mean([r.extra["dictionary"] for r in results
-                                  if r.unit.panel == "mountain car" and r.unit.method == m])) for m in METHODS}
-        out.append(Claim("mountain car: RVMTD's dictionary is much smaller (about 129 vs 220)",
-                         size["RVMTD"] < 0.8 * size["GPTD"],
-                         f"mean |D| after {p.episodes} episodes: RVMTD {size['RVMTD']:.0f}, GPTD {size['GPTD']:.0f}"))
+        out.append(
+            Claim(
+                "mountain car: RVMTD outperforms GPTD",
+                rv.mean() < gp.mean(),
+                f"mean steps over the last {k} episodes: RVMTD {rv.mean():.0f}, GPTD {gp.mean():.0f}",
+            )
+        )
+        spread = {
+            m: float(np.mean([v.p95 - v.p5 for v in curves["mountain car", m].summaries()[-k:]])) for m in METHODS
+        }
+        out.append(
+            Claim(
+                "mountain car: RVMTD is more robust (a narrower 90 % band)",
+                spread["RVMTD"] < spread["GPTD"],
+                f"5-95 % band width over the last {k} episodes: RVMTD {spread['RVMTD']:.0f}, GPTD {spread['GPTD']:.0f}",
+            )
+        )
+        size = {
+            m: float(
+                np.mean(
+                    [r.extra["dictionary"] for r in results if r.unit.panel == "mountain car" and r.unit.method == m]
+                )
+            )
+            for m in METHODS
+        }
+        out.append(
+            Claim(
+                "mountain car: RVMTD's dictionary is much smaller (about 129 vs 220)",
+                size["RVMTD"] < 0.8 * size["GPTD"],
+                f"mean |D| after {p.episodes} episodes: RVMTD {size['RVMTD']:.0f}, GPTD {size['GPTD']:.0f}",
+            )
+        )
     if "pendulum" in p.domains:
         after = min(p.optimal_after, p.episodes)
         share = {m: optimal_share_after(curves["pendulum", m], after, p.pendulum_steps) for m in METHODS}
-        out.append(Claim(f"pendulum: after {after} episodes more than 90 % of the RVMTD runs are optimal",
-                         share["RVMTD"] > 0.9, f"runs balanced ({p.pendulum_steps} steps) in every episode from {after} "
-                                               f"on: RVMTD {100 * share['RVMTD']:.0f} %, GPTD {100 * share['GPTD']:.0f} %"))
+        out.append(
+            Claim(
+                f"pendulum: after {after} episodes more than 90 % of the RVMTD runs are optimal",
+                share["RVMTD"] > 0.9,
+                f"runs balanced ({p.pendulum_steps} steps) in every episode from {after} "
+                f"on: RVMTD {100 * share['RVMTD']:.0f} %, GPTD {100 * share['GPTD']:.0f} %",
+            )
+        )
     return out

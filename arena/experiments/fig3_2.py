@@ -74,8 +74,16 @@ def units(p: Protocol, seed: int) -> list[Unit]:
 
 
 def em_config(p: Protocol, **kw) -> OnlineEMConfig:
-    return OnlineEMConfig(gamma=1.0, initial_var=p.initial_var, min_var=0.01, reg=1e-8, winner=p.winner,
-                          epsilon=p.epsilon, epsilon_decay=p.epsilon_decay, **kw)
+    return OnlineEMConfig(
+        gamma=1.0,
+        initial_var=p.initial_var,
+        min_var=0.01,
+        reg=1e-8,
+        winner=p.winner,
+        epsilon=p.epsilon,
+        epsilon_decay=p.epsilon_decay,
+        **kw,
+    )
 
 
 def state_rbf(n: int) -> RBFGrid:
@@ -152,8 +160,7 @@ def optimal_return(n: int) -> float:
     """The optimal policy's return from state N-1 (value iteration on the chain, gamma 1)."""
     chain, v = BoyanChain(n), np.zeros(n)
     for _ in range(n + 1):
-        v = np.array([0.0] + [max(r + v[s2] for s2, r in (chain.successor(s, a) for a in (0, 1)))
-                              for s in range(1, n)])
+        v = np.array([0.0] + [max(r + v[s2] for s2, r in (chain.successor(s, a) for a in (0, 1))) for s in range(1, n)])
     return float(v[n - 1])
 
 
@@ -162,8 +169,14 @@ def panels(curves, p: Protocol) -> list[Panel]:
     for n in p.chains:
         ev, co = panel_names(n)
         out.append(Panel(ev, "episode", "RMSE of V", [curves[ev, m] for m in EVALUATION if (ev, m) in curves]))
-        out.append(Panel(co, "episode", f"return, last {p.window} episodes",
-                         [curves[co, m] for m in CONTROL if (co, m) in curves]))
+        out.append(
+            Panel(
+                co,
+                "episode",
+                f"return, last {p.window} episodes",
+                [curves[co, m] for m in CONTROL if (co, m) in curves],
+            )
+        )
     return out
 
 
@@ -181,21 +194,37 @@ def claims(curves, results, p: Protocol) -> list[Claim]:
     for n in p.chains:
         ev, co = panel_names(n)
         em, ls = curves[ev, "online EM"].last, curves[ev, "LSTD"].last
-        out.append(Claim(f"{n} states: online EM evaluates the policy more accurately than LSTD", em.mean < ls.mean - 1e-6,
-                         f"RMSE after {p.evaluation_episodes} episodes: online EM {em.mean:.3f} +- {em.half_width:.3f}, "
-                         f"LSTD {ls.mean:.3f} +- {ls.half_width:.3f} (one RBF per state is a full-rank basis: LSTD "
-                         "is then the empirical chain's exact solution, which online EM can equal but not beat)"))
+        out.append(
+            Claim(
+                f"{n} states: online EM evaluates the policy more accurately than LSTD",
+                em.mean < ls.mean - 1e-6,
+                f"RMSE after {p.evaluation_episodes} episodes: online EM {em.mean:.3f} +- {em.half_width:.3f}, "
+                f"LSTD {ls.mean:.3f} +- {ls.half_width:.3f} (one RBF per state is a full-rank basis: LSTD "
+                "is then the empirical chain's exact solution, which online EM can equal but not beat)",
+            )
+        )
         best = optimal_return(n)
-        greedy = {m: [r.extra["greedy_return"] for r in results if r.unit.panel == co and r.unit.method == m]
-                  for m in CONTROL}
+        greedy = {
+            m: [r.extra["greedy_return"] for r in results if r.unit.panel == co and r.unit.method == m] for m in CONTROL
+        }
         share = {m: float(np.mean(np.isclose(g, best))) for m, g in greedy.items()}
         reach = {m: first_within(curves[co, m], best, p.within) for m in CONTROL}
-        out.append(Claim(f"{n} states, control: both reach the optimum", all(s >= 0.9 for s in share.values()),
-                         f"optimal return {best:g}; greedy policy optimal at the end in "
-                         + ", ".join(f"{m} {100 * s:.0f} %" for m, s in share.items()) + " of runs"))
+        out.append(
+            Claim(
+                f"{n} states, control: both reach the optimum",
+                all(s >= 0.9 for s in share.values()),
+                f"optimal return {best:g}; greedy policy optimal at the end in "
+                + ", ".join(f"{m} {100 * s:.0f} %" for m, s in share.items())
+                + " of runs",
+            )
+        )
         em_t, ls_t = reach["online EM"], reach["online LSPI"]
-        out.append(Claim(f"{n} states, control: online EM converges faster than online LSPI",
-                         em_t is not None and (ls_t is None or em_t < ls_t),
-                         f"first episode from which the mean return of the last {p.window} stays within "
-                         f"{100 * p.within:g} % of the optimum: online EM {em_t or 'never'}, online LSPI {ls_t or 'never'}"))
+        out.append(
+            Claim(
+                f"{n} states, control: online EM converges faster than online LSPI",
+                em_t is not None and (ls_t is None or em_t < ls_t),
+                f"first episode from which the mean return of the last {p.window} stays within "
+                f"{100 * p.within:g} % of the optimum: online EM {em_t or 'never'}, online LSPI {ls_t or 'never'}",
+            )
+        )
     return out

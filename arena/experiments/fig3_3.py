@@ -65,13 +65,23 @@ def units(p: Protocol, seed: int) -> list[Unit]:
 
 def agent_for(p: Protocol, method: str, seed: int) -> OnlineEMAgent | OnlineLSPI:
     if method == "online EM":
-        em = OnlineEMConfig(gamma=0.999, nu=0.7, step_size=0.09, initial_var=0.04, min_var=0.01, winner="kernel",
-                            epsilon=p.epsilon, epsilon_decay=p.epsilon_decay, solve_every=p.em_solve_every)
+        em = OnlineEMConfig(
+            gamma=0.999,
+            nu=0.7,
+            step_size=0.09,
+            initial_var=0.04,
+            min_var=0.01,
+            winner="kernel",
+            epsilon=p.epsilon,
+            epsilon_decay=p.epsilon_decay,
+            solve_every=p.em_solve_every,
+        )
         return OnlineEMAgent(2, 4, em, seed=seed)
     n = int(method.split()[1].split("x")[0])
     grid = RBFGrid.grid([(0.0, 1.0), (0.0, 1.0)], [n, n], sigma=1.0 / (n - 1))
-    config = OnlineLSPIConfig(gamma=0.999, epsilon0=p.epsilon, epsilon_decay=p.epsilon_decay,
-                              improve_every=p.lspi_improve_every)
+    config = OnlineLSPIConfig(
+        gamma=0.999, epsilon0=p.epsilon, epsilon_decay=p.epsilon_decay, improve_every=p.lspi_improve_every
+    )
     return OnlineLSPI(StateAction(grid, 4), config, seed=seed)
 
 
@@ -85,8 +95,14 @@ def run_unit(p: Protocol, unit: Unit):
 
 
 def panels(curves, p: Protocol) -> list[Panel]:
-    return [Panel(PANEL, "episode", f"return, last {p.window} episodes",
-                  [curves[PANEL, m] for m in methods(p) if (PANEL, m) in curves])]
+    return [
+        Panel(
+            PANEL,
+            "episode",
+            f"return, last {p.window} episodes",
+            [curves[PANEL, m] for m in methods(p) if (PANEL, m) in curves],
+        )
+    ]
 
 
 def claims(curves, results, p: Protocol) -> list[Claim]:
@@ -96,7 +112,12 @@ def claims(curves, results, p: Protocol) -> list[Claim]:
     clusters = [r.extra["clusters"] for r in results if r.unit.method == "online EM"]
     lo, hi = p.clusters
     held = em.mean >= lspi[best].mean and lo <= np.mean(clusters) <= hi
-    return [Claim(f"online EM finds the optimum (at least the best LSPI grid) with {lo}-{hi} basis functions", held,
-                  f"return of the last {p.window} after {p.episodes} episodes: online EM {em.mean:.1f} +- "
-                  f"{em.half_width:.1f} with {np.mean(clusters):.0f} clusters (runs {min(clusters)}-{max(clusters)}); "
-                  + ", ".join(f"{m} {s.mean:.1f}" for m, s in lspi.items()))]
+    return [
+        Claim(
+            f"online EM finds the optimum (at least the best LSPI grid) with {lo}-{hi} basis functions",
+            held,
+            f"return of the last {p.window} after {p.episodes} episodes: online EM {em.mean:.1f} +- "
+            f"{em.half_width:.1f} with {np.mean(clusters):.0f} clusters (runs {min(clusters)}-{max(clusters)}); "
+            + ", ".join(f"{m} {s.mean:.1f}" for m, s in lspi.items()),
+        )
+    ]

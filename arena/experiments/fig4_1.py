@@ -46,8 +46,9 @@ PROTOCOLS = {
 
 
 def units(p: Protocol, seed: int) -> list[Unit]:
-    return [Unit(NAME, d, m, str(k), r, seed) for d in p.domains for k in p.rollouts for m in METHODS
-            for r in range(p.runs)]
+    return [
+        Unit(NAME, d, m, str(k), r, seed) for d in p.domains for k in p.rollouts for m in METHODS for r in range(p.runs)
+    ]
 
 
 def policy_for(method: str, s, data, n_states: int, seed: int):
@@ -72,8 +73,10 @@ def ylabel(domain: str) -> str:
 
 
 def panels(curves, p: Protocol) -> list[Panel]:
-    return [Panel(f"{d}, offline", "rollouts k", ylabel(d), [curves[d, m] for m in METHODS if (d, m) in curves])
-            for d in p.domains]
+    return [
+        Panel(f"{d}, offline", "rollouts k", ylabel(d), [curves[d, m] for m in METHODS if (d, m) in curves])
+        for d in p.domains
+    ]
 
 
 def band_width(series) -> float:
@@ -89,13 +92,21 @@ def stability_claim(curves, domain: str, methods: tuple[str, ...], most: str, le
 
 
 def claims(curves, results, p: Protocol) -> list[Claim]:
-    out = [stability_claim(curves, d, METHODS, "LBRL-LSTD", "LSPI",
-                           f"{d}: offline, LBRL-LSTD is the most stable and LSPI the least") for d in p.domains]
+    out = [
+        stability_claim(
+            curves, d, METHODS, "LBRL-LSTD", "LSPI", f"{d}: offline, LBRL-LSTD is the most stable and LSPI the least"
+        )
+        for d in p.domains
+    ]
     if "pendulum" in p.domains:
         runs = np.concatenate(curves["pendulum", "LSPI"].values)
         failed = float(np.mean(runs < 0.5 * p.pendulum_steps))
-        out.append(Claim("pendulum: LSPI often finds the optimal policy, but about 5 % of its runs fail",
-                         0.0 < failed <= 0.15 and float(np.mean(runs >= p.pendulum_steps)) >= 0.5,
-                         f"LSPI runs balancing to the cap {100 * np.mean(runs >= p.pendulum_steps):.0f} %, "
-                         f"falling before half of it {100 * failed:.0f} % (all k)"))
+        out.append(
+            Claim(
+                "pendulum: LSPI often finds the optimal policy, but about 5 % of its runs fail",
+                0.0 < failed <= 0.15 and float(np.mean(runs >= p.pendulum_steps)) >= 0.5,
+                f"LSPI runs balancing to the cap {100 * np.mean(runs >= p.pendulum_steps):.0f} %, "
+                f"falling before half of it {100 * failed:.0f} % (all k)",
+            )
+        )
     return out

@@ -62,8 +62,10 @@ def run_unit(p: Protocol, unit: Unit):
 
 
 def panels(curves, p: Protocol) -> list[Panel]:
-    return [Panel(f"{d}, online", "episode", ylabel(d), [curves[d, m] for m in METHODS if (d, m) in curves])
-            for d in p.domains]
+    return [
+        Panel(f"{d}, online", "episode", ylabel(d), [curves[d, m] for m in METHODS if (d, m) in curves])
+        for d in p.domains
+    ]
 
 
 def optimal_share_after(series, episode: int, cap: int) -> float:
@@ -81,10 +83,16 @@ def claims(curves, results, p: Protocol) -> list[Claim]:
     lspi_last = curves["pendulum", "LSPI"].values[-1]
     lspi_fail = float(np.mean(lspi_last < p.pendulum_steps))
     return [
-        Claim(f"pendulum, online: after {after} episodes more than 90 % of the LBRL-LSTD runs are optimal",
-              lbrl > 0.9, f"{100 * lbrl:.0f} % of runs balanced ({p.pendulum_steps} steps) in every episode from "
-                          f"{after} on ({p.runs} runs)"),
-        Claim(f"pendulum, online: many LSPI runs fail to find a good solution (after {p.episodes} episodes)",
-              lspi_fail >= 0.2, f"{100 * lspi_fail:.0f} % of LSPI runs not balanced in episode {p.episodes}, "
-                                f"mean {np.mean(lspi_last):.0f} steps"),
+        Claim(
+            f"pendulum, online: after {after} episodes more than 90 % of the LBRL-LSTD runs are optimal",
+            lbrl > 0.9,
+            f"{100 * lbrl:.0f} % of runs balanced ({p.pendulum_steps} steps) in every episode from "
+            f"{after} on ({p.runs} runs)",
+        ),
+        Claim(
+            f"pendulum, online: many LSPI runs fail to find a good solution (after {p.episodes} episodes)",
+            lspi_fail >= 0.2,
+            f"{100 * lspi_fail:.0f} % of LSPI runs not balanced in episode {p.episodes}, "
+            f"mean {np.mean(lspi_last):.0f} steps",
+        ),
     ]

@@ -72,8 +72,10 @@ def run_unit(p: Protocol, unit: Unit):
         X = np.vstack([s, np.ones_like(s)]).T  # the best single linear fit, for comparison
         w = np.linalg.lstsq(X, s_next, rcond=None)[0]
         linear = np.vstack([grid, np.ones_like(grid)]).T @ w
-        extra = {"rmse": float(np.sqrt(np.mean((mean - np.sin(grid)) ** 2))),
-                 "linear_rmse": float(np.sqrt(np.mean((linear - np.sin(grid)) ** 2)))}
+        extra = {
+            "rmse": float(np.sqrt(np.mean((mean - np.sin(grid)) ** 2))),
+            "linear_rmse": float(np.sqrt(np.mean((linear - np.sin(grid)) ** 2))),
+        }
         return list(zip(grid, mean)), extra
     rng = np.random.default_rng(unit.agent_seed)
     mean = np.asarray(tree.sample(rng).mean(states)).reshape(-1)
@@ -81,13 +83,24 @@ def run_unit(p: Protocol, unit: Unit):
 
 
 def panels(curves, p: Protocol) -> list[Panel]:
-    return [Panel(f"s' ~ N(sin s, {p.variance:g}), {p.samples} samples", "s", "E[s' | s]",
-                  [curves[PANEL, m] for m in METHODS if (PANEL, m) in curves])]
+    return [
+        Panel(
+            f"s' ~ N(sin s, {p.variance:g}), {p.samples} samples",
+            "s",
+            "E[s' | s]",
+            [curves[PANEL, m] for m in METHODS if (PANEL, m) in curves],
+        )
+    ]
 
 
 def claims(curves, results, p: Protocol) -> list[Claim]:
     marginal = [r.extra for r in results if r.unit.method == "marginal"]
     rmse, linear = np.mean([m["rmse"] for m in marginal]), np.mean([m["linear_rmse"] for m in marginal])
-    return [Claim("the context tree's piecewise-linear marginal fits sin s", rmse < p.rmse_bound and rmse < 0.5 * linear,
-                  f"RMSE to sin s on [{p.low:.2f}, {p.high:.2f}]: marginal {rmse:.3f} (bound {p.rmse_bound:g}), "
-                  f"one linear fit {linear:.3f} (noise sd {math.sqrt(p.variance):.3f}, {p.runs} runs)")]
+    return [
+        Claim(
+            "the context tree's piecewise-linear marginal fits sin s",
+            rmse < p.rmse_bound and rmse < 0.5 * linear,
+            f"RMSE to sin s on [{p.low:.2f}, {p.high:.2f}]: marginal {rmse:.3f} (bound {p.rmse_bound:g}), "
+            f"one linear fit {linear:.3f} (noise sd {math.sqrt(p.variance):.3f}, {p.runs} runs)",
+        )
+    ]

@@ -50,10 +50,16 @@ class Protocol:
 
 
 PROTOCOLS = {
-    "paper": Protocol(runs=100, rollouts=(10, 20, 30, 40, 50, *range(100, 1001, 50)), eval_episodes=1000,
-                      episodes=1000, pendulum_steps=3000),
-    "smoke": Protocol(runs=2, rollouts=(10, 30), eval_episodes=2, episodes=6, pendulum_steps=200, n_states=500,
-                      api_iterations=10),
+    "paper": Protocol(
+        runs=100,
+        rollouts=(10, 20, 30, 40, 50, *range(100, 1001, 50)),
+        eval_episodes=1000,
+        episodes=1000,
+        pendulum_steps=3000,
+    ),
+    "smoke": Protocol(
+        runs=2, rollouts=(10, 30), eval_episodes=2, episodes=6, pendulum_steps=200, n_states=500, api_iterations=10
+    ),
 }
 
 
@@ -61,8 +67,13 @@ def units(p: Protocol, seed: int) -> list[Unit]:
     out = []
     for mode in p.modes:
         settings = [str(k) for k in p.rollouts] if mode == "offline" else [""]
-        out += [Unit(NAME, f"{d}, {mode}", m, k, r, seed) for d in p.domains for k in settings for m in METHODS
-                for r in range(p.runs)]
+        out += [
+            Unit(NAME, f"{d}, {mode}", m, k, r, seed)
+            for d in p.domains
+            for k in settings
+            for m in METHODS
+            for r in range(p.runs)
+        ]
     return out
 
 
@@ -88,21 +99,37 @@ def run_unit(p: Protocol, unit: Unit):
         if unit.method == "LSPI":
             policy = offline_lspi(s, data)
         else:
-            policy = learn_offline(MODELS[unit.method][1], data, 3, s.outcome, s.value_features(),
-                                   config(unit.method, s, p), unit.agent_seed, s.box)
+            policy = learn_offline(
+                MODELS[unit.method][1],
+                data,
+                3,
+                s.outcome,
+                s.value_features(),
+                config(unit.method, s, p),
+                unit.agent_seed,
+                s.box,
+            )
         return [(k, evaluate(s, policy, p.eval_episodes, unit.data_seed + 1))], {}
     if unit.method == "LSPI":
         agent = online_lspi(s, p.epsilon_decay, unit.agent_seed)
     else:
-        agent = MODELS[unit.method][1](2, 3, s.outcome, s.value_features(), config(unit.method, s, p),
-                                       seed=unit.agent_seed, box=s.box)
+        agent = MODELS[unit.method][1](
+            2, 3, s.outcome, s.value_features(), config(unit.method, s, p), seed=unit.agent_seed, box=s.box
+        )
     return learning_curve(s, agent, p.episodes, unit.data_seed), {}
 
 
 def panels(curves, p: Protocol) -> list[Panel]:
-    return [Panel(f"{d}, {mode}", "rollouts k" if mode == "offline" else "episode", ylabel(d),
-                  [curves[f"{d}, {mode}", m] for m in METHODS if (f"{d}, {mode}", m) in curves])
-            for mode in p.modes for d in p.domains]
+    return [
+        Panel(
+            f"{d}, {mode}",
+            "rollouts k" if mode == "offline" else "episode",
+            ylabel(d),
+            [curves[f"{d}, {mode}", m] for m in METHODS if (f"{d}, {mode}", m) in curves],
+        )
+        for mode in p.modes
+        for d in p.domains
+    ]
 
 
 def claims(curves, results, p: Protocol) -> list[Claim]:
@@ -116,8 +143,14 @@ def claims(curves, results, p: Protocol) -> list[Claim]:
             others = [m for m in METHODS if m != "CTBRL"]  # strictly better than each: a tie is not "quicker"
             quick = all(sign * score["CTBRL"] > sign * score[m] for m in others)
             stable = all(width["CTBRL"] < width[m] for m in others)
-            out.append(Claim(f"{panel}: CTBRL converges quicker and is more stable than LBRL, GP-RL and LSPI",
-                             quick and stable,
-                             "mean steps over all x: " + ", ".join(f"{m} {v:.0f}" for m, v in score.items())
-                             + "; 5-95 % band width: " + ", ".join(f"{m} {v:.0f}" for m, v in width.items())))
+            out.append(
+                Claim(
+                    f"{panel}: CTBRL converges quicker and is more stable than LBRL, GP-RL and LSPI",
+                    quick and stable,
+                    "mean steps over all x: "
+                    + ", ".join(f"{m} {v:.0f}" for m, v in score.items())
+                    + "; 5-95 % band width: "
+                    + ", ".join(f"{m} {v:.0f}" for m, v in width.items()),
+                )
+            )
     return out

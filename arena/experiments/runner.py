@@ -23,9 +23,10 @@ import importlib
 import json
 import time
 import zlib
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -75,12 +76,18 @@ class Result:
 
     def line(self) -> dict:
         u = self.unit
-        return {"panel": u.panel, "method": u.method, "setting": u.setting, "run": u.run,
-                "points": [[float(x), float(y)] for x, y in self.points], "extra": self.extra,
-                "seconds": round(self.seconds, 3)}
+        return {
+            "panel": u.panel,
+            "method": u.method,
+            "setting": u.setting,
+            "run": u.run,
+            "points": [[float(x), float(y)] for x, y in self.points],
+            "extra": self.extra,
+            "seconds": round(self.seconds, 3),
+        }
 
     @classmethod
-    def from_line(cls, figure: str, seed: int, line: dict) -> "Result":
+    def from_line(cls, figure: str, seed: int, line: dict) -> Result:
         unit = Unit(figure, line["panel"], line["method"], line["setting"], int(line["run"]), seed)
         return cls(unit, [(x, y) for x, y in line["points"]], line.get("extra", {}), line.get("seconds", 0.0))
 
@@ -139,9 +146,16 @@ class Outcome:
     skipped: int
 
 
-def run_units(module: str, figure: str, protocol: Any, units: Iterable[Unit], out_dir: Path,
-              run: Callable[[list[Task]], Iterator[Result]], progress: Callable[[int, int], None] | None = None,
-              settings: dict | None = None) -> Outcome:
+def run_units(
+    module: str,
+    figure: str,
+    protocol: Any,
+    units: Iterable[Unit],
+    out_dir: Path,
+    run: Callable[[list[Task]], Iterator[Result]],
+    progress: Callable[[int, int], None] | None = None,
+    settings: dict | None = None,
+) -> Outcome:
     """Do every unit not yet in ``out_dir``'s record, appending each result as it completes."""
     units = list(units)
     seed = units[0].seed if units else 0

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 from scipy import stats as _stats
@@ -92,5 +92,17 @@ def write_csv(path: Path, figure: str, curves: dict[tuple[str, str], Series]) ->
         w.writerow(CSV_COLUMNS)
         for s in curves.values():
             for x, v in zip(s.x, s.summaries()):
-                w.writerow([figure, s.panel, s.method, f"{x:g}", v.n, f"{v.mean:.6g}", f"{v.ci_low:.6g}",
-                            f"{v.ci_high:.6g}", f"{v.p5:.6g}", f"{v.p95:.6g}"])
+                w.writerow(
+                    [
+                        figure,
+                        s.panel,
+                        s.method,
+                        f"{x:g}",
+                        v.n,
+                        f"{v.mean:.6g}",
+                        f"{v.ci_low:.6g}",
+                        f"{v.ci_high:.6g}",
+                        f"{v.p5:.6g}",
+                        f"{v.p95:.6g}",
+                    ]
+                )

@@ -8,8 +8,8 @@ socket play them as they are.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from functools import partial
-from typing import Callable, Sequence
 
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.state import tactic_named
@@ -17,14 +17,19 @@ from arena.pacman.episodes import train
 from arena.sim.pacman import Maze
 
 
-def train_ensemble(tactics: Sequence[str], maze: Maze, episodes_phase1: int, episodes_phase2: int, seed: int = 0,
-                   progress: Callable[[str, int, int, int, list], None] | None = None) -> TacticEnsemble:
+def train_ensemble(
+    tactics: Sequence[str],
+    maze: Maze,
+    episodes_phase1: int,
+    episodes_phase2: int,
+    seed: int = 0,
+    progress: Callable[[str, int, int, int, list], None] | None = None,
+) -> TacticEnsemble:
     """One RL-PacMan table per tactic, each with both training phases on ``maze`` (same seeds)."""
     members = []
     for name in tactics:
         agent = TacticPacman(tactic_named(name), seed=seed, learning=True)
-        train(agent, maze, episodes_phase1, episodes_phase2, seed,
-              partial(progress, name) if progress else None)
+        train(agent, maze, episodes_phase1, episodes_phase2, seed, partial(progress, name) if progress else None)
         members.append(agent)
     return TacticEnsemble(members)
 

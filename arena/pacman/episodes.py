@@ -19,8 +19,9 @@ Everything here drives ``sim.pacman.Game`` directly (no socket), which is what m
 from __future__ import annotations
 
 import statistics
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -31,7 +32,7 @@ from arena.bots.pacman.state import Ghost, View
 from arena.sim.pacman import Maze
 from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
 
-NEVER = 10 ** 9  # lair time of ghosts kept out of phase 1
+NEVER = 10**9  # lair time of ghosts kept out of phase 1
 FULL_GAME_TICKS = 100_000  # a safety cap on one full game (about 100 levels at the time limit)
 
 
@@ -78,8 +79,9 @@ def full_game(mazes: Sequence[Maze], start_maze: int, seed: int) -> Game:
     return Game(mazes, rules="thesis", ghosts="thesis", seed=seed, start_maze=start_maze)
 
 
-def run_episode(agent: Agent, game: Game, one_level: bool = True, max_ticks: int | None = None,
-                observer: GameObserver | None = None) -> Episode:
+def run_episode(
+    agent: Agent, game: Game, one_level: bool = True, max_ticks: int | None = None, observer: GameObserver | None = None
+) -> Episode:
     """The episode loop every engine-side use shares (for a learner, Algorithm 6.1's inner loop):
     ``level_started``, then per tick ``act``, the engine's step, ``observe``.
 
@@ -98,16 +100,23 @@ def run_episode(agent: Agent, game: Game, one_level: bool = True, max_ticks: int
             if ev & (LEVEL_CLEAR | LEVEL_TIMEOUT):
                 first_level, won = False, bool(ev & LEVEL_CLEAR)
         terminated = game.game_over or bool(one_level and ev & LEVEL_CLEAR)
-        truncated = not terminated and (bool(one_level and ev & LEVEL_TIMEOUT)
-                                        or (max_ticks is not None and game.tick >= max_ticks))
+        truncated = not terminated and (
+            bool(one_level and ev & LEVEL_TIMEOUT) or (max_ticks is not None and game.tick >= max_ticks)
+        )
         observation = observer(game)
         agent.observe(Outcome(ev, observation, terminated, truncated))
         if terminated or truncated:
             return Episode(game.tick, game.score, eaten / total, won, game.level)
 
 
-def train(agent: RLPacman, maze: Maze, episodes_phase1: int, episodes_phase2: int, seed: int = 0,
-          progress: Callable[[int, int, int, list[Episode]], None] | None = None) -> tuple[list[Episode], list[Episode]]:
+def train(
+    agent: RLPacman,
+    maze: Maze,
+    episodes_phase1: int,
+    episodes_phase2: int,
+    seed: int = 0,
+    progress: Callable[[int, int, int, list[Episode]], None] | None = None,
+) -> tuple[list[Episode], list[Episode]]:
     """The two phases of Sec. 6.4 on ``maze`` (``agent.learning`` must be set);
     ``progress(phase, k, n, episodes)`` after each episode."""
     if not agent.learning:
@@ -148,9 +157,17 @@ class EpisodeSummary:
         c = [100 * e.completion for e in episodes]
         s = [e.steps for e in episodes]
         v = [e.score for e in episodes]
-        return cls(maze, len(episodes), statistics.fmean(c), statistics.pstdev(c),
-                   100 * statistics.fmean(e.won for e in episodes), statistics.fmean(s), statistics.pstdev(s),
-                   statistics.fmean(v), statistics.pstdev(v))
+        return cls(
+            maze,
+            len(episodes),
+            statistics.fmean(c),
+            statistics.pstdev(c),
+            100 * statistics.fmean(e.won for e in episodes),
+            statistics.fmean(s),
+            statistics.pstdev(s),
+            statistics.fmean(v),
+            statistics.pstdev(v),
+        )
 
 
 @dataclass(frozen=True)
@@ -163,22 +180,33 @@ class GameSummary:
     max: int
 
 
-def table_6_3(agent_for: Callable[[], Agent], mazes: Sequence[Maze], episodes: int = 100,
-              seed: int = 0) -> list[EpisodeSummary]:
+def table_6_3(
+    agent_for: Callable[[], Agent], mazes: Sequence[Maze], episodes: int = 100, seed: int = 0
+) -> list[EpisodeSummary]:
     """Table 6.3 for ``mazes``; ``agent_for()`` gives the agent for each maze (a fresh, freshly seeded one)."""
     return [EpisodeSummary.of(m.name, evaluate_episodes(agent_for(), m, episodes, seed)) for m in mazes]
 
 
-def table_6_4(agent_for: Callable[[], Agent], mazes: Sequence[Maze], rows: Sequence[int],
-              games: int = 50, seed: int = 0, max_ticks: int = FULL_GAME_TICKS) -> list[GameSummary]:
+def table_6_4(
+    agent_for: Callable[[], Agent],
+    mazes: Sequence[Maze],
+    rows: Sequence[int],
+    games: int = 50,
+    seed: int = 0,
+    max_ticks: int = FULL_GAME_TICKS,
+) -> list[GameSummary]:
     """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``,
     each ended after ``max_ticks`` ticks if it lasts that long."""
     out = []
     observer = GameObserver()
     for i in rows:
         agent = agent_for()
-        scores = [run_episode(agent, full_game(mazes, i, seed + k), one_level=False, max_ticks=max_ticks,
-                              observer=observer).score for k in range(games)]
+        scores = [
+            run_episode(
+                agent, full_game(mazes, i, seed + k), one_level=False, max_ticks=max_ticks, observer=observer
+            ).score
+            for k in range(games)
+        ]
         out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
     return out
 
@@ -187,31 +215,77 @@ def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> str:
     """Both tables in the thesis' layout (a table without rows is left out)."""
     lines: list[str] = []
     if t63:
-        lines += [f"Table 6.3: testing performance ({t63[0].episodes} single-life episodes per maze)", "",
-                  "| Maze | Level completion | Wins | # Steps | Score |", "|---|---|---|---|---|"]
+        lines += [
+            f"Table 6.3: testing performance ({t63[0].episodes} single-life episodes per maze)",
+            "",
+            "| Maze | Level completion | Wins | # Steps | Score |",
+            "|---|---|---|---|---|",
+        ]
         for r in t63:
-            lines.append(f"| {r.maze} | {r.completion:.0f}% (±{r.completion_std:.0f}) | {r.wins:.0f}% | "
-                         f"{r.steps:.1f} (±{r.steps_std:.0f}) | {r.score:.1f} (±{r.score_std:.0f}) |")
+            lines.append(
+                f"| {r.maze} | {r.completion:.0f}% (±{r.completion_std:.0f}) | {r.wins:.0f}% | "
+                f"{r.steps:.1f} (±{r.steps_std:.0f}) | {r.score:.1f} (±{r.score_std:.0f}) |"
+            )
     if t64:
-        lines += ([""] if lines else []) + [f"Table 6.4: game score ({t64[0].games} full games per maze)", "",
-                                            "| Maze | Average score | Max score |", "|---|---|---|"]
+        lines += ([""] if lines else []) + [
+            f"Table 6.4: game score ({t64[0].games} full games per maze)",
+            "",
+            "| Maze | Average score | Max score |",
+            "|---|---|---|",
+        ]
         lines += [f"| {r.maze} | {r.average:.0f} | {r.max} |" for r in t64]
     return "\n".join(lines) + "\n"
 
 
 def csv_rows(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> list[list[object]]:
     """Both tables as CSV rows (one header, one row per table row, blanks where a table has no value)."""
-    head: list[object] = ["table", "maze", "n", "completion_pct", "completion_std", "wins_pct", "steps",
-                          "steps_std", "score", "score_std", "max_score"]
+    head: list[object] = [
+        "table",
+        "maze",
+        "n",
+        "completion_pct",
+        "completion_std",
+        "wins_pct",
+        "steps",
+        "steps_std",
+        "score",
+        "score_std",
+        "max_score",
+    ]
     rows: list[list[object]] = [head]
     for r in t63:
-        rows.append(["6.3", r.maze, r.episodes, round(r.completion, 2), round(r.completion_std, 2), round(r.wins, 2),
-                     round(r.steps, 2), round(r.steps_std, 2), round(r.score, 2), round(r.score_std, 2), ""])
+        rows.append(
+            [
+                "6.3",
+                r.maze,
+                r.episodes,
+                round(r.completion, 2),
+                round(r.completion_std, 2),
+                round(r.wins, 2),
+                round(r.steps, 2),
+                round(r.steps_std, 2),
+                round(r.score, 2),
+                round(r.score_std, 2),
+                "",
+            ]
+        )
     for g in t64:
         rows.append(["6.4", g.maze, g.games, "", "", "", "", "", round(g.average, 2), "", g.max])
     return rows
 
 
-
-__all__ = ["Episode", "EpisodeSummary", "GameObserver", "GameSummary", "csv_rows", "evaluate_episodes",
-           "full_game", "markdown", "run_episode", "single_life_game", "table_6_3", "table_6_4", "train"]
+__all__ = [
+    "Episode",
+    "EpisodeSummary",
+    "GameObserver",
+    "GameSummary",
+    "csv_rows",
+    "evaluate_episodes",
+    "full_game",
+    "markdown",
+    "run_episode",
+    "single_life_game",
+    "table_6_3",
+    "table_6_4",
+    "train",
+]

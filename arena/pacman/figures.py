@@ -30,16 +30,16 @@ runs; :func:`fig_6_5_figure` and :func:`fig_6_6_figure` are the two figures, to 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.charts import LINESTYLES, band_line, figure, legend
 from arena.pacman.episodes import GameObserver, run_episode, single_life_game, train
-from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.sim.pacman import Maze
 
 
@@ -60,8 +60,15 @@ class Curve:
         return self.runs.std(axis=0)
 
 
-def fig_6_5_curves(maze: Maze, lams: Sequence[float] = (0.0, 0.2, 0.8), runs: int = 20, episodes: int = 500,
-                   seed: int = 0, prior: float = 0.0, epsilon: float = 0.05) -> list[Curve]:
+def fig_6_5_curves(
+    maze: Maze,
+    lams: Sequence[float] = (0.0, 0.2, 0.8),
+    runs: int = 20,
+    episodes: int = 500,
+    seed: int = 0,
+    prior: float = 0.0,
+    epsilon: float = 0.05,
+) -> list[Curve]:
     """Steps per phase-1 episode, one :class:`Curve` per lambda (run r's agent and games seeded from
     ``seed`` and r alike for every lambda, so the lambdas differ only in lambda)."""
     if runs < 1 or episodes < 1:
@@ -70,8 +77,7 @@ def fig_6_5_curves(maze: Maze, lams: Sequence[float] = (0.0, 0.2, 0.8), runs: in
     for lam in lams:
         steps = np.zeros((runs, episodes))
         for r in range(runs):
-            agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r,
-                             learning=True)
+            agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r, learning=True)
             observer = GameObserver()
             for k in range(episodes):
                 game = single_life_game(maze, seed * 1_000_003 + r * 10_000 + k, ghosts=False)
@@ -92,16 +98,27 @@ def trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
     return (c[k] - c[lo]) / (k - lo)
 
 
-def fig_6_6_curves(maze: Maze, runs: int = 1, episodes_phase1: int = 1000, episodes_phase2: int = 800,
-                   seed: int = 0, window: int = 100,
-                   config: RLPacmanConfig = RLPacmanConfig()) -> tuple[Curve, Curve]:
+def fig_6_6_curves(
+    maze: Maze,
+    runs: int = 1,
+    episodes_phase1: int = 1000,
+    episodes_phase2: int = 800,
+    seed: int = 0,
+    window: int = 100,
+    config: RLPacmanConfig = RLPacmanConfig(),
+) -> tuple[Curve, Curve]:
     """Phase 2's level completion (%) and wins (%) over the last ``window`` episodes, per episode."""
     if runs < 1 or episodes_phase2 < 1:
         raise ValueError(f"fig 6.6: runs {runs} and phase-2 episodes {episodes_phase2} must be positive")
     completion, wins = np.zeros((runs, episodes_phase2)), np.zeros((runs, episodes_phase2))
     for r in range(runs):
-        _, phase2 = train(RLPacman(config, seed=seed * 1000 + r, learning=True), maze, episodes_phase1,
-                          episodes_phase2, seed * 1000 + r)
+        _, phase2 = train(
+            RLPacman(config, seed=seed * 1000 + r, learning=True),
+            maze,
+            episodes_phase1,
+            episodes_phase2,
+            seed * 1000 + r,
+        )
         completion[r] = 100 * trailing_mean(np.array([e.completion for e in phase2]), window)
         wins[r] = 100 * trailing_mean(np.array([float(e.won) for e in phase2]), window)
     x = np.arange(1, episodes_phase2 + 1)
@@ -111,13 +128,21 @@ def fig_6_6_curves(maze: Maze, runs: int = 1, episodes_phase1: int = 1000, episo
 # -- drawing ---------------------------------------------------------------------
 
 
-def draw_curves(ax: Axes, curves: Sequence[Curve], title: str, xlabel: str, ylabel: str,
-                ylim: tuple[float, float] | None = None) -> None:
+def draw_curves(
+    ax: Axes, curves: Sequence[Curve], title: str, xlabel: str, ylabel: str, ylim: tuple[float, float] | None = None
+) -> None:
     """``curves`` into ``ax``: each mean as a line in its own colour and line style over a
     band of +- one std; a legend when there are several."""
     for k, c in enumerate(curves):
-        band_line(ax, c.x, c.mean, (c.mean - c.std, c.mean + c.std), label=c.label, k=k,
-                  linestyle=LINESTYLES[k % len(LINESTYLES)])
+        band_line(
+            ax,
+            c.x,
+            c.mean,
+            (c.mean - c.std, c.mean + c.std),
+            label=c.label,
+            k=k,
+            linestyle=LINESTYLES[k % len(LINESTYLES)],
+        )
     ax.set_xlim(min(c.x[0] for c in curves), max(c.x[-1] for c in curves))
     if ylim is not None:
         ax.set_ylim(*ylim)
@@ -131,8 +156,13 @@ def fig_6_5_figure(curves: Sequence[Curve], maze: str = "pink") -> Figure:
     """Fig. 6.5: the steps to clear the maze per phase-1 episode, a line per lambda."""
     runs = curves[0].runs.shape[0] if curves else 0
     fig, (ax,) = figure(size=(7.0, 4.2))
-    draw_curves(ax, curves, f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band ±1 std)",
-                "episode", "steps to clear the maze")
+    draw_curves(
+        ax,
+        curves,
+        f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band ±1 std)",
+        "episode",
+        "steps to clear the maze",
+    )
     return fig
 
 
@@ -141,11 +171,24 @@ def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int 
     runs = curves[0].runs.shape[0]
     fig, axes = figure(2, 1, size=(7.0, 6.4), sharex=True)
     for k, (ax, c) in enumerate(zip(axes, curves)):
-        draw_curves(ax, [c], f"({'ab'[k]}) {c.label} over the last {window} episodes", "phase-2 episode" if k else "",
-                    "%", ylim=(0, 100))
+        draw_curves(
+            ax,
+            [c],
+            f"({'ab'[k]}) {c.label} over the last {window} episodes",
+            "phase-2 episode" if k else "",
+            "%",
+            ylim=(0, 100),
+        )
     fig.suptitle(f"Fig. 6.6: learning with ghosts ({maze}, {runs} run{'s' * (runs > 1)})", fontsize="medium")
     return fig
 
 
-__all__ = ["Curve", "draw_curves", "fig_6_5_curves", "fig_6_5_figure", "fig_6_6_curves", "fig_6_6_figure",
-           "trailing_mean"]
+__all__ = [
+    "Curve",
+    "draw_curves",
+    "fig_6_5_curves",
+    "fig_6_5_figure",
+    "fig_6_6_curves",
+    "fig_6_6_figure",
+    "trailing_mean",
+]

@@ -40,8 +40,13 @@ CAPTION = palette.PIG_EYE  # dark grey on the sky
 def _palette() -> Image.Image:
     """A palette image of every colour the renderer draws (``vision.palette``)."""
     colours = {v for v in vars(palette).values() if isinstance(v, tuple) and len(v) == 3}
-    colours |= {c for v in vars(palette).values() if isinstance(v, dict) for c in v.values()
-                if isinstance(c, tuple) and len(c) == 3}
+    colours |= {
+        c
+        for v in vars(palette).values()
+        if isinstance(v, dict)
+        for c in v.values()
+        if isinstance(c, tuple) and len(c) == 3
+    }
     flat = [channel for colour in sorted(colours) for channel in colour]
     image = Image.new("P", (1, 1))
     image.putpalette(flat + flat[:3] * (256 - len(colours)))
@@ -73,11 +78,22 @@ class Film:
             size = (round(image.shape[1] * self.scale), round(image.shape[0] * self.scale))
             image = cv2.resize(image, size, interpolation=cv2.INTER_NEAREST)
         size = image.shape[1] / 840  # the caption's size follows the frame's width
-        cv2.putText(image, caption, (6, 6 + round(28 * size)), cv2.FONT_HERSHEY_SIMPLEX, 1.2 * size,
-                    colour, 1 if size < 0.75 else 2, cv2.LINE_8)
+        cv2.putText(
+            image,
+            caption,
+            (6, 6 + round(28 * size)),
+            cv2.FONT_HERSHEY_SIMPLEX,
+            1.2 * size,
+            colour,
+            1 if size < 0.75 else 2,
+            cv2.LINE_8,
+        )
         frame = Image.fromarray(image)
-        self.frames.append(frame.quantize(palette=self._palette, dither=Image.Dither.NONE) if self._palette
-                           else frame.quantize(colors=64, dither=Image.Dither.NONE))
+        self.frames.append(
+            frame.quantize(palette=self._palette, dither=Image.Dither.NONE)
+            if self._palette
+            else frame.quantize(colors=64, dither=Image.Dither.NONE)
+        )
         self.held.append(held)
 
     def write(self, out: str | Path, fps: float = FPS) -> Path:
@@ -101,8 +117,9 @@ class Film:
         return out
 
 
-def render_record(events: list[dict], out: str | Path, fps: float = FPS, every: int = EVERY,
-                  scale: float = SCALE) -> Path:
+def render_record(
+    events: list[dict], out: str | Path, fps: float = FPS, every: int = EVERY, scale: float = SCALE
+) -> Path:
     """Re-simulate an Angry Birds record's events and write them as ``OUT.gif`` or PNG
     frames in the folder ``out``; returns the path written."""
     return film_record(events, every, scale)[0].write(out, fps)
@@ -125,7 +142,11 @@ def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list
     def watch(g: ReplayedGame) -> None:
         game = g.game
         if game.tick % every == 0 or game.game_over:
-            film.add(renderer.render(game), f"game {g.number}  tick {game.tick}  score {game.score}", game.game_over,
-                     colour=(255, 255, 255))
+            film.add(
+                renderer.render(game),
+                f"game {g.number}  tick {game.tick}  score {game.score}",
+                game.game_over,
+                colour=(255, 255, 255),
+            )
 
     return film, replay_pacman(path, watch)

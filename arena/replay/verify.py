@@ -48,8 +48,10 @@ class Replayed:
         return self.recorded == self.simulated
 
     def describe(self) -> str:
-        return (f"level {self.level} shot {self.number}: recorded score {self.recorded[0]} {self.recorded[1]}, "
-                f"simulated {self.simulated[0]} {self.simulated[1]}")
+        return (
+            f"level {self.level} shot {self.number}: recorded score {self.recorded[0]} {self.recorded[1]}, "
+            f"simulated {self.simulated[0]} {self.simulated[1]}"
+        )
 
 
 # ``watch(world, level, shot_number, step, over)``: called before each launch (step 0) and
@@ -79,8 +81,10 @@ def check_level(event: dict) -> None:
         return
     now = level_sha256(event["file"])
     if now != recorded:
-        raise LevelChanged(f"level {event['level']} ({event['file']}) has changed since it was played: "
-                           f"the record has sha256 {recorded}, the file now {now}; refusing to replay")
+        raise LevelChanged(
+            f"level {event['level']} ({event['file']}) has changed since it was played: "
+            f"the record has sha256 {recorded}, the file now {now}; refusing to replay"
+        )
 
 
 def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[Replayed]:
@@ -101,13 +105,15 @@ def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[
             level, number = event["level"], 0
         elif kind == "shot" and event["accepted"]:
             if world is None:
-                raise ValueError(f"{record if isinstance(record, (str, Path)) else 'the record'}: "
-                                 f"a shot before any level was loaded")
+                raise ValueError(
+                    f"{record if isinstance(record, (str, Path)) else 'the record'}: a shot before any level was loaded"
+                )
             number += 1
             shot = Shot(event["fx"], event["fy"], event["dx"], event["dy"], event["t1"], event["t2"])
             result = _shoot(world, shot, watch, level, number)
-            out.append(Replayed(level, number, shot, (event["score"], event["outcome"]),
-                                (result.score, result.outcome)))
+            out.append(
+                Replayed(level, number, shot, (event["score"], event["outcome"]), (result.score, result.outcome))
+            )
     return out
 
 
@@ -190,8 +196,13 @@ def replay_pacman(path: str | Path, watch: Callable[[ReplayedGame], None] | None
     for number, event in enumerate(events, 1):
         kind = event["event"]
         if kind == "new_game":
-            game = Game(mazes, rules=connect["rules"], ghosts=connect["ghosts"], seed=event["seed"],
-                        start_maze=event["start_maze"] - 1)
+            game = Game(
+                mazes,
+                rules=connect["rules"],
+                ghosts=connect["ghosts"],
+                seed=event["seed"],
+                start_maze=event["start_maze"] - 1,
+            )
             games.append(ReplayedGame(len(games) + 1, event["seed"], event["start_maze"], game))
         elif kind in ("ticks", "game"):
             if not games:

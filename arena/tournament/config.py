@@ -68,18 +68,23 @@ def parse_bots(text: str) -> list[Bot]:
         elif ref in AGENTS or is_user_agent(ref):
             bots.append(Bot(named or _default_name(ref), agent=ref))
         else:
-            raise UsageError(f"--bots: unknown bot {part.strip()!r} (ours: {', '.join(sorted(AGENTS))}; "
-                             "or LABEL=path/to/bot.py[:Class], or cmd:COMMAND, or LABEL=cmd:COMMAND)")
+            raise UsageError(
+                f"--bots: unknown bot {part.strip()!r} (ours: {', '.join(sorted(AGENTS))}; "
+                "or LABEL=path/to/bot.py[:Class], or cmd:COMMAND, or LABEL=cmd:COMMAND)"
+            )
     names = [b.name for b in bots]
     if not bots:
         raise UsageError("--bots: no bot named")
     if len(set(names)) < len(names):
-        raise UsageError(f"--bots: two bots are called {sorted({n for n in names if names.count(n) > 1})}: "
-                         "give them labels, LABEL=AGENT or LABEL=cmd:COMMAND")
+        raise UsageError(
+            f"--bots: two bots are called {sorted({n for n in names if names.count(n) > 1})}: "
+            "give them labels, LABEL=AGENT or LABEL=cmd:COMMAND"
+        )
     for bot in bots:  # a missing file or class is an error now, not in a worker
         if bot.command is None and resolve(bot.agent or bot.name).game != "birds":
-            raise UsageError(f"--bots: {bot.agent or bot.name} is a Ms. Pac-Man agent; a tournament plays "
-                             "Angry Birds level packs")
+            raise UsageError(
+                f"--bots: {bot.agent or bot.name} is a Ms. Pac-Man agent; a tournament plays Angry Birds level packs"
+            )
     return bots
 
 
@@ -121,10 +126,14 @@ class TournamentConfig:
     def settings(self) -> dict:
         """Everything the results depend on, as stored in ``tournament.json``: bots, packs
         (with each level file's CRC, so an edited level is noticed), runs, seed, time, noise."""
-        return {"bots": [b.settings() for b in self.bots], "runs": self.runs, "seed": self.seed,
-                "level_minutes": self.level_minutes, "shot_noise": self.shot_noise,
-                "packs": {pack: {p.name: zlib.crc32(p.read_bytes()) for p in self.levels(pack)}
-                          for pack in self.packs}}
+        return {
+            "bots": [b.settings() for b in self.bots],
+            "runs": self.runs,
+            "seed": self.seed,
+            "level_minutes": self.level_minutes,
+            "shot_noise": self.shot_noise,
+            "packs": {pack: {p.name: zlib.crc32(p.read_bytes()) for p in self.levels(pack)} for pack in self.packs},
+        }
 
 
 @dataclass(frozen=True)
@@ -178,9 +187,18 @@ def plan(config: TournamentConfig, out_dir: Path) -> list[Run]:
             levels = tuple(str(p) for p in config.levels(pack))
             for bot in config.bots:
                 label = pack_label(pack)
-                out.append(Run(bot, label, run, levels, run_seed(config.seed, bot.name, label, run),
-                               config.level_minutes * 60, config.shot_noise,
-                               str(out_dir / "records" / _safe(bot.name) / str(run) / _safe(label))))
+                out.append(
+                    Run(
+                        bot,
+                        label,
+                        run,
+                        levels,
+                        run_seed(config.seed, bot.name, label, run),
+                        config.level_minutes * 60,
+                        config.shot_noise,
+                        str(out_dir / "records" / _safe(bot.name) / str(run) / _safe(label)),
+                    )
+                )
     return out
 
 

@@ -18,14 +18,26 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
-
 from matplotlib.figure import Figure
 
 from arena.charts import bar_chart, box_plot, figure, grouped_bars, legend, save
 from arena.sim.birds import load_any
 
-COLUMNS = ("pack", "level", "name", "three_stars", "bot", "runs", "mean", "std", "median", "iqr", "min", "max",
-           "win_rate")
+COLUMNS = (
+    "pack",
+    "level",
+    "name",
+    "three_stars",
+    "bot",
+    "runs",
+    "mean",
+    "std",
+    "median",
+    "iqr",
+    "min",
+    "max",
+    "win_rate",
+)
 
 
 @dataclass(frozen=True)
@@ -50,9 +62,21 @@ class LevelStats:
     def of(cls, pack: str, level: int, name: str, three_stars: int | None, bot: str, lines: list[dict]) -> LevelStats:
         s = np.array([line["score"] for line in lines], float)
         q1, q3 = np.percentile(s, [25, 75])
-        return cls(pack, level, name, three_stars, bot, len(s), float(s.mean()),
-                   float(s.std(ddof=1)) if len(s) > 1 else 0.0, float(np.median(s)), float(q3 - q1),
-                   float(s.min()), float(s.max()), float(np.mean([line["won"] for line in lines])))
+        return cls(
+            pack,
+            level,
+            name,
+            three_stars,
+            bot,
+            len(s),
+            float(s.mean()),
+            float(s.std(ddof=1)) if len(s) > 1 else 0.0,
+            float(np.median(s)),
+            float(q3 - q1),
+            float(s.min()),
+            float(s.max()),
+            float(np.mean([line["won"] for line in lines])),
+        )
 
 
 @dataclass(frozen=True)
@@ -81,21 +105,30 @@ class Summary:
 
     def markdown(self) -> str:
         """Table 7.2's layout: a row per level and bot; then the ranking."""
-        out = ["| level | 3 stars | bot | mean | std | median | IQR | min | max | won |",
-               "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+        out = [
+            "| level | 3 stars | bot | mean | std | median | IQR | min | max | won |",
+            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|",
+        ]
         last = None
         for r in self.rows:
             first = (r.pack, r.level) != last
             last = (r.pack, r.level)
-            out.append(f"| {f'{r.pack}/{r.level:02d} {r.name}' if first else ''} | "
-                       f"{(r.three_stars if r.three_stars is not None else '-') if first else ''} | {r.bot} | "
-                       f"{r.mean:.0f} | ±{r.std:.0f} | {r.median:.0f} | {r.iqr:.0f} | {r.min:.0f} | {r.max:.0f} | "
-                       f"{r.win_rate:.0%} |")
-        out += ["", "| rank | bot | sum of best scores | levels won | mean run total | std |",
-                "|---:|---|---:|---:|---:|---:|"]
+            out.append(
+                f"| {f'{r.pack}/{r.level:02d} {r.name}' if first else ''} | "
+                f"{(r.three_stars if r.three_stars is not None else '-') if first else ''} | {r.bot} | "
+                f"{r.mean:.0f} | ±{r.std:.0f} | {r.median:.0f} | {r.iqr:.0f} | {r.min:.0f} | {r.max:.0f} | "
+                f"{r.win_rate:.0%} |"
+            )
+        out += [
+            "",
+            "| rank | bot | sum of best scores | levels won | mean run total | std |",
+            "|---:|---|---:|---:|---:|---:|",
+        ]
         for k, s in enumerate(self.ranking, 1):
-            out.append(f"| {k} | {s.bot} | {s.best_total} | {s.levels_won}/{s.levels} | {s.mean_run_total:.0f} | "
-                       f"±{s.std_run_total:.0f} |")
+            out.append(
+                f"| {k} | {s.bot} | {s.best_total} | {s.levels_won}/{s.levels} | {s.mean_run_total:.0f} | "
+                f"±{s.std_run_total:.0f} |"
+            )
         return "\n".join(out)
 
     def csv(self) -> str:
@@ -118,8 +151,11 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]])
         for number, path in enumerate(paths, 1):
             stars = load_any(path).stars
             three = stars[2] if len(stars) >= 3 else None
-            rows += [LevelStats.of(pack, number, path.stem, three, bot, by[(pack, number, bot)])
-                     for bot in bots if (pack, number, bot) in by]
+            rows += [
+                LevelStats.of(pack, number, path.stem, three, bot, by[(pack, number, bot)])
+                for bot in bots
+                if (pack, number, bot) in by
+            ]
     ranking = []
     n_levels = sum(len(p) for p in levels.values())
     for bot in bots:
@@ -132,25 +168,36 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]])
             totals[line["run"]] = totals.get(line["run"], 0) + line["score"]
         t = np.array(list(totals.values()) or [0], float)
         won = len({(line["pack"], line["level"]) for line in mine if line["won"]})
-        ranking.append(Standing(bot, sum(best.values()), won, n_levels, float(t.mean()),
-                                float(t.std(ddof=1)) if len(t) > 1 else 0.0))
+        ranking.append(
+            Standing(
+                bot, sum(best.values()), won, n_levels, float(t.mean()), float(t.std(ddof=1)) if len(t) > 1 else 0.0
+            )
+        )
     ranking.sort(key=lambda s: -s.best_total)
     return Summary(rows, ranking, bots)
 
 
-def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str],
-                 three_stars: list[int | None]) -> Figure:
+def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str], three_stars: list[int | None]) -> Figure:
     """``pack``'s levels 1..``levels``: above, each bot's scores over its runs as a box per level
     and the level's 3-star threshold (``three_stars[n - 1]``, None: none) as a dashed line;
     below, the runs each bot won on each level (the axis up to the most runs a level had)."""
     groups = [f"{n:02d}" for n in range(1, levels + 1)]
     mine = [line for line in lines if line["pack"] == pack]
-    scores = {bot: [[line["score"] for line in mine if line["bot"] == bot and line["level"] == n]
-                    for n in range(1, levels + 1)] for bot in bots}
-    wins = {bot: [sum(line["won"] for line in mine if line["bot"] == bot and line["level"] == n)
-                  for n in range(1, levels + 1)] for bot in bots}
-    fig, (above, below) = figure(2, 1, size=(min(max(6.4, 1.5 + 0.16 * levels * len(bots)), 24.0), 5.6),
-                                 sharex=True, height_ratios=(3, 1))
+    scores = {
+        bot: [
+            [line["score"] for line in mine if line["bot"] == bot and line["level"] == n] for n in range(1, levels + 1)
+        ]
+        for bot in bots
+    }
+    wins = {
+        bot: [
+            sum(line["won"] for line in mine if line["bot"] == bot and line["level"] == n) for n in range(1, levels + 1)
+        ]
+        for bot in bots
+    }
+    fig, (above, below) = figure(
+        2, 1, size=(min(max(6.4, 1.5 + 0.16 * levels * len(bots)), 24.0), 5.6), sharex=True, height_ratios=(3, 1)
+    )
     box_plot(above, groups, scores, marks=three_stars, mark_label="3-star threshold")
     grouped_bars(below, groups, wins)
     above.set(title=f"{pack}: score per level over the runs", ylabel="score")
@@ -160,8 +207,9 @@ def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str],
     return fig
 
 
-def write_summary(summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path,
-                  suffix: str = ".png") -> None:
+def write_summary(
+    summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path, suffix: str = ".png"
+) -> None:
     """``summary.md``, ``summary.csv`` and the charts ``plots/scores-<pack>`` and ``plots/wins``
     (``suffix``: .png, .svg or .pdf); their paths go to ``summary.files``."""
     md, table = out_dir / "summary.md", out_dir / "summary.csv"
@@ -170,8 +218,9 @@ def write_summary(summary: Summary, lines: list[dict], levels: dict[str, list[Pa
     summary.files += [md, table]
     three = {(r.pack, r.level): r.three_stars for r in summary.rows}
     for pack, paths in levels.items():
-        chart = scores_chart(pack, len(paths), lines, summary.bots, [three.get((pack, n)) for n in
-                                                                       range(1, len(paths) + 1)])
+        chart = scores_chart(
+            pack, len(paths), lines, summary.bots, [three.get((pack, n)) for n in range(1, len(paths) + 1)]
+        )
         summary.files.append(save(chart, out_dir / "plots" / f"scores-{pack}{suffix}"))
     wins = [sum(line["won"] for line in lines if line["bot"] == bot) for bot in summary.bots]
     plays = [sum(line["bot"] == bot for line in lines) for bot in summary.bots]

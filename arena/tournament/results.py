@@ -17,8 +17,9 @@ SETTINGS, RESULTS = "tournament.json", "results.jsonl"
 
 def open_results(config: TournamentConfig, out_dir: Path) -> list[dict]:
     """Make or resume ``out_dir``: the lines of its complete runs (a kill's partial lines dropped)."""
-    inside = [pack for pack in config.packs for p in config.levels(pack)
-              if p.resolve().is_relative_to(out_dir.resolve())]
+    inside = [
+        pack for pack in config.packs for p in config.levels(pack) if p.resolve().is_relative_to(out_dir.resolve())
+    ]
     if inside:
         raise ValueError(f"-o {out_dir}: the pack {inside[0]!r} is inside it; write the tournament elsewhere")
     settings = config.settings()

@@ -106,8 +106,15 @@ def play_run(run: Run) -> list[dict]:
     if run.bot.command is None:
         with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise) as server:
             agent = make_agent(run.bot.agent or run.bot.name, run.seed)
-            play(agent, *server.server_address[:2], team=TEAM, retries=int(run.level_seconds // MIN_SHOT_SECONDS),
-                 log=None, clock=lambda: server.sim_seconds, level_seconds=run.level_seconds)
+            play(
+                agent,
+                *server.server_address[:2],
+                team=TEAM,
+                retries=int(run.level_seconds // MIN_SHOT_SECONDS),
+                log=None,
+                clock=lambda: server.sim_seconds,
+                level_seconds=run.level_seconds,
+            )
     elif run.bot.fixed_port:
         with _port_lock(AIBIRDS_PORT):
             _play_external(run, paths, folder, AIBIRDS_PORT)
@@ -121,10 +128,21 @@ def result_lines(run: Run, visits: list[Visit]) -> list[dict]:
     bot may come back) counts its best score and all its shots and time, as a competition does."""
     levels: dict[int, dict] = {}
     for v in visits:
-        line = levels.setdefault(v.level, {
-            "bot": run.bot.name, "pack": run.pack, "run": run.run, "level": v.level,
-            "name": Path(run.levels[v.level - 1]).stem, "score": 0, "won": False, "shots": 0,
-            "sim_seconds": 0.0, "wall_seconds": 0.0})
+        line = levels.setdefault(
+            v.level,
+            {
+                "bot": run.bot.name,
+                "pack": run.pack,
+                "run": run.run,
+                "level": v.level,
+                "name": Path(run.levels[v.level - 1]).stem,
+                "score": 0,
+                "won": False,
+                "shots": 0,
+                "sim_seconds": 0.0,
+                "wall_seconds": 0.0,
+            },
+        )
         line["score"] = max(line["score"], v.score)
         line["won"] = line["won"] or v.won
         line["shots"] += v.shots

@@ -89,8 +89,10 @@ class AngryBER:
         if ensemble.variant not in VARIANTS:
             raise ValueError(f"the model is for {ensemble.variant!r}, not an AngryBER variant ({', '.join(VARIANTS)})")
         if ensemble.basis.D != len(VARIANTS[ensemble.variant]):
-            raise ValueError(f"the model's basis has {ensemble.basis.D} features, {ensemble.variant} uses "
-                             f"{len(VARIANTS[ensemble.variant])}")
+            raise ValueError(
+                f"the model's basis has {ensemble.basis.D} features, {ensemble.variant} uses "
+                f"{len(VARIANTS[ensemble.variant])}"
+            )
         self.ensemble = ensemble
         self.name = ensemble.variant
         self.planner = planner or TrajectoryPlanner()
@@ -152,9 +154,11 @@ class AngryBER:
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
         node = target.node
         self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
-        note = (f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
-                f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
-                f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}")
+        note = (
+            f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
+            f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
+            f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}"
+        )
         return Decision(release.shot(sling, tap), aim, note)
 
     def _untried(self, d: Deliberation, chosen: int, shot: int) -> int:
@@ -199,4 +203,6 @@ class AngryBER:
         release = releases[0]
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
-        return Decision(release.shot(sling, tap), aim, f"{what} at ({aim[0]:.0f}, {aim[1]:.0f}), low, {bird} tap {tap} ms")
+        return Decision(
+            release.shot(sling, tap), aim, f"{what} at ({aim[0]:.0f}, {aim[1]:.0f}), low, {bird} tap {tap} ms"
+        )

@@ -124,8 +124,9 @@ class GaussianBasis:
         return out[0] if x.ndim == 1 else out
 
     @classmethod
-    def fit(cls, X: np.ndarray, M: int = 150, *, method: str = LINKAGE,
-            variance_floor: float = VARIANCE_FLOOR) -> GaussianBasis:
+    def fit(
+        cls, X: np.ndarray, M: int = 150, *, method: str = LINKAGE, variance_floor: float = VARIANCE_FLOOR
+    ) -> GaussianBasis:
         """Cluster the sample ``X`` (n x D) into at most ``M`` clusters (see the module
         docstring for the linkage, the standardisation, the floor and when fewer than M
         come out); one basis function per cluster, in fcluster's label order.
@@ -141,8 +142,10 @@ class GaussianBasis:
         if isinstance(M, bool) or not isinstance(M, (int, np.integer)) or M < 1:
             raise ValueError(f"GaussianBasis.fit: M must be a positive integer, got {M!r}")
         if method not in _METRIC_FREE_LINKAGES:
-            raise ValueError(f"GaussianBasis.fit: linkage {method!r} is not defined for the standardised "
-                             f"Euclidean distance; use one of {', '.join(_METRIC_FREE_LINKAGES)}")
+            raise ValueError(
+                f"GaussianBasis.fit: linkage {method!r} is not defined for the standardised "
+                f"Euclidean distance; use one of {', '.join(_METRIC_FREE_LINKAGES)}"
+            )
         if not variance_floor > 0:
             raise ValueError(f"GaussianBasis.fit: variance_floor must be positive, got {variance_floor!r}")
         scale = X.var(axis=0)
@@ -172,8 +175,7 @@ class GaussianBasis:
         return {f"{prefix}means": self.means, f"{prefix}variances": self.variances}
 
     @classmethod
-    def from_arrays(cls, entries: dict[str, np.ndarray], path: str | Path,
-                    prefix: str = "basis_") -> GaussianBasis:
+    def from_arrays(cls, entries: dict[str, np.ndarray], path: str | Path, prefix: str = "basis_") -> GaussianBasis:
         """The basis stored by :meth:`to_arrays` in the entries read from ``path``."""
         means = modelfile.entry(entries, f"{prefix}means", (-1, -1), path)
         variances = modelfile.entry(entries, f"{prefix}variances", means.shape, path)

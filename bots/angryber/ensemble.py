@@ -44,8 +44,8 @@ the earlier candidate wins).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Iterable, Sequence
 
 import numpy as np
 from scipy.linalg import cho_solve, solve_triangular
@@ -166,8 +166,9 @@ class Ensemble:
     loaded model can be checked against the agent that uses it.
     """
 
-    def __init__(self, basis: GaussianBasis, *, variant: str = "", alpha: float = ALPHA,
-                 beta: float = BETA, C: float = C_UCB) -> None:
+    def __init__(
+        self, basis: GaussianBasis, *, variant: str = "", alpha: float = ALPHA, beta: float = BETA, C: float = C_UCB
+    ) -> None:
         if not (C >= 0 and np.isfinite(C)):
             raise ValueError(f"Ensemble: C must be finite and non-negative, got {C!r}")
         self.basis, self.variant, self.alpha, self.beta, self.C = basis, variant, float(alpha), float(beta), float(C)
@@ -235,15 +236,24 @@ class Ensemble:
         to one compressed .npz; a precision matrix is symmetric, so only its upper triangle
         (row by row) is stored: 35 x 11,325 numbers for M = 150, about 3 MB."""
         regs = [self.regressors[k] for k in self._keys()]
-        modelfile.write(path, FORMAT, VERSION, {
-            **self.basis.to_arrays(),
-            "variant": np.str_(self.variant), "alpha": np.float64(self.alpha), "beta": np.float64(self.beta),
-            "C": np.float64(self.C), "N": np.int64(self.N),
-            "target_classes": np.array(TARGET_CLASSES), "birds": np.array(BIRDS),
-            "precision_upper": np.array([r.precision[np.triu_indices(self.basis.M)] for r in regs]),
-            "mu": np.array([r.mu for r in regs]),
-            "n": np.array([r.n for r in regs], dtype=np.int64),
-        })
+        modelfile.write(
+            path,
+            FORMAT,
+            VERSION,
+            {
+                **self.basis.to_arrays(),
+                "variant": np.str_(self.variant),
+                "alpha": np.float64(self.alpha),
+                "beta": np.float64(self.beta),
+                "C": np.float64(self.C),
+                "N": np.int64(self.N),
+                "target_classes": np.array(TARGET_CLASSES),
+                "birds": np.array(BIRDS),
+                "precision_upper": np.array([r.precision[np.triu_indices(self.basis.M)] for r in regs]),
+                "mu": np.array([r.mu for r in regs]),
+                "n": np.array([r.n for r in regs], dtype=np.int64),
+            },
+        )
 
     @classmethod
     def load(cls, path: str | Path) -> Ensemble:
@@ -268,12 +278,14 @@ class Ensemble:
         if np.any(n < 0) or N != int(n.sum()):
             raise modelfile.ModelFileError(f"{path}: plays n (sum {int(n.sum())}) and N = {N} disagree")
         try:
-            model = cls(basis, variant=variant, alpha=float(scalar["alpha"]), beta=float(scalar["beta"]),
-                        C=float(scalar["C"]))
+            model = cls(
+                basis, variant=variant, alpha=float(scalar["alpha"]), beta=float(scalar["beta"]), C=float(scalar["C"])
+            )
             for k, key in enumerate(cls._keys()):
                 try:
-                    model.regressors[key] = BayesianRegressor.from_state(precision[k], mu[k], int(n[k]),
-                                                                         model.alpha, model.beta)
+                    model.regressors[key] = BayesianRegressor.from_state(
+                        precision[k], mu[k], int(n[k]), model.alpha, model.beta
+                    )
                 except ValueError as exc:
                     raise ValueError(f"regressor {key}: {exc}") from None
         except ValueError as exc:

@@ -60,8 +60,13 @@ class Target:
     egg: bool = False
 
 
-def feasible_targets(tree: SceneTree, scene: Scene, planner: TrajectoryPlanner | None = None,
-                     bird: str | None = None, radius: float | None = None) -> list[Target]:
+def feasible_targets(
+    tree: SceneTree,
+    scene: Scene,
+    planner: TrajectoryPlanner | None = None,
+    bird: str | None = None,
+    radius: float | None = None,
+) -> list[Target]:
     """The feasible nodes of ``tree`` (built from ``scene.objects``) for ``bird`` (a colour,
     default the sling bird's), in node order, each with its shot. ``radius`` is the bird's
     (default the sling bird's). No sling, no targets."""
@@ -92,8 +97,9 @@ def _sling(scene: Scene) -> Sling:
     return scene.sling
 
 
-def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
-                   r: float) -> Target | None:
+def _direct_target(
+    planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject], r: float
+) -> Target | None:
     x0, y0, x1, y1 = node.extent
     aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
     releases: dict[int, list[Release]] = {}
@@ -108,21 +114,31 @@ def _direct_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacl
     return None
 
 
-def _reaches(planner: TrajectoryPlanner, scene: Scene, release: Release, node: Node,
-             obstacles: Sequence[SceneObject], r: float) -> bool:
+def _reaches(
+    planner: TrajectoryPlanner, scene: Scene, release: Release, node: Node, obstacles: Sequence[SceneObject], r: float
+) -> bool:
     """Whether the path touches one of the node's members no later than any other obstacle
     (a bird touching two objects at once, at a corner, touches the node)."""
     own = _first_hit(planner, scene, release, node.members, r)
     if own is None:
         return False
-    others = [o for o in _on_the_way(planner, scene, release, obstacles, own.point[0], r)
-              if not any(o is m for m in node.members)]
+    others = [
+        o
+        for o in _on_the_way(planner, scene, release, obstacles, own.point[0], r)
+        if not any(o is m for m in node.members)
+    ]
     first = _first_hit(planner, scene, release, others, r, until=own.point[0])
     return first is None or first.point[0] >= own.point[0]
 
 
-def _first_hit(planner: TrajectoryPlanner, scene: Scene, release: Release, objects: Sequence[SceneObject],
-               r: float, until: float = math.inf) -> Hit | None:
+def _first_hit(
+    planner: TrajectoryPlanner,
+    scene: Scene,
+    release: Release,
+    objects: Sequence[SceneObject],
+    r: float,
+    until: float = math.inf,
+) -> Hit | None:
     """``planner.first_hit`` among ``objects`` (None: none of them is touched before the
     bird's centre passes ``until``), asked one object at a time from the left: the disc
     cannot touch an object before its centre is within ``r`` of the object's left edge,
@@ -137,8 +153,9 @@ def _first_hit(planner: TrajectoryPlanner, scene: Scene, release: Release, objec
     return best
 
 
-def _egg_target(planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject],
-                r: float) -> Target | None:
+def _egg_target(
+    planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject], r: float
+) -> Target | None:
     x = node.centre[0]
     drop = (x, node.extent[1] - EGG_DROP_RADII * max(r, 1.0))
     if not _egg_lands_on(node, obstacles, drop):
@@ -176,8 +193,9 @@ def vertical_span(o: SceneObject, x: float) -> tuple[float, float] | None:
     return (min(ys), max(ys)) if ys else None
 
 
-def _on_the_way(planner: TrajectoryPlanner, scene: Scene, release: Release, objects: Sequence[SceneObject],
-                x_limit: float, r: float) -> list[SceneObject]:
+def _on_the_way(
+    planner: TrajectoryPlanner, scene: Scene, release: Release, objects: Sequence[SceneObject], x_limit: float, r: float
+) -> list[SceneObject]:
     """The objects a path's disc of radius ``r`` may touch while its centre is left of
     ``x_limit``: those whose extent, grown by ``r``, the path's y-range over the grown
     extent's x-range (cut at ``x_limit``) meets."""

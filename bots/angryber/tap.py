@@ -58,8 +58,15 @@ def tap_fraction(bird: str, release: Release, rng: Uniform) -> float:
     return 0.0
 
 
-def tap_time(bird: str, planner: TrajectoryPlanner, sling: Sling, release: Release, target_point: Point,
-             first_hit_point: Point | None, rng: Uniform) -> int:
+def tap_time(
+    bird: str,
+    planner: TrajectoryPlanner,
+    sling: Sling,
+    release: Release,
+    target_point: Point,
+    first_hit_point: Point | None,
+    rng: Uniform,
+) -> int:
     """The tap time (ms after release, 0 = no tap) for ``bird`` (a colour: 'red', 'blue',
     'yellow', 'white', 'black') shot with ``release`` at ``target_point``, its path first
     touching something at ``first_hit_point`` (None: nothing before the ground)."""

@@ -158,11 +158,10 @@ class _Group:
     members: tuple[SceneObject, ...]
     extent: Extent
 
-    def merged(self, other: "_Group") -> "_Group":
+    def merged(self, other: _Group) -> _Group:
         a, b = self.extent, other.extent
         members = tuple(sorted(self.members + other.members, key=lambda o: (o.extent[0], o.extent[1])))
-        return _Group(self.target_class, members,
-                      (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])))
+        return _Group(self.target_class, members, (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])))
 
 
 def tree_objects(objects: Iterable[SceneObject]) -> list[SceneObject]:
@@ -207,11 +206,19 @@ def _merge_one(groups: list[_Group], tol: float, vertical: bool) -> bool:
     cls = np.array([TARGET_CLASSES.index(c) for c in classes])
     ok = (cls[:, None] == cls[None]) & np.array([c not in UNMERGEABLE for c in classes])[:, None]
     if vertical:  # a on top of b
-        ok &= ((np.abs(x0[:, None] - x0[None]) <= tol) & (np.abs(x1[:, None] - x1[None]) <= tol)
-               & (np.abs(y1[:, None] - y0[None]) <= tol) & (y0[:, None] + y1[:, None] < y0[None] + y1[None]))
+        ok &= (
+            (np.abs(x0[:, None] - x0[None]) <= tol)
+            & (np.abs(x1[:, None] - x1[None]) <= tol)
+            & (np.abs(y1[:, None] - y0[None]) <= tol)
+            & (y0[:, None] + y1[:, None] < y0[None] + y1[None])
+        )
     else:  # a left of b
-        ok &= ((np.abs(y0[:, None] - y0[None]) <= tol) & (np.abs(y1[:, None] - y1[None]) <= tol)
-               & (np.abs(x1[:, None] - x0[None]) <= tol) & (x0[:, None] + x1[:, None] < x0[None] + x1[None]))
+        ok &= (
+            (np.abs(y0[:, None] - y0[None]) <= tol)
+            & (np.abs(y1[:, None] - y1[None]) <= tol)
+            & (np.abs(x1[:, None] - x0[None]) <= tol)
+            & (x0[:, None] + x1[:, None] < x0[None] + x1[None])
+        )
     pairs = np.argwhere(ok)
     if not len(pairs):
         return False
@@ -264,8 +271,18 @@ def _assemble(groups: list[_Group], complete_size: int) -> SceneTree:
     for a, b in parent_pairs(ext):
         parents[new_id[b]].append(new_id[a])
         children[new_id[a]].append(new_id[b])
-    nodes = tuple(Node(n, level, index, groups[i].target_class, groups[i].members, groups[i].extent,
-                       float(sum(o.area for o in groups[i].members)), tuple(sorted(parents[n])),
-                       tuple(sorted(children[n])))
-                  for n, (level, index, i) in enumerate(order))
+    nodes = tuple(
+        Node(
+            n,
+            level,
+            index,
+            groups[i].target_class,
+            groups[i].members,
+            groups[i].extent,
+            float(sum(o.area for o in groups[i].members)),
+            tuple(sorted(parents[n])),
+            tuple(sorted(children[n])),
+        )
+        for n, (level, index, i) in enumerate(order)
+    )
     return SceneTree(nodes, complete_size)

@@ -65,8 +65,14 @@ class RLPacmanConfig:
     prior: float = 10.0  # Q0(s, a) = 0 for a = s5 (the target's direction), -prior otherwise
 
     def td(self) -> TDConfig:
-        return TDConfig(alpha=self.alpha, lam=self.lam, gamma=self.gamma, trace="replacing",
-                        epsilon=self.epsilon, epsilon_decay=self.epsilon_decay)
+        return TDConfig(
+            alpha=self.alpha,
+            lam=self.lam,
+            gamma=self.gamma,
+            trace="replacing",
+            epsilon=self.epsilon,
+            epsilon_decay=self.epsilon_decay,
+        )
 
 
 def initial_q(prior: float) -> np.ndarray:
@@ -105,8 +111,14 @@ class RLPacman:
 
     name = "rl-pacman"
 
-    def __init__(self, config: RLPacmanConfig = RLPacmanConfig(), seed: int | None = 0,
-                 q: np.ndarray | None = None, episodes: int = 0, learning: bool = False):
+    def __init__(
+        self,
+        config: RLPacmanConfig = RLPacmanConfig(),
+        seed: int | None = 0,
+        q: np.ndarray | None = None,
+        episodes: int = 0,
+        learning: bool = False,
+    ):
         self.config = config
         q = initial_q(config.prior) if q is None else q
         self.learner = TabularSarsaLambda(N_STATES, N_ACTIONS, config.td(), seed=seed, q=q)
@@ -151,15 +163,27 @@ class RLPacman:
         if self._state is None or self._action is None:
             raise RuntimeError("observe() before act()")
         nxt = self.state_index(outcome.observation.view)
-        self.learner.observe(Transition(self._state, self._action, reward(outcome.events, self.config), nxt,
-                                        outcome.terminated, outcome.truncated))
+        self.learner.observe(
+            Transition(
+                self._state,
+                self._action,
+                reward(outcome.events, self.config),
+                nxt,
+                outcome.terminated,
+                outcome.truncated,
+            )
+        )
         self._state = None
 
     # -- model files ----------------------------------------------------------------
 
     def save(self, path: str | Path) -> None:
-        modelfile.write(path, MODEL_FORMAT, MODEL_VERSION, {
-            "q": self.q, "episodes": np.int64(self.episodes), "config": np.str_(json.dumps(asdict(self.config)))})
+        modelfile.write(
+            path,
+            MODEL_FORMAT,
+            MODEL_VERSION,
+            {"q": self.q, "episodes": np.int64(self.episodes), "config": np.str_(json.dumps(asdict(self.config)))},
+        )
 
     @classmethod
     def load(cls, path: str | Path, seed: int | None = 0, learning: bool = False) -> RLPacman:

@@ -51,8 +51,13 @@ class Observation:
     def from_symbolic(cls, state: dict[str, Any]) -> Observation:
         """The observation of the server's symbolic state (id 73); ValueError if it is malformed."""
         try:
-            return cls(view_from_symbolic(state), int(state["tick"]), int(state["level"]), int(state["score"]),
-                       int(state["lives"]))
+            return cls(
+                view_from_symbolic(state),
+                int(state["tick"]),
+                int(state["level"]),
+                int(state["score"]),
+                int(state["lives"]),
+            )
         except KeyError as e:
             raise ValueError(f"symbolic state: missing {e}") from None
 

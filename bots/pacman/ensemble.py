@@ -22,8 +22,8 @@ names, their Q-tables (k x 2048 x 4), the bandit's counts and reward sums, ``c``
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -42,8 +42,15 @@ DEFAULT_TACTICS = ("thesis", "survival", "greedy", "hunter")
 class TacticPacman(RLPacman):
     """RL-PacMan whose state is read with ``tactic`` (learning and playing as RL-PacMan)."""
 
-    def __init__(self, tactic: Tactic = THESIS, config: RLPacmanConfig = RLPacmanConfig(), seed: int | None = 0,
-                 q: np.ndarray | None = None, episodes: int = 0, learning: bool = False):
+    def __init__(
+        self,
+        tactic: Tactic = THESIS,
+        config: RLPacmanConfig = RLPacmanConfig(),
+        seed: int | None = 0,
+        q: np.ndarray | None = None,
+        episodes: int = 0,
+        learning: bool = False,
+    ):
         super().__init__(config, seed=seed, q=q, episodes=episodes, learning=learning)
         self.tactic = tactic
         self.name = f"rl-pacman-{tactic.name}"
@@ -58,8 +65,14 @@ class TacticEnsemble:
 
     name = "ensemble"
 
-    def __init__(self, members: Sequence[TacticPacman], c: float = 2 ** 0.5, score_scale: float = 5000.0,
-                 counts: np.ndarray | None = None, sums: np.ndarray | None = None):
+    def __init__(
+        self,
+        members: Sequence[TacticPacman],
+        c: float = 2**0.5,
+        score_scale: float = 5000.0,
+        counts: np.ndarray | None = None,
+        sums: np.ndarray | None = None,
+    ):
         if not members:
             raise ValueError("a tactic ensemble needs at least one member")
         if score_scale <= 0:
@@ -127,10 +140,19 @@ class TacticEnsemble:
     # -- files ---------------------------------------------------------------------
 
     def save(self, path: str | Path) -> None:
-        modelfile.write(path, ENSEMBLE_FORMAT, ENSEMBLE_VERSION, {
-            "tactics": np.array(self.tactics), "q": np.stack([m.q for m in self.members]),
-            "counts": self.counts, "sums": self.sums, "c": np.float64(self.c),
-            "score_scale": np.float64(self.score_scale)})
+        modelfile.write(
+            path,
+            ENSEMBLE_FORMAT,
+            ENSEMBLE_VERSION,
+            {
+                "tactics": np.array(self.tactics),
+                "q": np.stack([m.q for m in self.members]),
+                "counts": self.counts,
+                "sums": self.sums,
+                "c": np.float64(self.c),
+                "score_scale": np.float64(self.score_scale),
+            },
+        )
 
     @classmethod
     def load(cls, path: str | Path, seed: int | None = 0) -> TacticEnsemble:
@@ -146,8 +168,13 @@ class TacticEnsemble:
         except ValueError as e:
             raise ModelFileError(f"{path}: entry 'tactics': {e}") from None
         members = [TacticPacman(t, seed=seed, q=q[i].copy()) for i, t in enumerate(tactics)]
-        return cls(members, float(modelfile.entry(entries, "c", (), path)),
-                   float(modelfile.entry(entries, "score_scale", (), path)), counts, sums)
+        return cls(
+            members,
+            float(modelfile.entry(entries, "c", (), path)),
+            float(modelfile.entry(entries, "score_scale", (), path)),
+            counts,
+            sums,
+        )
 
 
 def shipped_ensemble() -> Path:

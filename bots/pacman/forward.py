@@ -73,8 +73,22 @@ def model_tables(graph: MazeGraph) -> ModelTables:
 class Sim:
     """One state of the model; :meth:`step` advances it one tick, :meth:`copy` forks it."""
 
-    __slots__ = ("t", "rules", "pac", "pac_dir", "gnode", "gdir", "gacc", "gedible", "pellet", "left",
-                 "score", "dead", "eaten_seq", "rng")
+    __slots__ = (
+        "t",
+        "rules",
+        "pac",
+        "pac_dir",
+        "gnode",
+        "gdir",
+        "gacc",
+        "gedible",
+        "pellet",
+        "left",
+        "score",
+        "dead",
+        "eaten_seq",
+        "rng",
+    )
 
     def __init__(self, view: View, rules: ModelRules = ModelRules(), rng: random.Random | None = None):
         self.t = model_tables(view.graph)

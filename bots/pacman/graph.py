@@ -24,9 +24,9 @@ Directions follow the thesis' order (Sec. 6.3.1): 0 north, 1 west, 2 south, 3 ea
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Sequence
 
 import numpy as np
 

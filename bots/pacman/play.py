@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import statistics
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from arena.bots.client import TEAM, BirdsClient, TimeUp
 from arena.bots.pacman.contract import Agent, Observation, Outcome
@@ -63,8 +64,15 @@ class GameResult:
     time_up: bool = False  # the round's time ran out during this game
 
 
-def play_game(agent: Agent, client: PacmanClient, realtime: bool = False, max_ticks: int = 100_000,
-              tick_seconds: float = 0.04, log: Callable[[str], None] | None = None, maze: int = 1) -> GameResult:
+def play_game(
+    agent: Agent,
+    client: PacmanClient,
+    realtime: bool = False,
+    max_ticks: int = 100_000,
+    tick_seconds: float = 0.04,
+    log: Callable[[str], None] | None = None,
+    maze: int = 1,
+) -> GameResult:
     """Play the connection's current game (begun on 1-based ``maze``) until it is over (or
     ``max_ticks``, or the round's time is up: then the result so far, with ``time_up``)."""
     result = GameResult(0, 0, 0, 0)
@@ -76,8 +84,15 @@ def play_game(agent: Agent, client: PacmanClient, realtime: bool = False, max_ti
         return result
 
 
-def _play(agent: Agent, client: PacmanClient, result: GameResult, realtime: bool, max_ticks: int,
-          tick_seconds: float, log: Callable[[str], None] | None) -> GameResult:
+def _play(
+    agent: Agent,
+    client: PacmanClient,
+    result: GameResult,
+    realtime: bool,
+    max_ticks: int,
+    tick_seconds: float,
+    log: Callable[[str], None] | None,
+) -> GameResult:
     last_tick, events, moved = -1, 0, False
     while True:
         state = client.pacman_state()
@@ -105,9 +120,17 @@ def _play(agent: Agent, client: PacmanClient, result: GameResult, realtime: bool
             result.score, result.ticks = reply.score, reply.tick
 
 
-def play_games(agent: Agent, host: str, port: int, games: int = 1, team: int = TEAM, maze: int = 1,
-               realtime: bool = False, max_ticks: int = 100_000,
-               log: Callable[[str], None] | None = None) -> list[GameResult]:
+def play_games(
+    agent: Agent,
+    host: str,
+    port: int,
+    games: int = 1,
+    team: int = TEAM,
+    maze: int = 1,
+    realtime: bool = False,
+    max_ticks: int = 100_000,
+    log: Callable[[str], None] | None = None,
+) -> list[GameResult]:
     """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel)."""
     out = []
     with PacmanClient(host, port) as client:
@@ -122,8 +145,10 @@ def play_games(agent: Agent, host: str, port: int, games: int = 1, team: int = T
             out.append(play_game(agent, client, realtime, max_ticks, log=log, maze=maze))
             r = out[-1]
             if log:
-                log(f"game {k + 1}: score {r.score}, {r.ticks} ticks, level {r.level + 1}"
-                    + (" (the round's time is up)" if r.time_up else ""))
+                log(
+                    f"game {k + 1}: score {r.score}, {r.ticks} ticks, level {r.level + 1}"
+                    + (" (the round's time is up)" if r.time_up else "")
+                )
             if r.time_up:
                 break
     return out
@@ -135,6 +160,8 @@ def summary(results: list[GameResult], realtime: bool = False) -> str:
     if not times:
         return f"{len(results)} games"
     p99 = times[min(len(times) - 1, int(0.99 * len(times)))]
-    return (f"{len(results)} games, average score {statistics.fmean(r.score for r in results):.0f}, "
-            f"max {max(r.score for r in results)}; decision {statistics.median(times):.2f} ms median, "
-            f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if realtime else ""))
+    return (
+        f"{len(results)} games, average score {statistics.fmean(r.score for r in results):.0f}, "
+        f"max {max(r.score for r in results)}; decision {statistics.median(times):.2f} ms median, "
+        f"{p99:.2f} ms p99" + (f", {sum(r.late for r in results)} late" if realtime else "")
+    )

@@ -65,7 +65,7 @@ from arena.bots.pacman.graph import UNREACHABLE, MazeGraph, maze_graph
 
 THREAT_DISTANCE = 8  # a ghost fewer than 8 steps away may threaten (Sec. 6.3.1)
 EDIBLE_DISTANCE = 5  # an edible ghost at most 5 steps away is the target (Sec. 6.3.1)
-N_STATES = 4 * 2 ** 9
+N_STATES = 4 * 2**9
 DIRECTION_NAMES = ("north", "west", "south", "east")
 
 
@@ -79,9 +79,15 @@ class Tactic(NamedTuple):
 
 
 THESIS = Tactic("thesis")
-TACTICS = {t.name: t for t in (THESIS, Tactic("survival", threat_distance=UNREACHABLE),
-                               Tactic("greedy", threat_distance=3, safe_food=False),
-                               Tactic("hunter", edible_distance=UNREACHABLE))}
+TACTICS = {
+    t.name: t
+    for t in (
+        THESIS,
+        Tactic("survival", threat_distance=UNREACHABLE),
+        Tactic("greedy", threat_distance=3, safe_food=False),
+        Tactic("hunter", edible_distance=UNREACHABLE),
+    )
+}
 
 
 def tactic_named(name: str) -> Tactic:
@@ -172,8 +178,11 @@ def safe_junctions(view: View) -> np.ndarray:
     if theirs is None:
         return nodes[nodes != pac]
     mine = g.dist[pac]
-    safe = [j for j, links in zip(nodes, g.links)
-            if j != pac and mine[j] < theirs[j] and any(mine[j] + length < theirs[k] for k, length in links)]
+    safe = [
+        j
+        for j, links in zip(nodes, g.links)
+        if j != pac and mine[j] < theirs[j] and any(mine[j] + length < theirs[k] for k, length in links)
+    ]
     return np.array(safe, dtype=np.intp)
 
 
@@ -209,8 +218,9 @@ def _escape(view: View, safe: np.ndarray, threat: tuple[int, ...]) -> int:
     return int(nodes[order[0]])
 
 
-def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | None = None,
-           tactic: Tactic = THESIS) -> int:
+def target(
+    view: View, threats: list[Ghost] | None = None, safe: np.ndarray | None = None, tactic: Tactic = THESIS
+) -> int:
     """The node s5 points to under ``tactic`` (see the module docstring); her own tile when there is none."""
     g, pac = view.graph, view.pac
     threats = threatening(view, tactic.threat_distance) if threats is None else threats
@@ -220,8 +230,11 @@ def target(view: View, threats: list[Ghost] | None = None, safe: np.ndarray | No
         if len(power):
             safe = np.concatenate([safe, power])
         return _escape(view, safe, threat_directions(view, threats))
-    edible = [gh.node for gh in view.ghosts if gh.node >= 0 and gh.edible > 0
-              and g.dist[pac, gh.node] <= tactic.edible_distance]
+    edible = [
+        gh.node
+        for gh in view.ghosts
+        if gh.node >= 0 and gh.edible > 0 and g.dist[pac, gh.node] <= tactic.edible_distance
+    ]
     if edible:
         return min(edible, key=lambda n: (g.dist[pac, n], n))
     food = np.flatnonzero(view.pellet)
@@ -277,8 +290,10 @@ def view_from_symbolic(state: dict[str, Any]) -> View:
         tile = lambda pos: g.index[(int(pos[0]), int(pos[1]))]  # noqa: E731
         pac = tile(state["pacman"]["pos"])
         pac_dir = DIRECTION_NAMES.index(state["pacman"]["dir"])
-        ghosts = tuple(Ghost(-1 if gh["in_lair"] else tile(gh["pos"]), DIRECTION_NAMES.index(gh["dir"]),
-                             int(gh["edible_time"])) for gh in state["ghosts"])
+        ghosts = tuple(
+            Ghost(-1 if gh["in_lair"] else tile(gh["pos"]), DIRECTION_NAMES.index(gh["dir"]), int(gh["edible_time"]))
+            for gh in state["ghosts"]
+        )
         pellet = np.zeros(g.n, np.uint8)
         for kind, key in ((1, "pills"), (2, "power_pills")):
             for pos in state[key]:
@@ -288,7 +303,22 @@ def view_from_symbolic(state: dict[str, Any]) -> View:
     return View(g, pac, pac_dir, ghosts, pellet)
 
 
-__all__ = ["EDIBLE_DISTANCE", "THREAT_DISTANCE", "N_STATES", "TACTICS", "THESIS", "Features", "Ghost", "Tactic",
-           "View", "dangerous", "features", "safe_junctions", "tactic_named", "target", "threat_directions",
-           "threatening",
-           "view_from_symbolic"]
+__all__ = [
+    "EDIBLE_DISTANCE",
+    "THREAT_DISTANCE",
+    "N_STATES",
+    "TACTICS",
+    "THESIS",
+    "Features",
+    "Ghost",
+    "Tactic",
+    "View",
+    "dangerous",
+    "features",
+    "safe_junctions",
+    "tactic_named",
+    "target",
+    "threat_directions",
+    "threatening",
+    "view_from_symbolic",
+]

@@ -7,7 +7,18 @@ from arena.rl.domains.pendulum import InvertedPendulum, PendulumConfig, angular_
 from arena.rl.domains.puddle import PuddleConfig, PuddleWorld, puddle_penalty
 
 __all__ = [
-    "BoyanChain", "spike_features", "FiniteMDP", "random_mdp", "MountainCar", "MountainCarConfig",
-    "THESIS", "GYMNASIUM", "InvertedPendulum", "PendulumConfig", "angular_acceleration",
-    "PuddleWorld", "PuddleConfig", "puddle_penalty",
+    "BoyanChain",
+    "spike_features",
+    "FiniteMDP",
+    "random_mdp",
+    "MountainCar",
+    "MountainCarConfig",
+    "THESIS",
+    "GYMNASIUM",
+    "InvertedPendulum",
+    "PendulumConfig",
+    "angular_acceleration",
+    "PuddleWorld",
+    "PuddleConfig",
+    "puddle_penalty",
 ]

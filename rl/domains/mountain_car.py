@@ -83,7 +83,9 @@ class MountainCar(EpisodeMixin):
         if state is not None:
             self.state = np.array(state, dtype=float)
         elif self.config.start == "uniform":
-            self.state = np.array([self.rng.uniform(MIN_POSITION, GOAL_POSITION), self.rng.uniform(-MAX_SPEED, MAX_SPEED)])
+            self.state = np.array(
+                [self.rng.uniform(MIN_POSITION, GOAL_POSITION), self.rng.uniform(-MAX_SPEED, MAX_SPEED)]
+            )
         else:
             self.state = np.array([self.rng.uniform(-0.6, -0.4), 0.0])
         return self.state.copy()
@@ -106,15 +108,19 @@ class MountainCar(EpisodeMixin):
             return rng.uniform([MIN_POSITION, -MAX_SPEED], [GOAL_POSITION, MAX_SPEED], size=(n, 2))
         return np.column_stack([rng.uniform(-0.6, -0.4, size=n), np.zeros(n)])
 
-    def step_batch(self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator,
-                   noise: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def step_batch(
+        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator, noise: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One step of every row of ``states`` (N x 2) under ``actions`` (N): (next states, rewards,
         terminated). The action noise is drawn from ``rng`` as in ``step`` unless given as ``noise`` (N)."""
         c = self.config
         states, actions = check_batch("MountainCar.step_batch", states, actions, 2, self.n_actions)
         if noise is None:
-            noise = (rng.uniform(-c.action_noise, c.action_noise, size=len(actions)) if c.action_noise
-                     else np.zeros(len(actions)))
+            noise = (
+                rng.uniform(-c.action_noise, c.action_noise, size=len(actions))
+                if c.action_noise
+                else np.zeros(len(actions))
+            )
         p, u = car_dynamics(states[:, 0], states[:, 1], actions - 1.0 + noise, c, np)
         terminated = at_goal(p, u, c)
         return np.column_stack([p, u]), np.where(terminated, c.goal_reward, -1.0), terminated

@@ -28,7 +28,7 @@ class PendulumConfig:
     g: float = 9.8
     m: float = 2.0  # pendulum mass
     M: float = 8.0  # cart mass
-    l: float = 0.5  # half length
+    l: float = 0.5  # noqa: E741 (the half length: the thesis' l)
     dt: float = 0.1
     substeps: int = 10  # RK4 steps inside one 0.1 s step
     forces: tuple[float, ...] = (-50.0, 0.0, 50.0)
@@ -108,15 +108,19 @@ class InvertedPendulum(EpisodeMixin):
         w = self.config.start_noise
         return rng.uniform(-w, w, size=(n, 2))
 
-    def step_batch(self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator,
-                   noise: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def step_batch(
+        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator, noise: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One step of every row of ``states`` (N x 2) under ``actions`` (N): (next states, rewards,
         terminated). The force noise is drawn from ``rng`` as in ``step`` unless given as ``noise`` (N)."""
         c = self.config
         states, actions = check_batch("InvertedPendulum.step_batch", states, actions, 2, self.n_actions)
         if noise is None:
-            noise = (rng.uniform(-c.force_noise, c.force_noise, size=len(actions)) if c.force_noise
-                     else np.zeros(len(actions)))
+            noise = (
+                rng.uniform(-c.force_noise, c.force_noise, size=len(actions))
+                if c.force_noise
+                else np.zeros(len(actions))
+            )
         u = np.asarray(c.forces)[actions] + noise
         theta, theta_dot = integrate(states[:, 0], states[:, 1], u, c, np)
         down = fallen(theta)

@@ -6,5 +6,23 @@ from arena.sim.birds.level_files import LEVELS, bundled_levels, bundled_packs, l
 from arena.sim.birds.level_json import from_dict, load, save, to_dict
 from arena.sim.birds.world import LOST, PLAYING, WON, ShotResult, World
 
-__all__ = ["Level", "LevelError", "from_dict", "load", "load_any", "save", "to_dict", "Shot", "World", "ShotResult",
-           "PLAYING", "WON", "LOST", "bundled_packs", "bundled_levels", "level_sha256", "load_bundled", "LEVELS"]
+__all__ = [
+    "Level",
+    "LevelError",
+    "from_dict",
+    "load",
+    "load_any",
+    "save",
+    "to_dict",
+    "Shot",
+    "World",
+    "ShotResult",
+    "PLAYING",
+    "WON",
+    "LOST",
+    "bundled_packs",
+    "bundled_levels",
+    "level_sha256",
+    "load_bundled",
+    "LEVELS",
+]

@@ -42,7 +42,7 @@ class Camera:
     sling_box: Box  # as the original vision reports it
 
     @classmethod
-    def fit(cls, world: World, sling: Sling) -> "Camera":
+    def fit(cls, world: World, sling: Sling) -> Camera:
         ppu = min(SCREEN_WIDTH / world.width, SCREEN_HEIGHT / world.height)
         w0 = max(11, round(SLING_WIDTH * ppu))
         h0 = max(12, round(SLING_HEIGHT * ppu))
@@ -52,7 +52,7 @@ class Camera:
         return cls(ppu, drawn, sling_geometry.mbr_sling_box(drawn))
 
     @classmethod
-    def of(cls, level: Level) -> "Camera":
+    def of(cls, level: Level) -> Camera:
         return cls.fit(level.world, level.sling)
 
     @property

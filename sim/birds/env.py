@@ -63,9 +63,16 @@ class AngryBirdsEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, level: Level | str | Path | None = None, pack: str = "tutorial", index: int = 0,
-                 observation: str = "rgb", max_objects: int = 128, shot_noise: float = 0.0,
-                 render_mode: str | None = None):
+    def __init__(
+        self,
+        level: Level | str | Path | None = None,
+        pack: str = "tutorial",
+        index: int = 0,
+        observation: str = "rgb",
+        max_objects: int = 128,
+        shot_noise: float = 0.0,
+        render_mode: str | None = None,
+    ):
         if level is None:
             files = bundled_levels(pack)
             if not 0 <= index < len(files):
@@ -80,16 +87,19 @@ class AngryBirdsEnv(gym.Env):
             raise ValueError(f"level {self.level.name} has {len(self.level.birds)} birds, at most {MAX_BIRDS}")
         self.observation_mode, self.max_objects = observation, max_objects
         self.shot_noise, self.render_mode = shot_noise, render_mode
-        self.action_space = spaces.Box(np.array([-math.pi / 2, 0, 0], np.float32),
-                                       np.array([math.pi / 2, 1, 1], np.float32), dtype=np.float32)
+        self.action_space = spaces.Box(
+            np.array([-math.pi / 2, 0, 0], np.float32), np.array([math.pi / 2, 1, 1], np.float32), dtype=np.float32
+        )
         if observation == "rgb":
             self.observation_space = spaces.Box(0, 255, (SCREEN_HEIGHT, SCREEN_WIDTH, 3), np.uint8)
         else:
-            self.observation_space = spaces.Dict({
-                "objects": spaces.Box(-COORDINATE_LIMIT, COORDINATE_LIMIT, (max_objects, 8), np.float32),
-                "count": spaces.Discrete(max_objects + 1),
-                "birds": spaces.Box(0, len(BIRD_RADIUS), (MAX_BIRDS,), np.int64),
-            })
+            self.observation_space = spaces.Dict(
+                {
+                    "objects": spaces.Box(-COORDINATE_LIMIT, COORDINATE_LIMIT, (max_objects, 8), np.float32),
+                    "count": spaces.Discrete(max_objects + 1),
+                    "birds": spaces.Box(0, len(BIRD_RADIUS), (MAX_BIRDS,), np.int64),
+                }
+            )
         self.world = World(self.level, 0, shot_noise)
 
     # -- actions --------------------------------------------------------------------
@@ -115,24 +125,39 @@ class AngryBirdsEnv(gym.Env):
             return screenshot(self.world)
         objects = self.world.objects()
         if len(objects) > self.max_objects:
-            raise ValueError(f"level {self.level.name}: {len(objects)} objects, more than max_objects="
-                             f"{self.max_objects}; make the environment with a larger max_objects")
+            raise ValueError(
+                f"level {self.level.name}: {len(objects)} objects, more than max_objects="
+                f"{self.max_objects}; make the environment with a larger max_objects"
+            )
         table = np.zeros((self.max_objects, 8), np.float32)
         cam = self.world.camera
         for row, o in zip(table, objects):
             x0, y0, x1, y1 = o.bounds()
             px, py = cam.to_screen(o.x, o.y)
-            row[:] = (KINDS.index(o.kind) + 1, TYPES.index(o.type) + 1 if o.type else 0, SHAPES.index(o.shape) + 1,
-                      px, py, math.remainder(o.angle, 2 * math.pi), (x1 - x0) * cam.ppu, (y1 - y0) * cam.ppu)
+            row[:] = (
+                KINDS.index(o.kind) + 1,
+                TYPES.index(o.type) + 1 if o.type else 0,
+                SHAPES.index(o.shape) + 1,
+                px,
+                py,
+                math.remainder(o.angle, 2 * math.pi),
+                (x1 - x0) * cam.ppu,
+                (y1 - y0) * cam.ppu,
+            )
         np.clip(table, -COORDINATE_LIMIT, COORDINATE_LIMIT, out=table)
         birds = np.zeros(MAX_BIRDS, np.int64)
-        birds[:len(self.world.waiting)] = [list(BIRD_RADIUS).index(b) + 1 for b in self.world.waiting]
+        birds[: len(self.world.waiting)] = [list(BIRD_RADIUS).index(b) + 1 for b in self.world.waiting]
         return {"objects": table, "count": len(objects), "birds": birds}
 
     def _info(self) -> dict[str, Any]:
         w = self.world
-        return {"score": w.score, "state": w.state, "birds": list(w.waiting), "pigs": w.pigs_left,
-                "level": self.level.name}
+        return {
+            "score": w.score,
+            "state": w.state,
+            "birds": list(w.waiting),
+            "pigs": w.pigs_left,
+            "level": self.level.name,
+        }
 
     # -- the Gymnasium interface ----------------------------------------------------
 

@@ -32,11 +32,11 @@ import random
 import re
 from dataclasses import dataclass, field
 
+from arena.sim.birds import world as game
 from arena.sim.birds.geometry import validate
 from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.reach import unreachable_pigs
 from arena.sim.birds.shapes import BLOCKS, PIG_RADIUS, TNT_SIZE
-from arena.sim.birds import world as game
 
 #: The world every generated level (and every bundled episode level) lives in: 840 x 480 px at 40 px per unit.
 WORLD = World(21.0, 12.0, 1.0)
@@ -132,8 +132,16 @@ class Builder:
 
     # -- structures ---------------------------------------------------------------
 
-    def shelter(self, x: float, bottom: float, material: str, roof: str = "RectMedium", post: str = "RectSmall",
-                roof_material: str | None = None, middle: bool = False) -> Built:
+    def shelter(
+        self,
+        x: float,
+        bottom: float,
+        material: str,
+        roof: str = "RectMedium",
+        post: str = "RectSmall",
+        roof_material: str | None = None,
+        middle: bool = False,
+    ) -> Built:
         """Two upright posts under a roof beam (a middle post too if asked): one room per bay."""
         rw, _ = extent(roof)
         pw, ph = extent(post, 90)
@@ -156,8 +164,9 @@ class Builder:
             bottom = built.top
         return Built(built.x0, built.x1, built.top, rooms, built.roof)
 
-    def table(self, x: float, bottom: float, material: str, top: str = "RectBig", leg: str = "SquareSmall",
-              legs: int = 1) -> Built:
+    def table(
+        self, x: float, bottom: float, material: str, top: str = "RectBig", leg: str = "SquareSmall", legs: int = 1
+    ) -> Built:
         """A plank on two legs of ``legs`` stacked blocks each; pigs go on top (or under, if tall enough)."""
         tw, _ = extent(top)
         lw, lh = extent(leg)
@@ -214,11 +223,22 @@ class Builder:
 
     # -- the level ----------------------------------------------------------------
 
-    def level(self, name: str, birds: list[str], stars: tuple[int, ...] = (1,), world: World = WORLD,
-              sling: Sling = SLING) -> Level:
+    def level(
+        self, name: str, birds: list[str], stars: tuple[int, ...] = (1,), world: World = WORLD, sling: Sling = SLING
+    ) -> Level:
         """The validated level of everything built so far."""
-        level = Level(name, world, sling, tuple(birds), tuple(stars), tuple(self.hills), tuple(self.platforms),
-                      tuple(self.blocks), tuple(self.pigs), tuple(self.tnt))
+        level = Level(
+            name,
+            world,
+            sling,
+            tuple(birds),
+            tuple(stars),
+            tuple(self.hills),
+            tuple(self.platforms),
+            tuple(self.blocks),
+            tuple(self.pigs),
+            tuple(self.tnt),
+        )
         validate(level)
         return level
 
@@ -295,8 +315,9 @@ def _material(rng: random.Random, d: Difficulty) -> str:
     return "stone" if rng.random() < d.stone else rng.choice(("wood", "ice"))
 
 
-def _structure(b: Builder, rng: random.Random, d: Difficulty, kind: str, roof: str, x: float, bottom: float,
-               material: str) -> tuple[Built, list[str]]:
+def _structure(
+    b: Builder, rng: random.Random, d: Difficulty, kind: str, roof: str, x: float, bottom: float, material: str
+) -> tuple[Built, list[str]]:
     """One structure of ``kind`` centred on x; returns it and the materials it used."""
     used = [material]
     if kind in ("tower", "shelter"):
@@ -307,8 +328,9 @@ def _structure(b: Builder, rng: random.Random, d: Difficulty, kind: str, roof: s
             floors.append((m, roof, rng.choice(POSTS)))
         built = b.tower(x, bottom, floors)
     elif kind == "table":
-        built = b.table(x, bottom, material, roof, rng.choice(("SquareSmall", "RectTiny", "SquareTiny")),
-                        legs=rng.randint(1, 2))
+        built = b.table(
+            x, bottom, material, roof, rng.choice(("SquareSmall", "RectTiny", "SquareTiny")), legs=rng.randint(1, 2)
+        )
     elif kind == "box":
         built = b.box(x, bottom, material)
     elif kind == "bunker":
@@ -352,8 +374,9 @@ def generate(seed: int, difficulty: int, attempt: int = 0) -> Level:
         raise ValueError(f"difficulty must be 1..5, got {difficulty}")
     key = f"arena-birds:{seed}:{difficulty}:{attempt}"
     for retry in range(REACH_RETRIES):
-        level = _draw(random.Random(f"{key}:{retry}" if retry else key), difficulty,
-                      f"generated {seed} (difficulty {difficulty})")
+        level = _draw(
+            random.Random(f"{key}:{retry}" if retry else key), difficulty, f"generated {seed} (difficulty {difficulty})"
+        )
         if not unreachable_pigs(level):
             return level
     raise LevelError(f"<{key}>", "pigs", f"a pig out of the planner's reach in each of {REACH_RETRIES} draws")

@@ -75,8 +75,15 @@ def polygon_problem(vertices) -> str | None:
 def terrain_shapes(level: Level, body: pymunk.Body) -> list[pymunk.Shape]:
     """Static shapes of the ground, hills and platforms on ``body`` (a static body)."""
     w, g = level.world.width, level.world.ground
-    ground = pymunk.Poly(body, [(-_GROUND_MARGIN, g - GROUND_DEPTH), (w + _GROUND_MARGIN, g - GROUND_DEPTH),
-                                (w + _GROUND_MARGIN, g), (-_GROUND_MARGIN, g)])
+    ground = pymunk.Poly(
+        body,
+        [
+            (-_GROUND_MARGIN, g - GROUND_DEPTH),
+            (w + _GROUND_MARGIN, g - GROUND_DEPTH),
+            (w + _GROUND_MARGIN, g),
+            (-_GROUND_MARGIN, g),
+        ],
+    )
     ground.owner = "the ground"
     shapes: list[pymunk.Shape] = [ground]
     for obj in terrain_objects(level):
@@ -171,10 +178,16 @@ def check_layout(level: Level, strict: bool = True) -> None:
     for obj in level_objects(level) + terrain_objects(level):
         x0, y0, x1, y1 = obj.bounds()
         if x0 < -1e-9 or y0 < -1e-9 or x1 > w.width + 1e-9 or y1 > w.height + 1e-9:
-            name = _describe(level, obj.id) if obj.id >= 0 else (
-                f"hills[{-1 - obj.id}]" if obj.kind == "hill" else f"platforms[{-1 - obj.id - len(level.hills)}]")
-            raise LevelError(src, name, f"outside the world: spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f} "
-                             f"of {w.width} x {w.height}")
+            name = (
+                _describe(level, obj.id)
+                if obj.id >= 0
+                else (f"hills[{-1 - obj.id}]" if obj.kind == "hill" else f"platforms[{-1 - obj.id - len(level.hills)}]")
+            )
+            raise LevelError(
+                src,
+                name,
+                f"outside the world: spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f} of {w.width} x {w.height}",
+            )
     if strict:
         check_overlaps(level)
 
@@ -195,5 +208,7 @@ def check_overlaps(level: Level) -> None:
                 # pymunk signs the distance by the query's shape order: its size is the depth
                 depth = max((abs(p.distance) for p in hit.contact_point_set.points), default=0.0)
                 if depth > OVERLAP_TOLERANCE:
-                    raise LevelError(src, s.owner, f"overlaps {hit.shape.owner} by {depth:.3f} world units at the start")
+                    raise LevelError(
+                        src, s.owner, f"overlaps {hit.shape.owner} by {depth:.3f} world units at the start"
+                    )
         space.add(body, *shapes)

@@ -26,8 +26,20 @@ from pathlib import Path
 from typing import Any
 
 from arena.sim.birds.geometry import validate
-from arena.sim.birds.level import (BIRDS, MATERIALS, PIG_SIZES, Block, Hill, Level, LevelError, Pig, Platform, Sling,
-                                   Tnt, World)
+from arena.sim.birds.level import (
+    BIRDS,
+    MATERIALS,
+    PIG_SIZES,
+    Block,
+    Hill,
+    Level,
+    LevelError,
+    Pig,
+    Platform,
+    Sling,
+    Tnt,
+    World,
+)
 from arena.sim.birds.physics import ARENA
 from arena.sim.birds.shapes import BLOCKS
 
@@ -136,29 +148,60 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
     for i, o in enumerate(r.items(data, "platforms")):
         p = f"platforms[{i}]"
         o = r.obj(o, p)
-        platforms.append(Platform(r.number(o, "x", p), r.number(o, "y", p), r.number(o, "width", p),
-                                  r.number(o, "height", p), r.number(o, "rotation", p, 0.0, signed=True)))
+        platforms.append(
+            Platform(
+                r.number(o, "x", p),
+                r.number(o, "y", p),
+                r.number(o, "width", p),
+                r.number(o, "height", p),
+                r.number(o, "rotation", p, 0.0, signed=True),
+            )
+        )
     blocks = []
     for i, o in enumerate(r.items(data, "blocks")):
         p = f"blocks[{i}]"
         o = r.obj(o, p)
-        blocks.append(Block(r.choice(o, "shape", p, tuple(BLOCKS), "shape"),
-                            r.choice(o, "material", p, MATERIALS, "material"),
-                            r.number(o, "x", p), r.number(o, "y", p), r.number(o, "rotation", p, 0.0, signed=True)))
+        blocks.append(
+            Block(
+                r.choice(o, "shape", p, tuple(BLOCKS), "shape"),
+                r.choice(o, "material", p, MATERIALS, "material"),
+                r.number(o, "x", p),
+                r.number(o, "y", p),
+                r.number(o, "rotation", p, 0.0, signed=True),
+            )
+        )
     pigs = []
     for i, o in enumerate(r.items(data, "pigs")):
         p = f"pigs[{i}]"
         o = r.obj(o, p)
-        pigs.append(Pig(r.choice(o, "size", p, PIG_SIZES, "pig size"), r.number(o, "x", p), r.number(o, "y", p),
-                        r.number(o, "rotation", p, 0.0, signed=True)))
+        pigs.append(
+            Pig(
+                r.choice(o, "size", p, PIG_SIZES, "pig size"),
+                r.number(o, "x", p),
+                r.number(o, "y", p),
+                r.number(o, "rotation", p, 0.0, signed=True),
+            )
+        )
     tnt = []
     for i, o in enumerate(r.items(data, "tnt")):
         p = f"tnt[{i}]"
         o = r.obj(o, p)
         tnt.append(Tnt(r.number(o, "x", p), r.number(o, "y", p), r.number(o, "rotation", p, 0.0, signed=True)))
 
-    level = Level(name, world, sling, tuple(birds), tuple(stars), tuple(hills), tuple(platforms),
-                  tuple(blocks), tuple(pigs), tuple(tnt), source, physics)
+    level = Level(
+        name,
+        world,
+        sling,
+        tuple(birds),
+        tuple(stars),
+        tuple(hills),
+        tuple(platforms),
+        tuple(blocks),
+        tuple(pigs),
+        tuple(tnt),
+        source,
+        physics,
+    )
     validate(level)
     return level
 
@@ -200,12 +243,18 @@ def to_dict(level: Level) -> dict:
         "birds": list(level.birds),
         "stars": list(level.stars),
         "hills": [{"vertices": [list(v) for v in h.vertices]} for h in level.hills],
-        "platforms": [rot({"x": p.x, "y": p.y, "width": p.width, "height": p.height}, p.rotation)
-                      for p in level.platforms],
-        "blocks": [rot({"shape": b.shape, "material": b.material, "x": b.x, "y": b.y}, b.rotation)
-                   for b in level.blocks],
-        "pigs": [rot({"size": p.size, "x": p.x, "y": p.y}, p.rotation) if p.rotation else
-                 {"size": p.size, "x": p.x, "y": p.y} for p in level.pigs],
+        "platforms": [
+            rot({"x": p.x, "y": p.y, "width": p.width, "height": p.height}, p.rotation) for p in level.platforms
+        ],
+        "blocks": [
+            rot({"shape": b.shape, "material": b.material, "x": b.x, "y": b.y}, b.rotation) for b in level.blocks
+        ],
+        "pigs": [
+            rot({"size": p.size, "x": p.x, "y": p.y}, p.rotation)
+            if p.rotation
+            else {"size": p.size, "x": p.x, "y": p.y}
+            for p in level.pigs
+        ],
         "tnt": [rot({"x": t.x, "y": t.y}, t.rotation) for t in level.tnt],
     }
 

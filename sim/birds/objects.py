@@ -59,12 +59,12 @@ class GameObject:
         return (sum(v[0] for v in self.vertices) / n, sum(v[1] for v in self.vertices) / n)
 
 
-def block_object(oid: int, shape: str, material: str, x: float, y: float, angle: float,
-                 physics: str = ARENA) -> GameObject:
+def block_object(
+    oid: int, shape: str, material: str, x: float, y: float, angle: float, physics: str = ARENA
+) -> GameObject:
     """A block of ``shape`` as the ``physics`` profile builds it."""
     s = PHYSICS[physics].blocks[shape]
-    return GameObject(oid, "block", material, shape, x, y, angle, s.radius,
-                      transform(s.outline(), x, y, angle), s.hole)
+    return GameObject(oid, "block", material, shape, x, y, angle, s.radius, transform(s.outline(), x, y, angle), s.hole)
 
 
 def pig_object(oid: int, size: str, x: float, y: float, angle: float = 0.0, physics: str = ARENA) -> GameObject:
@@ -75,7 +75,9 @@ def pig_object(oid: int, size: str, x: float, y: float, angle: float = 0.0, phys
 
 def tnt_object(oid: int, x: float, y: float, angle: float) -> GameObject:
     h = TNT_SIZE / 2
-    return GameObject(oid, "tnt", "", "tnt", x, y, angle, 0.0, transform(((-h, -h), (h, -h), (h, h), (-h, h)), x, y, angle))
+    return GameObject(
+        oid, "tnt", "", "tnt", x, y, angle, 0.0, transform(((-h, -h), (h, -h), (h, h), (-h, h)), x, y, angle)
+    )
 
 
 def bird_object(oid: int, bird: str, x: float, y: float, angle: float = 0.0) -> GameObject:
@@ -96,8 +98,19 @@ def terrain_objects(level: Level) -> list[GameObject]:
     for i, p in enumerate(level.platforms):
         a = math.radians(p.rotation)
         hw, hh = p.width / 2, p.height / 2
-        out.append(GameObject(-1 - len(level.hills) - i, "platform", "", "platform", p.x, p.y, a, 0.0,
-                              transform(((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)), p.x, p.y, a)))
+        out.append(
+            GameObject(
+                -1 - len(level.hills) - i,
+                "platform",
+                "",
+                "platform",
+                p.x,
+                p.y,
+                a,
+                0.0,
+                transform(((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)), p.x, p.y, a),
+            )
+        )
     return out
 
 

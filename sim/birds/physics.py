@@ -78,11 +78,22 @@ class Physics:
 
 
 def _arena() -> Physics:
-    own = {**{m: MATERIALS[m] for m in ("wood", "ice", "stone")}, "pig": PIG, "tnt": TNT, "bird": BIRD,
-           "terrain": TERRAIN}
+    own = {
+        **{m: MATERIALS[m] for m in ("wood", "ice", "stone")},
+        "pig": PIG,
+        "tnt": TNT,
+        "bird": BIRD,
+        "terrain": TERRAIN,
+    }
     pigs = {size: BlockShape(size, 2 * r, 2 * r, "circle") for size, r in PIG_RADIUS.items()}
-    return Physics(ARENA, dict(BLOCKS), pigs, {k: own[k].friction for k in SURFACES},
-                   {k: own[k].elasticity for k in SURFACES}, iterations=12)
+    return Physics(
+        ARENA,
+        dict(BLOCKS),
+        pigs,
+        {k: own[k].friction for k in SURFACES},
+        {k: own[k].elasticity for k in SURFACES},
+        iterations=12,
+    )
 
 
 def _flat_sided(name: str, width: float, height: float, bottom: float) -> BlockShape:
@@ -92,15 +103,25 @@ def _flat_sided(name: str, width: float, height: float, bottom: float) -> BlockS
 
 def _science_birds() -> Physics:
     friction = {"wood": 4.0, "stone": 4.0, "ice": 0.74}  # its physics materials; the rest Unity's default 0.4
-    blocks = {**BLOCKS,
-              "TriangleHole": BlockShape("TriangleHole", 0.84, 0.84, "triangle", hole=BLOCKS["TriangleHole"].hole,
-                                         apex=0.0),
-              "Circle": _flat_sided("Circle", 0.76, 0.75, 0.34),
-              "CircleSmall": _flat_sided("CircleSmall", 0.41, 0.41, 0.17)}
-    pigs = {"small": _flat_sided("small", 0.47, 0.45, 0.38), "medium": _flat_sided("medium", 0.78, 0.76, 0.40),
-            "big": _flat_sided("big", 0.99, 0.97, 0.49)}
-    return Physics(SCIENCE_BIRDS, blocks, pigs, {k: math.sqrt(friction.get(k, 0.4)) for k in SURFACES},
-                   {k: 0.0 for k in SURFACES}, iterations=30)
+    blocks = {
+        **BLOCKS,
+        "TriangleHole": BlockShape("TriangleHole", 0.84, 0.84, "triangle", hole=BLOCKS["TriangleHole"].hole, apex=0.0),
+        "Circle": _flat_sided("Circle", 0.76, 0.75, 0.34),
+        "CircleSmall": _flat_sided("CircleSmall", 0.41, 0.41, 0.17),
+    }
+    pigs = {
+        "small": _flat_sided("small", 0.47, 0.45, 0.38),
+        "medium": _flat_sided("medium", 0.78, 0.76, 0.40),
+        "big": _flat_sided("big", 0.99, 0.97, 0.49),
+    }
+    return Physics(
+        SCIENCE_BIRDS,
+        blocks,
+        pigs,
+        {k: math.sqrt(friction.get(k, 0.4)) for k in SURFACES},
+        {k: 0.0 for k in SURFACES},
+        iterations=30,
+    )
 
 
 #: The profiles by name.

@@ -50,9 +50,11 @@ class PigReach:
         """One line naming the pig and the numbers, e.g. for ``arena levels validate``."""
         px, py = self.screen
         why = "behind the sling" if self.x_n <= 0 else "outside the full-speed envelope"
-        return (f"pigs[{self.index}] ({self.pig.size}) at ({self.pig.x:g}, {self.pig.y:g}) = ({px:.0f}, {py:.0f}) px "
-                f"is {why} of the 2014 planner: x_n {self.x_n:.4f}, y_n {self.y_n:.4f}, "
-                f"v^4 - (x_n^2 + 2 y_n v^2) = {self.discriminant:.4f} (v = {ENVELOPE_SPEED:.5f})")
+        return (
+            f"pigs[{self.index}] ({self.pig.size}) at ({self.pig.x:g}, {self.pig.y:g}) = ({px:.0f}, {py:.0f}) px "
+            f"is {why} of the 2014 planner: x_n {self.x_n:.4f}, y_n {self.y_n:.4f}, "
+            f"v^4 - (x_n^2 + 2 y_n v^2) = {self.discriminant:.4f} (v = {ENVELOPE_SPEED:.5f})"
+        )
 
 
 def pig_reach(index: int, pig: Pig, camera: Camera) -> PigReach:

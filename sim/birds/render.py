@@ -40,7 +40,9 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
-from arena.sim.birds.camera import SCREEN_HEIGHT as H, SCREEN_WIDTH as W, Camera  # noqa: E402
+from arena.sim.birds.camera import SCREEN_HEIGHT as H  # noqa: E402
+from arena.sim.birds.camera import SCREEN_WIDTH as W
+from arena.sim.birds.camera import Camera
 from arena.sim.birds.level import Level  # noqa: E402
 from arena.sim.birds.objects import GameObject, terrain_objects  # noqa: E402
 from arena.sim.birds.shapes import BIRD_RADIUS  # noqa: E402
@@ -102,8 +104,16 @@ def _poly_mask(pts: Sequence[Point], box: Box, convex: bool = False) -> np.ndarr
         area2 = sum(pts[i - 1][0] * pts[i][1] - pts[i][0] * pts[i - 1][1] for i in range(n))
         s = 1.0 if area2 >= 0 else -1.0
         # edge (a -> b): s * cross(b - a, p - a) >= 0 inside, i.e. u * x + v * y + c >= 0
-        uvc = np.array([(s * (pts[i - 1][1] - pts[i][1]), s * (pts[i][0] - pts[i - 1][0]),
-                         s * (pts[i - 1][0] * pts[i][1] - pts[i][0] * pts[i - 1][1])) for i in range(n)])
+        uvc = np.array(
+            [
+                (
+                    s * (pts[i - 1][1] - pts[i][1]),
+                    s * (pts[i][0] - pts[i - 1][0]),
+                    s * (pts[i - 1][0] * pts[i][1] - pts[i][0] * pts[i - 1][1]),
+                )
+                for i in range(n)
+            ]
+        )
         u, v, c = uvc[:, 0, None, None], uvc[:, 1, None, None], uvc[:, 2, None, None]
         return (u * xs + (v * ys + c)).min(axis=0) >= 0
     inside = np.zeros((ys.shape[0], xs.shape[1]), bool)
@@ -130,8 +140,7 @@ def _paint(img: np.ndarray, box: Box, mask: np.ndarray, fill: RGB, edge: RGB | N
     view[inner] = _packed(fill)
 
 
-def _polygon(img: np.ndarray, pts: Sequence[Point], fill: RGB, edge: RGB | None = None,
-             convex: bool = True) -> None:
+def _polygon(img: np.ndarray, pts: Sequence[Point], fill: RGB, edge: RGB | None = None, convex: bool = True) -> None:
     """Fill a screen-space polygon (at least one pixel, the one under its centroid)."""
     box = _box(min(p[0] for p in pts), min(p[1] for p in pts), max(p[0] for p in pts), max(p[1] for p in pts))
     if box is None:
@@ -157,7 +166,7 @@ def _disc(img: np.ndarray, cx: float, cy: float, r: float, fill: RGB, edge: RGB 
 def _dot(img: np.ndarray, x: float, y: float, colour: RGB, size: int = 1) -> None:
     """A size x size square of pixels around (x, y), clipped to the frame."""
     i, j = math.floor(x - (size - 1) / 2), math.floor(y - (size - 1) / 2)
-    img[max(0, j):max(0, j + size), max(0, i):max(0, i + size)] = _packed(colour)
+    img[max(0, j) : max(0, j + size), max(0, i) : max(0, i + size)] = _packed(colour)
 
 
 def _offset(cx: float, cy: float, angle: float, dx: float, dy: float) -> Point:
@@ -244,8 +253,11 @@ def _bird(img: np.ndarray, colour: str, cx: float, cy: float, r: float, angle: f
         _disc(img, *_offset(cx, cy, angle, 0.35 * r, 0.3 * r), max(1.0, 0.2 * r), palette.WHITE_MARK_B)
     elif colour == "black":  # a 488 fuse on top (never rotated: it must start above the body), 64 eyes
         fw = max(1.0, 0.12 * r)
-        _polygon(img, [(cx - fw, cy - r - _fuse(r)), (cx + fw, cy - r - _fuse(r)),
-                      (cx + fw, cy - r + 2), (cx - fw, cy - r + 2)], palette.BEAK)
+        _polygon(
+            img,
+            [(cx - fw, cy - r - _fuse(r)), (cx + fw, cy - r - _fuse(r)), (cx + fw, cy - r + 2), (cx - fw, cy - r + 2)],
+            palette.BEAK,
+        )
         _disc(img, cx, cy, 0.55 * r, palette.BLACK_CORE)  # 30 % of the body: code 0 keeps the majority
         _disc(img, *_offset(cx, cy, angle, 0.38 * r, 0.15 * r), max(1.0, 0.15 * r), palette.BLACK_MARK)
 
@@ -265,7 +277,9 @@ _DRAW = {"block": _draw_block, "tnt": _draw_tnt, "pig": _draw_pig, "bird": _draw
 # --------------------------------------------------------------------------- sling, queue, overlays
 
 
-def queue_layout(level: Level, waiting: Sequence[str], cam: Camera | None = None) -> list[tuple[str, float, float, float]]:
+def queue_layout(
+    level: Level, waiting: Sequence[str], cam: Camera | None = None
+) -> list[tuple[str, float, float, float]]:
     """Where the waiting birds are drawn: ``(colour, cx, cy, r)`` in px, the sling bird first.
 
     ``waiting[0]`` sits centred on the reference point, lifted (by at most LIFT_MAX px)
@@ -325,10 +339,10 @@ def _draw_sling(img: np.ndarray, cam: Camera) -> None:
     original vision still covers the whole post box.
     """
     x, y, w, h = cam.sling_drawn
-    img[max(0, y):max(0, y + h), max(0, x):max(0, x + w)] = _packed(palette.SLING)
+    img[max(0, y) : max(0, y + h), max(0, x) : max(0, x + w)] = _packed(palette.SLING)
     bx = max(1, w // 4)
     by = y + max(1, h // 10)
-    img[max(0, by):max(0, by + max(2, h // 12)), max(0, x + bx):max(0, x + w - bx)] = _packed(palette.SLING_MARK)
+    img[max(0, by) : max(0, by + max(2, h // 12)), max(0, x + bx) : max(0, x + w - bx)] = _packed(palette.SLING_MARK)
 
 
 def trajectory_dots(cam: Camera, points: Iterable[Point]) -> list[Point]:
@@ -352,31 +366,47 @@ def _draw_trajectory(img: np.ndarray, cam: Camera, points: Iterable[Point]) -> N
 # Seven-segment digits, 13 x 24 px, strokes 3 px: segments as (x0, y0, x1, y1) boxes.
 _DW, _DH, _DT, _ADVANCE = 13, 24, 3, 17
 _SEGMENTS = {
-    "a": (0, 0, _DW, _DT), "b": (_DW - _DT, 0, _DW, 13), "c": (_DW - _DT, 10, _DW, _DH),
-    "d": (0, _DH - _DT, _DW, _DH), "e": (0, 10, _DT, _DH), "f": (0, 0, _DT, 13), "g": (0, 10, _DW, 13),
+    "a": (0, 0, _DW, _DT),
+    "b": (_DW - _DT, 0, _DW, 13),
+    "c": (_DW - _DT, 10, _DW, _DH),
+    "d": (0, _DH - _DT, _DW, _DH),
+    "e": (0, 10, _DT, _DH),
+    "f": (0, 0, _DT, 13),
+    "g": (0, 10, _DW, 13),
 }
-_DIGITS = {"0": "abcdef", "1": "bc", "2": "abged", "3": "abgcd", "4": "fgbc", "5": "afgcd",
-           "6": "afgedc", "7": "abc", "8": "abcdefg", "9": "abcdfg"}
+_DIGITS = {
+    "0": "abcdef",
+    "1": "bc",
+    "2": "abged",
+    "3": "abgcd",
+    "4": "fgbc",
+    "5": "afgcd",
+    "6": "afgedc",
+    "7": "abc",
+    "8": "abcdefg",
+    "9": "abcdfg",
+}
 
 
 def _draw_score(img: np.ndarray, score: int) -> None:
     """Right-aligned white digits at x <= 829, y 25..48, on a cleared patch of sky."""
-    text = str(max(0, int(score)))[-((SCORE_REGION[2] - SCORE_REGION[0]) // _ADVANCE):]
+    text = str(max(0, int(score)))[-((SCORE_REGION[2] - SCORE_REGION[0]) // _ADVANCE) :]
     right, top = SCORE_REGION[2] - 3, SCORE_REGION[1] + 4
     left = right - len(text) * _ADVANCE + (_ADVANCE - _DW)
-    img[top - 2:top + _DH + 2, max(SCORE_REGION[0], left - 2):right + 2] = _packed(palette.SKY)
+    img[top - 2 : top + _DH + 2, max(SCORE_REGION[0], left - 2) : right + 2] = _packed(palette.SKY)
     for k, ch in enumerate(text):
         x = left + k * _ADVANCE
         for seg in _DIGITS[ch]:
             x0, y0, x1, y1 = _SEGMENTS[seg]
-            img[top + y0:top + y1, x + x0:x + x1] = _packed(palette.SCORE)
+            img[top + y0 : top + y1, x + x0 : x + x1] = _packed(palette.SCORE)
 
 
 # --------------------------------------------------------------------------- public
 
 
-def render(level: Level, objects: Iterable[GameObject], waiting: Sequence[str], score: int,
-           trajectory: Iterable[Point] = ()) -> np.ndarray:
+def render(
+    level: Level, objects: Iterable[GameObject], waiting: Sequence[str], score: int, trajectory: Iterable[Point] = ()
+) -> np.ndarray:
     """The screenshot: (480, 840, 3) uint8 RGB, origin top-left, every pixel a palette colour.
 
     ``objects`` are the movable objects now (world units); terrain comes from the level;
@@ -385,10 +415,15 @@ def render(level: Level, objects: Iterable[GameObject], waiting: Sequence[str], 
     """
     cam = Camera.of(level)
     img = np.full((H, W), _packed(palette.SKY), "<u4")
-    img[max(0, math.ceil(cam.to_screen(0.0, level.world.ground)[1] - 0.5)):] = _packed(palette.GROUND)
+    img[max(0, math.ceil(cam.to_screen(0.0, level.world.ground)[1] - 0.5)) :] = _packed(palette.GROUND)
     for t in terrain_objects(level):
-        _polygon(img, [cam.to_screen(x, y) for x, y in t.vertices], palette.TERRAIN, palette.TERRAIN_EDGE,
-                 convex=t.kind == "platform")
+        _polygon(
+            img,
+            [cam.to_screen(x, y) for x, y in t.vertices],
+            palette.TERRAIN,
+            palette.TERRAIN_EDGE,
+            convex=t.kind == "platform",
+        )
     _draw_trajectory(img, cam, trajectory)
     for o in sorted((o for o in objects if o.kind in _DRAW), key=lambda o: _ORDER[o.kind]):
         _DRAW[o.kind](img, cam, o)
@@ -407,12 +442,19 @@ def colour_shares(obj: GameObject, cam: Camera) -> list[tuple[RGB, float]]:
     if obj.kind in _DRAW:
         _DRAW[obj.kind](img, cam, obj)
     else:
-        _polygon(img, [cam.to_screen(x, y) for x, y in obj.vertices], palette.TERRAIN, palette.TERRAIN_EDGE,
-                 convex=obj.kind == "platform")
+        _polygon(
+            img,
+            [cam.to_screen(x, y) for x, y in obj.vertices],
+            palette.TERRAIN,
+            palette.TERRAIN_EDGE,
+            convex=obj.kind == "platform",
+        )
     values, counts = np.unique(img[img != blank], return_counts=True)
     total = counts.sum()
-    return [((int(v) & 0xFF, int(v) >> 8 & 0xFF, int(v) >> 16 & 0xFF), float(c / total))
-            for c, v in sorted(zip(counts, values), reverse=True)]
+    return [
+        ((int(v) & 0xFF, int(v) >> 8 & 0xFF, int(v) >> 16 & 0xFF), float(c / total))
+        for c, v in sorted(zip(counts, values), reverse=True)
+    ]
 
 
 def screenshot(world) -> np.ndarray:

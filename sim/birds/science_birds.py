@@ -88,8 +88,10 @@ everything - objects, terrain, the sling post and the ground line - keeps
 ... <Birds><Bird type="BirdRed"/></Birds><Slingshot x="-5" y="-2.5">
 ... <GameObjects><Pig type="BasicSmall" x="5" y="-3.275"/></GameObjects></Level>'''
 >>> level = parse_science_birds(xml, "demo.xml", strict=True)  # as written, not settled
->>> level.name, level.world, level.sling, level.pigs[0], level.stars, level.physics
-('demo', World(width=17.5, height=10.0, ground=2.5), Sling(x=3.75, y=2.5), Pig(size='small', x=13.75, y=2.725, rotation=0.0), (5000, 6000, 7000), 'science-birds')
+>>> level.name, level.world, level.sling, level.stars, level.physics
+('demo', World(width=17.5, height=10.0, ground=2.5), Sling(x=3.75, y=2.5), (5000, 6000, 7000), 'science-birds')
+>>> level.pigs[0]
+Pig(size='small', x=13.75, y=2.725, rotation=0.0)
 """
 
 from __future__ import annotations
@@ -101,7 +103,7 @@ from dataclasses import replace
 from pathlib import Path
 from xml.parsers.expat import ErrorString
 
-from arena.sim.birds.camera import SLING_HEIGHT, SLING_WIDTH, SCREEN_HEIGHT, SCREEN_WIDTH
+from arena.sim.birds.camera import SCREEN_HEIGHT, SCREEN_WIDTH, SLING_HEIGHT, SLING_WIDTH
 from arena.sim.birds.geometry import validate
 from arena.sim.birds.level import MATERIALS, Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.objects import level_objects, terrain_objects
@@ -122,8 +124,13 @@ _DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
 _LOOSE_START = re.compile(r"<(Camera|Slingshot|Score)\b([^>]*?)/?\s*>")
 _LOOSE_END = re.compile(r"</(Camera|Slingshot|Score)\s*>")
 _OUR_NAMES = re.compile(r"\b(blocks|pigs|tnt|platforms|hills)\[(\d+)\]")
-_SB_TAGS = {"blocks": "GameObjects/Block", "pigs": "GameObjects/Pig", "tnt": "GameObjects/TNT",
-            "platforms": "GameObjects/Platform", "hills": "Arena/Hill"}
+_SB_TAGS = {
+    "blocks": "GameObjects/Block",
+    "pigs": "GameObjects/Pig",
+    "tnt": "GameObjects/TNT",
+    "platforms": "GameObjects/Platform",
+    "hills": "Arena/Hill",
+}
 _SB_WHOLE = {"sling": "Slingshot", "birds": "Birds", "pigs": "GameObjects/Pig", "stars": "Arena.stars"}
 
 
@@ -177,8 +184,7 @@ class _Elements:
             raise self.fail(f"{where}.{name}", f"not a finite number: {raw!r}")
         return value
 
-    def choice(self, e: ET.Element, name: str, where: str, table: dict[str, str], what: str,
-               fold: bool = False) -> str:
+    def choice(self, e: ET.Element, name: str, where: str, table: dict[str, str], what: str, fold: bool = False) -> str:
         raw = e.get(name)
         if raw is not None and NOVELTY.match(raw):
             raise self.fail(f"{where}.{name}", f"{what} {raw!r} is a novelty object: novelty objects are not supported")
@@ -189,8 +195,9 @@ class _Elements:
         return table[raw]
 
 
-def parse_science_birds(data: bytes, source: str, strict: bool = False,
-                        settle_seconds: float = SETTLE_SECONDS) -> Level:
+def parse_science_birds(
+    data: bytes, source: str, strict: bool = False, settle_seconds: float = SETTLE_SECONDS
+) -> Level:
     """Import Science Birds XML ``data``; ``source`` names the file in errors and gives the level name.
 
     Bodies sunk into the ground are lifted onto it and the level settles for at most
@@ -201,8 +208,9 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
         root = ET.fromstring(repair(data, source))
     except ET.ParseError as error:
         line, column = error.position
-        raise LevelError(source, "xml", f"not well-formed XML at line {line} column {column + 1}: "
-                         f"{ErrorString(error.code)}") from None
+        raise LevelError(
+            source, "xml", f"not well-formed XML at line {line} column {column + 1}: {ErrorString(error.code)}"
+        ) from None
     r = _Elements(source)
     if root.tag != "Level":
         raise r.fail(root.tag, "not a Science Birds level: the root element must be <Level>")
@@ -216,8 +224,9 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
         raise r.fail("Slingshot", "missing: a level needs a sling")
     sling_x = r.number(sling_el, "x", "Slingshot")
     sling_foot = max(SB_GROUND, r.number(sling_el, "y", "Slingshot") - SLING_DROP)
-    birds = tuple(r.choice(b, "type", f"Birds/Bird[{i}]", SB_BIRDS, "bird")
-                  for i, b in enumerate(root.findall("Birds/Bird")))
+    birds = tuple(
+        r.choice(b, "type", f"Birds/Bird[{i}]", SB_BIRDS, "bird") for i, b in enumerate(root.findall("Birds/Bird"))
+    )
 
     arena = root.find("Arena")
     blocks, pigs, tnt, platforms = [], [], [], []
@@ -252,8 +261,20 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
     if arena is not None:
         name, thresholds, hills, physics = _arena(r, arena, name, thresholds)
     # The level in SB coordinates; the frame decides the shift into ours.
-    sb = Level(name, World(1.0, 1.0, 0.0), Sling(sling_x, sling_foot), birds, thresholds,
-               hills, tuple(platforms), tuple(blocks), tuple(pigs), tuple(tnt), source, physics)
+    sb = Level(
+        name,
+        World(1.0, 1.0, 0.0),
+        Sling(sling_x, sling_foot),
+        birds,
+        thresholds,
+        hills,
+        tuple(platforms),
+        tuple(blocks),
+        tuple(pigs),
+        tuple(tnt),
+        source,
+        physics,
+    )
     exact = strict or arena is not None
     if not exact:
         sb = lift_out_of_ground(sb, SB_GROUND)
@@ -265,8 +286,10 @@ def parse_science_birds(data: bytes, source: str, strict: bool = False,
             level = settle(level, settle_seconds)
             validate(level, strict=False)
     except LevelError as e:
+
         def sb_name(text: str) -> str:
             return _OUR_NAMES.sub(lambda m: f"{_SB_TAGS[m[1]]}[{m[2]}]", text)
+
         element = _SB_WHOLE.get(e.element) or sb_name(e.element)
         raise LevelError(source, element, sb_name(e.problem)) from None
     return level
@@ -328,9 +351,16 @@ def shifted(sb: Level, width: float, dx: float, dy: float) -> Level:
 
     world = World(round(width, 6), round(width * SCREEN_HEIGHT / SCREEN_WIDTH, 6), round(SB_GROUND + dy, 6))
     hills = tuple(Hill(tuple((round(x + dx, 6), round(y + dy, 6)) for x, y in h.vertices)) for h in sb.hills)
-    return replace(sb, world=world, sling=at(sb.sling), hills=hills,
-                   platforms=tuple(at(p) for p in sb.platforms), blocks=tuple(at(b) for b in sb.blocks),
-                   pigs=tuple(at(p) for p in sb.pigs), tnt=tuple(at(t) for t in sb.tnt))
+    return replace(
+        sb,
+        world=world,
+        sling=at(sb.sling),
+        hills=hills,
+        platforms=tuple(at(p) for p in sb.platforms),
+        blocks=tuple(at(b) for b in sb.blocks),
+        pigs=tuple(at(p) for p in sb.pigs),
+        tnt=tuple(at(t) for t in sb.tnt),
+    )
 
 
 # ---------------------------------------------------------------------------
@@ -355,8 +385,11 @@ def hill_slices(hill: Hill, slice_height: float = HILL_SLICE) -> list[tuple[floa
     out = []
     for k in range(n):
         y = y0 + (k + 0.5) * h
-        xs = sorted(ax + (y - ay) * (bx - ax) / (by - ay)
-                    for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]) if (ay <= y) != (by <= y))
+        xs = sorted(
+            ax + (y - ay) * (bx - ax) / (by - ay)
+            for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1])
+            if (ay <= y) != (by <= y)
+        )
         out += [((a + b) / 2, y, b - a, h) for a, b in zip(xs[::2], xs[1::2]) if b - a > 1e-6]
     return out
 
@@ -366,16 +399,20 @@ def round_trip_problems(level: Level) -> list[str]:
     problems = []
     w = level.world
     if round(w.width * SCREEN_HEIGHT / SCREEN_WIDTH, 6) != w.height:
-        problems.append(f"the world is {w.width} x {w.height}, not 840:480: its height comes back as "
-                        f"{round(w.width * SCREEN_HEIGHT / SCREEN_WIDTH, 6)}")
+        problems.append(
+            f"the world is {w.width} x {w.height}, not 840:480: its height comes back as "
+            f"{round(w.width * SCREEN_HEIGHT / SCREEN_WIDTH, 6)}"
+        )
     boxes = [o.bounds() for o in level_objects(level) + terrain_objects(level)]
     s = level.sling
     boxes.append((s.x - SLING_WIDTH / 2, s.y, s.x + SLING_WIDTH / 2, s.y + SLING_HEIGHT))
     x0, x1 = min(b[0] for b in boxes), max(b[2] for b in boxes)
     y0, y1 = min(w.ground, *(b[1] for b in boxes)), max(w.ground, *(b[3] for b in boxes))
     if x0 < MARGIN - 1e-6 or y0 < MARGIN - 1e-6 or x1 > w.width - MARGIN + 1e-6 or y1 > w.height - MARGIN + 1e-6:
-        problems.append(f"the content spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f}: closer than {MARGIN} "
-                        f"to the edges of the {w.width} x {w.height} world, so the frame moves")
+        problems.append(
+            f"the content spans x {x0:.3f}..{x1:.3f}, y {y0:.3f}..{y1:.3f}: closer than {MARGIN} "
+            f"to the edges of the {w.width} x {w.height} world, so the frame moves"
+        )
     numbers = [w.width, w.ground, s.x, s.y] + [v for h in level.hills for p in h.vertices for v in p]
     placed: list[Platform | Block | Pig | Tnt] = [*level.platforms, *level.blocks, *level.pigs, *level.tnt]
     numbers += [v for o in placed for v in (o.x, o.y)]
@@ -398,21 +435,50 @@ def to_science_birds(level: Level) -> str:
     ET.SubElement(root, "Slingshot", x=_num(level.sling.x - dx), y=_num(level.sling.y - dy + SLING_DROP))
     objects = ET.SubElement(root, "GameObjects")
     for b in level.blocks:
-        ET.SubElement(objects, "Block", type=b.shape, material=b.material, x=_num(b.x - dx), y=_num(b.y - dy),
-                      rotation=_num(b.rotation))
+        ET.SubElement(
+            objects,
+            "Block",
+            type=b.shape,
+            material=b.material,
+            x=_num(b.x - dx),
+            y=_num(b.y - dy),
+            rotation=_num(b.rotation),
+        )
     for p in level.pigs:
-        ET.SubElement(objects, "Pig", type=_SB_PIG_NAMES[p.size], x=_num(p.x - dx), y=_num(p.y - dy),
-                      rotation=_num(p.rotation) if p.rotation else "0")
+        ET.SubElement(
+            objects,
+            "Pig",
+            type=_SB_PIG_NAMES[p.size],
+            x=_num(p.x - dx),
+            y=_num(p.y - dy),
+            rotation=_num(p.rotation) if p.rotation else "0",
+        )
     for t in level.tnt:
         ET.SubElement(objects, "TNT", type="", x=_num(t.x - dx), y=_num(t.y - dy), rotation=_num(t.rotation))
     for plat in level.platforms:
-        ET.SubElement(objects, "Platform", type="Platform", x=_num(plat.x - dx), y=_num(plat.y - dy),
-                      rotation=_num(plat.rotation), scaleX=repr(plat.width / PLATFORM_SIZE),
-                      scaleY=repr(plat.height / PLATFORM_SIZE))
+        ET.SubElement(
+            objects,
+            "Platform",
+            type="Platform",
+            x=_num(plat.x - dx),
+            y=_num(plat.y - dy),
+            rotation=_num(plat.rotation),
+            scaleX=repr(plat.width / PLATFORM_SIZE),
+            scaleY=repr(plat.height / PLATFORM_SIZE),
+        )
     for i, hill in enumerate(level.hills):
         for x, y, sw, sh in hill_slices(hill):
-            ET.SubElement(objects, "Platform", type="Platform", x=_num(x - dx), y=_num(y - dy), rotation="0",
-                          scaleX=repr(sw / PLATFORM_SIZE), scaleY=repr(sh / PLATFORM_SIZE), hill=str(i))
+            ET.SubElement(
+                objects,
+                "Platform",
+                type="Platform",
+                x=_num(x - dx),
+                y=_num(y - dy),
+                rotation="0",
+                scaleX=repr(sw / PLATFORM_SIZE),
+                scaleY=repr(sh / PLATFORM_SIZE),
+                hill=str(i),
+            )
     profile = {} if level.physics == ARENA else {"physics": level.physics}
     stars = " ".join(str(s) for s in level.stars)
     arena = ET.SubElement(root, "Arena", {"name": level.name, "stars": stars, **profile})

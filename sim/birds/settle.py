@@ -58,10 +58,12 @@ def lift_out_of_ground(level: Level, ground: float) -> Level:
     depth = [ground - o.bounds()[1] for o in objects]
     rise = [d if d > OVERLAP_TOLERANCE else 0.0 for d in depth]
     nb, np_ = len(level.blocks), len(level.pigs)
-    return replace(level,
-                   blocks=tuple(replace(b, y=b.y + rise[i]) for i, b in enumerate(level.blocks)),
-                   pigs=tuple(replace(p, y=p.y + rise[nb + i]) for i, p in enumerate(level.pigs)),
-                   tnt=tuple(replace(t, y=t.y + rise[nb + np_ + i]) for i, t in enumerate(level.tnt)))
+    return replace(
+        level,
+        blocks=tuple(replace(b, y=b.y + rise[i]) for i, b in enumerate(level.blocks)),
+        pigs=tuple(replace(p, y=p.y + rise[nb + i]) for i, p in enumerate(level.pigs)),
+        tnt=tuple(replace(t, y=t.y + rise[nb + np_ + i]) for i, t in enumerate(level.tnt)),
+    )
 
 
 def settle(level: Level, max_seconds: float = SETTLE_SECONDS) -> Level:
@@ -75,8 +77,9 @@ def settle(level: Level, max_seconds: float = SETTLE_SECONDS) -> Level:
         return replace(item, x=round(x, 6), y=round(y, 6), rotation=round(math.degrees(angle), 6))
 
     nb, np_ = len(level.blocks), len(level.pigs)
-    return replace(level,
-                   blocks=tuple(at(b, bodies[i]) for i, b in enumerate(level.blocks)),
-                   pigs=tuple(at(p, bodies[nb + i]) for i, p in enumerate(level.pigs)),
-                   tnt=tuple(at(t, bodies[nb + np_ + i]) for i, t in enumerate(level.tnt)))
-
+    return replace(
+        level,
+        blocks=tuple(at(b, bodies[i]) for i, b in enumerate(level.blocks)),
+        pigs=tuple(at(p, bodies[nb + i]) for i, p in enumerate(level.pigs)),
+        tnt=tuple(at(t, bodies[nb + np_ + i]) for i, t in enumerate(level.tnt)),
+    )

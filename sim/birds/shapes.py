@@ -57,8 +57,16 @@ class BlockShape:
             return ((-w, -h), (w, -h), (self.apex * w, h))
         if self.chamfer:
             c = self.chamfer
-            return ((-w + c, -h), (w - c, -h), (w, -h + c), (w, h - c), (w - c, h), (-w + c, h), (-w, h - c),
-                    (-w, -h + c))
+            return (
+                (-w + c, -h),
+                (w - c, -h),
+                (w, -h + c),
+                (w, h - c),
+                (w - c, h),
+                (-w + c, h),
+                (-w, h - c),
+                (-w, -h + c),
+            )
         return ()
 
     def pieces(self) -> tuple[tuple[Point, ...], ...]:

@@ -22,8 +22,8 @@ contacts are never re-read, which keeps the per-step cost of damage near zero
 
 from __future__ import annotations
 
-import pickle
 import math
+import pickle
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,10 +35,31 @@ from arena.sim.birds.entity import Entity
 from arena.sim.birds.geometry import object_shapes, terrain_shapes
 from arena.sim.birds.launch import Shot
 from arena.sim.birds.level import Level
-from arena.sim.birds.materials import (BIRD, BIRD_SCORE, BLOCK_SCORE, DAMAGE_MULTIPLIER, DAMAGE_PER_IMPULSE, MATERIALS,
-                                 MIN_DAMAGE, PIG, PIG_HIT_POINTS, PIG_SCORE, TNT, TNT_TRIGGER,
-                                 block_hit_points, damage_points)
-from arena.sim.birds.objects import GameObject, bird_object, block_object, egg_object, level_objects, pig_object, tnt_object
+from arena.sim.birds.materials import (
+    BIRD,
+    BIRD_SCORE,
+    BLOCK_SCORE,
+    DAMAGE_MULTIPLIER,
+    DAMAGE_PER_IMPULSE,
+    MATERIALS,
+    MIN_DAMAGE,
+    PIG,
+    PIG_HIT_POINTS,
+    PIG_SCORE,
+    TNT,
+    TNT_TRIGGER,
+    block_hit_points,
+    damage_points,
+)
+from arena.sim.birds.objects import (
+    GameObject,
+    bird_object,
+    block_object,
+    egg_object,
+    level_objects,
+    pig_object,
+    tnt_object,
+)
 from arena.sim.birds.physics import PHYSICS, Physics
 from arena.vision import planner_model
 
@@ -205,7 +226,7 @@ class World:
     def pigs_left(self) -> int:
         return sum(e.kind == "pig" for e in self.entities.values())
 
-    def snapshot(self) -> "World":
+    def snapshot(self) -> World:
         """An independent copy to try shots from (restore by using the copy).
 
         Between shots the copy plays on exactly like this world; taken in the middle of
@@ -217,7 +238,7 @@ class World:
         return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
 
     @staticmethod
-    def from_bytes(data: bytes) -> "World":
+    def from_bytes(data: bytes) -> World:
         """A world from ``to_bytes``: taken between shots, it plays on exactly like the original."""
         world = pickle.loads(data)
         world._fresh_space()
@@ -236,8 +257,10 @@ class World:
     def begin_shot(self, shot: Shot) -> Entity:
         """Start a shot: wait ``t1`` ms, launch the bird (returned). Then call ``advance`` until it is over."""
         if self.state != PLAYING or not self.waiting or self.shot_in_progress:
-            raise RuntimeError(f"cannot shoot: the game is {self.state}"
-                               + (" and a shot is in progress" if self.shot_in_progress else ""))
+            raise RuntimeError(
+                f"cannot shoot: the game is {self.state}"
+                + (" and a shot is in progress" if self.shot_in_progress else "")
+            )
         self._shot_start = (self.score, len(self.destroyed))
         for _ in range(round(shot.t1 / 1000 / DT)):
             self.step()
@@ -265,8 +288,16 @@ class World:
         trajectory = [self.camera.to_screen(x, y) for x, y in self.trajectory]
         self._end_shot()
         score0, destroyed0 = self._shot_start
-        self.last_result = ShotResult(self.score, self.score - score0, self.state, self.pigs_left, len(self.waiting),
-                                      self.destroyed[destroyed0:], trajectory, seconds)
+        self.last_result = ShotResult(
+            self.score,
+            self.score - score0,
+            self.state,
+            self.pigs_left,
+            len(self.waiting),
+            self.destroyed[destroyed0:],
+            trajectory,
+            seconds,
+        )
         return True
 
     def launch(self, shot: Shot) -> Entity:
@@ -386,7 +417,11 @@ class World:
             for this, other in ((ea, eb), (eb, ea)):
                 if this is None or this.kind in ("bird", "egg"):
                     continue
-                mult = DAMAGE_MULTIPLIER[other.type][this.material()] if other is not None and other.kind == "bird" else 1.0
+                mult = (
+                    DAMAGE_MULTIPLIER[other.type][this.material()]
+                    if other is not None and other.kind == "bird"
+                    else 1.0
+                )
                 self.damage(this, DAMAGE_PER_IMPULSE * impulse * mult, cause="impact")
 
     def damage(self, entity: Entity, amount: float, cause: str) -> None:
@@ -404,8 +439,17 @@ class World:
         points = PIG_SCORE if entity.kind == "pig" else BLOCK_SCORE if entity.kind == "block" else 0
         self.score += points
         x, y = entity.body.position
-        self.destroyed.append({"id": entity.id, "kind": entity.kind, "type": entity.type, "shape": entity.shape,
-                               "cause": cause, "points": points, "at": list(self.camera.to_screen(x, y))})
+        self.destroyed.append(
+            {
+                "id": entity.id,
+                "kind": entity.kind,
+                "type": entity.type,
+                "shape": entity.shape,
+                "cause": cause,
+                "points": points,
+                "at": list(self.camera.to_screen(x, y)),
+            }
+        )
         if entity.kind == "tnt":
             self.blast((x, y), "tnt blast")
 
@@ -428,7 +472,11 @@ class World:
         w, g = self.level.world.width, self.level.world.ground
         far = 1e6
         candidates: set[Entity] = set()
-        for bb in (pymunk.BB(-far, -far, -1.0, far), pymunk.BB(w + 1.0, -far, far, far), pymunk.BB(-far, -far, far, g - 1.0)):
+        for bb in (
+            pymunk.BB(-far, -far, -1.0, far),
+            pymunk.BB(w + 1.0, -far, far, far),
+            pymunk.BB(-far, -far, far, g - 1.0),
+        ):
             candidates.update(s.entity for s in self.space.bb_query(bb, _MOVABLE))
         for e in sorted(candidates, key=lambda e: e.id):
             x, y = e.body.position

@@ -8,8 +8,7 @@ plays a full game over a cycle of mazes; ``bundled_mazes()`` are our four mazes
 from importlib.resources import files
 from pathlib import Path
 
-from arena.sim.pacman.maze import (Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file,
-                             read_maze_file)
+from arena.sim.pacman.maze import Maze, MazeError, load_maze, parse_cs188, parse_maze, parse_maze_file, read_maze_file
 
 MAZES = Path(str(files("arena.levels"))) / "pacman"
 MAZE_NAMES = ("pink", "light-blue", "orange", "dark-blue")
@@ -35,5 +34,17 @@ def resolve_maze(ref: str) -> Path:
     raise MazeError(f"{ref}: no such maze file or bundled maze ({', '.join(MAZE_NAMES)} or 1-4)")
 
 
-__all__ = ["Maze", "MazeError", "load_maze", "parse_maze", "parse_cs188", "parse_maze_file", "read_maze_file",
-           "MAZES", "MAZE_NAMES", "bundled_maze_paths", "bundled_mazes", "resolve_maze"]
+__all__ = [
+    "Maze",
+    "MazeError",
+    "load_maze",
+    "parse_maze",
+    "parse_cs188",
+    "parse_maze_file",
+    "read_maze_file",
+    "MAZES",
+    "MAZE_NAMES",
+    "bundled_maze_paths",
+    "bundled_mazes",
+    "resolve_maze",
+]

@@ -26,8 +26,9 @@ A tick, in order (thesis 6.1 first, the Essex engine where the thesis is silent)
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from dataclasses import replace
-from typing import Any, Sequence
+from typing import Any
 
 from arena.sim.pacman.ghosts import GhostPolicy, ghost_policies
 from arena.sim.pacman.graph import DIRECTIONS, WEST, graph, reverse
@@ -35,9 +36,20 @@ from arena.sim.pacman.maze import Maze
 from arena.sim.pacman.rules import Rules, rules_profile
 
 PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_TIMEOUT, WALL, GAME_TIMEOUT = (
-    1 << k for k in range(10))
-EVENT_NAMES = ("pill", "power_pill", "ghost_eaten", "death", "level_clear", "game_over", "extra_life",
-               "level_timeout", "wall", "game_timeout")
+    1 << k for k in range(10)
+)
+EVENT_NAMES = (
+    "pill",
+    "power_pill",
+    "ghost_eaten",
+    "death",
+    "level_clear",
+    "game_over",
+    "extra_life",
+    "level_timeout",
+    "wall",
+    "game_timeout",
+)
 GHOST_NAMES = ("Blinky", "Pinky", "Inky", "Sue")
 NOOP = 4  # an action that keeps her direction
 
@@ -57,9 +69,15 @@ class Game:
     ``pellet`` (per tile: 0 none, 1 pill, 2 power pill), ``score``, ``lives``.
     """
 
-    def __init__(self, mazes: Maze | Sequence[Maze], rules: str | Rules = "thesis",
-                 ghosts: str | GhostPolicy | Sequence[str | GhostPolicy] = "thesis", seed: int = 0,
-                 start_maze: int = 0, **rules_overrides: Any):
+    def __init__(
+        self,
+        mazes: Maze | Sequence[Maze],
+        rules: str | Rules = "thesis",
+        ghosts: str | GhostPolicy | Sequence[str | GhostPolicy] = "thesis",
+        seed: int = 0,
+        start_maze: int = 0,
+        **rules_overrides: Any,
+    ):
         self.mazes = [mazes] if isinstance(mazes, Maze) else list(mazes)
         if not self.mazes:
             raise ValueError("a game needs at least one maze")
@@ -177,8 +195,14 @@ class Game:
 
     def _move_ghosts(self) -> None:
         rules, g, rng = self.rules, self.graph, self.rng
-        nbr, forward, node, direction, acc, edible = g.nbr, g.forward, self.ghost_node, self.ghost_dir, \
-            self.ghost_acc, self.edible
+        nbr, forward, node, direction, acc, edible = (
+            g.nbr,
+            g.forward,
+            self.ghost_node,
+            self.ghost_dir,
+            self.ghost_acc,
+            self.edible,
+        )
         lair = self.lair
         for k in range(self.n_ghosts):
             if node[k] < 0:
@@ -235,11 +259,11 @@ class Game:
             if edible[k] > 0:
                 edible[k] -= 1
         every = rules.extra_life_every
-        if every and not self.game_over and (rules.extra_lives_max is None or self.extra_lives < rules.extra_lives_max):
-            if self.score // every > self.extra_lives:
-                self.extra_lives += 1
-                self.lives += 1
-                out |= EXTRA_LIFE
+        below_max = rules.extra_lives_max is None or self.extra_lives < rules.extra_lives_max
+        if every and not self.game_over and below_max and self.score // every > self.extra_lives:
+            self.extra_lives += 1
+            self.lives += 1
+            out |= EXTRA_LIFE
         if self.game_over:
             return out
         if self.pills_left + self.power_left == 0:
@@ -267,21 +291,35 @@ class Game:
         ghosts = []
         for k in range(self.n_ghosts):
             inside = self.ghost_node[k] < 0
-            ghosts.append({
-                "name": GHOST_NAMES[k],
-                "pos": list(self.maze.ghost_homes[k] if inside else tiles[self.ghost_node[k]]),
-                "dir": DIRECTIONS[self.ghost_dir[k]], "in_lair": inside, "lair_time": self.lair[k],
-                "edible_time": self.edible[k], "policy": self.policies[k].name,
-            })
+            ghosts.append(
+                {
+                    "name": GHOST_NAMES[k],
+                    "pos": list(self.maze.ghost_homes[k] if inside else tiles[self.ghost_node[k]]),
+                    "dir": DIRECTIONS[self.ghost_dir[k]],
+                    "in_lair": inside,
+                    "lair_time": self.lair[k],
+                    "edible_time": self.edible[k],
+                    "policy": self.policies[k].name,
+                }
+            )
         pills = [list(tiles[n]) for n, v in enumerate(self.pellet) if v == 1]
         power = [list(tiles[n]) for n, v in enumerate(self.pellet) if v == 2]
         return {
-            "tick": self.tick, "level_tick": self.level_tick, "level": self.level,
-            "maze": self.maze.name, "maze_index": self.maze_index, "layout": self._layout,
-            "score": self.score, "lives": self.lives,
-            "game_over": self.game_over, "rules": self.rules.name,
+            "tick": self.tick,
+            "level_tick": self.level_tick,
+            "level": self.level,
+            "maze": self.maze.name,
+            "maze_index": self.maze_index,
+            "layout": self._layout,
+            "score": self.score,
+            "lives": self.lives,
+            "game_over": self.game_over,
+            "rules": self.rules.name,
             "pacman": {"pos": list(tiles[self.pac]), "dir": DIRECTIONS[self.pac_dir]},
-            "ghosts": ghosts, "pills": pills, "power_pills": power,
-            "pills_left": self.pills_left, "power_pills_left": self.power_left,
+            "ghosts": ghosts,
+            "pills": pills,
+            "power_pills": power,
+            "pills_left": self.pills_left,
+            "power_pills_left": self.power_left,
             "events": event_names(self.events),
         }

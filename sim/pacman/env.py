@@ -25,7 +25,8 @@ death). It is truncated at the time limit: the level's with
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -45,10 +46,19 @@ class MsPacmanTileEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
-    def __init__(self, mazes: Sequence[Maze] | None = None, rules: str = "thesis",
-                 ghosts: Any = "thesis", noop: bool = False, observation: str = "dict",
-                 terminate_on_level_clear: bool = False, max_episode_ticks: int | None = 20_000,
-                 render_mode: str | None = None, tile: int = 8, **rules_overrides: Any):
+    def __init__(
+        self,
+        mazes: Sequence[Maze] | None = None,
+        rules: str = "thesis",
+        ghosts: Any = "thesis",
+        noop: bool = False,
+        observation: str = "dict",
+        terminate_on_level_clear: bool = False,
+        max_episode_ticks: int | None = 20_000,
+        render_mode: str | None = None,
+        tile: int = 8,
+        **rules_overrides: Any,
+    ):
         if mazes is None:
             mazes = bundled_mazes()
         mazes = list(mazes)
@@ -70,12 +80,14 @@ class MsPacmanTileEnv(gym.Env):
         if observation == "rgb":
             self.observation_space = spaces.Box(0, 255, (h * tile, w * tile, 3), np.uint8)
         else:
-            self.observation_space = spaces.Dict({
-                "maze": spaces.Box(0, LAIR, (h, w), np.uint8),
-                "pacman": spaces.Box(0, max(w, h), (3,), np.int64),
-                "ghosts": spaces.Box(0, MAX_TIMER, (4, 6), np.int64),
-                "lives": spaces.Box(0, MAX_TIMER, (1,), np.int64),
-            })
+            self.observation_space = spaces.Dict(
+                {
+                    "maze": spaces.Box(0, LAIR, (h, w), np.uint8),
+                    "pacman": spaces.Box(0, max(w, h), (3,), np.int64),
+                    "ghosts": spaces.Box(0, MAX_TIMER, (4, 6), np.int64),
+                    "lives": spaces.Box(0, MAX_TIMER, (1,), np.int64),
+                }
+            )
         self._static: dict[int, np.ndarray] = {}
 
     # -- observation ---------------------------------------------------------------
@@ -107,19 +119,29 @@ class MsPacmanTileEnv(gym.Env):
             node = game.ghost_node[k]
             gc, gr = game.maze.ghost_homes[k] if node < 0 else tiles[node]
             ghosts[k] = (gc, gr, game.ghost_dir[k], game.edible[k], min(game.lair[k], MAX_TIMER), node < 0)
-        return {"maze": grid, "pacman": np.array([c, r, game.pac_dir], np.int64), "ghosts": ghosts,
-                "lives": np.array([min(game.lives, MAX_TIMER)], np.int64)}
+        return {
+            "maze": grid,
+            "pacman": np.array([c, r, game.pac_dir], np.int64),
+            "ghosts": ghosts,
+            "lives": np.array([min(game.lives, MAX_TIMER)], np.int64),
+        }
 
     def _info(self, events: int = 0) -> dict[str, Any]:
         g = self.game
-        return {"score": g.score, "lives": g.lives, "level": g.level, "maze": g.maze.name, "tick": g.tick,
-                "events": event_names(events)}
+        return {
+            "score": g.score,
+            "lives": g.lives,
+            "level": g.level,
+            "maze": g.maze.name,
+            "tick": g.tick,
+            "events": event_names(events),
+        }
 
     # -- the Gymnasium interface ---------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        self.game.reset(int(self.np_random.integers(2 ** 31 - 1)))
+        self.game.reset(int(self.np_random.integers(2**31 - 1)))
         return self._observation(), self._info()
 
     def step(self, action):
@@ -131,12 +153,13 @@ class MsPacmanTileEnv(gym.Env):
         cleared = bool(events & LEVEL_CLEAR)
         terminated = (self.game.game_over and not events & GAME_TIMEOUT) or (self.terminate_on_level_clear and cleared)
         truncated = not terminated and bool(
-            events & GAME_TIMEOUT or (self.terminate_on_level_clear and events & LEVEL_TIMEOUT)
-            or (self.max_episode_ticks is not None and self.game.tick >= self.max_episode_ticks))
+            events & GAME_TIMEOUT
+            or (self.terminate_on_level_clear and events & LEVEL_TIMEOUT)
+            or (self.max_episode_ticks is not None and self.game.tick >= self.max_episode_ticks)
+        )
         return self._observation(), reward, bool(terminated), truncated, self._info(events)
 
     def render(self):
         if self._renderer is None:
             self._renderer = Renderer(self.tile)
         return self._renderer.render(self.game)
-

@@ -28,7 +28,8 @@ module sits below the engine (sim/pacman/engine.py's ``Game`` is a Board).
 from __future__ import annotations
 
 import random
-from typing import Protocol, Sequence
+from collections.abc import Sequence
+from typing import Protocol
 
 from arena.sim.pacman.graph import DELTA, Graph
 from arena.sim.pacman.maze import Maze
@@ -168,8 +169,13 @@ class DirectionalGhost:
         return options[int(rng.random() * len(options))]
 
 
-POLICIES = {"thesis": ThesisGhost, "shortest-path": ShortestPathGhost, "random": RandomGhost,
-            "essex": EssexStarterGhost, "cs188": DirectionalGhost}
+POLICIES = {
+    "thesis": ThesisGhost,
+    "shortest-path": ShortestPathGhost,
+    "random": RandomGhost,
+    "essex": EssexStarterGhost,
+    "cs188": DirectionalGhost,
+}
 
 
 def ghost_policies(spec: str | GhostPolicy | Sequence[str | GhostPolicy], n: int = 4) -> list[GhostPolicy]:

@@ -79,8 +79,7 @@ class Maze:
         """The walkable layout, one string per row: ``_`` floor (tunnels included), ``#`` anything
         else (walls, door, lair). The symbolic state carries it so that an agent on the socket
         knows the maze without the maze file."""
-        return ["".join("_" if (c, r) in self.floor else "#" for c in range(self.width))
-                for r in range(self.height)]
+        return ["".join("_" if (c, r) in self.floor else "#" for c in range(self.width)) for r in range(self.height)]
 
     def to_text(self) -> str:
         """The maze in our format (the inverse of :func:`parse_maze`)."""
@@ -90,9 +89,24 @@ class Maze:
             row = []
             for c in range(self.width):
                 t = (c, r)
-                row.append(WALL if t in self.walls else homes.get(t) or (LAIR if t in self.lair else DOOR
-                           if t in self.door else START if t == self.start else POWER if t in self.power_pills
-                           else PILL if t in self.pills else FLOOR))
+                row.append(
+                    WALL
+                    if t in self.walls
+                    else homes.get(t)
+                    or (
+                        LAIR
+                        if t in self.lair
+                        else DOOR
+                        if t in self.door
+                        else START
+                        if t == self.start
+                        else POWER
+                        if t in self.power_pills
+                        else PILL
+                        if t in self.pills
+                        else FLOOR
+                    )
+                )
             rows.append("".join(row))
         head = f"@name {self.name}\n@colour {' '.join(map(str, self.colour))}\n"
         return head + "\n".join(rows) + "\n"
@@ -129,8 +143,14 @@ def parse_maze(text: str, name: str | None = None, source: str = "<string>") -> 
     return _build(rows, name or meta.get("name") or Path(source).stem, source, colour, dict(zip(GHOST_TILES, range(4))))
 
 
-def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int],
-           ghost_chars: dict[str, int], ghosts_walk: bool = False) -> Maze:
+def _build(
+    rows: list[str],
+    name: str,
+    source: str,
+    colour: tuple[int, int, int],
+    ghost_chars: dict[str, int],
+    ghosts_walk: bool = False,
+) -> Maze:
     if not rows:
         raise _fail(source, "no maze rows")
     width, height = len(rows[0]), len(rows)
@@ -161,8 +181,9 @@ def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int]
                 elif ch == START:
                     starts.append(t)
     if len(starts) != 1:
-        raise _fail(source, f"exactly one start tile 'P' needed, found {len(starts)}",
-                    starts[1] if len(starts) > 1 else None)
+        raise _fail(
+            source, f"exactly one start tile 'P' needed, found {len(starts)}", starts[1] if len(starts) > 1 else None
+        )
     if len(homes) > 4:
         raise _fail(source, f"at most 4 ghosts, found {len(homes)}")
     tunnels = _tunnels(width, height, floor, source)
@@ -177,8 +198,23 @@ def _build(rows: list[str], name: str, source: str, colour: tuple[int, int, int]
             raise _fail(source, "pill not reachable from the start tile", t)
     if exit_tile not in reach:
         raise _fail(source, "the ghosts' exit is not reachable from the start tile", exit_tile)
-    return Maze(name, width, height, frozenset(walls), frozenset(floor), frozenset(pills), frozenset(power),
-                starts[0], ghost_homes, exit_tile, frozenset(door), frozenset(lair), colour, source, tunnels)
+    return Maze(
+        name,
+        width,
+        height,
+        frozenset(walls),
+        frozenset(floor),
+        frozenset(pills),
+        frozenset(power),
+        starts[0],
+        ghost_homes,
+        exit_tile,
+        frozenset(door),
+        frozenset(lair),
+        colour,
+        source,
+        tunnels,
+    )
 
 
 def _tunnels(width: int, height: int, floor: set[Tile], source: str) -> tuple[tuple[Tile, Tile], ...]:
@@ -263,8 +299,10 @@ def parse_cs188(text: str, name: str = "cs188", source: str = "<cs188>") -> Maze
     rows = []
     for r, line in enumerate(lines):
         if len(line) < width:
-            raise MazeError(f"{source} line {r + 1}: row {r} has {len(line)} tiles after stripping spaces, "
-                            f"fewer than the {width} of row 0 (CS188 reads every row to the first row's width)")
+            raise MazeError(
+                f"{source} line {r + 1}: row {r} has {len(line)} tiles after stripping spaces, "
+                f"fewer than the {width} of row 0 (CS188 reads every row to the first row's width)"
+            )
         out = []
         for c, ch in enumerate(line[:width]):
             if ch in "G1234":

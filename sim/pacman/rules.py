@@ -69,9 +69,19 @@ class Rules:
 
 
 THESIS = Rules("thesis")
-ESSEX = Rules("essex", ghost_speed=100, edible_speed=50, edible_base=50, lair_base=(10, 15, 20, 25),
-              eaten_lair_base=10, level_time_limit=1000, game_time_limit=6000, extra_lives_max=1,
-              random_reversal=0.006, life_bonus=800)
+ESSEX = Rules(
+    "essex",
+    ghost_speed=100,
+    edible_speed=50,
+    edible_base=50,
+    lair_base=(10, 15, 20, 25),
+    eaten_lair_base=10,
+    level_time_limit=1000,
+    game_time_limit=6000,
+    extra_lives_max=1,
+    random_reversal=0.006,
+    life_bonus=800,
+)
 PROFILES = {"thesis": THESIS, "essex": ESSEX}
 
 

@@ -15,7 +15,7 @@ from arena.tournament import Bot, TournamentConfig, parse_bots, run_tournament
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "my_bot.py"
 
-BAD = '''
+BAD = """
 import time
 from arena.bots.agent import Decision
 
@@ -33,7 +33,7 @@ class Bad:
         return Decision((900, 300, -50, 50, 0, 0))         # pressed outside the screenshot
     def observe(self, outcome):
         raise KeyError("no")
-'''
+"""
 
 
 def write(tmp_path, text, name="bot.py"):
@@ -50,7 +50,9 @@ def test_ours_by_name_and_every_game_in_one_registry():
 
 def test_a_file_a_file_with_its_class_and_a_module_with_its_class(tmp_path, monkeypatch):
     assert resolve(str(EXAMPLE)).name == "nearest-pig"
-    two = write(tmp_path, """
+    two = write(
+        tmp_path,
+        """
         class One:
             name = "one"
             def level_started(self, level): pass
@@ -59,7 +61,9 @@ def test_a_file_a_file_with_its_class_and_a_module_with_its_class(tmp_path, monk
         class Two(One):
             name = "two"
             def __init__(self, seed=0): self.seed = seed
-        """, "two.py")
+        """,
+        "two.py",
+    )
     with pytest.raises(UsageError, match="exactly one agent class.*One, Two"):
         load_class(str(two))
     agent = make_agent(f"{two}:Two", seed=7)
@@ -68,9 +72,15 @@ def test_a_file_a_file_with_its_class_and_a_module_with_its_class(tmp_path, monk
     assert make_agent("two:One").name == "one"
 
 
-@pytest.mark.parametrize("ref, why", [
-    ("nobody", "unknown agent 'nobody'"), ("missing.py", "missing.py does not exist"),
-    ("no_such_module_here:Bot", "cannot import 'no_such_module_here'"), (f"{EXAMPLE}:Nope", "has no class 'Nope'")])
+@pytest.mark.parametrize(
+    "ref, why",
+    [
+        ("nobody", "unknown agent 'nobody'"),
+        ("missing.py", "missing.py does not exist"),
+        ("no_such_module_here:Bot", "cannot import 'no_such_module_here'"),
+        (f"{EXAMPLE}:Nope", "has no class 'Nope'"),
+    ],
+)
 def test_a_bad_agent_name_says_what(ref, why):
     with pytest.raises(UsageError, match=why):
         resolve(ref)

@@ -14,7 +14,7 @@ import pytest
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.patches import PathPatch, Rectangle
 
-from arena.charts import DPI, bar_chart, band_line, box_plot, figure, save
+from arena.charts import DPI, band_line, bar_chart, box_plot, figure, save
 from arena.experiments.chart import Panel, line_styles, panels_figure
 from arena.experiments.stats import Series
 from arena.pacman.figures import Curve, draw_curves, fig_6_5_figure, fig_6_6_figure
@@ -66,9 +66,12 @@ def test_a_box_spans_the_quartiles_and_the_values_beyond_the_whiskers_are_dots()
 
 
 def test_a_tournament_chart_marks_each_levels_three_stars_and_shows_the_wins():
-    lines = [{"bot": bot, "pack": "p", "run": r, "level": n, "score": s, "won": s > 0}
-             for bot, scores in (("a", {1: [0, 30000, 41000], 2: [0, 0, 0]}), ("b", {1: [25000, 0, 0], 2: [5, 7, 0]}))
-             for n, runs in scores.items() for r, s in enumerate(runs)]
+    lines = [
+        {"bot": bot, "pack": "p", "run": r, "level": n, "score": s, "won": s > 0}
+        for bot, scores in (("a", {1: [0, 30000, 41000], 2: [0, 0, 0]}), ("b", {1: [25000, 0, 0], 2: [5, 7, 0]}))
+        for n, runs in scores.items()
+        for r, s in enumerate(runs)
+    ]
     summary = summarise(lines, ["a", "b"], {"p": TUTORIAL[:2]})
     three = [next(r.three_stars for r in summary.rows if r.level == n) for n in (1, 2)]
     assert all(t > 0 for t in three)
@@ -78,8 +81,11 @@ def test_a_tournament_chart_marks_each_levels_three_stars_and_shows_the_wins():
     assert np.allclose(y, [three[0], three[0], np.nan, three[1], three[1], np.nan], equal_nan=True)
     assert np.allclose(x, [-0.45, 0.45, np.nan, 0.55, 1.45, np.nan], equal_nan=True)  # across each level's boxes
     assert "3-star threshold" in above.get_legend_handles_labels()[1]
-    heights = sorted((round(p.get_x() + p.get_width() / 2, 1), p.get_height()) for p in below.patches
-                     if isinstance(p, Rectangle) and p.get_width() < 1)
+    heights = sorted(
+        (round(p.get_x() + p.get_width() / 2, 1), p.get_height())
+        for p in below.patches
+        if isinstance(p, Rectangle) and p.get_width() < 1
+    )
     assert heights == [(-0.2, 2), (0.2, 1), (0.8, 0), (1.2, 2)]  # a: 2 and 0 runs won, b: 1 and 2
     assert below.get_ylabel() == "runs won" and below.get_ylim() == (0, 3)  # of 3 runs
 
@@ -120,15 +126,21 @@ def three_runs(panel, method, shift):
 
 def test_a_panel_draws_the_mean_its_95_percent_bars_and_its_5_to_95_percent_band():
     # runs 1, 2, 3: mean 2, t_{0.975, 2} = 4.303 and s = 1, so the CI is 2 -+ 2.484; percentiles 1.1, 2.9
-    panels = [Panel("mountain car", "episode", "steps", [three_runs("mc", m, 0.0) for m in ("CTBRL", "LSPI")]),
-              Panel("pendulum", "episode", "steps", [three_runs("p", "LBRL", 0.0)]),
-              Panel("pendulum, offline", "rollouts k", "steps", [three_runs("po", "GP-RL", 0.0)], log_x=True)]
+    panels = [
+        Panel("mountain car", "episode", "steps", [three_runs("mc", m, 0.0) for m in ("CTBRL", "LSPI")]),
+        Panel("pendulum", "episode", "steps", [three_runs("p", "LBRL", 0.0)]),
+        Panel("pendulum, offline", "rollouts k", "steps", [three_runs("po", "GP-RL", 0.0)], log_x=True),
+    ]
     fig = panels_figure(panels, "Fig. 5.3: a caption", columns=2)
     assert tuple(fig.get_size_inches()) == pytest.approx((10.0, 7.7))
     first, second, third, empty = fig.axes
     assert not empty.get_visible() and third.get_xscale() == "log"
-    styles = {line.get_label(): line.get_linestyle() for ax in fig.axes for line in ax.lines
-              if not line.get_label().startswith("_")}
+    styles = {
+        line.get_label(): line.get_linestyle()
+        for ax in fig.axes
+        for line in ax.lines
+        if not line.get_label().startswith("_")
+    }
     assert styles == {"CTBRL": "--", "LSPI": "-", "LBRL": ":", "GP-RL": "-."}
     assert np.allclose(first.lines[0].get_ydata(), [2.0, 2.0, 2.0])
     half = 4.302653 / math.sqrt(3)
@@ -170,6 +182,9 @@ def test_the_rl_pacman_curves_are_means_over_a_band_of_one_std():
 def test_a_box_of_no_height_shows_its_median_in_the_series_colour():
     fig, (ax,) = figure()
     box_plot(ax, ["01"], {"a": [[1.0, 2.0, 3.0]], "b": [[7.0, 7.0]]})
-    medians = [(tuple(line.get_ydata()), line.get_color()) for line in ax.lines
-               if len(line.get_xdata()) == 2 and line.get_color() != "0.2"]  # not the whiskers and caps
+    medians = [
+        (tuple(line.get_ydata()), line.get_color())
+        for line in ax.lines
+        if len(line.get_xdata()) == 2 and line.get_color() != "0.2"
+    ]  # not the whiskers and caps
     assert medians == [((2.0, 2.0), "black"), ((7.0, 7.0), "C1")]

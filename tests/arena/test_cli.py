@@ -20,8 +20,18 @@ def test_help_lists_the_subcommands():
 def test_sim_shot_prints_one_json_object(capsys):
     assert main(["sim", "shot", "tutorial/01-first-shot", "--dx", "-400", "--dy", "300", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    for key in ("score", "outcome", "pigs_left", "birds_left", "destroyed", "trajectory", "sling",
-                "reference_point", "sim_seconds", "wall_seconds"):
+    for key in (
+        "score",
+        "outcome",
+        "pigs_left",
+        "birds_left",
+        "destroyed",
+        "trajectory",
+        "sling",
+        "reference_point",
+        "sim_seconds",
+        "wall_seconds",
+    ):
         assert key in report
     cam = World(load_bundled("tutorial", "01-first-shot")).camera
     assert report["sling"] == dict(zip("xywh", cam.sling_box))
@@ -51,14 +61,16 @@ def test_demo_plays_naive_and_angryber2_through_the_socket(tmp_path, capsys):
     out = capsys.readouterr().out
     lines = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
     assert sorted((line["bot"], line["name"]) for line in lines) == [
-        (bot, name) for bot in ("angryber2", "naive") for name in ("01-first-shot", "02-blue-ice")]
+        (bot, name) for bot in ("angryber2", "naive") for name in ("01-first-shot", "02-blue-ice")
+    ]
     for line in lines:  # the printed table has each bot's score of each level
         assert f"{line['score']:,}" in out
     for bot in ("naive", "angryber2"):  # every shot the table counts went through the server
         (record,) = (tmp_path / "records" / bot / "0").glob("*/*.jsonl")
         events = [json.loads(e) for e in record.read_text().splitlines()]
         assert sum(e["event"] == "shot" and e["accepted"] for e in events) == sum(
-            line["shots"] for line in lines if line["bot"] == bot)
+            line["shots"] for line in lines if line["bot"] == bot
+        )
     with Image.open(tmp_path / "angryber2.gif") as gif:
         assert gif.size == (420, 240) and gif.n_frames > 1
     assert f"files in {tmp_path}/" in out

@@ -32,11 +32,25 @@ def test_every_command_module_registers_the_same_way():
         assert callable(module.add_parser), module.__name__
     leaves = [(path, p) for path, p in ALL if not any(isinstance(a, argparse._SubParsersAction) for a in p._actions)]
     assert {" ".join(path[1:]) for path, _ in leaves} == {  # every command of the README and docs/
-        "demo", "play", "tournament", "replay", "check-agent", "serve birds", "serve pacman", "sim shot", "render",
-        "vision", "angryber basis", "angryber explain", "rl experiment", "eval rl-pacman", "figure rl-pacman",
+        "demo",
+        "play",
+        "tournament",
+        "replay",
+        "check-agent",
+        "serve birds",
+        "serve pacman",
+        "sim shot",
+        "render",
+        "vision",
+        "angryber basis",
+        "angryber explain",
+        "rl experiment",
+        "eval rl-pacman",
+        "figure rl-pacman",
         *(f"levels {c}" for c in ("list", "show", "validate", "verify", "generate", "export")),
         *(f"pacman {c}" for c in ("play", "render", "validate")),
-        *(f"train {a}" for a in ("angryber1", "angryber2", "rl-pacman", "rl-pacman-ensemble"))}
+        *(f"train {a}" for a in ("angryber1", "angryber2", "rl-pacman", "rl-pacman-ensemble")),
+    }
     for path, p in leaves:
         assert callable(p.get_default("run")), f"{' '.join(path)} sets no run"
 
@@ -52,16 +66,19 @@ def test_help_is_plain_text_and_every_option_says_what_it_is(path, parser):
         assert action.help, f"{' '.join(path)}: {action.dest} has no help line"
         shown = action.default not in (None, False, argparse.SUPPRESS, [], ())
         if shown and action.option_strings:
-            assert "default" in parser._get_formatter()._expand_help(action), \
+            assert "default" in parser._get_formatter()._expand_help(action), (
                 f"{' '.join(path)}: {action.option_strings[0]} does not show its default"
+            )
 
 
 def test_our_errors_are_one_line_with_exit_1_and_usage_errors_exit_2(tmp_path, capsys):
     assert main(["render", str(tmp_path / "missing.json"), "-o", str(tmp_path / "x.png")]) == 1
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("arena render: ") and "missing.json" in err
-    assert main(["tournament", "--bots", "naive", "--levels", "tutorial", "--ray-address", "a:1",
-                 "-o", str(tmp_path)]) == 2
+    assert (
+        main(["tournament", "--bots", "naive", "--levels", "tutorial", "--ray-address", "a:1", "-o", str(tmp_path)])
+        == 2
+    )
     assert capsys.readouterr().err == "arena tournament: --ray-address needs --backend ray\n"
     with pytest.raises(SystemExit) as stop:  # argparse's own usage errors: exit 2 as well
         main(["play"])
@@ -70,10 +87,29 @@ def test_our_errors_are_one_line_with_exit_1_and_usage_errors_exit_2(tmp_path, c
 
 def test_ctrl_c_stops_a_tournament_cleanly_and_says_how_to_resume(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "arena", "tournament", "--bots", "naive", "--levels", "tutorial",
-                             "--runs", "4", "--workers", "2", "-o", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"}, start_new_session=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "arena",
+            "tournament",
+            "--bots",
+            "naive",
+            "--levels",
+            "tutorial",
+            "--runs",
+            "4",
+            "--workers",
+            "2",
+            "-o",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        start_new_session=True,
+    )
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (out / "tournament.json").exists():
         time.sleep(0.05)

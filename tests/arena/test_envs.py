@@ -16,8 +16,11 @@ from arena.sim.birds import LEVELS
 from arena.sim.birds.env import AngryBirdsEnv
 from arena.sim.birds.shapes import BLOCKS
 
-EVERY_ENV = [("arena/AngryBirds-v0", {}), ("arena/AngryBirds-v0", {"observation": "symbolic"}),
-             ("arena/MsPacman-tile-v0", {})] + [(env_id, {}) for env_id in sorted(DOMAIN_IDS)]
+EVERY_ENV = [
+    ("arena/AngryBirds-v0", {}),
+    ("arena/AngryBirds-v0", {"observation": "symbolic"}),
+    ("arena/MsPacman-tile-v0", {}),
+] + [(env_id, {}) for env_id in sorted(DOMAIN_IDS)]
 
 
 def test_one_module_registers_every_environment():

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from arena.birds.training import basis_path
-from arena.cli import main
-from arena.files import read_image, write_png
 from arena.bots.angryber.agent import AngryBER
 from arena.bots.angryber.basis import GaussianBasis
 from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES
+from arena.cli import main
+from arena.files import read_image, write_png
 from arena.sim.birds import World, load_bundled
 from arena.sim.birds.render import screenshot
 from arena.vision import segment
@@ -141,7 +141,7 @@ def test_draw_puts_the_tree_over_the_screenshot(shots, untrained, tmp_path, caps
     changed = np.abs(after - before).sum(2) > 0
     for node in deliberation(png, untrained).tree:  # every box's top edge is drawn over
         x0, y0, x1, _ = (round(v) for v in node.extent)
-        assert changed[y0, x0:x1 + 1].any(), node.name
+        assert changed[y0, x0 : x1 + 1].any(), node.name
     assert not changed[:150].any()  # the sky far above the structures (the root stays near the roofs)
 
 

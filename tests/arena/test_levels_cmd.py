@@ -15,9 +15,15 @@ from arena.sim.birds.camera import Camera
 from arena.sim.birds.generator import rest_problem
 from arena.sim.birds.science_birds import load_science_birds
 
-OPEN_PIG = {"version": 1, "name": "open pig", "world": {"width": 21, "height": 12, "ground": 1.0},
-            "sling": {"x": 3.0, "y": 1.0}, "birds": ["red", "red"], "stars": [1],
-            "pigs": [{"size": "medium", "x": 13.0, "y": 1.35}]}
+OPEN_PIG = {
+    "version": 1,
+    "name": "open pig",
+    "world": {"width": 21, "height": 12, "ground": 1.0},
+    "sling": {"x": 3.0, "y": 1.0},
+    "birds": ["red", "red"],
+    "stars": [1],
+    "pigs": [{"size": "medium", "x": 13.0, "y": 1.35}],
+}
 
 
 def run(*argv: str) -> int:
@@ -56,9 +62,12 @@ def test_show_prints_a_summary_and_writes_the_screenshot(tmp_path, capsys):
 
 def test_show_names_the_science_birds_physics_of_an_imported_file(tmp_path, capsys):
     xml = tmp_path / "plain.xml"
-    xml.write_text('<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
-                   '<Slingshot x="-7" y="-2.5"/><GameObjects><Pig type="BasicSmall" x="2" y="-3.275"/></GameObjects>'
-                   '</Level>', encoding="ascii")
+    xml.write_text(
+        '<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
+        '<Slingshot x="-7" y="-2.5"/><GameObjects><Pig type="BasicSmall" x="2" y="-3.275"/></GameObjects>'
+        "</Level>",
+        encoding="ascii",
+    )
     assert run("show", str(xml), "-o", str(tmp_path / "plain.png")) == 0
     assert "science-birds physics" in capsys.readouterr().out
 
@@ -76,8 +85,11 @@ def test_validate_passes_the_bundled_packs_and_fails_a_bad_file(tmp_path, capsys
 
 def test_validate_rest_catches_a_level_that_does_not_stand(tmp_path, capsys):
     falling = tmp_path / "falling.json"
-    falling.write_text(json.dumps({**OPEN_PIG, "blocks": [
-        {"shape": "RectSmall", "material": "wood", "x": 9.0, "y": 4.0, "rotation": 0}]}))
+    falling.write_text(
+        json.dumps(
+            {**OPEN_PIG, "blocks": [{"shape": "RectSmall", "material": "wood", "x": 9.0, "y": 4.0, "rotation": 0}]}
+        )
+    )
     assert run("validate", str(falling)) == 0
     assert run("validate", "--rest", str(falling)) == 1
     assert "at rest" in capsys.readouterr().err
@@ -211,10 +223,13 @@ def test_validate_strict_refuses_a_start_overlap_that_a_plain_validate_settles(t
     # a real-pack shape: a pig 0.025 units into the block it stands on (RectSmall top at -3.28;
     # Science Birds' BasicSmall, which an imported level plays with, is 0.45 high)
     xml = tmp_path / "overlap.xml"
-    xml.write_text('<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
-                   '<Slingshot x="-7" y="-2.5"/><GameObjects>'
-                   '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0"/>'
-                   '<Pig type="BasicSmall" x="2" y="-3.08"/></GameObjects></Level>', encoding="ascii")
+    xml.write_text(
+        '<Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/><Birds><Bird type="BirdRed"/></Birds>'
+        '<Slingshot x="-7" y="-2.5"/><GameObjects>'
+        '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0"/>'
+        '<Pig type="BasicSmall" x="2" y="-3.08"/></GameObjects></Level>',
+        encoding="ascii",
+    )
     assert run("validate", str(xml)) == 0
     assert run("validate", "--strict", str(xml)) == 1
     err = capsys.readouterr().err

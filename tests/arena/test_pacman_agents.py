@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from arena.cli import main
-from arena.pacman.episodes import full_game, run_episode, single_life_game
-from arena.pacman.figures import fig_6_5_curves, fig_6_6_curves, trailing_mean
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
 from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games
 from arena.bots.pacman.state import TACTICS
+from arena.cli import main
+from arena.pacman.episodes import full_game, run_episode, single_life_game
+from arena.pacman.figures import fig_6_5_curves, fig_6_6_curves, trailing_mean
 from arena.server.pacman import PacmanConfig, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 from arena.sim.pacman.engine import Game
@@ -34,15 +34,17 @@ def test_mcts_plays_an_episode_deterministically(mazes):
 def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
     host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
     (remote,) = play_games(MCTSPacman(MCTSConfig(iterations=6), seed=5), host, port, games=1, max_ticks=150)
-    local = run_episode(MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=41), one_level=False,
-                        max_ticks=150)
+    local = run_episode(
+        MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=41), one_level=False, max_ticks=150
+    )
     assert (remote.score, remote.ticks) == (local.score, local.steps)
 
 
 def test_the_ensemble_rewards_each_life_with_its_score(mazes):
     table = RLPacman.load(shipped_model()).q
-    ens = TacticEnsemble([TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())],
-                         score_scale=1e9)
+    ens = TacticEnsemble(
+        [TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())], score_scale=1e9
+    )
     score = run_episode(ens, full_game(mazes, 0, seed=3), one_level=False).score
     lives = 3 + score // 10_000  # 3 lives and an extra one every 10,000 points
     assert ens.counts.sum() == lives and ens.current is None  # the game over ended the last life

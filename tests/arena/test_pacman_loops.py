@@ -61,5 +61,7 @@ def test_both_loops_drive_an_agent_alike(name, serving, mazes):
     calls = local.calls
     assert calls[0] == ("level_started", 1) and [c[0] for c in calls[1:]] == ["act", "observe"] * episode.steps
     acts, outcomes = calls[1::2], calls[2::2]
-    assert [a[1] for a in acts] == list(range(episode.steps)) and [o[2] for o in outcomes] == list(range(1, episode.steps + 1))
+    assert [a[1] for a in acts] == list(range(episode.steps)) and [o[2] for o in outcomes] == list(
+        range(1, episode.steps + 1)
+    )
     assert all(not (o[5] or o[6]) for o in outcomes[:-1]) and outcomes[-1][5] + outcomes[-1][6] == 1  # one end

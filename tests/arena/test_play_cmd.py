@@ -2,8 +2,8 @@
 
 import pytest
 
-from arena.cli import main
 from arena.agents import AGENTS
+from arena.cli import main
 from arena.files import parse_levels
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS
@@ -11,14 +11,23 @@ from arena.sim.birds import LEVELS
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 
 
-@pytest.mark.parametrize("text, levels", [("1-21", list(range(1, 22))), ("3", [3]),
-                                          ("1,4,7-9", [1, 4, 7, 8, 9]), (" 2 , 2-3 ", [2, 3])])
+@pytest.mark.parametrize(
+    "text, levels", [("1-21", list(range(1, 22))), ("3", [3]), ("1,4,7-9", [1, 4, 7, 8, 9]), (" 2 , 2-3 ", [2, 3])]
+)
 def test_level_lists(text, levels):
     assert parse_levels(text) == levels
 
 
-@pytest.mark.parametrize("text, why", [("", "'' is not a level number"), ("a-3", "'a-3' is not a level"),
-                                       ("0", "from 1 up"), ("5-2", "'5-2' is not a range"), ("1,,2", "''")])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        ("", "'' is not a level number"),
+        ("a-3", "'a-3' is not a level"),
+        ("0", "from 1 up"),
+        ("5-2", "'5-2' is not a range"),
+        ("1,,2", "''"),
+    ],
+)
 def test_bad_level_lists_say_which_part(text, why):
     with pytest.raises(ValueError, match=why):
         parse_levels(text)
@@ -52,8 +61,10 @@ def test_no_server_is_a_clear_error(capsys):
 
 def test_play_naive_prints_shots_and_a_summary(capsys, serving):
     host, port = serving(BirdsServer(ServerConfig(levels=TUTORIAL[:3], port=0)))
-    assert main(["play", "naive", "--host", host, "--port", str(port), "--levels", "1,3", "--seed", "2",
-                 "--retries", "1"]) == 0
+    assert (
+        main(["play", "naive", "--host", host, "--port", str(port), "--levels", "1,3", "--seed", "2", "--retries", "1"])
+        == 0
+    )
     out = capsys.readouterr().out.splitlines()
     assert any(line.startswith("level 1 attempt 1 shot 1: ") for line in out)
     assert any(line.startswith("level 3 attempt 1 shot 1: ") for line in out)

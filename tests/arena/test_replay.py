@@ -6,10 +6,9 @@ import math
 import shutil
 import threading
 import time
+from pathlib import Path
 
 import pytest
-
-from pathlib import Path
 
 from arena.cli import main
 from arena.replay.verify import replay
@@ -67,7 +66,8 @@ def test_verify_names_the_first_shot_that_differs(tmp_path, capsys):
     record.write_text("\n".join(map(json.dumps, events)) + "\n")
     assert main(["replay", str(record), "--verify"]) == 1
     assert capsys.readouterr().out.splitlines() == [
-        f"{record}: DIFFERS at level 2 shot 2: recorded score {score + 10} {outcome}, simulated {score} {outcome}"]
+        f"{record}: DIFFERS at level 2 shot 2: recorded score {score + 10} {outcome}, simulated {score} {outcome}"
+    ]
 
 
 def test_a_changed_level_is_refused_and_an_unhashed_record_replays_with_a_note(tmp_path, capsys):
@@ -155,8 +155,9 @@ def _play_pacman_and_record(tmp_path, serving, **config):
     from arena.sim.pacman import bundled_maze_paths
     from tests.pacman.test_server import Raw as PacRaw
 
-    client = PacRaw(serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, record_dir=tmp_path,
-                                                      seed=11, **config))))
+    client = PacRaw(
+        serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, record_dir=tmp_path, seed=11, **config)))
+    )
     client.ask(b"\x01" + i32(7), 3)
     replies = [pp.decode_tick(client.ask(pp.move(d), 16)) for d in PAC_MOVES]
     replies.append(pp.decode_tick(client.ask(pp.advance(40), 16)))
@@ -187,8 +188,12 @@ def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
     for k, d in enumerate(PAC_MOVES):
         ev = local.step(d)
         assert ticks[k] == [local.tick, d, local.score, local.lives, ev]
-        assert (replies[k].tick, replies[k].score, replies[k].lives, replies[k].events) == (local.tick, local.score,
-                                                                                                 local.lives, ev)
+        assert (replies[k].tick, replies[k].score, replies[k].lives, replies[k].events) == (
+            local.tick,
+            local.score,
+            local.lives,
+            ev,
+        )
     games = replay_pacman(record)
     assert [(g.seed, g.start_maze, g.replayed_end[0]) for g in games] == [(11, 1, 100), (12, 3, 20)]
     assert all(g.matches for g in games) and games[1].recorded_end == games[1].replayed_end
@@ -200,7 +205,7 @@ def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
 def test_a_tampered_pacman_tick_is_reported_exactly(tmp_path, serving, capsys):
     record, _ = _play_pacman_and_record(tmp_path, serving)
     lines = record.read_text().splitlines()
-    (n, advance), = [(n, e) for n, e in _ticks(record) if len(e["ticks"]) == 40]  # ticks 61-100 of game 1
+    ((n, advance),) = [(n, e) for n, e in _ticks(record) if len(e["ticks"]) == 40]  # ticks 61-100 of game 1
     advance["ticks"][12][2] += 10  # tick 73: ten more points than were played
     lines[n] = json.dumps(advance)
     tampered = tmp_path / "tampered.jsonl"

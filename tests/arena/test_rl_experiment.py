@@ -16,8 +16,7 @@ from arena.experiments.runner import Unit, backend, records_path, run_units
 from arena.experiments.stats import CSV_COLUMNS, Series, summarise
 
 # a tiny protocol: 3 methods x 1 k x 2 runs on the pendulum, episodes capped at 50 steps
-TINY = fig4_1.Protocol(runs=2, rollouts=(5,), eval_episodes=1, pendulum_steps=50, n_states=100,
-                       domains=("pendulum",))
+TINY = fig4_1.Protocol(runs=2, rollouts=(5,), eval_episodes=1, pendulum_steps=50, n_states=100, domains=("pendulum",))
 MODULE = "arena.experiments.fig4_1"
 
 
@@ -76,8 +75,9 @@ def test_a_killed_experiment_resumes_without_redoing_finished_units(tmp_path, mo
 
 def test_other_settings_in_the_folder_are_refused(tmp_path):
     tiny(tmp_path)
-    other = fig4_1.Protocol(runs=2, rollouts=(6,), eval_episodes=1, pendulum_steps=50, n_states=100,
-                            domains=("pendulum",))
+    other = fig4_1.Protocol(
+        runs=2, rollouts=(6,), eval_episodes=1, pendulum_steps=50, n_states=100, domains=("pendulum",)
+    )
     with pytest.raises(ValueError, match="rollouts"):
         tiny(tmp_path, protocol=other)
 
@@ -111,7 +111,9 @@ def test_ray_gives_the_same_results_as_local(tmp_path):
 
 
 def hand_series(method, runs_by_x):
-    return Series("mountain car", method, np.arange(len(runs_by_x), dtype=float), [np.array(v, float) for v in runs_by_x])
+    return Series(
+        "mountain car", method, np.arange(len(runs_by_x), dtype=float), [np.array(v, float) for v in runs_by_x]
+    )
 
 
 def test_a_stability_claim_on_hand_made_results():
@@ -125,12 +127,15 @@ def test_a_stability_claim_on_hand_made_results():
     assert not fig4_1.stability_claim(curves, "mountain car", fig4_1.METHODS, "LBRL-LSTD", "LSPI", "stable").held
 
 
-@pytest.mark.parametrize("argv, why", [
-    (["rl", "experiment", "fig9.9", "-o", "x"], "invalid choice: 'fig9.9'"),
-    (["rl", "experiment", "fig4.1", "--runs", "0", "-o", "x"], "must be a whole number from 1 up, got 0"),
-    (["rl", "experiment", "fig4.1", "--runs", "ten", "-o", "x"], "got 'ten'"),
-    (["rl", "experiment", "fig4.1", "--scale", "huge", "-o", "x"], "invalid choice: 'huge'"),
-])
+@pytest.mark.parametrize(
+    "argv, why",
+    [
+        (["rl", "experiment", "fig9.9", "-o", "x"], "invalid choice: 'fig9.9'"),
+        (["rl", "experiment", "fig4.1", "--runs", "0", "-o", "x"], "must be a whole number from 1 up, got 0"),
+        (["rl", "experiment", "fig4.1", "--runs", "ten", "-o", "x"], "got 'ten'"),
+        (["rl", "experiment", "fig4.1", "--scale", "huge", "-o", "x"], "invalid choice: 'huge'"),
+    ],
+)
 def test_bad_command_lines_say_what(argv, why, capsys):
     with pytest.raises(SystemExit):
         cli.main(argv)

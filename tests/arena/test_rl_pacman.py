@@ -4,14 +4,25 @@ import csv
 
 import pytest
 
-from arena.cli import build_parser, main
-from arena.cli.play import PORTS
-from arena.pacman.episodes import (Episode, EpisodeSummary, GameObserver, csv_rows, evaluate_episodes, full_game,
-                                   markdown, run_episode, single_life_game, table_6_4, train)
 from arena.bots.pacman.agent import RLPacman, shipped_model
 from arena.bots.pacman.contract import Decision
 from arena.bots.pacman.play import play_games
 from arena.bots.pacman.state import features
+from arena.cli import build_parser, main
+from arena.cli.play import PORTS
+from arena.pacman.episodes import (
+    Episode,
+    EpisodeSummary,
+    GameObserver,
+    csv_rows,
+    evaluate_episodes,
+    full_game,
+    markdown,
+    run_episode,
+    single_life_game,
+    table_6_4,
+    train,
+)
 from arena.server.pacman import PacmanConfig, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
@@ -96,12 +107,35 @@ def test_train_and_eval_commands(tmp_path, capsys):
     assert main(["train", "rl-pacman", "--episodes-phase1", "3", "--episodes-phase2", "2", "-o", str(out)]) == 0
     assert RLPacman.load(out).episodes == 5
     md, table = tmp_path / "t.md", tmp_path / "t.csv"
-    assert main(["eval", "rl-pacman", "--model", str(out), "--episodes", "2", "--games", "1",
-                 "--markdown", str(md), "--csv", str(table)]) == 0
+    assert (
+        main(
+            [
+                "eval",
+                "rl-pacman",
+                "--model",
+                str(out),
+                "--episodes",
+                "2",
+                "--games",
+                "1",
+                "--markdown",
+                str(md),
+                "--csv",
+                str(table),
+            ]
+        )
+        == 0
+    )
     assert "Table 6.3" in md.read_text() and "| light-blue |" in md.read_text()
     rows = list(csv.reader(table.open()))
-    assert [r[:2] for r in rows[1:]] == [["6.3", "pink"], ["6.3", "light-blue"], ["6.3", "orange"],
-                                         ["6.4", "pink"], ["6.4", "light-blue"], ["6.4", "orange"]]
+    assert [r[:2] for r in rows[1:]] == [
+        ["6.3", "pink"],
+        ["6.3", "light-blue"],
+        ["6.3", "orange"],
+        ["6.4", "pink"],
+        ["6.4", "light-blue"],
+        ["6.4", "orange"],
+    ]
     assert main(["eval", "rl-pacman", "--model", str(tmp_path / "none.npz")]) == 1
 
 
@@ -126,8 +160,7 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
 
 
 def test_real_time_play_decides_within_the_tick(serving):
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True,
-                                                   tick_rate=50.0)))
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, tick_rate=50.0)))
     (r,) = play_games(RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40)
     assert r.ticks >= 40 and r.moves >= 20
     assert r.late <= len(r.decision_ms) // 10 and max(r.decision_ms) < 40
@@ -135,8 +168,7 @@ def test_real_time_play_decides_within_the_tick(serving):
 
 def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
     """A 0.6 s round in real time: the game in play ends there with what it scored so far."""
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True,
-                                                   time_limit=0.01)))
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, time_limit=0.01)))
     results = play_games(RLPacman.load(shipped_model()), host, port, games=3, realtime=True)
     assert len(results) == 1 and results[0].time_up
     assert 0 < results[0].ticks < 100 and results[0].moves > 0

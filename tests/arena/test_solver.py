@@ -8,15 +8,36 @@ import math
 
 import pytest
 
-from arena.birds.solver import (Budget, Evaluator, Flight, Outcome, Solution, aim, calibrated_stars, candidates, first_hit,
-                          replay, shot_at, solve, tap_times)
+from arena.birds.solver import (
+    Budget,
+    Evaluator,
+    Flight,
+    Outcome,
+    Solution,
+    aim,
+    calibrated_stars,
+    candidates,
+    first_hit,
+    replay,
+    shot_at,
+    solve,
+    tap_times,
+)
 from arena.sim.birds import World, from_dict, load_bundled
 from tests.sim import model
 
 
 def level_doc(pigs, birds=("red",), blocks=(), **extra) -> dict:
-    return {"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0}, "sling": {"x": 3.0, "y": 1.0},
-            "birds": list(birds), "stars": [1], "pigs": list(pigs), "blocks": list(blocks), **extra}
+    return {
+        "version": 1,
+        "world": {"width": 21, "height": 12, "ground": 1.0},
+        "sling": {"x": 3.0, "y": 1.0},
+        "birds": list(birds),
+        "stars": [1],
+        "pigs": list(pigs),
+        "blocks": list(blocks),
+        **extra,
+    }
 
 
 OPEN = from_dict(level_doc([{"size": "medium", "x": 13.0, "y": 1.35}], birds=("red", "red")))
@@ -67,7 +88,9 @@ def test_tap_times_by_bird():
         world = World(from_dict(level_doc([{"size": "medium", "x": 13.0, "y": 1.35}], birds=(bird,))))
         deg = aim(world, (13.0, 1.35))[0]
         shot = shot_at(world, deg)
-        return tap_times(world, shot), first_hit(world, shot) * 1000 + model.pullback_ms(math.degrees(shot.release_angle))
+        return tap_times(world, shot), first_hit(world, shot) * 1000 + model.pullback_ms(
+            math.degrees(shot.release_angle)
+        )
 
     assert taps("red")[0] == [0]
     (blue, hit) = taps("blue")

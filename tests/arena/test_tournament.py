@@ -15,10 +15,10 @@ from pathlib import Path
 import pytest
 
 from arena.cli import main
-from arena.tournament.config import Bot, TournamentConfig, pack_label, pack_levels, parse_bots, plan, run_seed
-from arena.tournament.run import play_run, run_tournament
-from arena.tournament.report import summarise
 from arena.sim.birds import LEVELS
+from arena.tournament.config import Bot, TournamentConfig, pack_label, pack_levels, parse_bots, plan, run_seed
+from arena.tournament.report import summarise
+from arena.tournament.run import play_run, run_tournament
 
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
@@ -48,8 +48,9 @@ def test_a_tiny_tournament_writes_its_files_and_table(pack, tmp_path):
     summary = run_tournament(config, out)
     lines = _lines(out)
     assert len(lines) == 2 * 2 * 2 and summary.runs_played == 4
-    assert {(x["bot"], x["run"], x["level"]) for x in lines} == {(b, r, n) for b in ("naive", "angryber2")
-                                                                  for r in (0, 1) for n in (1, 2)}
+    assert {(x["bot"], x["run"], x["level"]) for x in lines} == {
+        (b, r, n) for b in ("naive", "angryber2") for r in (0, 1) for n in (1, 2)
+    }
     for name in ("tournament.json", "summary.md", "summary.csv", "plots/scores-two.png", "plots/wins.png"):
         assert (out / name).stat().st_size > 0, name
     # each run's record: its shots are the line's shots and simulated seconds, and it replays
@@ -77,8 +78,9 @@ def test_a_tiny_tournament_writes_its_files_and_table(pack, tmp_path):
 
 
 def test_the_summary_statistics_and_ranking_by_hand():
-    lines = [{"bot": "a", "pack": "p", "run": r, "level": 1, "score": s, "won": s > 0} for r, s in
-             enumerate([0, 10, 20, 30])] + [{"bot": "b", "pack": "p", "run": 0, "level": 1, "score": 25, "won": True}]
+    lines = [
+        {"bot": "a", "pack": "p", "run": r, "level": 1, "score": s, "won": s > 0} for r, s in enumerate([0, 10, 20, 30])
+    ] + [{"bot": "b", "pack": "p", "run": 0, "level": 1, "score": 25, "won": True}]
     summary = summarise(lines, ["a", "b"], {"p": TUTORIAL[:1]})
     a, b = summary.rows
     assert (a.mean, a.median, a.iqr, a.min, a.max, a.win_rate) == (15, 15, 15, 0, 30, 0.75)  # Q1 7.5, Q3 22.5
@@ -91,8 +93,12 @@ def test_a_level_ends_when_its_simulated_time_is_spent(tmp_path):
     """05-white-eggs: the naive agent never wins it (3 birds, each shot 6+ s); with 20 s a level it
     takes shots until 20 s of the world's time have passed, and no more."""
     budget = 20.0
-    (run,) = [r for r in plan(TournamentConfig((Bot("naive"),), (str(TUTORIAL[4]),), runs=1,
-                                               level_minutes=budget / 60), tmp_path)]
+    (run,) = [
+        r
+        for r in plan(
+            TournamentConfig((Bot("naive"),), (str(TUTORIAL[4]),), runs=1, level_minutes=budget / 60), tmp_path
+        )
+    ]
     (line,) = play_run(run)
     (record,) = Path(run.record_dir).glob("*.jsonl")
     seconds = [e["sim_seconds"] for e in _shots(record)]
@@ -102,8 +108,20 @@ def test_a_level_ends_when_its_simulated_time_is_spent(tmp_path):
 
 def test_a_killed_tournament_resumes_without_losing_or_duplicating(pack, tmp_path):
     out = tmp_path / "out"
-    argv = [sys.executable, "-c", "from arena.cli import main; main()", "tournament", "--bots", "naive",
-            "--levels", pack, "--runs", "12", "-o", str(out)]
+    argv = [
+        sys.executable,
+        "-c",
+        "from arena.cli import main; main()",
+        "tournament",
+        "--bots",
+        "naive",
+        "--levels",
+        pack,
+        "--runs",
+        "12",
+        "-o",
+        str(out),
+    ]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
@@ -120,7 +138,7 @@ def test_a_killed_tournament_resumes_without_losing_or_duplicating(pack, tmp_pat
         f.write(json.dumps({**before[-1], "run": 11, "level": 1}) + "\n" + '{"bot": "naive", "pa')
     assert subprocess.run(argv, env=env, capture_output=True).returncode == 0
     after = _lines(out)
-    assert after[:len(before)] == before, "finished runs are kept as they were"
+    assert after[: len(before)] == before, "finished runs are kept as they were"
     keys = [(x["run"], x["level"]) for x in after]
     assert sorted(keys) == [(r, n) for r in range(12) for n in (1, 2)], "every run once"
     assert all(len(list((out / "records" / "naive" / str(r) / "two").glob("*.jsonl"))) == 1 for r in range(12))
@@ -146,10 +164,11 @@ def test_an_external_bot_is_stopped_when_its_simulated_time_is_spent(tmp_path, m
     but once the pack's 12 s of simulated time are spent the server says the time is up
     (the shot that crossed them plays out: at most one more, under 12 s)."""
     monkeypatch.setenv("PYTHONPATH", str(ROOT))
-    command = (f'{sys.executable} -c "from arena.cli import main; main()" play naive --retries 100 '
-               "--host {host} --port {port}")
-    config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[4]),), runs=1,
-                              level_minutes=0.2)
+    command = (
+        f'{sys.executable} -c "from arena.cli import main; main()" play naive --retries 100 '
+        "--host {host} --port {port}"
+    )
+    config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[4]),), runs=1, level_minutes=0.2)
     run_tournament(config, tmp_path / "out")
     (line,) = _lines(tmp_path / "out")
     assert not line["won"] and 12 <= line["sim_seconds"] < 24
@@ -159,14 +178,22 @@ def test_an_external_bot_is_stopped_when_its_simulated_time_is_spent(tmp_path, m
 def test_bot_lists():
     bots = parse_bots("naive,cmd:java -cp a.jar,b.jar Agent {host},x=cmd:./bot --port {port}")
     assert [(b.name, b.command, b.fixed_port) for b in bots] == [
-        ("naive", None, False), ("java", "java -cp a.jar,b.jar Agent {host}", True),
-        ("x", "./bot --port {port}", False)]
+        ("naive", None, False),
+        ("java", "java -cp a.jar,b.jar Agent {host}", True),
+        ("x", "./bot --port {port}", False),
+    ]
     assert parse_bots("cmd:/opt/agents/bot.sh")[0].name == "bot.sh"
 
 
-@pytest.mark.parametrize("text, why", [("naive,clever", "unknown bot 'clever'"), ("naive,naive", "two bots"),
-                                       ("cmd:java A,cmd:java B", "give them labels"),
-                                       ("cmd: ", "the command is empty")])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        ("naive,clever", "unknown bot 'clever'"),
+        ("naive,naive", "two bots"),
+        ("cmd:java A,cmd:java B", "give them labels"),
+        ("cmd: ", "the command is empty"),
+    ],
+)
 def test_bad_bot_lists_say_what(text, why):
     with pytest.raises(ValueError, match=why):
         parse_bots(text)
@@ -183,8 +210,10 @@ def test_bad_input_gets_a_clear_error(pack, tmp_path, capsys):
     out = tmp_path / "out"
     config = TournamentConfig((Bot("naive"),), (pack,), runs=1, level_minutes=0.1)
     run_tournament(config, out)
-    for other in (TournamentConfig((Bot("naive"),), (pack,), runs=2, level_minutes=0.1),
-                  TournamentConfig((Bot("naive"),), (pack,), runs=1, seed=1, level_minutes=0.1)):
+    for other in (
+        TournamentConfig((Bot("naive"),), (pack,), runs=2, level_minutes=0.1),
+        TournamentConfig((Bot("naive"),), (pack,), runs=1, seed=1, level_minutes=0.1),
+    ):
         with pytest.raises(ValueError, match=f"{out} holds a tournament with other settings"):
             run_tournament(other, out)
     assert main(["tournament", "--bots", "naive", "--levels", pack, "--runs", "1", "-o", str(out)]) == 1
@@ -211,14 +240,26 @@ def test_a_pack_may_name_the_levels_to_play(pack):
 def test_run_seeds_depend_on_seed_bot_pack_and_run_only():
     s = run_seed(3, "naive", "episode-1", 4)
     assert s == run_seed(3, "naive", "episode-1", 4)
-    assert len({s, run_seed(4, "naive", "episode-1", 4), run_seed(3, "angryber2", "episode-1", 4),
-                run_seed(3, "naive", "episode-2", 4), run_seed(3, "naive", "episode-1", 5)}) == 5
+    assert (
+        len(
+            {
+                s,
+                run_seed(4, "naive", "episode-1", 4),
+                run_seed(3, "angryber2", "episode-1", 4),
+                run_seed(3, "naive", "episode-2", 4),
+                run_seed(3, "naive", "episode-1", 5),
+            }
+        )
+        == 5
+    )
 
 
 def _played(out: Path) -> list[dict]:
     """The lines without their wall times, in a fixed order."""
-    return sorted(({k: v for k, v in x.items() if k != "wall_seconds"} for x in _lines(out)),
-                  key=lambda x: (x["bot"], x["run"], x["level"]))
+    return sorted(
+        ({k: v for k, v in x.items() if k != "wall_seconds"} for x in _lines(out)),
+        key=lambda x: (x["bot"], x["run"], x["level"]),
+    )
 
 
 @pytest.mark.slow

@@ -44,8 +44,13 @@ def ball(kind: ABType, x: float, y: float, radius: float) -> SceneObject:
 
 def hill(*vertices: tuple[float, float]) -> SceneObject:
     xs, ys = [v[0] for v in vertices], [v[1] for v in vertices]
-    return SceneObject(ABType.HILL, Shape.POLY, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2),
-                       (max(xs) - min(xs), max(ys) - min(ys)), vertices=tuple(vertices))
+    return SceneObject(
+        ABType.HILL,
+        Shape.POLY,
+        ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2),
+        (max(xs) - min(xs), max(ys) - min(ys)),
+        vertices=tuple(vertices),
+    )
 
 
 def bird(colour: str, radius: float = 6.0) -> SceneObject:
@@ -81,13 +86,21 @@ def table_7_1() -> dict[str, list[SceneObject]]:
 
 # Table 7.1 of the thesis: node -> (level, type, x1, x2, x3, x4)
 TABLE_7_1 = {
-    "s11": (1, "wood", 78, 0.818, 0, 0), "s12": (1, "wood", 318, 0.501, 2467, 0.65),
-    "s13": (1, "wood", 188, 0.660, 5532, 0.64), "s14": (1, "wood", 318, 0.501, 2467, 0.645),
-    "s15": (1, "wood", 78, 0.818, 0, 0), "s21": (2, "ice", 156, 0.504, 2623, 0.61),
-    "s22": (2, "ice", 130, 0.504, 2623, 0.61), "s31": (3, "wood", 156, 0.341, 2467, 0.48),
-    "s41": (4, "wood", 371, 0.151, 2096, 0.385), "s51": (5, "wood", 318, 0.164, 416, 0.36),
-    "s52": (5, "wood", 72, 0.082, 556, 0.35), "s53": (5, "wood", 318, 0.198, 416, 0.36),
-    "s61": (6, "pig", 140, 0.170, 416, 0.32), "s71": (7, "wood", 182, 0.431, 234, 0.1),
-    "s81": (8, "stone", 156, 0.521, 78, 0.065), "s91": (9, "wood", 78, 0.651, 0, 0),
+    "s11": (1, "wood", 78, 0.818, 0, 0),
+    "s12": (1, "wood", 318, 0.501, 2467, 0.65),
+    "s13": (1, "wood", 188, 0.660, 5532, 0.64),
+    "s14": (1, "wood", 318, 0.501, 2467, 0.645),
+    "s15": (1, "wood", 78, 0.818, 0, 0),
+    "s21": (2, "ice", 156, 0.504, 2623, 0.61),
+    "s22": (2, "ice", 130, 0.504, 2623, 0.61),
+    "s31": (3, "wood", 156, 0.341, 2467, 0.48),
+    "s41": (4, "wood", 371, 0.151, 2096, 0.385),
+    "s51": (5, "wood", 318, 0.164, 416, 0.36),
+    "s52": (5, "wood", 72, 0.082, 556, 0.35),
+    "s53": (5, "wood", 318, 0.198, 416, 0.36),
+    "s61": (6, "pig", 140, 0.170, 416, 0.32),
+    "s71": (7, "wood", 182, 0.431, 234, 0.1),
+    "s81": (8, "stone", 156, 0.521, 78, 0.065),
+    "s91": (9, "wood", 78, 0.651, 0, 0),
 }
 FEASIBLE_7_1 = {"s11", "s12", "s41", "s51", "s61", "s71", "s81", "s91"}  # Fig. 7.7

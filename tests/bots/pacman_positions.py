@@ -7,11 +7,7 @@ from arena.bots.pacman.graph import WEST, maze_graph
 from arena.bots.pacman.state import Ghost, View
 
 # Two corridors joined at both ends and in the middle: junctions at (8, 1) and (8, 3) only.
-LADDER = ("#################",
-          "#_______________#",
-          "#_######_######_#",
-          "#_______________#",
-          "#################")
+LADDER = ("#################", "#_______________#", "#_######_######_#", "#_______________#", "#################")
 G = maze_graph(LADDER)
 
 

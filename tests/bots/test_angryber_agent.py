@@ -74,8 +74,9 @@ def test_observe_teaches_the_chosen_regressor_the_shots_score():
 
 
 def test_the_learned_state_saves_and_loads(tmp_path):
-    agent = AngryBER.untrained("angryber1", GaussianBasis.load(shipped_model("angryber1").parent /
-                                                                "angryber1-basis.npz"))
+    agent = AngryBER.untrained(
+        "angryber1", GaussianBasis.load(shipped_model("angryber1").parent / "angryber1-basis.npz")
+    )
     obs = observation("tutorial", "01-first-shot")
     for score in (5000, 7000):
         agent.act(obs)

@@ -9,8 +9,8 @@ from arena.bots.angryber.basis import VARIANCE_FLOOR, GaussianBasis
 from arena.bots.angryber.ensemble import BIRDS, TARGET_CLASSES, BayesianRegressor, Ensemble, batch_posterior
 from arena.bots.modelfile import ModelFileError
 
-
 # --- the basis (Eq. 7.3.2) ---------------------------------------------------------------
+
 
 def test_phi_is_eq_7_3_2_normalised():
     """Eq. 7.3.2's Gaussians g_j divided by their sum (the thesis' "normalized Gaussian kernels")."""
@@ -18,10 +18,12 @@ def test_phi_is_eq_7_3_2_normalised():
     variances = np.array([[1.0, 4.0], [0.25, 1.0]])
     basis = GaussianBasis(means, variances)
     x = np.array([[1.0, 2.0], [0.5, -1.0]])
-    g = np.array([
-        [math.exp(-(1 / 2 + 4 / 8)), math.exp(-(0 / 0.5 + 16 / 2))],
-        [math.exp(-(0.25 / 2 + 1 / 8)), math.exp(-(0.25 / 0.5 + 1 / 2))],
-    ])
+    g = np.array(
+        [
+            [math.exp(-(1 / 2 + 4 / 8)), math.exp(-(0 / 0.5 + 16 / 2))],
+            [math.exp(-(0.25 / 2 + 1 / 8)), math.exp(-(0.25 / 0.5 + 1 / 2))],
+        ]
+    )
     expected = g / g.sum(axis=1, keepdims=True)
     np.testing.assert_allclose(basis.phi(x), expected, rtol=1e-12)
     np.testing.assert_allclose(basis.phi(x[1]), expected[1], rtol=1e-12)
@@ -90,6 +92,7 @@ def test_fit_rejects_bad_input():
 
 # --- one regressor (Eqs. 7.3.6-7.3.8, 7.3.14-7.3.15) --------------------------------------
 
+
 @pytest.mark.parametrize("M, n", [(150, 60), (150, 400), (8, 30)])
 def test_recursive_posterior_equals_batch_posterior(M, n):
     rng = np.random.default_rng(M + n)
@@ -127,6 +130,7 @@ def test_predictive_mean_and_variance_by_hand():
 
 # --- the ensemble and UCB (Eq. 7.3.10) ----------------------------------------------------
 
+
 def one_basis() -> GaussianBasis:
     """One basis function over one feature: normalised, phi(x) = 1 at every x."""
     return GaussianBasis(np.zeros((1, 1)), np.ones((1, 1)))
@@ -152,11 +156,12 @@ def test_ucb_arithmetic_by_hand():
     assert ens.N == 4 and ens.regressor("pig", "red").n == 3 and ens.regressor("wood", "red").n == 1
     mu_pig = 15000 / (3 + 0.25)  # sum phi t / (sum phi^2 + alpha / beta)
     mu_wood = 500 / (1 + 0.25)
-    candidates = [("wood", "red", np.array([0.0])), ("pig", "red", np.array([1.0])),
-                  ("pig", "red", np.array([0.0]))]
-    expected = [mu_wood + 3000 * math.sqrt(2 * math.log(4) / 1),
-                mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3),
-                mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3)]
+    candidates = [("wood", "red", np.array([0.0])), ("pig", "red", np.array([1.0])), ("pig", "red", np.array([0.0]))]
+    expected = [
+        mu_wood + 3000 * math.sqrt(2 * math.log(4) / 1),
+        mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3),
+        mu_pig + 3000 * math.sqrt(2 * math.log(4) / 3),
+    ]
     np.testing.assert_allclose(ens.ucb(candidates), expected, rtol=1e-12)
     # 5395.3, 7499.4, 7499.4: the pig beats the wood despite the wood's larger bonus; the
     # two pigs tie (one basis function is 1 everywhere) and the earlier one is chosen
@@ -180,6 +185,7 @@ def test_unplayed_arms_first_and_ties_by_order():
 
 
 # --- model files ----------------------------------------------------------------------------
+
 
 def trained(rng: np.random.Generator) -> Ensemble:
     basis = GaussianBasis.fit(rng.random((200, 3)), M=20)
@@ -222,8 +228,12 @@ def test_wrong_or_corrupt_files_say_what_and_where(tmp_path):
     truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
     basis_only = tmp_path / "basis.npz"
     ens.basis.save(basis_only)
-    cases = [(garbage, "not a readable .npz"), (truncated, "npz"), (basis_only, "'arena-angryber-basis' file"),
-             (tmp_path / "missing.npz", "no such file")]
+    cases = [
+        (garbage, "not a readable .npz"),
+        (truncated, "npz"),
+        (basis_only, "'arena-angryber-basis' file"),
+        (tmp_path / "missing.npz", "no such file"),
+    ]
     for path, what in cases:
         with pytest.raises(ModelFileError, match=what) as err:
             Ensemble.load(path)
@@ -241,12 +251,14 @@ def test_wrong_or_corrupt_files_say_what_and_where(tmp_path):
         packed, n = data["precision_upper"], data["n"]
     bad = packed.copy()
     bad[3] = -bad[3]
-    cases = [(tampered("version", version=np.int64(99)), "unsupported arena-angryber-model version"),
-             (tampered("shape", precision_upper=packed[:, :5]), "'precision_upper' has shape"),
-             (tampered("counts", N=np.int64(int(n.sum()) + 1)), "disagree"),
-             (tampered("pd", precision_upper=bad), r"regressor \('ice', 'black'\): precision is not positive definite"),
-             (tampered("nan", mu=np.full((35, 20), np.nan)), "non-finite"),
-             (tampered("order", birds=np.array(BIRDS[::-1])), "birds .* differ")]
+    cases = [
+        (tampered("version", version=np.int64(99)), "unsupported arena-angryber-model version"),
+        (tampered("shape", precision_upper=packed[:, :5]), "'precision_upper' has shape"),
+        (tampered("counts", N=np.int64(int(n.sum()) + 1)), "disagree"),
+        (tampered("pd", precision_upper=bad), r"regressor \('ice', 'black'\): precision is not positive definite"),
+        (tampered("nan", mu=np.full((35, 20), np.nan)), "non-finite"),
+        (tampered("order", birds=np.array(BIRDS[::-1])), "birds .* differ"),
+    ]
     for path, what in cases:
         with pytest.raises(ModelFileError, match=what) as err:
             Ensemble.load(path)

@@ -8,9 +8,9 @@ from arena.bots.angryber.tree import build_tree
 from arena.bots.planner import TrajectoryPlanner
 from arena.sim.birds import World, bundled_levels, load
 from arena.sim.birds.render import screenshot
-from tests.bots.angryber_scenes import FEASIBLE_7_1, GROUND, SLING, S, W, ball, bird, box, hill, table_7_1
 from arena.vision import segment
 from arena.vision.scene import ABType, Scene
+from tests.bots.angryber_scenes import FEASIBLE_7_1, GROUND, SLING, S, W, ball, bird, box, hill, table_7_1
 
 PLANNER = TrajectoryPlanner()
 
@@ -133,9 +133,17 @@ def test_no_sling_no_targets():
     assert feasible_targets(build_tree(objects), Scene(None, GROUND, objects=tuple(objects))) == []
 
 
-@pytest.mark.parametrize("name", ["episode-1/10-over-the-hill", "episode-1/21-grand-finale",
-                                  "episode-2/01-frost-line", "episode-2/05-floating-islands",
-                                  "episode-2/19-glass-castle", "episode-2/21-poached-eggs"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "episode-1/10-over-the-hill",
+        "episode-1/21-grand-finale",
+        "episode-2/01-frost-line",
+        "episode-2/05-floating-islands",
+        "episode-2/19-glass-castle",
+        "episode-2/21-poached-eggs",
+    ],
+)
 def test_real_screenshots(name):
     """A bundled level as the agent sees it: the tree holds every block, pig and TNT once,
     every pig is a node of its own, some node is feasible, and every target's release,
@@ -176,7 +184,7 @@ def slow_targets(tree, scene):
             continue
         x0, y0, x1, y1 = node.extent
         aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
-        paths = [r for k in (0, 1) for a in aims for r in PLANNER.release_points(scene.sling, a)[k:k + 1]]
+        paths = [r for k in (0, 1) for a in aims for r in PLANNER.release_points(scene.sling, a)[k : k + 1]]
         for release in paths:
             if meets_first(scene, release, node):
                 out.append((node.id, release))

@@ -7,8 +7,8 @@ import pytest
 
 from arena.bots.angryber.features import features, variant_features
 from arena.bots.angryber.tree import build_tree
-from tests.bots.angryber_scenes import TABLE_7_1, I, W, ball, box, table_7_1
 from arena.vision.scene import ABType
+from tests.bots.angryber_scenes import TABLE_7_1, I, W, ball, box, table_7_1
 
 PIG_X1 = 10 * math.pi * 100  # a pig of radius 10, c = 10
 
@@ -38,8 +38,12 @@ def test_features_of_a_small_tree_by_hand():
 def test_cumulative_weight_counts_every_path_up():
     """A plank on two posts on a floor: the floor's x3 counts the plank once through each
     post, (180 + 240) + (180 + 240) = 840 (the set of its ancestors weighs 600)."""
-    floor, left, right, plank = box(W, 300, 430, 340, 440), box(W, 300, 400, 306, 430), \
-        box(W, 334, 400, 340, 430), box(W, 300, 394, 340, 400)
+    floor, left, right, plank = (
+        box(W, 300, 430, 340, 440),
+        box(W, 300, 400, 306, 430),
+        box(W, 334, 400, 340, 430),
+        box(W, 300, 394, 340, 400),
+    )
     tree = build_tree([floor, left, right, plank])
     x = features(tree)
     assert x[tree.node_of(floor).id, 2] == pytest.approx(840)

@@ -1,11 +1,10 @@
 """The scene tree (thesis Sec. 7.3.1, Algorithm 7.1) on hand-built scenes with known trees."""
 
-
 import pytest
 
 from arena.bots.angryber.tree import MERGE_TOLERANCE_PX, build_tree, complete_tree
-from tests.bots.angryber_scenes import TABLE_7_1, I, S, W, ball, bird, box, hill, table_7_1
 from arena.vision.scene import ABType
+from tests.bots.angryber_scenes import TABLE_7_1, I, S, W, ball, bird, box, hill, table_7_1
 
 
 def shape(tree):
@@ -17,11 +16,14 @@ def test_levels_are_scan_lines_from_the_ground_up():
     """Level 1 is the line through the lowest centre (the short block's, 435): it meets the
     tall post too. The block on the short one is level 2 although the post spans it; the
     plank on the post is level 3."""
-    post, short, on_short, plank = box(W, 100, 380, 110, 440), box(S, 130, 430, 160, 440), \
-        box(I, 130, 410, 160, 430), box(S, 95, 370, 115, 380)
+    post, short, on_short, plank = (
+        box(W, 100, 380, 110, 440),
+        box(S, 130, 430, 160, 440),
+        box(I, 130, 410, 160, 430),
+        box(S, 95, 370, 115, 380),
+    )
     tree = complete_tree([plank, on_short, post, short])
-    assert [(n.name, n.members[0]) for n in tree] == [("s11", post), ("s12", short), ("s21", on_short),
-                                                     ("s31", plank)]
+    assert [(n.name, n.members[0]) for n in tree] == [("s11", post), ("s12", short), ("s21", on_short), ("s31", plank)]
     assert shape(tree)["s31"][2] == () and shape(tree)["s11"][2] == ("s31",) and shape(tree)["s12"][2] == ("s21",)
 
 
@@ -87,7 +89,12 @@ def test_virtual_root_and_directly_above():
     assert parents[names[floor]] == {names[left], names[right], names[pig]}
     assert {tree[i].name for i in tree.roofs} == {names[plank], names[lone]}
     assert {tree[i].name for i in tree.ancestors(tree.node_of(floor).id)} == {
-        names[left], names[right], names[pig], names[roof], names[plank]}
+        names[left],
+        names[right],
+        names[pig],
+        names[roof],
+        names[plank],
+    }
     for node in tree:  # children mirror parents
         assert all(node.id in tree[c].parents for c in node.children)
 
@@ -125,8 +132,21 @@ def test_the_tree_of_fig_7_3():
         assert set(map(id, tree.find(name).members)) == set(map(id, members))
     parents = {n.name: {tree[p].name for p in n.parents} for n in tree}
     assert parents == {
-        "s11": set(), "s12": {"s41"}, "s13": {"s21", "s22"}, "s14": {"s41"}, "s15": set(),
-        "s21": {"s31"}, "s22": {"s31"}, "s31": {"s41"}, "s41": {"s51", "s52", "s53"},
-        "s51": {"s71"}, "s52": {"s61"}, "s53": {"s71"}, "s61": {"s71"}, "s71": {"s81"},
-        "s81": {"s91"}, "s91": set()}
+        "s11": set(),
+        "s12": {"s41"},
+        "s13": {"s21", "s22"},
+        "s14": {"s41"},
+        "s15": set(),
+        "s21": {"s31"},
+        "s22": {"s31"},
+        "s31": {"s41"},
+        "s41": {"s51", "s52", "s53"},
+        "s51": {"s71"},
+        "s52": {"s61"},
+        "s53": {"s71"},
+        "s61": {"s71"},
+        "s71": {"s81"},
+        "s81": {"s91"},
+        "s91": set(),
+    }
     assert {tree[i].name for i in tree.roofs} == {"s11", "s15", "s91"}

@@ -14,8 +14,13 @@ from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling
 SLING = Sling((113, 382, 12, 57))  # scale 69, reference point (119, 389)
 S, (RX, RY) = 69, (119, 389)
 FRAME = np.zeros((480, 840, 3), np.uint8)
-BIRDS = {"red": ABType.RED_BIRD, "yellow": ABType.YELLOW_BIRD, "blue": ABType.BLUE_BIRD,
-         "black": ABType.BLACK_BIRD, "white": ABType.WHITE_BIRD}
+BIRDS = {
+    "red": ABType.RED_BIRD,
+    "yellow": ABType.YELLOW_BIRD,
+    "blue": ABType.BLUE_BIRD,
+    "black": ABType.BLACK_BIRD,
+    "white": ABType.WHITE_BIRD,
+}
 NEAR, NEAR2 = (600, 420), (480, 400)  # in reach
 FAR, FAR_HIGH = (800, 430), (790, 250)  # out of reach
 
@@ -33,8 +38,9 @@ def pig(centre):
 
 def scene(pigs, bird="red", trajectory=()):
     bird_obj = SceneObject(BIRDS[bird], Shape.CIRCLE, (119.0, 380.0), (12.0, 12.0), radius=6.0) if bird else None
-    return Scene(sling=SLING, ground=440, objects=tuple(pig(p) for p in pigs), sling_bird=bird_obj,
-                 trajectory=tuple(trajectory))
+    return Scene(
+        sling=SLING, ground=440, objects=tuple(pig(p) for p in pigs), sling_bird=bird_obj, trajectory=tuple(trajectory)
+    )
 
 
 def act(agent, sc, shots=0):
@@ -137,8 +143,10 @@ def test_no_pig_or_no_sling_means_no_shot():
     assert act(agent, Scene(objects=(pig(NEAR),))) is None
 
 
-@pytest.mark.parametrize("bird, lo, hi", [("red", 0, 0), ("yellow", 65, 89), ("white", 50, 69),
-                                          ("black", 0, 0), ("blue", 65, 84), ("", 60, 60)])
+@pytest.mark.parametrize(
+    "bird, lo, hi",
+    [("red", 0, 0), ("yellow", 65, 89), ("white", 50, 69), ("black", 0, 0), ("blue", 65, 84), ("", 60, 60)],
+)
 def test_tap_percent_ranges_by_bird(bird, lo, hi):
     import random
 
@@ -148,8 +156,7 @@ def test_tap_percent_ranges_by_bird(bird, lo, hi):
 
 
 def test_tap_table_is_the_spec_table():
-    assert TAP_PERCENT == {"red": (0, 0), "yellow": (65, 89), "white": (50, 69), "black": (0, 0),
-                           "blue": (65, 84)}
+    assert TAP_PERCENT == {"red": (0, 0), "yellow": (65, 89), "white": (50, 69), "black": (0, 0), "blue": (65, 84)}
 
 
 def spec_tap_ms(target_x, percent, dx, dy):

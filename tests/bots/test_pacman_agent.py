@@ -16,16 +16,19 @@ def test_the_wire_event_bits_are_the_engines():
     assert [getattr(pp, n) for n in names] == [getattr(engine, n) for n in names] == [1 << k for k in range(10)]
 
 
-@pytest.mark.parametrize("events, expected", [
-    (0, -0.5),  # a step into empty space
-    (ag.PILL, 1.2),
-    (ag.POWER_PILL, 1.2),  # a power pill is a pill
-    (ag.GHOST_EATEN, 1.2),
-    (ag.PILL | ag.GHOST_EATEN, 2.4),
-    (ag.DEATH, -35.5),  # caught on a step that ate nothing
-    (ag.WALL, -100.5),  # the requested way is a wall; she kept going and ate nothing
-    (ag.WALL | ag.PILL, -98.8),
-])
+@pytest.mark.parametrize(
+    "events, expected",
+    [
+        (0, -0.5),  # a step into empty space
+        (ag.PILL, 1.2),
+        (ag.POWER_PILL, 1.2),  # a power pill is a pill
+        (ag.GHOST_EATEN, 1.2),
+        (ag.PILL | ag.GHOST_EATEN, 2.4),
+        (ag.DEATH, -35.5),  # caught on a step that ate nothing
+        (ag.WALL, -100.5),  # the requested way is a wall; she kept going and ate nothing
+        (ag.WALL | ag.PILL, -98.8),
+    ],
+)
 def test_table_6_2(events, expected):
     assert reward(events) == pytest.approx(expected)
 
@@ -65,13 +68,25 @@ def test_bad_model_files(tmp_path):
     with pytest.raises(ModelFileError, match="'angryber' file"):
         RLPacman.load(other)
     small = tmp_path / "small.npz"
-    np.savez(small, format=np.str_("rl-pacman"), version=np.int64(1), q=np.zeros((10, 4)), episodes=np.int64(0),
-             config=np.str_("{}"))
+    np.savez(
+        small,
+        format=np.str_("rl-pacman"),
+        version=np.int64(1),
+        q=np.zeros((10, 4)),
+        episodes=np.int64(0),
+        config=np.str_("{}"),
+    )
     with pytest.raises(ModelFileError, match="shape"):
         RLPacman.load(small)
     keys = tmp_path / "keys.npz"
-    np.savez(keys, format=np.str_("rl-pacman"), version=np.int64(1), q=np.zeros((2048, 4)), episodes=np.int64(0),
-             config=np.str_('{"beta": 1}'))
+    np.savez(
+        keys,
+        format=np.str_("rl-pacman"),
+        version=np.int64(1),
+        q=np.zeros((2048, 4)),
+        episodes=np.int64(0),
+        config=np.str_('{"beta": 1}'),
+    )
     with pytest.raises(ModelFileError, match="hyper-parameters"):
         RLPacman.load(keys)
 

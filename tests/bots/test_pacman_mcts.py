@@ -32,8 +32,11 @@ def test_a_ghost_at_a_junction_chases_80_percent_of_the_time():
     # she is at (3, 3): straight-line, (8, 2) is 5^2 + 1^2 = 26 from her, (9, 1) 6^2 + 2^2 = 40, so
     # chasing (0.8) goes south, random (0.2) half the time; an edible ghost goes at random
     def first_move(p_chase, edible=0, seed=0):
-        sim = Sim(view((3, 3), [((8, 1), EAST, edible)], pills=[(15, 3)]), ModelRules(ghost_speed=100, edible_speed=100,
-                                                                        p_chase=p_chase), random.Random(seed))
+        sim = Sim(
+            view((3, 3), [((8, 1), EAST, edible)], pills=[(15, 3)]),
+            ModelRules(ghost_speed=100, edible_speed=100, p_chase=p_chase),
+            random.Random(seed),
+        )
         sim.step(WEST)
         return sim.gdir[0], G.tiles[sim.gnode[0]]
 
@@ -56,8 +59,10 @@ def test_death_on_contact_and_passing_through():
 
 
 def test_edible_ghosts_eaten_200_then_400():
-    sim = Sim(view((4, 1), [((5, 1), WEST, 10), ((6, 1), WEST, 10)], pills=[(15, 3)], pac_dir=EAST),
-              ModelRules(edible_speed=100))
+    sim = Sim(
+        view((4, 1), [((5, 1), WEST, 10), ((6, 1), WEST, 10)], pills=[(15, 3)], pac_dir=EAST),
+        ModelRules(edible_speed=100),
+    )
     sim.step(EAST)  # she eats the first on (5, 1); the second steps west onto her
     assert (sim.dead, sim.score, sim.gnode) == (False, 200 + 400, [-1, -1])
 

@@ -12,12 +12,15 @@ def test_the_ladder_has_exactly_two_junctions():
     assert [G.tiles[n] for n in G.junction_nodes] == [(8, 1), (8, 3)]
 
 
-@pytest.mark.parametrize("pac, walls", [
-    ((4, 1), (1, 0, 1, 0)),  # a horizontal corridor: walls north and south
-    ((1, 2), (0, 1, 0, 1)),  # a vertical one: walls west and east
-    ((1, 1), (1, 1, 0, 0)),  # the north-west corner
-    ((8, 1), (0, 0, 0, 0)),  # a junction: all four 0 although north is a wall (the thesis' definition)
-])
+@pytest.mark.parametrize(
+    "pac, walls",
+    [
+        ((4, 1), (1, 0, 1, 0)),  # a horizontal corridor: walls north and south
+        ((1, 2), (0, 1, 0, 1)),  # a vertical one: walls west and east
+        ((1, 1), (1, 1, 0, 0)),  # the north-west corner
+        ((8, 1), (0, 0, 0, 0)),  # a junction: all four 0 although north is a wall (the thesis' definition)
+    ],
+)
 def test_walls(pac, walls):
     assert features(view(pac, pills=[(15, 3)])).walls == walls
 
@@ -45,12 +48,15 @@ def test_the_nearest_pill_is_the_target_when_nothing_threatens():
     assert target(view((8, 1), pills=[(8, 3), (13, 1)])) == at(8, 3)
 
 
-@pytest.mark.parametrize("pills, way", [
-    # from (4, 1): (2, 1) and (6, 1) are both 2 steps away; the rest decides
-    ([(2, 1), (6, 1), (7, 1), (9, 1)], WEST),  # west 1 pellet within 8 steps, east 3: the lone pill first
-    ([(2, 1), (1, 1), (1, 2), (6, 1)], EAST),  # west 3 ((1, 2) is 4 steps), east 1
-    ([(2, 1), (6, 1)], WEST),  # 1 and 1: north, west, south, east order
-])
+@pytest.mark.parametrize(
+    "pills, way",
+    [
+        # from (4, 1): (2, 1) and (6, 1) are both 2 steps away; the rest decides
+        ([(2, 1), (6, 1), (7, 1), (9, 1)], WEST),  # west 1 pellet within 8 steps, east 3: the lone pill first
+        ([(2, 1), (1, 1), (1, 2), (6, 1)], EAST),  # west 3 ((1, 2) is 4 steps), east 1
+        ([(2, 1), (6, 1)], WEST),  # 1 and 1: north, west, south, east order
+    ],
+)
 def test_among_equally_near_pills_the_stragglers_go_first(pills, way):
     assert features(view((4, 1), pills=pills)).target == way
 
@@ -114,7 +120,9 @@ def test_trapped_she_never_heads_into_a_threat_while_another_way_is_open():
         threat = threat_directions(v, threatening(v))
         if not (f.trapped and any(threat)):
             continue
-        open_ways = {g.first_step(pac, int(j)) for j in g.junction_nodes if j != pac} - {k for k in range(4) if threat[k]}
+        open_ways = {g.first_step(pac, int(j)) for j in g.junction_nodes if j != pac} - {
+            k for k in range(4) if threat[k]
+        }
         if open_ways:
             checked += 1
             assert not threat[g.first_step(pac, target(v))], (g.tiles[pac], [g.tiles[n] for n in nodes])

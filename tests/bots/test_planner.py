@@ -12,9 +12,9 @@ import pytest
 from arena.bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
 from arena.sim.birds import Shot, World, bundled_levels, load
 from arena.sim.birds.render import screenshot
-from tests.sim.model import flight_angle, release_angle, speed
 from arena.vision import segment
 from arena.vision.scene import ABType, Scene, SceneObject, Shape, Sling
+from tests.sim.model import flight_angle, release_angle, speed
 
 SLING = Sling((113, 382, 12, 57))  # the bundled levels' sling box: scale 69, reference point (119, 389)
 S, (RX, RY) = 69, (119, 389)
@@ -42,8 +42,9 @@ def spec_release(target, factor=1.005):
     disc = v**4 - (x * x + 2 * y * v * v)
     if disc < 0 or x <= 0:
         return []
-    low, high = (spec_search(x, y, release_angle(math.atan((v * v + sign * math.sqrt(disc)) / x)), factor)
-                 for sign in (-1, 1))
+    low, high = (
+        spec_search(x, y, release_angle(math.atan((v * v + sign * math.sqrt(disc)) / x)), factor) for sign in (-1, 1)
+    )
     return [low, high] if high < math.radians(75) and high != low else [low]
 
 
@@ -248,4 +249,6 @@ def test_refit_from_the_trajectory_dots_vision_sees():
     world.shoot(Shot(*r.shot(sling)))
     dots = segment(screenshot(world)).trajectory
     assert len(dots) >= 10
-    assert wrong.refit(sling, wrong.release(sling, *r.drag), dots).speed_factor == pytest.approx(SPEED_FACTOR, abs=0.004)
+    assert wrong.refit(sling, wrong.release(sling, *r.drag), dots).speed_factor == pytest.approx(
+        SPEED_FACTOR, abs=0.004
+    )

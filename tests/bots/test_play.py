@@ -47,8 +47,12 @@ class Idle:
 
 
 def shots_recorded(folder):
-    return [e for f in folder.glob("*.jsonl") for e in map(json.loads, f.read_text().splitlines())
-            if e.get("event") == "shot"]
+    return [
+        e
+        for f in folder.glob("*.jsonl")
+        for e in map(json.loads, f.read_text().splitlines())
+        if e.get("event") == "shot"
+    ]
 
 
 def test_the_naive_agent_plays_two_tutorial_levels_and_moves_on_after_a_win(start, tmp_path):
@@ -106,8 +110,10 @@ def test_an_agent_without_a_shot_restarts_the_level_then_moves_on(start):
     began = time.perf_counter()
     results = play(agent, host, port, TEAM, [1, 2], retries=1, patience=3, wait=0.01, log=None)
     assert time.perf_counter() - began < 10
-    assert [(r.level, r.attempts, r.stalls, r.shots, r.won) for r in results] == [(1, 2, 2, 0, False),
-                                                                                  (2, 2, 2, 0, False)]
+    assert [(r.level, r.attempts, r.stalls, r.shots, r.won) for r in results] == [
+        (1, 2, 2, 0, False),
+        (2, 2, 2, 0, False),
+    ]
     assert agent.started == [1, 1, 2, 2]
 
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from arena.sim.pacman import parse_cs188
 import arena.envs  # noqa: F401  (registers arena/MsPacman-tile-v0)
+from arena.sim.pacman import parse_cs188
 from arena.sim.pacman.env import MsPacmanTileEnv
 
 

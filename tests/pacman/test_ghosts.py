@@ -6,8 +6,14 @@ import pytest
 
 from arena.sim.pacman import bundled_mazes, parse_cs188
 from arena.sim.pacman.engine import Game
-from arena.sim.pacman.ghosts import (DirectionalGhost, EssexStarterGhost, RandomGhost, ShortestPathGhost, ThesisGhost,
-                               ghost_policies)
+from arena.sim.pacman.ghosts import (
+    DirectionalGhost,
+    EssexStarterGhost,
+    RandomGhost,
+    ShortestPathGhost,
+    ThesisGhost,
+    ghost_policies,
+)
 from arena.sim.pacman.graph import reverse
 
 N = 20_000
@@ -102,6 +108,7 @@ def test_straight_line_looks_through_the_tunnel_only_when_she_is_near():
     columns also wrap to 3). She at (5, 1) is 5 columns from (0, 3) either way, so no
     wrapping: north (1, 2) is 4^2 + 1 = 17, west 5^2 + 2^2 = 29: north."""
     from arena.sim.pacman.ghosts import straight_line
+
     game, node, options = straight_setup((8, 3), (1, 3), 1, TUNNEL)
     assert options == (0, 1, 2)
     assert straight_line(game, node, options, game.pac) == 1
@@ -120,6 +127,7 @@ def test_cs188_directional_ghost(setup):
     pc, pr = game.graph.tiles[game.pac]
     c, r = game.graph.tiles[node]
     from arena.sim.pacman.graph import DELTA
+
     manhattan = {d: abs(c + DELTA[d][0] - pc) + abs(r + DELTA[d][1] - pr) for d in options}
     best = [d for d in options if manhattan[d] == min(manhattan.values())]
     freq = frequency(DirectionalGhost(), setup)

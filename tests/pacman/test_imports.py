@@ -23,7 +23,11 @@ def imports(package: str, folder: pathlib.Path) -> dict[str, set[str]]:
                 names = [a.name for a in node.names]
             else:
                 continue
-            found |= {n.rsplit(".", 1)[1] for n in names if n.startswith(package + ".") and n.count(".") == package.count(".") + 1}
+            found |= {
+                n.rsplit(".", 1)[1]
+                for n in names
+                if n.startswith(package + ".") and n.count(".") == package.count(".") + 1
+            }
         out[m] = found & modules - {m}
     return out
 
@@ -36,7 +40,7 @@ def cycle(graph: dict[str, set[str]]) -> list[str] | None:
         state[m] = 1
         for n in sorted(graph[m]):
             if state.get(n) == 1:
-                return path[path.index(n):] + [n] if n in path else [m, n]
+                return path[path.index(n) :] + [n] if n in path else [m, n]
             if n not in state and (found := visit(n, path + [n])):
                 return found
         state[m] = 2

@@ -43,8 +43,10 @@ def test_pink_maximum_score_is_14400(mazes):
     """Thesis 6.1: 220 * 10 + 4 * 50 + 4 * (200 + 400 + 800 + 1600) = 14400."""
     m = mazes[0]
     from arena.sim.pacman.rules import THESIS
-    total = len(m.pills) * THESIS.pill_score + len(m.power_pills) * (THESIS.power_score + sum(
-        THESIS.ghost_points(n) for n in range(4)))
+
+    total = len(m.pills) * THESIS.pill_score + len(m.power_pills) * (
+        THESIS.power_score + sum(THESIS.ghost_points(n) for n in range(4))
+    )
     assert total == 14400
 
 
@@ -52,7 +54,13 @@ def test_text_round_trip(mazes):
     for m in mazes:
         again = parse_maze(m.to_text(), source="again")
         assert (again.pills, again.power_pills, again.walls, again.start, again.ghost_homes, again.tunnels) == (
-            m.pills, m.power_pills, m.walls, m.start, m.ghost_homes, m.tunnels)
+            m.pills,
+            m.power_pills,
+            m.walls,
+            m.start,
+            m.ghost_homes,
+            m.tunnels,
+        )
 
 
 def test_tunnel_distance_wraps(mazes):
@@ -61,15 +69,18 @@ def test_tunnel_distance_wraps(mazes):
     assert g.dist[g.index[(0, 8)]][g.index[(27, 8)]] == 1
 
 
-@pytest.mark.parametrize("text, problem", [
-    ("#####\n#P..#\n####", "row 2 has 4 tiles"),
-    ("#####\n#PxP#\n#####", "unknown tile character 'x'"),
-    ("#####\n#P.P#\n#####", "exactly one start"),
-    ("#####\n#....\n#####", "exactly one start"),
-    ("#####\n#P...\n#####", "the border is open here"),
-    ("#######\n#P#.#.#\n#######", "pill not reachable"),
-    ("#######\n#P..1.#\n#######", "no door"),
-])
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("#####\n#P..#\n####", "row 2 has 4 tiles"),
+        ("#####\n#PxP#\n#####", "unknown tile character 'x'"),
+        ("#####\n#P.P#\n#####", "exactly one start"),
+        ("#####\n#....\n#####", "exactly one start"),
+        ("#####\n#P...\n#####", "the border is open here"),
+        ("#######\n#P#.#.#\n#######", "pill not reachable"),
+        ("#######\n#P..1.#\n#######", "no door"),
+    ],
+)
 def test_validation_errors(text, problem):
     with pytest.raises(MazeError, match=problem):
         parse_maze(text, source="bad.txt")
@@ -114,12 +125,15 @@ def test_cs188_reads_each_row_to_the_first_rows_width(tmp_path):
     assert parse_cs188("%%%\n%P%.G\n%%%").width == 3
 
 
-@pytest.mark.parametrize("text, line, problem", [
-    ("%%%%%\n%P.%\n%%%%%", 2, "row 1 has 4 tiles after stripping spaces, fewer than the 5 of row 0"),
-    ("%%%%%\n%P.o%\n\n%%%%%", 3, "row 2 has 0 tiles"),  # CS188 makes a blank line an empty row
-    ("   %%%%%\n%P.o%\n %%%% ", 3, "row 2 has 4 tiles"),  # leading spaces are stripped too
-    ("\n%%%%%\n%P.o%\n%%%%%", 1, "the first row is empty"),
-])
+@pytest.mark.parametrize(
+    "text, line, problem",
+    [
+        ("%%%%%\n%P.%\n%%%%%", 2, "row 1 has 4 tiles after stripping spaces, fewer than the 5 of row 0"),
+        ("%%%%%\n%P.o%\n\n%%%%%", 3, "row 2 has 0 tiles"),  # CS188 makes a blank line an empty row
+        ("   %%%%%\n%P.o%\n %%%% ", 3, "row 2 has 4 tiles"),  # leading spaces are stripped too
+        ("\n%%%%%\n%P.o%\n%%%%%", 1, "the first row is empty"),
+    ],
+)
 def test_cs188_rows_shorter_than_the_first_name_file_line_and_row(text, line, problem):
     with pytest.raises(MazeError) as e:
         parse_cs188(text, source="short.lay")

@@ -3,8 +3,18 @@
 import random
 
 from arena.sim.pacman import bundled_mazes, parse_cs188, parse_maze
-from arena.sim.pacman.engine import (DEATH, EXTRA_LIFE, GAME_OVER, GHOST_EATEN, LEVEL_CLEAR, LEVEL_TIMEOUT, PILL,
-                               POWER_PILL, WALL, Game)
+from arena.sim.pacman.engine import (
+    DEATH,
+    EXTRA_LIFE,
+    GAME_OVER,
+    GHOST_EATEN,
+    LEVEL_CLEAR,
+    LEVEL_TIMEOUT,
+    PILL,
+    POWER_PILL,
+    WALL,
+    Game,
+)
 from arena.sim.pacman.graph import EAST, NORTH, SOUTH, WEST, reverse
 
 OUT = dict(lair_base=(0, 0, 0, 0))  # ghosts start outside, at their CS188 start tiles

@@ -18,7 +18,7 @@ def test_golden_bytes():
     assert pp.move(0) == b"\x47\x00" and pp.move(4) == b"\x47\x04"
     assert pp.advance(1) == b"\x48\x00\x00\x00\x01"
     assert pp.advance(256) == b"\x48\x00\x00\x01\x00"
-    assert pp.tick_reply(pp.TickResult(2, 260, 3, 1 | 256)) == bytes.fromhex("00000002" "00000104" "00000003" "00000101")
+    assert pp.tick_reply(pp.TickResult(2, 260, 3, 1 | 256)) == bytes.fromhex("00000002000001040000000300000101")
     assert pp.decode_tick(bytes.fromhex("00000001000000320000000200000002")) == pp.TickResult(1, 50, 2, 2)
     with pytest.raises(ValueError):
         pp.move(5)

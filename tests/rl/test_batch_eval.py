@@ -33,11 +33,14 @@ def scalar_steps(env, states, actions, noise):
     return np.array(out, dtype=float)
 
 
-@pytest.mark.parametrize("make, box, width", [
-    (InvertedPendulum, ([-1.5, -3.0], [1.5, 3.0]), 10.0),
-    (lambda: MountainCar(THESIS), ([-1.2, -0.07], [0.5, 0.07]), 0.2),
-    (lambda: MountainCar(GYMNASIUM), ([-1.2, -0.07], [0.6, 0.07]), 0.0),
-])
+@pytest.mark.parametrize(
+    "make, box, width",
+    [
+        (InvertedPendulum, ([-1.5, -3.0], [1.5, 3.0]), 10.0),
+        (lambda: MountainCar(THESIS), ([-1.2, -0.07], [0.5, 0.07]), 0.2),
+        (lambda: MountainCar(GYMNASIUM), ([-1.2, -0.07], [0.6, 0.07]), 0.0),
+    ],
+)
 def test_batched_step_equals_scalar_step_for_the_same_noise(make, box, width):
     env, rng = make(), np.random.default_rng(0)
     n = 300
@@ -120,11 +123,14 @@ def car_pump(states):
     return np.where(states[:, 1] >= 0, 2, 0)
 
 
-@pytest.mark.parametrize("make, policy, box", [
-    (lambda: InvertedPendulum(PendulumConfig(force_noise=0.0, max_steps=150)), pendulum_no_force, [0.5, 1.0]),
-    (lambda: InvertedPendulum(PendulumConfig(force_noise=0.0, max_steps=150)), pendulum_bang_bang, [0.5, 1.0]),
-    (lambda: MountainCar(replace(THESIS, action_noise=0.0, max_steps=300)), car_pump, None),
-])
+@pytest.mark.parametrize(
+    "make, policy, box",
+    [
+        (lambda: InvertedPendulum(PendulumConfig(force_noise=0.0, max_steps=150)), pendulum_no_force, [0.5, 1.0]),
+        (lambda: InvertedPendulum(PendulumConfig(force_noise=0.0, max_steps=150)), pendulum_bang_bang, [0.5, 1.0]),
+        (lambda: MountainCar(replace(THESIS, action_noise=0.0, max_steps=300)), car_pump, None),
+    ],
+)
 def test_evaluate_batch_steps_equal_the_scalar_loop_on_a_noise_free_domain(make, policy, box):
     env, rng = make(), np.random.default_rng(5)
     starts = env.start_states(25, rng) if box is None else rng.uniform(-np.array(box), box, size=(25, 2))

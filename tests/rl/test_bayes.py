@@ -73,8 +73,9 @@ def test_bartlett_inverse_wishart_moments_and_distribution():
     model = BayesianLinearRegression(np.zeros((m, 1)), np.eye(1), W, n)
     S = np.array([model.sample_covariance(rng) for _ in range(6000)])
     mean = W / (n - m - 1)
-    var = ((n - m + 1) * W ** 2 + (n - m - 1) * np.outer(np.diag(W), np.diag(W))) / (
-        (n - m) * (n - m - 1) ** 2 * (n - m - 3))
+    var = ((n - m + 1) * W**2 + (n - m - 1) * np.outer(np.diag(W), np.diag(W))) / (
+        (n - m) * (n - m - 1) ** 2 * (n - m - 3)
+    )
     np.testing.assert_allclose(model.expected_covariance(), mean)
     np.testing.assert_array_less(np.abs(S.mean(0) - mean), 4 * np.sqrt(var / len(S)))
     np.testing.assert_allclose(S.var(0), var, rtol=0.15)
@@ -129,9 +130,14 @@ def test_sequential_predictive_log_densities_sum_to_the_closed_form_evidence(pri
         model = model.update(X[:, i], Y[:, i])
     N, m = X.shape[1], 2
     logdet = lambda S: np.linalg.slogdet(S)[1]  # noqa: E731
-    evidence = (-N * m / 2 * np.log(np.pi) + multigammaln(model.n / 2, m) - multigammaln(prior.n / 2, m)
-                + prior.n / 2 * logdet(prior.W) - model.n / 2 * logdet(model.W)
-                + m / 2 * (logdet(prior.C) - logdet(model.C)))
+    evidence = (
+        -N * m / 2 * np.log(np.pi)
+        + multigammaln(model.n / 2, m)
+        - multigammaln(prior.n / 2, m)
+        + prior.n / 2 * logdet(prior.W)
+        - model.n / 2 * logdet(model.W)
+        + m / 2 * (logdet(prior.C) - logdet(model.C))
+    )
     assert total == pytest.approx(evidence, rel=1e-9)
 
 
@@ -144,18 +150,21 @@ def test_defaults_of_the_prior():
     np.testing.assert_allclose(model.expected_covariance(), 1e-3 * np.eye(2))
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: LinearGaussianPrior(n_inputs=0, n_outputs=2), "n_inputs"),
-    (lambda: LinearGaussianPrior(n_inputs=2, n_outputs=2, precision=0.0), "precision"),
-    (lambda: LinearGaussianPrior(n_inputs=2, n_outputs=3, dof=2.0), "dof must exceed"),
-    (lambda: BayesianLinearRegression(np.zeros((2, 3)), np.eye(2), np.eye(2), 3), "C"),
-    (lambda: BayesianLinearRegression(np.zeros((2, 3)), -np.eye(3), np.eye(2), 3), "positive definite"),
-    (lambda: LinearGaussianPrior(3, 2).model().update(np.ones((3, 4)), np.ones((2, 5))), r"X \(3 x N\)"),
-    (lambda: LinearGaussianPrior(3, 2).model().update(np.full(3, np.nan), np.ones(2)), "finite"),
-    (lambda: LinearGaussianPrior(3, 2).model().predictive(np.ones(2)), r"shape \(3,\)"),
-    (lambda: StudentT(np.zeros(2), np.eye(2), 2.0).covariance, "dof > 2"),
-    (lambda: LinearGaussianPrior(2, 3, dof=3.0).model().expected_covariance(), "n > m \\+ 1"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: LinearGaussianPrior(n_inputs=0, n_outputs=2), "n_inputs"),
+        (lambda: LinearGaussianPrior(n_inputs=2, n_outputs=2, precision=0.0), "precision"),
+        (lambda: LinearGaussianPrior(n_inputs=2, n_outputs=3, dof=2.0), "dof must exceed"),
+        (lambda: BayesianLinearRegression(np.zeros((2, 3)), np.eye(2), np.eye(2), 3), "C"),
+        (lambda: BayesianLinearRegression(np.zeros((2, 3)), -np.eye(3), np.eye(2), 3), "positive definite"),
+        (lambda: LinearGaussianPrior(3, 2).model().update(np.ones((3, 4)), np.ones((2, 5))), r"X \(3 x N\)"),
+        (lambda: LinearGaussianPrior(3, 2).model().update(np.full(3, np.nan), np.ones(2)), "finite"),
+        (lambda: LinearGaussianPrior(3, 2).model().predictive(np.ones(2)), r"shape \(3,\)"),
+        (lambda: StudentT(np.zeros(2), np.eye(2), 2.0).covariance, "dof > 2"),
+        (lambda: LinearGaussianPrior(2, 3, dof=3.0).model().expected_covariance(), "n > m \\+ 1"),
+    ],
+)
 def test_bad_input_is_rejected_with_a_clear_message(call, message):
     with pytest.raises(ValueError, match=message):
         call()
@@ -174,7 +183,7 @@ def test_ill_conditioned_inputs_match_a_qr_solution_and_keep_the_scale_above_the
     prior = LinearGaussianPrior(n_inputs=2, n_outputs=2, precision=1e-3, scale=1e-3).model()
     model = prior
     for i in range(0, 20000, 100):
-        model = model.update(X[:, i:i + 100], Y[:, i:i + 100])
+        model = model.update(X[:, i : i + 100], Y[:, i : i + 100])
     stacked = np.vstack([X.T, np.sqrt(1e-3) * np.eye(2)])
     target = np.vstack([Y.T, np.zeros((2, 2))])
     M_qr = np.linalg.lstsq(stacked, target, rcond=None)[0].T

@@ -56,10 +56,8 @@ def test_hand_built_tree_on_the_line():
     """
     tree = CoverTree(l1_distance, zeta=2.0)
     nodes = {x: tree.insert([x]) for x in (0.0, 8.0, 2.0, 3.0, 1.0)}
-    got = {x: (n.level, n.depth, None if n.parent is None else float(n.parent.point[0]))
-           for x, n in nodes.items()}
-    assert got == {0.0: (3, 0, None), 8.0: (2, 1, 0.0), 2.0: (0, 1, 0.0),
-                   3.0: (-1, 2, 2.0), 1.0: (-1, 1, 0.0)}
+    got = {x: (n.level, n.depth, None if n.parent is None else float(n.parent.point[0])) for x, n in nodes.items()}
+    assert got == {0.0: (3, 0, None), 8.0: (2, 1, 0.0), 2.0: (0, 1, 0.0), 3.0: (-1, 2, 2.0), 1.0: (-1, 1, 0.0)}
     assert_invariants(tree)
     assert [float(n.point[0]) for n in tree.path([3.0])] == [0.0, 2.0, 3.0]
     # 5 is within 2^2 of 8 (a level-2 node) and more than 2^1 from every node: parent 8
@@ -70,7 +68,13 @@ def test_hand_built_tree_on_the_line():
     assert tree.path([40.0]) == [tree.root]
     # the same answers from the batch walk; a stored point is held by its own node
     assert tree.deepest([[3.0], [5.0], [40.0], [0.0], [1.0], [8.0]]).tolist() == [
-        nodes[3.0].index, nodes[8.0].index, 0, 0, nodes[1.0].index, nodes[8.0].index]
+        nodes[3.0].index,
+        nodes[8.0].index,
+        0,
+        0,
+        nodes[1.0].index,
+        nodes[8.0].index,
+    ]
     # a point farther than 2^3 from the root raises the root's level: 20 is 20 <= 2^5 away
     far = tree.insert([20.0])
     assert tree.root.level == 5 and far.parent is tree.root and far.level == 4
@@ -102,13 +106,11 @@ def random_points(rng, metric_name, n, dim, duplicates):
     return pts
 
 
-CASES = [(m, dim, zeta, dup) for m in METRICS for dim in (1, 2, 5)
-         for zeta in (2.0, 1.3, 3.0) for dup in (False, True)]
+CASES = [(m, dim, zeta, dup) for m in METRICS for dim in (1, 2, 5) for zeta in (2.0, 1.3, 3.0) for dup in (False, True)]
 
 
 @pytest.mark.parametrize("metric_name,dim,zeta,duplicates", CASES)
-def test_invariants_after_every_insertion_and_nearest_equals_brute_force(
-        metric_name, dim, zeta, duplicates):
+def test_invariants_after_every_insertion_and_nearest_equals_brute_force(metric_name, dim, zeta, duplicates):
     rng = np.random.default_rng(CASES.index((metric_name, dim, zeta, duplicates)))
     psi = METRICS[metric_name]
     pts = random_points(rng, metric_name, 40, dim, duplicates)
@@ -150,7 +152,8 @@ def paths_end(tree, queries):
 
 
 DEEPEST_CASES = [(m, zeta, 3) for m in ("l1", "l2", "linf") for zeta in (1.1, 1.5, 2.0, 3.0)] + [
-    (m, zeta, dim) for m in ("l1", "l2", "linf") for zeta in (1.1, 2.0) for dim in (1, 12)]
+    (m, zeta, dim) for m in ("l1", "l2", "linf") for zeta in (1.1, 2.0) for dim in (1, 12)
+]
 
 
 @pytest.mark.parametrize("metric_name,zeta,dim", DEEPEST_CASES)

@@ -8,7 +8,7 @@ import pytest
 
 from arena.rl.bayes import LinearGaussianPrior
 from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from arena.rl.ctbrl import CTBRLAgent, CTBRLConfig, ContextTree, DynamicsTrees, offline_policy
+from arena.rl.ctbrl import ContextTree, CTBRLAgent, CTBRLConfig, DynamicsTrees, offline_policy
 from arena.rl.domains.pendulum import InvertedPendulum
 from arena.rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
 
@@ -91,7 +91,7 @@ def test_the_tree_fits_a_sine_far_better_than_one_linear_model(n):
     tree_mse = np.mean((ct.predictive_mean(grid[:, None])[:, 0] - np.sin(grid)) ** 2)
     linear = PRIOR_1D.model().update(np.vstack([S, np.ones_like(S)]), Y[None])
     linear_mse = np.mean(((linear.M @ np.vstack([grid, np.ones_like(grid)]))[0] - np.sin(grid)) ** 2)
-    assert linear_mse == pytest.approx(0.5 - 3 / math.pi ** 2, abs=0.01)
+    assert linear_mse == pytest.approx(0.5 - 3 / math.pi**2, abs=0.01)
     assert tree_mse < 0.05 < 0.15 < linear_mse  # at least a factor 4 better
 
 
@@ -156,8 +156,7 @@ def test_bad_input_raises_value_errors():
 def offline_pendulum_steps(seed, config, max_steps=None):
     env = InvertedPendulum()
     data = rollout_transitions(env, uniform_policy(3, seed=seed), 20, seed=seed, max_steps=40)
-    policy = offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed,
-                            box=PENDULUM_BOX)
+    policy = offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX)
     return run_episode(env, policy, seed=1000 + seed, max_steps=max_steps).steps
 
 
@@ -179,7 +178,8 @@ def test_online_ctbrl_balances_the_pendulum_within_a_few_episodes():
     # measured (episode lengths): seed 0 [19, 14, 3000, 3000, 3000, 3000], seed 1 [18, 120, 3000, ...],
     # seed 2 [8, 18, 12, 1232, 35, 3000]; about a minute per balancing seed
     for seed in range(2):
-        agent = CTBRLAgent(2, 3, pendulum_outcome, pendulum_value_features(), CTBRLConfig(gamma=0.95),
-                           seed=seed, box=PENDULUM_BOX)
+        agent = CTBRLAgent(
+            2, 3, pendulum_outcome, pendulum_value_features(), CTBRLConfig(gamma=0.95), seed=seed, box=PENDULUM_BOX
+        )
         steps = [run_episode(InvertedPendulum(), agent, seed=100 * seed + k).steps for k in range(6)]
         assert steps[-1] == 3000, (seed, steps)

@@ -8,8 +8,18 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from arena.rl.core import run_episode, uniform_policy
-from arena.rl.domains import (GYMNASIUM, THESIS, BoyanChain, InvertedPendulum, MountainCar, PendulumConfig,
-                        PuddleConfig, PuddleWorld, angular_acceleration, spike_features)
+from arena.rl.domains import (
+    GYMNASIUM,
+    THESIS,
+    BoyanChain,
+    InvertedPendulum,
+    MountainCar,
+    PendulumConfig,
+    PuddleConfig,
+    PuddleWorld,
+    angular_acceleration,
+    spike_features,
+)
 
 NOISELESS_CAR = dataclasses.replace(THESIS, action_noise=0.0)
 
@@ -69,8 +79,9 @@ def test_pendulum_step_matches_an_ode_solver():
     pendulum = InvertedPendulum(config)
     pendulum.reset(state=(0.2, -0.3))
     step = pendulum.step(2)
-    ref = solve_ivp(lambda t, y: [y[1], angular_acceleration(y[0], y[1], 50.0)], (0, 0.1), [0.2, -0.3],
-                    rtol=1e-11, atol=1e-12).y[:, -1]
+    ref = solve_ivp(
+        lambda t, y: [y[1], angular_acceleration(y[0], y[1], 50.0)], (0, 0.1), [0.2, -0.3], rtol=1e-11, atol=1e-12
+    ).y[:, -1]
     assert step.state == pytest.approx(ref, abs=1e-6)  # RK4, h = 0.01: error O(h^4)
     assert (step.reward, step.terminated) == (0.0, False)
 

@@ -41,8 +41,9 @@ def test_with_every_point_in_the_dictionary_the_mean_is_the_exact_gp_mean():
     Xs = np.random.default_rng(1).uniform(-3, 3, (25, 2))
     K, Ks = gauss(X, X), gauss(Xs, X)
     for j in range(2):  # k*(K + s_j^2 I)^-1 y_j
-        np.testing.assert_allclose(gp.mean(Xs)[:, j], Ks @ np.linalg.solve(K + NOISE[j] * np.eye(40), Y[:, j]),
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            gp.mean(Xs)[:, j], Ks @ np.linalg.solve(K + NOISE[j] * np.eye(40), Y[:, j]), atol=1e-9
+        )
 
 
 def test_when_the_dictionary_comes_first_the_mean_is_the_subset_of_regressors_mean():
@@ -104,7 +105,7 @@ def test_mean_model_adds_the_increment_and_is_frozen_at_planning():
     mdp = dynamics.mean_mdp()
     S = np.array([[0.0, 0.0], [0.3, -0.2]])
     # one point: m(s) = k(s, 0) (0.1, 0.5) / (1 + s^2) per output, plus s
-    k = np.exp(-0.5 * (S ** 2 / np.array(config.kernel_variances)).sum(1))
+    k = np.exp(-0.5 * (S**2 / np.array(config.kernel_variances)).sum(1))
     expected = S + k[:, None] * np.array([0.1, 0.5]) / (1 + np.array(config.noise_variances))
     out = mdp.next_states(S, 1, 3, np.random.default_rng(0))
     assert out.shape == (3, 2, 2)
@@ -115,23 +116,30 @@ def test_mean_model_adds_the_increment_and_is_frozen_at_planning():
     assert isinstance(mdp, GPMeanMDP) and mdp.n_actions == 3
 
 
-@pytest.mark.parametrize("make, match", [
-    (lambda: SparseGP([1.0, -1.0], [0.1], 0.1), "kernel_variances"),
-    (lambda: SparseGP([1.0], [0.0], 0.1), "noise_variances"),
-    (lambda: SparseGP([1.0], [0.1], -0.1), "nu"),
-    (lambda: SparseGP([1.0, 1.0], [0.1], 0.1).update([0.0], [0.0]), r"shape \(2,\)"),
-    (lambda: SparseGP([1.0], [0.1], 0.1).update([0.0], [float("nan")]), "finite"),
-    (lambda: SparseGP([1.0], [0.1], 0.1).mean(np.zeros((3, 2))), "1 columns"),
-    (lambda: GPRLConfig(gamma=0.95), "kernel_variances"),
-    (lambda: GPRLConfig.pendulum(noise_variances=(0.1,)), "noise_variances"),
-    (lambda: GPRLConfig.pendulum(nu=1.5), "nu"),
-    (lambda: GPRLConfig.pendulum(evaluation="td"), "evaluation"),
-    (lambda: GPDynamics(3, 3, GPRLConfig.pendulum()), "one variance per state dimension"),
-    (lambda: GPDynamics(2, 3, GPRLConfig.pendulum()).observe(Transition(np.zeros(2), 3, 0.0, np.zeros(2))),
-     r"action must be in 0\.\.2"),
-    (lambda: offline_policy([], 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum()),
-     "at least one transition"),
-])
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: SparseGP([1.0, -1.0], [0.1], 0.1), "kernel_variances"),
+        (lambda: SparseGP([1.0], [0.0], 0.1), "noise_variances"),
+        (lambda: SparseGP([1.0], [0.1], -0.1), "nu"),
+        (lambda: SparseGP([1.0, 1.0], [0.1], 0.1).update([0.0], [0.0]), r"shape \(2,\)"),
+        (lambda: SparseGP([1.0], [0.1], 0.1).update([0.0], [float("nan")]), "finite"),
+        (lambda: SparseGP([1.0], [0.1], 0.1).mean(np.zeros((3, 2))), "1 columns"),
+        (lambda: GPRLConfig(gamma=0.95), "kernel_variances"),
+        (lambda: GPRLConfig.pendulum(noise_variances=(0.1,)), "noise_variances"),
+        (lambda: GPRLConfig.pendulum(nu=1.5), "nu"),
+        (lambda: GPRLConfig.pendulum(evaluation="td"), "evaluation"),
+        (lambda: GPDynamics(3, 3, GPRLConfig.pendulum()), "one variance per state dimension"),
+        (
+            lambda: GPDynamics(2, 3, GPRLConfig.pendulum()).observe(Transition(np.zeros(2), 3, 0.0, np.zeros(2))),
+            r"action must be in 0\.\.2",
+        ),
+        (
+            lambda: offline_policy([], 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum()),
+            "at least one transition",
+        ),
+    ],
+)
 def test_bad_input_raises_a_clear_value_error(make, match):
     with pytest.raises(ValueError, match=match):
         make()
@@ -140,8 +148,15 @@ def test_bad_input_raises_a_clear_value_error(make, match):
 def pendulum_steps(seed, rollouts, **changes):
     env = InvertedPendulum()
     data = rollout_transitions(env, uniform_policy(3, seed=seed), rollouts, seed=seed, max_steps=40)
-    policy = offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum(**changes),
-                            seed=seed, box=PENDULUM_BOX)
+    policy = offline_policy(
+        data,
+        3,
+        pendulum_outcome,
+        pendulum_value_features(),
+        GPRLConfig.pendulum(**changes),
+        seed=seed,
+        box=PENDULUM_BOX,
+    )
     return run_episode(env, policy, seed=1000 + seed).steps
 
 
@@ -161,7 +176,8 @@ def test_offline_gprl_balances_the_pendulum_from_ten_random_rollouts():
 def test_online_gprl_balances_the_pendulum_within_five_episodes():
     for seed in range(3):
         env = InvertedPendulum()
-        agent = GPRLAgent(2, 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum(),
-                          seed=seed, box=PENDULUM_BOX)
+        agent = GPRLAgent(
+            2, 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum(), seed=seed, box=PENDULUM_BOX
+        )
         steps = [run_episode(env, agent, seed=100 * seed + k).steps for k in range(5)]
         assert steps[0] < 3000 and steps[-1] == 3000, (seed, steps)

@@ -7,7 +7,7 @@ import pytest
 
 import arena.envs  # noqa: F401  (registers the arena/... ids)
 from arena.rl.core import Domain, run_episode, uniform_policy
-from arena.rl.domains import BoyanChain, MountainCar, GYMNASIUM
+from arena.rl.domains import GYMNASIUM, BoyanChain, MountainCar
 from arena.rl.gym_adapters import DomainEnv, GymDomain
 
 

@@ -1,14 +1,20 @@
 """arena.rl.lbrl (thesis Alg. 4.1): the per-action posteriors, Thompson samples, the pendulum."""
 
-
 import numpy as np
 import pytest
 
 from arena.rl.bayes import LinearGaussianPrior
 from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
 from arena.rl.domains.pendulum import InvertedPendulum
-from arena.rl.lbrl import (PENDULUM_BOX, DynamicsPosterior, LBRLAgent, LBRLConfig, offline_policy,
-                     pendulum_outcome, pendulum_value_features)
+from arena.rl.lbrl import (
+    PENDULUM_BOX,
+    DynamicsPosterior,
+    LBRLAgent,
+    LBRLConfig,
+    offline_policy,
+    pendulum_outcome,
+    pendulum_value_features,
+)
 
 # a linear-Gaussian system with known dynamics: s' = A_a [s, 1] + e, e ~ N(0, V)
 TRUE_A = [np.array([[0.9, 0.1, 0.0], [-0.2, 0.8, 0.5]]), np.array([[1.0, 0.0, -0.3], [0.0, 0.5, 0.0]])]
@@ -64,8 +70,15 @@ def balancing_rate(seeds, episodes, evaluation="lstd"):
     env, steps = InvertedPendulum(), []
     for seed in seeds:
         data = rollout_transitions(env, uniform_policy(3, seed=seed), episodes, seed=seed, max_steps=40)
-        policy = offline_policy(data, 3, pendulum_outcome, pendulum_value_features(),
-                                LBRLConfig(gamma=0.95, evaluation=evaluation), seed=seed, box=PENDULUM_BOX)
+        policy = offline_policy(
+            data,
+            3,
+            pendulum_outcome,
+            pendulum_value_features(),
+            LBRLConfig(gamma=0.95, evaluation=evaluation),
+            seed=seed,
+            box=PENDULUM_BOX,
+        )
         steps.append(run_episode(env, policy, seed=1000 + seed).steps)
     return np.mean(np.array(steps) == 3000)
 
@@ -78,8 +91,15 @@ def test_offline_lbrl_finds_balancing_pendulum_policies_at_smoke_scale():
 
 def test_online_lbrl_acts_and_replans_every_episode():
     env = InvertedPendulum()
-    agent = LBRLAgent(2, 3, pendulum_outcome, pendulum_value_features(), LBRLConfig(gamma=0.95, n_states=500),
-                      seed=0, box=PENDULUM_BOX)
+    agent = LBRLAgent(
+        2,
+        3,
+        pendulum_outcome,
+        pendulum_value_features(),
+        LBRLConfig(gamma=0.95, n_states=500),
+        seed=0,
+        box=PENDULUM_BOX,
+    )
     first = run_episode(env, agent, seed=0)
     assert agent.policy is not None and agent.posterior.models[0].n > 4
     policies = [agent.policy]
@@ -94,7 +114,8 @@ def test_online_lbrl_balances_the_pendulum_within_ten_episodes():
     # measured: seeds 0, 1, 2 balance from episodes 2, 3 and 5 on (about 6 s per seed)
     for seed in range(3):
         env = InvertedPendulum()
-        agent = LBRLAgent(2, 3, pendulum_outcome, pendulum_value_features(), LBRLConfig(gamma=0.95),
-                          seed=seed, box=PENDULUM_BOX)
+        agent = LBRLAgent(
+            2, 3, pendulum_outcome, pendulum_value_features(), LBRLConfig(gamma=0.95), seed=seed, box=PENDULUM_BOX
+        )
         steps = [run_episode(env, agent, seed=100 * seed + k).steps for k in range(10)]
         assert steps[-1] == 3000, (seed, steps)

@@ -92,8 +92,12 @@ def test_lspi_gives_absorbing_next_states_no_value():
     Q(s, 1) = -1 + 0.9 (5 + 5) = 8 > 5, and a policy that falls at once.
     """
     features = StateAction(Table(np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])), 2)
-    data = [Transition(0, 0, 0.5, 1), Transition(1, 0, 0.5, 0),
-            Transition(0, 1, -1.0, 2, terminated=True), Transition(1, 1, -1.0, 2, terminated=True)]
+    data = [
+        Transition(0, 0, 0.5, 1),
+        Transition(1, 0, 0.5, 0),
+        Transition(0, 1, -1.0, 2, terminated=True),
+        Transition(1, 1, -1.0, 2, terminated=True),
+    ]
     result = lspi(data, features, LSPIConfig(gamma=0.9, tol=1e-10))
     assert result.converged
     assert result.w.reshape(2, 2).T == pytest.approx(np.array([[5.0, -1.0], [5.0, -1.0]]), abs=1e-9)
@@ -129,8 +133,12 @@ def test_online_lspi_ridge_bias_vanishes_with_more_samples():
     """
     features = StateAction(Table(np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])), 2)
     agent = OnlineLSPI(features, OnlineLSPIConfig(gamma=0.9, improve_every=4, reg=1e-3), seed=0)
-    cycle = [Transition(0, 0, 0.5, 1), Transition(1, 0, 0.5, 0),
-             Transition(0, 1, -1.0, 2, terminated=True), Transition(1, 1, -1.0, 2, terminated=True)]
+    cycle = [
+        Transition(0, 0, 0.5, 1),
+        Transition(1, 0, 0.5, 0),
+        Transition(0, 1, -1.0, 2, terminated=True),
+        Transition(1, 1, -1.0, 2, terminated=True),
+    ]
     for _ in range(1000):
         for t in cycle:
             agent.observe(t)
@@ -140,8 +148,9 @@ def test_online_lspi_ridge_bias_vanishes_with_more_samples():
 def test_online_lspi_learns_the_chain():
     returns = []
     for seed in range(5):
-        agent = OnlineLSPI(StateAction(OneHot(13), 2), OnlineLSPIConfig(gamma=1.0, epsilon_decay=0.99, improve_every=5),
-                           seed=seed)
+        agent = OnlineLSPI(
+            StateAction(OneHot(13), 2), OnlineLSPIConfig(gamma=1.0, epsilon_decay=0.99, improve_every=5), seed=seed
+        )
         for _ in range(300):
             run_episode(BoyanChain(13), agent)
         returns.append(run_episode(BoyanChain(13), agent, learn=False).total_reward)

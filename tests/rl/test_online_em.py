@@ -68,10 +68,13 @@ def test_segment_statistics_by_hand():
     assert R == pytest.approx([0.5 * 2.0 + 0.5 * 4.0, 3.0])  # Eq. 3.2.2
 
 
-@pytest.mark.parametrize("domain, dim, n_actions, kwargs", [
-    (BoyanChain(13), 1, 2, dict(gamma=1.0, min_var=0.01)),
-    (PuddleWorld(), 2, 4, dict(gamma=0.999, initial_var=0.01, min_var=0.0025, solve_every=50, max_clusters=150)),
-])
+@pytest.mark.parametrize(
+    "domain, dim, n_actions, kwargs",
+    [
+        (BoyanChain(13), 1, 2, dict(gamma=1.0, min_var=0.01)),
+        (PuddleWorld(), 2, 4, dict(gamma=0.999, initial_var=0.01, min_var=0.0025, solve_every=50, max_clusters=150)),
+    ],
+)
 def test_model_statistics_are_consistent(domain, dim, n_actions, kwargs):
     agent = OnlineEMAgent(dim, n_actions, OnlineEMConfig(epsilon=0.3, **kwargs), seed=0)
     winners, segments = [], 0
@@ -99,7 +102,9 @@ def test_model_statistics_are_consistent(domain, dim, n_actions, kwargs):
 
 
 def test_solution_satisfies_the_cluster_bellman_equations():
-    agent = OnlineEMAgent(1, 2, OnlineEMConfig(gamma=1.0, min_var=0.01, reg=1e-12), policy=uniform_policy(2, seed=1), seed=1)
+    agent = OnlineEMAgent(
+        1, 2, OnlineEMConfig(gamma=1.0, min_var=0.01, reg=1e-12), policy=uniform_policy(2, seed=1), seed=1
+    )
     for _ in range(100):
         run_episode(BoyanChain(13), agent)
     H, R, seen = agent.model.linear_system()
@@ -109,7 +114,9 @@ def test_solution_satisfies_the_cluster_bellman_equations():
 
 
 def test_policy_evaluation_on_boyans_chain():
-    agent = OnlineEMAgent(1, 2, OnlineEMConfig(gamma=1.0, min_var=0.01, reg=1e-8), policy=uniform_policy(2, seed=0), seed=0)
+    agent = OnlineEMAgent(
+        1, 2, OnlineEMConfig(gamma=1.0, min_var=0.01, reg=1e-8), policy=uniform_policy(2, seed=0), seed=0
+    )
     for _ in range(300):
         run_episode(BoyanChain(13), agent)
     V = np.array([agent.value(s) for s in range(1, 13)])

@@ -102,8 +102,10 @@ def test_fast_rvm_matches_the_reference_on_random_regressions():
 def test_rvmtd_on_mountain_car_refits_as_the_reference_does():
     """Sec. 2.3's mountain-car control (state kernel widths 0.08, 0.0008; nu = 0.1; gamma = 0.99), seed 0:
     at every warm-started re-fit (each 5 transitions) the fast RVM and the reference agree."""
-    engine = RVMTD(StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)),
-                   RVMTDConfig(nu=0.1, gamma=0.99, fit_every=10**9))
+    engine = RVMTD(
+        StateActionKernel(GaussianKernel([0.08, 0.0008]), action_kernel(3)),
+        RVMTDConfig(nu=0.1, gamma=0.99, fit_every=10**9),
+    )
     agent = KernelSarsa(engine, 3, epsilon=0.1, seed=0)
     config, refits, steps = engine.config.rvm, 0, 0
 
@@ -118,8 +120,9 @@ def test_rvmtd_on_mountain_car_refits_as_the_reference_does():
                 return
             n, fit = engine.dictionary.size, engine.fit
             xi0 = None if fit is None else np.concatenate([fit.xi, np.full(n - len(fit.xi), np.inf)])
-            xi, mu, beta, iterations = reference_rvm(engine.dictionary.K, engine.y, config, xi0,
-                                                     None if fit is None else fit.beta)
+            xi, mu, beta, iterations = reference_rvm(
+                engine.dictionary.K, engine.y, config, xi0, None if fit is None else fit.beta
+            )
             new = engine.refit()
             assert new.iterations == iterations and np.array_equal(np.isfinite(new.xi), np.isfinite(xi))
             assert new.xi[new.active] == pytest.approx(xi[new.active], rel=1e-5)

@@ -9,8 +9,16 @@ import time
 import numpy as np
 import pytest
 
-from arena.bots.client import (BirdsClient, Configuration, ConnectionClosed, GameState, Msg,
-                         Rejected, ServerTimeout, TimeUp)
+from arena.bots.client import (
+    BirdsClient,
+    Configuration,
+    ConnectionClosed,
+    GameState,
+    Msg,
+    Rejected,
+    ServerTimeout,
+    TimeUp,
+)
 
 
 def hx(text: str) -> bytes:
@@ -98,50 +106,82 @@ CONFIGURE_3 = ("01 000070d8", "01 00 03")  # team 28888 -> round 1, no limit, 3 
 
 
 def screen_3x2_ok(image):
-    return (image.shape == (2, 3, 3) and image.dtype == np.uint8
-            and tuple(image[0, 1]) == (0xAA, 0xBB, 0xCC) and tuple(image[1, 0]) == (0x11, 0x22, 0x33)
-            and int(image.sum()) == 0xAA + 0xBB + 0xCC + 0x11 + 0x22 + 0x33)
+    return (
+        image.shape == (2, 3, 3)
+        and image.dtype == np.uint8
+        and tuple(image[0, 1]) == (0xAA, 0xBB, 0xCC)
+        and tuple(image[1, 0]) == (0x11, 0x22, 0x33)
+        and int(image.sum()) == 0xAA + 0xBB + 0xCC + 0x11 + 0x22 + 0x33
+    )
 
 
 # (name, call, [(golden request, golden reply), ...], check of the result)
 CALLS = [
-    ("configure", lambda c: c.configure(28888), [("01 000070d8", "01 00 15")],
-     lambda r: r == Configuration(1, 0, 21)),
-    ("configure_mode", lambda c: c.configure(28888, mode=1), [("01 000070d8 01", "04 1e 08")],
-     lambda r: r == Configuration(4, 30, 8)),
+    ("configure", lambda c: c.configure(28888), [("01 000070d8", "01 00 15")], lambda r: r == Configuration(1, 0, 21)),
+    (
+        "configure_mode",
+        lambda c: c.configure(28888, mode=1),
+        [("01 000070d8 01", "04 1e 08")],
+        lambda r: r == Configuration(4, 30, 8),
+    ),
     ("screenshot", lambda c: c.screenshot(), [("0b", SCREEN_3x2)], screen_3x2_ok),
     ("state", lambda c: c.state(), [("0c", "05")], lambda r: r is GameState.PLAYING),
-    ("best_scores", lambda c: (c.configure(28888), c.best_scores())[1],
-     [CONFIGURE_3, ("0d", "00000000 0000abcd 00010000")], lambda r: r == [0, 43981, 65536]),
-    ("my_scores_unconfigured", lambda c: c.my_scores(),
-     [("0f", "00000002"), ("17", "0000000a 00000014")], lambda r: r == [10, 20]),
+    (
+        "best_scores",
+        lambda c: (c.configure(28888), c.best_scores())[1],
+        [CONFIGURE_3, ("0d", "00000000 0000abcd 00010000")],
+        lambda r: r == [0, 43981, 65536],
+    ),
+    (
+        "my_scores_unconfigured",
+        lambda c: c.my_scores(),
+        [("0f", "00000002"), ("17", "0000000a 00000014")],
+        lambda r: r == [10, 20],
+    ),
     ("current_level", lambda c: c.current_level(), [("0e", "07")], lambda r: r == 7),
     ("level_count", lambda c: c.level_count(), [("0f", "00000015")], lambda r: r == 21),
     ("cshoot", lambda c: c.shoot(197, 330, -812, 258, 0, 1350), [(CSHOOT, "01")], lambda r: r is True),
-    ("cfast", lambda c: c.shoot(197, 330, -812, 258, 0, 1350, fast=True), [(CFAST, "00")],
-     lambda r: r is False),
+    ("cfast", lambda c: c.shoot(197, 330, -812, 258, 0, 1350, fast=True), [(CFAST, "00")], lambda r: r is False),
     ("pshoot", lambda c: c.shoot_polar(197, 330, 100, 8025), [(PSHOOT, "01")], lambda r: r is True),
-    ("pfast", lambda c: c.shoot_polar(197, 330, 100, 8025, fast=True), [(PFAST, "01")],
-     lambda r: r is True),
-    ("seq", lambda c: c.shoot_sequence(SEQ), [("21 02" + CSHOOT + PSHOOT, "01 00")],
-     lambda r: r == [True, False]),
-    ("seq_fast", lambda c: c.shoot_sequence(SEQ, fast=True), [("2b 02" + CSHOOT + PSHOOT, "01 01")],
-     lambda r: r == [True, True]),
+    ("pfast", lambda c: c.shoot_polar(197, 330, 100, 8025, fast=True), [(PFAST, "01")], lambda r: r is True),
+    ("seq", lambda c: c.shoot_sequence(SEQ), [("21 02" + CSHOOT + PSHOOT, "01 00")], lambda r: r == [True, False]),
+    (
+        "seq_fast",
+        lambda c: c.shoot_sequence(SEQ, fast=True),
+        [("2b 02" + CSHOOT + PSHOOT, "01 01")],
+        lambda r: r == [True, True],
+    ),
     ("zoom_out", lambda c: c.fully_zoom_out(), [("22", "01")], lambda r: r is True),
     ("zoom_in", lambda c: c.fully_zoom_in(), [("23", "01")], lambda r: r is True),
     ("click", lambda c: c.click_in_centre(), [("24", "01")], lambda r: r is True),
     ("load_level", lambda c: c.load_level(3), [("33 03", "01")], lambda r: r is True),
     ("load_current", lambda c: c.load_level(), [("33 00", "00")], lambda r: r is False),
-    ("load_level_science_birds", lambda c: (c.configure(28888, mode=0), c.load_level(3))[1],
-     [("01 000070d8 00", "01 00 15"), ("33 00000003", "01")], lambda r: r is True),
-    ("my_scores_science_birds", lambda c: (c.configure(28888, mode=1), c.my_scores())[1],
-     [("01 000070d8 01", "01 7f 15"), ("17", "00000002 0000000a 00000014")], lambda r: r == [10, 20]),
-    ("current_level_science_birds", lambda c: (c.configure(28888, mode=1), c.current_level())[1],
-     [("01 000070d8 01", "01 7f 15"), ("0e", "00000107")], lambda r: r == 263),
+    (
+        "load_level_science_birds",
+        lambda c: (c.configure(28888, mode=0), c.load_level(3))[1],
+        [("01 000070d8 00", "01 00 15"), ("33 00000003", "01")],
+        lambda r: r is True,
+    ),
+    (
+        "my_scores_science_birds",
+        lambda c: (c.configure(28888, mode=1), c.my_scores())[1],
+        [("01 000070d8 01", "01 7f 15"), ("17", "00000002 0000000a 00000014")],
+        lambda r: r == [10, 20],
+    ),
+    (
+        "current_level_science_birds",
+        lambda c: (c.configure(28888, mode=1), c.current_level())[1],
+        [("01 000070d8 01", "01 7f 15"), ("0e", "00000107")],
+        lambda r: r == 263,
+    ),
     ("restart", lambda c: c.restart_level(), [("34", "01")], lambda r: r is True),
     ("set_speed", lambda c: c.set_speed(50), [("02 00000032", "01")], lambda r: r is True),
-    ("ground_truth", lambda c: c.ground_truth(), [("3d", "00000009" + b'[{}]     '.hex() + SCREEN_3x2)],
-     lambda r: r[0] == [{}] and screen_3x2_ok(r[1])),
+    (
+        "ground_truth",
+        lambda c: c.ground_truth(),
+        [("3d", "00000009" + b"[{}]     ".hex() + SCREEN_3x2)],
+        lambda r: r[0] == [{}] and screen_3x2_ok(r[1]),
+    ),
     ("level_score", lambda c: c.level_score(), [("41", "0001e240")], lambda r: r == 123456),
 ]
 IDS = [name for name, *_ in CALLS]
@@ -183,9 +223,8 @@ def spy(monkeypatch):
 
 @pytest.mark.parametrize("name, call, steps, check", CALLS, ids=IDS)
 def test_golden_request_and_reply(spy, name, call, steps, check):
-    with FakeServer(script_of(steps)) as server:
-        with server.client() as client:
-            result = call(client)
+    with FakeServer(script_of(steps)) as server, server.client() as client:
+        result = call(client)
     assert check(result), result
     golden = [hx(req) for req, _ in steps]
     assert server.received == golden
@@ -193,9 +232,18 @@ def test_golden_request_and_reply(spy, name, call, steps, check):
     assert spy[0].writes == golden  # each request in one sendall
 
 
-STATELESS = [c for c in CALLS if c[0] not in
-             ("configure_mode", "my_scores_unconfigured", "load_level_science_birds", "my_scores_science_birds",
-              "current_level_science_birds")]
+STATELESS = [
+    c
+    for c in CALLS
+    if c[0]
+    not in (
+        "configure_mode",
+        "my_scores_unconfigured",
+        "load_level_science_birds",
+        "my_scores_science_birds",
+        "current_level_science_birds",
+    )
+]
 
 
 def test_many_requests_on_one_connection(spy):
@@ -217,34 +265,31 @@ def test_many_requests_on_one_connection(spy):
 @pytest.mark.parametrize("name, call, steps, check", CALLS, ids=IDS)
 def test_time_up_on_every_request(name, call, steps, check):
     *before, (last, _) = steps  # the last request of the call is answered 0xFF
-    with FakeServer(script_of(before) + [(len(hx(last)), b"\xff")]) as server:
-        with server.client() as client:
-            with pytest.raises(TimeUp):
-                call(client)
+    with FakeServer(script_of(before) + [(len(hx(last)), b"\xff")]) as server, server.client() as client:
+        with pytest.raises(TimeUp):
+            call(client)
     assert server.received[-1] == hx(last)
     assert server.trailing == b""
 
 
 def test_time_up_leaves_the_stream_in_sync():
     script = [(1, b"\xff"), (1, b"\xff"), (1, hx("06"))]
-    with FakeServer(script) as server:
-        with server.client() as client:
-            with pytest.raises(TimeUp, match="screenshot"):
-                client.screenshot()
-            with pytest.raises(TimeUp):
-                client.my_scores()  # the level count request itself is answered 0xFF
-            assert client.state() is GameState.WON
+    with FakeServer(script) as server, server.client() as client:
+        with pytest.raises(TimeUp, match="screenshot"):
+            client.screenshot()
+        with pytest.raises(TimeUp):
+            client.my_scores()  # the level count request itself is answered 0xFF
+        assert client.state() is GameState.WON
     assert server.received == [hx("0b"), hx("0f"), hx("0c")]
     assert issubclass(TimeUp, ConnectionError)
 
 
 def test_rejected_configure():
-    with FakeServer([(5, hx("00 00 00"))]) as server:
-        with server.client() as client:
-            with pytest.raises(Rejected) as info:
-                client.configure(28888)
-            assert isinstance(info.value, ValueError)
-            assert client.configuration is None
+    with FakeServer([(5, hx("00 00 00"))]) as server, server.client() as client:
+        with pytest.raises(Rejected) as info:
+            client.configure(28888)
+        assert isinstance(info.value, ValueError)
+        assert client.configuration is None
     assert server.received == [hx("01 000070d8")]
 
 
@@ -257,6 +302,7 @@ def dribble(data: bytes, cuts, pause: float):
         for piece in pieces:
             conn.sendall(piece)
             time.sleep(pause)
+
     return reply
 
 
@@ -270,9 +316,8 @@ def test_screenshot_in_many_small_chunks():
     image = rng.integers(0, 256, (480, 840, 3), dtype=np.uint8)
     data = screenshot_reply(image)
     cuts = sorted({1, 2, 5, 8, 9, *rng.integers(10, len(data), 80).tolist()})  # split the header too
-    with FakeServer([(1, dribble(data, cuts, 0.001))]) as server:
-        with server.client() as client:
-            got = client.screenshot()
+    with FakeServer([(1, dribble(data, cuts, 0.001))]) as server, server.client() as client:
+        got = client.screenshot()
     assert got.shape == (480, 840, 3) and got.dtype == np.uint8
     assert np.array_equal(got, image)
     got[0, 0] = 1  # a writable array of our own
@@ -290,22 +335,22 @@ def test_close_mid_reply():
     def half(conn):
         conn.sendall(hx("00000348 000001e0") + bytes(1000))
         raise Stop
-    with FakeServer([(1, half)]) as server:
-        with server.client() as client:
-            with pytest.raises(ConnectionClosed, match="screenshot"):
-                client.screenshot()
-            assert client.sock is None
-            with pytest.raises(ConnectionClosed):
-                client.state()
+
+    with FakeServer([(1, half)]) as server, server.client() as client:
+        with pytest.raises(ConnectionClosed, match="screenshot"):
+            client.screenshot()
+        assert client.sock is None
+        with pytest.raises(ConnectionClosed):
+            client.state()
 
 
 def test_close_before_reply():
     def close(conn):
         raise Stop
-    with FakeServer([(1, close)]) as server:
-        with server.client() as client:
-            with pytest.raises(ConnectionClosed, match="get_state"):
-                client.state()
+
+    with FakeServer([(1, close)]) as server, server.client() as client:
+        with pytest.raises(ConnectionClosed, match="get_state"):
+            client.state()
     assert issubclass(ConnectionClosed, ConnectionError)
 
 
@@ -322,63 +367,63 @@ def test_stalled_server_times_out():
     def part(conn):
         conn.sendall(hx("000003"))  # 3 bytes of the header, then silence
         wait_for_close(conn)
-    with FakeServer([(1, part)]) as server:
-        with server.client(timeout=0.2) as client:
-            start = time.monotonic()
-            with pytest.raises(ServerTimeout, match="screenshot"):
-                client.screenshot()
-            assert 0.15 < time.monotonic() - start < 1.0
-            assert client.sock is None  # the stream cannot be trusted any more
+
+    with FakeServer([(1, part)]) as server, server.client(timeout=0.2) as client:
+        start = time.monotonic()
+        with pytest.raises(ServerTimeout, match="screenshot"):
+            client.screenshot()
+        assert 0.15 < time.monotonic() - start < 1.0
+        assert client.sock is None  # the stream cannot be trusted any more
     assert issubclass(ServerTimeout, TimeoutError)
 
 
 def test_silent_server_times_out():
-    with FakeServer([(1, wait_for_close)]) as server:
-        with server.client(timeout=0.2) as client:
-            start = time.monotonic()
-            with pytest.raises(ServerTimeout, match="get_state"):
-                client.state()
-            assert time.monotonic() - start < 1.0
+    with FakeServer([(1, wait_for_close)]) as server, server.client(timeout=0.2) as client:
+        start = time.monotonic()
+        with pytest.raises(ServerTimeout, match="get_state"):
+            client.state()
+        assert time.monotonic() - start < 1.0
 
 
 def test_timeout_bounds_the_whole_reply():
     """A server dripping one byte every 50 ms never trips a per-recv timeout of 0.2 s;
     the client's deadline covers the whole reply."""
+
     def drip(conn):
         conn.sendall(hx("00000348 000001e0"))
         for _ in range(40):
             conn.sendall(b"\x00")
             time.sleep(0.05)
-    with FakeServer([(1, drip)]) as server:
-        with server.client(timeout=0.2) as client:
-            start = time.monotonic()
-            with pytest.raises(ServerTimeout):
-                client.screenshot()
-            assert time.monotonic() - start < 0.6
+
+    with FakeServer([(1, drip)]) as server, server.client(timeout=0.2) as client:
+        start = time.monotonic()
+        with pytest.raises(ServerTimeout):
+            client.screenshot()
+        assert time.monotonic() - start < 0.6
 
 
 # -- argument checks -------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("shots", [
-    [SEQ[0]] * 17,
-    [],
-    [(Msg.CFAST_SHOOT, 1, 2, 3, 4, 5, 6)],
-    [(Msg.CSHOOT, 1, 2, 3, 4, 5)],
-])
+@pytest.mark.parametrize(
+    "shots",
+    [
+        [SEQ[0]] * 17,
+        [],
+        [(Msg.CFAST_SHOOT, 1, 2, 3, 4, 5, 6)],
+        [(Msg.CSHOOT, 1, 2, 3, 4, 5)],
+    ],
+)
 def test_bad_sequences_are_refused_before_sending(shots):
-    with FakeServer([]) as server:
-        with server.client() as client:
-            with pytest.raises(ValueError):
-                client.shoot_sequence(shots)
+    with FakeServer([]) as server, server.client() as client, pytest.raises(ValueError):
+        client.shoot_sequence(shots)
     assert server.trailing == b""
 
 
 def test_sixteen_shots_are_fine():
     request = hx("21 10" + CSHOOT * 16)
-    with FakeServer([(len(request), bytes([1, 0] * 8))]) as server:
-        with server.client() as client:
-            assert client.shoot_sequence([SEQ[0]] * 16) == [True, False] * 8
+    with FakeServer([(len(request), bytes([1, 0] * 8))]) as server, server.client() as client:
+        assert client.shoot_sequence([SEQ[0]] * 16) == [True, False] * 8
     assert server.received == [request]
 
 
@@ -396,16 +441,17 @@ SCREENSHOTS = 50
 def test_screenshot_speed():
     image = np.random.default_rng(1).integers(0, 256, (480, 840, 3), dtype=np.uint8)
     reply = screenshot_reply(image)
-    with FakeServer([(1, reply)] * (SCREENSHOTS + 1)) as server:
-        with server.client() as client:
-            client.screenshot()  # warm up
-            times = []
-            for _ in range(SCREENSHOTS):
-                start = time.perf_counter()
-                got = client.screenshot()
-                times.append(time.perf_counter() - start)
+    with FakeServer([(1, reply)] * (SCREENSHOTS + 1)) as server, server.client() as client:
+        client.screenshot()  # warm up
+        times = []
+        for _ in range(SCREENSHOTS):
+            start = time.perf_counter()
+            got = client.screenshot()
+            times.append(time.perf_counter() - start)
     assert np.array_equal(got, image)
     median = statistics.median(times)
-    print(f"\nscreenshot() 840x480 over loopback: median {median * 1e3:.3f} ms, "
-          f"min {min(times) * 1e3:.3f} ms, max {max(times) * 1e3:.3f} ms")
+    print(
+        f"\nscreenshot() 840x480 over loopback: median {median * 1e3:.3f} ms, "
+        f"min {min(times) * 1e3:.3f} ms, max {max(times) * 1e3:.3f} ms"
+    )
     assert median < 0.005

@@ -39,12 +39,23 @@ def test_configure_science_birds_mode_byte():
     assert p.configure(28888, mode=0) == hx("01 000070d8 00")
 
 
-@pytest.mark.parametrize("msg, golden", [
-    (Msg.SCREENSHOT, "0b"), (Msg.GET_STATE, "0c"), (Msg.GET_BEST_SCORES, "0d"),
-    (Msg.GET_CURRENT_LEVEL, "0e"), (Msg.GET_LEVEL_COUNT, "0f"), (Msg.GET_MY_SCORE, "17"),
-    (Msg.FULLY_ZOOM_OUT, "22"), (Msg.FULLY_ZOOM_IN, "23"), (Msg.CLICK_IN_CENTRE, "24"),
-    (Msg.RESTART_LEVEL, "34"), (Msg.GET_SYMBOLIC, "3d"), (Msg.GET_LEVEL_SCORE, "41"),
-])
+@pytest.mark.parametrize(
+    "msg, golden",
+    [
+        (Msg.SCREENSHOT, "0b"),
+        (Msg.GET_STATE, "0c"),
+        (Msg.GET_BEST_SCORES, "0d"),
+        (Msg.GET_CURRENT_LEVEL, "0e"),
+        (Msg.GET_LEVEL_COUNT, "0f"),
+        (Msg.GET_MY_SCORE, "17"),
+        (Msg.FULLY_ZOOM_OUT, "22"),
+        (Msg.FULLY_ZOOM_IN, "23"),
+        (Msg.CLICK_IN_CENTRE, "24"),
+        (Msg.RESTART_LEVEL, "34"),
+        (Msg.GET_SYMBOLIC, "3d"),
+        (Msg.GET_LEVEL_SCORE, "41"),
+    ],
+)
 def test_zero_body_requests(msg, golden):
     assert p.simple(msg) == hx(golden)
     assert p.BODY_LENGTH[msg] == 0
@@ -57,12 +68,29 @@ def test_simple_refuses_requests_with_a_body(msg):
 
 
 def test_message_ids_match_the_table():
-    table = {1: "CONFIGURE", 2: "SET_SPEED", 11: "SCREENSHOT", 12: "GET_STATE",
-             13: "GET_BEST_SCORES", 14: "GET_CURRENT_LEVEL", 15: "GET_LEVEL_COUNT",
-             23: "GET_MY_SCORE", 31: "CSHOOT", 32: "PSHOOT", 33: "SHOOT_SEQ",
-             34: "FULLY_ZOOM_OUT", 35: "FULLY_ZOOM_IN", 36: "CLICK_IN_CENTRE",
-             41: "CFAST_SHOOT", 42: "PFAST_SHOOT", 43: "SHOOT_SEQ_FAST", 51: "LOAD_LEVEL",
-             52: "RESTART_LEVEL", 61: "GET_SYMBOLIC", 65: "GET_LEVEL_SCORE"}
+    table = {
+        1: "CONFIGURE",
+        2: "SET_SPEED",
+        11: "SCREENSHOT",
+        12: "GET_STATE",
+        13: "GET_BEST_SCORES",
+        14: "GET_CURRENT_LEVEL",
+        15: "GET_LEVEL_COUNT",
+        23: "GET_MY_SCORE",
+        31: "CSHOOT",
+        32: "PSHOOT",
+        33: "SHOOT_SEQ",
+        34: "FULLY_ZOOM_OUT",
+        35: "FULLY_ZOOM_IN",
+        36: "CLICK_IN_CENTRE",
+        41: "CFAST_SHOOT",
+        42: "PFAST_SHOOT",
+        43: "SHOOT_SEQ_FAST",
+        51: "LOAD_LEVEL",
+        52: "RESTART_LEVEL",
+        61: "GET_SYMBOLIC",
+        65: "GET_LEVEL_SCORE",
+    }
     assert {m.value: m.name for m in Msg} == table
 
 
@@ -89,7 +117,8 @@ def test_cfast_shoot():
 def test_cshoot_with_release_delay():
     # t1 = 50 ms, t2 = 0
     assert p.shoot(Msg.CSHOOT, 100, 200, -30, 40, 50, 0) == hx(
-        "1f 00000064 000000c8 ffffffe2 00000028 00000032 00000000")
+        "1f 00000064 000000c8 ffffffe2 00000028 00000032 00000000"
+    )
 
 
 def test_pshoot_keeps_theta_hundredths():
@@ -100,7 +129,8 @@ def test_pshoot_keeps_theta_hundredths():
 def test_pshoot_negative_theta():
     # theta -4500 = 0xffffee6c, t2 = 700 = 0x2bc
     assert p.shoot(Msg.PSHOOT, 197, 330, 100, -4500, 0, 700) == hx(
-        "20 000000c5 0000014a 00000064 ffffee6c 00000000 000002bc")
+        "20 000000c5 0000014a 00000064 ffffee6c 00000000 000002bc"
+    )
 
 
 def test_shoot_refuses_other_ids():
@@ -151,15 +181,18 @@ def test_set_speed():
 # -- polar shots ---------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("r, theta, expected", [
-    (100, 4500, (-70, 70)),   # 100 cos 45 = 70.71 -> 70
-    (100, -4500, (-70, -70)),  # -70.71 truncates toward zero: -70, not -71
-    (100, 8025, (-16, 98)),   # cos 80.25 = 0.16935, sin = 0.98556; whole degrees would give -17
-    (50, 8025, (-8, 49)),     # 8.467, 49.28
-    (250, -1234, (-244, -53)),  # 244.22, -53.43; whole degrees (-12) would give -51
-    (100, 9000, (0, 100)),    # cos 90 is 6e-15 in floating point -> 0
-    (100, 0, (-100, 0)),
-])
+@pytest.mark.parametrize(
+    "r, theta, expected",
+    [
+        (100, 4500, (-70, 70)),  # 100 cos 45 = 70.71 -> 70
+        (100, -4500, (-70, -70)),  # -70.71 truncates toward zero: -70, not -71
+        (100, 8025, (-16, 98)),  # cos 80.25 = 0.16935, sin = 0.98556; whole degrees would give -17
+        (50, 8025, (-8, 49)),  # 8.467, 49.28
+        (250, -1234, (-244, -53)),  # 244.22, -53.43; whole degrees (-12) would give -51
+        (100, 9000, (0, 100)),  # cos 90 is 6e-15 in floating point -> 0
+        (100, 0, (-100, 0)),
+    ],
+)
 def test_polar_to_drag_by_hand(r, theta, expected):
     assert p.polar_to_drag(r, theta) == expected
 
@@ -186,6 +219,7 @@ def test_configure_reply():
 
 def test_the_2014_table_reads_the_bodies_our_client_sends():
     from arena.server.dialects import AIBIRDS_2014, Fixed
+
     sizes = {msg: row.body.size for msg, row in AIBIRDS_2014.items() if isinstance(row.body, Fixed)}
     assert sizes == {msg: n for msg, n in p.BODY_LENGTH.items() if msg not in (Msg.SHOOT_SEQ, Msg.SHOOT_SEQ_FAST)}
 
@@ -240,7 +274,15 @@ def test_state_reply():
     assert p.decode_state(hx("05")) is GameState.PLAYING
     assert p.decode_state(hx("00")) is GameState.UNKNOWN
     assert [p.decode_state(bytes([k])).name for k in range(8)] == [
-        "UNKNOWN", "MAIN_MENU", "EPISODE_MENU", "LEVEL_SELECTION", "LOADING", "PLAYING", "WON", "LOST"]
+        "UNKNOWN",
+        "MAIN_MENU",
+        "EPISODE_MENU",
+        "LEVEL_SELECTION",
+        "LOADING",
+        "PLAYING",
+        "WON",
+        "LOST",
+    ]
     with pytest.raises(ValueError):
         p.decode_state(hx("08"))
 
@@ -251,7 +293,7 @@ def test_scores_reply_level_k_at_offset_4_k_minus_1():
     scores = p.read_i32s(golden)
     assert scores == [0, 43981, 65536]
     for k, score in enumerate(scores, start=1):
-        assert int.from_bytes(golden[4 * (k - 1):4 * k], "big", signed=True) == score
+        assert int.from_bytes(golden[4 * (k - 1) : 4 * k], "big", signed=True) == score
 
 
 def test_acks():
@@ -286,14 +328,16 @@ def test_symbolic_json_reply():
 
 # -- every decoder returns or raises ValueError --------------------------------------
 
-DECODERS = sorted(name for name, f in vars(p).items()
-                  if inspect.isfunction(f) and (name.startswith("decode_") or name == "read_i32s"))
+DECODERS = sorted(
+    name for name, f in vars(p).items() if inspect.isfunction(f) and (name.startswith("decode_") or name == "read_i32s")
+)
 
 
 @contextmanager
 def no_hang(seconds: float = 2.0):
     def alarm(*_):
         raise AssertionError(f"decoder hung for more than {seconds} s")
+
     old = signal.signal(signal.SIGALRM, alarm)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
@@ -320,7 +364,8 @@ def test_decoders_are_known():
     for name in DECODERS:
         params = inspect.signature(getattr(p, name)).parameters
         assert len(params) == (3 if name == "decode_screenshot" else 1), (
-            f"{name}: teach test_protocol.call_decoder its arguments")
+            f"{name}: teach test_protocol.call_decoder its arguments"
+        )
 
 
 small = st.integers(-4, 40)
@@ -328,8 +373,16 @@ payloads = st.one_of(
     st.binary(max_size=64),
     # well-framed JSON lengths with random contents
     st.binary(max_size=60).map(lambda b: len(b).to_bytes(4, "big") + b),
-    st.sampled_from([b"", b"\xff", b"\x00\x00\x00\x01[", b"\x00\x00\x00\x00",
-                     b"\x00\x00\x03\x48\x00\x00\x01\xe0", b"\xff\xff\xff\xff\x00\x00\x00\x00"]),
+    st.sampled_from(
+        [
+            b"",
+            b"\xff",
+            b"\x00\x00\x00\x01[",
+            b"\x00\x00\x00\x00",
+            b"\x00\x00\x03\x48\x00\x00\x01\xe0",
+            b"\xff\xff\xff\xff\x00\x00\x00\x00",
+        ]
+    ),
 )
 
 

@@ -29,11 +29,35 @@ def hx(text: str) -> bytes:
 # id: (request body bytes after the id, reply bytes) for every fixed layout of section 2;
 # None where the size depends on the content
 SPEC_SIZES = {
-    1: (5, 3), 2: (4, 1), 11: (0, None), 12: (0, 1), 14: (0, 4), 15: (0, 4), 23: (0, None),
-    31: (16, 1), 32: (16, 1), 33: (None, None), 34: (0, 1), 35: (0, 1), 36: (0, 1), 38: (20, None),
-    41: (16, 1), 42: (16, 1), 43: (None, None), 51: (4, 1), 52: (0, 1), 53: (0, 4),
-    61: (0, None), 62: (0, None), 63: (0, None), 64: (0, None), 65: (0, 4), 66: (None, 1), 67: (None, 1),
-    68: (0, 19), 69: (0, 4),
+    1: (5, 3),
+    2: (4, 1),
+    11: (0, None),
+    12: (0, 1),
+    14: (0, 4),
+    15: (0, 4),
+    23: (0, None),
+    31: (16, 1),
+    32: (16, 1),
+    33: (None, None),
+    34: (0, 1),
+    35: (0, 1),
+    36: (0, 1),
+    38: (20, None),
+    41: (16, 1),
+    42: (16, 1),
+    43: (None, None),
+    51: (4, 1),
+    52: (0, 1),
+    53: (0, 4),
+    61: (0, None),
+    62: (0, None),
+    63: (0, None),
+    64: (0, None),
+    65: (0, 4),
+    66: (None, 1),
+    67: (None, 1),
+    68: (0, 19),
+    69: (0, 4),
 }
 
 
@@ -61,7 +85,8 @@ def test_golden_requests():
     assert sb.record_shot(-389, 647, 0, 0, 10) == hx("26 fffffe7b 00000287 00000000 00000000 0000000a")
     # 66: 0.25 = 3e800000, 0.75 = 3f400000, n = 2, ids 3 and -4, level 1, "ab"
     assert sb.novelty_likelihood(0.25, 0.75, [3, -4], 1, "ab") == hx(
-        "42 3e800000 3f400000 00000002 00000003 fffffffc 00000001 00000002 6162")
+        "42 3e800000 3f400000 00000002 00000003 fffffffc 00000001 00000002 6162"
+    )
     assert sb.novelty_description("é") == hx("43 00000002 c3a9")
     with pytest.raises(ValueError):
         sb.release_shot(33, 1, 2, 3, 4)
@@ -76,9 +101,26 @@ def test_golden_ground_truth_block():
 
 def test_golden_replies_decode():
     assert sb.decode_state(hx("0d")) is sb.State.EVALUATION_TERMINATED
-    assert [(s.value, s.name) for s in sb.State] == list(enumerate([  # docs/protocol.md section 6
-        "UNKNOWN", "MAIN_MENU", "EPISODE_MENU", "LEVEL_SELECTION", "LOADING", "PLAYING", "WON", "LOST", "NEWTESTSET",
-        "NEWTRAININGSET", "RESUMETRAINING", "NEWTRIAL", "REQUESTNOVELTYLIKELIHOOD", "EVALUATION_TERMINATED"]))
+    assert [(s.value, s.name) for s in sb.State] == list(
+        enumerate(
+            [  # docs/protocol.md section 6
+                "UNKNOWN",
+                "MAIN_MENU",
+                "EPISODE_MENU",
+                "LEVEL_SELECTION",
+                "LOADING",
+                "PLAYING",
+                "WON",
+                "LOST",
+                "NEWTESTSET",
+                "NEWTRAININGSET",
+                "RESUMETRAINING",
+                "NEWTRIAL",
+                "REQUESTNOVELTYLIKELIHOOD",
+                "EVALUATION_TERMINATED",
+            ]
+        )
+    )
     assert sb.decode_new_set(hx("00000e10 00000000 00000015 00000000 00 00 00")) == (3600, 0, 21, 0, 0, 0, 0)
     for bad in (hx("0e"), hx(""), hx("0505")):
         with pytest.raises(ValueError):
@@ -116,6 +158,7 @@ class PhyQ(Raw):
 def phyq(serving):
     def _open(**config):
         return PhyQ(serving(BirdsServer(ServerConfig(levels=TUTORIAL, port=0, body_timeout=0.5, **config))))
+
     return _open
 
 

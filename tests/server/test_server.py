@@ -102,8 +102,9 @@ def test_a_won_level_is_scored_for_the_team_and_the_best_over_teams(start):
     b.close()
 
 
-@pytest.mark.parametrize("fx, fy, dx, dy", [(601, 300, -100, 50), (500, 300, 101, 50), (120, 99, -100, 50),
-                                            (120, 300, -100, -201)])
+@pytest.mark.parametrize(
+    "fx, fy, dx, dy", [(601, 300, -100, 50), (500, 300, 101, 50), (120, 99, -100, 50), (120, 300, -100, -201)]
+)
 def test_shots_outside_the_bounds_are_rejected(start, fx, fy, dx, dy):
     raw = Raw(start())
     configure(raw)
@@ -144,16 +145,19 @@ def record_events(folder):
 UNKNOWN_BODY = bytes.fromhex("00 0c 0c 01 7c 00 00 00 0d 17 33 10 34 0b 0b 0c 01 00 00 00")
 
 
-@pytest.mark.parametrize("configure_request, unknown", [
-    (b"\x01" + i32(28888), 99),  # an id of no dialect
-    (b"\x01" + i32(28888), 62),  # Science Birds ground truth without screenshot: not a 2014 id
-    (b"\x01" + i32(28888) + b"\x01", 13),  # best scores: removed from the Science Birds dialect
-    (b"\x01" + i32(28888) + b"\x01", 70),  # batch ground truth (v0.5.1+), not served
-    (b"\x01" + i32(28888), 0),
-    (b"\x01" + i32(28888), 255),
-], ids=["2014-99", "2014-62", "science-birds-13", "science-birds-70", "2014-0", "2014-255"])
-def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, configure_request,
-                                                                  unknown):
+@pytest.mark.parametrize(
+    "configure_request, unknown",
+    [
+        (b"\x01" + i32(28888), 99),  # an id of no dialect
+        (b"\x01" + i32(28888), 62),  # Science Birds ground truth without screenshot: not a 2014 id
+        (b"\x01" + i32(28888) + b"\x01", 13),  # best scores: removed from the Science Birds dialect
+        (b"\x01" + i32(28888) + b"\x01", 70),  # batch ground truth (v0.5.1+), not served
+        (b"\x01" + i32(28888), 0),
+        (b"\x01" + i32(28888), 255),
+    ],
+    ids=["2014-99", "2014-62", "science-birds-13", "science-birds-70", "2014-0", "2014-255"],
+)
+def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, configure_request, unknown):
     raw = Raw(start(record_dir=tmp_path))
     assert raw.ask(configure_request, 3) == bytes([1, 0x7F, len(TUTORIAL)])
     raw.sock.sendall(bytes([unknown]) + UNKNOWN_BODY)

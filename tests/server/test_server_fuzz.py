@@ -6,7 +6,6 @@ import socket
 import threading
 
 import pytest
-
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -30,8 +29,10 @@ def _address():
 
 # streams that start with a valid request now and then, so the fuzz reaches the handlers
 REQUEST_IDS = [1, 2, 11, 12, 13, 14, 15, 23, 31, 32, 33, 34, 35, 36, 41, 42, 43, 51, 52, 61, 65]
-streams = st.one_of(st.binary(max_size=300),
-                    st.tuples(st.sampled_from(REQUEST_IDS), st.binary(max_size=120)).map(lambda t: bytes([t[0]]) + t[1]))
+streams = st.one_of(
+    st.binary(max_size=300),
+    st.tuples(st.sampled_from(REQUEST_IDS), st.binary(max_size=120)).map(lambda t: bytes([t[0]]) + t[1]),
+)
 
 
 def _drain(sock: socket.socket, timeout: float) -> None:
@@ -61,7 +62,8 @@ def test_random_streams_never_break_the_server(stream, close_early):
 # the Science Birds dialect: a configure with the mode byte first, then random requests of its table
 SB_CONFIGURE = bytes.fromhex("01 00000b48 01")
 sb_streams = st.lists(st.tuples(st.sampled_from(sorted(SCIENCE_BIRDS)), st.binary(max_size=40)), max_size=6).map(
-    lambda parts: SB_CONFIGURE + b"".join(bytes([k]) + body for k, body in parts))
+    lambda parts: SB_CONFIGURE + b"".join(bytes([k]) + body for k, body in parts)
+)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -88,6 +90,7 @@ def _reader(data: bytes):
             raise ConnectionError(f"{n} bytes wanted, {len(view)} left")
         part, view = bytes(view[:n]), view[n:]
         return part
+
     return read
 
 

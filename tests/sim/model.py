@@ -82,9 +82,19 @@ def descending_x(release_deg, box, py):
 
 
 def level(pigs=(), blocks=(), tnt=(), birds=("red",), width=21.0, height=12.0, hills=(), platforms=()):
-    return from_dict({"format": "arena-birds-level", "version": 1, "name": "test",
-                      "world": {"width": width, "height": height, "ground": 1.0},
-                      "sling": {"x": 3.0, "y": 1.0}, "birds": list(birds), "stars": [1000, 2000, 3000],
-                      "pigs": [dict(p) for p in pigs] or [{"size": "small", "x": width - 0.5, "y": 1.25}],
-                      "blocks": [dict(b) for b in blocks], "tnt": [dict(t) for t in tnt],
-                      "hills": [dict(h) for h in hills], "platforms": [dict(p) for p in platforms]})
+    return from_dict(
+        {
+            "format": "arena-birds-level",
+            "version": 1,
+            "name": "test",
+            "world": {"width": width, "height": height, "ground": 1.0},
+            "sling": {"x": 3.0, "y": 1.0},
+            "birds": list(birds),
+            "stars": [1000, 2000, 3000],
+            "pigs": [dict(p) for p in pigs] or [{"size": "small", "x": width - 0.5, "y": 1.25}],
+            "blocks": [dict(b) for b in blocks],
+            "tnt": [dict(t) for t in tnt],
+            "hills": [dict(h) for h in hills],
+            "platforms": [dict(p) for p in platforms],
+        }
+    )

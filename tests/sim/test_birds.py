@@ -114,8 +114,10 @@ def test_black_bird_blast_pushes_nearby_blocks(material):
 def test_blast_damage_falls_off_linearly_and_the_black_blast_is_strong_on_stone(kind, stone_factor):
     blast = BLASTS[kind]
     # a wood and a stone RectBig lying on the ground, their top faces 0.5 and 1.0 below the blast centre
-    blocks = [{"shape": "RectBig", "material": "wood", "x": 8.0, "y": 1.11},
-              {"shape": "RectBig", "material": "stone", "x": 14.0, "y": 1.11}]
+    blocks = [
+        {"shape": "RectBig", "material": "wood", "x": 8.0, "y": 1.11},
+        {"shape": "RectBig", "material": "stone", "x": 14.0, "y": 1.11},
+    ]
     world = World(model.level(blocks=blocks))
     wood, stone = world.entities[0], world.entities[1]
     hp_wood, hp_stone = wood.hit_points, stone.hit_points
@@ -123,7 +125,8 @@ def test_blast_damage_falls_off_linearly_and_the_black_blast_is_strong_on_stone(
     explode(world, (14.0, 1.22 + 1.0), kind)
     assert hp_wood - wood.hit_points == pytest.approx(blast.damage * (1 - 0.5 / blast.radius), rel=1e-6)
     assert hp_stone - stone.hit_points == pytest.approx(
-        stone_factor * blast.damage * (1 - 1.0 / blast.radius), rel=1e-6)
+        stone_factor * blast.damage * (1 - 1.0 / blast.radius), rel=1e-6
+    )
 
 
 def test_black_bird_explodes_by_itself_about_2_s_after_impact():

@@ -23,7 +23,10 @@ def _id(path):
 
 
 def _points(obj):
-    return obj.vertices or ((obj.x, obj.y), (obj.x + obj.radius * math.cos(obj.angle), obj.y + obj.radius * math.sin(obj.angle)))
+    return obj.vertices or (
+        (obj.x, obj.y),
+        (obj.x + obj.radius * math.cos(obj.angle), obj.y + obj.radius * math.sin(obj.angle)),
+    )
 
 
 def _solution(path) -> dict:
@@ -120,10 +123,12 @@ def test_the_right_bird_for_the_material_is_in_the_queue():
 def test_episode_2_is_harder_than_episode_1_on_average():
     def stats(pack):
         levels = [(load(p), _solution(p)) for p in bundled_levels(pack)]
-        return {"pigs": statistics.mean(len(lv.pigs) for lv, _ in levels),
-                "blocks": statistics.mean(len(lv.blocks) for lv, _ in levels),
-                "shots": statistics.mean(len(s["shots"]) for _, s in levels),
-                "stone": sum(b.material == "stone" for lv, _ in levels for b in lv.blocks)}
+        return {
+            "pigs": statistics.mean(len(lv.pigs) for lv, _ in levels),
+            "blocks": statistics.mean(len(lv.blocks) for lv, _ in levels),
+            "shots": statistics.mean(len(s["shots"]) for _, s in levels),
+            "stone": sum(b.material == "stone" for lv, _ in levels for b in lv.blocks),
+        }
 
     one, two = stats("episode-1"), stats("episode-2")
     assert all(two[k] > one[k] for k in one), (one, two)

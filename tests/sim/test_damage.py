@@ -19,7 +19,9 @@ def test_ice_is_weakest_and_stone_strongest():
 
 @pytest.mark.parametrize("size", ["small", "medium", "big"])
 def test_a_pig_dies_from_a_fall_but_not_from_resting(size):
-    resting = World(model.level(pigs=[{"size": size, "x": 12.0, "y": 1.0 + {"small": 0.25, "medium": 0.35, "big": 0.48}[size]}]))
+    resting = World(
+        model.level(pigs=[{"size": size, "x": 12.0, "y": 1.0 + {"small": 0.25, "medium": 0.35, "big": 0.48}[size]}])
+    )
     falling = World(model.level(pigs=[{"size": size, "x": 12.0, "y": 4.0}]))  # about 2.5 units up
     for world in (resting, falling):
         for _ in range(round(3 / DT)):
@@ -53,11 +55,14 @@ def _first_damage(material, bird):
     raise AssertionError("the bird never hit the block")
 
 
-@pytest.mark.parametrize("bird, strong, weak, factor", [
-    ("blue", "ice", "wood", 5.0),  # table: 4.0 vs 0.4
-    ("yellow", "wood", "ice", 3.0),  # table: 3.0 vs 0.6
-    ("yellow", "wood", "stone", 3.0),  # table: 3.0 vs 0.4
-])
+@pytest.mark.parametrize(
+    "bird, strong, weak, factor",
+    [
+        ("blue", "ice", "wood", 5.0),  # table: 4.0 vs 0.4
+        ("yellow", "wood", "ice", 3.0),  # table: 3.0 vs 0.6
+        ("yellow", "wood", "stone", 3.0),  # table: 3.0 vs 0.4
+    ],
+)
 def test_birds_are_strong_on_their_material(bird, strong, weak, factor):
     # same block, same shot: the impulses differ only by the blocks' densities
     assert _first_damage(strong, bird) > factor * _first_damage(weak, bird)

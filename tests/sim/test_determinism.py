@@ -12,12 +12,24 @@ ROOT = Path(__file__).resolve().parents[2]
 
 # two towers, TNT between them, a blue bird (its split angle comes from the seed) and a black one
 LEVEL = {
-    "format": "arena-birds-level", "version": 1, "name": "determinism",
-    "world": {"width": 21, "height": 12, "ground": 1}, "sling": {"x": 3, "y": 1},
-    "birds": ["blue", "black", "red"], "stars": [5000, 10000, 20000],
-    "blocks": [{"shape": "RectSmall", "material": m, "x": x + dx, "y": 1.425 + 1.07 * f, "rotation": 90}
-               for x, m in ((11.0, "ice"), (14.0, "wood")) for f in range(3) for dx in (-0.6, 0.6)]
-    + [{"shape": "RectMedium", "material": "stone", "x": x, "y": 1.96 + 1.07 * f} for x in (11.0, 14.0) for f in range(3)],
+    "format": "arena-birds-level",
+    "version": 1,
+    "name": "determinism",
+    "world": {"width": 21, "height": 12, "ground": 1},
+    "sling": {"x": 3, "y": 1},
+    "birds": ["blue", "black", "red"],
+    "stars": [5000, 10000, 20000],
+    "blocks": [
+        {"shape": "RectSmall", "material": m, "x": x + dx, "y": 1.425 + 1.07 * f, "rotation": 90}
+        for x, m in ((11.0, "ice"), (14.0, "wood"))
+        for f in range(3)
+        for dx in (-0.6, 0.6)
+    ]
+    + [
+        {"shape": "RectMedium", "material": "stone", "x": x, "y": 1.96 + 1.07 * f}
+        for x in (11.0, 14.0)
+        for f in range(3)
+    ],
     "pigs": [{"size": "small", "x": 11.0, "y": 1.25}, {"size": "medium", "x": 14.0, "y": 1.35}],
     "tnt": [{"x": 12.5, "y": 1.275}],
 }
@@ -70,4 +82,6 @@ def test_a_snapshot_plays_on_exactly_like_the_original():
     a, b, c = world.shoot(shot), copy.shoot(shot), stored.shoot(shot)
     assert (a.score, a.outcome, a.destroyed) == (b.score, b.outcome, b.destroyed) == (c.score, c.outcome, c.destroyed)
     final = sorted((o.id, o.x, o.y) for o in world.objects())
-    assert final == sorted((o.id, o.x, o.y) for o in copy.objects()) == sorted((o.id, o.x, o.y) for o in stored.objects())
+    assert (
+        final == sorted((o.id, o.x, o.y) for o in copy.objects()) == sorted((o.id, o.x, o.y) for o in stored.objects())
+    )

@@ -18,10 +18,18 @@ from tests.sim.model import L, flight_angle, parabola_rad, speed
 def open_level(width):
     """A level with nothing in the air: one pig far right on the ground."""
     height = width * 480 / 840
-    return from_dict({"format": "arena-birds-level", "version": 1, "name": "open",
-                      "world": {"width": width, "height": height, "ground": 1.0},
-                      "sling": {"x": 0.15 * width, "y": 1.0}, "birds": ["red"], "stars": [5000],
-                      "pigs": [{"size": "small", "x": width - 0.5, "y": 1.25}]})
+    return from_dict(
+        {
+            "format": "arena-birds-level",
+            "version": 1,
+            "name": "open",
+            "world": {"width": width, "height": height, "ground": 1.0},
+            "sling": {"x": 0.15 * width, "y": 1.0},
+            "birds": ["red"],
+            "stars": [5000],
+            "pigs": [{"size": "small", "x": width - 0.5, "y": 1.25}],
+        }
+    )
 
 
 def drag_at(theta, length):

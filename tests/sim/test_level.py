@@ -11,20 +11,24 @@ import pytest
 from arena.sim.birds.geometry import validate
 from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.level_json import from_dict, load, save, to_dict
-from arena.sim.birds.shapes import BLOCKS, BIRD_RADIUS, PIG_RADIUS
+from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
 
 # A small valid level: two RectSmall (0.22 high) stacked exactly on the ground at y = 1,
 # a small pig (r 0.25) exactly on top of them, a hill, a platform and a TNT crate (0.55).
 BASE = {
-    "format": "arena-birds-level", "version": 1, "name": "base",
+    "format": "arena-birds-level",
+    "version": 1,
+    "name": "base",
     "world": {"width": 20, "height": 11.43, "ground": 1.0},
     "sling": {"x": 3.0, "y": 1.0},
     "birds": ["red", "blue"],
     "stars": [10000, 20000, 30000],
     "hills": [{"vertices": [[8, 1], [11, 1], [11, 2]]}],
     "platforms": [{"x": 14, "y": 4, "width": 2, "height": 0.3, "rotation": 0}],
-    "blocks": [{"shape": "RectSmall", "material": "wood", "x": 15, "y": 1.11, "rotation": 0},
-               {"shape": "RectSmall", "material": "ice", "x": 15, "y": 1.33, "rotation": 0}],
+    "blocks": [
+        {"shape": "RectSmall", "material": "wood", "x": 15, "y": 1.11, "rotation": 0},
+        {"shape": "RectSmall", "material": "ice", "x": 15, "y": 1.33, "rotation": 0},
+    ],
     "pigs": [{"size": "small", "x": 15, "y": 1.69}],
     "tnt": [{"x": 12.5, "y": 1.275, "rotation": 0}],
 }
@@ -61,11 +65,14 @@ def test_base_level_is_valid(tmp_path):
     assert level.name == "base" and len(level.blocks) == 2 and level.pigs[0].size == "small"
 
 
-@pytest.mark.parametrize("collection, index, key, value, what", [
-    ("blocks", 1, "material", "gold", "unknown material"),
-    ("blocks", 0, "shape", "Hexagon", "unknown shape"),
-    ("pigs", 0, "size", "huge", "unknown pig size"),
-])
+@pytest.mark.parametrize(
+    "collection, index, key, value, what",
+    [
+        ("blocks", 1, "material", "gold", "unknown material"),
+        ("blocks", 0, "shape", "Hexagon", "unknown shape"),
+        ("pigs", 0, "size", "huge", "unknown pig size"),
+    ],
+)
 def test_unknown_name(tmp_path, collection, index, key, value, what):
     d = doc()
     d[collection][index][key] = value
@@ -105,13 +112,16 @@ def test_non_finite_number(tmp_path, value, where):
     refused(tmp_path, text, element, "not a finite number")
 
 
-@pytest.mark.parametrize("where, element", [
-    (("blocks", 0, "x"), "blocks[0].x"),
-    (("pigs", 0, "y"), "pigs[0].y"),
-    (("platforms", 0, "width"), "platforms[0].width"),
-    (("world", "height"), "world.height"),
-    (("stars", 1), "stars[1]"),
-])
+@pytest.mark.parametrize(
+    "where, element",
+    [
+        (("blocks", 0, "x"), "blocks[0].x"),
+        (("pigs", 0, "y"), "pigs[0].y"),
+        (("platforms", 0, "width"), "platforms[0].width"),
+        (("world", "height"), "world.height"),
+        (("stars", 1), "stars[1]"),
+    ],
+)
 def test_negative_number(tmp_path, where, element):
     d = doc()
     target = d
@@ -166,13 +176,16 @@ def test_platform_outside_the_world(tmp_path):
     refused(tmp_path, d, "platforms[0]", "outside the world")
 
 
-@pytest.mark.parametrize("vertices, element, words", [
-    ([[8, 1], [11, 2], [11, 1], [8, 2]], "hills[0]", ("not a simple polygon", "edge 0 meets edge 2")),  # a bow tie
-    ([[8, 1], [11, 1], [11, 3], [10, 0.5]], "hills[0]", ("not a simple polygon",)),  # an edge crosses the base
-    ([[8, 1], [9, 1], [10, 1]], "hills[0]", ("not a simple polygon", "no area")),  # collinear
-    ([[8, 1], [11, 1]], "hills[0].vertices", ("3 or more",)),
-    ([[8, 1], [11], [11, 2]], "hills[0].vertices[1]", ("expected [x, y]",)),
-])
+@pytest.mark.parametrize(
+    "vertices, element, words",
+    [
+        ([[8, 1], [11, 2], [11, 1], [8, 2]], "hills[0]", ("not a simple polygon", "edge 0 meets edge 2")),  # a bow tie
+        ([[8, 1], [11, 1], [11, 3], [10, 0.5]], "hills[0]", ("not a simple polygon",)),  # an edge crosses the base
+        ([[8, 1], [9, 1], [10, 1]], "hills[0]", ("not a simple polygon", "no area")),  # collinear
+        ([[8, 1], [11, 1]], "hills[0].vertices", ("3 or more",)),
+        ([[8, 1], [11], [11, 2]], "hills[0].vertices[1]", ("expected [x, y]",)),
+    ],
+)
 def test_bad_hill_polygon(tmp_path, vertices, element, words):
     refused(tmp_path, doc(hills=[{"vertices": vertices}]), element, *words)
 
@@ -212,11 +225,15 @@ def test_binary_file_is_unreadable(tmp_path):
 
 def test_touching_stacked_blocks_are_not_an_overlap(tmp_path):
     # Zero gaps: a block on the ground, two more exactly on top, the pig exactly on the last one.
-    d = doc(blocks=[{"shape": "RectSmall", "material": "wood", "x": 15, "y": 1.11, "rotation": 0},
-                    {"shape": "RectSmall", "material": "stone", "x": 15, "y": 1.33, "rotation": 0},
-                    {"shape": "SquareSmall", "material": "ice", "x": 15, "y": 1.655, "rotation": 0},
-                    {"shape": "RectSmall", "material": "wood", "x": 15.85, "y": 1.11, "rotation": 0}],
-            pigs=[{"size": "small", "x": 15, "y": 2.12}])
+    d = doc(
+        blocks=[
+            {"shape": "RectSmall", "material": "wood", "x": 15, "y": 1.11, "rotation": 0},
+            {"shape": "RectSmall", "material": "stone", "x": 15, "y": 1.33, "rotation": 0},
+            {"shape": "SquareSmall", "material": "ice", "x": 15, "y": 1.655, "rotation": 0},
+            {"shape": "RectSmall", "material": "wood", "x": 15.85, "y": 1.11, "rotation": 0},
+        ],
+        pigs=[{"size": "small", "x": 15, "y": 2.12}],
+    )
     level = load(write(tmp_path, d))
     assert [b.material for b in level.blocks] == ["wood", "stone", "ice", "wood"]
 
@@ -247,8 +264,11 @@ def _full_level() -> Level:
         half = (shape.width if rot == 90 else shape.height) / 2
         blocks.append(Block(name, _MATERIALS[i % 3], 6 + 2.5 * i, 1.0 + half, rot))
     level = Level(
-        name="everything", world=World(40.0, 40 * 480 / 840, 1.0), sling=Sling(3.0, 1.0),
-        birds=tuple(BIRD_RADIUS), stars=(30000, 50000, 70000),
+        name="everything",
+        world=World(40.0, 40 * 480 / 840, 1.0),
+        sling=Sling(3.0, 1.0),
+        birds=tuple(BIRD_RADIUS),
+        stars=(30000, 50000, 70000),
         hills=(Hill(((35.0, 1.0), (38.0, 1.0), (38.0, 2.5), (36.0, 2.0))),),
         platforms=(Platform(20.0, 6.0, 6.0, 0.3, 0.0), Platform(30.0, 9.0, 2.0, 0.3, -10.0)),
         blocks=tuple(blocks),
@@ -280,8 +300,20 @@ def test_document_round_trip():
     full = to_dict(_full_level())
     rebuilt = json.loads(json.dumps(full))  # a document as it comes from a file
     assert to_dict(from_dict(rebuilt, "everything.json")) == rebuilt
-    assert set(rebuilt) == {"format", "version", "name", "world", "sling", "birds", "stars",
-                            "hills", "platforms", "blocks", "pigs", "tnt"}
+    assert set(rebuilt) == {
+        "format",
+        "version",
+        "name",
+        "world",
+        "sling",
+        "birds",
+        "stars",
+        "hills",
+        "platforms",
+        "blocks",
+        "pigs",
+        "tnt",
+    }
 
 
 def test_document_round_trip_of_base():

@@ -17,6 +17,7 @@ from dataclasses import replace
 import pymunk
 import pytest
 
+from arena.server.ground_truth import ground_truth
 from arena.sim.birds import World, bundled_levels, bundled_packs, load, to_dict
 from arena.sim.birds.level import LevelError
 from arena.sim.birds.level_json import from_dict
@@ -25,18 +26,21 @@ from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from arena.sim.birds.science_birds import parse_science_birds, to_science_birds
 from arena.sim.birds.shapes import PIG_RADIUS, polygon_area
 from arena.sim.birds.world import ROLLING_DAMPING
-from arena.server.ground_truth import ground_truth
-from tests.vision.frames import frame, level as empty_level, screen
 from arena.vision import ABType, Shape, segment
+from tests.vision.frames import frame, screen
+from tests.vision.frames import level as empty_level
 
 SB = PHYSICS[SCIENCE_BIRDS]
 
 
 def sb_file(objects: str) -> bytes:
     """A plain Science Birds file (no Arena extension): camera (0, -1), 20 wide, a pig on the ground."""
-    return ('<?xml version="1.0" encoding="utf-16"?><Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/>'
-            '<Birds><Bird type="BirdRed"/></Birds><Slingshot x="-7" y="-2.5"/><GameObjects>' + objects +
-            '<Pig type="BasicSmall" x="7" y="-3.275" rotation="0"/></GameObjects></Level>').encode("ascii")
+    return (
+        '<?xml version="1.0" encoding="utf-16"?><Level><Camera x="0" y="-1" minWidth="20" maxWidth="20"/>'
+        '<Birds><Bird type="BirdRed"/></Birds><Slingshot x="-7" y="-2.5"/><GameObjects>'
+        + objects
+        + '<Pig type="BasicSmall" x="7" y="-3.275" rotation="0"/></GameObjects></Level>'
+    ).encode("ascii")
 
 
 def on_slope(degrees: float, body: str, half_height: float) -> str:
@@ -45,8 +49,10 @@ def on_slope(degrees: float, body: str, half_height: float) -> str:
     a = math.radians(degrees)
     d = 0.16 + half_height  # platform centre to body centre, along the slope's normal
     x, y = -d * math.sin(a), -1.5 + d * math.cos(a)
-    return (f'<Platform type="Platform" material="" x="0" y="-1.5" rotation="{degrees}" scaleX="8" scaleY="0.5"/>'
-            f'{body} x="{x:.6f}" y="{y:.6f}" rotation="{degrees}"/>')
+    return (
+        f'<Platform type="Platform" material="" x="0" y="-1.5" rotation="{degrees}" scaleX="8" scaleY="0.5"/>'
+        f'{body} x="{x:.6f}" y="{y:.6f}" rotation="{degrees}"/>'
+    )
 
 
 def moved(level, body: int, seconds: float) -> tuple[float, float]:
@@ -86,10 +92,13 @@ def test_an_ice_block_holds_on_a_slope_under_science_birds_friction_and_slides_u
 # --- shapes -----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("body, half_heights", [
-    ('<Block type="CircleSmall" material="stone"', {SCIENCE_BIRDS: 0.41 / 2, ARENA: 0.45 / 2}),
-    ('<Pig type="BasicSmall" material=""', {SCIENCE_BIRDS: 0.45 / 2, ARENA: PIG_RADIUS["small"]}),
-])
+@pytest.mark.parametrize(
+    "body, half_heights",
+    [
+        ('<Block type="CircleSmall" material="stone"', {SCIENCE_BIRDS: 0.41 / 2, ARENA: 0.45 / 2}),
+        ('<Pig type="BasicSmall" material=""', {SCIENCE_BIRDS: 0.45 / 2, ARENA: PIG_RADIUS["small"]}),
+    ],
+)
 def test_a_flat_sided_round_body_rests_on_a_gentle_slope_where_a_disc_rolls(body, half_heights):
     # 10 deg: tan 10 = 0.18 is below the flat bottom's half width over the centre's height
     # (CircleSmall 0.085 / 0.205, BasicSmall 0.19 / 0.225) and below its friction on the
@@ -101,8 +110,11 @@ def test_a_flat_sided_round_body_rests_on_a_gentle_slope_where_a_disc_rolls(body
     distance, turn = run(SCIENCE_BIRDS)
     assert distance < 0.01 and turn < 0.5
     # a disc with our rolling resistance rolls on at g sin a / (1.5 ROLLING_DAMPING), 0.12 units/s
-    terminal = World(parse_science_birds(sb_file(""), "g.xml")).camera.gravity * math.sin(math.radians(10)) / (
-        1.5 * ROLLING_DAMPING)
+    terminal = (
+        World(parse_science_birds(sb_file(""), "g.xml")).camera.gravity
+        * math.sin(math.radians(10))
+        / (1.5 * ROLLING_DAMPING)
+    )
     distance, _ = run(ARENA)
     assert distance > 0.5 * terminal * 3.0
 
@@ -117,21 +129,39 @@ def test_a_triangle_hole_on_a_column_stands_when_isosceles(physics, stands):
     centroid_x = sum(v[0] for v in shape.outline()) / 3
     assert (abs(centroid_x) < 0.11) == stands
     column_top = 1.0 + 0.85
-    level = from_dict({"version": 1, "physics": physics, "world": {"width": 20, "height": 11.428571, "ground": 1.0},
-                       "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [5000],
-                       "blocks": [{"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.425, "rotation": 90},
-                                  {"shape": "TriangleHole", "material": "wood", "x": 10,
-                                   "y": column_top + shape.height / 2, "rotation": 0}],
-                       "pigs": [{"size": "small", "x": 16, "y": 1 + PHYSICS[physics].pigs["small"].height / 2}]})
+    level = from_dict(
+        {
+            "version": 1,
+            "physics": physics,
+            "world": {"width": 20, "height": 11.428571, "ground": 1.0},
+            "sling": {"x": 3, "y": 1},
+            "birds": ["red"],
+            "stars": [5000],
+            "blocks": [
+                {"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.425, "rotation": 90},
+                {
+                    "shape": "TriangleHole",
+                    "material": "wood",
+                    "x": 10,
+                    "y": column_top + shape.height / 2,
+                    "rotation": 0,
+                },
+            ],
+            "pigs": [{"size": "small", "x": 16, "y": 1 + PHYSICS[physics].pigs["small"].height / 2}],
+        }
+    )
     _, turn = moved(level, 1, 3.0)
     assert (turn < 0.5) == stands and (turn > 20) == (not stands)
 
 
 def test_science_birds_round_bodies_are_octagons_of_its_collider_boxes():
     # Science Birds' collider boxes and flat bottoms (width, height, bottom)
-    for shape, (w, h, bottom) in ((SB.blocks["Circle"], (0.76, 0.75, 0.34)),
-                                  (SB.blocks["CircleSmall"], (0.41, 0.41, 0.17)),
-                                  (SB.pigs["small"], (0.47, 0.45, 0.38)), (SB.pigs["big"], (0.99, 0.97, 0.49))):
+    for shape, (w, h, bottom) in (
+        (SB.blocks["Circle"], (0.76, 0.75, 0.34)),
+        (SB.blocks["CircleSmall"], (0.41, 0.41, 0.17)),
+        (SB.pigs["small"], (0.47, 0.45, 0.38)),
+        (SB.pigs["big"], (0.99, 0.97, 0.49)),
+    ):
         outline = shape.outline()
         xs, ys = [v[0] for v in outline], [v[1] for v in outline]
         assert (max(xs) - min(xs), max(ys) - min(ys)) == (pytest.approx(w), pytest.approx(h))
@@ -164,8 +194,9 @@ def test_an_export_of_our_level_reads_back_with_our_physics():
 
 
 def test_the_profile_survives_our_json_and_our_science_birds_export():
-    level = parse_science_birds(sb_file('<Block type="Circle" material="wood" x="0" y="-3.125" rotation="0"/>'),
-                                "imported.xml", strict=True)
+    level = parse_science_birds(
+        sb_file('<Block type="Circle" material="wood" x="0" y="-3.125" rotation="0"/>'), "imported.xml", strict=True
+    )
     turned = replace(level.pigs[0], y=level.pigs[0].y + 0.1, rotation=12.5)  # lifted clear of the ground
     level = replace(level, pigs=(turned,))
     data = to_dict(level)
@@ -195,10 +226,12 @@ def test_an_unknown_profile_is_a_clear_error():
 def test_flat_sided_bodies_are_drawn_as_discs_that_vision_sees_as_circles():
     lvl = empty_level()
     ppu = 40.0  # 21 x 12 world units in 840 x 480
-    objs = [block_object(0, "Circle", "wood", 6.0, 6.0, 0.0, SCIENCE_BIRDS),
-            block_object(1, "CircleSmall", "stone", 9.0, 6.0, 0.3, SCIENCE_BIRDS),
-            pig_object(2, "medium", 12.0, 6.0, 0.2, SCIENCE_BIRDS),
-            block_object(3, "TriangleHole", "ice", 15.0, 6.0, 0.0, SCIENCE_BIRDS)]
+    objs = [
+        block_object(0, "Circle", "wood", 6.0, 6.0, 0.0, SCIENCE_BIRDS),
+        block_object(1, "CircleSmall", "stone", 9.0, 6.0, 0.3, SCIENCE_BIRDS),
+        pig_object(2, "medium", 12.0, 6.0, 0.2, SCIENCE_BIRDS),
+        block_object(3, "TriangleHole", "ice", 15.0, 6.0, 0.0, SCIENCE_BIRDS),
+    ]
     scene = segment(frame(objs, lvl))
     for o, radius in zip(objs[:3], (0.375, 0.205, 0.38)):
         sx, sy = screen(lvl, o.x, o.y)
@@ -215,14 +248,16 @@ def test_flat_sided_bodies_are_drawn_as_discs_that_vision_sees_as_circles():
 
 def test_the_ground_truth_reports_the_flat_sided_colliders():
     # a CircleSmall on the ground (0.41 high) and the file's BasicSmall
-    level = parse_science_birds(sb_file('<Block type="CircleSmall" material="stone" x="0" y="-3.295" rotation="0"/>'),
-                                "gt.xml", strict=True)
+    level = parse_science_birds(
+        sb_file('<Block type="CircleSmall" material="stone" x="0" y="-3.295" rotation="0"/>'), "gt.xml", strict=True
+    )
     (collection,) = ground_truth(World(level), {})
-    contours = {f["properties"]["id"]: f["geometry"]["coordinates"][0] for f in collection["features"]
-                if f["geometry"].get("type") == "Polygon"}
+    contours = {
+        f["properties"]["id"]: f["geometry"]["coordinates"][0]
+        for f in collection["features"]
+        if f["geometry"].get("type") == "Polygon"
+    }
     assert len(contours["0"]) == 8 and len(contours["1"]) == 8  # the ball and the pig: octagons
     (ours,) = ground_truth(World(replace(level, physics=ARENA)), {})
     (pig,) = [f for f in ours["features"] if f["properties"]["id"] == "1"]
     assert len(pig["geometry"]["coordinates"][0]) == 16  # our disc: a CIRCLE_VERTICES-gon
-
-

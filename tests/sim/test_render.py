@@ -25,15 +25,47 @@ from arena.vision.palette import mbr_code
 
 SLING_CODES = (345, 418, 273, 281, 209, 346, 354, 282, 351)
 # every code the contract gives an object (the background must use none of them)
-OBJECT_CODES = set(SLING_CODES) | {64, 376, 250, 385, 488, 501, 238, 497, 288, 490, 508, 510, 0,
-                                   481, 408, 417, 311, 247, 183, 365, 410, 457, 511, 366, 438, 447}
+OBJECT_CODES = set(SLING_CODES) | {
+    64,
+    376,
+    250,
+    385,
+    488,
+    501,
+    238,
+    497,
+    288,
+    490,
+    508,
+    510,
+    0,
+    481,
+    408,
+    417,
+    311,
+    247,
+    183,
+    365,
+    410,
+    457,
+    511,
+    366,
+    438,
+    447,
+}
 BIRD_CODES = {"red": 385, "blue": 238, "yellow": 497, "white": 490, "black": 0}
 ALL_BIRDS = ["red", "blue", "yellow", "white", "black"]
 
 
 def make_level(**extra):
-    data = {"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0}, "sling": {"x": 3, "y": 1},
-            "birds": ["red"], "stars": [1], "pigs": [{"size": "small", "x": 15, "y": 1.25}]}
+    data = {
+        "version": 1,
+        "world": {"width": 21, "height": 12, "ground": 1.0},
+        "sling": {"x": 3, "y": 1},
+        "birds": ["red"],
+        "stars": [1],
+        "pigs": [{"size": "small", "x": 15, "y": 1.25}],
+    }
     data.update(extra)
     return from_dict(data)
 
@@ -69,16 +101,23 @@ def busy():
     """A level with every kind of thing in it, and its frame."""
     level = make_level(
         birds=ALL_BIRDS,
-        blocks=[{"shape": "RectSmall", "material": m, "x": 10 + 1.0 * i, "y": 1.11} for i, m in
-                enumerate(["wood", "ice", "stone"])]
-        + [{"shape": "SquareHole", "material": "ice", "x": 14, "y": 1.42},
-           {"shape": "Circle", "material": "stone", "x": 17, "y": 1.4},
-           {"shape": "TriangleHole", "material": "wood", "x": 19, "y": 3, "rotation": 30}],
+        blocks=[
+            {"shape": "RectSmall", "material": m, "x": 10 + 1.0 * i, "y": 1.11}
+            for i, m in enumerate(["wood", "ice", "stone"])
+        ]
+        + [
+            {"shape": "SquareHole", "material": "ice", "x": 14, "y": 1.42},
+            {"shape": "Circle", "material": "stone", "x": 17, "y": 1.4},
+            {"shape": "TriangleHole", "material": "wood", "x": 19, "y": 3, "rotation": 30},
+        ],
         pigs=[{"size": "small", "x": 15, "y": 1.25}, {"size": "big", "x": 12, "y": 4}],
         tnt=[{"x": 16, "y": 1.4}],
         hills=[{"vertices": [[5, 1], [7.5, 1], [6.5, 2.2]]}],
-        platforms=[{"x": 12, "y": 3.3, "width": 2, "height": 0.3}])
-    flying = [bird_object(100 + i, c, 6 + 1.2 * i, 8, 0.3 * i) for i, c in enumerate(ALL_BIRDS)] + [egg_object(200, 13, 9)]
+        platforms=[{"x": 12, "y": 3.3, "width": 2, "height": 0.3}],
+    )
+    flying = [bird_object(100 + i, c, 6 + 1.2 * i, 8, 0.3 * i) for i, c in enumerate(ALL_BIRDS)] + [
+        egg_object(200, 13, 9)
+    ]
     trajectory = [(3 + 0.05 * t, 2.5 + 0.06 * t - 0.0002 * t * t) for t in range(200)]
     objects = level_objects(level) + flying
     return level, objects, render(level, objects, ALL_BIRDS, 123450, trajectory)
@@ -134,8 +173,8 @@ def test_sling_is_found_with_the_cameras_box(busy, on_sling):
     c, region, (x, y, w, h) = sling_region(img)
     assert (x, y, w, h) == cam.sling_drawn
     assert h > w and w >= 6 and h >= 8
-    box = c[y:y + h, x:x + w]
-    assert int(((box == 345) & region[y:y + h, x:x + w]).sum()) > max(32, 0.1 * w * h)
+    box = c[y : y + h, x : x + w]
+    assert int(((box == 345) & region[y : y + h, x : x + w]).sum()) > max(32, 0.1 * w * h)
     assert (box == 64).any(), "no dark marker inside the sling box"
     # the MBR vision grows a java.awt.Rectangle point by point (max - min: one pixel short), then
     # adds (x - w/10, y - h/3, w/10*12, h/3*4) in integer arithmetic (vision contract)
@@ -149,8 +188,8 @@ def test_nothing_else_is_sling_coloured(busy):
     level, _, img = busy
     x, y, w, h = Camera.of(level).sling_drawn
     sling = np.isin(codes(img), SLING_CODES)
-    assert (sling | (codes(img) == 64))[y:y + h, x:x + w].all()  # the post and its dark marker
-    sling[y:y + h, x:x + w] = False
+    assert (sling | (codes(img) == 64))[y : y + h, x : x + w].all()  # the post and its dark marker
+    sling[y : y + h, x : x + w] = False
     assert not sling.any()
 
 
@@ -168,11 +207,11 @@ def test_pig_has_overlapping_snout():
     c = codes(render(level, level_objects(level), ["red"], 0))
     px, py = Camera.of(level).to_screen(15, 1.25)
     r = 0.25 * 40
-    patch = c[int(py - 2 * r):int(py + 2 * r), int(px - 2 * r):int(px + 2 * r)]
+    patch = c[int(py - 2 * r) : int(py + 2 * r), int(px - 2 * r) : int(px + 2 * r)]
     pig, snout = patch == 376, patch == 250
     assert pig.sum() > 0.5 * math.pi * r * r
     x0, y0, x1, y1 = bbox(pig)
-    assert snout[y0:y1 + 1, x0:x1 + 1].any() and touching(pig, snout)
+    assert snout[y0 : y1 + 1, x0 : x1 + 1].any() and touching(pig, snout)
 
 
 def check_bird(patch: np.ndarray, colour: str) -> None:
@@ -193,7 +232,7 @@ def check_bird(patch: np.ndarray, colour: str) -> None:
         fuse = patch == 488
         assert fuse.any() and bbox(fuse)[1] < y0, "the fuse must start in an earlier row than the body"
         bx0, by0, bx1, by1 = bbox(body | fuse | (patch == 64))
-        box = patch[by0:by1 + 1, bx0:bx1 + 1]
+        box = patch[by0 : by1 + 1, bx0 : bx1 + 1]
         assert (box == 64).any() and not (patch == 385).any()
         assert int((box == 0).sum()) > max(32, 0.1 * box.size)
 
@@ -205,7 +244,7 @@ def test_flying_bird_features(colour):
     c = codes(render(level, [bird], [], 0))
     px, py = Camera.of(level).to_screen(10, 7)
     d = int(2 * bird.radius * 40) + 4
-    check_bird(c[int(py) - d:int(py) + d, int(px) - d:int(px) + d], colour)
+    check_bird(c[int(py) - d : int(py) + d, int(px) - d : int(px) + d], colour)
 
 
 @pytest.mark.parametrize("colour", ALL_BIRDS)
@@ -215,7 +254,7 @@ def test_sling_bird_features(colour):
     c = codes(render(level, [], [colour], 0))
     rx, ry = cam.reference_point
     d = int(2 * 0.3 * 40)
-    patch = c[int(ry) - d:int(ry) + d, int(rx) - d:int(rx) + d]
+    patch = c[int(ry) - d : int(ry) + d, int(rx) - d : int(rx) + d]
     check_bird(patch, colour)
     if colour == "white":  # the contract keeps white birds in box y 60..385
         assert 60 <= bbox(patch == 490)[1] + int(ry) - d - 2 <= 385
@@ -226,7 +265,7 @@ def test_sling_bird_is_topmost_and_the_queue_waits_beside_it():
     cam = Camera.of(level)
     waiting = ["red", "blue", "yellow", "white", "black"]
     c = codes(render(level, [], waiting, 0))
-    c[:, cam.sling_drawn[0]:] = -1  # look at the birds only: everything else lies right of the sling
+    c[:, cam.sling_drawn[0] :] = -1  # look at the birds only: everything else lies right of the sling
     birdish = np.isin(c, list(BIRD_CODES.values()) + [488, 288, 508, 510, 64])
     top = bbox(c == 385)[1]  # the red bird on the sling
     assert bbox(birdish)[1] == top
@@ -260,22 +299,29 @@ def test_queue_near_the_left_edge_stays_whole_inside_the_frame(x, at_least):
 
 
 def test_touching_wood_blocks_are_separate_segments():
-    level = make_level(blocks=[
-        {"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.11},
-        {"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.33},  # on top of the first
-        {"shape": "RectSmall", "material": "wood", "x": 12, "y": 1.11},
-        {"shape": "RectSmall", "material": "wood", "x": 12.85, "y": 1.11},  # beside the third
-    ])
+    level = make_level(
+        blocks=[
+            {"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.11},
+            {"shape": "RectSmall", "material": "wood", "x": 10, "y": 1.33},  # on top of the first
+            {"shape": "RectSmall", "material": "wood", "x": 12, "y": 1.11},
+            {"shape": "RectSmall", "material": "wood", "x": 12.85, "y": 1.11},  # beside the third
+        ]
+    )
     c = codes(render(level, level_objects(level), ["red"], 0))
     n, _, stats, _ = cv2.connectedComponentsWithStats((c == 481).astype(np.uint8), connectivity=4)
     assert n - 1 == 4 and all(s[cv2.CC_STAT_AREA] > 10 for s in stats[1:])
 
 
 def test_tilted_touching_blocks_are_separate_segments():
-    objects = [GameObject(i, "block", "wood", "RectSmall", 0, 0, 0.0, 0.0, v) for i, v in enumerate([
-        ((9.5, 3.0), (10.5, 3.1), (10.48, 3.3), (9.48, 3.2)),
-        ((9.48, 3.2), (10.48, 3.3), (10.46, 3.5), (9.46, 3.4)),  # sharing the tilted edge
-    ])]
+    objects = [
+        GameObject(i, "block", "wood", "RectSmall", 0, 0, 0.0, 0.0, v)
+        for i, v in enumerate(
+            [
+                ((9.5, 3.0), (10.5, 3.1), (10.48, 3.3), (9.48, 3.2)),
+                ((9.48, 3.2), (10.48, 3.3), (10.46, 3.5), (9.46, 3.4)),  # sharing the tilted edge
+            ]
+        )
+    ]
     c = codes(render(make_level(), objects, [], 0))
     assert cv2.connectedComponents((c == 481).astype(np.uint8), connectivity=4)[0] - 1 == 2
 
@@ -301,7 +347,7 @@ def test_tnt_has_red_and_white_inside():
     level = make_level(tnt=[{"x": 10, "y": 1.45, "rotation": 15}])
     c = codes(render(level, level_objects(level), ["red"], 0))
     x0, y0, x1, y1 = bbox(c == 410)
-    inside = c[y0:y1 + 1, x0:x1 + 1]
+    inside = c[y0 : y1 + 1, x0 : x1 + 1]
     assert (inside == 457).any() and (inside == 511).any()
 
 
@@ -338,16 +384,27 @@ def test_different_scores_look_different_and_align_right():
 def test_screenshot_reads_the_world():
     level = make_level()
     objects = level_objects(level)
-    world = SimpleNamespace(level=level, objects=lambda: objects, waiting=["blue", "red"], score=42,
-                            trajectory=[(4, 3), (5, 3.5)])
+    world = SimpleNamespace(
+        level=level, objects=lambda: objects, waiting=["blue", "red"], score=42, trajectory=[(4, 3), (5, 3.5)]
+    )
     assert screenshot(world).tobytes() == render(level, objects, ["blue", "red"], 42, [(4, 3), (5, 3.5)]).tobytes()
 
 
 def test_render_is_fast():
-    blocks = [{"shape": "RectSmall", "material": ["wood", "ice", "stone"][(i + j) % 3], "x": 9 + 0.9 * i,
-               "y": 1.11 + 0.22 * j} for i in range(8) for j in range(6)]
-    blocks += [{"shape": s, "material": "wood", "x": 9.5 + 1.5 * i, "y": 3.5, "rotation": 10 * i}
-               for i, s in enumerate(["SquareHole", "Circle", "TriangleHole", "Triangle", "CircleSmall", "RectFat"])]
+    blocks = [
+        {
+            "shape": "RectSmall",
+            "material": ["wood", "ice", "stone"][(i + j) % 3],
+            "x": 9 + 0.9 * i,
+            "y": 1.11 + 0.22 * j,
+        }
+        for i in range(8)
+        for j in range(6)
+    ]
+    blocks += [
+        {"shape": s, "material": "wood", "x": 9.5 + 1.5 * i, "y": 3.5, "rotation": 10 * i}
+        for i, s in enumerate(["SquareHole", "Circle", "TriangleHole", "Triangle", "CircleSmall", "RectFat"])
+    ]
     level = make_level(blocks=blocks, pigs=[{"size": "medium", "x": 9.3 + 1.6 * i, "y": 5} for i in range(6)])
     objects = level_objects(level)
     assert len(objects) == 60

@@ -64,8 +64,9 @@ def parse(text: str, source: str = "pack/level-01.xml"):
     return parse_science_birds(text.encode("ascii"), source, strict=True)
 
 
-def refused(data: bytes | str, element: str, *words: str, source: str = "pack/bad.xml",
-            strict: bool = False) -> LevelError:
+def refused(
+    data: bytes | str, element: str, *words: str, source: str = "pack/bad.xml", strict: bool = False
+) -> LevelError:
     with pytest.raises(LevelError) as info:
         parse_science_birds(data.encode("ascii") if isinstance(data, str) else data, source, strict)
     err = info.value
@@ -125,18 +126,24 @@ def test_malformed_but_typical_file():
 
 def test_malformed_with_crlf_and_closing_tags():
     crlf = MALFORMED.replace("\n", "\r\n")
-    closed = (MALFORMED.replace('maxWidth="17.5">', 'maxWidth="17.5"></Camera>')
-              .replace('y="-2.5">', 'y="-2.5">\n</Slingshot>').replace('<Score highScore="0">', "<Score></Score>"))
+    closed = (
+        MALFORMED.replace('maxWidth="17.5">', 'maxWidth="17.5"></Camera>')
+        .replace('y="-2.5">', 'y="-2.5">\n</Slingshot>')
+        .replace('<Score highScore="0">', "<Score></Score>")
+    )
     assert parse(crlf) == parse(MALFORMED) == parse(closed)
 
 
-@pytest.mark.parametrize("encode", [
-    lambda t: t.encode("utf-16"),  # BOM in the machine's byte order
-    lambda t: b"\xfe\xff" + t.encode("utf-16-be"),
-    lambda t: b"\xff\xfe" + t.encode("utf-16-le"),
-    lambda t: t.encode("utf-16-le"),  # no BOM
-    lambda t: b"\xef\xbb\xbf" + t.encode("utf-8"),  # UTF-8 BOM
-])
+@pytest.mark.parametrize(
+    "encode",
+    [
+        lambda t: t.encode("utf-16"),  # BOM in the machine's byte order
+        lambda t: b"\xfe\xff" + t.encode("utf-16-be"),
+        lambda t: b"\xff\xfe" + t.encode("utf-16-le"),
+        lambda t: t.encode("utf-16-le"),  # no BOM
+        lambda t: b"\xef\xbb\xbf" + t.encode("utf-8"),  # UTF-8 BOM
+    ],
+)
 def test_real_utf16_and_boms(encode):
     text = WELL_FORMED.replace('encoding="utf-8"', 'encoding="utf-16"')
     assert parse_science_birds(encode(text), "pack/level-01.xml", strict=True) == parse(WELL_FORMED)
@@ -179,9 +186,11 @@ def test_content_outside_the_camera_widens_and_shifts_the_frame():
 
 
 def test_tall_content_widens_the_frame_for_the_height():
-    text = MALFORMED.replace('<Pig type="BasicBig" x="5.25" y="-2.8" rotation="0"/>',
-                             '<Pig type="BasicBig" x="5.25" y="-2.8" rotation="0"/>\n'
-                             '<Platform type="Platform" x="2" y="7" scaleX="1" scaleY="1"/>')
+    text = MALFORMED.replace(
+        '<Pig type="BasicBig" x="5.25" y="-2.8" rotation="0"/>',
+        '<Pig type="BasicBig" x="5.25" y="-2.8" rotation="0"/>\n'
+        '<Platform type="Platform" x="2" y="7" scaleX="1" scaleY="1"/>',
+    )
     level = parse(text)
     # content y: ground -3.5 .. platform top 7 + 0.64 / 2 = 7.32 -> H = 10.82 + 1, W = H * 840 / 480
     h = 7.32 - -3.5 + 2 * 0.5
@@ -203,8 +212,12 @@ def test_load_from_a_file_and_save_as_json(tmp_path):
 
 
 def test_unknown_block_type():
-    refused(WELL_FORMED.replace('type="RectSmall"', 'type="RectHuge"'),
-            "GameObjects/Block[1].type", "unknown block type", "'RectHuge'")
+    refused(
+        WELL_FORMED.replace('type="RectSmall"', 'type="RectHuge"'),
+        "GameObjects/Block[1].type",
+        "unknown block type",
+        "'RectHuge'",
+    )
 
 
 def test_unknown_material():
@@ -226,8 +239,11 @@ def test_unknown_game_object():
 def test_bad_number():
     refused(WELL_FORMED.replace('x="7"', 'x="seven"'), "GameObjects/Block[2].x", "not a number")
     refused(WELL_FORMED.replace('x="1" y="-3.225"', 'x="nan" y="-3.225"'), "GameObjects/TNT[0].x", "not a finite")
-    refused(WELL_FORMED.replace('<Pig type="BasicSmall" x="5" ', '<Pig type="BasicSmall" '),
-            "GameObjects/Pig[0].x", "missing")
+    refused(
+        WELL_FORMED.replace('<Pig type="BasicSmall" x="5" ', '<Pig type="BasicSmall" '),
+        "GameObjects/Pig[0].x",
+        "missing",
+    )
 
 
 def test_missing_slingshot():
@@ -242,16 +258,23 @@ def test_no_pig_no_bird():
 def test_layout_errors_use_science_birds_names():
     text = WELL_FORMED.replace('x="3" y="-3.075" rotation="90"', 'x="5" y="-3.075" rotation="90"')  # into RectFat
     refused(text, "GameObjects/Block[1]", "overlaps GameObjects/Block[0]", strict=True)
-    refused(WELL_FORMED.replace('x="1" y="-3.225"', 'x="1" y="-3.4"'), "GameObjects/TNT[0]", "overlaps the ground",
-            strict=True)
+    refused(
+        WELL_FORMED.replace('x="1" y="-3.225"', 'x="1" y="-3.4"'),
+        "GameObjects/TNT[0]",
+        "overlaps the ground",
+        strict=True,
+    )
 
 
-@pytest.mark.parametrize("data", [
-    b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xd8",
-    b"\x00\x01\x02\x03 garbage",
-    b"this is not a level",
-    b"",
-])
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xd8",
+        b"\x00\x01\x02\x03 garbage",
+        b"this is not a level",
+        b"",
+    ],
+)
 def test_garbage_bytes(data):
     refused(data, "xml")
 

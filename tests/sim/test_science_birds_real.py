@@ -109,8 +109,7 @@ def test_a_ball_near_the_end_of_a_turned_platform_stays_on_it():
 def test_bodies_sunk_into_the_ground_are_lifted_onto_it(depth):
     pig_y = -3.5 + HALF_HEIGHT["small"] - depth
     tnt_y = -3.5 + TNT_SIZE / 2 - depth
-    objects = (f'<Pig type="BasicSmall" x="3" y="{pig_y:.4f}"/>'
-               f'<TNT type="" x="0" y="{tnt_y:.4f}" rotation="0"/>' + FLOOR)
+    objects = f'<Pig type="BasicSmall" x="3" y="{pig_y:.4f}"/><TNT type="" x="0" y="{tnt_y:.4f}" rotation="0"/>' + FLOOR
     assert "overlaps the ground" in strict_refusal(objects).problem
     level = load(objects)
     assert abs(level.pigs[0].y - (GROUND + HALF_HEIGHT["small"])) < SLACK
@@ -121,8 +120,9 @@ def test_bodies_sunk_into_the_ground_are_lifted_onto_it(depth):
 
 def test_settling_deals_no_damage_and_scores_nothing():
     # a pig and a stone block dropped from 3 units: falling as written, the landing scores
-    objects = ('<Pig type="BasicSmall" x="3" y="-0.25"/>'
-               '<Block type="SquareSmall" material="stone" x="0" y="0" rotation="0"/>')
+    objects = (
+        '<Pig type="BasicSmall" x="3" y="-0.25"/><Block type="SquareSmall" material="stone" x="0" y="0" rotation="0"/>'
+    )
     as_written = parse_science_birds(level_xml(objects), "pack/drop.xml", strict=True)
     world = World(as_written)
     for _ in range(120):
@@ -146,25 +146,34 @@ def test_world_settle_runs_no_clock_and_stops_when_calm():
 def test_every_attribute_variant_of_real_files_is_read():
     plain = '<Pig type="BasicSmall" x="3" y="-3.275" rotation="1.21353"/>' + FLOOR
     head = '<Score highScore ="49110">\n'
-    variants = ('<Pig type="BasicSmall" material="" x="3" y="-3.275" rotation="1.21353"/>'
-                '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0" scaleX="1" scaleY="1"/>'
-                '<Trigger type="Trigger" x="-3.13" y="3.51" /><Horizontal type="Horizontal" x="0" y="0" bool="True" />')
+    variants = (
+        '<Pig type="BasicSmall" material="" x="3" y="-3.275" rotation="1.21353"/>'
+        '<Block type="RectSmall" material="wood" x="2" y="-3.39" rotation="0" scaleX="1" scaleY="1"/>'
+        '<Trigger type="Trigger" x="-3.13" y="3.51" /><Horizontal type="Horizontal" x="0" y="0" bool="True" />'
+    )
     assert load(variants, head=head) == load(plain)
     as_written = parse_science_birds(level_xml(variants, head=head), "pack/real.xml", strict=True)
     assert as_written.pigs[0].rotation == 1.21353  # a pig's rotation is read, as Science Birds does
-    big = load('<Pig type="BasicBig" x="3" y="-3.015"/><Pig type="BasicMedium" x="5" y="-3.12"/>'
-               '<Pig type="BasicSmall" x="7" y="-3.275"/>')
+    big = load(
+        '<Pig type="BasicBig" x="3" y="-3.015"/><Pig type="BasicMedium" x="5" y="-3.12"/>'
+        '<Pig type="BasicSmall" x="7" y="-3.275"/>'
+    )
     assert [p.size for p in big.pigs] == ["big", "medium", "small"]
-    turned = load(plain + '<Platform type="Platform" material="" x="6" y="1" rotation="275.89" scaleX="2" scaleY="-1"/>')
+    turned = load(
+        plain + '<Platform type="Platform" material="" x="6" y="1" rotation="275.89" scaleX="2" scaleY="-1"/>'
+    )
     assert turned.platforms[0].rotation == 275.89
     assert (turned.platforms[0].width, turned.platforms[0].height) == (1.28, 0.64)  # a negative scale mirrors
 
 
-@pytest.mark.parametrize("where, objects, birds", [
-    ("GameObjects/Block[0].type", '<Block type="novel_object_0" material="wood" x="2" y="-3.39"/>', None),
-    ("GameObjects/Pig[0].type", '<Pig type="novel_object_2" material="" x="3" y="-3.25"/>', None),
-    ("Birds/Bird[1].type", "", '<Bird type="BirdRed"/><Bird type="novel_object_1"/>'),
-])
+@pytest.mark.parametrize(
+    "where, objects, birds",
+    [
+        ("GameObjects/Block[0].type", '<Block type="novel_object_0" material="wood" x="2" y="-3.39"/>', None),
+        ("GameObjects/Pig[0].type", '<Pig type="novel_object_2" material="" x="3" y="-3.25"/>', None),
+        ("Birds/Bird[1].type", "", '<Bird type="BirdRed"/><Bird type="novel_object_1"/>'),
+    ],
+)
 def test_novelty_objects_are_a_clear_error(where, objects, birds):
     pig = '<Pig type="BasicSmall" x="5" y="-3.25"/>'
     with pytest.raises(LevelError) as info:
@@ -176,7 +185,8 @@ def test_novelty_objects_are_a_clear_error(where, objects, birds):
 
 def test_a_bad_block_scale_names_the_file_the_element_and_the_value():
     with pytest.raises(LevelError) as info:
-        load('<Pig type="BasicSmall" x="5" y="-3.25"/>'
-             '<Block type="RectSmall" material="wood" x="2" y="-3.39" scaleX="wide"/>')
+        load(
+            '<Pig type="BasicSmall" x="5" y="-3.25"/>'
+            '<Block type="RectSmall" material="wood" x="2" y="-3.39" scaleX="wide"/>'
+        )
     assert str(info.value) == "pack/real.xml: GameObjects/Block[0].scaleX: not a number: 'wide'"
-

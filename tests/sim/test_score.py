@@ -43,8 +43,10 @@ def test_a_miss_with_birds_left_keeps_playing():
 
 
 def test_points_for_destroyed_blocks_pigs_and_damage():
-    blocks = [{"shape": "RectSmall", "material": "wood", "x": 12.0, "y": 1.11},
-              {"shape": "RectSmall", "material": "stone", "x": 14.0, "y": 1.11}]
+    blocks = [
+        {"shape": "RectSmall", "material": "wood", "x": 12.0, "y": 1.11},
+        {"shape": "RectSmall", "material": "stone", "x": 14.0, "y": 1.11},
+    ]
     world = World(model.level(blocks=blocks, pigs=[{"size": "big", "x": 16.0, "y": 1.48}]))
     wood, stone, pig = (world.entities[i] for i in range(3))
     world.damage(stone, 12.4, cause="test")  # not destroyed: 10 * round(12.4)

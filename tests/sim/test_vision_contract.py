@@ -86,16 +86,23 @@ def test_queued_birds_reach_the_real_shape_scan():
 
 @pytest.mark.parametrize("dx, dy", [(0.0, 0.0), (0.5, 0.5), (0.25, 0.75), (0.9, 0.1)])
 def test_blue_bird_is_a_tiny_blob_with_a_beak(dx, dy):
-    level = from_dict({"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0},
-                       "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [1],
-                       "pigs": [{"size": "small", "x": 18, "y": 1.25}]})
+    level = from_dict(
+        {
+            "version": 1,
+            "world": {"width": 21, "height": 12, "ground": 1.0},
+            "sling": {"x": 3, "y": 1},
+            "birds": ["red"],
+            "stars": [1],
+            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
+        }
+    )
     bird = bird_object(9, "blue", 10 + dx / 40, 7 + dy / 40, 0.0)
     img = render(level, [bird], [], 0)
     body = (img == palette.BIRD["blue"]).all(2)
-    (x, y, w, h, area), = blobs(body, 8)
+    ((x, y, w, h, area),) = blobs(body, 8)
     assert BLUE_BLOB[0] <= area <= BLUE_BLOB[1]
     assert w > 3  # findBlueBirdsMBRs: box wider than 3 px
-    beak = codes(img)[y - h // 2 - 1:y + h + h // 2 + 1, x - 1:x + w + 1] == 488  # inside the dilated box
+    beak = codes(img)[y - h // 2 - 1 : y + h + h // 2 + 1, x - 1 : x + w + 1] == 488  # inside the dilated box
     assert beak.any()
 
 
@@ -106,16 +113,26 @@ def test_blue_birds_of_a_level_all_within_the_blob_size():
     assert len(sizes) == 3 and all(BLUE_BLOB[0] <= a <= BLUE_BLOB[1] for a in sizes)
 
 
-@pytest.mark.parametrize("material, codes_of_material", [
-    ("wood", (481, 408, 417)), ("ice", (311, 247, 183)), ("stone", (365,))])
+@pytest.mark.parametrize(
+    "material, codes_of_material", [("wood", (481, 408, 417)), ("ice", (311, 247, 183)), ("stone", (365,))]
+)
 def test_touching_blocks_are_split_by_an_outline_of_no_class_colour(material, codes_of_material):
-    level = from_dict({"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0},
-                       "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [1],
-                       "pigs": [{"size": "small", "x": 18, "y": 1.25}], "blocks": [
-                           {"shape": "RectSmall", "material": material, "x": 10, "y": 1.11},
-                           {"shape": "RectSmall", "material": material, "x": 10, "y": 1.33},
-                           {"shape": "RectSmall", "material": material, "x": 12, "y": 1.11},
-                           {"shape": "RectSmall", "material": material, "x": 12.85, "y": 1.11}]})
+    level = from_dict(
+        {
+            "version": 1,
+            "world": {"width": 21, "height": 12, "ground": 1.0},
+            "sling": {"x": 3, "y": 1},
+            "birds": ["red"],
+            "stars": [1],
+            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
+            "blocks": [
+                {"shape": "RectSmall", "material": material, "x": 10, "y": 1.11},
+                {"shape": "RectSmall", "material": material, "x": 10, "y": 1.33},
+                {"shape": "RectSmall", "material": material, "x": 12, "y": 1.11},
+                {"shape": "RectSmall", "material": material, "x": 12.85, "y": 1.11},
+            ],
+        }
+    )
     img = render(level, level_objects(level), ["red"], 0)
     edge = palette.BLOCK_EDGE[material]
     assert palette.mbr_code(edge) not in codes_of_material + (238,)  # 238: blue bird, which ice absorbs
@@ -126,9 +143,16 @@ def test_touching_blocks_are_split_by_an_outline_of_no_class_colour(material, co
 
 
 def test_trajectory_dots_for_both_visions():
-    level = from_dict({"version": 1, "world": {"width": 21, "height": 12, "ground": 1.0},
-                       "sling": {"x": 3, "y": 1}, "birds": ["red"], "stars": [1],
-                       "pigs": [{"size": "small", "x": 18, "y": 1.25}]})
+    level = from_dict(
+        {
+            "version": 1,
+            "world": {"width": 21, "height": 12, "ground": 1.0},
+            "sling": {"x": 3, "y": 1},
+            "birds": ["red"],
+            "stars": [1],
+            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
+        }
+    )
     cam = Camera.of(level)
     x0, y0 = cam.to_world(*cam.reference_point)
     path = [(x0 + 0.05 * k, y0 + 0.05 * k - 0.0003 * k * k) for k in range(160)]  # up at 45 degrees
@@ -139,8 +163,11 @@ def test_trajectory_dots_for_both_visions():
     assert len(mbr) >= 20
     light = grey15(img) > 232
     light[:48] = False  # the score; findTrajectory scans rows below 48 only
-    dots = sorted(s for s in blobs(light, 4) if TRAJECTORY_BLOB[0] <= s[4] <= min(TRAJECTORY_BLOB[1], TAP_SIZE)
-                  and abs(s[2] - s[3]) <= SQUARE)
+    dots = sorted(
+        s
+        for s in blobs(light, 4)
+        if TRAJECTORY_BLOB[0] <= s[4] <= min(TRAJECTORY_BLOB[1], TAP_SIZE) and abs(s[2] - s[3]) <= SQUARE
+    )
     sx, sy, _, sh = cam.sling_drawn
     prev, chain = (sx + sh * REF_OFFSET[0], sy + sh * REF_OFFSET[1]), 0
     for x, y, w, h, _ in dots:

@@ -20,8 +20,12 @@ def frames():
     yield "noisy sky", np.clip(sky + rng.normal(0, 40, sky.shape), 0, 255).astype(np.uint8)
     blocks = rng.integers(0, 256, (24, 42, 3), dtype=np.uint8)
     yield "random blocks", np.kron(blocks, np.ones((20, 20, 1), np.uint8))
-    yield "palette confetti", np.array([c for c in vars(palette).values() if isinstance(c, tuple) and len(c) == 3],
-                                       np.uint8)[rng.integers(0, 20, (480, 840))]
+    yield (
+        "palette confetti",
+        np.array([c for c in vars(palette).values() if isinstance(c, tuple) and len(c) == 3], np.uint8)[
+            rng.integers(0, 20, (480, 840))
+        ],
+    )
 
 
 @pytest.mark.parametrize("name, image", list(frames()), ids=[f[0] for f in frames()])
@@ -33,10 +37,20 @@ def test_garbage_frames(name, image):
         assert scene.empty
 
 
-@pytest.mark.parametrize("thing", [None, "picture", np.zeros((480, 840)), np.zeros((480, 840, 2), np.uint8),
-                                   np.zeros((4, 4, 3), np.uint8), np.full((480, 840, 3), np.nan),
-                                   np.zeros((480, 840, 3), np.float64), np.zeros((480, 840, 4), np.uint8),
-                                   np.zeros((0, 840, 3), np.uint8)])
+@pytest.mark.parametrize(
+    "thing",
+    [
+        None,
+        "picture",
+        np.zeros((480, 840)),
+        np.zeros((480, 840, 2), np.uint8),
+        np.zeros((4, 4, 3), np.uint8),
+        np.full((480, 840, 3), np.nan),
+        np.zeros((480, 840, 3), np.float64),
+        np.zeros((480, 840, 4), np.uint8),
+        np.zeros((0, 840, 3), np.uint8),
+    ],
+)
 def test_wrong_inputs(thing):
     scene = segment(thing)
     assert scene.empty and scene.reason
@@ -57,5 +71,5 @@ def test_sky_with_random_rectangles(seed, density):
     for _ in range(int(60 * density)):
         x, y = rng.integers(0, 840), rng.integers(0, 480)
         w, h = rng.integers(1, 80), rng.integers(1, 80)
-        img[y:y + h, x:x + w] = rng.integers(0, 256, 3)
+        img[y : y + h, x : x + w] = rng.integers(0, 256, 3)
     segment(img)  # never raises; whatever it finds is a valid Scene

@@ -7,9 +7,24 @@ from arena.vision import palette
 from arena.vision.colours import CLASSES
 
 CONTRACT = {  # name in vision.palette: code from docs/vision.md, section 3
-    "SKY": 375, "GROUND": 11, "SLING": 345, "SLING_MARK": 64, "PIG": 376, "PIG_SNOUT": 250,
-    "WOOD": 481, "ICE": 311, "STONE": 365, "TNT": 410, "TNT_RED": 457, "TNT_WHITE": 511, "BEAK": 488,
-    "YELLOW_MARK": 288, "WHITE_MARK_A": 508, "WHITE_MARK_B": 510, "BLACK_MARK": 64, "TRAJECTORY": 438,
+    "SKY": 375,
+    "GROUND": 11,
+    "SLING": 345,
+    "SLING_MARK": 64,
+    "PIG": 376,
+    "PIG_SNOUT": 250,
+    "WOOD": 481,
+    "ICE": 311,
+    "STONE": 365,
+    "TNT": 410,
+    "TNT_RED": 457,
+    "TNT_WHITE": 511,
+    "BEAK": 488,
+    "YELLOW_MARK": 288,
+    "WHITE_MARK_A": 508,
+    "WHITE_MARK_B": 510,
+    "BLACK_MARK": 64,
+    "TRAJECTORY": 438,
 }
 BIRDS = {"red": 385, "blue": 238, "yellow": 497, "white": 490, "black": 0}
 

@@ -13,24 +13,52 @@ from arena.vision import planner_model as m
 below, above = (lambda b: math.nextafter(b, 0)), (lambda b: math.nextafter(b, 2))
 
 
-@pytest.mark.parametrize("theta, correction", [
-    (0.05, 0.025), (0.1299, 0.025),              # below L[0] = 0.130: C[12]
-    (0.130, 0.025), (above(0.130), 0.052),       # on L[0]: C[12]; just above: C[0]
-    (0.2, 0.052), (below(0.215), 0.052), (0.215, 0.025), (above(0.215), 0.057),
-    (0.5, 0.056),                                # 0.476 < 0.5 < 0.567: C[4]
-    (below(0.657), 0.054), (0.657, 0.025), (above(0.657), 0.050),
-    (below(1.197), 0.029), (1.197, 0.025), (above(1.197), 0.025), (1.4, 0.025),  # at and beyond L[12]: C[12]
-])
+@pytest.mark.parametrize(
+    "theta, correction",
+    [
+        (0.05, 0.025),
+        (0.1299, 0.025),  # below L[0] = 0.130: C[12]
+        (0.130, 0.025),
+        (above(0.130), 0.052),  # on L[0]: C[12]; just above: C[0]
+        (0.2, 0.052),
+        (below(0.215), 0.052),
+        (0.215, 0.025),
+        (above(0.215), 0.057),
+        (0.5, 0.056),  # 0.476 < 0.5 < 0.567: C[4]
+        (below(0.657), 0.054),
+        (0.657, 0.025),
+        (above(0.657), 0.050),
+        (below(1.197), 0.029),
+        (1.197, 0.025),
+        (above(1.197), 0.025),
+        (1.4, 0.025),  # at and beyond L[12]: C[12]
+    ],
+)
 def test_release_to_flight_and_back_step_by_the_same_search(theta, correction):
     assert m.flight_angle(theta) == pytest.approx(theta - correction, abs=1e-15)
     assert m.release_angle(theta) == pytest.approx(theta + correction, abs=1e-15)
 
 
-@pytest.mark.parametrize("phi, v", [
-    (0.0, 2.900), (0.1299, 2.900), (0.130, 2.900), (below(0.215), 2.900),  # V[0] up to L[1]
-    (0.215, 2.880), (0.3, 2.866), (0.4, 2.838), (below(0.657), 2.800), (0.657, 2.790),
-    (0.74, 2.790), (0.741, 2.773), (1.0, 2.745), (below(1.197), 2.735), (1.197, 2.730), (1.5, 2.730),
-])
+@pytest.mark.parametrize(
+    "phi, v",
+    [
+        (0.0, 2.900),
+        (0.1299, 2.900),
+        (0.130, 2.900),
+        (below(0.215), 2.900),  # V[0] up to L[1]
+        (0.215, 2.880),
+        (0.3, 2.866),
+        (0.4, 2.838),
+        (below(0.657), 2.800),
+        (0.657, 2.790),
+        (0.74, 2.790),
+        (0.741, 2.773),
+        (1.0, 2.745),
+        (below(1.197), 2.735),
+        (1.197, 2.730),
+        (1.5, 2.730),
+    ],
+)
 def test_speed_is_looked_up_by_the_flight_angle(phi, v):
     assert m.speed(phi) == pytest.approx(v * 1.005, abs=1e-12)
     assert m.speed(phi, factor=1.0) == pytest.approx(v, abs=1e-12)
@@ -38,6 +66,7 @@ def test_speed_is_looked_up_by_the_flight_angle(phi, v):
 
 def test_tables_vectorise_like_scalars():
     import numpy as np
+
     thetas = np.array([0.05, 0.130, above(0.130), 0.5, 0.657, 1.2])
     assert list(m.flight_angle(thetas)) == [m.flight_angle(float(t)) for t in thetas]
     assert list(m.speed(thetas)) == [m.speed(float(t)) for t in thetas]
@@ -54,8 +83,8 @@ def test_envelope_at_full_speed():
     v2 = (1.005 * 2.79) ** 2
     assert m.discriminant(3.0, 1.0) == pytest.approx(v2 * v2 - (9 + 2 * v2))
     assert m.reachable(3.0, 1.0)
-    assert not m.reachable(8.0, 1.0)      # beyond the flat range v^2 = 7.862
-    assert not m.reachable(-1.0, 0.0)     # behind the reference point
+    assert not m.reachable(8.0, 1.0)  # beyond the flat range v^2 = 7.862
+    assert not m.reachable(-1.0, 0.0)  # behind the reference point
     assert m.reachable(v2 - 1e-9, 0.0) and not m.reachable(v2 + 1e-6, 0.0)  # range v^2 on the flat
 
 

@@ -8,9 +8,9 @@ import pytest
 from arena.sim.birds import World, load_bundled
 from arena.sim.birds.camera import Camera
 from arena.sim.birds.render import screenshot
-from tests.vision.frames import catalogue, frame
 from arena.vision import segment
 from arena.vision.perturb import PERTURBATIONS
+from tests.vision.frames import catalogue, frame
 
 
 def fixed_frames():

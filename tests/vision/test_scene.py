@@ -12,9 +12,21 @@ from arena.vision.sling_geometry import mbr_sling_box
 
 def test_abtype_ids_of_the_original_vision():
     assert [(t.name, t.value) for t in ABType] == [
-        ("UNKNOWN", 0), ("GROUND", 1), ("HILL", 2), ("SLING", 3), ("RED_BIRD", 4), ("YELLOW_BIRD", 5),
-        ("BLUE_BIRD", 6), ("BLACK_BIRD", 7), ("WHITE_BIRD", 8), ("PIG", 9), ("ICE", 10), ("WOOD", 11),
-        ("STONE", 12), ("TNT", 18)]
+        ("UNKNOWN", 0),
+        ("GROUND", 1),
+        ("HILL", 2),
+        ("SLING", 3),
+        ("RED_BIRD", 4),
+        ("YELLOW_BIRD", 5),
+        ("BLUE_BIRD", 6),
+        ("BLACK_BIRD", 7),
+        ("WHITE_BIRD", 8),
+        ("PIG", 9),
+        ("ICE", 10),
+        ("WOOD", 11),
+        ("STONE", 12),
+        ("TNT", 18),
+    ]
 
 
 @pytest.mark.parametrize("w0, h0", [(12, 44), (11, 12), (11, 33), (13, 57), (20, 75)])
@@ -55,14 +67,23 @@ def test_circle_measures_and_thesis_classes():
 
 
 def test_json_round_trip():
-    scene = Scene(Sling((113, 382, 12, 57), (114, 396, 12, 44)), 440,
-                  (SceneObject(ABType.HILL, Shape.POLY, (5.0, 5.0), (10.0, 10.0), vertices=((0.0, 0.0), (10.0, 0.0), (5.0, 10.0))),),
-                  (SceneObject(ABType.ICE, Shape.RECT, (300.0, 400.0), (34.0, 8.0), 0.5, hollow=True),),
-                  SceneObject(ABType.RED_BIRD, Shape.CIRCLE, (119.0, 389.0), (17.0, 17.0), radius=8.5),
-                  trajectory=((130.0, 380.0), (140.0, 372.0)))
+    scene = Scene(
+        Sling((113, 382, 12, 57), (114, 396, 12, 44)),
+        440,
+        (
+            SceneObject(
+                ABType.HILL, Shape.POLY, (5.0, 5.0), (10.0, 10.0), vertices=((0.0, 0.0), (10.0, 0.0), (5.0, 10.0))
+            ),
+        ),
+        (SceneObject(ABType.ICE, Shape.RECT, (300.0, 400.0), (34.0, 8.0), 0.5, hollow=True),),
+        SceneObject(ABType.RED_BIRD, Shape.CIRCLE, (119.0, 389.0), (17.0, 17.0), radius=8.5),
+        trajectory=((130.0, 380.0), (140.0, 372.0)),
+    )
     text = scene.to_json()
     d = json.loads(text)
-    assert d["objects"][0]["type"] == "ice" and d["objects"][0]["ab_type"] == 10 and len(d["objects"][0]["vertices"]) == 4
+    assert (
+        d["objects"][0]["type"] == "ice" and d["objects"][0]["ab_type"] == 10 and len(d["objects"][0]["vertices"]) == 4
+    )
     again = Scene.from_dict(d)
     assert again.sling == scene.sling and again.ground == 440 and again.sling_bird.radius == pytest.approx(8.5)
     assert again.objects[0].centre == scene.objects[0].centre and again.objects[0].hollow

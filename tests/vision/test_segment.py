@@ -10,11 +10,11 @@ import pytest
 
 from arena.sim.birds.camera import Camera
 from arena.sim.birds.objects import block_object, pig_object, terrain_objects
-from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS, TNT_SIZE
 from arena.sim.birds.render import queue_layout
-from tests.vision.frames import CATALOGUE, PIGS, TNTS, bird, catalogue, frame, level, screen
+from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS, TNT_SIZE
 from arena.vision import ABType, Shape, segment
 from arena.vision.scene import MATERIAL_TYPES
+from tests.vision.frames import CATALOGUE, PIGS, TNTS, bird, catalogue, frame, level, screen
 
 PPU = 40.0  # 21 x 12 world units in 840 x 480
 
@@ -87,7 +87,7 @@ def test_pigs_are_circles_of_their_size(catalogue_scene, size, x, y):
 
 def test_tnt(catalogue_scene):
     lvl, _, scene = catalogue_scene
-    (x, y, _), = TNTS
+    ((x, y, _),) = TNTS
     o = scene.tnt[0]
     assert math.dist(o.centre, screen(lvl, x, y)) < 0.8
     assert o.size == pytest.approx((TNT_SIZE * PPU, TNT_SIZE * PPU), abs=1.0)
@@ -155,8 +155,12 @@ def test_hills_and_platforms_as_polygons():
 @pytest.mark.parametrize("ppu", [40.0, 30.0, 24.0])
 def test_any_zoom(ppu):
     lvl = level(width=840 / ppu, height=480 / ppu)
-    objs = [block_object(0, "RectSmall", "wood", 8.0, 1.11, 0.0), block_object(1, "RectSmall", "wood", 8.85, 1.11, 0.0),
-            block_object(2, "SquareSmall", "ice", 12.0, 1.215, 0.3), pig_object(3, "medium", 14.0, 1.35)]
+    objs = [
+        block_object(0, "RectSmall", "wood", 8.0, 1.11, 0.0),
+        block_object(1, "RectSmall", "wood", 8.85, 1.11, 0.0),
+        block_object(2, "SquareSmall", "ice", 12.0, 1.215, 0.3),
+        pig_object(3, "medium", 14.0, 1.35),
+    ]
     scene = segment(frame(objs, lvl, waiting=("red", "blue")))
     assert [o.type for o in scene.objects] == [ABType.WOOD, ABType.WOOD, ABType.ICE, ABType.PIG]
     assert scene.sling.bbox == contract_box(Camera.of(lvl).sling_drawn)

@@ -6,8 +6,8 @@ import math
 import pytest
 
 from arena.sim.birds.objects import block_object, pig_object
-from tests.vision.frames import frame, level
 from arena.vision import segment
+from tests.vision.frames import frame, level
 
 
 def count(objects, material="wood"):
@@ -28,21 +28,37 @@ def test_side_by_side_and_stacked(material):
 
 def test_a_grid_of_touching_squares():
     s = 0.43  # SquareSmall
-    objs = [block_object(3 * i + j, "SquareSmall", "stone", 9.0 + s * i, 1.0 + s / 2 + s * j, 0.0)
-            for i in range(3) for j in range(3)]
+    objs = [
+        block_object(3 * i + j, "SquareSmall", "stone", 9.0 + s * i, 1.0 + s / 2 + s * j, 0.0)
+        for i in range(3)
+        for j in range(3)
+    ]
     assert count(objs, "stone")[0] == 9
 
 
 def test_slightly_overlapping_and_rotated_neighbours():
-    objs = [block_object(0, "RectMedium", "ice", 9.0, 2.0, math.radians(45)),
-            block_object(1, "RectMedium", "ice", 9.0 + 0.22 * math.sqrt(0.5) * 0.98, 2.0 - 0.22 * math.sqrt(0.5) * 0.98,
-                         math.radians(45)),
-            block_object(2, "RectSmall", "ice", 14.0, 2.0, 0.0), block_object(3, "RectSmall", "ice", 14.0, 2.0 + 0.215, 0.0)]
+    objs = [
+        block_object(0, "RectMedium", "ice", 9.0, 2.0, math.radians(45)),
+        block_object(
+            1,
+            "RectMedium",
+            "ice",
+            9.0 + 0.22 * math.sqrt(0.5) * 0.98,
+            2.0 - 0.22 * math.sqrt(0.5) * 0.98,
+            math.radians(45),
+        ),
+        block_object(2, "RectSmall", "ice", 14.0, 2.0, 0.0),
+        block_object(3, "RectSmall", "ice", 14.0, 2.0 + 0.215, 0.0),
+    ]
     assert count(objs, "ice")[0] == 4
 
 
 def test_touching_pigs_and_a_pig_on_a_block():
-    objs = [pig_object(0, "small", 9.0, 1.25), pig_object(1, "small", 9.5, 1.25),
-            block_object(2, "RectSmall", "wood", 12.0, 1.11, 0.0), pig_object(3, "medium", 12.0, 1.22 + 0.35)]
+    objs = [
+        pig_object(0, "small", 9.0, 1.25),
+        pig_object(1, "small", 9.5, 1.25),
+        block_object(2, "RectSmall", "wood", 12.0, 1.11, 0.0),
+        pig_object(3, "medium", 12.0, 1.22 + 0.35),
+    ]
     scene = segment(frame(objs, level()))
     assert len(scene.pigs) == 3 and len(scene.blocks) == 1
