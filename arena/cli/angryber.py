@@ -9,13 +9,7 @@ import time
 from pathlib import Path
 
 from arena.birds.explain import DEFAULT_VARIANT, describe, draw, explain, load_agent
-from arena.birds.training import (
-    BASIS_SIZE,
-    SAMPLE_SEEDS,
-    SHOTS_PER_LEVEL,
-    fit_bases,
-    sample_features,
-)
+from arena.birds.training import BASIS_SIZE, SAMPLE_SEEDS, SHOTS_PER_LEVEL, fit_bases, sample_features
 from arena.bots.angryber.features import VARIANTS
 from arena.cli.options import add_command, add_subcommands
 from arena.files import level_paths, read_image, write_png

@@ -11,20 +11,8 @@ import time
 from pathlib import Path
 
 from arena.agents import AGENTS
-from arena.cli.options import (
-    add_command,
-    add_mcts_options,
-    add_seed,
-    add_subcommands,
-    mcts_options,
-)
-from arena.pacman.episodes import (
-    FULL_GAME_TICKS,
-    csv_rows,
-    markdown,
-    table_6_3,
-    table_6_4,
-)
+from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
+from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
 from arena.sim.pacman import bundled_mazes
 
 EVAL_MAZES = ("pink", "light-blue", "orange")

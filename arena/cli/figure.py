@@ -9,12 +9,7 @@ import time
 
 from arena.charts import save
 from arena.cli.options import add_command, add_seed, add_subcommands
-from arena.pacman.figures import (
-    fig_6_5_curves,
-    fig_6_5_figure,
-    fig_6_6_curves,
-    fig_6_6_figure,
-)
+from arena.pacman.figures import fig_6_5_curves, fig_6_5_figure, fig_6_6_curves, fig_6_6_figure
 from arena.sim.pacman import load_maze, resolve_maze
 
 

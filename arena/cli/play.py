@@ -17,13 +17,7 @@ import argparse
 from arena.agents import AGENTS, resolve
 from arena.bots.pacman import play as pacman_play
 from arena.bots.play import RETRIES, TEAM, play, summary
-from arena.cli.options import (
-    add_command,
-    add_mcts_options,
-    add_seed,
-    level_numbers,
-    mcts_options,
-)
+from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options
 from arena.errors import UsageError
 
 PORTS = {"birds": 2004, "pacman": 2005}

@@ -11,13 +11,7 @@ import sys
 from arena.cli.options import add_command
 from arena.files import read_lines
 from arena.replay.film import FPS, film_pacman, film_record
-from arena.replay.verify import (
-    ReplayedGame,
-    record_kind,
-    replay,
-    replay_pacman,
-    unhashed_levels,
-)
+from arena.replay.verify import ReplayedGame, record_kind, replay, replay_pacman, unhashed_levels
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

@@ -16,13 +16,7 @@ from __future__ import annotations
 
 import argparse
 
-from arena.cli.options import (
-    add_command,
-    add_seed,
-    add_subcommands,
-    add_workers,
-    positive,
-)
+from arena.cli.options import add_command, add_seed, add_subcommands, add_workers, positive
 from arena.experiments import FIGURES, SCALES, run_figure
 from arena.progress import Tally
 

@@ -41,10 +41,7 @@ class Protocol:
     rmse_bound: float = 0.15
 
 
-PROTOCOLS = {
-    "paper": Protocol(runs=100, samples=1000),
-    "smoke": Protocol(runs=2, samples=1000),
-}
+PROTOCOLS = {"paper": Protocol(runs=100, samples=1000), "smoke": Protocol(runs=2, samples=1000)}
 
 
 def units(p: Protocol, seed: int) -> list[Unit]:

@@ -406,13 +406,7 @@ def test_timeout_bounds_the_whole_reply():
 
 
 @pytest.mark.parametrize(
-    "shots",
-    [
-        [SEQ[0]] * 17,
-        [],
-        [(Msg.CFAST_SHOOT, 1, 2, 3, 4, 5, 6)],
-        [(Msg.CSHOOT, 1, 2, 3, 4, 5)],
-    ],
+    "shots", [[SEQ[0]] * 17, [], [(Msg.CFAST_SHOOT, 1, 2, 3, 4, 5, 6)], [(Msg.CSHOOT, 1, 2, 3, 4, 5)]]
 )
 def test_bad_sequences_are_refused_before_sending(shots):
     with FakeServer([]) as server, server.client() as client, pytest.raises(ValueError):

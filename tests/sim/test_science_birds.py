@@ -267,13 +267,7 @@ def test_layout_errors_use_science_birds_names():
 
 
 @pytest.mark.parametrize(
-    "data",
-    [
-        b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xd8",
-        b"\x00\x01\x02\x03 garbage",
-        b"this is not a level",
-        b"",
-    ],
+    "data", [b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xd8", b"\x00\x01\x02\x03 garbage", b"this is not a level", b""]
 )
 def test_garbage_bytes(data):
     refused(data, "xml")
