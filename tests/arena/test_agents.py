@@ -128,3 +128,13 @@ def test_a_users_file_plays_a_tournament_beside_ours(tmp_path):
     summary = run_tournament(TournamentConfig(tuple(bots), ("tutorial:1-2",), runs=1, workers=2), tmp_path / "out")
     assert {s.bot for s in summary.ranking} == {"naive", "mine"}
     assert (tmp_path / "out" / "records" / "mine" / "0").is_dir()
+
+
+def test_arena_play_takes_a_users_file(capsys):
+    from arena.local import local_birds_server
+    from arena.sim.birds import bundled_levels
+
+    with local_birds_server(bundled_levels("tutorial")[:1]) as (host, port):
+        assert main(["play", str(EXAMPLE), "--host", host, "--port", str(port)]) == 0
+    out = capsys.readouterr().out
+    assert "level 1" in out and "WON" in out  # the nearest pig falls to the first shot of the tutorial
