@@ -16,7 +16,6 @@ node must have arena installed and see the output folder.
 from __future__ import annotations
 
 import signal
-import sys
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from multiprocessing import get_context
@@ -77,24 +76,30 @@ def _in_order(numbered: Iterator[tuple[int, Any]]) -> Iterator[Any]:
             turn += 1
 
 
-def _worker_signals() -> None:
-    """A worker leaves Ctrl-C to its parent, and on the parent's stop (SIGTERM) unwinds, so that
-    its ``finally`` blocks run (an external bot's process group is killed, a server closed)."""
+def _leave_interrupts_to_the_parent() -> None:
+    """A worker ignores Ctrl-C: its parent stops the pool, so no worker prints a traceback."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
 
 
 def local_jobs(todo: list, work: Callable, workers: int) -> Iterator[Any]:
     """In this process for one worker, else in ``workers`` forked processes (forked, not
     spawned: a worker starts at once, with nothing to import, and a caller's script needs
     no ``if __name__ == "__main__"`` guard). On Ctrl-C or a job's error the pool is stopped
-    at once: no job is left running behind the caller."""
+    at once (its workers get SIGTERM's default, the end): no job is left running behind the
+    caller. When every job is done the workers leave on their own."""
     if workers == 1 or len(todo) <= 1:
         for job in todo:
             yield work(job)
         return
-    with get_context("fork").Pool(min(workers, len(todo)), initializer=_worker_signals) as pool:
+    pool = get_context("fork").Pool(min(workers, len(todo)), initializer=_leave_interrupts_to_the_parent)
+    try:
         yield from pool.imap_unordered(work, todo)
+        pool.close()
+    except BaseException:  # Ctrl-C, a job's error, or the caller stopped reading
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
 
 
 def ray_jobs(todo: list, work: Callable, workers: int, address: str | None = None) -> Iterator[Any]:
