@@ -1,4 +1,4 @@
-"""The layout's rules (docs/architecture.md), read from every module's imports (AST):
+"""The layout's rules (docs/index.md, section 3), read from every module's imports (AST):
 
 - the packages pyproject.toml installs are exactly the folders with an ``__init__.py``, all
   under the one ``arena`` namespace, and no module imports a bare ``sim``, ``bots``, ...;
