@@ -1,4 +1,4 @@
-"""Image perturbations vision must survive (issue 5): JPEG, noise, blur, brightness.
+"""Image perturbations vision must survive: JPEG, noise, blur, brightness.
 
 Each takes and returns an (h, w, 3) uint8 RGB frame and is deterministic for a seed.
 

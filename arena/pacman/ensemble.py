@@ -1,4 +1,4 @@
-"""The tactic ensemble's training (issue 12, beyond the thesis): each tactic's table with
+"""The tactic ensemble's training (beyond the thesis): each tactic's table with
 RL-PacMan's two phases (Sec. 6.4).
 
 The search and ensemble agents themselves (bots/pacman/mcts.py, bots/pacman/ensemble.py)

@@ -1,4 +1,4 @@
-"""Tournaments over level packs (issue 13; the thesis' evaluation, Sec. 7.4, Tables 7.2-7.3).
+"""Playing a tournament over level packs (the thesis' evaluation, Sec. 7.4, Tables 7.2-7.3).
 
 A *run* is one bot playing one whole pack, its levels in order, through the AIBIRDS socket
 against a server started for that run alone (a free port), recorded under
