@@ -29,7 +29,13 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
-        shown = action.default not in (None, False, argparse.SUPPRESS, [], ())
+        # a default worth saying: not None, not a flag's False, not an empty list (0 and 0.0 are)
+        shown = not (
+            action.default is None
+            or action.default is False
+            or action.default == argparse.SUPPRESS
+            or action.default in ([], ())
+        )
         if shown and action.option_strings and "default" not in text and "%(default)" not in text:
             text += " (default: %(default)s)"
         return text

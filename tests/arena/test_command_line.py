@@ -64,11 +64,16 @@ def test_help_is_plain_text_and_every_option_says_what_it_is(path, parser):
         if isinstance(action, (argparse._HelpAction, argparse._SubParsersAction)):
             continue
         assert action.help, f"{' '.join(path)}: {action.dest} has no help line"
-        shown = action.default not in (None, False, argparse.SUPPRESS, [], ())
+        shown = not (action.default is None or action.default is False or action.default in ([], ()))
         if shown and action.option_strings:
             assert "default" in parser._get_formatter()._expand_help(action), (
                 f"{' '.join(path)}: {action.option_strings[0]} does not show its default"
             )
+
+
+def test_a_zero_default_is_shown_too():
+    help_text = build_parser()._subparsers._group_actions[0].choices["play"].format_help()
+    assert "the agent's random seed (default: 0)" in " ".join(help_text.split())
 
 
 def test_our_errors_are_one_line_with_exit_1_and_usage_errors_exit_2(tmp_path, capsys):
