@@ -25,7 +25,7 @@ import numpy as np
 from arena.rl.core import evaluate_batch, rollout_transitions, run_episode, uniform_policy
 from arena.rl.domains import InvertedPendulum, PendulumConfig
 from arena.rl.features import pendulum_features
-from arena.rl.lbrl import PENDULUM_BOX, LBRLConfig, offline_policy, pendulum_outcome, pendulum_value_features
+from arena.rl.lbrl import PENDULUM_BOX, LBRLAgent, LBRLConfig, pendulum_outcome, pendulum_value_features
 from arena.rl.lstd import LSPIConfig, greedy_policy, lspi
 
 
@@ -37,7 +37,9 @@ def policies(seed: int):
     config = LBRLConfig(gamma=0.95, evaluation="lstd")
     yield (
         "LBRL",
-        offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX),
+        LBRLAgent.offline_policy(
+            data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX
+        ),
     )
 
 

@@ -45,8 +45,7 @@ import numpy as np
 from arena.rl.bayes import BayesianLinearRegression, LinearGaussianPrior
 from arena.rl.core import Transition
 from arena.rl.cover_tree import CoverTree, CoverTreeNode, Metric, l1_distance
-from arena.rl.features import RBFGrid
-from arena.rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, dynamics_input, learn_offline
+from arena.rl.lbrl import EpisodicModelAgent, LBRLConfig, dynamics_input
 
 _LOG2 = math.log(2.0)
 
@@ -316,39 +315,15 @@ class SampledPiecewiseMDP:
         return self.trees[action].next_states(states, samples, rng)
 
 
-def offline_policy(
-    transitions: Sequence[Transition],
-    n_actions: int,
-    outcome: Outcome,
-    features: RBFGrid,
-    config: CTBRLConfig,
-    seed: int | None = None,
-    box: Box | None = None,
-) -> ModelPolicy:
-    """Offline CTBRL (Sec. 5.3): the trees from a fixed batch, one sampled MDP, its ADP policy.
-
-    ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
-    return learn_offline(CTBRLAgent, transitions, n_actions, outcome, features, config, seed, box)
-
-
-class CTBRLAgent(EpisodicModelAgent):
+class CTBRLAgent(EpisodicModelAgent[CTBRLConfig]):
     """Online CTBRL (Alg. 5.1): episodic Thompson sampling; the first episode is uniform.
 
     Every step updates the action's tree (lines 10-11, O(path length)); every episode end
-    samples mu_k and plans pi_k with ADP (lines 2-5)."""
+    samples mu_k and plans pi_k with ADP (lines 2-5). Offline CTBRL (Sec. 5.3, ``offline_policy``):
+    the trees from a fixed batch, one sampled MDP, its ADP policy."""
 
-    def __init__(
-        self,
-        state_dim: int,
-        n_actions: int,
-        outcome: Outcome,
-        features: RBFGrid,
-        config: CTBRLConfig,
-        seed: int | None = None,
-        box: Box | None = None,
-    ):
-        super().__init__(n_actions, outcome, features, config, seed, box)
-        self.posterior = DynamicsTrees(state_dim, n_actions, config)
+    def init_model(self, state_dim: int) -> None:
+        self.posterior = DynamicsTrees(state_dim, self.n_actions, self.config)
 
     def learn(self, transitions: Sequence[Transition]) -> None:
         self.posterior.update(transitions)

@@ -43,9 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from arena.rl.core import Transition
-from arena.rl.features import RBFGrid
 from arena.rl.kernels import Dictionary, GaussianKernel
-from arena.rl.lbrl import Box, EpisodicModelAgent, LBRLConfig, ModelPolicy, Outcome, learn_offline
+from arena.rl.lbrl import EpisodicModelAgent, LBRLConfig
 
 
 def cross_kernel(inv_variances: np.ndarray, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
@@ -272,39 +271,15 @@ class GPDynamics:
         return GPMeanMDP([gp.predictor() for gp in self.gps], self.increments)
 
 
-def offline_policy(
-    transitions: Sequence[Transition],
-    n_actions: int,
-    outcome: Outcome,
-    features: RBFGrid,
-    config: GPRLConfig,
-    seed: int | None = None,
-    box: Box | None = None,
-) -> ModelPolicy:
-    """Offline GP-RL (Sec. 5.3): the GPs from a fixed batch, ADP on their mean model.
-
-    ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
-    return learn_offline(GPRLAgent, transitions, n_actions, outcome, features, config, seed, box)
-
-
-class GPRLAgent(EpisodicModelAgent):
+class GPRLAgent(EpisodicModelAgent[GPRLConfig]):
     """Online GP-RL: the GPs updated at every step, the mean model planned at every episode end.
 
     The first episode acts uniformly at random; every later one follows the ADP policy of the
-    mean model given all earlier episodes (LBRLAgent's loop with the mean for the sample)."""
+    mean model given all earlier episodes (LBRLAgent's loop with the mean for the sample).
+    Offline GP-RL (Sec. 5.3, ``offline_policy``): the GPs from a fixed batch, ADP on their mean model."""
 
-    def __init__(
-        self,
-        state_dim: int,
-        n_actions: int,
-        outcome: Outcome,
-        features: RBFGrid,
-        config: GPRLConfig,
-        seed: int | None = None,
-        box: Box | None = None,
-    ):
-        super().__init__(n_actions, outcome, features, config, seed, box)
-        self.dynamics = GPDynamics(state_dim, n_actions, config)
+    def init_model(self, state_dim: int) -> None:
+        self.dynamics = GPDynamics(state_dim, self.n_actions, self.config)
 
     def learn(self, transitions: Sequence[Transition]) -> None:
         for t in transitions:

@@ -20,7 +20,7 @@ s'_i ~ mu_k(. | s, a) (Eq. 5.2.8), the greedy policy of q_{w_{j-1}} being evalua
 iteration j. The first policy is uniform (Sec. 4.2.3).
 
 Offline mode: a posterior from a fixed batch (e.g. uniformly random rollouts), one sample,
-one ADP (``offline_policy``). Online mode (Alg. 4.1): ``LBRLAgent`` acts with the policy
+one ADP (``LBRLAgent.offline_policy``). Online mode (Alg. 4.1): ``LBRLAgent`` acts with the policy
 of the MDP sampled at the start of the episode and updates the posterior with the
 episode's transitions when it ends (the closed-form update makes this identical to
 updating after every step, line 6, since the policy changes only between episodes).
@@ -38,7 +38,7 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Protocol, TypeVar
+from typing import Generic, Protocol, TypeVar
 
 import numpy as np
 
@@ -272,60 +272,26 @@ Box = tuple[np.ndarray, np.ndarray]
 PENDULUM_BOX: Box = (np.array([-math.pi / 2, -1.0]), np.array([math.pi / 2, 1.0]))
 
 
-def offline_policy(
-    transitions: Sequence[Transition],
-    n_actions: int,
-    outcome: Outcome,
-    features: RBFGrid,
-    config: LBRLConfig,
-    seed: int | None = None,
-    box: Box | None = None,
-) -> ModelPolicy:
-    """Offline LBRL (Sec. 4.2.3): the posterior from a fixed batch, one sampled MDP, its ADP policy.
-
-    ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
-    return learn_offline(LBRLAgent, transitions, n_actions, outcome, features, config, seed, box)
-
-
 ConfigT = TypeVar("ConfigT", bound=LBRLConfig)
 
 
-def learn_offline(
-    agent_type: Callable[[int, int, Outcome, RBFGrid, ConfigT, int | None, Box | None], EpisodicModelAgent],
-    transitions: Sequence[Transition],
-    n_actions: int,
-    outcome: Outcome,
-    features: RBFGrid,
-    config: ConfigT,
-    seed: int | None,
-    box: Box | None,
-) -> ModelPolicy:
-    """The offline mode of LBRL, CTBRL and GP-RL: the agent's model learns the whole batch, then
-    one model (sampled, or the mean) is planned, as at the end of an episode. ``agent_type`` is
-    called as ``(state_dim, n_actions, outcome, features, config, seed, box)``."""
-    if not transitions:
-        raise ValueError("offline_policy: needs at least one transition")
-    agent = agent_type(len(np.atleast_1d(transitions[0].state)), n_actions, outcome, features, config, seed, box)
-    agent.learn(transitions)
-    agent.end_episode()
-    if agent.policy is None:
-        raise ValueError("offline_policy: the batch's states are not finite, so there is no box to plan on")
-    return agent.policy
-
-
-class EpisodicModelAgent(ABC):
+class EpisodicModelAgent(ABC, Generic[ConfigT]):
     """The loop LBRL, CTBRL and GP-RL share (Alg. 4.1, Alg. 5.1): the first episode acts
     uniformly at random (pi_0); at every episode end a model (sampled, or GP-RL's mean) is
     planned by ADP and its policy acts for the next episode. The last policy is the one
-    evaluated (``greedy``; Secs. 4.3 and 5.3, online case). A subclass gives ``learn(transitions)``
-    (update the model, no planning) and ``end_episode()`` (choose a model, ``replan`` on it)."""
+    evaluated (``greedy``; Secs. 4.3 and 5.3, online case). A subclass gives ``init_model(state_dim)``
+    (the prior), ``learn(transitions)`` (update the model, no planning) and ``end_episode()``
+    (choose a model, ``replan`` on it).
+
+    ``box`` bounds the uniform ADP states; by default the bounding box of the observed states."""
 
     def __init__(
         self,
+        state_dim: int,
         n_actions: int,
         outcome: Outcome,
         features: RBFGrid,
-        config: LBRLConfig,
+        config: ConfigT,
         seed: int | None = None,
         box: Box | None = None,
     ):
@@ -333,11 +299,38 @@ class EpisodicModelAgent(ABC):
         self.n_actions = n_actions
         self.rng = np.random.default_rng(seed)
         self.policy: ModelPolicy | None = None
+        self.init_model(state_dim)
+
+    @classmethod
+    def offline_policy(
+        cls,
+        transitions: Sequence[Transition],
+        n_actions: int,
+        outcome: Outcome,
+        features: RBFGrid,
+        config: ConfigT,
+        seed: int | None = None,
+        box: Box | None = None,
+    ) -> ModelPolicy:
+        """The offline mode (Secs. 4.2.3 and 5.3): the model learns the whole batch, then one model
+        (sampled, or the mean) is planned, as at the end of an episode."""
+        if not transitions:
+            raise ValueError("offline_policy: needs at least one transition")
+        agent = cls(len(np.atleast_1d(transitions[0].state)), n_actions, outcome, features, config, seed, box)
+        agent.learn(transitions)
+        agent.end_episode()
+        if agent.policy is None:
+            raise ValueError("offline_policy: the batch's states are not finite, so there is no box to plan on")
+        return agent.policy
 
     def act(self, state: State) -> int:
         return int(self.rng.integers(self.n_actions)) if self.policy is None else self.policy(state)
 
     greedy = act
+
+    @abstractmethod
+    def init_model(self, state_dim: int) -> None:
+        """Set up the prior model of the dynamics of ``state_dim``-dimensional states."""
 
     @abstractmethod
     def learn(self, transitions: Sequence[Transition]) -> None:
@@ -353,25 +346,17 @@ class EpisodicModelAgent(ABC):
         self.policy = plan(model, self.outcome, self.features, low, high, self.config, self.rng)
 
 
-class LBRLAgent(EpisodicModelAgent):
+class LBRLAgent(EpisodicModelAgent[LBRLConfig]):
     """Online LBRL (Alg. 4.1): Thompson sampling of one MDP per episode, ADP, act, update.
 
     The first episode acts uniformly at random (pi_0); every later episode follows the ADP
-    policy of an MDP sampled from the posterior given all earlier episodes.
+    policy of an MDP sampled from the posterior given all earlier episodes. Offline LBRL
+    (Sec. 4.2.3, ``offline_policy``): the posterior from a fixed batch, one sampled MDP, its ADP policy.
     """
 
-    def __init__(
-        self,
-        state_dim: int,
-        n_actions: int,
-        outcome: Outcome,
-        features: RBFGrid,
-        config: LBRLConfig,
-        seed: int | None = None,
-        box: Box | None = None,
-    ):
-        super().__init__(n_actions, outcome, features, config, seed, box)
-        self.posterior = DynamicsPosterior(state_dim, n_actions, config.prior_precision, config.prior_scale)
+    def init_model(self, state_dim: int) -> None:
+        config = self.config
+        self.posterior = DynamicsPosterior(state_dim, self.n_actions, config.prior_precision, config.prior_scale)
         self._episode: list[Transition] = []
 
     def observe(self, transition: Transition) -> None:

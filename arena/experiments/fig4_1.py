@@ -21,7 +21,7 @@ from arena.experiments import Claim
 from arena.experiments.chart import Panel
 from arena.experiments.common import DOMAINS, evaluate, offline_data, offline_lspi, setup
 from arena.experiments.runner import Unit
-from arena.rl.lbrl import LBRLConfig, offline_policy
+from arena.rl.lbrl import LBRLAgent, LBRLConfig
 
 NAME = "fig4.1"
 TITLE = "Fig. 4.1: offline LBRL-FVI, LBRL-LSTD and LSPI"
@@ -57,7 +57,7 @@ def policy_for(method: str, s, data, n_states: int, seed: int):
         return offline_lspi(s, data)
     evaluation = {"LBRL-FVI": "fvi", "LBRL-LSTD": "lstd"}[method]
     config = LBRLConfig(gamma=s.gamma, evaluation=evaluation, n_states=n_states)
-    return offline_policy(data, 3, s.outcome, s.value_features(), config, seed=seed, box=s.box)
+    return LBRLAgent.offline_policy(data, 3, s.outcome, s.value_features(), config, seed=seed, box=s.box)
 
 
 def run_unit(p: Protocol, unit: Unit):

@@ -26,7 +26,8 @@ from arena.experiments.fig4_1 import band_width, ylabel
 from arena.experiments.runner import Unit
 from arena.rl.ctbrl import CTBRLAgent, CTBRLConfig
 from arena.rl.gprl import GPRLAgent, GPRLConfig
-from arena.rl.lbrl import LBRLAgent, LBRLConfig, learn_offline
+from arena.rl.lbrl import EpisodicModelAgent, LBRLAgent, LBRLConfig
+from arena.rl.lstd import OnlineLSPI
 
 NAME = "fig5.3"
 TITLE = "Fig. 5.3: CTBRL, LBRL, GP-RL and LSPI"
@@ -78,7 +79,11 @@ def units(p: Protocol, seed: int) -> list[Unit]:
 
 
 #: each model-based method's configuration and agent (all three share LBRL's ADP and offline mode)
-MODELS = {"CTBRL": (CTBRLConfig, CTBRLAgent), "GP-RL": (GPRLConfig, GPRLAgent), "LBRL": (LBRLConfig, LBRLAgent)}
+MODELS: dict[str, tuple[type[LBRLConfig], type[EpisodicModelAgent]]] = {
+    "CTBRL": (CTBRLConfig, CTBRLAgent),
+    "GP-RL": (GPRLConfig, GPRLAgent),
+    "LBRL": (LBRLConfig, LBRLAgent),
+}
 
 
 def config(method: str, s, p: Protocol):
@@ -99,17 +104,11 @@ def run_unit(p: Protocol, unit: Unit):
         if unit.method == "LSPI":
             policy = offline_lspi(s, data)
         else:
-            policy = learn_offline(
-                MODELS[unit.method][1],
-                data,
-                3,
-                s.outcome,
-                s.value_features(),
-                config(unit.method, s, p),
-                unit.agent_seed,
-                s.box,
+            policy = MODELS[unit.method][1].offline_policy(
+                data, 3, s.outcome, s.value_features(), config(unit.method, s, p), unit.agent_seed, s.box
             )
         return [(k, evaluate(s, policy, p.eval_episodes, unit.data_seed + 1))], {}
+    agent: OnlineLSPI | EpisodicModelAgent
     if unit.method == "LSPI":
         agent = online_lspi(s, p.epsilon_decay, unit.agent_seed)
     else:

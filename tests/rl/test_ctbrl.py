@@ -8,7 +8,7 @@ import pytest
 
 from arena.rl.bayes import LinearGaussianPrior
 from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
-from arena.rl.ctbrl import ContextTree, CTBRLAgent, CTBRLConfig, DynamicsTrees, offline_policy
+from arena.rl.ctbrl import ContextTree, CTBRLAgent, CTBRLConfig, DynamicsTrees
 from arena.rl.domains.pendulum import InvertedPendulum
 from arena.rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
 
@@ -156,7 +156,9 @@ def test_bad_input_raises_value_errors():
 def offline_pendulum_steps(seed, config, max_steps=None):
     env = InvertedPendulum()
     data = rollout_transitions(env, uniform_policy(3, seed=seed), 20, seed=seed, max_steps=40)
-    policy = offline_policy(data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX)
+    policy = CTBRLAgent.offline_policy(
+        data, 3, pendulum_outcome, pendulum_value_features(), config, seed=seed, box=PENDULUM_BOX
+    )
     return run_episode(env, policy, seed=1000 + seed, max_steps=max_steps).steps
 
 

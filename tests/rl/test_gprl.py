@@ -7,7 +7,7 @@ import pytest
 
 from arena.rl.core import Transition, rollout_transitions, run_episode, uniform_policy
 from arena.rl.domains.pendulum import InvertedPendulum
-from arena.rl.gprl import GPDynamics, GPMeanMDP, GPRLAgent, GPRLConfig, SparseGP, offline_policy
+from arena.rl.gprl import GPDynamics, GPMeanMDP, GPRLAgent, GPRLConfig, SparseGP
 from arena.rl.lbrl import PENDULUM_BOX, pendulum_outcome, pendulum_value_features
 
 VAR = np.array([0.5, 0.8])  # kernel variances per input dimension
@@ -135,7 +135,7 @@ def test_mean_model_adds_the_increment_and_is_frozen_at_planning():
             r"action must be in 0\.\.2",
         ),
         (
-            lambda: offline_policy([], 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum()),
+            lambda: GPRLAgent.offline_policy([], 3, pendulum_outcome, pendulum_value_features(), GPRLConfig.pendulum()),
             "at least one transition",
         ),
     ],
@@ -148,7 +148,7 @@ def test_bad_input_raises_a_clear_value_error(make, match):
 def pendulum_steps(seed, rollouts, **changes):
     env = InvertedPendulum()
     data = rollout_transitions(env, uniform_policy(3, seed=seed), rollouts, seed=seed, max_steps=40)
-    policy = offline_policy(
+    policy = GPRLAgent.offline_policy(
         data,
         3,
         pendulum_outcome,

@@ -11,7 +11,6 @@ from arena.rl.lbrl import (
     DynamicsPosterior,
     LBRLAgent,
     LBRLConfig,
-    offline_policy,
     pendulum_outcome,
     pendulum_value_features,
 )
@@ -70,7 +69,7 @@ def balancing_rate(seeds, episodes, evaluation="lstd"):
     env, steps = InvertedPendulum(), []
     for seed in seeds:
         data = rollout_transitions(env, uniform_policy(3, seed=seed), episodes, seed=seed, max_steps=40)
-        policy = offline_policy(
+        policy = LBRLAgent.offline_policy(
             data,
             3,
             pendulum_outcome,
