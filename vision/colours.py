@@ -120,35 +120,7 @@ def _tables() -> tuple[np.ndarray, np.ndarray]:
 
 TABLE, DISTANCE = _tables()
 REGION = np.zeros(256, bool)  # classes of objects and of the features drawn on them (not sky, ground, outlines)
-REGION[
-    [
-        TERRAIN,
-        SLING,
-        SLING_MARK,
-        WOOD,
-        ICE,
-        STONE,
-        PIG,
-        PIG_SNOUT,
-        PIG_EYE,
-        TNT,
-        TNT_RED,
-        WHITE,
-        BEAK,
-        RED,
-        BLUE,
-        YELLOW,
-        WHITE_BIRD,
-        BLACK,
-        YELLOW_MARK,
-        WHITE_MARK_A,
-        WHITE_MARK_B,
-        EGG,
-        TRAJECTORY,
-        BLACK_CORE,
-        TRAJECTORY_RIM,
-    ]
-] = True
+REGION[[k for k, name in enumerate(NAMES) if name not in ("sky", "ground") and not name.endswith("_edge")]] = True
 _REGION_LUT = REGION.astype(np.uint8)
 NEAR = 32  # robust labelling: max colour distance of a core pixel
 GROW_STEPS = 2  # rows a region may grow back from its core
