@@ -261,21 +261,12 @@ class Connection(RecordedConnection):
         """38: the shot and a ground truth every ``every`` steps; none if it is not executed."""
         fx, fy, dx, dy = self.release_drag(Msg.CSHOOT, x, y)
         why = f"a ground truth every {every} frames" if every < 1 else self.game.shot_problem(fx, fy, dx, dy)
+        asked = _shot_asked(msg, fx, fy, dx, dy, t1, t2)
         if why:
-            self._refuse_shot(msg, fx, fy, dx, dy, t1, t2, why)
+            self._refuse_shot(msg, asked, why)
             return []
-        return self.game.record_shot(
-            fx,
-            fy,
-            dx,
-            dy,
-            t1,
-            t2,
-            every,
-            self.config.dev,
-            not self.config.dev,
-            self._shot_done(msg, fx, fy, dx, dy, t1, t2),
-        )
+        dev = self.config.dev
+        return self.game.record_shot(fx, fy, dx, dy, t1, t2, every, dev, not dev, self._shot_done(asked))
 
     def load_next_level(self, msg: int) -> int:
         """53: the level after the current one (level 1 if none is loaded); 0 past the last."""
@@ -334,37 +325,19 @@ class Connection(RecordedConnection):
             self.game.score_kept = True
             self.record("score", level=self.game.level_number, score=self.game.level_score(), best=best)
 
-    def _refuse_shot(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, why: str) -> int:
+    def _refuse_shot(self, msg: int, asked: dict[str, object], why: str) -> int:
         self.reject(msg, why)
-        self.record(
-            "shot",
-            level=self.game.level_number,
-            msg=_name(msg),
-            fx=fx,
-            fy=fy,
-            dx=dx,
-            dy=dy,
-            t1=t1,
-            t2=t2,
-            accepted=False,
-            reason=why,
-        )
+        self.record("shot", level=self.game.level_number, **asked, accepted=False, reason=why)
         return 0
 
-    def _shot_done(self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int):
+    def _shot_done(self, asked: dict[str, object]):
         """What happens once an accepted shot has played out: record, play time, score."""
 
         def done(result) -> None:
             self.record(
                 "shot",
                 level=self.game.level_number,
-                msg=_name(msg),
-                fx=fx,
-                fy=fy,
-                dx=dx,
-                dy=dy,
-                t1=t1,
-                t2=t2,
+                **asked,
                 accepted=True,
                 score=result.score,
                 outcome=result.outcome,
@@ -380,9 +353,10 @@ class Connection(RecordedConnection):
         """A shot from (fx, fy) dragged by (dx, dy): 1 if valid and started (a safe one
         played out before this returns), 0 if refused."""
         why = self.game.shot_problem(fx, fy, dx, dy)
+        asked = _shot_asked(msg, fx, fy, dx, dy, t1, t2)
         if why:
-            return self._refuse_shot(msg, fx, fy, dx, dy, t1, t2, why)
-        self.game.shoot(fx, fy, dx, dy, t1, t2, msg in p.SAFE_SHOTS, self._shot_done(msg, fx, fy, dx, dy, t1, t2))
+            return self._refuse_shot(msg, asked, why)
+        self.game.shoot(fx, fy, dx, dy, t1, t2, msg in p.SAFE_SHOTS, self._shot_done(asked))
         return 1
 
     def sequence(self, msg: int, shots: list[tuple[int, ...]], single) -> list[int]:
@@ -410,6 +384,11 @@ def _mode_byte_follows(sock: socket.socket) -> bool:
     return bool(peek) and peek[0] in (0, 1)
 
 
+def _shot_asked(msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int) -> dict[str, object]:
+    """A shot record's fields for the shot asked for: the message, a drag from (fx, fy) by (dx, dy), taps t1, t2."""
+    return {"msg": _name(msg), "fx": fx, "fy": fy, "dx": dx, "dy": dy, "t1": t1, "t2": t2}
+
+
 def _name(msg: int) -> str:
     try:
         return Msg(msg).name.lower()
@@ -419,14 +398,4 @@ def _name(msg: int) -> str:
 
 def serve(config: ServerConfig) -> None:
     """Run the server until interrupted (KeyboardInterrupt, after the server is closed)."""
-    with BirdsServer(config) as server:
-        host, port = server.server_address[:2]
-        log.info(
-            "arena birds server on %s:%d, %d levels, round %d%s",
-            host,
-            port,
-            len(config.levels),
-            config.round,
-            f", {config.time_limit} min" if config.time_limit else "",
-        )
-        server.serve_forever()  # until Ctrl-C: the caller says what the records kept
+    BirdsServer(config).serve_round("birds", f"{len(config.levels)} levels")

@@ -57,6 +57,15 @@ class GameServer(socketserver.ThreadingTCPServer):
     def handle_error(self, request, client_address) -> None:  # never crash on a connection
         log.exception("connection %s failed", client_address)
 
+    def serve_round(self, game: str, what: str) -> None:
+        """Announce the server (its ``game``, address, ``what`` it serves, the round) and serve until
+        interrupted (KeyboardInterrupt, after the server is closed; the caller says what the records kept)."""
+        with self:
+            host, port = self.server_address[:2]
+            limit = f", {self.round.time_limit} min" if self.round.time_limit else ""
+            log.info("arena %s server on %s:%d, %s, round %d%s", game, host, port, what, self.round.number, limit)
+            self.serve_forever()
+
 
 UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its client's unread bytes
 

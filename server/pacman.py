@@ -346,16 +346,5 @@ class PacmanConnection(RecordedConnection):
 
 def serve(config: PacmanConfig) -> None:
     """Run the server until interrupted."""
-    with PacmanServer(config) as server:
-        host, port = server.server_address[:2]
-        log.info(
-            "arena pacman server on %s:%d, %d mazes, %s, %s, round %d%s",
-            host,
-            port,
-            len(config.mazes),
-            config.rules,
-            "real time" if config.realtime else "lock-step",
-            config.round,
-            f", {config.time_limit} min" if config.time_limit else "",
-        )
-        server.serve_forever()  # until Ctrl-C: the caller says what the records kept
+    clock = "real time" if config.realtime else "lock-step"
+    PacmanServer(config).serve_round("pacman", f"{len(config.mazes)} mazes, {config.rules}, {clock}")
