@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import logging
 from pathlib import Path
+from typing import Any
 
 from arena.cli.options import (
     add_address,
@@ -68,43 +69,33 @@ def _logging() -> None:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
 
 
+def _settings(args: argparse.Namespace) -> dict[str, Any]:
+    """The config fields both servers take from their options: the address, the clock, the records, the seed
+    and the round."""
+    record_dir = Path(args.record) if args.record else None
+    return dict(
+        host=args.host,
+        port=args.port,
+        realtime=args.realtime,
+        record_dir=record_dir,
+        seed=args.seed,
+        **round_settings(args),
+    )
+
+
 def run_birds(args: argparse.Namespace) -> int:
     levels = level_paths([args.levels])
     for path in levels:  # a bad level is reported now, not when a client loads it
         load_any(path)
     _logging()
-    serve(
-        ServerConfig(
-            levels=levels,
-            host=args.host,
-            port=args.port,
-            realtime=args.realtime,
-            record_dir=Path(args.record) if args.record else None,
-            seed=args.seed,
-            shot_noise=args.shot_noise,
-            dev=args.dev,
-            **round_settings(args),
-        )
-    )
+    serve(ServerConfig(levels=levels, shot_noise=args.shot_noise, dev=args.dev, **_settings(args)))
     return 0
 
 
 def run_pacman(args: argparse.Namespace) -> int:
     mazes = [resolve_maze(r) for r in args.mazes] if args.mazes else bundled_maze_paths()
     _logging()
-    serve_pacman(
-        PacmanConfig(
-            mazes=mazes,
-            host=args.host,
-            port=args.port,
-            realtime=args.realtime,
-            record_dir=Path(args.record) if args.record else None,
-            seed=args.seed,
-            rules=args.rules,
-            ghosts=args.ghosts,
-            **round_settings(args),
-        )
-    )
+    serve_pacman(PacmanConfig(mazes=mazes, rules=args.rules, ghosts=args.ghosts, **_settings(args)))
     return 0
 
 
