@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -97,6 +98,19 @@ class _Reader:
             raise self.fail(name, f"expected a list, got {type(value).__name__}")
         return value
 
+    def objects(self, data: dict, name: str) -> Iterator[tuple[dict, str]]:
+        """Every object of the list ``name`` (none if it is absent) with its path ``name[i]``."""
+        for i, value in enumerate(self.items(data, name)):
+            path = f"{name}[{i}]"
+            yield self.obj(value, path), path
+
+    def placed(self, data: dict, path: str) -> tuple[float, float, float]:
+        """An element's centre (x, y) and its rotation (degrees, default 0)."""
+        return self.number(data, "x", path), self.number(data, "y", path), self.rotation(data, path)
+
+    def rotation(self, data: dict, path: str) -> float:
+        return self.number(data, "rotation", path, 0.0, signed=True)
+
 
 def from_dict(data: Any, source: str = "<level>") -> Level:
     """Build and validate a Level from the JSON document ``data``."""
@@ -132,9 +146,8 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
         stars.append(int(score))
 
     hills = []
-    for i, h in enumerate(r.items(data, "hills")):
-        p = f"hills[{i}]"
-        verts = r.key(r.obj(h, p), "vertices", p)
+    for h, p in r.objects(data, "hills"):
+        verts = r.key(h, "vertices", p)
         if not isinstance(verts, list):
             raise r.fail(f"{p}.vertices", "expected a list of [x, y] points")
         pts = []
@@ -144,63 +157,31 @@ def from_dict(data: Any, source: str = "<level>") -> Level:
             pts.append((r.value(v[0], f"{p}.vertices[{j}][0]"), r.value(v[1], f"{p}.vertices[{j}][1]")))
         hills.append(Hill(tuple(pts)))
 
-    platforms = []
-    for i, o in enumerate(r.items(data, "platforms")):
-        p = f"platforms[{i}]"
-        o = r.obj(o, p)
-        platforms.append(
-            Platform(
-                r.number(o, "x", p),
-                r.number(o, "y", p),
-                r.number(o, "width", p),
-                r.number(o, "height", p),
-                r.number(o, "rotation", p, 0.0, signed=True),
-            )
+    platforms = tuple(
+        Platform(
+            r.number(o, "x", p),
+            r.number(o, "y", p),
+            r.number(o, "width", p),
+            r.number(o, "height", p),
+            r.rotation(o, p),
         )
-    blocks = []
-    for i, o in enumerate(r.items(data, "blocks")):
-        p = f"blocks[{i}]"
-        o = r.obj(o, p)
-        blocks.append(
-            Block(
-                r.choice(o, "shape", p, tuple(BLOCKS), "shape"),
-                r.choice(o, "material", p, MATERIALS, "material"),
-                r.number(o, "x", p),
-                r.number(o, "y", p),
-                r.number(o, "rotation", p, 0.0, signed=True),
-            )
+        for o, p in r.objects(data, "platforms")
+    )
+    blocks = tuple(
+        Block(
+            r.choice(o, "shape", p, tuple(BLOCKS), "shape"),
+            r.choice(o, "material", p, MATERIALS, "material"),
+            *r.placed(o, p),
         )
-    pigs = []
-    for i, o in enumerate(r.items(data, "pigs")):
-        p = f"pigs[{i}]"
-        o = r.obj(o, p)
-        pigs.append(
-            Pig(
-                r.choice(o, "size", p, PIG_SIZES, "pig size"),
-                r.number(o, "x", p),
-                r.number(o, "y", p),
-                r.number(o, "rotation", p, 0.0, signed=True),
-            )
-        )
-    tnt = []
-    for i, o in enumerate(r.items(data, "tnt")):
-        p = f"tnt[{i}]"
-        o = r.obj(o, p)
-        tnt.append(Tnt(r.number(o, "x", p), r.number(o, "y", p), r.number(o, "rotation", p, 0.0, signed=True)))
+        for o, p in r.objects(data, "blocks")
+    )
+    pigs = tuple(
+        Pig(r.choice(o, "size", p, PIG_SIZES, "pig size"), *r.placed(o, p)) for o, p in r.objects(data, "pigs")
+    )
+    tnt = tuple(Tnt(*r.placed(o, p)) for o, p in r.objects(data, "tnt"))
 
     level = Level(
-        name,
-        world,
-        sling,
-        tuple(birds),
-        tuple(stars),
-        tuple(hills),
-        tuple(platforms),
-        tuple(blocks),
-        tuple(pigs),
-        tuple(tnt),
-        source,
-        physics,
+        name, world, sling, tuple(birds), tuple(stars), tuple(hills), platforms, blocks, pigs, tnt, source, physics
     )
     validate(level)
     return level
