@@ -58,6 +58,7 @@ ALL_BIRDS = ["red", "blue", "yellow", "white", "black"]
 
 
 def make_level(**extra):
+    """A 21 x 12 world with a red bird and a small pig at x = 15; ``extra`` sets or replaces top-level fields."""
     data = {
         "version": 1,
         "world": {"width": 21, "height": 12, "ground": 1.0},

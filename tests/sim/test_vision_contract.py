@@ -16,10 +16,10 @@ import pytest
 
 from arena.sim.birds import World, load_bundled
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import bird_object, level_objects
 from arena.sim.birds.render import queue_layout, render
 from arena.vision import palette
+from tests.sim.test_render import make_level
 
 # the 2014 MBR vision
 WHITE_BOX_ROWS = (60, 385)  # findWhiteBirdsMBRs drops a box whose y lies outside
@@ -35,6 +35,8 @@ SQUARE = 3  # findTrajectory: |width - height| of a dot at most 3
 CHAIN = 30  # each dot within 30 px of the previous one, from the reference point
 REF_OFFSET = (0.188, 0.156)  # reference point: sling box corner + these shares of its height
 SCAN_LEFT = 50  # findComponents seeds no blob left of column 50
+
+FAR_PIG = [{"size": "small", "x": 18, "y": 1.25}]  # the small pig of these tests' levels
 
 
 def codes(img: np.ndarray) -> np.ndarray:
@@ -86,16 +88,7 @@ def test_queued_birds_reach_the_real_shape_scan():
 
 @pytest.mark.parametrize("dx, dy", [(0.0, 0.0), (0.5, 0.5), (0.25, 0.75), (0.9, 0.1)])
 def test_blue_bird_is_a_tiny_blob_with_a_beak(dx, dy):
-    level = from_dict(
-        {
-            "version": 1,
-            "world": {"width": 21, "height": 12, "ground": 1.0},
-            "sling": {"x": 3, "y": 1},
-            "birds": ["red"],
-            "stars": [1],
-            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
-        }
-    )
+    level = make_level(pigs=FAR_PIG)
     bird = bird_object(9, "blue", 10 + dx / 40, 7 + dy / 40, 0.0)
     img = render(level, [bird], [], 0)
     body = (img == palette.BIRD["blue"]).all(2)
@@ -117,21 +110,14 @@ def test_blue_birds_of_a_level_all_within_the_blob_size():
     "material, codes_of_material", [("wood", (481, 408, 417)), ("ice", (311, 247, 183)), ("stone", (365,))]
 )
 def test_touching_blocks_are_split_by_an_outline_of_no_class_colour(material, codes_of_material):
-    level = from_dict(
-        {
-            "version": 1,
-            "world": {"width": 21, "height": 12, "ground": 1.0},
-            "sling": {"x": 3, "y": 1},
-            "birds": ["red"],
-            "stars": [1],
-            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
-            "blocks": [
-                {"shape": "RectSmall", "material": material, "x": 10, "y": 1.11},
-                {"shape": "RectSmall", "material": material, "x": 10, "y": 1.33},
-                {"shape": "RectSmall", "material": material, "x": 12, "y": 1.11},
-                {"shape": "RectSmall", "material": material, "x": 12.85, "y": 1.11},
-            ],
-        }
+    level = make_level(
+        pigs=FAR_PIG,
+        blocks=[
+            {"shape": "RectSmall", "material": material, "x": 10, "y": 1.11},
+            {"shape": "RectSmall", "material": material, "x": 10, "y": 1.33},
+            {"shape": "RectSmall", "material": material, "x": 12, "y": 1.11},
+            {"shape": "RectSmall", "material": material, "x": 12.85, "y": 1.11},
+        ],
     )
     img = render(level, level_objects(level), ["red"], 0)
     edge = palette.BLOCK_EDGE[material]
@@ -143,16 +129,7 @@ def test_touching_blocks_are_split_by_an_outline_of_no_class_colour(material, co
 
 
 def test_trajectory_dots_for_both_visions():
-    level = from_dict(
-        {
-            "version": 1,
-            "world": {"width": 21, "height": 12, "ground": 1.0},
-            "sling": {"x": 3, "y": 1},
-            "birds": ["red"],
-            "stars": [1],
-            "pigs": [{"size": "small", "x": 18, "y": 1.25}],
-        }
-    )
+    level = make_level(pigs=FAR_PIG)
     cam = Camera.of(level)
     x0, y0 = cam.to_world(*cam.reference_point)
     path = [(x0 + 0.05 * k, y0 + 0.05 * k - 0.0003 * k * k) for k in range(160)]  # up at 45 degrees
