@@ -56,39 +56,27 @@ def test_save_load_round_trip(tmp_path):
     assert np.array_equal(back.q, agent.q) and back.episodes == 12 and back.config.epsilon == 0.2
 
 
-def test_bad_model_files(tmp_path):
-    with pytest.raises(ModelFileError, match="no such file"):
-        RLPacman.load(tmp_path / "none.npz")
-    junk = tmp_path / "junk.npz"
-    junk.write_bytes(b"not a zip")
-    with pytest.raises(ModelFileError, match="not a readable"):
-        RLPacman.load(junk)
-    other = tmp_path / "other.npz"
-    np.savez(other, format=np.str_("angryber"), version=np.int64(1))
-    with pytest.raises(ModelFileError, match="'angryber' file"):
-        RLPacman.load(other)
-    small = tmp_path / "small.npz"
-    np.savez(
-        small,
-        format=np.str_("rl-pacman"),
-        version=np.int64(1),
-        q=np.zeros((10, 4)),
-        episodes=np.int64(0),
-        config=np.str_("{}"),
-    )
-    with pytest.raises(ModelFileError, match="shape"):
-        RLPacman.load(small)
-    keys = tmp_path / "keys.npz"
-    np.savez(
-        keys,
-        format=np.str_("rl-pacman"),
-        version=np.int64(1),
-        q=np.zeros((2048, 4)),
-        episodes=np.int64(0),
-        config=np.str_('{"beta": 1}'),
-    )
-    with pytest.raises(ModelFileError, match="hyper-parameters"):
-        RLPacman.load(keys)
+def write_table(path, q: np.ndarray, config: str = "{}") -> None:
+    """An rl-pacman model file with the Q table ``q`` and the hyper-parameters ``config``."""
+    np.savez(path, format=np.str_("rl-pacman"), version=np.int64(1), q=q, episodes=np.int64(0), config=np.str_(config))
+
+
+@pytest.mark.parametrize(
+    "write, match",
+    [
+        (lambda path: None, "no such file"),
+        (lambda path: path.write_bytes(b"not a zip"), "not a readable"),
+        (lambda path: np.savez(path, format=np.str_("angryber"), version=np.int64(1)), "'angryber' file"),
+        (lambda path: write_table(path, np.zeros((10, 4))), "shape"),
+        (lambda path: write_table(path, np.zeros((2048, 4)), '{"beta": 1}'), "hyper-parameters"),
+    ],
+    ids=["missing", "junk", "other-format", "small-table", "unknown-key"],
+)
+def test_bad_model_files(tmp_path, write, match):
+    path = tmp_path / "model.npz"
+    write(path)
+    with pytest.raises(ModelFileError, match=match):
+        RLPacman.load(path)
 
 
 def test_the_shipped_table_loads():
