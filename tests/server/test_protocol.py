@@ -270,19 +270,14 @@ def test_screenshot_header_rejects_nonsense():
             p.decode_screenshot_header(hx(bad))
 
 
+#: the 2014 game states, 0-7 (docs/protocol.md section 6)
+GAME_STATES = ["UNKNOWN", "MAIN_MENU", "EPISODE_MENU", "LEVEL_SELECTION", "LOADING", "PLAYING", "WON", "LOST"]
+
+
 def test_state_reply():
     assert p.decode_state(hx("05")) is GameState.PLAYING
     assert p.decode_state(hx("00")) is GameState.UNKNOWN
-    assert [p.decode_state(bytes([k])).name for k in range(8)] == [
-        "UNKNOWN",
-        "MAIN_MENU",
-        "EPISODE_MENU",
-        "LEVEL_SELECTION",
-        "LOADING",
-        "PLAYING",
-        "WON",
-        "LOST",
-    ]
+    assert [p.decode_state(bytes([k])).name for k in range(8)] == GAME_STATES
     with pytest.raises(ValueError):
         p.decode_state(hx("08"))
 

@@ -13,6 +13,7 @@ from arena.server import sb_protocol as sb
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, Fixed, Pack
 from arena.sim.birds import LEVELS
+from tests.server.test_protocol import GAME_STATES
 from tests.server.test_server import Raw
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
@@ -103,15 +104,8 @@ def test_golden_replies_decode():
     assert sb.decode_state(hx("0d")) is sb.State.EVALUATION_TERMINATED
     assert [(s.value, s.name) for s in sb.State] == list(
         enumerate(
-            [  # docs/protocol.md section 6
-                "UNKNOWN",
-                "MAIN_MENU",
-                "EPISODE_MENU",
-                "LEVEL_SELECTION",
-                "LOADING",
-                "PLAYING",
-                "WON",
-                "LOST",
+            GAME_STATES  # docs/protocol.md section 6: the 2014 states, then 8-13
+            + [
                 "NEWTESTSET",
                 "NEWTRAININGSET",
                 "RESUMETRAINING",
