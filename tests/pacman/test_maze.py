@@ -92,11 +92,15 @@ def test_error_names_file_and_tile():
     assert str(e.value) == "bad.txt at (col 3, row 1): pill not reachable from the start tile"
 
 
-def test_cs188_import(tmp_path):
-    text = "%%%%%%%%\n%P..o G%\n%.%%%%.%\n%....G.%\n%%%%%%%%\n"
-    path = tmp_path / "tiny.lay"
+def load_layout(folder, text: str):
+    """``load_maze`` of a CS188 layout file (.lay) holding ``text``."""
+    path = folder / "maze.lay"
     path.write_text(text)
-    m = load_maze(path)
+    return load_maze(path)
+
+
+def test_cs188_import(tmp_path):
+    m = load_layout(tmp_path, "%%%%%%%%\n%P..o G%\n%.%%%%.%\n%....G.%\n%%%%%%%%\n")
     assert (m.width, m.height, m.start) == (8, 5, (1, 1))
     assert m.ghost_homes == ((6, 1), (5, 3))
     assert m.ghost_exits == m.ghost_homes  # no house: released where they start
@@ -105,9 +109,7 @@ def test_cs188_import(tmp_path):
 
 def test_cs188_trailing_spaces_are_stripped_as_cs188_does(tmp_path):
     # the shape of minimaxClassic: spaces after the closing wall on some lines
-    path = tmp_path / "spaces.lay"
-    path.write_text("%%%%%%  \n%P..G%   \n% %% % \n%o...%\n%%%%%%\t\n")
-    m = load_maze(path)
+    m = load_layout(tmp_path, "%%%%%%  \n%P..G%   \n% %% % \n%o...%\n%%%%%%\t\n")
     assert (m.width, m.height) == (6, 5)
     assert m.start == (1, 1) and m.ghost_homes == ((4, 1),)
     assert m.floor >= {(1, 2), (4, 2)} and (2, 2) in m.walls
@@ -116,9 +118,7 @@ def test_cs188_trailing_spaces_are_stripped_as_cs188_does(tmp_path):
 
 def test_cs188_reads_each_row_to_the_first_rows_width(tmp_path):
     # the shape of capsuleClassic: the last row one character longer than the first
-    path = tmp_path / "longer.lay"
-    path.write_text("%%%%%\n%P.o%\n%%%%%%\n")
-    m = load_maze(path)
+    m = load_layout(tmp_path, "%%%%%\n%P.o%\n%%%%%%\n")
     assert (m.width, m.height) == (5, 3)
     assert (5, 2) not in m.walls and len(m.walls) == 12
     # whatever lies beyond the first row's width is not read at all (CS188 ignores it)
