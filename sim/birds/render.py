@@ -272,6 +272,12 @@ def _draw_egg(img: np.ndarray, cam: Camera, o: GameObject) -> None:
     _disc(img, cx, cy, max(2.0, o.radius * cam.ppu), palette.EGG)
 
 
+def _draw_terrain(img: np.ndarray, cam: Camera, o: GameObject) -> None:
+    """A hill (any simple polygon) or a platform (convex) in the terrain colours."""
+    pts = [cam.to_screen(x, y) for x, y in o.vertices]
+    _polygon(img, pts, palette.TERRAIN, palette.TERRAIN_EDGE, convex=o.kind == "platform")
+
+
 _DRAW = {"block": _draw_block, "tnt": _draw_tnt, "pig": _draw_pig, "bird": _draw_bird, "egg": _draw_egg}
 
 # --------------------------------------------------------------------------- sling, queue, overlays
@@ -417,13 +423,7 @@ def render(
     img = np.full((H, W), _packed(palette.SKY), "<u4")
     img[max(0, math.ceil(cam.to_screen(0.0, level.world.ground)[1] - 0.5)) :] = _packed(palette.GROUND)
     for t in terrain_objects(level):
-        _polygon(
-            img,
-            [cam.to_screen(x, y) for x, y in t.vertices],
-            palette.TERRAIN,
-            palette.TERRAIN_EDGE,
-            convex=t.kind == "platform",
-        )
+        _draw_terrain(img, cam, t)
     _draw_trajectory(img, cam, trajectory)
     for o in sorted((o for o in objects if o.kind in _DRAW), key=lambda o: _ORDER[o.kind]):
         _DRAW[o.kind](img, cam, o)
@@ -439,16 +439,7 @@ def colour_shares(obj: GameObject, cam: Camera) -> list[tuple[RGB, float]]:
     first: the object drawn alone (terrain in its terrain colours), as a sprite's colour map."""
     blank = 0xFF000000  # no palette colour has this alpha byte
     img = np.full((H, W), blank, "<u4")
-    if obj.kind in _DRAW:
-        _DRAW[obj.kind](img, cam, obj)
-    else:
-        _polygon(
-            img,
-            [cam.to_screen(x, y) for x, y in obj.vertices],
-            palette.TERRAIN,
-            palette.TERRAIN_EDGE,
-            convex=obj.kind == "platform",
-        )
+    _DRAW.get(obj.kind, _draw_terrain)(img, cam, obj)
     values, counts = np.unique(img[img != blank], return_counts=True)
     total = counts.sum()
     return [
