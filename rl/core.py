@@ -269,6 +269,15 @@ class EpsilonGreedy:
             return action
         return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
 
+    def sarsa_next_value(self, t: Transition) -> float:
+        """SARSA's Q(s', a'): a' drawn epsilon-greedily now (the next ``act`` takes it); 0 at the end
+        of an episode, and max_a Q(s', a) when it is truncated (bootstrapping from the greedy value)."""
+        if not t.done:
+            q_next = self.q_values(t.next_state)
+            self._next_action = epsilon_greedy(q_next, self.epsilon, self.rng)
+            return q_next[self._next_action]
+        return self.q_values(t.next_state).max() if t.truncated else 0.0
+
 
 def epsilon_greedy(values: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
     """With probability epsilon a uniform action, else the argmax (ties broken at random)."""

@@ -126,7 +126,7 @@ class TDLambda(_Linear):
 class _LinearQ(EpsilonGreedy, _Linear):
     """Q(s, a) = phi(s, a)^T w (Eq. 1.4.3) with epsilon-greedy behaviour."""
 
-    def __init__(self, features: StateAction, config: TDConfig, seed: int | None):
+    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
         super().__init__(features.dim, config, seed)
         self.phi = features
         self.n_actions = features.n_actions
@@ -146,20 +146,10 @@ class _LinearQ(EpsilonGreedy, _Linear):
 class SarsaLambda(_LinearQ):
     """SARSA(lambda): delta = r + gamma Q(s', a') - Q(s, a) with a' the next behaviour action."""
 
-    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
-        super().__init__(features, config, seed)
-
     def observe(self, t: Transition) -> None:
         c = self.config
         phi = self.phi(t.state, t.action)
-        q_next = 0.0
-        if not t.done:
-            q_next_all = self.q_values(t.next_state)
-            self._next_action = epsilon_greedy(q_next_all, self.epsilon, self.rng)
-            q_next = q_next_all[self._next_action]
-        elif t.truncated:  # bootstrap from the greedy value of the unfinished episode
-            q_next = self.q_values(t.next_state).max()
-        delta = td_error(t.reward, phi @ self.w, q_next, c.gamma, t.terminated)
+        delta = td_error(t.reward, phi @ self.w, self.sarsa_next_value(t), c.gamma, t.terminated)
         self.e = decay_trace(self.e, phi, c.gamma * c.lam, c.trace)
         self.w += self.alpha * delta * self.e
         self._end_of_transition(t)
@@ -167,9 +157,6 @@ class SarsaLambda(_LinearQ):
 
 class QLearning(_LinearQ):
     """Q-learning, Eq. 1.4.4: w <- w + eta (r + gamma max_a Q(s', a) - Q(s, a)) phi(s, a)."""
-
-    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
-        super().__init__(features, config, seed)
 
     def observe(self, t: Transition) -> None:
         phi = self.phi(t.state, t.action)
@@ -180,9 +167,6 @@ class QLearning(_LinearQ):
 
 class WatkinsQLambda(_LinearQ):
     """Watkins' Q(lambda): the Q-learning target, traces decayed while a' is greedy, cut otherwise."""
-
-    def __init__(self, features: StateAction, config: TDConfig = TDConfig(), seed: int | None = None):
-        super().__init__(features, config, seed)
 
     def observe(self, t: Transition) -> None:
         c = self.config
@@ -247,14 +231,7 @@ class TabularSarsaLambda(EpsilonGreedy):
     def observe(self, t: Transition) -> None:
         c = self.config
         s, a = int(t.state), int(t.action)
-        q_next = 0.0
-        if not t.done:
-            q_next_all = self.q[int(t.next_state)]
-            self._next_action = epsilon_greedy(q_next_all, self.epsilon, self.rng)
-            q_next = q_next_all[self._next_action]
-        elif t.truncated:
-            q_next = self.q[int(t.next_state)].max()
-        delta = td_error(t.reward, self.q[s, a], q_next, c.gamma, t.terminated)  # Eq. 6.3.3
+        delta = td_error(t.reward, self.q[s, a], self.sarsa_next_value(t), c.gamma, t.terminated)  # Eq. 6.3.3
         if c.trace == "replacing":  # Eq. 6.3.5
             self.e[s] = 0.0
             self.e[s, a] = 1.0
