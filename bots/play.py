@@ -86,6 +86,7 @@ def play(
         client.connect()
     except OSError as e:
         raise OSError(f"cannot reach the server at {host}:{port}: {e}") from e
+    player = _Player(client, agent, patience, wait, say)
     with client:
         try:
             config = client.configure(team)
@@ -97,7 +98,7 @@ def play(
                 result = LevelResult(level)
                 results.append(result)
                 spent = _budget(result, shot_budget, retries, clock, level_seconds)
-                _play_level(client, agent, result, retries, patience, wait, say, spent)
+                player.level(result, retries, spent)
         except TimeUp:
             say("the round's time is up")
         except (ConnectionClosed, ServerTimeout) as e:
@@ -122,83 +123,78 @@ def _budget(
     return lambda: result.shots >= shots or clock() - start >= level_seconds
 
 
-def _play_level(
-    client: BirdsClient,
-    agent: Agent,
-    result: LevelResult,
-    retries: int,
-    patience: int,
-    wait: float,
-    say: Callable[[str], None],
-    spent: Callable[[], bool],
-) -> None:
-    level = result.level
-    if not client.load_level(level):
-        raise _Stop(f"the server refused to load level {level}")
-    while result.attempts <= retries and not result.won and not spent():
-        result.attempts += 1
-        if result.attempts > 1 and not client.restart_level():
-            raise _Stop(f"the server refused to restart level {level}")
-        agent.level_started(level)
-        state, score = _attempt(client, agent, result, patience, wait, say, spent)
-        if state is GameState.WON:
-            result.won, result.best_score = True, max(result.best_score, score)
-        say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
+@dataclass
+class _Player:
+    """An agent at a server: how long it waits for a shot (``patience`` screenshots ``wait`` s
+    apart) and where its lines go (``say``)."""
 
+    client: BirdsClient
+    agent: Agent
+    patience: int
+    wait: float
+    say: Callable[[str], None]
 
-def _attempt(
-    client: BirdsClient,
-    agent: Agent,
-    result: LevelResult,
-    patience: int,
-    wait: float,
-    say: Callable[[str], None],
-    spent: Callable[[], bool],
-) -> tuple[GameState, int]:
-    """One attempt at the level, to WON, LOST, a stall or the level's budget spent;
-    the final state and score."""
-    shots, score, fruitless = 0, 0, 0
-    state = client.state()
-    while shots < MAX_SHOTS and not spent():
-        if state in (GameState.WON, GameState.LOST):
+    def level(self, result: LevelResult, retries: int, spent: Callable[[], bool]) -> None:
+        """The level of ``result``: attempts until it is won, ``retries`` restarts are used or the budget is spent."""
+        client, level = self.client, result.level
+        if not client.load_level(level):
+            raise _Stop(f"the server refused to load level {level}")
+        while result.attempts <= retries and not result.won and not spent():
+            result.attempts += 1
+            if result.attempts > 1 and not client.restart_level():
+                raise _Stop(f"the server refused to restart level {level}")
+            self.agent.level_started(level)
+            state, score = self.attempt(result, spent)
+            if state is GameState.WON:
+                result.won, result.best_score = True, max(result.best_score, score)
+            self.say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
+
+    def attempt(self, result: LevelResult, spent: Callable[[], bool]) -> tuple[GameState, int]:
+        """One attempt at the level, to WON, LOST, a stall or the level's budget spent;
+        the final state and score."""
+        client, agent, say = self.client, self.agent, self.say
+        shots, score, fruitless = 0, 0, 0
+        state = client.state()
+        while shots < MAX_SHOTS and not spent():
+            if state in (GameState.WON, GameState.LOST):
+                return state, client.level_score()
+            if state is not GameState.PLAYING:  # a menu: the 2014 agent reloads the level
+                client.load_level(result.level)
+                agent.level_started(result.level)
+                shots, score = 0, 0
+            frame = client.screenshot()
+            seen = time.perf_counter()
+            scene = segment(frame)
+            vision_done = time.perf_counter()
+            decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
+            if decision is not None:
+                sent = time.perf_counter()
+                if client.shoot(*decision.shot):
+                    fruitless = 0
+                    shots += 1
+                    result.shots += 1
+                    result.decision_ms.append((sent - seen) * 1000)
+                    result.vision_ms.append((vision_done - seen) * 1000)
+                    new_score, state = client.level_score(), client.state()
+                    agent.observe(Outcome(new_score - score, state, new_score))
+                    say(
+                        f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
+                        f"+{new_score - score} = {new_score}, {state.name} "
+                        f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
+                    )
+                    score = new_score
+                    continue
+            fruitless += 1
+            why = "no sling" if scene.sling is None else "no shot" if decision is None else "shot rejected"
+            if fruitless >= self.patience:
+                say(f"level {result.level} attempt {result.attempts}: {why} {fruitless} times, restarting")
+                result.stalls += 1
+                return GameState.LOST, score
+            time.sleep(self.wait)
+            state = client.state()  # a win may have come late
+        if state in (GameState.WON, GameState.LOST):  # the last shot the budget allowed ended it
             return state, client.level_score()
-        if state is not GameState.PLAYING:  # a menu: the 2014 agent reloads the level
-            client.load_level(result.level)
-            agent.level_started(result.level)
-            shots, score = 0, 0
-        frame = client.screenshot()
-        seen = time.perf_counter()
-        scene = segment(frame)
-        vision_done = time.perf_counter()
-        decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
-        if decision is not None:
-            sent = time.perf_counter()
-            if client.shoot(*decision.shot):
-                fruitless = 0
-                shots += 1
-                result.shots += 1
-                result.decision_ms.append((sent - seen) * 1000)
-                result.vision_ms.append((vision_done - seen) * 1000)
-                new_score, state = client.level_score(), client.state()
-                agent.observe(Outcome(new_score - score, state, new_score))
-                say(
-                    f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
-                    f"+{new_score - score} = {new_score}, {state.name} "
-                    f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
-                )
-                score = new_score
-                continue
-        fruitless += 1
-        why = "no sling" if scene.sling is None else "no shot" if decision is None else "shot rejected"
-        if fruitless >= patience:
-            say(f"level {result.level} attempt {result.attempts}: {why} {fruitless} times, restarting")
-            result.stalls += 1
-            return GameState.LOST, score
-        time.sleep(wait)
-        state = client.state()  # a win may have come late
-    if state in (GameState.WON, GameState.LOST):  # the last shot the budget allowed ended it
-        return state, client.level_score()
-    return GameState.LOST, score
+        return GameState.LOST, score
 
 
 def summary(results: list[LevelResult]) -> str:
