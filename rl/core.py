@@ -113,6 +113,12 @@ def check_batch(where: str, states, actions, state_dim: int, n_actions: int) -> 
     return states, actions
 
 
+def uniform_noise(rng: np.random.Generator, width: float, n: int) -> np.ndarray:
+    """``n`` draws of U[-width, width] from ``rng`` (a batch step's noise); zeros, drawing nothing, when
+    ``width`` is 0."""
+    return rng.uniform(-width, width, size=n) if width else np.zeros(n)
+
+
 @runtime_checkable
 class Agent(Protocol):
     """act (behaviour policy) / observe (learn from one transition) / greedy policy."""

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from arena.rl.core import EpisodeMixin, Step, check_batch
+from arena.rl.core import EpisodeMixin, Step, check_batch, uniform_noise
 from arena.rl.domains.ops import SCALAR
 
 
@@ -116,11 +116,7 @@ class MountainCar(EpisodeMixin):
         c = self.config
         states, actions = check_batch("MountainCar.step_batch", states, actions, 2, self.n_actions)
         if noise is None:
-            noise = (
-                rng.uniform(-c.action_noise, c.action_noise, size=len(actions))
-                if c.action_noise
-                else np.zeros(len(actions))
-            )
+            noise = uniform_noise(rng, c.action_noise, len(actions))
         p, u = car_dynamics(states[:, 0], states[:, 1], actions - 1.0 + noise, c, np)
         terminated = at_goal(p, u, c)
         return np.column_stack([p, u]), np.where(terminated, c.goal_reward, -1.0), terminated

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from arena.rl.core import EpisodeMixin, Step, check_batch
+from arena.rl.core import EpisodeMixin, Step, check_batch, uniform_noise
 from arena.rl.domains.ops import SCALAR
 
 MAX_THETA_DOT = 30.0
@@ -116,11 +116,7 @@ class InvertedPendulum(EpisodeMixin):
         c = self.config
         states, actions = check_batch("InvertedPendulum.step_batch", states, actions, 2, self.n_actions)
         if noise is None:
-            noise = (
-                rng.uniform(-c.force_noise, c.force_noise, size=len(actions))
-                if c.force_noise
-                else np.zeros(len(actions))
-            )
+            noise = uniform_noise(rng, c.force_noise, len(actions))
         u = np.asarray(c.forces)[actions] + noise
         theta, theta_dot = integrate(states[:, 0], states[:, 1], u, c, np)
         down = fallen(theta)
