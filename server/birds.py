@@ -109,18 +109,12 @@ class Connection(RecordedConnection):
 
     def setup(self) -> None:
         self.config = self.server.config
-        self.open_record(self.config.record_dir, "")
+        c = self.config
+        self.open_record(
+            c.record_dir, "", levels=[str(path) for path in c.levels], seed=c.seed, shot_noise=c.shot_noise
+        )
         self.science_birds: bool | None = None  # the dialect, set by the first configure
-        self.game = BirdsGame(
-            self.config.levels, self.config.seed, self.config.realtime, self.config.shot_noise, stream=self.number
-        )
-        self.record(
-            "connect",
-            peer=f"{self.client_address[0]}:{self.client_address[1]}",
-            levels=[str(path) for path in self.config.levels],
-            seed=self.config.seed,
-            shot_noise=self.config.shot_noise,
-        )
+        self.game = BirdsGame(c.levels, c.seed, c.realtime, c.shot_noise, stream=self.number)
 
     def finish(self) -> None:
         self.game.settle()  # a shot in flight still counts

@@ -83,7 +83,9 @@ class RecordedConnection(socketserver.BaseRequestHandler):
         (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
         raise NotImplementedError
 
-    def open_record(self, folder: Path | None, kind: str) -> None:
+    def open_record(self, folder: Path | None, kind: str, **connect) -> None:
+        """Number the connection and open its record in ``folder`` (None: no record), whose first
+        event, "connect", has the client's address (``peer``) and ``connect``."""
         self.number = self.server.next_connection()
         self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         if folder is not None:
@@ -91,6 +93,7 @@ class RecordedConnection(socketserver.BaseRequestHandler):
             name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
             self.record_file = open(folder / name, "w", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
             self._record_lock = threading.Lock()
+        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}", **connect)
 
     def record(self, event: str, **fields) -> None:
         """One JSON line per event, flushed at once (whole lines, from any thread)."""

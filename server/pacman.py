@@ -125,21 +125,21 @@ class PacmanConnection(RecordedConnection):
 
     def setup(self) -> None:
         self.config = self.server.config
-        self.open_record(self.config.record_dir, "pacman-")
+        c = self.config
+        self.open_record(
+            c.record_dir,
+            "pacman-",
+            mazes=[str(m) for m in c.mazes],
+            maze_texts=self.server.maze_texts,
+            rules=c.rules,
+            ghosts=c.ghosts,
+            realtime=c.realtime,
+        )
         self.lock = threading.Lock()
         self.games = 0
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer: Renderer | None = None
-        self.record(
-            "connect",
-            peer=f"{self.client_address[0]}:{self.client_address[1]}",
-            mazes=[str(m) for m in self.config.mazes],
-            maze_texts=self.server.maze_texts,
-            rules=self.config.rules,
-            ghosts=self.config.ghosts,
-            realtime=self.config.realtime,
-        )
         self.new_game(0)
         self.closed = threading.Event()
         if self.config.realtime:
