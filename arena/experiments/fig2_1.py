@@ -20,6 +20,7 @@ import numpy as np
 
 from arena.experiments import Claim
 from arena.experiments.chart import Panel
+from arena.experiments.common import DOMAINS
 from arena.experiments.fig4_2 import optimal_share_after
 from arena.experiments.runner import Unit
 from arena.rl.core import run_episode
@@ -32,7 +33,6 @@ from arena.rl.rvmtd import RVMTD, RVMTDConfig
 NAME = "fig2.1"
 TITLE = "Fig. 2.1: RVMTD and GPTD (kernel SARSA)"
 METHODS = ("RVMTD", "GPTD")
-DOMAINS = ("mountain car", "pendulum")
 
 
 @dataclass(frozen=True)
