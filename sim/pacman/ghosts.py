@@ -55,6 +55,11 @@ class GhostPolicy(Protocol):
         ...
 
 
+def _uniform_choice(options: Sequence[int], rng: random.Random) -> int:
+    """One of ``options``, uniformly, from one ``rng.random()`` draw."""
+    return options[int(rng.random() * len(options))]
+
+
 def _by_distance(game: Board, node: int, options: tuple[int, ...], target: int, away: bool) -> int:
     """The option whose next tile is nearest ``target`` (farthest if ``away``); the first on a tie."""
     nbr, dist = game.graph.nbr[node], game.graph.dist
@@ -102,7 +107,7 @@ class ThesisGhost:
     def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         if game.edible[ghost] <= 0 and rng.random() < self.p_chase:
             return straight_line(game, node, options, game.pac)
-        return options[int(rng.random() * len(options))]
+        return _uniform_choice(options, rng)
 
 
 class ShortestPathGhost:
@@ -117,14 +122,14 @@ class ShortestPathGhost:
     def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
         if rng.random() < self.p_chase:
             return _by_distance(game, node, options, game.pac, game.edible[ghost] > 0)
-        return options[int(rng.random() * len(options))]
+        return _uniform_choice(options, rng)
 
 
 class RandomGhost:
     name = "random"
 
     def choose(self, game: Board, ghost: int, node: int, options: tuple[int, ...], rng: random.Random) -> int:
-        return options[int(rng.random() * len(options))]
+        return _uniform_choice(options, rng)
 
 
 class EssexStarterGhost:
@@ -143,7 +148,7 @@ class EssexStarterGhost:
             return _by_distance(game, node, options, game.pac, True)
         if rng.random() < self.consistency:
             return _by_distance(game, node, options, game.pac, False)
-        return options[int(rng.random() * len(options))]
+        return _uniform_choice(options, rng)
 
 
 class DirectionalGhost:
@@ -165,8 +170,8 @@ class DirectionalGhost:
         best = [d for d, s in zip(options, scores) if s == target]
         p_best = self.prob_scared_flee if scared else self.prob_attack
         if rng.random() < p_best:
-            return best[int(rng.random() * len(best))]
-        return options[int(rng.random() * len(options))]
+            return _uniform_choice(best, rng)
+        return _uniform_choice(options, rng)
 
 
 POLICIES = {
