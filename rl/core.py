@@ -113,6 +113,12 @@ def check_batch(where: str, states, actions, state_dim: int, n_actions: int) -> 
     return states, actions
 
 
+def uniform_noise(rng: np.random.Generator, width: float, n: int) -> np.ndarray:
+    """``n`` draws of U[-width, width] from ``rng`` (a batch step's noise); zeros, drawing nothing, when
+    ``width`` is 0."""
+    return rng.uniform(-width, width, size=n) if width else np.zeros(n)
+
+
 @runtime_checkable
 class Agent(Protocol):
     """act (behaviour policy) / observe (learn from one transition) / greedy policy."""
@@ -268,6 +274,15 @@ class EpsilonGreedy:
             action, self._next_action = self._next_action, None
             return action
         return epsilon_greedy(self.q_values(state), self.epsilon, self.rng)
+
+    def sarsa_next_value(self, t: Transition) -> float:
+        """SARSA's Q(s', a'): a' drawn epsilon-greedily now (the next ``act`` takes it); 0 at the end
+        of an episode, and max_a Q(s', a) when it is truncated (bootstrapping from the greedy value)."""
+        if not t.done:
+            q_next = self.q_values(t.next_state)
+            self._next_action = epsilon_greedy(q_next, self.epsilon, self.rng)
+            return q_next[self._next_action]
+        return self.q_values(t.next_state).max() if t.truncated else 0.0
 
 
 def epsilon_greedy(values: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:

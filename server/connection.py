@@ -57,6 +57,15 @@ class GameServer(socketserver.ThreadingTCPServer):
     def handle_error(self, request, client_address) -> None:  # never crash on a connection
         log.exception("connection %s failed", client_address)
 
+    def serve_round(self, game: str, what: str) -> None:
+        """Announce the server (its ``game``, address, ``what`` it serves, the round) and serve until
+        interrupted (KeyboardInterrupt, after the server is closed; the caller says what the records kept)."""
+        with self:
+            host, port = self.server_address[:2]
+            limit = f", {self.round.time_limit} min" if self.round.time_limit else ""
+            log.info("arena %s server on %s:%d, %s, round %d%s", game, host, port, what, self.round.number, limit)
+            self.serve_forever()
+
 
 UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its client's unread bytes
 
@@ -74,7 +83,9 @@ class RecordedConnection(socketserver.BaseRequestHandler):
         (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
         raise NotImplementedError
 
-    def open_record(self, folder: Path | None, kind: str) -> None:
+    def open_record(self, folder: Path | None, kind: str, **connect) -> None:
+        """Number the connection and open its record in ``folder`` (None: no record), whose first
+        event, "connect", has the client's address (``peer``) and ``connect``."""
         self.number = self.server.next_connection()
         self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         if folder is not None:
@@ -82,6 +93,7 @@ class RecordedConnection(socketserver.BaseRequestHandler):
             name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
             self.record_file = open(folder / name, "w", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
             self._record_lock = threading.Lock()
+        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}", **connect)
 
     def record(self, event: str, **fields) -> None:
         """One JSON line per event, flushed at once (whole lines, from any thread)."""

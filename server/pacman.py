@@ -125,21 +125,21 @@ class PacmanConnection(RecordedConnection):
 
     def setup(self) -> None:
         self.config = self.server.config
-        self.open_record(self.config.record_dir, "pacman-")
+        c = self.config
+        self.open_record(
+            c.record_dir,
+            "pacman-",
+            mazes=[str(m) for m in c.mazes],
+            maze_texts=self.server.maze_texts,
+            rules=c.rules,
+            ghosts=c.ghosts,
+            realtime=c.realtime,
+        )
         self.lock = threading.Lock()
         self.games = 0
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer: Renderer | None = None
-        self.record(
-            "connect",
-            peer=f"{self.client_address[0]}:{self.client_address[1]}",
-            mazes=[str(m) for m in self.config.mazes],
-            maze_texts=self.server.maze_texts,
-            rules=self.config.rules,
-            ghosts=self.config.ghosts,
-            realtime=self.config.realtime,
-        )
         self.new_game(0)
         self.closed = threading.Event()
         if self.config.realtime:
@@ -346,16 +346,5 @@ class PacmanConnection(RecordedConnection):
 
 def serve(config: PacmanConfig) -> None:
     """Run the server until interrupted."""
-    with PacmanServer(config) as server:
-        host, port = server.server_address[:2]
-        log.info(
-            "arena pacman server on %s:%d, %d mazes, %s, %s, round %d%s",
-            host,
-            port,
-            len(config.mazes),
-            config.rules,
-            "real time" if config.realtime else "lock-step",
-            config.round,
-            f", {config.time_limit} min" if config.time_limit else "",
-        )
-        server.serve_forever()  # until Ctrl-C: the caller says what the records kept
+    clock = "real time" if config.realtime else "lock-step"
+    PacmanServer(config).serve_round("pacman", f"{len(config.mazes)} mazes, {config.rules}, {clock}")
