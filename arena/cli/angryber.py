@@ -61,12 +61,7 @@ def run_basis(args: argparse.Namespace) -> int:
 
 
 def _add_explain(sub: argparse._SubParsersAction) -> None:
-    p = add_command(
-        sub,
-        "explain",
-        "print AngryBER's scene tree, feasibility and UCB for a screenshot (thesis Table 7.1) and draw it",
-        EXPLAIN,
-    )
+    p = add_command(sub, "explain", "AngryBER's scene tree, feasibility and UCB for a screenshot (Table 7.1)", EXPLAIN)
     p.add_argument("image", metavar="SCREENSHOT", help="a screenshot (PNG, ...), normally 840 x 480")
     p.add_argument("--model", metavar="FILE", help="a learned model (default: the shipped one of --variant)")
     p.add_argument(

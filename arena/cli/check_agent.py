@@ -13,12 +13,7 @@ from arena.cli.options import add_command, add_seed
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(
-        subparsers,
-        "check-agent",
-        "play an agent for a few levels and report every breach of the agent contract",
-        __doc__,
-    )
+    p = add_command(subparsers, "check-agent", "play an agent; report every breach of its contract", __doc__)
     p.add_argument("agent", metavar="AGENT", help="path/to/bot.py[:Class], package.module:Class, or one of ours")
     p.add_argument("--levels", default=LEVELS, metavar="PACK[:LEVELS]", help="the levels played")
     p.add_argument(

@@ -11,9 +11,7 @@ from arena.demo import LEVELS, QUICK_LEVELS, run_demo
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(
-        subparsers, "demo", "the naive agent and AngryBER2 play a few bundled levels through the socket", __doc__
-    )
+    p = add_command(subparsers, "demo", "the naive agent and AngryBER2 play a few levels through the socket", __doc__)
     p.add_argument("--levels", default=LEVELS, metavar="PACK[:LEVELS]", help="a pack and the levels to play")
     p.add_argument(
         "--out", metavar="DIR", help="where the results, records and GIF go (default: a new temporary folder)"

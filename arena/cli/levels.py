@@ -225,9 +225,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", help="PNG file to write (default: <level>.png)")
     p.set_defaults(run=cmd_show)
 
-    p = add_command(
-        sub, "validate", "check level files and that every pig is in the planner's reach; exit status 1 if any is bad"
-    )
+    p = add_command(sub, "validate", "check level files and every pig's reach; exit status 1 if any is bad")
     p.add_argument("paths", nargs="+", metavar="PATH", help="level files, folders or bundled packs")
     p.add_argument(
         "--strict",

@@ -15,12 +15,7 @@ from arena.replay.verify import ReplayedGame, record_kind, replay, replay_pacman
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(
-        subparsers,
-        "replay",
-        "re-simulate a game server's record, list every shot and report what differs (exit 1)",
-        __doc__,
-    )
+    p = add_command(subparsers, "replay", "re-simulate a record, list every shot, report what differs", __doc__)
     p.add_argument(
         "record",
         help="a .jsonl record of 'arena serve birds --record DIR' or "

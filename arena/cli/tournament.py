@@ -20,9 +20,7 @@ from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_to
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    t = add_command(
-        subparsers, "tournament", "bots against each other over level packs, resumable (Tables 7.2-7.3)", __doc__
-    )
+    t = add_command(subparsers, "tournament", "bots against each other over level packs (Table 7.2)", __doc__)
     t.add_argument(
         "--bots",
         required=True,

@@ -31,9 +31,7 @@ from arena.sim.pacman import load_maze, resolve_maze
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    t = add_command(
-        subparsers, "train", "train an agent: angryber1/angryber2 (Sec. 7.4), rl-pacman (Sec. 6.4)", __doc__
-    )
+    t = add_command(subparsers, "train", "train angryber1/2 (Sec. 7.4), rl-pacman and its ensemble (Sec. 6.4)", __doc__)
     agents = add_subcommands(t, "variant", "AGENT")
     for variant in sorted(VARIANTS):
         v = add_command(agents, variant, f"train {variant} through the socket, the thesis' procedure (Sec. 7.4)")
