@@ -75,6 +75,10 @@ def add_workers(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster (default: a local Ray)")
 
 
+def add_chart_format(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--chart", choices=("png", "svg", "pdf"), default="png", help="the charts' file format")
+
+
 def positive(text: str) -> int:
     """A whole number from 1 up, for argparse."""
     try:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 
-from arena.cli.options import add_command, add_seed, add_subcommands, add_workers, positive
+from arena.cli.options import add_chart_format, add_command, add_seed, add_subcommands, add_workers, positive
 from arena.experiments import FIGURES, SCALES, run_figure
 from arena.progress import Tally
 
@@ -35,6 +35,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     add_seed(e, "the experiment's seed; every unit's is drawn from it")
     e.add_argument("-o", "--out", required=True, metavar="DIR", help="the figures' folder (made, or resumed)")
+    add_chart_format(e)
     e.set_defaults(run=run, kept=kept)
 
 
@@ -54,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
                 address=args.ray_address,
                 seed=args.seed,
                 progress=tell,
+                chart=f".{args.chart}",
             )
         for claim in done.claims:
             print("  " + claim.line())

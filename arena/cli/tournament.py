@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 
-from arena.cli.options import add_command, add_seed, add_workers, positive
+from arena.cli.options import add_chart_format, add_command, add_seed, add_workers, positive
 from arena.progress import Tally
 from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_tournament
 
@@ -53,6 +53,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="the servers' launch-angle noise (std, degrees; 0: exact)",
     )
     t.add_argument("-o", "--out", required=True, metavar="DIR", help="the tournament's folder (made, or resumed)")
+    add_chart_format(t)
     t.set_defaults(run=run, kept=kept)
 
 
@@ -69,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
         args.ray_address,
     )
     with Tally("tournament", "run") as tell:
-        summary = run_tournament(config, args.out, tell)
+        summary = run_tournament(config, args.out, tell, f".{args.chart}")
     print(summary.markdown())
     print(
         f"\n{summary.runs_played} runs played now, {summary.runs_skipped} found done; wrote "

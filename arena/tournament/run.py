@@ -228,13 +228,16 @@ def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress 
     return out
 
 
-def run_tournament(config: TournamentConfig, out_dir: str | Path, progress: Progress | None = None) -> Summary:
-    """Play (or resume) the tournament in ``out_dir`` and write its summary there, e.g.
+def run_tournament(
+    config: TournamentConfig, out_dir: str | Path, progress: Progress | None = None, chart: str = ".png"
+) -> Summary:
+    """Play (or resume) the tournament in ``out_dir`` and write its summary there (the charts as
+    ``chart``: .png, .svg or .pdf), e.g.
     ``run_tournament(TournamentConfig((Bot("naive"),), ("tutorial",), runs=1), "out")``."""
     out_dir = Path(out_dir)
     played = play_tournament(config, out_dir, progress)
     levels = {pack_label(pack): config.levels(pack) for pack in config.packs}
     summary = summarise(played.lines, [b.name for b in config.bots], levels)
     summary.runs_played, summary.runs_skipped = played.played, played.skipped
-    write_summary(summary, played.lines, levels, out_dir)
+    write_summary(summary, played.lines, levels, out_dir, chart)
     return summary

@@ -126,3 +126,14 @@ def test_ctrl_c_stops_a_tournament_cleanly_and_says_how_to_resume(tmp_path):
     assert f"every finished run is kept in {out}/results.jsonl; run the same command to resume" in err
     leftover = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
     assert not leftover, "no worker is left running"
+
+
+def test_charts_in_svg_on_request(tmp_path, capsys):
+    out = tmp_path / "t"
+    assert (
+        main(
+            ["tournament", "--bots", "naive", "--levels", "tutorial:1", "--runs", "1", "--chart", "svg", "-o", str(out)]
+        )
+        == 0
+    )
+    assert (out / "plots" / "wins.svg").read_text().lstrip().startswith("<?xml")
