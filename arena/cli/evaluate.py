@@ -23,12 +23,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e = add_command(subparsers, "eval", "evaluate an agent with the thesis' tables", __doc__)
     sub = add_subcommands(e, "evaluated", "AGENT")
     r = add_command(sub, "rl-pacman", "Tables 6.3 and 6.4 on pink, light blue and orange", __doc__)
-    r.add_argument(
-        "--agent",
-        choices=PACMAN_AGENTS,
-        default="rl-pacman",
-        help="rl-pacman, mcts (its target by tree search) or ensemble (tactics by UCB1)",
-    )
+    r.add_argument("--agent", choices=PACMAN_AGENTS, default="rl-pacman", help="the agent (docs/pacman.md)")
     r.add_argument("--model", metavar="FILE", help="RL-PacMan's Q-table (default: the one that ships)")
     r.add_argument("--ensemble", metavar="FILE", help="the ensemble file (default: the one that ships)")
     r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")

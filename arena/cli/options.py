@@ -67,10 +67,7 @@ def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the gam
 def add_workers(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--workers", type=positive, default=1, help=f"{what} done at once (processes or Ray tasks)")
     parser.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default="local",
-        help="local: this machine's processes; ray: Ray tasks (pip install 'arena[ray]')",
+        "--backend", choices=BACKENDS, default="local", help="local processes, or Ray tasks (arena[ray])"
     )
     parser.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster (default: a local Ray)")
 
