@@ -198,18 +198,28 @@ ACK = Pack("B")
 # -- the tables ----------------------------------------------------------------------
 
 
+Body = Fixed | ShotSequence | NoveltyReport | Text  # what follows a request's id
+
+
 @dataclass(frozen=True)
 class Request:
     """One row: the id, what the connection calls, the body after the id, the reply."""
 
     id: int
     handler: str
-    body: Fixed | ShotSequence | NoveltyReport | Text
+    body: Body
     reply: Reply  # a layout of this module, or a server's own (server/pacman.py)
 
 
-def table(*rows: Request) -> dict[int, Request]:
-    return {row.id: row for row in rows}
+def table(*rows: Request | tuple[Request, ...]) -> dict[int, Request]:
+    """A dialect's requests by id (a tuple of rows from :func:`ids` counts row by row)."""
+    flat = [r for row in rows for r in (row if isinstance(row, tuple) else (row,))]
+    return {row.id: row for row in sorted(flat, key=lambda r: r.id)}
+
+
+def ids(numbers: tuple[int, ...], handler: str, body: Body, reply: Reply) -> tuple[Request, ...]:
+    """The same request under several ids (a shot in its two zoom modes and safe or fast mode)."""
+    return tuple(Request(n, handler, body, reply) for n in numbers)
 
 
 AIBIRDS_2014 = table(
@@ -221,15 +231,9 @@ AIBIRDS_2014 = table(
     Request(14, "current_level", NONE, Pack("B")),
     Request(15, "level_count", NONE, Pack("i")),
     Request(23, "my_scores", NONE, Scores(counted=False)),
-    Request(31, "drag_shot", Fixed("6i"), ACK),
-    Request(32, "drag_shot", Fixed("6i"), ACK),
-    Request(33, "drag_sequence", ShotSequence(6), Acks()),
-    Request(34, "zoom_or_click", NONE, ACK),
-    Request(35, "zoom_or_click", NONE, ACK),
-    Request(36, "zoom_or_click", NONE, ACK),
-    Request(41, "drag_shot", Fixed("6i"), ACK),
-    Request(42, "drag_shot", Fixed("6i"), ACK),
-    Request(43, "drag_sequence", ShotSequence(6), Acks()),
+    ids((31, 32, 41, 42), "drag_shot", Fixed("6i"), ACK),
+    ids((33, 43), "drag_sequence", ShotSequence(6), Acks()),
+    ids((34, 35, 36), "zoom_or_click", NONE, ACK),
     Request(51, "load_level", Fixed("B"), ACK),
     Request(52, "restart_level", NONE, ACK),
     Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
@@ -244,23 +248,15 @@ SCIENCE_BIRDS = table(
     Request(14, "current_level", NONE, Pack("I")),
     Request(15, "level_count", NONE, Pack("I")),
     Request(23, "my_scores", NONE, Scores(counted=True)),
-    Request(31, "release_shot", Fixed("4i"), ACK),
-    Request(32, "release_shot", Fixed("4i"), ACK),
-    Request(33, "release_sequence", ShotSequence(4), Acks()),
-    Request(34, "zoom_or_click", NONE, ACK),
-    Request(35, "zoom_or_click", NONE, ACK),
-    Request(36, "zoom_or_click", NONE, ACK),
+    ids((31, 32, 41, 42), "release_shot", Fixed("4i"), ACK),
+    ids((33, 43), "release_sequence", ShotSequence(4), Acks()),
+    ids((34, 35, 36), "zoom_or_click", NONE, ACK),
     Request(38, "record_shot", Fixed("5i"), GroundTruthBatch()),
-    Request(41, "release_shot", Fixed("4i"), ACK),
-    Request(42, "release_shot", Fixed("4i"), ACK),
-    Request(43, "release_sequence", ShotSequence(4), Acks()),
     Request(51, "load_level", Fixed("I"), ACK),
     Request(52, "restart_level", NONE, ACK),
     Request(53, "load_next_level", NONE, Pack("I")),
-    Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
-    Request(62, "ground_truth", NONE, GroundTruth(screenshot=False)),
-    Request(63, "ground_truth", NONE, GroundTruth(screenshot=True)),
-    Request(64, "ground_truth", NONE, GroundTruth(screenshot=False)),
+    ids((61, 63), "ground_truth", NONE, GroundTruth(screenshot=True)),
+    ids((62, 64), "ground_truth", NONE, GroundTruth(screenshot=False)),
     Request(65, "level_score", NONE, Pack("I")),
     Request(66, "novelty_likelihood", NoveltyReport(), ACK),
     Request(67, "novelty_description", Text(), ACK),

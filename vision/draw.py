@@ -16,7 +16,7 @@ import numpy as np
 
 from arena.vision.scene import Scene, SceneObject
 
-_COLOUR = {
+COLOURS = {  # RGB of each kind of object in a drawing
     "wood": (255, 0, 255),
     "ice": (0, 0, 255),
     "stone": (255, 255, 0),
@@ -34,11 +34,11 @@ def draw(image: np.ndarray, scene: Scene, labels: bool = True) -> np.ndarray:
     if scene.ground is not None:
         cv2.line(out, (0, scene.ground), (out.shape[1] - 1, scene.ground), (255, 255, 255), 1)
     for o in scene.hills:
-        _outline(out, o, _COLOUR["hill"], labels)
+        _outline(out, o, COLOURS["hill"], labels)
     for o in scene.objects:
-        _outline(out, o, _COLOUR[o.material or o.kind], labels)
+        _outline(out, o, COLOURS[o.material or o.kind], labels)
     for b in scene.birds:
-        _outline(out, b, _COLOUR["bird"], labels, b.colour[:2])
+        _outline(out, b, COLOURS["bird"], labels, b.colour[:2])
     for x, y in scene.trajectory:
         cv2.circle(out, (round(x), round(y)), 2, (255, 0, 0), 1)
     if scene.sling is not None:

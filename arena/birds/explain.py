@@ -26,6 +26,7 @@ import numpy as np
 from arena.bots.agent import Observation
 from arena.bots.angryber.agent import AngryBER, Deliberation, shipped_model
 from arena.bots.planner import Release, TrajectoryPlanner
+from arena.vision.draw import COLOURS
 from arena.vision.draw import draw as draw_scene
 from arena.vision.scene import Scene
 
@@ -33,15 +34,8 @@ DEFAULT_VARIANT = "angryber2"
 FADED = 0.35  # opacity of infeasible nodes and their edges in the drawing
 ROOT_RISE_PX = 40  # the virtual root's height above the highest roof's top
 
-_COLOUR = {
-    "wood": (255, 0, 255),
-    "rolling_wood": (255, 0, 255),
-    "ice": (0, 160, 255),
-    "stone": (255, 255, 0),
-    "rolling_stone": (255, 255, 0),
-    "pig": (255, 0, 0),
-    "tnt": (0, 255, 0),
-}  # RGB, as vision.draw
+# vision.draw's colours by AngryBER's target class; ice lighter, to stand out from the tree's edges
+_COLOUR = {**COLOURS, "rolling_wood": COLOURS["wood"], "rolling_stone": COLOURS["stone"], "ice": (0, 160, 255)}
 _EDGE, _PATH, _AIM = (40, 40, 40), (255, 230, 0), (255, 60, 0)
 
 
