@@ -222,40 +222,42 @@ def ids(numbers: tuple[int, ...], handler: str, body: Body, reply: Reply) -> tup
     return tuple(Request(n, handler, body, reply) for n in numbers)
 
 
-AIBIRDS_2014 = table(
-    Request(1, "configure", Fixed("i"), Pack("BBB")),
-    Request(2, "set_speed", Fixed("i"), ACK),
+# the requests both dialects take byte for byte alike (docs/protocol.md)
+SHARED = (
     Request(11, "screenshot", NONE, Screenshot()),
     Request(12, "state", NONE, Pack("B")),
+    *ids((34, 35, 36), "zoom_or_click", NONE, ACK),
+    Request(52, "restart_level", NONE, ACK),
+    Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
+)
+
+AIBIRDS_2014 = table(
+    *SHARED,
+    Request(1, "configure", Fixed("i"), Pack("BBB")),
+    Request(2, "set_speed", Fixed("i"), ACK),
     Request(13, "best_scores", NONE, Scores(counted=False)),
     Request(14, "current_level", NONE, Pack("B")),
     Request(15, "level_count", NONE, Pack("i")),
     Request(23, "my_scores", NONE, Scores(counted=False)),
     ids((31, 32, 41, 42), "drag_shot", Fixed("6i"), ACK),
     ids((33, 43), "drag_sequence", ShotSequence(6), Acks()),
-    ids((34, 35, 36), "zoom_or_click", NONE, ACK),
     Request(51, "load_level", Fixed("B"), ACK),
-    Request(52, "restart_level", NONE, ACK),
-    Request(61, "ground_truth", NONE, GroundTruth(screenshot=True)),
     Request(65, "level_score", NONE, Pack("i")),
 )
 
 SCIENCE_BIRDS = table(
+    *SHARED,
     Request(1, "configure", Fixed("IB"), Pack("BBB")),
     Request(2, "set_speed", Fixed("I"), ACK),
-    Request(11, "screenshot", NONE, Screenshot()),
-    Request(12, "state", NONE, Pack("B")),
     Request(14, "current_level", NONE, Pack("I")),
     Request(15, "level_count", NONE, Pack("I")),
     Request(23, "my_scores", NONE, Scores(counted=True)),
     ids((31, 32, 41, 42), "release_shot", Fixed("4i"), ACK),
     ids((33, 43), "release_sequence", ShotSequence(4), Acks()),
-    ids((34, 35, 36), "zoom_or_click", NONE, ACK),
     Request(38, "record_shot", Fixed("5i"), GroundTruthBatch()),
     Request(51, "load_level", Fixed("I"), ACK),
-    Request(52, "restart_level", NONE, ACK),
     Request(53, "load_next_level", NONE, Pack("I")),
-    ids((61, 63), "ground_truth", NONE, GroundTruth(screenshot=True)),
+    Request(63, "ground_truth", NONE, GroundTruth(screenshot=True)),
     ids((62, 64), "ground_truth", NONE, GroundTruth(screenshot=False)),
     Request(65, "level_score", NONE, Pack("I")),
     Request(66, "novelty_likelihood", NoveltyReport(), ACK),
