@@ -7,19 +7,16 @@ import sys
 from pathlib import Path
 
 from arena.sim.birds import Shot, World, from_dict
+from tests.sim.docs import level_doc
 
 ROOT = Path(__file__).resolve().parents[2]
 
 # two towers, TNT between them, a blue bird (its split angle comes from the seed) and a black one
-LEVEL = {
-    "format": "arena-birds-level",
-    "version": 1,
-    "name": "determinism",
-    "world": {"width": 21, "height": 12, "ground": 1},
-    "sling": {"x": 3, "y": 1},
-    "birds": ["blue", "black", "red"],
-    "stars": [5000, 10000, 20000],
-    "blocks": [
+LEVEL = level_doc(
+    name="determinism",
+    birds=["blue", "black", "red"],
+    stars=[5000, 10000, 20000],
+    blocks=[
         {"shape": "RectSmall", "material": m, "x": x + dx, "y": 1.425 + 1.07 * f, "rotation": 90}
         for x, m in ((11.0, "ice"), (14.0, "wood"))
         for f in range(3)
@@ -30,9 +27,9 @@ LEVEL = {
         for x in (11.0, 14.0)
         for f in range(3)
     ],
-    "pigs": [{"size": "small", "x": 11.0, "y": 1.25}, {"size": "medium", "x": 14.0, "y": 1.35}],
-    "tnt": [{"x": 12.5, "y": 1.275}],
-}
+    pigs=[{"size": "small", "x": 11.0, "y": 1.25}, {"size": "medium", "x": 14.0, "y": 1.35}],
+    tnt=[{"x": 12.5, "y": 1.275}],
+)
 SHOTS = [(-40, 20, 1300), (-45, 20, 1500), (-35, 35, 0)]  # three shots, the game is lost
 
 

@@ -12,26 +12,25 @@ from arena.sim.birds.geometry import validate
 from arena.sim.birds.level import Block, Hill, Level, LevelError, Pig, Platform, Sling, Tnt, World
 from arena.sim.birds.level_json import from_dict, load, save, to_dict
 from arena.sim.birds.shapes import BIRD_RADIUS, BLOCKS, PIG_RADIUS
+from tests.sim.docs import level_doc
 
 # A small valid level: two RectSmall (0.22 high) stacked exactly on the ground at y = 1,
 # a small pig (r 0.25) exactly on top of them, a hill, a platform and a TNT crate (0.55).
-BASE = {
-    "format": "arena-birds-level",
-    "version": 1,
-    "name": "base",
-    "world": {"width": 20, "height": 11.43, "ground": 1.0},
-    "sling": {"x": 3.0, "y": 1.0},
-    "birds": ["red", "blue"],
-    "stars": [10000, 20000, 30000],
-    "hills": [{"vertices": [[8, 1], [11, 1], [11, 2]]}],
-    "platforms": [{"x": 14, "y": 4, "width": 2, "height": 0.3, "rotation": 0}],
-    "blocks": [
+BASE = level_doc(
+    name="base",
+    world={"width": 20, "height": 11.43, "ground": 1.0},
+    sling={"x": 3.0, "y": 1.0},
+    birds=["red", "blue"],
+    stars=[10000, 20000, 30000],
+    hills=[{"vertices": [[8, 1], [11, 1], [11, 2]]}],
+    platforms=[{"x": 14, "y": 4, "width": 2, "height": 0.3, "rotation": 0}],
+    blocks=[
         {"shape": "RectSmall", "material": "wood", "x": 15, "y": 1.11, "rotation": 0},
         {"shape": "RectSmall", "material": "ice", "x": 15, "y": 1.33, "rotation": 0},
     ],
-    "pigs": [{"size": "small", "x": 15, "y": 1.69}],
-    "tnt": [{"x": 12.5, "y": 1.275, "rotation": 0}],
-}
+    pigs=[{"size": "small", "x": 15, "y": 1.69}],
+    tnt=[{"x": 12.5, "y": 1.275, "rotation": 0}],
+)
 
 
 def doc(**changes) -> dict:
