@@ -31,6 +31,16 @@ DOMAINS = ("mountain car", "pendulum")
 
 
 @dataclass(frozen=True)
+class OnlineRuns:
+    """What the online figures (2.1, 4.2) fix first: the runs, the learning episodes of each and
+    the pendulum's cap on an episode (balanced that long)."""
+
+    runs: int
+    episodes: int
+    pendulum_steps: int
+
+
+@dataclass(frozen=True)
 class Setup:
     """A domain with everything the methods need: its outcome (reward) function, the ADP's value
     basis, LSPI's state-action basis (the same basis per action), the ADP box and gamma."""

@@ -20,7 +20,7 @@ import numpy as np
 
 from arena.experiments import Claim
 from arena.experiments.chart import Panel
-from arena.experiments.common import DOMAINS
+from arena.experiments.common import DOMAINS, OnlineRuns
 from arena.experiments.fig4_2 import optimal_share_after
 from arena.experiments.runner import Unit
 from arena.rl.core import run_episode
@@ -36,10 +36,7 @@ METHODS = ("RVMTD", "GPTD")
 
 
 @dataclass(frozen=True)
-class Protocol:
-    runs: int
-    episodes: int
-    pendulum_steps: int
+class Protocol(OnlineRuns):
     epsilon: float = 0.1
     epsilon_decay: float = 0.99
     nu: float = 0.1

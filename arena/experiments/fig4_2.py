@@ -17,7 +17,7 @@ import numpy as np
 
 from arena.experiments import Claim
 from arena.experiments.chart import Panel
-from arena.experiments.common import DOMAINS, learning_curve, online_lspi, setup
+from arena.experiments.common import DOMAINS, OnlineRuns, learning_curve, online_lspi, setup
 from arena.experiments.fig4_1 import ylabel
 from arena.experiments.runner import Unit
 from arena.rl.lbrl import LBRLAgent, LBRLConfig
@@ -28,10 +28,7 @@ METHODS = ("LBRL-LSTD", "LSPI")
 
 
 @dataclass(frozen=True)
-class Protocol:
-    runs: int
-    episodes: int
-    pendulum_steps: int
+class Protocol(OnlineRuns):
     epsilon_decay: float = 0.9968
     n_states: int = 3000
     optimal_after: int = 80  # the claim's episode
