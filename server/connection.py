@@ -23,6 +23,7 @@ import socket
 import socketserver
 import threading
 import time
+from abc import ABC, abstractmethod
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -70,7 +71,7 @@ class GameServer(socketserver.ThreadingTCPServer):
 UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its client's unread bytes
 
 
-class RecordedConnection(socketserver.BaseRequestHandler):
+class RecordedConnection(socketserver.BaseRequestHandler, ABC):
     """A connection with a number, a team, exact reads and an optional record file."""
 
     server: GameServer
@@ -78,10 +79,10 @@ class RecordedConnection(socketserver.BaseRequestHandler):
     team: int | None = None  # set by the first accepted configure
 
     @property
+    @abstractmethod
     def dialect(self) -> Mapping[int, Any]:
         """The connection's table, request id -> its row: each server's own rows
         (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
-        raise NotImplementedError
 
     def open_record(self, folder: Path | None, kind: str, **connect) -> None:
         """Number the connection and open its record in ``folder`` (None: no record), whose first
