@@ -28,3 +28,9 @@ class Entity:
     def material(self) -> str:
         """Row key of the damage table for what this body is made of."""
         return "pig" if self.kind == "pig" else (self.type if self.kind == "block" else "wood")
+
+
+def split_due(pending: list[tuple[float, Entity]], now: float) -> tuple[list[Entity], list[tuple[float, Entity]]]:
+    """(the live entities due by ``now``, the live rest still pending) of a list of (time, entity)."""
+    due = [e for at, e in pending if at <= now + 1e-9 and e.alive]
+    return due, [(at, e) for at, e in pending if at > now + 1e-9 and e.alive]

@@ -1,4 +1,4 @@
-"""A shot in the wire's terms (docs/vision.md, section 6).
+"""A shot in the wire's terms (docs/vision.md, section 6), and what it did.
 
 A shot presses at (fx, fy) and drags by (dx, dy) screenshot pixels. The release angle
 is the angle of the drag vector, ``theta_r = atan2(dy, -dx)`` (pixels, y down, so a
@@ -14,7 +14,7 @@ angle and speed, is ``vision.planner_model``, which the simulator makes true
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True)
@@ -36,3 +36,17 @@ class Shot:
     @property
     def drag(self) -> float:
         return math.hypot(self.dx, self.dy)
+
+
+@dataclass
+class ShotResult:
+    """What one shot did. Positions in screenshot pixels."""
+
+    score: int  # the game's score after the shot
+    shot_score: int
+    outcome: str
+    pigs_left: int
+    birds_left: int
+    destroyed: list[dict] = field(default_factory=list)
+    trajectory: list[tuple[float, float]] = field(default_factory=list)
+    sim_seconds: float = 0.0

@@ -4,7 +4,7 @@ Damage is measured in hit points. A collision deals ``DAMAGE_PER_IMPULSE * J * m
 each body it involves, where J is the normal impulse (world units: mass x units/s) the
 solver applied in the step the contact began, and m the bird x material multiplier
 when one of the two bodies is a bird (1 otherwise). Contacts that begin slower than
-``world.MIN_IMPACT_SPEED`` and hits below ``MIN_DAMAGE`` are ignored, so bodies resting
+``contacts.MIN_IMPACT_SPEED`` and hits below ``MIN_DAMAGE`` are ignored, so bodies resting
 on each other never wear down.
 
 Materials (densities relative to wood; hit points for a block of RectSmall's area,

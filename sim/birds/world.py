@@ -24,16 +24,16 @@ from __future__ import annotations
 
 import math
 import pickle
-from dataclasses import dataclass, field
 
 import numpy as np
 import pymunk
 
 from arena.sim.birds import abilities
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.entity import Entity
+from arena.sim.birds.contacts import MIN_IMPACT_SPEED, approach_speed, rolling_resistance
+from arena.sim.birds.entity import Entity, split_due
 from arena.sim.birds.geometry import object_shapes, terrain_shapes
-from arena.sim.birds.launch import Shot
+from arena.sim.birds.launch import Shot, ShotResult
 from arena.sim.birds.level import Level
 from arena.sim.birds.materials import (
     BIRD,
@@ -69,29 +69,13 @@ SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
 BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
-MIN_IMPACT_SPEED = 0.25  # world units/s: slower contacts (resting, settling) deal no damage
 SLEEP_TIME = 0.4
-ROLLING_DAMPING = 2.5  # 1/s: how fast a rolling round body slows down
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
 _TERRAIN = 0b10  # shape-filter category of terrain
 _MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
-
-
-@dataclass
-class ShotResult:
-    """What one shot did. Positions in screenshot pixels."""
-
-    score: int  # the game's score after the shot
-    shot_score: int
-    outcome: str
-    pigs_left: int
-    birds_left: int
-    destroyed: list[dict] = field(default_factory=list)
-    trajectory: list[tuple[float, float]] = field(default_factory=list)
-    sim_seconds: float = 0.0
 
 
 class World:
@@ -164,7 +148,7 @@ class World:
         for e in sorted(self.entities.values(), key=lambda e: e.id):
             self.space.remove(e.body, *e.shapes, *e.constraints)
             space.add(e.body, *e.shapes)
-            e.constraints = _rolling_resistance(e, space)
+            e.constraints = rolling_resistance(e, space)
             space.add(*e.constraints)
         self.space = space
 
@@ -188,7 +172,7 @@ class World:
                 s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
         entity = Entity(obj, body, shapes, hp)
         self.space.add(body, *shapes)  # gives the body its mass and moment from the densities
-        entity.constraints = _rolling_resistance(entity, self.space)
+        entity.constraints = rolling_resistance(entity, self.space)
         self.space.add(*entity.constraints)
         self.entities[obj.id] = entity
         return entity
@@ -391,7 +375,7 @@ class World:
             if flying is not None and flying.alive:
                 abilities.tap(self, flying)
         if self._fuses:
-            due, self._fuses = _split_due(self._fuses, self.time)
+            due, self._fuses = split_due(self._fuses, self.time)
             for bird in due:
                 abilities.tap(self, bird)
         while self._blasts:
@@ -401,7 +385,7 @@ class World:
             if self._steps % (5 * CHECK_EVERY) == 0:
                 self._remove_outside()
             if self._expiring:
-                due, self._expiring = _split_due(self._expiring, self.time)
+                due, self._expiring = split_due(self._expiring, self.time)
                 for bird in due:
                     self.remove_bird(bird)
 
@@ -487,15 +471,9 @@ class World:
                     self.destroy(e, "left the world")
 
 
-def _split_due(pending: list[tuple[float, Entity]], now: float) -> tuple[list[Entity], list[tuple[float, Entity]]]:
-    """(the live entities due by ``now``, the live rest still pending) of a list of (time, entity)."""
-    due = [e for at, e in pending if at <= now + 1e-9 and e.alive]
-    return due, [(at, e) for at, e in pending if at > now + 1e-9 and e.alive]
-
-
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
     a, b = arbiter.shapes
-    if _approach_speed(arbiter, *arbiter.bodies) >= MIN_IMPACT_SPEED:  # negative: moving apart
+    if approach_speed(arbiter, *arbiter.bodies) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
     for s in (a, b):
         e = s.entity
@@ -506,22 +484,3 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
             space.damping = DEBRIS_DAMPING
             world._expiring.append((world.time + BIRD_LIFETIME, e))
             abilities.first_impact(world, e)
-
-
-def _approach_speed(arbiter: pymunk.Arbiter, a: pymunk.Body, b: pymunk.Body) -> float:
-    """How fast the two bodies' centres close in along the contact normal as they start touching."""
-    va, vb, n = a.velocity, b.velocity, arbiter.normal
-    return (va.x - vb.x) * n.x + (va.y - vb.y) * n.y
-
-
-def _rolling_resistance(entity: Entity, space: pymunk.Space) -> list[pymunk.Constraint]:
-    """pymunk has no rolling resistance: a round body gets a rotary damper to the static
-    body, torque ``-c * w`` with ``c = ROLLING_DAMPING * (I + m r^2)``, so a body rolling
-    without slipping slows down at the rate ROLLING_DAMPING. It only acts on spin, so a
-    bird launched without spin flies its parabola untouched."""
-    if not entity.rolls:
-        return []
-    body = entity.body
-    r = entity.shapes[0].radius
-    c = ROLLING_DAMPING * (body.moment + body.mass * r * r)
-    return [pymunk.DampedRotarySpring(space.static_body, body, 0.0, 0.0, c)]

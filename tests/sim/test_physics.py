@@ -19,13 +19,13 @@ import pytest
 
 from arena.server.ground_truth import ground_truth
 from arena.sim.birds import World, bundled_levels, bundled_packs, load, to_dict
+from arena.sim.birds.contacts import ROLLING_DAMPING
 from arena.sim.birds.level import LevelError
 from arena.sim.birds.level_json import from_dict
 from arena.sim.birds.objects import block_object, pig_object
 from arena.sim.birds.physics import ARENA, PHYSICS, SCIENCE_BIRDS
 from arena.sim.birds.science_birds import parse_science_birds, to_science_birds
 from arena.sim.birds.shapes import PIG_RADIUS, polygon_area
-from arena.sim.birds.world import ROLLING_DAMPING
 from arena.vision import ABType, Shape, segment
 from tests.vision.frames import frame, screen
 from tests.vision.frames import level as empty_level
