@@ -56,8 +56,7 @@ class AgentSpec:
     name: str
     game: str  # "birds" or "pacman"
     make: Callable[..., Any]
-    about: str = ""
-    learns: bool = False  # whether it has learned state to save (a Learner)
+    about: str = ""  # one line for the help
 
 
 def _naive(seed: int, model: str | None, **_: Any) -> Agent:
@@ -95,18 +94,14 @@ def _ensemble(seed: int, model: str | None, **_: Any) -> TacticEnsemble:
 AGENTS: dict[str, AgentSpec] = {
     "naive": AgentSpec("naive", "birds", _naive, "the AIBIRDS 2014 naive agent: a random pig, low or high shot"),
     "angryber1": AgentSpec(
-        "angryber1", "birds", _angryber("angryber1"), "AngryBER with the thesis' first feature set (Ch. 7)", learns=True
+        "angryber1", "birds", _angryber("angryber1"), "AngryBER with the thesis' first feature set (Ch. 7)"
     ),
     "angryber2": AgentSpec(
-        "angryber2", "birds", _angryber("angryber2"), "AngryBER with the second feature set (Ch. 7)", learns=True
+        "angryber2", "birds", _angryber("angryber2"), "AngryBER with the second feature set (Ch. 7)"
     ),
-    "rl-pacman": AgentSpec(
-        "rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)", learns=True
-    ),
+    "rl-pacman": AgentSpec("rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)"),
     "mcts": AgentSpec("mcts", "pacman", _mcts, "RL-PacMan's target (feature s5) chosen by tree search"),
-    "ensemble": AgentSpec(
-        "ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1", learns=True
-    ),
+    "ensemble": AgentSpec("ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1"),
 }
 
 
@@ -140,7 +135,6 @@ def resolve(ref: str) -> AgentSpec:
         game,
         lambda seed, model, **_: make_user_agent(cls, seed, model),
         (inspect.getdoc(cls) or "").split("\n")[0],
-        learns=callable(getattr(cls, "save", None)),
     )
 
 
@@ -151,9 +145,11 @@ def make_agent(ref: str, seed: int = 0, model: str | None = None, **options: Any
 
 def load_class(ref: str) -> type:
     """The agent class ``path/to/bot.py[:Class]`` or ``package.module:Class`` names."""
-    where, _, name = ref.rpartition(":") if ":" in ref else (ref, "", "")
-    if where.endswith(".py") or (not name and ref.endswith(".py")):
-        module = _load_file(Path(where or ref))
+    where, sep, name = ref.rpartition(":")
+    if not sep:
+        where, name = ref, ""
+    if where.endswith(".py"):
+        module = _load_file(Path(where))
     else:
         try:
             module = importlib.import_module(where)

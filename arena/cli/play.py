@@ -24,7 +24,9 @@ PORTS = {"birds": 2004, "pacman": 2005}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = add_command(subparsers, "play", "an agent (ours, or your own file) plays a running game server", __doc__)
+    ours = "\n".join(f"  {name:<10} {spec.about}" for name, spec in AGENTS.items())
+    description = f"{__doc__}\n\nOur agents:\n{ours}"
+    p = add_command(subparsers, "play", "an agent (ours, or your own file) plays a running game server", description)
     p.add_argument("agent", metavar="AGENT", help=f"{', '.join(AGENTS)}, or path/to/bot.py[:Class] or module:Class")
     p.add_argument("--host", default="127.0.0.1", help="the game server's host")
     p.add_argument(
