@@ -15,9 +15,11 @@ exactly, its first byte checked for the time-up signal.
         print(client.my_scores())
 
 Errors: :class:`Rejected` (configure refused), :class:`TimeUp` (the round is over),
-:class:`ConnectionClosed`, :class:`ServerTimeout`; a malformed reply raises ValueError.
-After ConnectionClosed or ServerTimeout the connection is closed (the byte stream
-can no longer be trusted); after TimeUp it stays usable (every reply is then 0xFF).
+:class:`ConnectionClosed` (:class:`UnknownRequest` if the server did not know the request),
+:class:`ServerTimeout`, :class:`WrongGame` (:meth:`BirdsClient.check_game`: a server of the
+other game); a malformed reply raises ValueError. After ConnectionClosed or ServerTimeout the
+connection is closed (the byte stream can no longer be trusted); after TimeUp it stays
+usable (every reply is then 0xFF).
 """
 
 from __future__ import annotations
@@ -43,13 +45,35 @@ __all__ = [
     "TimeUp",
     "Rejected",
     "TEAM",
+    "UnknownRequest",
+    "WrongGame",
 ]
 
 TEAM = 28888  # the sample agent's team id (docs/agents.md, section 2)
 
 
 class ConnectionClosed(ConnectionError):
-    """The server closed the connection (or it was never opened)."""
+    """The server closed the connection (or it was never opened); ``received`` is how many
+    bytes of the reply in progress had come (None: no reply was being read)."""
+
+    def __init__(self, message: str, received: int | None = None):
+        super().__init__(message)
+        self.received = received
+
+
+class UnknownRequest(ConnectionClosed):
+    """The server answered a request with the single byte ``00`` and closed the connection,
+    where the reply has more bytes: what our servers do with an id they do not define
+    (docs/protocol.md, section 1). ``request`` is the request's id."""
+
+    def __init__(self, request: int, what: str):
+        super().__init__(f"{what}: the server does not know request {request}: it answered 00 and closed")
+        self.request = request
+
+
+class WrongGame(ConnectionError):
+    """The server is of the other game: it does not know a request only this game has
+    (docs/protocol.md, section 13)."""
 
 
 class ServerTimeout(TimeoutError):
@@ -129,7 +153,7 @@ class BirdsClient:
                     sock.settimeout(left)
                 k = sock.recv_into(view[got:], n - got)
                 if k == 0:
-                    raise ConnectionClosed(f"{what}: server closed the connection after {got} of {n} bytes")
+                    raise ConnectionClosed(f"{what}: server closed the connection after {got} of {n} bytes", got)
                 got += k
         except TimeoutError as e:
             self.close()
@@ -162,7 +186,12 @@ class BirdsClient:
             self._fill(view[:1], what, deadline)
             if buf[0] == p.TIME_UP[0]:
                 raise TimeUp(f"{what}: the round's time is up")
-            self._fill(view[1:], what, deadline)
+            try:
+                self._fill(view[1:], what, deadline)
+            except ConnectionClosed as e:
+                if buf[0] == 0 and e.received == 0:  # 00 and the end of the stream
+                    raise UnknownRequest(request[0], what) from e
+                raise
         return bytes(buf)
 
     def _simple(self, msg: Msg, n: int) -> bytes:
@@ -178,6 +207,18 @@ class BirdsClient:
         self.configuration, self.science_birds = config, mode is not None
         self._levels = config.levels or None
         return config
+
+    def check_game(self) -> None:
+        """WrongGame if the server is a Ms. Pac-Man server: it does not know the Angry Birds
+        request 15 (level count), which both our Angry Birds dialects serve (docs/protocol.md,
+        section 13). After a configure; the 2014 ABServer does not serve 15 either."""
+        try:
+            self.level_count()
+        except UnknownRequest as e:
+            raise WrongGame(
+                f"this is a Ms. Pac-Man server (it does not know the Angry Birds request {e.request}, the level "
+                f"count); is {self.host}:{self.port} the Angry Birds server (arena serve birds, port 2004)?"
+            ) from None
 
     def screenshot(self) -> np.ndarray:
         """Message 11: an (h, w, 3) uint8 RGB image, origin top-left."""

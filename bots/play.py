@@ -90,6 +90,7 @@ def play(
     with client:
         try:
             config = client.configure(team)
+            client.check_game()
             todo = list(levels) if levels is not None else list(range(1, config.levels + 1))
             bad = [n for n in todo if not 1 <= n <= config.levels]
             if bad:

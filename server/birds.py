@@ -16,12 +16,9 @@ does not define gets ``[0]`` (``[-1]`` once the time is up) and the connection i
 closed, since its body's length is unknown. The team is set by the first accepted
 configure; a configure with another id is refused with ``[0][0][0]``.
 
-Configure replies ``[round][minutes][levels]``: with no time limit the minutes byte is
-127 (``protocol.NO_TIME_LIMIT``), not the original's 0, which agents take as no time
-left; a limit is rounded up to whole minutes and capped at 127. Score lists (13, 23)
-hold one i32 per level of the served pack, as the 2014 server does: an agent that
-expects 21 entries needs a 21-level pack. A won level's score goes on the scoreboard
-as soon as the winning shot has played out, whatever kind of shot it was.
+Configure's reply (127 minutes for no time limit), the score lists (one i32 per level of
+the pack) and the scoreboard (a win counts once its shot has played out) are as
+docs/protocol.md, section 10 says; the log lines as section 13 says.
 
 Timing: by default the world runs in simulated time. A safe shot (31-33) replies
 once the world has settled; a fast shot (41-43) replies at once and the shot is
@@ -35,22 +32,20 @@ from __future__ import annotations
 
 import logging
 import math
-import select
 import socket
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from arena.server import dialects
 from arena.server import protocol as p
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
-from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, GroundTruth, Request
+from arena.server.dialects import AIBIRDS_2014, PACMAN_ONLY, SCIENCE_BIRDS, BadBody, GroundTruth, Request
 from arena.server.game import BirdsGame
 from arena.server.protocol import GameState, Msg
 
 log = logging.getLogger("arena.server")
-
-MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
 
 
 @dataclass
@@ -106,6 +101,7 @@ class Connection(RecordedConnection):
     """One client: its game, its record file, its request loop."""
 
     server: BirdsServer
+    other_game = PACMAN_ONLY
 
     def setup(self) -> None:
         self.config = self.server.config
@@ -115,18 +111,26 @@ class Connection(RecordedConnection):
         )
         self.science_birds: bool | None = None  # the dialect, set by the first configure
         self.game = BirdsGame(c.levels, c.seed, c.realtime, c.shot_noise, stream=self.number)
+        self.log_connect()
 
     def finish(self) -> None:
         self.game.settle()  # a shot in flight still counts
-        self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
+        self.log_level_end(left=True)
+        scores = self.server.scoreboard.team(self.team)
+        self.record("disconnect", team=self.team, my_scores=scores)
+        self.log_disconnect(f"{sum(s > 0 for s in scores)} levels won, total score {sum(scores)}")
         self.close_record()
+
+    def log_level_end(self, left: bool = False) -> None:
+        if line := self.game.level_end(left):
+            log.info("%s: %s", self.who, line)
 
     def time_up(self) -> bool:
         """The round's time is up, by the wall clock or by the simulated play time."""
         return super().time_up() or self.server.play_time_spent
 
     def reject(self, msg: int, why: str) -> None:
-        log.warning("team %s (connection %d): %s rejected: %s", self.team, self.number, _name(msg), why)
+        log.warning("%s: %s rejected: %s", self.who, _name(msg), why)
 
     # -- the request loop ---------------------------------------------------------
 
@@ -135,27 +139,28 @@ class Connection(RecordedConnection):
         """The connection's table (the 2014 one until a configure with a mode byte)."""
         return SCIENCE_BIRDS if self.science_birds else AIBIRDS_2014
 
+    @property
+    def dialect_name(self) -> str:
+        return "the Science Birds dialect" if self.science_birds else "the 2014 AIBIRDS dialect"
+
     def handle(self) -> None:
         sock = self.request
         for msg, row in self.requests():
             try:
                 fields = self._read_fields(sock, row)
             except (TimeoutError, ConnectionError) as e:
-                log.warning(
-                    "team %s (connection %d): dropped in the body of %s: %s", self.team, self.number, _name(msg), e
-                )
+                log.warning("%s: dropped in the body of %s: %s", self.who, _name(msg), e)
                 return
             except BadBody as e:
-                log.warning("team %s (connection %d): %s: %s", self.team, self.number, _name(msg), e)
+                log.warning("%s: %s: %s", self.who, _name(msg), e)
                 self.end_on_unknown_id(msg)
                 return
+            self.log_request(row, fields)
             reply = p.TIME_UP if self.time_up() else self.dispatch(row, fields)
             try:
                 sock.sendall(reply)
             except OSError as e:
-                log.warning(
-                    "team %s (connection %d): gone before the reply to %s: %s", self.team, self.number, _name(msg), e
-                )
+                log.warning("%s: gone before the reply to %s: %s", self.who, _name(msg), e)
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
 
@@ -164,7 +169,7 @@ class Connection(RecordedConnection):
         A first configure followed at once by a mode byte gets it as a second field."""
         deadline = time.monotonic() + self.config.body_timeout
         fields = row.body.read(lambda n: self.read_exactly(n, deadline))
-        if row.id == Msg.CONFIGURE and self.science_birds is None and _mode_byte_follows(sock):
+        if row.id == Msg.CONFIGURE and self.science_birds is None and dialects.mode_byte_follows(sock):
             fields += (self.read_exactly(1, deadline)[0],)
         return fields
 
@@ -301,7 +306,9 @@ class Connection(RecordedConnection):
                 Msg.RESTART_LEVEL if restart else Msg.LOAD_LEVEL, f"no level {level} (1..{len(self.config.levels)})"
             )
             return 0
+        self.log_level_end(left=True)
         self.game.load(level)
+        log.debug("%s: level %d %s", self.who, level, "restarted" if restart else "loaded")
         self.record(
             "restart" if restart else "load_level",
             level=level,
@@ -340,6 +347,7 @@ class Connection(RecordedConnection):
             )
             self.server.played(result.sim_seconds)
             self.keep_score()
+            self.log_level_end()
 
         return done
 
@@ -367,15 +375,6 @@ class Connection(RecordedConnection):
             self.game.finish_pending()  # each shot starts from the settled world
             acks.append(single(inner + 10 if fast else inner, *ints))  # 31 -> 41, 32 -> 42
         return acks
-
-
-def _mode_byte_follows(sock: socket.socket) -> bool:
-    """Whether a Science Birds mode byte (0 or 1) follows a configure at once. A 2014
-    client sends nothing more before the reply, so a byte there belongs to configure."""
-    if not select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
-        return False
-    peek = sock.recv(1, socket.MSG_PEEK)
-    return bool(peek) and peek[0] in (0, 1)
 
 
 def _shot_asked(msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int) -> dict[str, object]:

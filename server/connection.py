@@ -12,6 +12,12 @@ Two rules of the request stream hold for every game server:
   (:meth:`RecordedConnection.requests`, :meth:`end_on_unknown_id`).
 - A connection's team is fixed by its first accepted configure; a configure with
   another team id is refused and logged (:meth:`keeps_team`).
+
+An unknown id that is a request of the other game (:attr:`RecordedConnection.other_game`:
+a shot on the Ms. Pac-Man server, a move on the Angry Birds one) is answered and closed
+the same way; its log line says that the client is of the wrong game. The log lines
+(loggers "arena.server" and "arena.server.pacman", docs/protocol.md section 13): INFO a line
+per connect, configure, level or game ended and disconnect; DEBUG every request.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import json
 import logging
+import reprlib
 import socket
 import socketserver
 import threading
@@ -26,10 +33,13 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from arena.server.protocol import TIME_UP
 from arena.server.round import Round
+
+if TYPE_CHECKING:
+    from arena.server.dialects import OtherGame, Request
 
 log = logging.getLogger("arena.server")
 IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
@@ -84,6 +94,38 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
         """The connection's table, request id -> its row: each server's own rows
         (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
 
+    @property
+    @abstractmethod
+    def dialect_name(self) -> str:
+        """The dialect by name, for the log ("2014 AIBIRDS", "Science Birds", "Ms. Pac-Man")."""
+
+    @property
+    @abstractmethod
+    def other_game(self) -> OtherGame:
+        """The requests of the other game that this server does not define."""
+
+    # -- the log --------------------------------------------------------------------
+
+    @property
+    def who(self) -> str:
+        """How a log line names the connection: its team (None before a configure) and number."""
+        return f"team {self.team} (connection {self.number})"
+
+    @property
+    def peer(self) -> str:
+        return f"{self.client_address[0]}:{self.client_address[1]}"
+
+    def log_connect(self) -> None:
+        log.info("connection %d from %s", self.number, self.peer)
+
+    def log_request(self, row: Request, fields: tuple) -> None:
+        """Verbose: one DEBUG line per request, its id, handler and body fields (shortened)."""
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("%s: request %d %s%s", self.who, row.id, row.handler, reprlib.repr(fields) if fields else "")
+
+    def log_disconnect(self, summary: str) -> None:
+        log.info("%s from %s: disconnected, %s", self.who, self.peer, summary)
+
     def open_record(self, folder: Path | None, kind: str, **connect) -> None:
         """Number the connection and open its record in ``folder`` (None: no record), whose first
         event, "connect", has the client's address (``peer``) and ``connect``."""
@@ -125,6 +167,7 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
             self.record("configure", team=team, accepted=False)
             return False
         self.team = team
+        log.info("%s from %s: configured, %s", self.who, self.peer, self.dialect_name)
         self.record("configure", team=team, accepted=True, **fields)
         return True
 
@@ -174,14 +217,12 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
 
         Nothing after the id is interpreted: the unread bytes are discarded (for at most
         UNKNOWN_ID_DRAIN s) so that the close is a clean end of stream after the reply,
-        not a reset that could destroy the reply on the way."""
-        log.warning(
-            "team %s (connection %d): unknown request id %d: answered %s and closed",
-            self.team,
-            self.number,
-            msg,
-            reply.hex(),
-        )
+        not a reset that could destroy the reply on the way. An id of :attr:`other_game` is
+        logged as a client of the wrong game."""
+        other = self.other_game
+        name = other.requests.get(msg)
+        wrong = f" ({name}, a request of {other.name}: a client of the wrong game)" if name else ""
+        log.warning("%s: unknown request id %d: answered %s and closed%s", self.who, msg, reply.hex(), wrong)
         self.record("unknown_id", team=self.team, id=msg)
         sock = self.request
         with contextlib.suppress(OSError):  # the client is gone: the close follows all the same

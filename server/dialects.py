@@ -24,17 +24,21 @@ once by a mode byte fixes the Science Birds dialect, any other the 2014 one.
 
 from __future__ import annotations
 
+import select
+import socket
 import struct
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
 from arena.server import protocol as p
 from arena.server import sb_protocol as sb
+from arena.server.pacman_protocol import PacMsg
 
 Read = Callable[[int], bytes]  # read exactly n bytes of the body (or raise)
 MAX_NOVELTY_IDS = 1 << 16  # sanity bounds on the counts inside a novelty report
 MAX_TEXT = 1 << 20
+MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
 
 
 class BadBody(ValueError):
@@ -264,4 +268,36 @@ SCIENCE_BIRDS = table(
     Request(67, "novelty_description", Text(), ACK),
     Request(68, "ready_for_new_set", NONE, Pack("IIIIBBB")),
     Request(69, "novelty_info", NONE, Pack("i")),
+)
+
+
+def mode_byte_follows(sock: socket.socket) -> bool:
+    """Whether a Science Birds mode byte (0 or 1) follows a connection's first configure at once,
+    which fixes the dialect (docs/protocol.md, section 2). A 2014 client sends nothing more before
+    the reply, so a byte there belongs to configure."""
+    if not select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
+        return False
+    peek = sock.recv(1, socket.MSG_PEEK)
+    return bool(peek) and peek[0] in (0, 1)
+
+
+# -- the other game ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class OtherGame:
+    """The other game's requests that a server does not define: the game's ``name`` and its
+    ``requests``, id -> name. A client that sends one is of the wrong game (server/connection.py)."""
+
+    name: str
+    requests: Mapping[int, str]
+
+
+#: On the Ms. Pac-Man server: the Angry Birds requests of either dialect that it does not define.
+ANGRY_BIRDS_ONLY = OtherGame(
+    "Angry Birds", {n: row.handler for n, row in (SCIENCE_BIRDS | AIBIRDS_2014).items() if n not in set(PacMsg)}
+)
+#: On the Angry Birds server: the Ms. Pac-Man requests neither dialect defines (71, 72, 73).
+PACMAN_ONLY = OtherGame(
+    "Ms. Pac-Man", {m.value: m.name.lower() for m in PacMsg if m not in AIBIRDS_2014.keys() | SCIENCE_BIRDS.keys()}
 )

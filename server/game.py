@@ -35,6 +35,7 @@ class BirdsGame:
         self.level_number = 1
         self.world: World | None = None
         self.score_kept = False  # the won level's score is on the scoreboard
+        self._end_told = True  # level_end has said how the level in play ended (none is loaded)
         self._levels: dict[int, tuple[Level, str]] = {}  # level number -> (level, sha256 of its file)
         self._loads = 0
         self._frame: tuple[tuple, bytes] | None = None
@@ -62,6 +63,23 @@ class BirdsGame:
             raise RuntimeError("no level is loaded")
         return self.world
 
+    @property
+    def shots(self) -> int:
+        """The shots fired since the level was (re)loaded."""
+        return len(self._level_birds)
+
+    def level_end(self, left: bool = False) -> str | None:
+        """How the level in play ended, once per load (docs/protocol.md, section 13): "level 2 won,
+        score 31000, 2 shots" once its last shot has ended it WON or LOST, or "level 2 left, ..." if
+        ``left`` (restarted, another level loaded, the client gone) before that; else None."""
+        state = self.state
+        ended = state in (GameState.WON, GameState.LOST)
+        if self._end_told or not (ended or left):
+            return None
+        self._end_told = True
+        outcome = state.name.lower() if ended else "left"
+        return f"level {self.level_number} {outcome}, score {self.level_score()}, {self.shots} shots"
+
     def level_score(self) -> int:
         self._catch_up()
         return self.world.score if self.world else 0
@@ -76,7 +94,7 @@ class BirdsGame:
         self._pending, self._shot_clock = None, None
         self.world_seed = self._world_seed()
         self.world = World(self._levels[level][0], self.world_seed, self.shot_noise)
-        self.level_number, self.score_kept = level, False
+        self.level_number, self.score_kept, self._end_told = level, False, False
         self._level_birds = {}
         self._loads += 1
 

@@ -37,7 +37,7 @@ from pathlib import Path
 from arena.server import pacman_protocol as pp
 from arena.server import protocol as p
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
-from arena.server.dialects import ACK, NONE, Fixed, Pack, Request, Scores, Screenshot, table
+from arena.server.dialects import ACK, ANGRY_BIRDS_ONLY, NONE, Fixed, Pack, Request, Scores, Screenshot, table
 from arena.server.pacman_protocol import PacMsg, TickResult
 from arena.server.protocol import GameState
 from arena.sim.pacman import parse_maze_file, read_maze_file
@@ -122,6 +122,8 @@ class PacmanConnection(RecordedConnection):
 
     server: PacmanServer
     dialect = REQUESTS
+    dialect_name = "the Ms. Pac-Man protocol"
+    other_game = ANGRY_BIRDS_ONLY
 
     def setup(self) -> None:
         self.config = self.server.config
@@ -136,10 +138,12 @@ class PacmanConnection(RecordedConnection):
             realtime=c.realtime,
         )
         self.lock = threading.Lock()
-        self.games = 0
+        self.games = 0  # begun, for the seeds
+        self.played = 0  # of them, played for at least a tick
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer: Renderer | None = None
+        self.log_connect()
         self.new_game(0)
         self.closed = threading.Event()
         if self.config.realtime:
@@ -149,7 +153,9 @@ class PacmanConnection(RecordedConnection):
         self.closed.set()
         with self.lock:
             self.end_game("disconnect")
-        self.record("disconnect", team=self.team, my_scores=self.server.scoreboard.team(self.team))
+        scores = self.server.scoreboard.team(self.team)
+        self.record("disconnect", team=self.team, my_scores=scores)
+        self.log_disconnect(f"{self.played} games played, total of the best scores {sum(scores)}")
         self.close_record()
 
     # -- games --------------------------------------------------------------------
@@ -188,6 +194,18 @@ class PacmanConnection(RecordedConnection):
             best=best,
             moves="".join(map(str, self.moves)),
         )
+        if game.tick:  # a game played: its line (the one a connection begins with may be replaced unplayed)
+            self.played += 1
+            log.info(
+                "%s: game %d from maze %d ended (%s): score %d, %d ticks, level %d",
+                self.who,
+                self.played,
+                game.start_maze + 1,
+                why.replace("_", " "),
+                game.score,
+                game.tick,
+                game.level + 1,
+            )
 
     def play(self, direction: int) -> int:
         """One tick (the lock is held)."""
@@ -232,6 +250,7 @@ class PacmanConnection(RecordedConnection):
             except (TimeoutError, ConnectionError, OSError) as e:
                 log.warning("connection %d: dropped in the body of id %d: %s", self.number, msg, e)
                 return
+            self.log_request(row, fields)
             if self.time_up():
                 with self.lock:
                     self.end_game("time_up")

@@ -5,9 +5,15 @@ backend, a competition round's options; server/round.py has the round's semantic
 from __future__ import annotations
 
 import argparse
+import errno
+import logging
 import re
+import socket
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
+from arena.errors import ArenaError
 from arena.files import parse_levels
 from arena.jobs import BACKENDS
 from arena.sim.pacman.ghosts import POLICIES
@@ -61,7 +67,48 @@ def add_seed(
 
 def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the game server") -> None:
     parser.add_argument("--host", default="127.0.0.1", help=f"the host of {what}")
-    parser.add_argument("--port", type=int, default=port, help=f"the port of {what}")
+    parser.add_argument("--port", type=port_number, default=port, help=f"the port of {what} (0-65535)")
+
+
+def port_number(text: str) -> int:
+    """A TCP port, 0-65535 (0: any free one), for argparse."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a port is a whole number 0-65535, got {text!r}") from None
+    if not 0 <= n <= 65535:
+        raise argparse.ArgumentTypeError(f"port {n} is out of range: a port is 0-65535")
+    return n
+
+
+@contextmanager
+def listening(host: str, port: int) -> Iterator[None]:
+    """Around a server's start on ``host``:``port``: a port that is taken or not ours to
+    take, or a host that is not this machine's, becomes one line saying which option to change."""
+    try:
+        yield
+    except OSError as e:
+        if e.errno == errno.EADDRINUSE:
+            raise ArenaError(f"port {port} is in use (another server?); choose another with --port") from None
+        if e.errno == errno.EACCES:
+            raise ArenaError(f"port {port} needs administrator rights; choose one from 1024 up with --port") from None
+        if e.errno in (errno.EADDRNOTAVAIL, socket.EAI_NONAME):
+            raise ArenaError(f"cannot listen on host {host}: {e.strerror}; choose another with --host") from None
+        raise
+
+
+def add_verbosity(parser: argparse.ArgumentParser) -> None:
+    """A server's --quiet and --verbose: its log's level (docs/protocol.md, section 13)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--quiet", action="store_true", help="log warnings only")
+    group.add_argument(
+        "--verbose", action="store_true", help="log every request too (default: connections, configures, levels played)"
+    )
+
+
+def log_level(args: argparse.Namespace) -> int:
+    """The log level --quiet or --verbose asks for (INFO if neither)."""
+    return logging.WARNING if args.quiet else logging.DEBUG if args.verbose else logging.INFO
 
 
 def add_workers(parser: argparse.ArgumentParser, what: str) -> None:

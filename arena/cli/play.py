@@ -17,7 +17,7 @@ import argparse
 from arena.agents import AGENTS, resolve
 from arena.bots.pacman import play as pacman_play
 from arena.bots.play import RETRIES, TEAM, play, summary
-from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options
+from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options, port_number
 from arena.errors import UsageError
 
 PORTS = {"birds": 2004, "pacman": 2005}
@@ -30,7 +30,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("agent", metavar="AGENT", help=f"{', '.join(AGENTS)}, or path/to/bot.py[:Class] or module:Class")
     p.add_argument("--host", default="127.0.0.1", help="the game server's host")
     p.add_argument(
-        "--port", type=int, help="the game server's port (default: 2004 for Angry Birds, 2005 for Ms. Pac-Man)"
+        "--port", type=port_number, help="the game server's port (default: 2004 for Angry Birds, 2005 for Ms. Pac-Man)"
     )
     p.add_argument("--team", type=int, default=TEAM, help="the team id the agent gives (the sample agent's)")
     p.add_argument(

@@ -3,7 +3,9 @@
 birds speaks the 2014 AIBIRDS protocol and the Science Birds / Phy-Q dialect alike (told
 apart by the client's first message; docs/protocol.md); pacman speaks the AIBIRDS framing
 with the Ms. Pac-Man messages. Both write a JSON-lines record per connection with
---record DIR, for arena replay."""
+--record DIR, for arena replay. Each logs a line per connection, configure, level (game)
+played and disconnect; --quiet only warnings, --verbose every request too
+(docs/protocol.md, section 13)."""
 
 from __future__ import annotations
 
@@ -19,6 +21,9 @@ from arena.cli.options import (
     add_round_options,
     add_seed,
     add_subcommands,
+    add_verbosity,
+    listening,
+    log_level,
     round_settings,
 )
 from arena.files import level_paths
@@ -53,6 +58,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
         "currentLife, and exact (not noisy) 61 and 62",
     )
+    add_verbosity(birds)
     birds.set_defaults(run=run_birds, kept=kept)
 
     pacman = add_command(games, "pacman", "the Ms. Pac-Man server (AIBIRDS framing)", __doc__)
@@ -62,11 +68,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     pacman.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
     add_round_options(pacman)
     add_pacman_game_options(pacman)
+    add_verbosity(pacman)
     pacman.set_defaults(run=run_pacman, kept=kept)
 
 
-def _logging() -> None:
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+def _logging(args: argparse.Namespace) -> None:
+    """The servers' log (loggers "arena.server" and "arena.server.pacman") on stderr, at the level
+    --quiet or --verbose asks for."""
+    level = log_level(args)
+    logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(message)s")
+    logging.getLogger("arena.server").setLevel(level)
 
 
 def _settings(args: argparse.Namespace) -> dict[str, Any]:
@@ -87,15 +98,17 @@ def run_birds(args: argparse.Namespace) -> int:
     levels = level_paths([args.levels])
     for path in levels:  # a bad level is reported now, not when a client loads it
         load_any(path)
-    _logging()
-    serve(ServerConfig(levels=levels, shot_noise=args.shot_noise, dev=args.dev, **_settings(args)))
+    _logging(args)
+    with listening(args.host, args.port):
+        serve(ServerConfig(levels=levels, shot_noise=args.shot_noise, dev=args.dev, **_settings(args)))
     return 0
 
 
 def run_pacman(args: argparse.Namespace) -> int:
     mazes = [resolve_maze(r) for r in args.mazes] if args.mazes else bundled_maze_paths()
-    _logging()
-    serve_pacman(PacmanConfig(mazes=mazes, rules=args.rules, ghosts=args.ghosts, **_settings(args)))
+    _logging(args)
+    with listening(args.host, args.port):
+        serve_pacman(PacmanConfig(mazes=mazes, rules=args.rules, ghosts=args.ghosts, **_settings(args)))
     return 0
 
 

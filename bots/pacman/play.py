@@ -24,7 +24,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from arena.bots.client import TEAM, BirdsClient, TimeUp
+from arena.bots.client import TEAM, BirdsClient, TimeUp, UnknownRequest, WrongGame
 from arena.bots.pacman.contract import Agent, Observation, Outcome
 from arena.server import pacman_protocol as pp
 from arena.server.pacman_protocol import GAME_OVER, LEVEL_CLEAR
@@ -36,6 +36,17 @@ class PacmanClient(BirdsClient):
 
     def __init__(self, host: str = "127.0.0.1", port: int = 2005, timeout: float | None = 30.0):
         super().__init__(host, port, timeout)
+
+    def check_game(self) -> None:
+        """WrongGame if the server is an Angry Birds server: it does not know the Ms. Pac-Man
+        request 73 (getPacmanState; docs/protocol.md, section 13). After a configure."""
+        try:
+            self.pacman_state()
+        except UnknownRequest as e:
+            raise WrongGame(
+                f"this is an Angry Birds server (it does not know the Ms. Pac-Man request {e.request}, the state); "
+                f"is {self.host}:{self.port} the Ms. Pac-Man server (arena serve pacman, port 2005)?"
+            ) from None
 
     def pacman_state(self) -> dict[str, Any]:
         """Id 73: the symbolic state, decoded."""
@@ -133,8 +144,17 @@ def play_games(
 ) -> list[GameResult]:
     """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel)."""
     out = []
-    with PacmanClient(host, port) as client:
+    client = PacmanClient(host, port)
+    try:
+        client.connect()
+    except OSError as e:
+        raise OSError(f"cannot reach the server at {host}:{port}: {e}") from e
+    with client:
         client.configure(team)
+        try:
+            client.check_game()
+        except TimeUp:
+            return out
         for k in range(games):
             try:
                 loaded = client.load_level(maze)
