@@ -73,7 +73,7 @@ class UnknownRequest(ConnectionClosed):
 
 class WrongGame(ConnectionError):
     """The server is of the other game: it does not know a request only this game has
-    (docs/protocol.md, section 13)."""
+    (docs/protocol.md, section 12)."""
 
 
 class ServerTimeout(TimeoutError):
@@ -211,7 +211,7 @@ class BirdsClient:
     def check_game(self) -> None:
         """WrongGame if the server is a Ms. Pac-Man server: it does not know the Angry Birds
         request 15 (level count), which both our Angry Birds dialects serve (docs/protocol.md,
-        section 13). After a configure; the 2014 ABServer does not serve 15 either."""
+        section 12). After a configure; the 2014 ABServer does not serve 15 either."""
         try:
             self.level_count()
         except UnknownRequest as e:

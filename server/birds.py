@@ -18,7 +18,7 @@ configure; a configure with another id is refused with ``[0][0][0]``.
 
 Configure's reply (127 minutes for no time limit), the score lists (one i32 per level of
 the pack) and the scoreboard (a win counts once its shot has played out) are as
-docs/protocol.md, section 10 says; the log lines as section 13 says.
+docs/protocol.md, section 10 says; the log lines as section 12 says.
 
 Timing: by default the world runs in simulated time. A safe shot (31-33) replies
 once the world has settled; a fast shot (41-43) replies at once and the shot is
@@ -118,7 +118,7 @@ class Connection(RecordedConnection):
         self.log_level_end(left=True)
         scores = self.server.scoreboard.team(self.team)
         self.record("disconnect", team=self.team, my_scores=scores)
-        self.log_disconnect(f"{sum(s > 0 for s in scores)} levels won, total score {sum(scores)}")
+        self.log_disconnect(f"levels won: {sum(s > 0 for s in scores)}, total score {sum(scores)}")
         self.close_record()
 
     def log_level_end(self, left: bool = False) -> None:

@@ -16,7 +16,7 @@ Two rules of the request stream hold for every game server:
 An unknown id that is a request of the other game (:attr:`RecordedConnection.other_game`:
 a shot on the Ms. Pac-Man server, a move on the Angry Birds one) is answered and closed
 the same way; its log line says that the client is of the wrong game. The log lines
-(loggers "arena.server" and "arena.server.pacman", docs/protocol.md section 13): INFO a line
+(loggers "arena.server" and "arena.server.pacman", docs/protocol.md, section 12): INFO a line
 per connect, configure, level or game ended and disconnect; DEBUG every request.
 """
 
@@ -124,7 +124,7 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
             log.debug("%s: request %d %s%s", self.who, row.id, row.handler, reprlib.repr(fields) if fields else "")
 
     def log_disconnect(self, summary: str) -> None:
-        log.info("%s from %s: disconnected, %s", self.who, self.peer, summary)
+        log.info("%s from %s: disconnected; %s", self.who, self.peer, summary)
 
     def open_record(self, folder: Path | None, kind: str, **connect) -> None:
         """Number the connection and open its record in ``folder`` (None: no record), whose first

@@ -69,7 +69,7 @@ class BirdsGame:
         return len(self._level_birds)
 
     def level_end(self, left: bool = False) -> str | None:
-        """How the level in play ended, once per load (docs/protocol.md, section 13): "level 2 won,
+        """How the level in play ended, once per load (docs/protocol.md, section 12): "level 2 won,
         score 31000, 2 shots" once its last shot has ended it WON or LOST, or "level 2 left, ..." if
         ``left`` (restarted, another level loaded, the client gone) before that; else None."""
         state = self.state

@@ -155,7 +155,7 @@ class PacmanConnection(RecordedConnection):
             self.end_game("disconnect")
         scores = self.server.scoreboard.team(self.team)
         self.record("disconnect", team=self.team, my_scores=scores)
-        self.log_disconnect(f"{self.played} games played, total of the best scores {sum(scores)}")
+        self.log_disconnect(f"games played: {self.played}, total of the best scores {sum(scores)}")
         self.close_record()
 
     # -- games --------------------------------------------------------------------

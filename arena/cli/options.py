@@ -98,7 +98,7 @@ def listening(host: str, port: int) -> Iterator[None]:
 
 
 def add_verbosity(parser: argparse.ArgumentParser) -> None:
-    """A server's --quiet and --verbose: its log's level (docs/protocol.md, section 13)."""
+    """A server's --quiet and --verbose: its log's level (docs/protocol.md, section 12)."""
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--quiet", action="store_true", help="log warnings only")
     group.add_argument(

@@ -5,7 +5,7 @@ apart by the client's first message; docs/protocol.md); pacman speaks the AIBIRD
 with the Ms. Pac-Man messages. Both write a JSON-lines record per connection with
 --record DIR, for arena replay. Each logs a line per connection, configure, level (game)
 played and disconnect; --quiet only warnings, --verbose every request too
-(docs/protocol.md, section 13)."""
+(docs/protocol.md, section 12)."""
 
 from __future__ import annotations
 

@@ -39,7 +39,7 @@ class PacmanClient(BirdsClient):
 
     def check_game(self) -> None:
         """WrongGame if the server is an Angry Birds server: it does not know the Ms. Pac-Man
-        request 73 (getPacmanState; docs/protocol.md, section 13). After a configure."""
+        request 73 (getPacmanState; docs/protocol.md, section 12). After a configure."""
         try:
             self.pacman_state()
         except UnknownRequest as e:
@@ -143,7 +143,7 @@ def play_games(
     log: Callable[[str], None] | None = None,
 ) -> list[GameResult]:
     """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel)."""
-    out = []
+    out: list[GameResult] = []
     client = PacmanClient(host, port)
     try:
         client.connect()
