@@ -1,6 +1,8 @@
 """The play driver: an agent plays levels through the AIBIRDS socket, screenshot in, shot out.
 
-For each requested level: load it, then shot after shot: screenshot, ``vision.segment``,
+After configure the client checks that the server is an Angry Birds one
+(:meth:`BirdsClient.check_game`; a Ms. Pac-Man server raises WrongGame at once). For each
+requested level: load it, then shot after shot: screenshot, ``vision.segment``,
 ``agent.act``, a safe shot, then the level's score (message 65) and the game state, told
 to the agent as an :class:`Outcome` (reward = the score gained). WON: the next level.
 LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
