@@ -47,7 +47,7 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
     label = pack_label(levels)
     record = next((out_dir / "records" / "angryber2" / "0").glob("*/*.jsonl"))
     gif = out_dir / "angryber2.gif"
-    render_record(read_lines(record), gif, every=EVERY * (4 if quick else 1))
+    render_record(record, gif, every=EVERY * (4 if quick else 1))
     print(
         f"\nfiles in {out_dir}/:\n"
         f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"

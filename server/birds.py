@@ -47,6 +47,8 @@ from arena.server.connection import GameServer, RecordedConnection, Scoreboard
 from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, BadBody, GroundTruth, Request
 from arena.server.game import BirdsGame
 from arena.server.protocol import GameState, Msg
+from arena.server.records import record_header
+from arena.sim.birds import LEVELS
 
 log = logging.getLogger("arena.server")
 
@@ -80,6 +82,8 @@ class BirdsServer(GameServer):
             raise ValueError("the server needs at least one level")
         self.config = config
         self.scoreboard = Scoreboard(len(config.levels))
+        folder = config.record_dir
+        self.record_header = record_header("birds", folder, config.levels, LEVELS, ".json") if folder else None
         self._played = 0.0
         self._played_lock = threading.Lock()
         super().__init__((config.host, config.port), Connection, config)
@@ -110,9 +114,7 @@ class Connection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         c = self.config
-        self.open_record(
-            c.record_dir, "", levels=[str(path) for path in c.levels], seed=c.seed, shot_noise=c.shot_noise
-        )
+        self.open_record(c.record_dir, "", self.server.record_header, seed=c.seed, shot_noise=c.shot_noise)
         self.science_birds: bool | None = None  # the dialect, set by the first configure
         self.game = BirdsGame(c.levels, c.seed, c.realtime, c.shot_noise, stream=self.number)
 
@@ -305,8 +307,6 @@ class Connection(RecordedConnection):
         self.record(
             "restart" if restart else "load_level",
             level=level,
-            file=str(self.config.levels[level - 1]),
-            sha256=self.game.level_sha256,
             seed=self.game.world_seed,
             shot_noise=self.config.shot_noise,
         )

@@ -84,15 +84,20 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
         """The connection's table, request id -> its row: each server's own rows
         (server/dialects.py for Angry Birds, server/pacman.py for Ms. Pac-Man)."""
 
-    def open_record(self, folder: Path | None, kind: str, **connect) -> None:
-        """Number the connection and open its record in ``folder`` (None: no record), whose first
-        event, "connect", has the client's address (``peer``) and ``connect``."""
+    def open_record(self, folder: Path | None, kind: str, header: dict | None, **connect) -> None:
+        """Number the connection and open its record in ``folder`` (None: no record): the
+        ``header`` line (server/records.py), then the first event, "connect", with the client's
+        address (``peer``) and ``connect``. The file appears with its header already in it
+        (written aside, then renamed), so a reader never sees a record without one."""
         self.number = self.server.next_connection()
         self.request.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        if folder is not None:
+        if folder is not None and header is not None:
             folder.mkdir(parents=True, exist_ok=True)
-            name = f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
-            self.record_file = open(folder / name, "w", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
+            path = folder / f"{time.strftime('%Y%m%d-%H%M%S')}-{kind}c{self.number:03d}.jsonl"
+            aside = path.with_name(path.name + ".new")
+            aside.write_text(json.dumps(header) + "\n", encoding="utf-8")
+            aside.replace(path)
+            self.record_file = open(path, "a", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
             self._record_lock = threading.Lock()
         self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}", **connect)
 

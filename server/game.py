@@ -12,7 +12,7 @@ from arena.server import protocol as p
 from arena.server.ground_truth import ground_truth
 from arena.server.protocol import GameState
 from arena.server.sb_protocol import MAX_GT_FRAMES
-from arena.sim.birds import Level, Shot, ShotResult, World, level_sha256, load_any
+from arena.sim.birds import Level, Shot, ShotResult, World, load_any
 from arena.sim.birds.render import menu_frame, screenshot
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
@@ -35,7 +35,7 @@ class BirdsGame:
         self.level_number = 1
         self.world: World | None = None
         self.score_kept = False  # the won level's score is on the scoreboard
-        self._levels: dict[int, tuple[Level, str]] = {}  # level number -> (level, sha256 of its file)
+        self._levels: dict[int, Level] = {}  # level number -> the level, read at its first load
         self._loads = 0
         self._frame: tuple[tuple, bytes] | None = None
         self._pending: Callable[[ShotResult], None] | None = None  # a fast shot still in flight
@@ -72,18 +72,13 @@ class BirdsGame:
         self._catch_up()
         if level not in self._levels:
             path = self.paths[level - 1]
-            self._levels[level] = (load_any(path), level_sha256(path))
+            self._levels[level] = load_any(path)
         self._pending, self._shot_clock = None, None
         self.world_seed = self._world_seed()
-        self.world = World(self._levels[level][0], self.world_seed, self.shot_noise)
+        self.world = World(self._levels[level], self.world_seed, self.shot_noise)
         self.level_number, self.score_kept = level, False
         self._level_birds = {}
         self._loads += 1
-
-    @property
-    def level_sha256(self) -> str:
-        """The sha256 of the current level's file, as it was when the level was first loaded."""
-        return self._levels[self.level_number][1]
 
     def _world_seed(self) -> int:
         """The server's seed itself for exact play, so every attempt at a level is the same

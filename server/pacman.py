@@ -9,9 +9,10 @@ Robustness as there: requests are read exactly (the id, then the body within
 "no" form), an unknown id gets ``[0]`` and ends the connection (its body's length is
 unknown; server/connection.py), the team is set once (a configure with another id gets ``[0][0][0]``), score lists hold
 one entry per maze, many clients are served at once, and ``record_dir`` gets one
-JSON-lines record per connection: the mazes (their text), the rules profile and the
-ghost policy, each game's seed and start maze, and every tick's move and result,
-enough for ``arena replay`` to re-simulate it with ``sim.pacman.Game``.
+JSON-lines record per connection: its header (server/records.py: the mazes with their
+text, the rules profile and the ghost policy), each game's seed and start maze (from its
+first tick: a game left unplayed is not recorded), every tick's move and result, and each
+game's end, enough for ``arena replay`` to re-simulate it with ``sim.pacman.Game``.
 
 The round is the Angry Birds server's (server/round.py): ``round``, ``time_limit``
 (minutes; none: configure reports 127, ``protocol.NO_TIME_LIMIT``) and the roster
@@ -40,7 +41,8 @@ from arena.server.connection import GameServer, RecordedConnection, Scoreboard
 from arena.server.dialects import ACK, NONE, Fixed, Pack, Request, Scores, Screenshot, table
 from arena.server.pacman_protocol import PacMsg, TickResult
 from arena.server.protocol import GameState
-from arena.sim.pacman import parse_maze_file, read_maze_file
+from arena.server.records import record_header
+from arena.sim.pacman import MAZES, parse_maze_file, read_maze_file
 from arena.sim.pacman.engine import GAME_OVER, GAME_TIMEOUT, NOOP, Game
 from arena.sim.pacman.render import Renderer
 
@@ -114,6 +116,13 @@ class PacmanServer(GameServer):
         self.maze_texts = [read_maze_file(m) for m in config.mazes]
         self.mazes = [parse_maze_file(text, m) for text, m in zip(self.maze_texts, config.mazes)]  # validated now
         self.scoreboard = Scoreboard(len(self.mazes))
+        self.record_header = None
+        if config.record_dir:
+            header = record_header("pacman", config.record_dir, config.mazes, MAZES, ".txt", rules=config.rules)
+            header["ghosts"] = config.ghosts
+            for entry, text in zip(header["levels"], self.maze_texts):
+                entry["text"] = text  # a replay plays the mazes that were played, whatever became of their files
+            self.record_header = header
         super().__init__((config.host, config.port), PacmanConnection, config)
 
 
@@ -126,17 +135,9 @@ class PacmanConnection(RecordedConnection):
     def setup(self) -> None:
         self.config = self.server.config
         c = self.config
-        self.open_record(
-            c.record_dir,
-            "pacman-",
-            mazes=[str(m) for m in c.mazes],
-            maze_texts=self.server.maze_texts,
-            rules=c.rules,
-            ghosts=c.ghosts,
-            realtime=c.realtime,
-        )
+        self.open_record(c.record_dir, "pacman-", self.server.record_header, realtime=c.realtime)
         self.lock = threading.Lock()
-        self.games = 0
+        self.games = 0  # games played (recorded) so far: the next game's seed is the server's seed plus this
         self.latest_move = NOOP
         self.pending = 0  # events since the last tick reply (real time)
         self.renderer: Renderer | None = None
@@ -155,21 +156,23 @@ class PacmanConnection(RecordedConnection):
     # -- games --------------------------------------------------------------------
 
     def new_game(self, start_maze: int) -> None:
-        """A new game from 0-based ``start_maze`` with the connection's next seed."""
+        """A new game from 0-based ``start_maze`` with the connection's next seed. It enters
+        the record with its first tick: a game left before any tick (the one every connection
+        starts with, replaced by the client's first load) is no game, and its seed is the next's."""
         seed = self.config.seed + self.games
-        self.games += 1
         self.game = Game(
             self.server.mazes, rules=self.config.rules, ghosts=self.config.ghosts, seed=seed, start_maze=start_maze
         )
         self.moves: list[int] = []
         self.unrecorded: list[list[int]] = []  # [tick, move, score, lives, events] not yet in the record
         self.kept = False
-        self.record("new_game", seed=seed, start_maze=start_maze + 1)
+        self.in_record = False  # its new_game event is written (at its first tick)
 
     def end_game(self, why: str) -> None:
-        """Record the game's moves; a finished game's score goes on the scoreboard."""
+        """Record the game's moves; a finished game's score goes on the scoreboard. A game
+        without a tick played leaves no trace."""
         game = self.game
-        if self.kept:
+        if self.kept or not self.in_record:
             return
         self.kept = True
         self.record_ticks()
@@ -193,6 +196,10 @@ class PacmanConnection(RecordedConnection):
         """One tick (the lock is held)."""
         if self.game.game_over:
             return 0
+        if not self.in_record:
+            self.in_record = True
+            self.games += 1
+            self.record("new_game", seed=self.game.seed, start_maze=self.game.start_maze + 1)
         self.moves.append(direction)
         ev = self.game.step(direction)
         if self.record_file:

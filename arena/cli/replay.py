@@ -1,7 +1,9 @@
 """arena replay RECORD: re-simulate a game record of arena serve birds|pacman --record, list
 every shot (game) with its recorded and replayed result, and exit 1 if any differs.
 --verify prints only the first difference or a one-line summary, for scripts; --render
-films the game as an animated GIF or PNG frames."""
+films the game as an animated GIF or PNG frames. A file that is not a record is refused
+with one line naming it; a record that ends mid-game (a server killed while a client
+played) replays what it has and exits 1 unless --allow-truncated."""
 
 from __future__ import annotations
 
@@ -9,9 +11,9 @@ import argparse
 import sys
 
 from arena.cli.options import add_command
-from arena.files import read_lines
 from arena.replay.film import FPS, film_pacman, film_record
-from arena.replay.verify import ReplayedGame, record_kind, replay, replay_pacman, unhashed_levels
+from arena.replay.record import Record, read_record
+from arena.replay.verify import ReplayedGame, replay, replay_pacman
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -19,12 +21,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "record",
         help="a .jsonl record of 'arena serve birds --record DIR' or "
-        "'arena serve pacman --record DIR' (told apart by its content)",
+        "'arena serve pacman --record DIR' (its header names the game)",
     )
     p.add_argument(
         "--verify",
         action="store_true",
         help="print only the first shot (game, tick) that differs, or a one-line summary",
+    )
+    p.add_argument(
+        "--allow-truncated",
+        action="store_true",
+        help="exit 0 for a record that ends mid-game when all it has replays (default: exit 1)",
     )
     p.add_argument(
         "--render", metavar="OUT.gif|DIR", help="also film the game: an animated GIF, or PNG frames in a folder"
@@ -39,68 +46,79 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """0 when every replayed result matches the record, else 1."""
-    path, verify, render, fps = args.record, args.verify, args.render, args.fps
-    events = read_lines(path)
-    if record_kind(events) == "pacman":
-        return _run_pacman(path, verify, render, fps)
-    unhashed = unhashed_levels(events)
-    if unhashed:
-        print(
-            f"note: {path} keeps no sha256 of level(s) {', '.join(map(str, unhashed))} (a record from before "
-            f"the server kept them): replayed without checking that their files are unchanged",
-            file=sys.stderr,
-        )
+    """0 when every replayed result matches the record (and it is whole, or --allow-truncated), else 1."""
+    record = read_record(args.record)
+    for note in record.notes():
+        print(note, file=sys.stderr)
+    if record.game == "pacman":
+        return _run_pacman(record, args)
+    path, verify, render = args.record, args.verify, args.render
     if render:
-        film, results = film_record(events)
-        written = film.write(render, fps or FPS)
+        film, results = film_record(record)
+        written = film.write(render, args.fps or FPS)
         print(f"wrote {written} ({len(film.frames)} frames)")
     else:
-        results = replay(events)
+        results = replay(record)
     differing = [r for r in results if not r.matches]
     levels = len({r.level for r in results})
     if verify:
         if differing:
             print(f"{path}: DIFFERS at {differing[0].describe()}")
-        else:
+        elif not record.truncated:
             print(
                 f"{path}: verified, {len(results)} shots on {levels} level(s) replay to the recorded scores "
                 f"and outcomes"
             )
-        return 1 if differing else 0
-    for r in results:
-        mark = "ok" if r.matches else "DIFFERS"
-        print(
-            f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
-            f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} {r.simulated[1]:<7} {mark}"
-        )
-    print(f"{len(results)} shots replayed, {len(differing)} differ")
-    return 1 if differing else 0
-
-
-def _run_pacman(path: str, verify: bool, render: str | None, fps: float | None) -> int:
-    if render:
-        film, games = film_pacman(path)
-        print(f"wrote {film.write(render, fps or FPS)} ({len(film.frames)} frames)")
     else:
-        games = replay_pacman(path)
+        for r in results:
+            mark = "ok" if r.matches else "DIFFERS"
+            print(
+                f"level {r.level:>2} shot {r.number:>2}  dx={r.shot.dx:>5} dy={r.shot.dy:>5} tap={r.shot.t2:>5}  "
+                f"recorded {r.recorded[0]:>6} {r.recorded[1]:<7}  replayed {r.simulated[0]:>6} "
+                f"{r.simulated[1]:<7} {mark}"
+            )
+        print(f"{len(results)} shots replayed, {len(differing)} differ")
+    if differing:
+        return 1
+    return _truncated(record, f"{len(results)} shots before it replay to the recorded scores", args)
+
+
+def _truncated(record: Record, replayed: str, args: argparse.Namespace) -> int:
+    """For a record that ends mid-game: say so in one line; 1 unless --allow-truncated."""
+    if record.truncated is None:
+        return 0
+    where = f"{args.record}:{record.truncated.line}"
+    print(f"{where}: the record ends mid-game ({record.truncated.why}); {replayed}")
+    return 0 if args.allow_truncated else 1
+
+
+def _run_pacman(record: Record, args: argparse.Namespace) -> int:
+    path, verify, render = args.record, args.verify, args.render
+    if render:
+        film, games = film_pacman(record)
+        print(f"wrote {film.write(render, args.fps or FPS)} ({len(film.frames)} frames)")
+    else:
+        games = replay_pacman(record)
     differing = [g for g in games if not g.matches]
     if verify:
         if differing:
             print(f"{path}: DIFFERS at {_game_difference(differing[0])}")
-        else:
+        elif not record.truncated:
             print(f"{path}: verified, {len(games)} games replay tick for tick")
-        return 1 if differing else 0
-    for g in games:
-        ticks, score = g.replayed_end
-        recorded = f"{g.recorded_end[1]:>6}" if g.recorded_end else "     -"
-        line = (
-            f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
-            f"replayed {score:>6}  "
-        )
-        print(line + ("ok" if g.matches else f"DIFFERS at {_game_difference(g, game=False)}"))
-    print(f"{len(games)} games replayed, {len(differing)} differ")
-    return 1 if differing else 0
+    else:
+        for g in games:
+            ticks, score = g.replayed_end
+            recorded = f"{g.recorded_end[1]:>6}" if g.recorded_end else "     -"
+            line = (
+                f"game {g.number:>2}  maze {g.start_maze} seed {g.seed:<4} {ticks:>6} ticks  recorded {recorded}  "
+                f"replayed {score:>6}  "
+            )
+            print(line + ("ok" if g.matches else f"DIFFERS at {_game_difference(g, game=False)}"))
+        print(f"{len(games)} games replayed, {len(differing)} differ")
+    if differing:
+        return 1
+    ticks = sum(g.game.tick for g in games)
+    return _truncated(record, f"{len(games)} game(s), {ticks} ticks, before it replay tick for tick", args)
 
 
 def _game_difference(g: ReplayedGame, game: bool = True) -> str:

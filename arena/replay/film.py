@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 from PIL import Image
 
+from arena.replay.record import Record
 from arena.replay.verify import Replayed, ReplayedGame, replay, replay_pacman
 from arena.sim.birds import World
 from arena.sim.birds.render import screenshot
@@ -118,23 +119,23 @@ class Film:
 
 
 def render_record(
-    events: list[dict], out: str | Path, fps: float = FPS, every: int = EVERY, scale: float = SCALE
+    record: Record | str | Path, out: str | Path, fps: float = FPS, every: int = EVERY, scale: float = SCALE
 ) -> Path:
-    """Re-simulate an Angry Birds record's events and write them as ``OUT.gif`` or PNG
+    """Re-simulate an Angry Birds record (read, or its path) and write it as ``OUT.gif`` or PNG
     frames in the folder ``out``; returns the path written."""
-    return film_record(events, every, scale)[0].write(out, fps)
+    return film_record(record, every, scale)[0].write(out, fps)
 
 
-def film_record(events: list[dict], every: int = EVERY, scale: float = SCALE) -> tuple[Film, list[Replayed]]:
+def film_record(record: Record | str | Path, every: int = EVERY, scale: float = SCALE) -> tuple[Film, list[Replayed]]:
     """Re-simulate and film a record at once: the film and the replayed shots (to verify)."""
     film = Film(every, scale)
-    return film, replay(events, film.watch)
+    return film, replay(record, film.watch)
 
 
 PACMAN_EVERY = 2  # ticks between two frames of a Ms. Pac-Man game
 
 
-def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list[ReplayedGame]]:
+def film_pacman(record: Record | str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list[ReplayedGame]]:
     """Re-simulate and film a Ms. Pac-Man record (``sim.pacman.render``, 8 px a tile): a
     frame every ``every`` ticks and the last of each game, held. Returns the film and the games."""
     film, renderer = Film(every, 1.0, birds=False), Renderer()
@@ -149,4 +150,4 @@ def film_pacman(path: str | Path, every: int = PACMAN_EVERY) -> tuple[Film, list
                 colour=(255, 255, 255),
             )
 
-    return film, replay_pacman(path, watch)
+    return film, replay_pacman(record, watch)

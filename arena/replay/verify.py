@@ -1,20 +1,19 @@
 """Re-simulating a game record written by ``arena serve birds --record`` or ``arena serve
-pacman --record``; the kind of record is told from its content.
+pacman --record``, read by ``arena.replay.record`` (its header names the game).
 
-A record is JSON lines, one per event. Both simulators are deterministic, so every
-re-simulated result must equal the recorded one; any difference makes the command
-``arena replay`` exit 1.
+Both simulators are deterministic, so every re-simulated result must equal the recorded
+one; any difference makes the command ``arena replay`` exit 1.
 
-- Angry Birds: ``load_level`` / ``restart`` (level file, its sha256 and the seed),
-  ``shot`` (its parameters, and for accepted shots the score and outcome the server
-  saw). Replaying refuses a level file whose sha256 has changed (older records carry
-  none, and replay unchecked), starts a fresh world at every load and plays the
-  accepted shots in order; ``arena.replay.film`` films them.
-- Ms. Pac-Man: ``connect`` (the mazes and their text, the rules profile, the ghost
-  policy), ``new_game`` (seed, start maze), ``ticks`` (per tick ``[tick, move, score,
-  lives, events]``) and ``game`` (the final tick count and score). Replaying plays
-  every game's moves on a fresh ``sim.pacman.Game`` and reports the first tick whose
-  result differs.
+- Angry Birds: the header's levels (each file found bundled, from the record's folder, or
+  at the server's absolute path, with its sha256), ``load_level`` / ``restart`` (the level
+  by number, the world's seed and shot noise), ``shot`` (its parameters, and for accepted
+  shots the score and outcome the server saw). Replaying refuses a level file whose
+  sha256 has changed (format-1 records that kept none replay unchecked), starts a fresh
+  world at every load and plays the accepted shots in order; ``arena.replay.film`` films them.
+- Ms. Pac-Man: the header's mazes (their text), rules profile and ghost policy,
+  ``new_game`` (seed, start maze), ``ticks`` (per tick ``[tick, move, score, lives,
+  events]``) and ``game`` (the final tick count and score). Replaying plays every game's
+  moves on a fresh ``sim.pacman.Game`` and reports the first tick whose result differs.
 """
 
 from __future__ import annotations
@@ -23,13 +22,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from arena.files import read_lines
+from arena.errors import ArenaError
+from arena.replay.record import GAMES, LOADS, Record, RecordError, read_record
 from arena.sim.birds import Shot, ShotResult, World, level_sha256, load_any
 from arena.sim.pacman import load_maze, parse_maze_file
 from arena.sim.pacman.engine import Game, event_names
 
 
-class LevelChanged(ValueError):
+class LevelChanged(ArenaError):
     """A record's level file is no longer the one that was played (its sha256 differs)."""
 
 
@@ -59,55 +59,46 @@ class Replayed:
 Watch = Callable[[World, int, int, int, bool], None]
 
 
-def record_kind(events: list[dict]) -> str:
-    """``"pacman"`` or ``"birds"``: a Ms. Pac-Man record names mazes and plays ticks."""
-    for event in events:
-        if event.get("event") == "connect":
-            return "pacman" if "mazes" in event else "birds"
-        if event.get("event") in ("new_game", "ticks"):
-            return "pacman"
-    return "birds"
+def as_record(record: Record | str | Path, game: str) -> Record:
+    """``record`` itself (a RecordError if it is of another game), or the record read from a path."""
+    if not isinstance(record, Record):
+        return read_record(record, game)
+    if record.game != game:
+        raise RecordError(f"{record.path}:1: a record of {GAMES[record.game]}, not of {GAMES[game]}")
+    return record
 
 
-def unhashed_levels(events: list[dict]) -> list[int]:
-    """The levels whose loads carry no sha256 (a record from before the server kept them)."""
-    return sorted({e["level"] for e in events if e["event"] in ("load_level", "restart") and "sha256" not in e})
-
-
-def check_level(event: dict) -> None:
-    """Refuse a load event whose level file has changed since it was recorded."""
-    recorded = event.get("sha256")
+def check_level(record: Record, number: int) -> Path:
+    """The file of level ``number``, refused if it has changed since it was recorded."""
+    path = record.level_file(number)
+    recorded = record.levels[number - 1].sha256
     if recorded is None:
-        return
-    now = level_sha256(event["file"])
+        return path
+    now = level_sha256(path)
     if now != recorded:
         raise LevelChanged(
-            f"level {event['level']} ({event['file']}) has changed since it was played: "
+            f"level {number} ({path}) has changed since it was played: "
             f"the record has sha256 {recorded}, the file now {now}; refusing to replay"
         )
+    return path
 
 
-def replay(record: str | Path | list[dict], watch: Watch | None = None) -> list[Replayed]:
-    """Re-simulate every accepted shot of an Angry Birds record (a path, or its events).
+def replay(record: Record | str | Path, watch: Watch | None = None) -> list[Replayed]:
+    """Re-simulate every accepted shot of an Angry Birds record (read, or its path).
 
     Every load starts a fresh world from the level file and seed. A level whose file no
     longer has the recorded sha256 raises ``LevelChanged`` before any shot is played."""
-    events = read_lines(record) if isinstance(record, (str, Path)) else record
-    loads = [e for e in events if e["event"] in ("load_level", "restart")]
-    for event in {(e["file"], e.get("sha256")): e for e in loads}.values():  # every level checked before any shot
-        check_level(event)
-    levels = {file: load_any(file) for file in dict.fromkeys(e["file"] for e in loads)}  # each file read once
+    record = as_record(record, "birds")
+    loaded = sorted({e["level"] for e in record.events if e["event"] in LOADS})
+    levels = {n: load_any(check_level(record, n)) for n in loaded}  # every level checked before any shot
     world, level, number, out = None, 0, 0, []
-    for event in events:
+    for event in record.events:
         kind = event["event"]
-        if kind in ("load_level", "restart"):
-            world = World(levels[event["file"]], event["seed"], event.get("shot_noise", 0.0))
+        if kind in LOADS:
+            world = World(levels[event["level"]], event["seed"], event.get("shot_noise", 0.0))
             level, number = event["level"], 0
         elif kind == "shot" and event["accepted"]:
-            if world is None:
-                raise ValueError(
-                    f"{record if isinstance(record, (str, Path)) else 'the record'}: a shot before any level was loaded"
-                )
+            assert world is not None  # read_record refuses a shot before any load
             number += 1
             shot = Shot(event["fx"], event["fy"], event["dx"], event["dy"], event["t1"], event["t2"])
             result = _shoot(world, shot, watch, level, number)
@@ -183,32 +174,27 @@ class ReplayedGame:
                 self.difference = TickDifference(tick, move, (tick, score, lives, events), replayed)
 
 
-def replay_pacman(path: str | Path, watch: Callable[[ReplayedGame], None] | None = None) -> list[ReplayedGame]:
-    """Re-simulate every game of a Ms. Pac-Man record (``watch`` sees every tick played)."""
-    events = read_lines(path)
-    connect = next((e for e in events if e["event"] == "connect"), None)
-    if connect is None or "mazes" not in connect:
-        raise ValueError(f"{path}: no connect event naming the mazes: not a Ms. Pac-Man record")
-    files = connect["mazes"]
-    texts = connect.get("maze_texts")
-    mazes = [parse_maze_file(t, f) for t, f in zip(texts, files)] if texts else [load_maze(f) for f in files]
+def replay_pacman(
+    record: Record | str | Path, watch: Callable[[ReplayedGame], None] | None = None
+) -> list[ReplayedGame]:
+    """Re-simulate every game of a Ms. Pac-Man record (read, or its path; ``watch`` sees every
+    tick played). The mazes are the texts the record keeps (a format-1 record without them:
+    the maze files)."""
+    record = as_record(record, "pacman")
+    mazes = [
+        parse_maze_file(m.text, m.name) if m.text is not None else load_maze(record.level_file(m.number))
+        for m in record.levels
+    ]
+    rules, ghosts = record.header["rules"], record.header["ghosts"]
     games: list[ReplayedGame] = []
-    for number, event in enumerate(events, 1):
+    for event in record.events:
         kind = event["event"]
         if kind == "new_game":
-            game = Game(
-                mazes,
-                rules=connect["rules"],
-                ghosts=connect["ghosts"],
-                seed=event["seed"],
-                start_maze=event["start_maze"] - 1,
-            )
-            games.append(ReplayedGame(len(games) + 1, event["seed"], event["start_maze"], game))
-        elif kind in ("ticks", "game"):
-            if not games:
-                raise ValueError(f"{path}:{number}: a {kind} event before any new_game")
-            if kind == "ticks":
-                games[-1].play(event["ticks"], watch)
-            else:
-                games[-1].recorded_end = (event["ticks"], event["score"])
+            seed, start = event["seed"], event["start_maze"]
+            game = Game(mazes, rules=rules, ghosts=ghosts, seed=seed, start_maze=start - 1)
+            games.append(ReplayedGame(len(games) + 1, seed, start, game))
+        elif kind == "ticks":
+            games[-1].play(event["ticks"], watch)  # read_record refuses ticks outside a game
+        elif kind == "game":
+            games[-1].recorded_end = (event["ticks"], event["score"])
     return games

@@ -45,9 +45,9 @@ from pathlib import Path
 
 from arena.agents import make_agent
 from arena.bots.play import play
-from arena.files import read_lines
 from arena.jobs import run_jobs
 from arena.local import birds_server
+from arena.replay.record import read_record
 from arena.tournament.config import Run, TournamentConfig, pack_label, plan
 from arena.tournament.report import Summary, summarise, write_summary
 from arena.tournament.results import append_run, open_results
@@ -74,9 +74,10 @@ class Visit:
 
 
 def record_visits(path: Path) -> list[Visit]:
-    """The visits of one server record (a torn last line is ignored)."""
+    """The visits of one server record (``arena.replay.record``); a record that ends mid-game
+    (a server stopped while the bot played, or one still being written) counts what it has."""
     visits: list[Visit] = []
-    for e in read_lines(path):
+    for e in read_record(path, "birds").events:
         if visits:
             visits[-1].end = e["t"]
         if e["event"] == "load_level" and (not visits or e["level"] != visits[-1].level):

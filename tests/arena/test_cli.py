@@ -8,6 +8,7 @@ import cv2
 from PIL import Image
 
 from arena.cli import main
+from arena.replay.record import read_record
 from arena.sim.birds import World, load_bundled
 
 
@@ -67,7 +68,7 @@ def test_demo_plays_naive_and_angryber2_through_the_socket(tmp_path, capsys):
         assert f"{line['score']:,}" in out
     for bot in ("naive", "angryber2"):  # every shot the table counts went through the server
         (record,) = (tmp_path / "records" / bot / "0").glob("*/*.jsonl")
-        events = [json.loads(e) for e in record.read_text().splitlines()]
+        events = read_record(record).events
         assert sum(e["event"] == "shot" and e["accepted"] for e in events) == sum(
             line["shots"] for line in lines if line["bot"] == bot
         )

@@ -50,17 +50,42 @@ def test_replay_matches_the_record(tmp_path, capsys):
     assert out == [f"{record}: verified, 3 shots on 1 level(s) replay to the recorded scores and outcomes"]
 
 
-def test_every_load_keeps_the_sha256_of_its_level_file(tmp_path):
-    events = [json.loads(line) for line in _play_and_record(tmp_path).read_text().splitlines()]
+def test_the_header_keeps_every_level_with_its_sha256_and_the_loads_name_it_by_number(tmp_path):
+    header, *events = [json.loads(line) for line in _play_and_record(tmp_path).read_text().splitlines()]
+    assert (header["record"], header["game"], header["format"]) == ("arena", "birds", 2)
+    assert header["levels"] == [
+        {
+            "level": k,
+            "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+            "bundled": f"tutorial/{path.stem}",
+            "file": str(path.resolve()),
+        }
+        for k, path in enumerate(TUTORIAL, 1)
+    ]
     loads = [e for e in events if e["event"] in ("load_level", "restart")]
-    assert [e["level"] for e in loads] == [2, 2]
-    assert {e["sha256"] for e in loads} == {hashlib.sha256(TUTORIAL[1].read_bytes()).hexdigest()}
+    assert [(e["event"], e["level"]) for e in loads] == [("load_level", 2), ("restart", 2)]
+    assert events[0]["event"] == "connect" and "levels" not in events[0]
+
+
+def _format_1(record: Path, out: Path, hashes: bool = True) -> Path:
+    """``record`` as the server wrote it before records had a header: the connect event names the
+    level files, every load its file (and, unless not ``hashes``, its sha256)."""
+    header, *events = [json.loads(line) for line in record.read_text().splitlines()]
+    events[0]["levels"] = [entry["file"] for entry in header["levels"]]
+    for e in events:
+        if e["event"] in ("load_level", "restart"):
+            entry = header["levels"][e["level"] - 1]
+            e["file"] = entry["file"]
+            if hashes:
+                e["sha256"] = entry["sha256"]
+    out.write_text("".join(json.dumps(e) + "\n" for e in events))
+    return out
 
 
 def test_verify_names_the_first_shot_that_differs(tmp_path, capsys):
     record = _play_and_record(tmp_path)
     events = [json.loads(line) for line in record.read_text().splitlines()]
-    second = [e for e in events if e["event"] == "shot"][1]
+    second = [e for e in events if e.get("event") == "shot"][1]
     score, outcome = second["score"], second["outcome"]
     second["score"] += 10
     record.write_text("\n".join(map(json.dumps, events)) + "\n")
@@ -83,12 +108,13 @@ def test_a_changed_level_is_refused_and_an_unhashed_record_replays_with_a_note(t
     assert main(["replay", str(record), "--verify"]) == 1
     err = capsys.readouterr().err
     assert f"level 2 ({copies[1]}) has changed" in err and played in err and now in err and "refusing" in err
-    events = [json.loads(line) for line in record.read_text().splitlines()]
-    for e in events:
-        e.pop("sha256", None)
-    record.write_text("\n".join(map(json.dumps, events)) + "\n")
-    assert main(["replay", str(record), "--verify"]) == 0
-    assert "keeps no sha256 of level(s) 2" in capsys.readouterr().err
+    assert main(["replay", str(_format_1(record, tmp_path / "old.jsonl")), "--verify"]) == 1  # format 1 as well
+    assert f"level 2 ({copies[1]}) has changed" in capsys.readouterr().err
+    old = _format_1(record, tmp_path / "unhashed.jsonl", hashes=False)
+    assert main(["replay", str(old), "--verify"]) == 0
+    out, err = capsys.readouterr()
+    assert "is a record of format 1" in err and "keeps no sha256 of level(s) 2" in err
+    assert out == f"{old}: verified, 3 shots on 1 level(s) replay to the recorded scores and outcomes\n"
 
 
 @pytest.mark.parametrize("out", ["game.gif", "frames"])
@@ -100,7 +126,7 @@ def test_render_films_every_shot(tmp_path, capsys, out):
 
     record = _play_and_record(tmp_path)
     shots = [json.loads(line) for line in record.read_text().splitlines()]
-    steps = [round(e["sim_seconds"] * 60) for e in shots if e["event"] == "shot"]
+    steps = [round(e["sim_seconds"] * 60) for e in shots if e.get("event") == "shot"]
     frames = sum(math.ceil(n / 15) + 1 for n in steps)
     assert main(["replay", str(record), "--render", str(tmp_path / out), "--fps", "20"]) == 0
     assert f"({frames} frames)" in capsys.readouterr().out
@@ -123,7 +149,7 @@ def test_a_noisy_server_record_replays_with_its_seeds(tmp_path):
     replay matches; the same record replayed as if exact differs."""
     record = _play_and_record(tmp_path, shot_noise=1.0)
     events = [json.loads(line) for line in record.read_text().splitlines()]
-    loads = [e for e in events if e["event"] in ("load_level", "restart")]
+    loads = [e for e in events if e.get("event") in ("load_level", "restart")]
     assert len(loads) == 2 and len({e["seed"] for e in loads}) == 2 and {e["shot_noise"] for e in loads} == {1.0}
     assert all(r.matches for r in replay(record))
     for e in events:
@@ -135,7 +161,7 @@ def test_a_noisy_server_record_replays_with_its_seeds(tmp_path):
 def test_a_torn_last_line_is_skipped_and_a_changed_score_is_caught(tmp_path, capsys):
     record = _play_and_record(tmp_path)
     lines = record.read_text().splitlines()
-    shot = next(i for i, line in enumerate(lines) if json.loads(line)["event"] == "shot")
+    shot = next(i for i, line in enumerate(lines) if json.loads(line).get("event") == "shot")
     changed = json.loads(lines[shot])
     changed["score"] += 10
     lines[shot] = json.dumps(changed)
@@ -170,17 +196,18 @@ def _play_pacman_and_record(tmp_path, serving, **config):
 
 
 def _ticks(record):
-    return [(n, e) for n, e in enumerate(map(json.loads, record.read_text().splitlines())) if e["event"] == "ticks"]
+    lines = map(json.loads, record.read_text().splitlines())
+    return [(n, e) for n, e in enumerate(lines) if e.get("event") == "ticks"]
 
 
 def test_a_pacman_record_replays_tick_for_tick(tmp_path, serving, capsys):
-    from arena.files import read_lines as read_record
-    from arena.replay.verify import record_kind, replay_pacman
+    from arena.replay.record import read_record
+    from arena.replay.verify import replay_pacman
     from arena.sim.pacman import bundled_mazes
     from arena.sim.pacman.engine import Game
 
     record, replies = _play_pacman_and_record(tmp_path, serving, ghosts="essex", rules="essex")
-    assert record_kind(read_record(record)) == "pacman"
+    assert read_record(record).game == "pacman"
     ticks = [t for _, e in _ticks(record) for t in e["ticks"]]
     assert [t[0] for t in ticks] == list(range(1, 101)) + list(range(1, 21))  # every tick, numbered per game
     # the record holds what the agent was told, and an independent game agrees with it
@@ -232,7 +259,9 @@ def test_a_pacman_record_without_its_maze_files_still_replays(tmp_path, serving)
 
     record, _ = _play_pacman_and_record(tmp_path, serving)
     lines = [json.loads(line) for line in record.read_text().splitlines()]
-    lines[0]["mazes"] = [str(tmp_path / f"gone-{k}.txt") for k in range(4)]  # the texts are in the record
+    for k, maze in enumerate(lines[0]["levels"]):  # the texts are in the record
+        maze.pop("bundled")
+        maze["path"] = maze["file"] = str(tmp_path / f"gone-{k}.txt")
     moved = tmp_path / "moved.jsonl"
     moved.write_text("\n".join(map(json.dumps, lines)) + "\n")
     assert all(g.matches for g in replay_pacman(moved))

@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from arena.cli import main
+from arena.replay.record import read_record
 from arena.sim.birds import LEVELS
 from arena.tournament.config import Bot, TournamentConfig, pack_label, pack_levels, parse_bots, plan, run_seed
 from arena.tournament.report import summarise
@@ -39,7 +40,7 @@ def _lines(out: Path) -> list[dict]:
 
 
 def _shots(record: Path) -> list[dict]:
-    return [e for e in map(json.loads, record.read_text().splitlines()) if e["event"] == "shot" and e["accepted"]]
+    return [e for e in read_record(record).events if e["event"] == "shot" and e["accepted"]]
 
 
 def test_a_tiny_tournament_writes_its_files_and_table(pack, tmp_path):

@@ -7,6 +7,7 @@ import time
 
 import pytest
 
+from arena.replay.record import read_record
 from arena.server import pacman_protocol as pp
 from arena.server.pacman import REQUESTS, PacmanConfig, PacmanConnection, PacmanServer
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
@@ -99,7 +100,7 @@ def test_lock_step_game_matches_the_engine(start, tmp_path):
     assert len(client.ask(b"\x0d", 16)) == 16 and len(client.ask(b"\x17", 16)) == 16
     client.close()
     time.sleep(0.3)
-    lines = [json.loads(l) for f in tmp_path.iterdir() for l in f.read_text().splitlines()]
+    lines = [e for f in tmp_path.iterdir() for e in read_record(f).events]
     games = [l for l in lines if l["event"] == "game"]
     assert games[0]["moves"].startswith("13420") and games[0]["seed"] == 5
     assert lines[-1]["event"] == "disconnect"
@@ -140,7 +141,7 @@ def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path
     client.close()
     time.sleep(0.2)
     (record,) = tmp_path.iterdir()
-    events = [json.loads(line) for line in record.read_text().splitlines()]
+    events = read_record(record).events
     assert [(e["team"], e["id"]) for e in events if e["event"] == "unknown_id"] == [(42, unknown)]
     assert [e["team"] for e in events if e["event"] == "configure"] == [42]
     assert events[-1]["event"] == "disconnect" and events[-1]["team"] == 42
@@ -213,7 +214,7 @@ def test_time_up_answers_ff_then_drops(start, tmp_path):
     client.close()
     time.sleep(0.2)
     (record,) = tmp_path.glob("*.jsonl")
-    games = [e for e in map(json.loads, record.read_text().splitlines()) if e["event"] == "game"]
+    games = [e for e in read_record(record).events if e["event"] == "game"]
     assert [(g["why"], g["ticks"], g["moves"]) for g in games] == [("time_up", 1, "1")]
 
 
@@ -225,6 +226,6 @@ def test_realtime_play_stops_when_the_time_is_up(start, tmp_path):
     client.close()
     time.sleep(0.2)
     (record,) = tmp_path.glob("*.jsonl")
-    (game,) = [e for e in map(json.loads, record.read_text().splitlines()) if e["event"] == "game"]
+    (game,) = [e for e in read_record(record).events if e["event"] == "game"]
     # 100 ticks/s for the 0.3 s of the round, not for the 0.7 s the client stayed
     assert game["why"] == "time_up" and 0 < game["ticks"] <= 45

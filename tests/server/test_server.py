@@ -5,10 +5,10 @@ import socket
 import struct
 import threading
 import time
-from pathlib import Path
 
 import pytest
 
+from arena.replay.record import read_record
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS
 
@@ -137,7 +137,7 @@ def read_to_end(raw) -> bytes:
 def record_events(folder):
     time.sleep(0.2)  # the server writes the disconnect after the client has gone
     (record,) = folder.glob("*.jsonl")
-    return [json.loads(line) for line in record.read_text().splitlines()]
+    return read_record(record).events
 
 
 # 20 body bytes after an unknown id; read as requests they would hold a configure of team
@@ -365,11 +365,12 @@ def test_every_connection_writes_a_record_a_replay_can_use(start, tmp_path):
     raw.close()
     time.sleep(0.2)
     (record,) = tmp_path.glob("*.jsonl")
-    events = [json.loads(line) for line in record.read_text().splitlines()]
+    record = read_record(record)
+    events = record.events
     kinds = [e["event"] for e in events]
     assert kinds == ["connect", "configure", "load_level", "shot", "score", "shot", "disconnect"]
     load = events[2]
-    assert Path(load["file"]).name == "01-first-shot.json" and load["seed"] == 0
+    assert record.level_file(load["level"]).name == "01-first-shot.json" and load["seed"] == 0
     shot = events[3]
     s = SOLUTION["shots"][0]
     assert (shot["fx"], shot["fy"], shot["dx"], shot["dy"], shot["t2"]) == (s["fx"], s["fy"], s["dx"], s["dy"], s["t2"])
