@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{len(results)} shots replayed, {len(differing)} differ")
     if differing:
         return 1
-    return _truncated(record, f"{len(results)} shots before it replay to the recorded scores", args)
+    return _truncated(record, f"{len(results)} shot(s) before it replay to the recorded scores", args)
 
 
 def _truncated(record: Record, replayed: str, args: argparse.Namespace) -> int:

@@ -48,6 +48,7 @@ class RecordError(ArenaError):
 GAMES = {"birds": "Angry Birds", "pacman": "Ms. Pac-Man"}
 BUNDLED = {"birds": (LEVELS, ".json"), "pacman": (MAZES, ".txt")}  # a bundled level's folder and suffix
 NUMBER = (int, float)
+HEADER_START = json.dumps({"record": RECORD})[:-1].encode()  # how server/records.py's header line begins
 LOADS = ("load_level", "restart")
 # every event of each game, with the fields that must be there and their types
 EVENTS: dict[str, dict[str, dict[str, type | tuple[type, ...]]]] = {
@@ -168,16 +169,19 @@ def read_record(path: str | Path, game: str | None = None) -> Record:
         raise RecordError(f"{path}:1: an empty file, not a record")
     *whole, tail = data.split(b"\n")  # tail: after the last newline, empty unless the last line is cut
     rows: list[object] = list(whole)
-    if not rows:  # one line, and no newline: a header cut short, or no record
-        if tail.startswith(b'{"record": "arena"'):
-            raise RecordError(f"{path}:1: the record ends in its header line (a cut line): nothing to replay")
-        rows, tail = [tail], b""
     cut = None
     if tail:
         try:
             rows.append(_json(tail))  # a whole last line, only its newline missing
         except ValueError:
-            cut = len(rows) + 1
+            if rows:
+                cut = len(rows) + 1
+            elif tail.startswith(HEADER_START):
+                raise RecordError(
+                    f"{path}:1: the record ends in its header line (a cut line): nothing to replay"
+                ) from None
+            else:
+                rows.append(tail)  # one line and no record: refused below, saying what it is
     first = _line(path, 1, rows[0], first=True)
     record = _header(path, first, game)
     events = [(k, _line(path, k, row)) for k, row in enumerate(rows[1:], 2)]
