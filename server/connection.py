@@ -1,8 +1,8 @@
 """What the game servers share: a thread per connection, numbered connections that
 never crash the server, exact reads with a deadline, a JSON-lines record per
-connection, flushed per event (a killed server loses nothing already played), the
-round (its clock and roster, server/round.py) and the scoreboard of each team's
-best score per level.
+connection (its header line, server/records.py, then its events), flushed per event
+(a killed server loses nothing already played), the round (its clock and roster,
+server/round.py) and the scoreboard of each team's best score per level.
 
 Two rules of the request stream hold for every game server:
 

@@ -12,8 +12,9 @@ server had, as a last hint. Later events name a level by its number.
 >>> entry = level_entry(1, LEVELS / "tutorial" / "01-first-shot.json", Path("/tmp"), LEVELS, ".json")
 >>> entry["bundled"], len(entry["sha256"])
 ('tutorial/01-first-shot', 64)
->>> level_entry(2, Path("/data/levels/x.json"), Path("/data/records"), LEVELS, ".json")["path"][:9]
-'../levels'
+>>> elsewhere = level_entry(1, LEVELS / "tutorial" / "01-first-shot.json", Path("/tmp"), LEVELS / "episode-1", ".json")
+>>> elsewhere["path"].startswith("../") and elsewhere["path"].endswith("tutorial/01-first-shot.json")
+True
 """
 
 from __future__ import annotations

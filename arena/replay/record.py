@@ -49,6 +49,7 @@ GAMES = {"birds": "Angry Birds", "pacman": "Ms. Pac-Man"}
 BUNDLED = {"birds": (LEVELS, ".json"), "pacman": (MAZES, ".txt")}  # a bundled level's folder and suffix
 NUMBER = (int, float)
 HEADER_START = json.dumps({"record": RECORD})[:-1].encode()  # how server/records.py's header line begins
+FORMAT_1_START = b'{"t": '  # and how a format-1 record's first line, its connect event, began
 LOADS = ("load_level", "restart")
 # every event of each game, with the fields that must be there and their types
 EVENTS: dict[str, dict[str, dict[str, type | tuple[type, ...]]]] = {
@@ -176,9 +177,10 @@ def read_record(path: str | Path, game: str | None = None) -> Record:
         except ValueError:
             if rows:
                 cut = len(rows) + 1
-            elif tail.startswith(HEADER_START):
+            elif tail.startswith(HEADER_START) or tail.startswith(FORMAT_1_START) and b'"connect"' in tail[:48]:
+                line = "header" if tail.startswith(HEADER_START) else "connect"
                 raise RecordError(
-                    f"{path}:1: the record ends in its header line (a cut line): nothing to replay"
+                    f"{path}:1: the record ends in its {line} line (a cut line): nothing to replay"
                 ) from None
             else:
                 rows.append(tail)  # one line and no record: refused below, saying what it is

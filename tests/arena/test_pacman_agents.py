@@ -35,7 +35,7 @@ def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
     host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
     (remote,) = play_games(MCTSPacman(MCTSConfig(iterations=6), seed=5), host, port, games=1, max_ticks=150)
     local = run_episode(
-        MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=41), one_level=False, max_ticks=150
+        MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=40), one_level=False, max_ticks=150
     )
     assert (remote.score, remote.ticks) == (local.score, local.steps)
 

@@ -55,7 +55,7 @@ def test_both_loops_drive_an_agent_alike(name, serving, mazes):
     remote = Recorded(AGENTS[name]())
     (result,) = play_games(remote, host, port, games=1, max_ticks=TICKS)
     local = Recorded(AGENTS[name]())
-    episode = run_episode(local, Game(mazes, seed=41), one_level=False, max_ticks=TICKS)  # the connection's 2nd game
+    episode = run_episode(local, Game(mazes, seed=40), one_level=False, max_ticks=TICKS)  # the first game played
     assert remote.calls == local.calls
     assert (result.score, result.ticks) == (episode.score, episode.steps)
     calls = local.calls

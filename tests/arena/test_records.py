@@ -91,6 +91,12 @@ def test_a_truncated_pacman_record_is_not_taken_for_an_angry_birds_one(pacman_re
         "",
         f"arena replay: {in_header}:1: the record ends in its header line (a cut line): nothing to replay\n",
     )
+    old = tmp_path / "format-1.jsonl"  # as the server wrote it before records had a header
+    old.write_text('{"t": 0.0012, "event": "connect", "peer": "127.0.0.1:5", "mazes": ["/le')
+    assert main(["replay", str(old), "--verify"]) == 1
+    assert capsys.readouterr().err == (
+        f"arena replay: {old}:1: the record ends in its connect line (a cut line): nothing to replay\n"
+    )
     lines = _lines(pacman_record)
     second_game = [k for k, line in enumerate(lines) if json.loads(line).get("event") == "new_game"][1]
     mid_game = tmp_path / "mid-game.jsonl"

@@ -154,7 +154,7 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
     (remote,) = play_games(RLPacman.load(shipped_model(), seed=5), host, port, games=1, max_ticks=400)
     from arena.sim.pacman.engine import Game
 
-    game = Game(mazes, seed=41)  # the connection's second game (loadLevel after the first)
+    game = Game(mazes, seed=40)  # the server's seed: the first game the connection plays
     local = run_episode(RLPacman.load(shipped_model(), seed=5), game, one_level=False, max_ticks=400)
     assert (remote.score, remote.ticks) == (local.score, local.steps) and remote.moves == game.tick
 
