@@ -76,22 +76,25 @@ def _in_order(numbered: Iterator[tuple[int, Any]]) -> Iterator[Any]:
             turn += 1
 
 
-def _leave_interrupts_to_the_parent() -> None:
-    """A worker ignores Ctrl-C: its parent stops the pool, so no worker prints a traceback."""
+def leave_interrupts_to_the_parent() -> None:
+    """A forked worker's signals: it ignores Ctrl-C (its parent stops the pool, so no worker
+    prints a traceback) and SIGTERM ends it at once, whatever handler it inherited (the
+    command line's turns SIGTERM into KeyboardInterrupt; a pool is stopped with SIGTERM)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def local_jobs(todo: list, work: Callable, workers: int) -> Iterator[Any]:
     """In this process for one worker, else in ``workers`` forked processes (forked, not
     spawned: a worker starts at once, with nothing to import, and a caller's script needs
-    no ``if __name__ == "__main__"`` guard). On Ctrl-C or a job's error the pool is stopped
-    at once (its workers get SIGTERM's default, the end): no job is left running behind the
-    caller. When every job is done the workers leave on their own."""
+    no ``if __name__ == "__main__"`` guard). On Ctrl-C, SIGTERM or a job's error the pool is
+    stopped at once (its workers get SIGTERM, whose default ends them): no job is left running
+    behind the caller. When every job is done the workers leave on their own."""
     if workers == 1 or len(todo) <= 1:
         for job in todo:
             yield work(job)
         return
-    pool = get_context("fork").Pool(min(workers, len(todo)), initializer=_leave_interrupts_to_the_parent)
+    pool = get_context("fork").Pool(min(workers, len(todo)), initializer=leave_interrupts_to_the_parent)
     try:
         yield from pool.imap_unordered(work, todo)
         pool.close()

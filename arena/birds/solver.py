@@ -32,11 +32,12 @@ from __future__ import annotations
 import math
 import time
 from collections import OrderedDict
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from multiprocessing import get_context
 
 import pymunk
 
+from arena.jobs import leave_interrupts_to_the_parent
 from arena.sim.birds import PLAYING, WON, Level, Shot, ShotResult, World
 from arena.sim.birds.shapes import BIRD_RADIUS
 from arena.sim.birds.world import DT
@@ -165,6 +166,7 @@ _WORKER: States | None = None
 
 def _init_worker(level: Level, seed: int) -> None:
     global _WORKER
+    leave_interrupts_to_the_parent()
     _WORKER = States(level, seed)
 
 
@@ -175,22 +177,27 @@ def _run_chunk(prefix: tuple[Shot, ...], shots: list[Shot]) -> list[Outcome]:
 
 
 class Evaluator:
-    """Runs candidate shots from the states after given prefixes, in ``workers`` processes
-    (in this process for ``workers <= 1``); every result is cached."""
+    """Runs candidate shots from the states after given prefixes, in ``workers`` forked processes
+    (in this process for ``workers <= 1``); every result is cached. Left by an exception
+    (Ctrl-C, SIGTERM), the workers are stopped at once, their chunks unfinished."""
 
     def __init__(self, level: Level, seed: int = 0, workers: int = 1):
         self.states = States(level, seed)
         self.cache: dict[tuple[tuple[Shot, ...], Shot], Outcome] = {}
         self.pool = (
-            ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(level, seed)) if workers > 1 else None
+            get_context("fork").Pool(workers, initializer=_init_worker, initargs=(level, seed)) if workers > 1 else None
         )
 
     def __enter__(self) -> Evaluator:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, kind: type | None, *exc: object) -> None:
         if self.pool is not None:
-            self.pool.shutdown()
+            if kind is None:
+                self.pool.close()
+            else:
+                self.pool.terminate()
+            self.pool.join()
 
     def run(self, jobs: list[tuple[tuple[Shot, ...], Shot]]) -> list[Outcome]:
         todo = list(dict.fromkeys(j for j in jobs if j not in self.cache))
@@ -202,12 +209,12 @@ class Evaluator:
             for prefix, shot in todo:
                 groups.setdefault(prefix, []).append(shot)
             futures = [
-                (prefix, shots[i : i + CHUNK], self.pool.submit(_run_chunk, prefix, shots[i : i + CHUNK]))
+                (prefix, shots[i : i + CHUNK], self.pool.apply_async(_run_chunk, (prefix, shots[i : i + CHUNK])))
                 for prefix, shots in groups.items()
                 for i in range(0, len(shots), CHUNK)
             ]
             for prefix, shots, future in futures:
-                for shot, outcome in zip(shots, future.result()):
+                for shot, outcome in zip(shots, future.get()):
                     self.cache[prefix, shot] = outcome
         return [self.cache[j] for j in jobs]
 

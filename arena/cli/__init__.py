@@ -2,9 +2,11 @@
 
 Every command module has ``add_parser(subparsers)``, which adds its parser and sets
 ``run(args) -> int`` (the exit status) and, where the command keeps work on disk,
-``kept(args) -> str``: what an interrupted run has kept and how to resume it. :func:`main`
-turns our errors into one line on stderr (exit 1; 2 for a usage error) and Ctrl-C into a
-clean stop (exit 130).
+``kept(args) -> str``: what an interrupted run has kept and how to resume it (``args.line``
+is the command as typed, to be run again). :func:`main` turns our errors into one line on
+stderr (exit 1; 2 for a usage error) and Ctrl-C or SIGTERM into a clean stop (exit 130):
+both raise KeyboardInterrupt in the command, whose ``finally`` blocks stop its servers and
+workers and write what is finished (docs/tournaments-and-replays.md, "Stopping").
 """
 
 # ruff: noqa: E402 (the BLAS threads are set before numpy is first imported)
@@ -18,28 +20,37 @@ for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_threads, "1")
 
 import argparse
+import shlex
+import signal
 import sys
+import threading
 
-from arena.cli import (
-    angryber,
-    check_agent,
-    demo,
-    evaluate,
-    figure,
-    levels,
-    pacman,
-    play,
-    render,
-    replay,
-    rl,
-    serve,
-    sim,
-    tournament,
-    train,
-    vision,
-)
-from arena.cli.options import HelpFormatter
-from arena.errors import UsageError
+# Loading the commands takes a moment (numpy, matplotlib, the vision tables): Ctrl-C then
+# ends the command line quietly, before any command has started.
+try:
+    from arena.cli import (
+        angryber,
+        check_agent,
+        demo,
+        evaluate,
+        figure,
+        levels,
+        pacman,
+        play,
+        render,
+        replay,
+        rl,
+        serve,
+        sim,
+        tournament,
+        train,
+        vision,
+    )
+    from arena.cli.options import HelpFormatter
+    from arena.errors import UsageError
+except KeyboardInterrupt:
+    sys.stderr.write("\narena: interrupted while starting; nothing was kept\n")
+    sys.exit(130)
 
 COMMANDS = (
     demo,
@@ -83,9 +94,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else argv
+    args = parser.parse_args(words)
+    args.line = shlex.join(["arena", *words])
     try:
-        return args.run(args)
+        with _terminate_as_interrupt():
+            return args.run(args)
     except KeyboardInterrupt:
         kept = args.kept(args) if hasattr(args, "kept") else "nothing was kept"
         print(f"\narena {args.command}: interrupted; {kept}", file=sys.stderr)
@@ -96,3 +110,21 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError) as e:  # ArenaError, and a bad level, maze, model or record file
         print(f"{parser.prog} {args.command}: {e}", file=sys.stderr)
         return 1
+
+
+class _terminate_as_interrupt:
+    """SIGTERM raises KeyboardInterrupt while the command runs, as Ctrl-C does, so that a
+    stopped command cleans up the same way (forked workers reset it: arena.jobs)."""
+
+    def __enter__(self) -> None:
+        self.main = threading.current_thread() is threading.main_thread()  # signals are the main thread's
+        if self.main:
+            self.before = signal.signal(signal.SIGTERM, _interrupt)
+
+    def __exit__(self, *exc: object) -> None:
+        if self.main:
+            signal.signal(signal.SIGTERM, self.before)
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt

@@ -13,10 +13,11 @@ the same command resumes it (docs/tournaments-and-replays.md)."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from arena.cli.options import add_chart_format, add_command, add_seed, add_workers, positive
 from arena.progress import Tally
-from arena.tournament import LEVEL_MINUTES, TournamentConfig, parse_bots, run_tournament
+from arena.tournament import LEVEL_MINUTES, TournamentConfig, finished_runs, parse_bots, run_tournament
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -80,7 +81,4 @@ def run(args: argparse.Namespace) -> int:
 
 
 def kept(args: argparse.Namespace) -> str:
-    return (
-        f"every finished run is kept in {args.out}/results.jsonl; run the same command to resume "
-        "(a run cut short is played again)"
-    )
+    return finished_runs(Path(args.out), args.line)

@@ -1,13 +1,20 @@
 """What a tournament plays: its bots (ours by name, a user's agent file, or an external
 program), its packs, runs and seeds, and the plan of runs (docs/tournaments-and-replays.md).
 
+**Checked before it starts.** A :class:`TournamentConfig` loads and validates every level
+of every pack, resolves every agent and finds every external program (the first word of
+its command on PATH, or an executable file) as it is made, so that a mistake is one line
+before the tournament's folder exists, not a failure in a worker mid-tournament.
+
 **Seeds.** A run's seed is drawn from (``seed``, bot name, pack, run number) by numpy's
 SeedSequence; the bot and the server (its shot noise) are seeded with it.
 """
 
 from __future__ import annotations
 
+import os
 import shlex
+import shutil
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,6 +25,7 @@ from arena.agents import AGENTS, is_user_agent, resolve
 from arena.errors import UsageError
 from arena.files import level_paths, parse_levels
 from arena.jobs import check_pool
+from arena.sim.birds import load_any
 
 LEVEL_MINUTES = 3.0  # the AIBIRDS budget a level
 
@@ -40,6 +48,26 @@ class Bot:
     def settings(self) -> dict:
         """As ``tournament.json`` keeps it (``agent`` only for a user's agent)."""
         return {"name": self.name, "command": self.command, **({"agent": self.agent} if self.agent else {})}
+
+    def check(self) -> None:
+        """A UsageError unless the bot can be started: its agent resolves to an Angry Birds
+        agent, or its program is on PATH or an executable file."""
+        if self.command is None:
+            if resolve(self.agent or self.name).game != "birds":
+                raise UsageError(
+                    f"--bots: {self.agent or self.name} is a Ms. Pac-Man agent; "
+                    "a tournament plays Angry Birds level packs"
+                )
+            return
+        try:
+            program = (shlex.split(self.command) or [""])[0]
+        except ValueError as e:
+            raise UsageError(f"--bots: {self.name}: cannot read the command {self.command!r}: {e}") from None
+        if os.sep in program:
+            if not (os.path.isfile(program) and os.access(program, os.X_OK)):
+                raise UsageError(f"--bots: {self.name}: {program!r} is not an executable file")
+        elif shutil.which(program) is None:
+            raise UsageError(f"--bots: {self.name}: the program {program!r} is not on PATH")
 
 
 def parse_bots(text: str) -> list[Bot]:
@@ -80,11 +108,6 @@ def parse_bots(text: str) -> list[Bot]:
             f"--bots: two bots are called {sorted({n for n in names if names.count(n) > 1})}: "
             "give them labels, LABEL=AGENT or LABEL=cmd:COMMAND"
         )
-    for bot in bots:  # a missing file or class is an error now, not in a worker
-        if bot.command is None and resolve(bot.agent or bot.name).game != "birds":
-            raise UsageError(
-                f"--bots: {bot.agent or bot.name} is a Ms. Pac-Man agent; a tournament plays Angry Birds level packs"
-            )
     return bots
 
 
@@ -112,10 +135,13 @@ class TournamentConfig:
         if self.runs < 1 or self.level_minutes <= 0:
             raise UsageError(f"runs ({self.runs}) must be >= 1 and the time a level ({self.level_minutes} min) > 0")
         check_pool(self.workers, self.backend, self.ray_address)
+        for bot in self.bots:  # a missing file, class or program is an error now, not in a worker
+            bot.check()
         if not self.packs:
             raise ValueError("--levels: no pack named")
-        for pack in self.packs:
-            pack_levels(pack)  # an unknown pack is an error now, not in a worker
+        for pack in self.packs:  # an unknown pack or a bad level is an error now, not in a worker
+            for path in pack_levels(pack):
+                load_any(path)
         labels = [pack_label(pack) for pack in self.packs]
         if len(set(labels)) < len(labels):
             raise ValueError(f"--levels: two packs are called alike ({', '.join(self.packs)})")

@@ -208,21 +208,23 @@ def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str], thr
 
 
 def write_summary(
-    summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path, suffix: str = ".png"
+    summary: Summary, lines: list[dict], levels: dict[str, list[Path]], out_dir: Path, charts: str | None = ".png"
 ) -> None:
     """``summary.md``, ``summary.csv`` and the charts ``plots/scores-<pack>`` and ``plots/wins``
-    (``suffix``: .png, .svg or .pdf); their paths go to ``summary.files``."""
+    (``charts``: .png, .svg or .pdf; None: the tables alone); their paths go to ``summary.files``."""
     md, table = out_dir / "summary.md", out_dir / "summary.csv"
     md.write_text(summary.markdown() + "\n", encoding="utf-8")
     table.write_text(summary.csv(), encoding="utf-8")
     summary.files += [md, table]
+    if charts is None:
+        return
     three = {(r.pack, r.level): r.three_stars for r in summary.rows}
     for pack, paths in levels.items():
         chart = scores_chart(
             pack, len(paths), lines, summary.bots, [three.get((pack, n)) for n in range(1, len(paths) + 1)]
         )
-        summary.files.append(save(chart, out_dir / "plots" / f"scores-{pack}{suffix}"))
+        summary.files.append(save(chart, out_dir / "plots" / f"scores-{pack}{charts}"))
     wins = [sum(line["won"] for line in lines if line["bot"] == bot) for bot in summary.bots]
     plays = [sum(line["bot"] == bot for line in lines) for bot in summary.bots]
     chart = bar_chart(summary.bots, wins, f"levels won (of {max(plays, default=0)} level plays a bot)", "wins")
-    summary.files.append(save(chart, out_dir / "plots" / f"wins{suffix}"))
+    summary.files.append(save(chart, out_dir / "plots" / f"wins{charts}"))

@@ -211,9 +211,9 @@ class Played:
     skipped: int = 0
 
 
-def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress | None = None) -> Played:
-    """Play every run not yet complete in ``out_dir``, appending each run's lines as it ends."""
-    out = Played(open_results(config, out_dir))
+def play_tournament(config: TournamentConfig, out_dir: Path, out: Played, progress: Progress | None = None) -> None:
+    """Play every run not yet complete in ``out_dir`` (``out.lines``: its complete runs' lines),
+    appending each run's lines to the folder and to ``out`` as it ends."""
     done = {(line["bot"], line["pack"], line["run"]) for line in out.lines}
     runs = plan(config, out_dir)
     todo = [r for r in runs if r.key not in done]
@@ -225,7 +225,6 @@ def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress 
         out.lines += lines
         out.played += 1
         tell(out.skipped + out.played, len(runs))
-    return out
 
 
 def run_tournament(
@@ -233,11 +232,20 @@ def run_tournament(
 ) -> Summary:
     """Play (or resume) the tournament in ``out_dir`` and write its summary there (the charts as
     ``chart``: .png, .svg or .pdf), e.g.
-    ``run_tournament(TournamentConfig((Bot("naive"),), ("tutorial",), runs=1), "out")``."""
+    ``run_tournament(TournamentConfig((Bot("naive"),), ("tutorial",), runs=1), "out")``.
+    Interrupted (KeyboardInterrupt: Ctrl-C, or SIGTERM through the command line), it writes
+    the summary of the runs finished so far, its tables without the charts, and re-raises."""
     out_dir = Path(out_dir)
-    played = play_tournament(config, out_dir, progress)
+    played = Played(open_results(config, out_dir))
     levels = {pack_label(pack): config.levels(pack) for pack in config.packs}
-    summary = summarise(played.lines, [b.name for b in config.bots], levels)
+    bots = [b.name for b in config.bots]
+    try:
+        play_tournament(config, out_dir, played, progress)
+    except KeyboardInterrupt:
+        if played.lines:
+            write_summary(summarise(played.lines, bots, levels), played.lines, levels, out_dir, charts=None)
+        raise
+    summary = summarise(played.lines, bots, levels)
     summary.runs_played, summary.runs_skipped = played.played, played.skipped
     write_summary(summary, played.lines, levels, out_dir, chart)
     return summary

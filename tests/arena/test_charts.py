@@ -93,7 +93,7 @@ def test_a_tournament_chart_marks_each_levels_three_stars_and_shows_the_wins():
 def test_the_tournament_charts_keep_their_names_in_any_format(tmp_path):
     lines = [{"bot": "a", "pack": "p", "run": 0, "level": 1, "score": 30000, "won": True}]
     summary = summarise(lines, ["a"], {"p": TUTORIAL[:1]})
-    write_summary(summary, lines, {"p": TUTORIAL[:1]}, tmp_path, suffix=".svg")
+    write_summary(summary, lines, {"p": TUTORIAL[:1]}, tmp_path, charts=".svg")
     charts = [p.relative_to(tmp_path).as_posix() for p in summary.files if p.parent.name == "plots"]
     assert charts == ["plots/scores-p.svg", "plots/wins.svg"]
     assert all(ET.parse(tmp_path / c).getroot().tag.endswith("svg") for c in charts)

@@ -1,13 +1,8 @@
 """The command line's contract: every command registered one way, help in plain text with
 every option's help line and default, one line on stderr for our errors (exit 1, 2 for a
-usage error), and Ctrl-C a clean stop (exit 130) that says what was kept."""
+usage error); Ctrl-C and SIGTERM are tests/arena/test_interrupts.py's."""
 
 import argparse
-import os
-import signal
-import subprocess
-import sys
-import time
 
 import pytest
 
@@ -88,44 +83,6 @@ def test_our_errors_are_one_line_with_exit_1_and_usage_errors_exit_2(tmp_path, c
     with pytest.raises(SystemExit) as stop:  # argparse's own usage errors: exit 2 as well
         main(["play"])
     assert stop.value.code == 2
-
-
-def test_ctrl_c_stops_a_tournament_cleanly_and_says_how_to_resume(tmp_path):
-    out = tmp_path / "out"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "arena",
-            "tournament",
-            "--bots",
-            "naive",
-            "--levels",
-            "tutorial",
-            "--runs",
-            "4",
-            "--workers",
-            "2",
-            "-o",
-            str(out),
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-        start_new_session=True,
-    )
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (out / "tournament.json").exists():
-        time.sleep(0.05)
-    time.sleep(1.0)  # the runs are under way
-    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130
-    assert "Traceback" not in err
-    assert f"every finished run is kept in {out}/results.jsonl; run the same command to resume" in err
-    leftover = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
-    assert not leftover, "no worker is left running"
 
 
 def test_charts_in_svg_on_request(tmp_path, capsys):
