@@ -32,7 +32,7 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
     naive and AngryBER2; ``quick``: the first two tutorial levels and a coarser GIF."""
     if quick and levels == LEVELS:
         levels = QUICK_LEVELS
-    out_dir = Path(out) if out else Path(tempfile.mkdtemp(prefix="arena-demo-"))
+    out_dir = demo_folder(out)
     config = TournamentConfig(tuple(Bot(b) for b in BOTS), (levels,), runs=1, seed=seed, workers=len(BOTS))
     print(
         f"arena demo: naive and AngryBER2 (its shipped model) play {levels} through the AIBIRDS socket,\n"
@@ -56,6 +56,11 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
         f"  {gif.name:<24} AngryBER2's game on {label}, replayed"
     )
     return 0
+
+
+def demo_folder(out: str | None) -> Path:
+    """``out``, or a new temporary folder when it is None."""
+    return Path(out) if out else Path(tempfile.mkdtemp(prefix="arena-demo-"))
 
 
 def side_by_side(lines: list[dict], rows) -> str:

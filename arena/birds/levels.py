@@ -112,11 +112,16 @@ def generate_verified(
     raise ValueError(f"no valid, winnable level for seed {seed} at difficulty {difficulty} in {attempts} attempts")
 
 
+def generated_path(out: Path, difficulty: int, seed: int) -> Path:
+    """Where :func:`generate_one` writes the level of ``seed`` and ``difficulty`` in ``out``."""
+    return out / f"gen-d{difficulty}-s{seed}.json"
+
+
 def generate_one(job: tuple[int, int, Budget, Path]) -> tuple[Path, Level, Solution, int]:
     """Generate, verify and write the level of ``(seed, difficulty, budget, folder)``, with its solution."""
     seed, difficulty, budget, out = job
     level, solution, attempts = generate_verified(seed, difficulty, budget)
-    path = out / f"gen-d{difficulty}-s{seed}.json"
+    path = generated_path(out, difficulty, seed)
     save(level, path)
     solution.level = path.stem
     write_solution(path, solution)

@@ -5,9 +5,12 @@ a small tournament's files and a replay GIF."""
 from __future__ import annotations
 
 import argparse
+import shlex
+from pathlib import Path
 
 from arena.cli.options import add_command, add_seed
-from arena.demo import LEVELS, QUICK_LEVELS, run_demo
+from arena.demo import LEVELS, QUICK_LEVELS, demo_folder, run_demo
+from arena.tournament import finished_runs
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -18,8 +21,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     add_seed(p)
     p.add_argument("--quick", action="store_true", help=f"two tutorial levels ({QUICK_LEVELS}) and a coarser GIF")
-    p.set_defaults(run=run)
+    p.set_defaults(run=run, kept=kept)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.out is None:  # made here, so that an interrupted demo can say where it is
+        args.out = str(demo_folder(None))
+        args.line += f" --out {shlex.quote(args.out)}"
     return run_demo(args.levels, args.out, args.seed, args.quick)
+
+
+def kept(args: argparse.Namespace) -> str:
+    return finished_runs(Path(args.out), args.line) if args.out else "nothing was kept"

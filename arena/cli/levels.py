@@ -36,6 +36,7 @@ from pathlib import Path
 
 from arena.birds.levels import (
     generate_one,
+    generated_path,
     reach_is_required,
     read_solution,
     replay_check,
@@ -186,6 +187,20 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def kept_verify(args: argparse.Namespace) -> str:
+    if args.replay or not args.record:
+        return "nothing was kept"
+    return f"the solutions of the levels printed are recorded in solutions/ beside them; verify again with: {args.line}"
+
+
+def kept_generate(args: argparse.Namespace) -> str:
+    paths = [generated_path(Path(args.output), args.difficulty, args.seed + k) for k in range(args.count)]
+    return (
+        f"kept {sum(p.exists() for p in paths)} of {args.count} level(s) in {args.output}/ with their solutions; "
+        f"the same seeds make the same levels again: {args.line}"
+    )
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     paths = level_paths(args.levels)
     out = Path(args.output)
@@ -244,7 +259,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--no-record", dest="record", action="store_false", help="do not write solutions/<level>.json")
     p.add_argument("--calibrate", action="store_true", help="rewrite the stars from the solver's best score")
     p.add_argument("--replay", action="store_true", help="only replay the recorded solutions")
-    p.set_defaults(run=cmd_verify)
+    p.set_defaults(run=cmd_verify, kept=kept_verify)
 
     p = add_command(sub, "generate", "procedural levels, each checked valid, at rest and winnable")
     p.add_argument("--seed", type=int, required=True, help="the first level's seed (the same seed, the same level)")
@@ -260,7 +275,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="the folder for the levels and their solutions")
     p.add_argument("--workers", type=int, help="processes (default: all cores)")
     p.add_argument("--budget", type=int, default=Budget().max_shots, help="candidate shots per level")
-    p.set_defaults(run=cmd_generate)
+    p.set_defaults(run=cmd_generate, kept=kept_generate)
 
     p = add_command(sub, "export", "write levels as Science Birds XML (or our JSON)")
     p.add_argument("levels", nargs="+", metavar="LEVEL", help="level files, folders or packs")

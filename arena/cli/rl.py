@@ -15,9 +15,12 @@ for any --workers and either backend (docs/rl.md)."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from arena.cli.options import add_chart_format, add_command, add_seed, add_subcommands, add_workers, positive
 from arena.experiments import FIGURES, SCALES, run_figure
+from arena.experiments.runner import records_path
+from arena.files import read_lines
 from arena.progress import Tally
 
 
@@ -71,4 +74,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def kept(args: argparse.Namespace) -> str:
-    return f"every finished unit is kept in {args.out}/<figure>.runs.jsonl; run the same command to resume"
+    figures = FIGURES if args.figure == "all" else (args.figure,)
+    records = [records_path(Path(args.out), figure) for figure in figures]
+    units = {path: len(read_lines(path)) for path in records if path.exists()}
+    if not any(units.values()):
+        return f"no unit had finished; start again with: {args.line}"
+    where = ", ".join(f"{n} in {path}" for path, n in units.items() if n)
+    return f"kept {sum(units.values())} finished unit(s), their points: {where}; resume with: {args.line}"
