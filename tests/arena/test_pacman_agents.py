@@ -67,8 +67,11 @@ def test_fig_6_5_curves(mazes):
 
 @pytest.mark.slow
 def test_fig_6_5_steps_fall_as_lambda_08_learns(mazes):
-    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=150, seed=0)
-    assert c8.mean[-30:].mean() < 0.8 * c8.mean[:30].mean()
+    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes and settles by
+    # episode 220 (docs/pacman.md, section 8): at 150 episodes the runs are still falling.
+    # Settled, a clear takes the thesis' 260 steps or so, plus epsilon's detours (330 measured).
+    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
+    assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
 
 
 def test_fig_6_6_curves(mazes):

@@ -148,9 +148,21 @@ def test_the_greedy_pass_wins_the_first_tutorial_level_and_replays():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("pack, name", [("episode-1", "05-stone-cold"), ("episode-2", "12-keep")])
+@pytest.mark.parametrize("pack, name", [("episode-1", "20-stone-keep"), ("episode-2", "12-keep")])
 def test_stone_bunkers_need_the_black_bird(pack, name):
     # with its own birds the level is won; with red birds only, the whole budget cannot win it
     level = load_bundled(pack, name)
     assert "black" in level.birds and solve(level).won
     assert not solve(dataclasses.replace(level, birds=("red",) * len(level.birds))).won
+
+
+@pytest.mark.slow
+def test_the_black_bird_opens_the_stone_cold_bunker_in_one_shot():
+    # the bunker's roof rests loose on two stone posts: no red bird breaks the stone (90 hit
+    # points and more, docs/level-format.md, section 5), but one can shove the roof off the
+    # posts and a later one hit the pig beneath; the black bird's blast (x 4 on stone) wins
+    # at once, with two birds to spare, where two red birds cannot win
+    level = load_bundled("episode-1", "05-stone-cold")
+    own = solve(level)
+    assert own.won and len(own.shots) == 1 and own.score >= 2 * 5000 + 2 * 10000
+    assert not solve(dataclasses.replace(level, birds=("red", "red"))).won
