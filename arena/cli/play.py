@@ -4,7 +4,8 @@ AGENT is one of ours (Angry Birds: naive, angryber1, angryber2 against arena ser
 Ms. Pac-Man: rl-pacman, mcts, ensemble against arena serve pacman) or your own agent,
 path/to/bot.py[:ClassName] or package.module:ClassName (docs/your-bot.md). A line per
 shot (game) is printed, then a summary; AngryBER, RL-PacMan and the ensemble start from
-the models that ship unless --model names another.
+the models that ship unless --model names another. Before a Ms. Pac-Man game that takes
+minutes (MCTS, or a real-time server) a line says how long; a bar on stderr shows its ticks.
 
   arena play naive --port 2004 --levels 1-21 --seed 3
   arena play ./examples/my_bot.py --levels 1-2
@@ -13,14 +14,22 @@ the models that ship unless --model names another.
 from __future__ import annotations
 
 import argparse
+from typing import Any
+
+from tqdm import tqdm
 
 from arena.agents import AGENTS, resolve
 from arena.bots.pacman import play as pacman_play
+from arena.bots.pacman.mcts import MCTSPacman
 from arena.bots.play import RETRIES, TEAM, play, summary
 from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options
 from arena.errors import UsageError
+from arena.progress import progress
 
 PORTS = {"birds": 2004, "pacman": 2005}
+SEARCHED = 0.74  # of MCTS's ticks, those with a ghost near, which it searches (docs/pacman.md, section 9)
+MEASURED_TICKS = (6_000, 51_000)  # the shortest and the longest MCTS game measured (docs/pacman.md, section 9)
+ITERATION_MS = 3.9 / 50  # MCTS at 50 iterations a move: 3.9 ms median (docs/benchmarks.md)
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -52,6 +61,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     pacman.add_argument("--games", type=int, default=1, help="games to play")
     pacman.add_argument("--maze", type=int, default=1, help="1-based maze of the server's cycle each game starts on")
     pacman.add_argument("--realtime", action="store_true", help="the server runs in real time (its --realtime)")
+    pacman.add_argument(
+        "--max-ticks",
+        type=int,
+        default=pacman_play.MAX_TICKS,
+        metavar="N",
+        help="end a game after N ticks (a game otherwise lasts until the last life is lost)",
+    )
     add_mcts_options(pacman, iterations=0)
     p.set_defaults(run=run)
 
@@ -64,16 +80,36 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--save: the {spec.name} agent learns nothing (it has no save method)")
     port = args.port or PORTS[spec.game]
     if spec.game == "pacman":
-        results = pacman_play.play_games(
-            agent,
-            args.host,
-            port,
-            args.games,
-            args.team,
-            args.maze,
-            args.realtime,
-            log=lambda line: print(line, flush=True),
-        )
+        line = pace(agent, args.realtime, args.max_ticks)
+        if line:
+            print(line, flush=True)
+        bars: dict[int, tqdm] = {}
+
+        def moved(k: int, result: pacman_play.GameResult) -> None:  # a bar a game, over its ticks
+            if k not in bars:
+                for done in bars.values():
+                    done.close()
+                bars[k] = progress(args.max_ticks, f"game {k + 1}/{args.games}", "tick")
+            bar = bars[k]
+            bar.set_postfix_str(f"level {result.level + 1}, score {result.score}", refresh=False)
+            bar.update(result.ticks - bar.n)
+
+        try:
+            results = pacman_play.play_games(
+                agent,
+                args.host,
+                port,
+                args.games,
+                args.team,
+                args.maze,
+                args.realtime,
+                args.max_ticks,
+                log=lambda line: print(line, flush=True),
+                on_move=moved,
+            )
+        finally:
+            for bar in bars.values():
+                bar.close()
         print(pacman_play.summary(results, args.realtime))
     else:
         print(summary(play(agent, args.host, port, args.team, args.levels, retries=args.retries)))
@@ -81,3 +117,34 @@ def run(args: argparse.Namespace) -> int:
         agent.save(args.save)
         print(f"learned state saved to {args.save}")
     return 0
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds / 60:.0f} minutes" if seconds >= 90 else f"{seconds:.0f} s"
+
+
+def pace(agent: Any, realtime: bool, cap: int = pacman_play.MAX_TICKS) -> str | None:
+    """The line said before a long game: how an agent's ticks take their time and how long a
+    game then takes (a game lasts until the last life is lost, at most ``cap`` ticks). In
+    real time every tick is 40 ms, whatever the agent; in lock-step only MCTS takes long, its
+    time budget (or its iterations) on the ticks with a ghost near. None for a quick game."""
+    if realtime:
+        return (
+            f"the server ticks every 40 ms: a game of 10,000 ticks takes about {_minutes(400)}, "
+            f"at most {_minutes(0.04 * cap)} (the {cap:,}-tick cap)"
+        )
+    if not isinstance(agent, MCTSPacman):
+        return None
+    cfg = agent.config
+    search_ms = cfg.iterations * ITERATION_MS if cfg.iterations else cfg.budget_ms
+    how = (
+        f"searches {cfg.iterations} iterations (about {search_ms:.0f} ms)"
+        if cfg.iterations
+        else f"decides in {cfg.budget_ms:g} ms"
+    )
+    lo, hi, top = (ticks * SEARCHED * search_ms / 1000 for ticks in (*MEASURED_TICKS, cap))
+    return (
+        f"MCTS {how} on each tick with a ghost near, about 3 in 4: a game takes about {_minutes(lo)} to "
+        f"{_minutes(hi)} (its games lasted {MEASURED_TICKS[0]:,} to {MEASURED_TICKS[1]:,} ticks), at most "
+        f"{_minutes(top)} (the {cap:,}-tick cap)"
+    )

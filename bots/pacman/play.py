@@ -14,6 +14,8 @@ with the tick's events and the next state:
 
 A game ends at game over (its last outcome terminated), at ``max_ticks`` (truncated), or
 when the round's time is up: then without a last outcome, as the server answers nothing more.
+``on_move(game, result)`` is told after every move and at the end, with the 0-based game and
+its result so far (for a progress display: a game lasts until the last life is lost).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 from arena.bots.client import TEAM, BirdsClient, TimeUp
@@ -29,6 +32,8 @@ from arena.bots.pacman.contract import Agent, Observation, Outcome
 from arena.server import pacman_protocol as pp
 from arena.server.pacman_protocol import GAME_OVER, LEVEL_CLEAR
 from arena.server.protocol import decode_json
+
+MAX_TICKS = 100_000  # a game is ended here if it lasts that long
 
 
 class PacmanClient(BirdsClient):
@@ -68,17 +73,19 @@ def play_game(
     agent: Agent,
     client: PacmanClient,
     realtime: bool = False,
-    max_ticks: int = 100_000,
+    max_ticks: int = MAX_TICKS,
     tick_seconds: float = 0.04,
     log: Callable[[str], None] | None = None,
     maze: int = 1,
+    on_move: Callable[[GameResult], None] | None = None,
 ) -> GameResult:
     """Play the connection's current game (begun on 1-based ``maze``) until it is over (or
-    ``max_ticks``, or the round's time is up: then the result so far, with ``time_up``)."""
+    ``max_ticks``, or the round's time is up: then the result so far, with ``time_up``);
+    ``on_move(result)`` after every move and at the end."""
     result = GameResult(0, 0, 0, 0)
     agent.level_started(maze)
     try:
-        return _play(agent, client, result, realtime, max_ticks, tick_seconds, log)
+        return _play(agent, client, result, realtime, max_ticks, tick_seconds, log, on_move)
     except TimeUp:
         result.time_up = True
         return result
@@ -92,6 +99,7 @@ def _play(
     max_ticks: int,
     tick_seconds: float,
     log: Callable[[str], None] | None,
+    on_move: Callable[[GameResult], None] | None,
 ) -> GameResult:
     last_tick, events, moved = -1, 0, False
     while True:
@@ -105,6 +113,8 @@ def _play(
         if moved:
             agent.observe(Outcome(events, observation, over, capped and not over))
         if over or capped:
+            if on_move:
+                on_move(result)
             return result
         t0 = time.perf_counter()
         decision = agent.act(observation)
@@ -118,6 +128,8 @@ def _play(
             log(f"level cleared at tick {reply.tick}, score {reply.score}")
         if reply.events & GAME_OVER:  # the final score, should the time be up before the next state
             result.score, result.ticks = reply.score, reply.tick
+        if on_move:
+            on_move(result)
 
 
 def play_games(
@@ -128,10 +140,12 @@ def play_games(
     team: int = TEAM,
     maze: int = 1,
     realtime: bool = False,
-    max_ticks: int = 100_000,
+    max_ticks: int = MAX_TICKS,
     log: Callable[[str], None] | None = None,
+    on_move: Callable[[int, GameResult], None] | None = None,
 ) -> list[GameResult]:
-    """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel)."""
+    """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel);
+    ``on_move(k, result)`` after every move of game k (0-based)."""
     out = []
     with PacmanClient(host, port) as client:
         client.configure(team)
@@ -142,7 +156,8 @@ def play_games(
                 break
             if not loaded:
                 raise ValueError(f"the server has no maze {maze}")
-            out.append(play_game(agent, client, realtime, max_ticks, log=log, maze=maze))
+            moved = partial(on_move, k) if on_move else None
+            out.append(play_game(agent, client, realtime, max_ticks, log=log, maze=maze, on_move=moved))
             r = out[-1]
             if log:
                 log(

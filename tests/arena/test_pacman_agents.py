@@ -9,6 +9,7 @@ from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games
 from arena.bots.pacman.state import TACTICS
 from arena.cli import main
+from arena.cli.play import pace
 from arena.pacman.episodes import full_game, run_episode, single_life_game
 from arena.pacman.figures import fig_6_5_curves, fig_6_6_curves, trailing_mean
 from arena.server.pacman import PacmanConfig, PacmanServer
@@ -38,6 +39,25 @@ def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
         MCTSPacman(MCTSConfig(iterations=6), seed=5), Game(mazes, seed=41), one_level=False, max_ticks=150
     )
     assert (remote.score, remote.ticks) == (local.score, local.steps)
+
+
+def test_arena_play_mcts_says_how_long_a_game_takes_then_shows_its_ticks(serving, capsys):
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
+    argv = ["play", "mcts", "--host", host, "--port", str(port), "--iterations", "2", "--max-ticks", "60"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    first = out.splitlines()[0]
+    assert first.startswith("MCTS searches 2 iterations") and first.endswith("(the 60-tick cap)")
+    assert "game 1: score" in out and "game 1/1: 100%" in err  # a line a game, and its ticks' progress
+
+
+def test_an_mcts_game_at_the_competitions_40_ms_takes_minutes():
+    # 3 ticks in 4 searched, 40 ms each: 6,000 ticks 180 s, 51,000 ticks 1530 s, 100,000 ticks 3000 s
+    line = pace(MCTSPacman(MCTSConfig(budget_ms=40)), False, 100_000)
+    assert "decides in 40 ms" in line and "about 3 minutes to 25 minutes" in line
+    assert line.endswith("at most 49 minutes (the 100,000-tick cap)")
+    assert pace(RLPacman(), False) is None  # RL-PacMan's lock-step game takes seconds
+    assert "at most 67 minutes" in pace(RLPacman(), True)  # in real time every tick is 40 ms
 
 
 def test_the_ensemble_rewards_each_life_with_its_score(mazes):
