@@ -60,6 +60,13 @@ def progress(total: int, desc: str, unit: str = "it", *, initial: int = 0, strea
     )
 
 
+def say(line: str) -> None:
+    """Print ``line`` on stdout, flushed, above any live bar (a bar on the same terminal is
+    redrawn below it rather than broken up)."""
+    tqdm.write(line, file=sys.stdout)
+    sys.stdout.flush()
+
+
 class Tally:
     """A ``(done, total)`` callback, as tournaments and experiments report their work, that
     drives a :func:`progress` bar; the first call's ``done`` are the items found already done.

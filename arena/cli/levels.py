@@ -44,10 +44,11 @@ from arena.birds.levels import (
     workers_default,
     write_solution,
 )
-from arena.birds.solver import Budget, Outcome, calibrated_stars, replay
+from arena.birds.solver import Budget, Outcome, Solution, calibrated_stars, replay
 from arena.cli.options import add_command, add_seed, add_subcommands
 from arena.files import level_path, level_paths, write_png
 from arena.jobs import run_jobs
+from arena.progress import progress, say
 from arena.sim.birds import WON, LevelError, World, bundled_packs, load_any, save
 from arena.sim.birds.generator import rest_problem
 from arena.sim.birds.reach import unreachable_pigs
@@ -129,35 +130,22 @@ def cmd_verify(args: argparse.Namespace) -> int:
     paths = level_paths(args.levels)
     failed = []
     if args.replay:
-        for path in paths:
-            ok, text = replay_check(path)
-            print(f"{'ok  ' if ok else 'FAIL'} {path.parent.name}/{path.stem}: {text}")
-            failed += [] if ok else [path]
+        with progress(len(paths), "replay", "level") as bar:
+            for path in paths:
+                ok, text = replay_check(path)
+                say(f"{'ok  ' if ok else 'FAIL'} {path.parent.name}/{path.stem}: {text}")
+                failed += [] if ok else [path]
+                bar.update()
         print(f"\n{len(paths) - len(failed)}/{len(paths)} recorded solutions replay to a win")
         return 1 if failed else 0
     budget = Budget(beams=tuple(args.beams), max_shots=args.budget)
     workers = workers_default(args.workers)
     start = time.perf_counter()
     print(f"{'level':<28} {'result':>6} {'score':>7} {'shots':>5} {'birds':>5} {'tried':>6} {'time':>7}  stars")
-    for path, sol in verify(paths, args.seed, budget, workers):
-        level = load_any(path)
-        stars = level.stars
-        old = read_solution(path)
-        if old is not None and old.score > sol.score and replay(level, old) == Outcome(old.score, 0, WON):
-            sol = replace(old, evaluations=sol.evaluations, wall=sol.wall)  # keep the better recorded one
-        if sol.won and args.calibrate:
-            stars = calibrated_stars(len(level.pigs), sol.score)
-            if path.suffix == ".json":
-                save(replace(level, stars=stars), path)
-        if sol.won and args.record:
-            write_solution(path, sol)
-        failed += [] if sol.won else [path]
-        print(
-            f"{path.parent.name + '/' + path.stem:<28} {'WON' if sol.won else 'LOST':>6} {sol.score:>7} "
-            f"{len(sol.shots):>5} {len(level.birds):>5} {sol.evaluations:>6} {sol.wall:>6.1f}s  "
-            f"{'/'.join(map(str, stars))}",
-            flush=True,
-        )
+    with progress(len(paths), "verify", "level") as bar:
+        for path, sol in verify(paths, args.seed, budget, workers):
+            failed += _verified(args, path, sol)
+            bar.update()
     print(
         f"\n{len(paths) - len(failed)}/{len(paths)} levels won, {time.perf_counter() - start:.1f} s wall "
         f"on {workers} process(es)"
@@ -165,6 +153,28 @@ def cmd_verify(args: argparse.Namespace) -> int:
     for path in failed:
         print(f"cannot win {path}", file=sys.stderr)
     return 1 if failed else 0
+
+
+def _verified(args: argparse.Namespace, path: Path, sol: Solution) -> list[Path]:
+    """Keep the better of the new and the recorded solution, record it, calibrate the stars
+    and print the level's line; the level in a list if it was not won."""
+    level = load_any(path)
+    stars = level.stars
+    old = read_solution(path)
+    if old is not None and old.score > sol.score and replay(level, old) == Outcome(old.score, 0, WON):
+        sol = replace(old, evaluations=sol.evaluations, wall=sol.wall)  # keep the better recorded one
+    if sol.won and args.calibrate:
+        stars = calibrated_stars(len(level.pigs), sol.score)
+        if path.suffix == ".json":
+            save(replace(level, stars=stars), path)
+    if sol.won and args.record:
+        write_solution(path, sol)
+    say(
+        f"{path.parent.name + '/' + path.stem:<28} {'WON' if sol.won else 'LOST':>6} {sol.score:>7} "
+        f"{len(sol.shots):>5} {len(level.birds):>5} {sol.evaluations:>6} {sol.wall:>6.1f}s  "
+        f"{'/'.join(map(str, stars))}"
+    )
+    return [] if sol.won else [path]
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
@@ -175,13 +185,14 @@ def cmd_generate(args: argparse.Namespace) -> int:
     workers = min(workers_default(args.workers), len(seeds))
     start = time.perf_counter()
     jobs = [(seed, args.difficulty, budget, out) for seed in seeds]
-    for path, level, sol, attempts in run_jobs(jobs, generate_one, workers, ordered=True):
-        print(
-            f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
-            f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
-            f"{attempts} attempt(s)",
-            flush=True,
-        )
+    with progress(len(seeds), "generate", "level") as bar:
+        for path, level, sol, attempts in run_jobs(jobs, generate_one, workers, ordered=True):
+            say(
+                f"{path}  {level.name}: {len(level.pigs)} pigs, {len(level.blocks)} blocks, birds "
+                f"{' '.join(level.birds)}; won in {len(sol.shots)} shot(s), {sol.score}; "
+                f"{attempts} attempt(s)"
+            )
+            bar.update()
     print(f"{len(seeds)} level(s) in {out}/ in {time.perf_counter() - start:.1f} s")
     return 0
 

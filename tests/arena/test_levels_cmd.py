@@ -140,7 +140,9 @@ def test_validate_fails_a_bundled_level_with_a_pig_out_of_reach(tmp_path, monkey
 
 def test_verify_replay_of_the_bundled_solutions(capsys):
     assert run("verify", "--replay", "episode-1", "episode-2") == 0
-    assert "42/42 recorded solutions replay to a win" in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert "42/42 recorded solutions replay to a win" in captured.out
+    assert "replay:  50%|" in captured.err and "replay: 100%|" in captured.err  # progress on stderr
 
 
 def test_verify_records_a_solution_calibrates_and_reports_what_it_cannot_win(tmp_path, capsys):
@@ -150,6 +152,7 @@ def test_verify_records_a_solution_calibrates_and_reports_what_it_cannot_win(tmp
     assert run("verify", str(tmp_path), "--calibrate", "--workers", "1", "--budget", "300") == 1
     captured = capsys.readouterr()
     assert "1/2 levels won" in captured.out and "cannot win" in captured.err and "b-far" in captured.err
+    assert "verify:  50%|" in captured.err and "verify: 100%|" in captured.err  # a line a level in a log
     record = json.loads(solution_path(tmp_path / "a-open.json").read_text())
     assert record["outcome"] == "WON" and record["level"] == "a-open" and len(record["shots"]) == 1
     level = load(tmp_path / "a-open.json")
@@ -160,6 +163,7 @@ def test_verify_records_a_solution_calibrates_and_reports_what_it_cannot_win(tmp
 
 def test_generate_is_deterministic_and_its_levels_validate_and_replay(tmp_path, capsys):
     assert run("generate", "--seed", "5", "--difficulty", "2", "--count", "2", "-o", str(tmp_path / "a")) == 0
+    assert "generate:  50%|" in capsys.readouterr().err
     assert run("generate", "--seed", "6", "--difficulty", "2", "-o", str(tmp_path / "b"), "--workers", "1") == 0
     name = "gen-d2-s6.json"
     assert (tmp_path / "a" / name).read_text() == (tmp_path / "b" / name).read_text()
