@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from typing import TextIO
 
 from tqdm import tqdm
@@ -65,6 +66,29 @@ def say(line: str) -> None:
     redrawn below it rather than broken up)."""
     tqdm.write(line, file=sys.stdout)
     sys.stdout.flush()
+
+
+def counter(total: int, progress: Callable[[int, int], None] | None) -> Callable[[], None]:
+    """A ``done()`` to call after each of ``total`` items, which tells ``progress(done, total)``
+    (the form of :class:`Tally`), first ``(0, total)`` at once: nothing was done before.
+
+    >>> done = counter(2, lambda k, n: print(f"{k}/{n}"))
+    0/2
+    >>> done(); done()
+    1/2
+    2/2
+    """
+    count = 0
+    if progress:
+        progress(0, total)
+
+    def done() -> None:
+        nonlocal count
+        count += 1
+        if progress:
+            progress(count, total)
+
+    return done
 
 
 class Tally:

@@ -1,6 +1,7 @@
 """arena eval rl-pacman: the thesis' Tables 6.3 (single-life episodes) and 6.4 (full games)
 on pink, light blue and orange, for RL-PacMan or the agents beyond the thesis (--agent
-mcts, ensemble). The engine runs in this process (arena/pacman/episodes.py)."""
+mcts, ensemble). The engine runs in this process (arena/pacman/episodes.py); a bar on
+stderr counts each table's episodes (games)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from pathlib import Path
 from arena.agents import AGENTS
 from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
 from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
+from arena.progress import Tally
 from arena.sim.pacman import bundled_mazes
 
 EVAL_MAZES = ("pink", "light-blue", "orange")
@@ -55,8 +57,13 @@ def run(args: argparse.Namespace) -> int:
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
     t0 = time.perf_counter()
-    t63 = table_6_3(agent_for, [mazes[i] for i in rows], args.episodes, args.seed) if args.episodes else []
-    t64 = table_6_4(agent_for, mazes, rows, args.games, args.seed, args.max_ticks) if args.games else []
+    t63, t64 = [], []
+    if args.episodes:
+        with Tally("Table 6.3", "episode") as tell:
+            t63 = table_6_3(agent_for, [mazes[i] for i in rows], args.episodes, args.seed, tell)
+    if args.games:
+        with Tally("Table 6.4", "game") as tell:
+            t64 = table_6_4(agent_for, mazes, rows, args.games, args.seed, args.max_ticks, tell)
     text = markdown(t63, t64)
     print(text, end="")
     print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)

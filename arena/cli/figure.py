@@ -1,6 +1,7 @@
 """arena figure rl-pacman fig6.5|fig6.6: RL-PacMan's learning curves, the thesis' Figs. 6.5
 (steps to clear the maze without ghosts, a line per lambda) and 6.6 (level completion and
-wins with ghosts), as PNG, SVG or PDF (docs/pacman.md)."""
+wins with ghosts), as PNG, SVG or PDF (docs/pacman.md); a bar on stderr counts the episodes
+(the full Fig. 6.5 is 30,000 episodes, about 50 minutes on one core)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import time
 from arena.charts import save
 from arena.cli.options import add_command, add_seed, add_subcommands
 from arena.pacman.figures import fig_6_5_curves, fig_6_5_figure, fig_6_6_curves, fig_6_6_figure
+from arena.progress import Tally
 from arena.sim.pacman import load_maze, resolve_maze
 
 
@@ -31,17 +33,22 @@ def run(args: argparse.Namespace) -> int:
     maze = load_maze(resolve_maze(args.maze))
     t0 = time.perf_counter()
     if args.figure == "fig6.5":
-        curves = fig_6_5_curves(maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed)
+        with Tally(args.figure, "episode") as tell:
+            curves = fig_6_5_curves(
+                maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed, progress=tell
+            )
         chart = fig_6_5_figure(curves, maze.name)
         summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)
     else:
-        pair = fig_6_6_curves(
-            maze,
-            runs=args.runs or 1,
-            episodes_phase1=args.episodes_phase1,
-            episodes_phase2=args.episodes or 800,
-            seed=args.seed,
-        )
+        with Tally(args.figure, "episode") as tell:
+            pair = fig_6_6_curves(
+                maze,
+                runs=args.runs or 1,
+                episodes_phase1=args.episodes_phase1,
+                episodes_phase2=args.episodes or 800,
+                seed=args.seed,
+                progress=tell,
+            )
         chart = fig_6_6_figure(pair, maze.name)
         summary = ", ".join(f"{c.label} at the end {c.mean[-1]:.0f}%" for c in pair)
     path = save(chart, args.out)

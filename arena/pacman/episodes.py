@@ -29,6 +29,7 @@ from arena.bots.pacman.agent import RLPacman
 from arena.bots.pacman.contract import Agent, Observation, Outcome
 from arena.bots.pacman.graph import MazeGraph, maze_graph
 from arena.bots.pacman.state import Ghost, View
+from arena.progress import counter
 from arena.sim.pacman import Maze
 from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
 
@@ -132,10 +133,18 @@ def train(
     return out
 
 
-def evaluate_episodes(agent: Agent, maze: Maze, episodes: int, seed: int = 0) -> list[Episode]:
-    """Table 6.3's episodes: ``episodes`` single lives on ``maze`` with seeds seed, seed+1, ..."""
+def evaluate_episodes(
+    agent: Agent, maze: Maze, episodes: int, seed: int = 0, played: Callable[[], None] | None = None
+) -> list[Episode]:
+    """Table 6.3's episodes: ``episodes`` single lives on ``maze`` with seeds seed, seed+1, ...;
+    ``played()`` after each."""
     observer = GameObserver()
-    return [run_episode(agent, single_life_game(maze, seed + k), observer=observer) for k in range(episodes)]
+    out = []
+    for k in range(episodes):
+        out.append(run_episode(agent, single_life_game(maze, seed + k), observer=observer))
+        if played:
+            played()
+    return out
 
 
 @dataclass(frozen=True)
@@ -181,10 +190,16 @@ class GameSummary:
 
 
 def table_6_3(
-    agent_for: Callable[[], Agent], mazes: Sequence[Maze], episodes: int = 100, seed: int = 0
+    agent_for: Callable[[], Agent],
+    mazes: Sequence[Maze],
+    episodes: int = 100,
+    seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[EpisodeSummary]:
-    """Table 6.3 for ``mazes``; ``agent_for()`` gives the agent for each maze (a fresh, freshly seeded one)."""
-    return [EpisodeSummary.of(m.name, evaluate_episodes(agent_for(), m, episodes, seed)) for m in mazes]
+    """Table 6.3 for ``mazes``; ``agent_for()`` gives the agent for each maze (a fresh, freshly
+    seeded one); ``progress(done, total)`` after each episode."""
+    played = counter(len(mazes) * episodes, progress)
+    return [EpisodeSummary.of(m.name, evaluate_episodes(agent_for(), m, episodes, seed, played)) for m in mazes]
 
 
 def table_6_4(
@@ -194,19 +209,21 @@ def table_6_4(
     games: int = 50,
     seed: int = 0,
     max_ticks: int = FULL_GAME_TICKS,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[GameSummary]:
     """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``,
-    each ended after ``max_ticks`` ticks if it lasts that long."""
+    each ended after ``max_ticks`` ticks if it lasts that long; ``progress(done, total)``
+    after each game."""
     out = []
     observer = GameObserver()
+    played = counter(len(rows) * games, progress)
     for i in rows:
         agent = agent_for()
-        scores = [
-            run_episode(
-                agent, full_game(mazes, i, seed + k), one_level=False, max_ticks=max_ticks, observer=observer
-            ).score
-            for k in range(games)
-        ]
+        scores = []
+        for k in range(games):
+            game = full_game(mazes, i, seed + k)
+            scores.append(run_episode(agent, game, one_level=False, max_ticks=max_ticks, observer=observer).score)
+            played()
         out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
     return out
 

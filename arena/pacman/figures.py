@@ -30,7 +30,7 @@ runs; :func:`fig_6_5_figure` and :func:`fig_6_6_figure` are the two figures, to 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +40,7 @@ from matplotlib.figure import Figure
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.charts import LINESTYLES, band_line, figure, legend
 from arena.pacman.episodes import GameObserver, run_episode, single_life_game, train
+from arena.progress import counter
 from arena.sim.pacman import Maze
 
 
@@ -68,11 +69,14 @@ def fig_6_5_curves(
     seed: int = 0,
     prior: float = 0.0,
     epsilon: float = 0.05,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[Curve]:
     """Steps per phase-1 episode, one :class:`Curve` per lambda (run r's agent and games seeded from
-    ``seed`` and r alike for every lambda, so the lambdas differ only in lambda)."""
+    ``seed`` and r alike for every lambda, so the lambdas differ only in lambda);
+    ``progress(done, total)`` after each episode."""
     if runs < 1 or episodes < 1:
         raise ValueError(f"fig 6.5: runs {runs} and episodes {episodes} must be positive")
+    played = counter(len(lams) * runs * episodes, progress)
     out = []
     for lam in lams:
         steps = np.zeros((runs, episodes))
@@ -82,6 +86,7 @@ def fig_6_5_curves(
             for k in range(episodes):
                 game = single_life_game(maze, seed * 1_000_003 + r * 10_000 + k, ghosts=False)
                 steps[r, k] = run_episode(agent, game, observer=observer).steps
+                played()
         out.append(Curve(f"lambda = {lam:g}", np.arange(1, episodes + 1), steps))
     return out
 
@@ -106,10 +111,13 @@ def fig_6_6_curves(
     seed: int = 0,
     window: int = 100,
     config: RLPacmanConfig = RLPacmanConfig(),
+    progress: Callable[[int, int], None] | None = None,
 ) -> tuple[Curve, Curve]:
-    """Phase 2's level completion (%) and wins (%) over the last ``window`` episodes, per episode."""
+    """Phase 2's level completion (%) and wins (%) over the last ``window`` episodes, per episode;
+    ``progress(done, total)`` after each episode of either phase."""
     if runs < 1 or episodes_phase2 < 1:
         raise ValueError(f"fig 6.6: runs {runs} and phase-2 episodes {episodes_phase2} must be positive")
+    played = counter(runs * (episodes_phase1 + episodes_phase2), progress)
     completion, wins = np.zeros((runs, episodes_phase2)), np.zeros((runs, episodes_phase2))
     for r in range(runs):
         _, phase2 = train(
@@ -118,6 +126,7 @@ def fig_6_6_curves(
             episodes_phase1,
             episodes_phase2,
             seed * 1000 + r,
+            lambda phase, k, n, episodes: played(),
         )
         completion[r] = 100 * trailing_mean(np.array([e.completion for e in phase2]), window)
         wins[r] = 100 * trailing_mean(np.array([float(e.won) for e in phase2]), window)

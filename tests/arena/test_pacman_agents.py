@@ -95,7 +95,11 @@ def test_fig_6_5_steps_fall_as_lambda_08_learns(mazes):
 
 
 def test_fig_6_6_curves(mazes):
-    completion, wins = fig_6_6_curves(mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3)
+    told = []
+    completion, wins = fig_6_6_curves(
+        mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3, progress=lambda k, n: told.append(k)
+    )
+    assert told == list(range(2 + 6 + 1))  # (0, 8) first, then after each episode of both phases
     assert completion.runs.shape == wins.runs.shape == (1, 6)
     assert ((0 < completion.runs) & (completion.runs <= 100)).all() and ((0 <= wins.runs) & (wins.runs <= 100)).all()
 
@@ -104,5 +108,7 @@ def test_figure_and_eval_commands(tmp_path, capsys):
     out = tmp_path / "f.png"
     assert main(["figure", "rl-pacman", "fig6.5", "-o", str(out), "--runs", "1", "--episodes", "2"]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "fig6.5:  50%|" in capsys.readouterr().err  # 3 lambdas x 2 episodes: a line each in a log
     assert main(["eval", "rl-pacman", "--agent", "mcts", "--iterations", "4", "--episodes", "1", "--games", "0"]) == 0
-    assert "| orange |" in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert "| orange |" in out and "Table 6.3:  67%|" in err and "Table 6.4" not in err  # one episode a maze
