@@ -72,9 +72,11 @@ def play(
     shot_budget: int | None = None,
     clock: Callable[[], float] | None = None,
     level_seconds: float | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[LevelResult]:
     """Play ``levels`` (1-based; default every level the server has) and return a result
-    per level begun. ``log`` gets a line per shot (None: quiet)."""
+    per level begun. ``log`` gets a line per shot (None: quiet); ``progress(done, total)``
+    is told the levels done, first (0, total) once the server has said how many it has."""
     if retries < 0 or patience < 1:
         raise ValueError(f"retries must be >= 0 and patience >= 1 (got {retries}, {patience})")
     if (clock is None) != (level_seconds is None):
@@ -94,11 +96,14 @@ def play(
             bad = [n for n in todo if not 1 <= n <= config.levels]
             if bad:
                 raise ValueError(f"levels {bad} are not on the server (it has 1-{config.levels})")
-            for level in todo:
+            tell = progress or (lambda done, total: None)
+            tell(0, len(todo))
+            for done, level in enumerate(todo, 1):
                 result = LevelResult(level)
                 results.append(result)
                 spent = _budget(result, shot_budget, retries, clock, level_seconds)
                 player.level(result, retries, spent)
+                tell(done, len(todo))
         except TimeUp:
             say("the round's time is up")
         except (ConnectionClosed, ServerTimeout) as e:

@@ -5,7 +5,8 @@ Ms. Pac-Man: rl-pacman, mcts, ensemble against arena serve pacman) or your own a
 path/to/bot.py[:ClassName] or package.module:ClassName (docs/your-bot.md). A line per
 shot (game) is printed, then a summary; AngryBER, RL-PacMan and the ensemble start from
 the models that ship unless --model names another. Before a Ms. Pac-Man game that takes
-minutes (MCTS, or a real-time server) a line says how long; a bar on stderr shows its ticks.
+minutes (MCTS, or a real-time server) a line says how long; a bar on stderr shows its ticks
+(in Angry Birds, the levels done).
 
   arena play naive --port 2004 --levels 1-21 --seed 3
   arena play ./examples/my_bot.py --levels 1-2
@@ -24,7 +25,7 @@ from arena.bots.pacman.mcts import MCTSPacman
 from arena.bots.play import RETRIES, TEAM, play, summary
 from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options
 from arena.errors import UsageError
-from arena.progress import progress
+from arena.progress import Tally, progress, say
 
 PORTS = {"birds": 2004, "pacman": 2005}
 SEARCHED = 0.74  # of MCTS's ticks, those with a ghost near, which it searches (docs/pacman.md, section 9)
@@ -104,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
                 args.maze,
                 args.realtime,
                 args.max_ticks,
-                log=lambda line: print(line, flush=True),
+                log=say,
                 on_move=moved,
             )
         finally:
@@ -112,7 +113,9 @@ def run(args: argparse.Namespace) -> int:
                 bar.close()
         print(pacman_play.summary(results, args.realtime))
     else:
-        print(summary(play(agent, args.host, port, args.team, args.levels, retries=args.retries)))
+        with Tally("levels", "level") as tell:
+            results = play(agent, args.host, port, args.team, args.levels, retries=args.retries, log=say, progress=tell)
+        print(summary(results))
     if args.save:
         agent.save(args.save)
         print(f"learned state saved to {args.save}")

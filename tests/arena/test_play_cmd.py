@@ -65,7 +65,9 @@ def test_play_naive_prints_shots_and_a_summary(capsys, serving):
         main(["play", "naive", "--host", host, "--port", str(port), "--levels", "1,3", "--seed", "2", "--retries", "1"])
         == 0
     )
-    out = capsys.readouterr().out.splitlines()
+    captured = capsys.readouterr()
+    assert "levels:  50%|" in captured.err and "levels: 100%|" in captured.err  # 1 of the 2 levels, then both
+    out = captured.out.splitlines()
     assert any(line.startswith("level 1 attempt 1 shot 1: ") for line in out)
     assert any(line.startswith("level 3 attempt 1 shot 1: ") for line in out)
     header = next(i for i, line in enumerate(out) if line.split()[:2] == ["level", "score"])
