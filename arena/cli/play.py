@@ -114,8 +114,8 @@ def run(args: argparse.Namespace) -> int:
         print(pacman_play.summary(results, args.realtime))
     else:
         with Tally("levels", "level") as tell:
-            results = play(agent, args.host, port, args.team, args.levels, retries=args.retries, log=say, progress=tell)
-        print(summary(results))
+            levels = play(agent, args.host, port, args.team, args.levels, retries=args.retries, log=say, progress=tell)
+        print(summary(levels))
     if args.save:
         agent.save(args.save)
         print(f"learned state saved to {args.save}")
