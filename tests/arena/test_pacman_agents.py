@@ -9,6 +9,7 @@ from arena.bots.pacman.mcts import MCTSConfig, MCTSPacman
 from arena.bots.pacman.play import play_games
 from arena.bots.pacman.state import TACTICS
 from arena.cli import main
+from arena.cli.play import pace
 from arena.pacman.episodes import full_game, run_episode, single_life_game
 from arena.pacman.figures import fig_6_5_curves, fig_6_6_curves, trailing_mean
 from arena.server.pacman import PacmanConfig, PacmanServer
@@ -40,6 +41,25 @@ def test_mcts_through_the_socket_is_the_engines_game(serving, mazes):
     assert (remote.score, remote.ticks) == (local.score, local.steps)
 
 
+def test_arena_play_mcts_says_how_long_a_game_takes_then_shows_its_ticks(serving, capsys):
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
+    argv = ["play", "mcts", "--host", host, "--port", str(port), "--iterations", "2", "--max-ticks", "60"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    first = out.splitlines()[0]
+    assert first.startswith("MCTS searches 2 iterations") and first.endswith("(the 60-tick cap)")
+    assert "game 1: score" in out and "game 1/1: 100%" in err  # a line a game, and its ticks' progress
+
+
+def test_an_mcts_game_at_the_competitions_40_ms_takes_minutes():
+    # 3 ticks in 4 searched, 40 ms each: 6,000 ticks 180 s, 51,000 ticks 1530 s, 100,000 ticks 3000 s
+    line = pace(MCTSPacman(MCTSConfig(budget_ms=40)), False, 100_000)
+    assert "decides in 40 ms" in line and "about 3 minutes to 25 minutes" in line
+    assert line.endswith("at most 49 minutes (the 100,000-tick cap)")
+    assert pace(RLPacman(), False) is None  # RL-PacMan's lock-step game takes seconds
+    assert "at most 67 minutes" in pace(RLPacman(), True)  # in real time every tick is 40 ms
+
+
 def test_the_ensemble_rewards_each_life_with_its_score(mazes):
     table = RLPacman.load(shipped_model()).q
     ens = TacticEnsemble(
@@ -67,12 +87,19 @@ def test_fig_6_5_curves(mazes):
 
 @pytest.mark.slow
 def test_fig_6_5_steps_fall_as_lambda_08_learns(mazes):
-    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=150, seed=0)
-    assert c8.mean[-30:].mean() < 0.8 * c8.mean[:30].mean()
+    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes and settles by
+    # episode 220 (docs/pacman.md, section 8): at 150 episodes the runs are still falling.
+    # Settled, a clear takes the thesis' 260 steps or so, plus epsilon's detours (330 measured).
+    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
+    assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
 
 
 def test_fig_6_6_curves(mazes):
-    completion, wins = fig_6_6_curves(mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3)
+    told = []
+    completion, wins = fig_6_6_curves(
+        mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3, progress=lambda k, n: told.append(k)
+    )
+    assert told == list(range(2 + 6 + 1))  # (0, 8) first, then after each episode of both phases
     assert completion.runs.shape == wins.runs.shape == (1, 6)
     assert ((0 < completion.runs) & (completion.runs <= 100)).all() and ((0 <= wins.runs) & (wins.runs <= 100)).all()
 
@@ -81,5 +108,7 @@ def test_figure_and_eval_commands(tmp_path, capsys):
     out = tmp_path / "f.png"
     assert main(["figure", "rl-pacman", "fig6.5", "-o", str(out), "--runs", "1", "--episodes", "2"]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "fig6.5:  50%|" in capsys.readouterr().err  # 3 lambdas x 2 episodes: a line each in a log
     assert main(["eval", "rl-pacman", "--agent", "mcts", "--iterations", "4", "--episodes", "1", "--games", "0"]) == 0
-    assert "| orange |" in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert "| orange |" in out and "Table 6.3:  67%|" in err and "Table 6.4" not in err  # one episode a maze
