@@ -48,9 +48,10 @@ try:
     )
     from arena.cli.options import HelpFormatter
     from arena.errors import UsageError
-except KeyboardInterrupt:
+except KeyboardInterrupt:  # nothing has started: leave at once, whatever a half-imported module left behind
     sys.stderr.write("\narena: interrupted while starting; nothing was kept\n")
-    sys.exit(130)
+    sys.stderr.flush()
+    os._exit(130)
 
 COMMANDS = (
     demo,

@@ -31,11 +31,7 @@ def open_results(config: TournamentConfig, out_dir: Path) -> list[dict]:
     if path.exists() and not stored.exists():
         raise ValueError(f"{path} exists but {stored} does not: not a tournament folder of this version")
     lines = resume_lines(path) if path.exists() else []
-    count: dict[tuple, int] = {}
-    for line in lines:
-        key = (line["bot"], line["pack"], line["run"])
-        count[key] = count.get(key, 0) + 1
-    keep = [line for line in lines if count[(line["bot"], line["pack"], line["run"])] == line["run_lines"]]
+    keep = complete_runs(lines)
     if not keep and stored.exists() and json.loads(stored.read_text(encoding="utf-8")) != settings:
         stored.unlink()
         shutil.rmtree(out_dir / "records", ignore_errors=True)
@@ -43,6 +39,21 @@ def open_results(config: TournamentConfig, out_dir: Path) -> list[dict]:
     if len(keep) != len(lines):  # a run cut short by a kill is played again from scratch
         rewrite_lines(path, keep)
     return keep
+
+
+def complete_runs(lines: list[dict]) -> list[dict]:
+    """The lines of the runs all of whose lines are there (a run's lines are appended together)."""
+    count: dict[tuple, int] = {}
+    for line in lines:
+        key = (line["bot"], line["pack"], line["run"])
+        count[key] = count.get(key, 0) + 1
+    return [line for line in lines if count[(line["bot"], line["pack"], line["run"])] == line["run_lines"]]
+
+
+def finished_lines(out_dir: Path) -> list[dict]:
+    """The lines of the finished runs on disk in ``out_dir``, as a killed tournament left them."""
+    path = out_dir / RESULTS
+    return complete_runs(read_lines(path)) if path.exists() else []
 
 
 def append_run(out_dir: Path, lines: list[dict]) -> None:
@@ -55,7 +66,7 @@ def finished_runs(out_dir: Path, line: str) -> str:
     path = out_dir / RESULTS
     if not (out_dir / SETTINGS).exists():
         return "nothing was kept"
-    runs = {(r["bot"], r["pack"], r["run"]) for r in read_lines(path)} if path.exists() else set()
+    runs = {(r["bot"], r["pack"], r["run"]) for r in finished_lines(out_dir)}
     if not runs:
         return f"no run had finished; start again with: {line}"
     return (

@@ -50,7 +50,7 @@ from arena.local import birds_server
 from arena.replay.record import read_record
 from arena.tournament.config import Run, TournamentConfig, pack_label, plan
 from arena.tournament.report import Summary, summarise, write_summary
-from arena.tournament.results import append_run, open_results
+from arena.tournament.results import append_run, finished_lines, open_results
 
 TEAM = 28888  # the sample agent's team id
 AIBIRDS_PORT = 2004  # where a 2014 agent always dials: an external command without {port} gets it
@@ -242,9 +242,10 @@ def run_tournament(
     bots = [b.name for b in config.bots]
     try:
         play_tournament(config, out_dir, played, progress)
-    except KeyboardInterrupt:
-        if played.lines:
-            write_summary(summarise(played.lines, bots, levels), played.lines, levels, out_dir, charts=None)
+    except KeyboardInterrupt:  # the finished runs as they are on disk (the signal may come between append and count)
+        finished = finished_lines(out_dir)
+        if finished:
+            write_summary(summarise(finished, bots, levels), finished, levels, out_dir, charts=None)
         raise
     summary = summarise(played.lines, bots, levels)
     summary.runs_played, summary.runs_skipped = played.played, played.skipped

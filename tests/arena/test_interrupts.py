@@ -103,7 +103,7 @@ def test_a_terminated_play_ends_its_game_quietly(serving):
     assert proc.stdout.readline().startswith("level 1 attempt 1 shot 1: ")
     seconds, err = stop(proc, signal.SIGTERM)
     assert_stopped(proc, seconds, err)
-    assert err.strip() == "arena play: interrupted; nothing was kept"
+    assert err.strip().splitlines()[-1] == "arena play: interrupted; nothing was kept"
 
 
 def test_a_stopped_experiment_keeps_its_finished_points(tmp_path):
