@@ -12,9 +12,9 @@ server had, as a last hint. Later events name a level by its number.
 >>> entry = level_entry(1, LEVELS / "tutorial" / "01-first-shot.json", Path("/tmp"), LEVELS, ".json")
 >>> entry["bundled"], len(entry["sha256"])
 ('tutorial/01-first-shot', 64)
->>> elsewhere = level_entry(1, LEVELS / "tutorial" / "01-first-shot.json", Path("/tmp"), LEVELS / "episode-1", ".json")
->>> elsewhere["path"].startswith("../") and elsewhere["path"].endswith("tutorial/01-first-shot.json")
-True
+>>> beside = LEVELS / "episode-1"  # a record written there, of a level outside its bundled folder
+>>> level_entry(1, LEVELS / "tutorial" / "01-first-shot.json", beside, beside, ".json")["path"]
+'../tutorial/01-first-shot.json'
 """
 
 from __future__ import annotations
