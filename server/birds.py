@@ -16,7 +16,8 @@ does not define gets ``[0]`` (``[-1]`` once the time is up) and the connection i
 closed, since its body's length is unknown. The team is set by the first accepted
 configure; a configure with another id is refused with ``[0][0][0]``.
 
-Configure's reply (127 minutes for no time limit), the score lists (one i32 per level of
+Configure's reply (the round's minutes, whether counted by the wall clock or in simulated
+seconds of shots; 127 for no time limit), the score lists (one i32 per level of
 the pack) and the scoreboard (a win counts once its shot has played out) are as
 docs/protocol.md, section 10 says; the log lines as section 12 says.
 
@@ -94,6 +95,13 @@ class BirdsServer(GameServer):
         """A shot has played out in ``seconds`` of world time."""
         with self._played_lock:
             self._played += seconds
+
+    @property
+    def time_limit(self) -> float:
+        """The round's time in minutes that configure and message 68 announce: the wall-clock limit
+        or the simulated play time, the shorter of those set (0: none; docs/protocol.md, section 9)."""
+        limits = [m for m in (self.config.time_limit, self.config.play_seconds / 60) if m > 0]
+        return min(limits, default=0.0)
 
     @property
     def play_time_spent(self) -> bool:
@@ -190,7 +198,7 @@ class Connection(RecordedConnection):
             self.science_birds = mode is not None
         if not (self.keeps_team(team) and self.admit(team, mode=mode)):
             return tuple(p.REFUSED_CONFIGURE)
-        return tuple(self.server.round.configure_reply(len(self.config.levels)))
+        return tuple(p.configure_reply(self.server.round.number, self.server.time_limit, len(self.config.levels)))
 
     def set_speed(self, msg: int, speed: int) -> int:
         self.game.speed = max(1, speed)
@@ -294,7 +302,7 @@ class Connection(RecordedConnection):
     def ready_for_new_set(self, msg: int) -> tuple[int, ...]:
         """68 without an evaluation harness (docs/protocol.md, message 68): the round's time limit in
         seconds, the pack's size, training mode, a set, no novelty information."""
-        return (math.ceil(self.config.time_limit * 60), 0, len(self.config.levels), 0, 0, 0, 0)
+        return (math.ceil(self.server.time_limit * 60), 0, len(self.config.levels), 0, 0, 0, 0)
 
     def novelty_info(self, msg: int) -> int:
         return 0  # no novelty yet

@@ -64,6 +64,21 @@ def win_level_1(raw):
     return raw.ask(bytes([31]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], s["t1"], s["t2"]), 1)
 
 
+@pytest.mark.parametrize(
+    "limits, minutes",
+    [
+        ({"play_seconds": 21 * 180.0}, 63),  # a tournament's round over episode-1: 21 levels x 3 min
+        ({"play_seconds": 7 * 180.0}, 21),  # over the tutorial's 7 levels
+        ({"play_seconds": 90.5}, 2),  # rounded up to whole minutes
+        ({"play_seconds": 3600.0, "time_limit": 30.0}, 30),  # the shorter of the two
+        ({"play_seconds": 300 * 60.0}, 127),  # at most 127 (docs/protocol.md, section 10)
+    ],
+)
+def test_configure_announces_a_round_counted_in_simulated_time(start, limits, minutes):
+    raw = Raw(start(**limits))
+    assert configure(raw) == bytes([1, minutes, len(TUTORIAL)])
+
+
 def test_configure_state_level_and_screenshot(start):
     raw = Raw(start(round=2))
     assert configure(raw) == bytes([2, 0x7F, len(TUTORIAL)])  # [round][127 min: no time limit][levels]
