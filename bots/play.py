@@ -17,6 +17,12 @@ far, e.g. the simulated time the server has played) and ``level_seconds``, once 
 of the clock has passed on the level. Play stops cleanly when the server says the time is
 up or closes the connection.
 
+**A competition round** (``round_seconds`` and a ``clock``): the agent has that much of the
+clock for all the levels together and plays them in the order a level-selection strategy
+picks (``selection``, by default :class:`~bots.selection.LevelSelection`), one attempt a
+pick: a level picked again at once is restarted, another one loaded. The round ends when
+its time is spent or the strategy picks nothing (docs/tournaments-and-replays.md, section 9).
+
     from arena.bots.naive import NaiveAgent
     from arena.bots.play import play, summary
     results = play(NaiveAgent(seed=0), "127.0.0.1", 2004, levels=[1, 2])
@@ -32,6 +38,7 @@ from dataclasses import dataclass, field
 
 from arena.bots.agent import Agent, Observation, Outcome
 from arena.bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
+from arena.bots.selection import LevelSelection
 from arena.vision import segment
 
 RETRIES = 3  # restarts after a loss (docs/agents.md, section 2: up to 3)
@@ -75,14 +82,19 @@ def play(
     clock: Callable[[], float] | None = None,
     level_seconds: float | None = None,
     progress: Callable[[int, int], None] | None = None,
+    round_seconds: float | None = None,
+    selection: Callable[[list[int]], LevelSelection] = LevelSelection,
 ) -> list[LevelResult]:
     """Play ``levels`` (1-based; default every level the server has) and return a result
-    per level begun. ``log`` gets a line per shot (None: quiet); ``progress(done, total)``
-    is told the levels done, first (0, total) once the server has said how many it has."""
+    per level begun, in level order. ``log`` gets a line per shot (None: quiet);
+    ``progress(done, total)`` is told the levels done (in a round: begun), first (0, total)
+    once the server has said how many it has."""
     if retries < 0 or patience < 1:
         raise ValueError(f"retries must be >= 0 and patience >= 1 (got {retries}, {patience})")
-    if (clock is None) != (level_seconds is None):
-        raise ValueError("a level's time budget needs both a clock and level_seconds")
+    if clock is not None and (level_seconds is None) == (round_seconds is None):
+        raise ValueError("a clock needs either a level's time budget (level_seconds) or a round's (round_seconds)")
+    if clock is None and (level_seconds is not None or round_seconds is not None):
+        raise ValueError("a time budget needs a clock")
     say = log or (lambda line: None)
     results: list[LevelResult] = []
     client = BirdsClient(host, port, timeout)
@@ -101,6 +113,9 @@ def play(
                 raise ValueError(f"levels {bad} are not on the server (it has 1-{config.levels})")
             tell = progress or (lambda done, total: None)
             tell(0, len(todo))
+            if round_seconds is not None and clock is not None:
+                player.round(results, selection(todo), clock, round_seconds, tell)
+                return results
             for done, level in enumerate(todo, 1):
                 result = LevelResult(level)
                 results.append(result)
@@ -155,6 +170,49 @@ class _Player:
             state, score = self.attempt(result, spent)
             if state is GameState.WON:
                 result.won, result.best_score = True, max(result.best_score, score)
+            self.say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
+
+    def round(
+        self,
+        results: list[LevelResult],
+        selection: LevelSelection,
+        clock: Callable[[], float],
+        seconds: float,
+        tell: Callable[[int, int], None],
+    ) -> None:
+        """A competition round of ``seconds`` on ``clock``: attempt after attempt at the level
+        ``selection`` picks, until it picks none or the time is spent; a result per level begun."""
+        try:
+            self._round(results, selection, clock, clock() + seconds, tell)
+        finally:  # also when the server says the time is up
+            results.sort(key=lambda r: r.level)
+
+    def _round(
+        self,
+        results: list[LevelResult],
+        selection: LevelSelection,
+        clock: Callable[[], float],
+        end: float,
+        tell: Callable[[int, int], None],
+    ) -> None:
+        client, by_level, current = self.client, {}, None
+        while (level := selection.next_level(end - clock())) is not None:
+            result = by_level.get(level)
+            if result is None:
+                result = by_level[level] = LevelResult(level)
+                results.append(result)
+                tell(len(results), len(selection.books))
+            if not (client.restart_level() if level == current else client.load_level(level)):
+                raise _Stop(f"the server refused to {'restart' if level == current else 'load'} level {level}")
+            current = level
+            start, shots = clock(), result.shots
+            result.attempts += 1
+            self.agent.level_started(level)
+            state, score = self.attempt(result, lambda: clock() >= end)
+            won = state is GameState.WON
+            if won:
+                result.won, result.best_score = True, max(result.best_score, score)
+            selection.attempted(level, won, score, result.shots - shots, clock() - start)
             self.say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
 
     def attempt(self, result: LevelResult, spent: Callable[[], bool]) -> tuple[GameState, int]:

@@ -21,7 +21,8 @@ One departure, for our simulator's sake. The real game is noisy: the same shot p
 again lands differently, so an agent that stays on a level until it is won (Sec. 7.4)
 meets new outcomes on each retry. Our simulator is exact, and for red and black birds
 nothing in Algorithm 7.2 is random, so a lost attempt would be replayed shot for shot for
-ever. On a retry of a level (its second attempt on) the agent therefore
+ever. On a retry of a level (its second attempt on, also when the agent comes back to it
+after other levels, as in a competition round) the agent therefore
 
 - does not shoot, as its k-th shot, a node it shot as its k-th shot in an earlier attempt
   of the level (a node within ``SAME_NODE_PX`` of it): it takes the feasible node of the
@@ -98,9 +99,10 @@ class AngryBER:
         self.planner = planner or TrajectoryPlanner()
         self.rng = random.Random(seed)
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
-        self._level: int | None = None
         self._attempt = 0  # of the current level, 1 for the first
         self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k -> centres of the nodes shot k-th
+        self._attempts: dict[int, int] = {}  # level -> its attempts so far, over every visit
+        self._nodes: dict[int, dict[int, list[tuple[float, float]]]] = {}  # level -> its _shot_nodes
 
     @classmethod
     def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
@@ -132,10 +134,8 @@ class AngryBER:
 
     def level_started(self, level: int) -> None:
         self._pending = None
-        self._attempt = self._attempt + 1 if level == self._level else 1
-        if level != self._level:
-            self._shot_nodes = {}
-        self._level = level
+        self._attempt = self._attempts[level] = self._attempts.get(level, 0) + 1
+        self._shot_nodes = self._nodes.setdefault(level, {})
 
     def act(self, observation: Observation) -> Decision | None:
         scene = observation.scene

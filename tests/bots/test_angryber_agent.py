@@ -106,10 +106,13 @@ def test_a_retry_does_not_shoot_the_same_node_first_again():
     agent.level_started(1)  # the same level again: a retry
     second = agent.act(obs)
     assert math.dist(first.target, second.target) > 15  # another node, not the same one jittered
-    agent.level_started(2)  # a new level forgets the tried nodes: the UCB choice, unmoved
-    agent.level_started(1)
+    agent.level_started(2)  # a level not tried before: the UCB choice, unmoved
     d = agent.deliberate(obs.scene)
     assert agent.act(obs).target == d.targets[d.chosen].aim
+    agent.observe(Outcome(100, GameState.LOST, 100))
+    agent.level_started(1)  # back to level 1 after another (a competition round): its third attempt
+    third = agent.act(obs)
+    assert min(math.dist(third.target, t.target) for t in (first, second)) > 15
 
 
 def test_with_no_feasible_node_it_still_shoots_at_a_pig():
