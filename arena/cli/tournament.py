@@ -4,6 +4,7 @@
   arena tournament --bots naive,mine=./examples/my_bot.py --levels tutorial --runs 3 -o out
   arena tournament --bots naive,java2014=cmd:"java -jar ABSoftware.jar -nasc {host} {team}" \\
       --levels episode-1 --runs 1 -o out
+  arena tournament --format competition --bots naive,angryber2 --levels episode-1 --runs 1 -o out
 
 writes out/results.jsonl (a line per level played), out/records/<bot>/<run>/<pack>/ (the
 server's records: arena replay any of them), out/summary.md and out/summary.csv (Table
@@ -17,7 +18,7 @@ from pathlib import Path
 
 from arena.cli.options import add_chart_format, add_command, add_seed, add_workers, positive
 from arena.progress import Tally
-from arena.tournament import LEVEL_MINUTES, TournamentConfig, finished_runs, parse_bots, run_tournament
+from arena.tournament import FORMATS, LEVEL_MINUTES, TournamentConfig, finished_runs, parse_bots, run_tournament
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -47,6 +48,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="minutes of simulated play a level (the AIBIRDS 3)",
     )
     t.add_argument(
+        "--format",
+        choices=FORMATS,
+        default=FORMATS[0],
+        help="per-level: each level in order with its own time (the thesis' evaluation); competition: "
+        "each run one AIBIRDS round, one total time for the pack, the bot picking its levels, "
+        "the sum of its best score per level ranked",
+    )
+    t.add_argument(
+        "--round-minutes",
+        type=float,
+        metavar="MIN",
+        help="with --format competition: minutes of simulated play a round (default: levels x --time-per-level)",
+    )
+    t.add_argument(
         "--shot-noise",
         type=float,
         default=0.0,
@@ -69,6 +84,8 @@ def run(args: argparse.Namespace) -> int:
         args.workers,
         args.backend,
         args.ray_address,
+        args.format,
+        args.round_minutes,
     )
     with Tally("tournament", "run") as tell:
         summary = run_tournament(config, args.out, tell, f".{args.chart}")

@@ -6,6 +6,11 @@ of every pack, resolves every agent and finds every external program (the first 
 its command on PATH, or an executable file) as it is made, so that a mistake is one line
 before the tournament's folder exists, not a failure in a worker mid-tournament.
 
+**Formats.** ``per-level`` (the thesis' evaluation): our bots play the levels in order, each
+with its own time. ``competition`` (an AIBIRDS round): a run is one round over the pack, one
+total time (``round_minutes``, default levels x ``level_minutes``) for every level, the bot
+picking its levels, its score the sum of its best score per level.
+
 **Seeds.** A run's seed is drawn from (``seed``, bot name, pack, run number) by numpy's
 SeedSequence; the bot and the server (its shot noise) are seeded with it.
 """
@@ -28,6 +33,7 @@ from arena.jobs import check_pool
 from arena.sim.birds import load_any
 
 LEVEL_MINUTES = 3.0  # the AIBIRDS budget a level
+FORMATS = ("per-level", "competition")
 
 
 @dataclass(frozen=True)
@@ -130,10 +136,18 @@ class TournamentConfig:
     workers: int = 1
     backend: str = "local"
     ray_address: str | None = None
+    format: str = "per-level"
+    round_minutes: float | None = None  # competition: a round's time (None: levels x level_minutes)
 
     def __post_init__(self) -> None:
         if self.runs < 1 or self.level_minutes <= 0:
             raise UsageError(f"runs ({self.runs}) must be >= 1 and the time a level ({self.level_minutes} min) > 0")
+        if self.format not in FORMATS:
+            raise UsageError(f"--format: {self.format!r} is not a format ({', '.join(FORMATS)})")
+        if self.round_minutes is not None and (self.format != "competition" or self.round_minutes <= 0):
+            raise UsageError(
+                f"--round-minutes ({self.round_minutes}): a round's time, > 0, with --format competition only"
+            )
         check_pool(self.workers, self.backend, self.ray_address)
         for bot in self.bots:  # a missing file, class or program is an error now, not in a worker
             bot.check()
@@ -149,17 +163,30 @@ class TournamentConfig:
     def levels(self, pack: str) -> list[Path]:
         return pack_levels(pack)
 
+    def round_seconds(self, pack: str) -> float:
+        """The round's time over ``pack`` in simulated seconds: ``round_minutes``, else its levels x
+        ``level_minutes`` (what an external bot gets in either format)."""
+        minutes = self.round_minutes if self.round_minutes is not None else self.level_minutes * len(self.levels(pack))
+        return minutes * 60
+
     def settings(self) -> dict:
         """Everything the results depend on, as stored in ``tournament.json``: bots, packs
-        (with each level file's CRC, so an edited level is noticed), runs, seed, time, noise."""
+        (with each level file's CRC, so an edited level is noticed), runs, seed, time, noise;
+        the format and round's minutes for a competition (a per-level tournament's are as before)."""
+        competition = {"format": self.format, "round_minutes": self.round_minutes} if self.competition else {}
         return {
             "bots": [b.settings() for b in self.bots],
             "runs": self.runs,
             "seed": self.seed,
             "level_minutes": self.level_minutes,
             "shot_noise": self.shot_noise,
+            **competition,
             "packs": {pack: {p.name: zlib.crc32(p.read_bytes()) for p in self.levels(pack)} for pack in self.packs},
         }
+
+    @property
+    def competition(self) -> bool:
+        return self.format == "competition"
 
 
 @dataclass(frozen=True)
@@ -174,6 +201,8 @@ class Run:
     level_seconds: float
     shot_noise: float
     record_dir: str
+    round_seconds: float = 0.0  # the round's simulated time over the pack
+    competition: bool = False  # our bots play a round (else each level with its own time)
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -223,6 +252,8 @@ def plan(config: TournamentConfig, out_dir: Path) -> list[Run]:
                         config.level_minutes * 60,
                         config.shot_noise,
                         str(out_dir / "records" / _safe(bot.name) / str(run) / _safe(label)),
+                        config.round_seconds(pack),
+                        config.competition,
                     )
                 )
     return out

@@ -1,7 +1,9 @@
 """A tournament's summary from its result lines: per level and bot the thesis' Table 7.2
 columns (3-star threshold, mean, std, median, IQR, min, max) and the win rate, as
-Markdown and CSV; the competition's ranking (the sum over levels of each bot's best
-score, docs/protocol.md section 9); charts (per pack, the scores of each level as box plots per bot
+Markdown and CSV; the ranking (the competition's score: the sum over levels of a bot's best
+score, docs/protocol.md section 9: in the per-level format the best over all runs, in the
+competition format a run's, each run being one round, ranked by its mean over the runs,
+with the rounds each bot won); charts (per pack, the scores of each level as box plots per bot
 with the level's 3-star threshold and, below, the runs each bot won; the wins of each bot).
 
 The statistics of a level and bot are over its runs, a run's score being the level's
@@ -82,7 +84,8 @@ class LevelStats:
 @dataclass(frozen=True)
 class Standing:
     """A bot's place: the sum over levels of its best score, the levels it won at least once,
-    the mean and std of its runs' totals (a run's total: its scores over one pack each, summed)."""
+    the mean and std of its runs' totals (a run's total: its scores over one pack each, summed),
+    and the rounds (a run over a pack) whose total no other bot beat."""
 
     bot: str
     best_total: int
@@ -90,6 +93,9 @@ class Standing:
     levels: int
     mean_run_total: float
     std_run_total: float
+    best_run_total: int = 0
+    rounds_won: int = 0
+    rounds: int = 0
 
 
 @dataclass
@@ -102,6 +108,7 @@ class Summary:
     runs_played: int = 0
     runs_skipped: int = 0
     files: list[Path] = field(default_factory=list)
+    competition: bool = False  # ranked by the mean round total, as the competition format's summary
 
     def markdown(self) -> str:
         """Table 7.2's layout: a row per level and bot; then the ranking."""
@@ -119,6 +126,8 @@ class Summary:
                 f"{r.mean:.0f} | ±{r.std:.0f} | {r.median:.0f} | {r.iqr:.0f} | {r.min:.0f} | {r.max:.0f} | "
                 f"{r.win_rate:.0%} |"
             )
+        if self.competition:
+            return "\n".join(out + self._rounds())
         out += [
             "",
             "| rank | bot | sum of best scores | levels won | mean run total | std |",
@@ -131,6 +140,20 @@ class Summary:
             )
         return "\n".join(out)
 
+    def _rounds(self) -> list[str]:
+        """The competition format's ranking: a run's sum of best scores per level, over the runs."""
+        out = [
+            "",
+            "| rank | bot | sum of best scores (mean a run) | std | best run | rounds won | levels won |",
+            "|---:|---|---:|---:|---:|---:|---:|",
+        ]
+        for k, s in enumerate(self.ranking, 1):
+            out.append(
+                f"| {k} | {s.bot} | {s.mean_run_total:.0f} | ±{s.std_run_total:.0f} | {s.best_run_total} | "
+                f"{s.rounds_won}/{s.rounds} | {s.levels_won}/{s.levels} |"
+            )
+        return out
+
     def csv(self) -> str:
         buf = io.StringIO()
         writer = csv.DictWriter(buf, COLUMNS, lineterminator="\n")
@@ -140,9 +163,10 @@ class Summary:
         return buf.getvalue()
 
 
-def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]]) -> Summary:
+def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]], competition: bool = False) -> Summary:
     """The summary of ``lines``; ``levels`` maps each pack to its level files (for the 3-star
-    thresholds and names), ``bots`` gives the bots' order."""
+    thresholds and names), ``bots`` gives the bots' order; ``competition``: ranked by the mean
+    of the runs' totals (the competition format), else by the sum of the best over all runs."""
     by: dict[tuple, list[dict]] = {}
     for line in lines:
         by.setdefault((line["pack"], line["level"], line["bot"]), []).append(line)
@@ -156,8 +180,12 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]])
                 for bot in bots
                 if (pack, number, bot) in by
             ]
-    ranking = []
     n_levels = sum(len(p) for p in levels.values())
+    rounds: dict[tuple, dict[str, int]] = {}  # (pack, run) -> bot -> its round total
+    for line in lines:
+        scores = rounds.setdefault((line["pack"], line["run"]), {})
+        scores[line["bot"]] = scores.get(line["bot"], 0) + line["score"]
+    ranking = []
     for bot in bots:
         mine = [line for line in lines if line["bot"] == bot]
         best: dict[tuple, int] = {}
@@ -168,13 +196,25 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]])
             totals[line["run"]] = totals.get(line["run"], 0) + line["score"]
         t = np.array(list(totals.values()) or [0], float)
         won = len({(line["pack"], line["level"]) for line in mine if line["won"]})
+        played = [r for r in rounds.values() if bot in r]
         ranking.append(
             Standing(
-                bot, sum(best.values()), won, n_levels, float(t.mean()), float(t.std(ddof=1)) if len(t) > 1 else 0.0
+                bot,
+                sum(best.values()),
+                won,
+                n_levels,
+                float(t.mean()),
+                float(t.std(ddof=1)) if len(t) > 1 else 0.0,
+                int(t.max()),
+                sum(r[bot] == max(r.values()) for r in played),
+                len(played),
             )
         )
-    ranking.sort(key=lambda s: -s.best_total)
-    return Summary(rows, ranking, bots)
+    if competition:
+        ranking.sort(key=lambda s: (-s.mean_run_total, -s.best_total))
+    else:
+        ranking.sort(key=lambda s: -s.best_total)
+    return Summary(rows, ranking, bots, competition=competition)
 
 
 def scores_chart(pack: str, levels: int, lines: list[dict], bots: list[str], three_stars: list[int | None]) -> Figure:

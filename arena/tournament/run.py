@@ -12,16 +12,19 @@ play: the world time of the level's shots, from each release until the world has
 settled, as the server simulates it (each shot's ``sim_seconds`` in the record; about
 6 s a shot on our packs, so 3 minutes are some 30 shots). Loads, restarts, screenshots
 and the bot's thinking cost no simulated time, so a run's results depend on its seed,
-never on the machine's speed, the worker count or the order runs are done in. Our bots
-restart a lost level until it is won or its time is spent, then go on to the next level.
-An external bot manages its own time, as in the competition: it gets the pack's total
-(levels x ``level_minutes``) as the round's time, counted by its server in simulated
-seconds of shots (once spent, every request is answered 0xFF, the AIBIRDS "time is up");
-it is stopped then, once it has left every level at least once, or after the same total
-of wall-clock time.
+never on the machine's speed, the worker count or the order runs are done in. In the
+``per-level`` format our bots restart a lost level until it is won or its time is spent,
+then go on to the next level; in the ``competition`` format they play one round of the
+pack's time, picking each next level by ``bots.selection.LevelSelection``. An external bot
+manages its own time in either format, as in the competition: it gets the round's time
+(levels x ``level_minutes``, or ``round_minutes``), announced by configure and counted by
+its server in simulated seconds of shots (once spent, every request is answered 0xFF, the
+AIBIRDS "time is up"). It is stopped only then, when it disconnects (its program ends), or
+after the same time by the wall clock (for a bot that thinks in real time).
 
 **Results.** ``DIR/results.jsonl`` gets one line per level played (bot, pack, run, level,
-its name, score, won, shots, simulated and wall seconds) written when the run completes,
+its name, score, won, shots, simulated and wall seconds; in a competition one per level of
+the pack, played or not, with its ``visits``) written when the run completes,
 the run's lines in one append, each line saying how many lines its run has
 (``run_lines``); the settings are kept in ``DIR/tournament.json``. Re-running the same
 command skips the complete runs; the lines of a run cut short by a kill are dropped and
@@ -54,7 +57,7 @@ from arena.tournament.results import append_run, finished_lines, open_results
 
 TEAM = 28888  # the sample agent's team id
 AIBIRDS_PORT = 2004  # where a 2014 agent always dials: an external command without {port} gets it
-POLL = 0.2  # s between looks at an external bot's progress
+POLL = 0.2  # s between looks at an external bot and its round's time
 MIN_SHOT_SECONDS = 2.0  # every shot on our packs takes longer to settle: bounds our bots' restarts
 
 
@@ -104,7 +107,18 @@ def play_run(run: Run) -> list[dict]:
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
     paths = [Path(p) for p in run.levels]
-    if run.bot.command is None:
+    if run.bot.command is None and run.competition:
+        with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, play_seconds=run.round_seconds) as server:
+            agent = make_agent(run.bot.agent or run.bot.name, run.seed)
+            play(
+                agent,
+                *server.server_address[:2],
+                team=TEAM,
+                log=None,
+                clock=lambda: server.sim_seconds,
+                round_seconds=run.round_seconds,
+            )
+    elif run.bot.command is None:
         with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise) as server:
             agent = make_agent(run.bot.agent or run.bot.name, run.seed)
             play(
@@ -125,30 +139,40 @@ def play_run(run: Run) -> list[dict]:
 
 
 def result_lines(run: Run, visits: list[Visit]) -> list[dict]:
-    """A line per level visited, in level order; a level visited more than once (an external
-    bot may come back) counts its best score and all its shots and time, as a competition does."""
+    """A line per level visited, in level order (in a competition, per level of the pack, with
+    its ``visits``); a level visited more than once counts its best score and all its shots and
+    time, as a competition does."""
     levels: dict[int, dict] = {}
-    for v in visits:
-        line = levels.setdefault(
-            v.level,
+
+    def line_of(level: int) -> dict:
+        return levels.setdefault(
+            level,
             {
                 "bot": run.bot.name,
                 "pack": run.pack,
                 "run": run.run,
-                "level": v.level,
-                "name": Path(run.levels[v.level - 1]).stem,
+                "level": level,
+                "name": Path(run.levels[level - 1]).stem,
                 "score": 0,
                 "won": False,
                 "shots": 0,
                 "sim_seconds": 0.0,
                 "wall_seconds": 0.0,
+                **({"visits": 0} if run.competition else {}),
             },
         )
+
+    for level in range(1, len(run.levels) + 1) if run.competition else ():
+        line_of(level)
+    for v in visits:
+        line = line_of(v.level)
         line["score"] = max(line["score"], v.score)
         line["won"] = line["won"] or v.won
         line["shots"] += v.shots
         line["sim_seconds"] = round(line["sim_seconds"] + v.sim_seconds, 4)
         line["wall_seconds"] = round(line["wall_seconds"] + v.end - v.start, 4)
+        if run.competition:
+            line["visits"] += 1
     lines = [levels[k] for k in sorted(levels)]
     for line in lines:
         line["run_lines"] = len(lines)
@@ -156,9 +180,9 @@ def result_lines(run: Run, visits: list[Visit]) -> list[dict]:
 
 
 def _play_external(run: Run, paths: list[Path], folder: Path, port: int) -> None:
-    """Start the bot's program against a server of its own; stop it when its time is spent or it
-    has left every level (or after that much wall time)."""
-    budget = run.level_seconds * len(paths)
+    """Start the bot's program against a server of its own for the round; stop it when the round's
+    simulated time is spent or as much wall time has passed, unless it has ended (disconnected) before."""
+    budget = run.round_seconds
     with ExitStack() as stack:
         try:
             server = stack.enter_context(birds_server(paths, run.seed, folder, port, run.shot_noise, budget))
@@ -176,8 +200,6 @@ def _play_external(run: Run, paths: list[Path], folder: Path, port: int) -> None
         deadline = time.monotonic() + budget
         try:
             while proc.poll() is None and time.monotonic() < deadline and not server.play_time_spent:
-                if len({v.level for v in folder_visits(folder) if v.finished}) == len(paths):
-                    break
                 time.sleep(POLL)
         finally:
             if proc.poll() is None:
@@ -245,9 +267,9 @@ def run_tournament(
     except KeyboardInterrupt:  # the finished runs as they are on disk (the signal may come between append and count)
         finished = finished_lines(out_dir)
         if finished:
-            write_summary(summarise(finished, bots, levels), finished, levels, out_dir, charts=None)
+            write_summary(summarise(finished, bots, levels, config.competition), finished, levels, out_dir, charts=None)
         raise
-    summary = summarise(played.lines, bots, levels)
+    summary = summarise(played.lines, bots, levels, config.competition)
     summary.runs_played, summary.runs_skipped = played.played, played.skipped
     write_summary(summary, played.lines, levels, out_dir, chart)
     return summary
