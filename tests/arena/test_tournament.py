@@ -271,3 +271,92 @@ def test_workers_and_ray_give_the_same_results(pack, tmp_path):
     run_tournament(TournamentConfig(bots, (pack,), runs=2, seed=5, workers=2), tmp_path / "w2")
     run_tournament(TournamentConfig(bots, (pack,), runs=2, seed=5, workers=2, backend="ray"), tmp_path / "ray")
     assert _played(tmp_path / "w1") == _played(tmp_path / "w2") == _played(tmp_path / "ray")
+
+
+COMES_BACK = """\
+import sys, time
+from arena.bots.client import BirdsClient
+
+with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:
+    config = game.configure(28888)
+    print("minutes", config.time_limit, flush=True)
+    for level in range(1, config.levels + 1):  # every level left once
+        game.load_level(level)
+    game.load_level(1)
+    time.sleep(1.0)  # a stop on "every level left" would come now
+    print("shot", game.shoot({fx}, {fy}, {dx}, {dy}, {t1}, {t2}), flush=True)
+"""
+
+
+def _script(tmp_path, name: str, text: str) -> str:
+    path = tmp_path / name
+    path.write_text(text)
+    return f"{sys.executable} {path} {{host}} {{port}}"
+
+
+@pytest.mark.parametrize("competition", [False, True])
+def test_an_external_bot_plays_until_it_disconnects_not_until_it_has_left_every_level(
+    pack, tmp_path, monkeypatch, competition
+):
+    """A program that leaves both levels, comes back to level 1 a second later and wins it with the
+    level's solution shot is let play on, in either format; configure told it the round's time:
+    2 levels x 3 minutes (or the competition's --round-minutes)."""
+    monkeypatch.setenv("PYTHONPATH", str(ROOT))
+    solution = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json").read_text())
+    command = _script(tmp_path, "comes_back.py", COMES_BACK.format(**solution["shots"][0]))
+    extra = {"format": "competition", "round_minutes": 4.5} if competition else {}
+    config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (pack,), runs=1, **extra)
+    summary = run_tournament(config, tmp_path / "out")
+    log = (tmp_path / "out/records/ext/0/two/agent.log").read_text()
+    assert log.splitlines() == [f"minutes {5 if competition else 6}", "shot True"]
+    one, two = _lines(tmp_path / "out")
+    assert (one["level"], one["won"], one["shots"], one["score"]) == (1, True, 1, solution["score"])
+    assert (two["level"], two["won"], two["shots"]) == (2, False, 0)
+    assert summary.ranking[0].best_total == solution["score"]
+    if competition:
+        assert (one["visits"], two["visits"]) == (2, 1)
+
+
+def test_an_external_bot_that_never_disconnects_is_stopped_after_the_rounds_wall_time(tmp_path, monkeypatch):
+    """A program that configures and then waits: no shot, so no simulated time passes; it is stopped
+    once the round's time (one level x 0.02 min: 1.2 s) has passed by the wall clock."""
+    monkeypatch.setenv("PYTHONPATH", str(ROOT))
+    waits = "import sys, time\nfrom arena.bots.client import BirdsClient\n"
+    waits += "with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:\n    game.configure(28888)\n    time.sleep(60)\n"
+    command = _script(tmp_path, "waits.py", waits)
+    config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[0]),), runs=1, level_minutes=0.02)
+    start = time.monotonic()
+    run_tournament(config, tmp_path / "out")
+    assert 1.2 <= time.monotonic() - start < 20
+    assert _lines(tmp_path / "out") == []
+
+
+def test_the_competition_format_scores_the_best_of_each_level_in_one_round(tmp_path):
+    """Our naive agent, one round over the tutorial (7 levels x 3 minutes): it plays every level,
+    comes back to some, and its score is the sum over levels of the best winning score its
+    record shows; the round ends once its 1260 simulated seconds are spent."""
+    config = TournamentConfig((Bot("naive"),), ("tutorial",), runs=1, seed=3, format="competition")
+    summary = run_tournament(config, tmp_path / "out")
+    lines = _lines(tmp_path / "out")
+    (record,) = (tmp_path / "out/records/naive/0/tutorial").glob("*.jsonl")
+    shots = _shots(record)
+    best = {
+        n: max([e["score"] for e in shots if e["level"] == n and e["outcome"] == "WON"] or [0]) for n in range(1, 8)
+    }
+    assert [x["level"] for x in lines] == list(range(1, 8))
+    assert {x["level"]: x["score"] for x in lines} == best
+    (standing,) = summary.ranking
+    assert standing.mean_run_total == standing.best_total == sum(best.values()) > 0
+    assert sum(x["visits"] for x in lines) > 7, "it came back to levels"
+    seconds = [e["sim_seconds"] for e in shots]
+    assert sum(seconds[:-1]) < 7 * 180 <= sum(seconds)
+    md = (tmp_path / "out/summary.md").read_text()
+    assert "| 1 | naive | " in md and "sum of best scores (mean a run)" in md and "1/1" in md
+
+
+def test_round_minutes_need_the_competition_format(tmp_path, capsys):
+    argv = ["tournament", "--bots", "naive", "--levels", "tutorial", "-o", str(tmp_path / "a")]
+    assert main([*argv, "--round-minutes", "10"]) == 2
+    assert "with --format competition only" in capsys.readouterr().err
+    assert main([*argv, "--format", "competition", "--round-minutes", "0"]) == 2
+    assert not (tmp_path / "a").exists()
