@@ -195,7 +195,8 @@ class _Player:
         end: float,
         tell: Callable[[int, int], None],
     ) -> None:
-        client, by_level, current = self.client, {}, None
+        client, current = self.client, None
+        by_level: dict[int, LevelResult] = {}
         while (level := selection.next_level(end - clock())) is not None:
             result = by_level.get(level)
             if result is None:

@@ -318,17 +318,18 @@ def test_an_external_bot_plays_until_it_disconnects_not_until_it_has_left_every_
 
 
 def test_an_external_bot_that_never_disconnects_is_stopped_after_the_rounds_wall_time(tmp_path, monkeypatch):
-    """A program that configures and then waits: no shot, so no simulated time passes; it is stopped
+    """A program that loads level 1 and then waits: no shot, so no simulated time passes; it is stopped
     once the round's time (one level x 0.02 min: 1.2 s) has passed by the wall clock."""
     monkeypatch.setenv("PYTHONPATH", str(ROOT))
     waits = "import sys, time\nfrom arena.bots.client import BirdsClient\n"
-    waits += "with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:\n    game.configure(28888)\n    time.sleep(60)\n"
+    waits += "with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:\n    game.configure(28888)\n    game.load_level(1)\n    time.sleep(60)\n"
     command = _script(tmp_path, "waits.py", waits)
     config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[0]),), runs=1, level_minutes=0.02)
     start = time.monotonic()
     run_tournament(config, tmp_path / "out")
     assert 1.2 <= time.monotonic() - start < 20
-    assert _lines(tmp_path / "out") == []
+    (line,) = _lines(tmp_path / "out")
+    assert (line["level"], line["shots"], line["score"]) == (1, 0, 0)
 
 
 def test_the_competition_format_scores_the_best_of_each_level_in_one_round(tmp_path):
