@@ -322,7 +322,8 @@ def test_an_external_bot_that_never_disconnects_is_stopped_after_the_rounds_wall
     once the round's time (one level x 0.02 min: 1.2 s) has passed by the wall clock."""
     monkeypatch.setenv("PYTHONPATH", str(ROOT))
     waits = "import sys, time\nfrom arena.bots.client import BirdsClient\n"
-    waits += "with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:\n    game.configure(28888)\n    game.load_level(1)\n    time.sleep(60)\n"
+    waits += "with BirdsClient(sys.argv[1], int(sys.argv[2])) as game:\n"
+    waits += "    game.configure(28888)\n    game.load_level(1)\n    time.sleep(60)\n"
     command = _script(tmp_path, "waits.py", waits)
     config = TournamentConfig(tuple(parse_bots(f"ext=cmd:{command}")), (str(TUTORIAL[0]),), runs=1, level_minutes=0.02)
     start = time.monotonic()
