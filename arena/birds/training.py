@@ -20,11 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
+from arena.birds.levels import generate_one, generated_path
+from arena.birds.solver import Budget
 from arena.bots.angryber.agent import AngryBER, shipped_model
 from arena.bots.angryber.basis import GaussianBasis
 from arena.bots.angryber.features import VARIANTS, features, variant_features
 from arena.bots.angryber.tree import build_tree
 from arena.bots.play import LevelResult, play
+from arena.files import level_paths, parse_levels
 from arena.local import local_birds_server
 from arena.sim.birds import PLAYING, Shot, World, load_any
 from arena.sim.birds.render import screenshot
@@ -34,6 +37,79 @@ SHOTS_PER_LEVEL = 3  # random shots after the scene at rest, for the basis sampl
 SAMPLE_SEEDS = 4  # passes over the levels, each with its own random shots
 BASIS_SIZE = 150  # M (Sec. 7.3.4)
 TRAIN_RETRIES = 10  # restarts of a lost level before training moves on
+GENERATED = "generated:"  # a level reference: generated:A-B, the generated levels of seeds A..B
+DIFFICULTIES = (1, 2, 3, 4, 5)  # seed s gets DIFFICULTIES[s % 5]
+HELD_OUT_SEEDS = range(1000, 1020)  # the generated test levels, never trained on
+
+
+def parse_seed_range(text: str) -> range:
+    """The seeds ``A-B`` (both included) or ``A`` names.
+
+    >>> parse_seed_range("0-41"), parse_seed_range("7")
+    (range(0, 42), range(7, 8))
+    """
+    lo, sep, hi = text.strip().partition("-")
+    try:
+        first, last = int(lo), int(hi) if sep else int(lo)
+    except ValueError:
+        raise ValueError(f"{text!r} is not a seed range like 0-41") from None
+    if first < 0 or last < first:
+        raise ValueError(f"{text!r} is not a range of seeds from 0 up")
+    return range(first, last + 1)
+
+
+def parse_difficulties(text: str) -> tuple[int, ...]:
+    """Difficulties ``1-5``, ``3`` or ``1,3,5`` (each 1..5), taken in turn by seed."""
+    out = tuple(parse_levels(text))
+    if max(out) > max(DIFFICULTIES):
+        raise ValueError(f"{text!r}: a difficulty is 1..{max(DIFFICULTIES)}")
+    return out
+
+
+def difficulty_of(seed: int, difficulties: tuple[int, ...] = DIFFICULTIES) -> int:
+    return difficulties[seed % len(difficulties)]
+
+
+def generated_levels(seeds: range, folder: Path, difficulties: tuple[int, ...] = DIFFICULTIES) -> list[Path]:
+    """The generated levels of ``seeds`` (in seed order), written to ``folder`` unless they are
+    there already (``arena levels generate`` writes the same files, docs/level-format.md)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for seed in seeds:
+        d = difficulty_of(seed, difficulties)
+        path = generated_path(folder, d, seed)
+        if not path.exists():
+            generate_one((seed, d, Budget(), folder))
+        paths.append(path)
+    return paths
+
+
+def held_out_levels(folder: Path) -> list[Path]:
+    """The held-out test set: the generated levels of ``HELD_OUT_SEEDS``, in ``folder``."""
+    return generated_levels(HELD_OUT_SEEDS, folder)
+
+
+def training_seeds(text: str) -> range:
+    """The seeds of ``generated:A-B``; a ValueError if they reach into the held-out set."""
+    seeds = parse_seed_range(text.removeprefix(GENERATED))
+    if seeds.start < HELD_OUT_SEEDS.stop and HELD_OUT_SEEDS.start < seeds.stop:
+        raise ValueError(
+            f"{text}: seeds {HELD_OUT_SEEDS.start}-{HELD_OUT_SEEDS.stop - 1} are the held-out test set, "
+            "never trained on; choose a range outside them"
+        )
+    return seeds
+
+
+def training_levels(refs: list[str], folder: Path, difficulties: tuple[int, ...] = DIFFICULTIES) -> list[Path]:
+    """The levels of ``refs``: packs, folders and files, and ``generated:A-B`` ranges (generated
+    into ``folder``), in order."""
+    out: list[Path] = []
+    for ref in refs:
+        if ref.startswith(GENERATED):
+            out += generated_levels(training_seeds(ref), folder, difficulties)
+        else:
+            out += level_paths([ref])
+    return list(dict.fromkeys(out))
 
 
 def basis_path(variant: str, folder: Path | None = None) -> Path:
@@ -99,6 +175,7 @@ def train(
 ) -> Iterator[list[LevelResult]]:
     """Sec. 7.4's passes over ``paths``; after each, the model is saved to ``out`` and the
     pass's level results are yielded. ``log(pass, line)`` gets a line per shot."""
+    out.parent.mkdir(parents=True, exist_ok=True)
     with local_birds_server(paths, seed=seed) as (host, port):
         for k in range(1, passes + 1):
             results = play(agent, host, port, retries=retries, log=partial(log, k) if log else None)

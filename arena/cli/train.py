@@ -2,7 +2,9 @@
 
 angryber1, angryber2   the thesis' procedure (Sec. 7.4): passes over the levels through the
                        socket, the model saved after every pass (a killed training keeps
-                       every finished pass; --model FILE goes on from it)
+                       every finished pass; --model FILE goes on from it); --levels
+                       generated:A-B trains on the generated levels of seeds A..B only
+                       (never the held-out seeds 1000-1019, docs/agents.md section 12)
 rl-pacman              RL-PacMan's two training phases on the engine (Sec. 6.4)
 rl-pacman-ensemble     one RL-PacMan table per tactic, for the tactic ensemble"""
 
@@ -16,13 +18,12 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from arena.birds.training import TRAIN_RETRIES, start_agent, train
+from arena.birds.training import TRAIN_RETRIES, parse_difficulties, start_agent, train, training_levels
 from arena.bots.angryber.features import VARIANTS
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.bots.pacman.ensemble import DEFAULT_TACTICS
 from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_seed, add_subcommands
-from arena.files import level_paths
 from arena.pacman.ensemble import train_ensemble
 from arena.pacman.episodes import Episode
 from arena.pacman.episodes import train as train_rl_pacman
@@ -40,7 +41,19 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
             nargs="+",
             default=["episode-1", "episode-2"],
             metavar="PACK_OR_LEVEL",
-            help="the levels of every pass",
+            help="the levels of every pass: packs, folders, files, or generated:A-B (the levels of seeds A..B)",
+        )
+        v.add_argument(
+            "--difficulty",
+            type=parse_difficulties,
+            default="1-5",
+            metavar="1-5",
+            help="generated:A-B's difficulties, taken in turn by seed (seed s: the (s mod count)-th; default 1-5)",
+        )
+        v.add_argument(
+            "--generated-dir",
+            metavar="DIR",
+            help="where generated:A-B's levels are written and reused (default: generated/ beside --out)",
         )
         v.add_argument("--passes", type=int, default=10, help="complete passes over the levels")
         v.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
@@ -81,9 +94,9 @@ def _phases(p: argparse.ArgumentParser) -> None:
 
 
 def run_angryber(args: argparse.Namespace) -> int:
-    paths = level_paths(args.levels)
-    agent = start_agent(args.variant, args.seed, args.model, args.basis)
     out = Path(args.out)
+    paths = training_levels(args.levels, Path(args.generated_dir or out.parent / "generated"), args.difficulty)
+    agent = start_agent(args.variant, args.seed, args.model, args.basis)
     print(
         f"training {args.variant} on {len(paths)} levels, {args.passes} passes, up to {args.retries} restarts "
         f"a level -> {out}"

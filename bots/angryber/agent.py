@@ -29,6 +29,10 @@ ever. On a retry of a level (its second attempt on) the agent therefore
 - moves its aim point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen
   node, drawn from its seeded generator.
 
+``departure=False`` switches both off: every attempt plays plain UCB (Eq. 7.3.10), as the
+thesis' agent does, for judging the departure against what shot noise alone gives
+(docs/agents.md, section 10).
+
 >>> from arena.bots.angryber.basis import GaussianBasis
 >>> import numpy as np
 >>> agent = AngryBER.untrained("angryber2", GaussianBasis(np.zeros((1, 3)), np.ones((1, 3))))
@@ -85,7 +89,9 @@ class Deliberation:
 class AngryBER:
     """AngryBER1 (features x1, x2, x3) or AngryBER2 (x1, x2, x4) over a learned ensemble."""
 
-    def __init__(self, ensemble: Ensemble, seed: int | None = 0, planner: TrajectoryPlanner | None = None):
+    def __init__(
+        self, ensemble: Ensemble, seed: int | None = 0, planner: TrajectoryPlanner | None = None, departure: bool = True
+    ):
         if ensemble.variant not in VARIANTS:
             raise ValueError(f"the model is for {ensemble.variant!r}, not an AngryBER variant ({', '.join(VARIANTS)})")
         if ensemble.basis.D != len(VARIANTS[ensemble.variant]):
@@ -96,6 +102,7 @@ class AngryBER:
         self.ensemble = ensemble
         self.name = ensemble.variant
         self.planner = planner or TrajectoryPlanner()
+        self.departure = departure  # on a retry: no lost shot repeated, the aim jittered (module doc)
         self.rng = random.Random(seed)
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
         self._level: int | None = None
@@ -108,9 +115,9 @@ class AngryBER:
         return cls(Ensemble(basis, variant=variant), seed)
 
     @classmethod
-    def load(cls, path: str | Path, seed: int | None = 0) -> AngryBER:
+    def load(cls, path: str | Path, seed: int | None = 0, departure: bool = True) -> AngryBER:
         """An agent that goes on from a saved model (``save``)."""
-        return cls(Ensemble.load(path), seed)
+        return cls(Ensemble.load(path), seed, departure=departure)
 
     def save(self, path: str | Path) -> None:
         self.ensemble.save(path)
@@ -149,7 +156,8 @@ class AngryBER:
         k = self._untried(d, d.chosen, observation.shots)
         target = d.targets[k]
         self._shot_nodes.setdefault(observation.shots, []).append(target.node.centre)
-        aim, release = self._jittered(sling, target) if self._attempt > 1 else (target.aim, target.release)
+        retry = self.departure and self._attempt > 1
+        aim, release = self._jittered(sling, target) if retry else (target.aim, target.release)
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
         node = target.node
@@ -165,7 +173,7 @@ class AngryBER:
         """The UCB choice ``chosen``, or on a retry the feasible target of the largest UCB value whose
         node was not this attempt's ``shot``-th in an earlier attempt (the choice if all were)."""
         tried = self._shot_nodes.get(shot, [])
-        if self._attempt == 1 or not tried:
+        if not self.departure or self._attempt == 1 or not tried:
             return chosen
         for i in ranking(d.ucb, d.mean):  # the choice first
             cx, cy = d.targets[i].node.centre
