@@ -9,10 +9,10 @@ import time
 from pathlib import Path
 
 from arena.birds.explain import DEFAULT_VARIANT, describe, draw, explain, load_agent
-from arena.birds.training import BASIS_SIZE, SAMPLE_SEEDS, SHOTS_PER_LEVEL, fit_bases, sample_features
+from arena.birds.training import BASIS_SIZE, SAMPLE_SEEDS, SHOTS_PER_LEVEL, fit_bases, sample_features, training_levels
 from arena.bots.angryber.features import VARIANTS
-from arena.cli.options import add_command, add_subcommands
-from arena.files import level_paths, read_image, write_png
+from arena.cli.options import add_command, add_generated, add_subcommands
+from arena.files import read_image, write_png
 from arena.vision import segment
 
 EXPLAIN = """arena angryber explain SCREENSHOT: what AngryBER sees and decides in one screenshot.
@@ -37,8 +37,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         nargs="+",
         default=["tutorial", "episode-1", "episode-2"],
         metavar="PACK_OR_LEVEL",
-        help="the levels whose scenes are sampled",
+        help="the levels whose scenes are sampled: packs, folders, files, or generated:A-B (the levels of seeds A..B)",
     )
+    add_generated(b, "generated/ in -o DIR")
     b.add_argument("--seeds", type=int, default=SAMPLE_SEEDS, help="passes with random shots")
     b.add_argument("--shots", type=int, default=SHOTS_PER_LEVEL, help="random shots a level and pass")
     b.add_argument("--size", type=int, default=BASIS_SIZE, help="M, the number of basis functions")
@@ -48,7 +49,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_basis(args: argparse.Namespace) -> int:
-    paths = level_paths(args.levels)
+    folder = Path(args.generated_dir or Path(args.out or ".") / "generated")
+    paths = training_levels(args.levels, folder, args.difficulty)
     t0 = time.perf_counter()
     X = sample_features(paths, args.seeds, args.shots)
     print(

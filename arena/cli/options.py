@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from arena.birds.training import DIFFICULTIES, parse_difficulties
 from arena.errors import ArenaError
 from arena.files import parse_levels
 from arena.jobs import BACKENDS
@@ -63,6 +64,22 @@ def add_seed(
     parser: argparse.ArgumentParser, what: str = "the random seed: the same seed gives the same results"
 ) -> None:
     parser.add_argument("--seed", type=int, default=0, help=what)
+
+
+def add_generated(parser: argparse.ArgumentParser, default_dir: str) -> None:
+    """``--difficulty`` and ``--generated-dir`` for ``--levels generated:A-B`` (arena/birds/training.py)."""
+    parser.add_argument(
+        "--difficulty",
+        type=parse_difficulties,
+        default=DIFFICULTIES,
+        metavar="1-5",
+        help="generated:A-B's difficulties, taken in turn by seed (seed s: the (s mod count)-th; default 1-5)",
+    )
+    parser.add_argument(
+        "--generated-dir",
+        metavar="DIR",
+        help=f"where generated:A-B's levels are written and reused (default: {default_dir})",
+    )
 
 
 def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the game server") -> None:

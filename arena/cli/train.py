@@ -18,12 +18,12 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from arena.birds.training import TRAIN_RETRIES, parse_difficulties, start_agent, train, training_levels
+from arena.birds.training import TRAIN_RETRIES, start_agent, train, training_levels
 from arena.bots.angryber.features import VARIANTS
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.bots.pacman.ensemble import DEFAULT_TACTICS
 from arena.bots.pacman.state import TACTICS
-from arena.cli.options import add_command, add_seed, add_subcommands
+from arena.cli.options import add_command, add_generated, add_seed, add_subcommands
 from arena.pacman.ensemble import train_ensemble
 from arena.pacman.episodes import Episode
 from arena.pacman.episodes import train as train_rl_pacman
@@ -43,18 +43,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
             metavar="PACK_OR_LEVEL",
             help="the levels of every pass: packs, folders, files, or generated:A-B (the levels of seeds A..B)",
         )
-        v.add_argument(
-            "--difficulty",
-            type=parse_difficulties,
-            default="1-5",
-            metavar="1-5",
-            help="generated:A-B's difficulties, taken in turn by seed (seed s: the (s mod count)-th; default 1-5)",
-        )
-        v.add_argument(
-            "--generated-dir",
-            metavar="DIR",
-            help="where generated:A-B's levels are written and reused (default: generated/ beside --out)",
-        )
+        add_generated(v, "generated/ beside --out")
         v.add_argument("--passes", type=int, default=10, help="complete passes over the levels")
         v.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
         v.add_argument("--model", metavar="FILE", help="go on from this model instead of an untrained one")
