@@ -42,11 +42,10 @@ for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"): 
 import numpy as np  # noqa: E402 (after the BLAS threads are set)
 
 from arena.agents import make_agent  # noqa: E402
-from arena.birds.levels import generate_verified  # noqa: E402
+from arena.birds.training import HELD_OUT_SEEDS, generated_levels  # noqa: E402
 from arena.bots.play import play  # noqa: E402
 from arena.files import level_paths  # noqa: E402
 from arena.local import local_birds_server  # noqa: E402
-from arena.sim.birds import save  # noqa: E402
 from arena.tournament.run import folder_visits  # noqa: E402
 
 AGENTS = ("naive", "angryber1", "angryber2")
@@ -165,16 +164,10 @@ def targets(results: dict[str, dict[str, Runs]], paths: list[str]) -> list[str]:
     return out
 
 
-def generated_levels(count: int, folder: Path) -> list[str]:
-    """``count`` generated levels (seeds 1000.., difficulties 1..5 in turn), never trained on."""
-
-    paths = []
-    for k in range(count):
-        level, _, _ = generate_verified(1000 + k, 1 + k % 5)
-        path = folder / f"gen-{k:02d}.json"
-        save(level, path)
-        paths.append(str(path))
-    return paths
+def held_out(count: int, folder: Path) -> list[str]:
+    """The first ``count`` of the held-out generated levels (seeds 1000.., difficulties 1..5 in
+    turn, arena/birds/training.py), never trained on."""
+    return [str(p) for p in generated_levels(HELD_OUT_SEEDS[:count], folder)]
 
 
 def main() -> None:
@@ -210,7 +203,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as gen_folder:
         sets = [(pack, [str(p) for p in level_paths([pack])]) for pack in args.packs]
         if args.generated:
-            sets.append((f"{args.generated} generated levels", generated_levels(args.generated, Path(gen_folder))))
+            sets.append((f"{args.generated} generated levels", held_out(args.generated, Path(gen_folder))))
         for title, paths in sets:
             jobs = [
                 (n, p, models.get(n), list(range(args.runs)), args.shots, args.shot_noise)
