@@ -93,7 +93,9 @@ def run_angryber(args: argparse.Namespace) -> int:
     bars: dict[int, tqdm] = {}
 
     def reached(k: int, line: str) -> None:  # "level N attempt A ...": the levels reached in pass k
-        bar = bars.setdefault(k, progress(len(paths), f"pass {k}/{args.passes}", "level"))
+        if k not in bars:
+            bars[k] = progress(len(paths), f"pass {k}/{args.passes}", "level")
+        bar = bars[k]
         if line.startswith("level "):
             bar.update(int(line.split()[1]) - 1 - bar.n)
             bar.set_postfix_str(line[:60], refresh=False)
@@ -118,7 +120,9 @@ def _episodes_bar(label: str) -> Callable[[int, int, int, list[Episode]], None]:
     bars: dict[int, tqdm] = {}
 
     def tell(phase: int, k: int, n: int, episodes: list[Episode]) -> None:
-        bar = bars.setdefault(phase, progress(n, f"{label}phase {phase}", "episode"))
+        if phase not in bars:
+            bars[phase] = progress(n, f"{label}phase {phase}", "episode")
+        bar = bars[phase]
         last = episodes[-100:]
         bar.set_postfix_str(
             f"steps {statistics.fmean(e.steps for e in last):.0f}, completion "

@@ -16,6 +16,7 @@ from arena.birds.training import (
     training_levels,
     training_seeds,
 )
+from arena.cli import main
 
 
 def test_seed_ranges_parse_with_both_ends_included():
@@ -60,3 +61,22 @@ def test_training_levels_and_held_out_levels_are_different_levels(tmp_path):
     assert not {body(p) for p in train} & {body(p) for p in held}
     again = generated_levels(range(0, 1), tmp_path / "train")  # written once, then reused
     assert again == train[:1] and body(again[0]) == body(train[0])
+
+
+def test_training_in_a_log_writes_a_bar_a_pass_not_a_bar_a_line(tmp_path, capsys):
+    """Off a terminal a bar is a line every 5 % of its levels (arena/progress.py): one pass over
+    the 7 tutorial levels writes at most 7 + 1 bar lines, however many shots it plays."""
+    out = tmp_path / "model.npz"
+    assert main(["train", "angryber1", "--levels", "tutorial", "--passes", "1", "-o", str(out)]) == 0
+    bar_lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("pass 1/1:")]
+    assert 1 <= len(bar_lines) <= 8, bar_lines
+
+
+def test_rl_pacman_training_in_a_log_writes_a_bar_a_phase(tmp_path, capsys):
+    """40 episodes a phase: a line at the start and after every 2 episodes (5 %), at most 21 a phase."""
+    words = ["train", "rl-pacman", "--episodes-phase1", "40", "--episodes-phase2", "40", "-o", str(tmp_path / "q.npz")]
+    assert main(words) == 0
+    err = capsys.readouterr().err.splitlines()
+    for phase in (1, 2):
+        lines = [line for line in err if line.startswith(f"phase {phase}:")]
+        assert 1 <= len(lines) <= 21, lines
