@@ -32,18 +32,22 @@ Choices the thesis leaves open, made here:
 - **Standardisation:** each dimension's sample variance (a constant dimension counts
   with 1, it adds nothing to any distance).
 - **Variance floor:** a cluster's variance along dimension r is at least
-  ``VARIANCE_FLOOR`` (1 %) of the sample's variance along r, i.e. its width at least a
-  tenth of the sample's standard deviation. Singletons and clusters of identical
+  ``VARIANCE_FLOOR`` (10 %) of the sample's variance along r, i.e. its width at least
+  a third of the sample's standard deviation. Singletons and clusters of identical
   points (common: x2 and x4 are clipped to [0, 1]) would otherwise give a zero
   variance and a basis function that is 0 everywhere but at one point. On our levels
-  the floor binds on most clusters, not only on those: block sizes repeat exactly, so
-  the sample (``arena angryber basis``: 4993 node feature vectors, 2653 distinct) is
-  made of tight clumps, and even the largest cluster (854 vectors) is narrower than a
-  tenth of the sample's spread in every dimension. In the shipped basis files 90 %
-  (angryber1) and 65 % (angryber2) of the 150 Gaussians sit on the floor in every
-  dimension, and at a Gaussian's centre the largest other Gaussian is about 0 (median
-  0.003 and 0.000): the regressors learn almost a table of the node kinds seen in
-  training, which the normalisation above extends to the nearest kind.
+  the floor binds on every cluster: block sizes repeat exactly, so the sample
+  (``arena angryber basis``: 4993 node feature vectors, 2653 distinct) is made of
+  tight clumps, narrower than the real game's noisy vision would make them. With a
+  floor of 1 % (the first shipped models) the Gaussians did not overlap (at a
+  Gaussian's centre the largest other one had a median of 0.003 for angryber1, 0.000
+  for angryber2): the regressors learned a table of the node kinds shot in training,
+  every other kind kept the prior's 0 (Eq. 7.3.4) and, since UCB's bonus (Eq.
+  7.3.10) belongs to the regressor and not to the node, was never shot; which kinds
+  a variant ended up preferring was an accident of its training. At 10 % the median
+  largest other Gaussian is 0.56 (angryber1) and 0.41 (angryber2): what a regressor
+  learns at one node carries over to the similar ones, as Eq. 7.3.1's regression
+  over a smooth basis intends.
 - **Fewer than M:** the hierarchy cannot be cut into more clusters than the sample has
   distinct points (identical points merge at distance 0), so a sample with k < M
   distinct points gives k basis functions; tied merge heights at the cut can also
@@ -73,7 +77,7 @@ from arena.bots import modelfile
 FORMAT = "arena-angryber-basis"
 VERSION = 1
 LINKAGE = "average"
-VARIANCE_FLOOR = 0.01  # a cluster's variance >= this fraction of the sample's, per dimension
+VARIANCE_FLOOR = 0.1  # a cluster's variance >= this fraction of the sample's, per dimension
 _METRIC_FREE_LINKAGES = ("average", "complete", "single", "weighted")
 
 

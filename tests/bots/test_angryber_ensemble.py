@@ -263,3 +263,16 @@ def test_wrong_or_corrupt_files_say_what_and_where(tmp_path):
         with pytest.raises(ModelFileError, match=what) as err:
             Ensemble.load(path)
         assert str(path) in str(err.value)
+
+
+def test_neighbouring_clumps_share_what_is_learned():
+    """Two clumps of identical points, at 0 and 1: the sample's variance is 1/4, each
+    cluster's variance the floor of a tenth of it, 1/40 (a cluster of identical points has
+    none of its own). A quarter of the way from one clump to the other the normalised
+    Gaussians (Eq. 7.3.2 over their sum) are in the ratio exp((0.75^2 - 0.25^2) / (2 / 40))
+    = e^10; half-way they are equal."""
+    basis = GaussianBasis.fit(np.array([[0.0]] * 5 + [[1.0]] * 5), M=2)
+    np.testing.assert_allclose(basis.variances[:, 0], [1 / 40, 1 / 40], rtol=1e-12)
+    near_first = basis.phi(np.array([0.25 if basis.means[0, 0] == 0 else 0.75]))
+    np.testing.assert_allclose(near_first, [1 / (1 + np.exp(-10)), np.exp(-10) / (1 + np.exp(-10))], rtol=1e-9)
+    np.testing.assert_allclose(basis.phi(np.array([0.5])), [0.5, 0.5], rtol=1e-12)
