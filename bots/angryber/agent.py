@@ -24,9 +24,11 @@ nothing in Algorithm 7.2 is random, so a lost attempt would be replayed shot for
 ever. On a retry of a level (its second attempt on, also when the agent comes back to it
 after other levels, as in a competition round) the agent therefore
 
-- does not shoot, as its k-th shot, a node it shot as its k-th shot in an earlier attempt
-  of the level (a node within ``SAME_NODE_PX`` of it): it takes the feasible node of the
-  next largest UCB value instead, while there is one;
+- does not shoot, as its k-th shot, a node by a trajectory it shot it with as its k-th
+  shot in an earlier attempt of the level (a node within ``SAME_NODE_PX`` of it): it takes
+  the same node by its other trajectory (low for high, high for low) when that reaches it
+  (the node's UCB value is the same), else the feasible node of the next largest UCB value,
+  while there is one;
 - moves its aim point by up to ``RETRY_JITTER_PX`` in each direction, inside the chosen
   node, drawn from its seeded generator.
 
@@ -54,7 +56,7 @@ import numpy as np
 from arena.bots.agent import Decision, Observation, Outcome
 from arena.bots.angryber.basis import GaussianBasis
 from arena.bots.angryber.ensemble import BIRDS, Ensemble, ranking
-from arena.bots.angryber.feasibility import Target, feasible_targets
+from arena.bots.angryber.feasibility import Target, feasible_targets, other_trajectory
 from arena.bots.angryber.features import VARIANTS, features, variant_features
 from arena.bots.angryber.tap import tap_time
 from arena.bots.angryber.tree import SceneTree, build_tree
@@ -64,6 +66,7 @@ from arena.vision.scene import Point, Scene, Sling
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
 RETRY_JITTER_PX = 10.0  # on a retry, the aim moves this far at most (each axis, inside the node)
 SAME_NODE_PX = 15.0  # a node whose centre is this near one shot before counts as the same node
+Shooting = tuple[float, float, str]  # a node's centre and the trajectory it was shot by
 
 
 def shipped_model(variant: str) -> Path:
@@ -107,9 +110,9 @@ class AngryBER:
         self.rng = random.Random(seed)
         self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
         self._attempt = 0  # of the current level, 1 for the first
-        self._shot_nodes: dict[int, list[tuple[float, float]]] = {}  # k -> centres of the nodes shot k-th
+        self._shot_nodes: dict[int, list[Shooting]] = {}  # k -> the nodes shot k-th (centre, trajectory)
         self._attempts: dict[int, int] = {}  # level -> its attempts so far, over every visit
-        self._nodes: dict[int, dict[int, list[tuple[float, float]]]] = {}  # level -> its _shot_nodes
+        self._nodes: dict[int, dict[int, list[Shooting]]] = {}  # level -> its _shot_nodes
 
     @classmethod
     def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
@@ -153,33 +156,37 @@ class AngryBER:
         if d.chosen is None:
             self._pending = None
             return self._fallback(scene, sling, d.bird)
-        k = self._untried(d, d.chosen, observation.shots)
-        target = d.targets[k]
-        self._shot_nodes.setdefault(observation.shots, []).append(target.node.centre)
+        k, target = self._untried(scene, d, d.chosen, observation.shots)
+        self._shot_nodes.setdefault(observation.shots, []).append((*target.node.centre, target.trajectory))
         retry = self.departure and self._attempt > 1
         aim, release = self._jittered(sling, target) if retry else (target.aim, target.release)
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
-        node = target.node
+        node, retried = target.node, target is not d.targets[d.chosen]
         self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
         note = (
             f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
             f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
-            f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{'' if k == d.chosen else ', retry: next choice'}"
+            f"UCB {d.ucb[k]:.0f} of {len(d.targets)} feasible{', retry: next choice' if retried else ''}"
         )
         return Decision(release.shot(sling, tap), aim, note)
 
-    def _untried(self, d: Deliberation, chosen: int, shot: int) -> int:
-        """The UCB choice ``chosen``, or on a retry the feasible target of the largest UCB value whose
-        node was not this attempt's ``shot``-th in an earlier attempt (the choice if all were)."""
+    def _untried(self, scene: Scene, d: Deliberation, chosen: int, shot: int) -> tuple[int, Target]:
+        """The UCB choice ``chosen`` and its target, or on a retry the first of the feasible targets in
+        UCB order, each followed by its node's other trajectory, that was not this attempt's
+        ``shot``-th in an earlier attempt (the choice if all were)."""
         tried = self._shot_nodes.get(shot, [])
         if not self.departure or self._attempt == 1 or not tried:
-            return chosen
+            return chosen, d.targets[chosen]
         for i in ranking(d.ucb, d.mean):  # the choice first
             cx, cy = d.targets[i].node.centre
-            if all(math.hypot(cx - x, cy - y) > SAME_NODE_PX for x, y in tried):
-                return int(i)
-        return chosen
+            shot_by = {way for x, y, way in tried if math.hypot(cx - x, cy - y) <= SAME_NODE_PX}
+            if d.targets[i].trajectory not in shot_by:
+                return int(i), d.targets[i]
+            other = other_trajectory(d.targets[i], scene, self.planner) if len(shot_by) < 2 else None
+            if other is not None and other.trajectory not in shot_by:
+                return int(i), other
+        return chosen, d.targets[chosen]
 
     def _jittered(self, sling: Sling, target: Target) -> tuple[Point, Release]:
         """The target's aim moved by up to RETRY_JITTER_PX each way (inside the node's

@@ -97,13 +97,38 @@ def _sling(scene: Scene) -> Sling:
     return scene.sling
 
 
-def _direct_target(
-    planner: TrajectoryPlanner, scene: Scene, node: Node, obstacles: Sequence[SceneObject], r: float
+def other_trajectory(
+    target: Target, scene: Scene, planner: TrajectoryPlanner | None = None, radius: float | None = None
 ) -> Target | None:
+    """``target``'s node by the trajectory it was not given (high for low, low for high), tested as
+    :func:`feasible_targets` tests it (a pig's shelters do not count); None if that one does not
+    reach it, and for an egg drop."""
+    if target.egg or scene.sling is None:
+        return None
+    planner = planner or TrajectoryPlanner()
+    r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
+    kind = ("high",) if target.trajectory == "low" else ("low",)
+    node = target.node
+    found = _direct_target(planner, scene, node, (*scene.objects, *scene.hills), r, kind)
+    if found is None and node.target_class == "pig":
+        found = _direct_target(planner, scene, node, (*scene.hills, *node.members), r, kind)
+    return found
+
+
+def _direct_target(
+    planner: TrajectoryPlanner,
+    scene: Scene,
+    node: Node,
+    obstacles: Sequence[SceneObject],
+    r: float,
+    kinds: tuple[str, ...] = ("low", "high"),
+) -> Target | None:
+    """The node's first aim point and trajectory (in the order ``kinds``) that reaches it."""
     x0, y0, x1, y1 = node.extent
     aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
     releases: dict[int, list[Release]] = {}
-    for k, kind in enumerate(("low", "high")):
+    for kind in kinds:
+        k = ("low", "high").index(kind)
         for i, aim in enumerate(aims):
             if i not in releases:
                 releases[i] = planner.release_points(_sling(scene), aim)

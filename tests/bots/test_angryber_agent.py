@@ -97,7 +97,17 @@ def test_a_model_of_another_shape_is_refused():
         AngryBER(Ensemble(GaussianBasis(np.zeros((2, 3)), np.ones((2, 3))), variant="naive"))
 
 
-def test_a_retry_does_not_shoot_the_same_node_first_again():
+def way(decision):
+    """The trajectory a decision's note names ("s17 tnt at (572, 429), high, ...")."""
+    return decision.note.split("), ")[1].split(",")[0]
+
+
+def different(a, b):
+    """Another node (more than 15 px away), or the same node by the other trajectory."""
+    return math.dist(a.target, b.target) > 15 or way(a) != way(b)
+
+
+def test_a_retry_does_not_shoot_the_same_node_the_same_way_first_again():
     agent = AngryBER.load(shipped_model("angryber2"), seed=3)
     obs = observation("episode-1", "19-three-materials")
     agent.level_started(1)
@@ -105,14 +115,14 @@ def test_a_retry_does_not_shoot_the_same_node_first_again():
     agent.observe(Outcome(100, GameState.LOST, 100))
     agent.level_started(1)  # the same level again: a retry
     second = agent.act(obs)
-    assert math.dist(first.target, second.target) > 15  # another node, not the same one jittered
+    assert different(first, second)  # not the same shot jittered
     agent.level_started(2)  # a level not tried before: the UCB choice, unmoved
     d = agent.deliberate(obs.scene)
     assert agent.act(obs).target == d.targets[d.chosen].aim
     agent.observe(Outcome(100, GameState.LOST, 100))
     agent.level_started(1)  # back to level 1 after another (a competition round): its third attempt
     third = agent.act(obs)
-    assert min(math.dist(third.target, t.target) for t in (first, second)) > 15
+    assert different(third, first) and different(third, second)
 
 
 def test_with_no_feasible_node_it_still_shoots_at_a_pig():

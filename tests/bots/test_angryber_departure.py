@@ -1,6 +1,7 @@
 """AngryBER's retry departure (docs/agents.md, section 10) and its switch: on a retry of a
-level the agent with the departure shoots another node first; without it, exactly the
-shot of the first attempt again (plain UCB, Eq. 7.3.10, nothing learned in between)."""
+level the agent with the departure does not repeat the first attempt's first shot (another
+node, or the same node by its other trajectory); without it, exactly the shot of the first
+attempt again (plain UCB, Eq. 7.3.10, nothing learned in between)."""
 
 import math
 
@@ -21,9 +22,11 @@ def first_shots(departure: bool):
     return first, agent.act(obs)
 
 
-def test_with_the_departure_a_retry_shoots_another_node_first():
+def test_with_the_departure_a_retry_does_not_repeat_the_first_shot():
     first, second = first_shots(departure=True)
-    assert math.dist(first.target, second.target) > 15
+    another_node = math.dist(first.target, second.target) > 15
+    other_way = ("low" in first.note) != ("low" in second.note)  # the note names the trajectory
+    assert another_node or other_way
 
 
 def test_without_it_a_retry_repeats_the_first_attempts_shot():

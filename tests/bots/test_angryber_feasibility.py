@@ -3,7 +3,7 @@
 
 import pytest
 
-from arena.bots.angryber.feasibility import EGG_DROP_RADII, feasible_targets, vertical_span
+from arena.bots.angryber.feasibility import EGG_DROP_RADII, feasible_targets, other_trajectory, vertical_span
 from arena.bots.angryber.tree import build_tree
 from arena.bots.planner import TrajectoryPlanner
 from arena.sim.birds import World, bundled_levels, load
@@ -40,6 +40,23 @@ def test_a_hill_blocks_the_direct_shot_and_the_high_one_is_taken():
     assert found[id(pig)].trajectory == "high" and found[id(pig)].release == PLANNER.high(SLING, pig.centre)
     found, _ = targets([pig])
     assert found[id(pig)].trajectory == "low"  # without the hill the direct shot has priority
+
+
+def test_the_other_trajectory_of_a_target():
+    """A pig in the open is reached both ways: its low target's other trajectory is the high
+    release to the same aim, and the high one's is the low again. Behind a hill on the low
+    path, its high target has no other trajectory."""
+    pig = ball(ABType.PIG, 560, 430, 10)
+    found, scene = targets([pig])
+    low = found[id(pig)]
+    high = other_trajectory(low, scene, PLANNER)
+    assert high is not None and high.trajectory == "high" and high.release == PLANNER.high(SLING, pig.centre)
+    assert high.release.angle > low.release.angle and high.aim == low.aim
+    back = other_trajectory(high, scene, PLANNER)
+    assert back is not None and back.release == low.release
+    mound = hill((400, 440), (440, 350), (480, 440))
+    found, scene = targets([pig], [mound])
+    assert other_trajectory(found[id(pig)], scene, PLANNER) is None
 
 
 def test_a_pig_behind_a_hill_on_both_paths_is_infeasible():
