@@ -25,6 +25,7 @@ import numpy as np
 
 from arena.bots.agent import Observation
 from arena.bots.angryber.agent import AngryBER, Deliberation, shipped_model
+from arena.bots.angryber.ensemble import ranking
 from arena.bots.planner import Release, TrajectoryPlanner
 from arena.vision.draw import COLOURS
 from arena.vision.draw import draw as draw_scene
@@ -67,7 +68,9 @@ def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberat
         "complete_size": d.tree.complete_size,
         "roofs": [d.tree[i].name for i in d.tree.roofs],
     }
-    slot = {t.node.id: k for k, t in enumerate(d.targets)}
+    slot = {}  # node -> its target of the largest UCB value (a node has two when split by trajectory)
+    for k in ranking(d.ucb, d.mean)[::-1]:
+        slot[d.targets[k].node.id] = int(k)
     nodes = []
     for node in d.tree:
         row = {
@@ -88,7 +91,7 @@ def explain(agent: AngryBER, scene: Scene, frame: np.ndarray) -> tuple[Deliberat
                 egg=t.egg,
                 aim=[round(v, 1) for v in t.aim],
                 drag=list(t.release.drag),
-                plays=agent.ensemble.regressor(node.target_class, d.bird).n,
+                plays=agent.ensemble.regressor(node.target_class, d.bird, t.trajectory).n,
                 mean=float(d.mean[k]),
                 std=math.sqrt(max(float(d.variance[k]), 0.0)),
                 ucb=float(d.ucb[k]) if math.isfinite(d.ucb[k]) else None,

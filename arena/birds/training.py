@@ -153,15 +153,17 @@ def fit_bases(
         yield variant, basis, path
 
 
-def start_agent(variant: str, seed: int, model: str | None = None, basis: str | None = None) -> AngryBER:
+def start_agent(
+    variant: str, seed: int, model: str | None = None, basis: str | None = None, by_trajectory: bool = False
+) -> AngryBER:
     """The agent training goes on from: ``model``, else an untrained one on ``basis``
-    (default: the package's basis of ``variant``)."""
+    (default: the package's basis of ``variant``), split by trajectory with ``by_trajectory``."""
     if model:
         agent = AngryBER.load(model, seed=seed)
         if agent.name != variant:
             raise ValueError(f"--model {model} is an {agent.name} model, not {variant}")
         return agent
-    return AngryBER.untrained(variant, GaussianBasis.load(basis or basis_path(variant)), seed)
+    return AngryBER.untrained(variant, GaussianBasis.load(basis or basis_path(variant)), seed, by_trajectory)
 
 
 def train(
@@ -172,11 +174,13 @@ def train(
     seed: int = 0,
     retries: int = TRAIN_RETRIES,
     log: Callable[[int, str], None] | None = None,
+    shot_noise: float = 0.0,
 ) -> Iterator[list[LevelResult]]:
     """Sec. 7.4's passes over ``paths``; after each, the model is saved to ``out`` and the
-    pass's level results are yielded. ``log(pass, line)`` gets a line per shot."""
+    pass's level results are yielded. ``log(pass, line)`` gets a line per shot. ``shot_noise``
+    (degrees) makes the server's game noisy, as the real game is (docs/protocol.md, section 7)."""
     out.parent.mkdir(parents=True, exist_ok=True)
-    with local_birds_server(paths, seed=seed) as (host, port):
+    with local_birds_server(paths, seed=seed, shot_noise=shot_noise) as (host, port):
         for k in range(1, passes + 1):
             results = play(agent, host, port, retries=retries, log=partial(log, k) if log else None)
             agent.save(out)

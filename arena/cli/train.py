@@ -48,6 +48,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         v.add_argument("--retries", type=int, default=TRAIN_RETRIES, help="restarts of a lost level before moving on")
         v.add_argument("--model", metavar="FILE", help="go on from this model instead of an untrained one")
         v.add_argument("--basis", metavar="FILE", help="basis file of an untrained model (default: the package's)")
+        v.add_argument(
+            "--by-trajectory",
+            action="store_true",
+            help="an untrained model of one regressor per (target class, bird, trajectory), docs/agents.md section 10",
+        )
+        v.add_argument(
+            "--shot-noise",
+            type=float,
+            default=0.0,
+            metavar="DEG",
+            help="the training game's launch-angle noise (degrees)",
+        )
         add_seed(v)
         v.add_argument("-o", "--out", required=True, metavar="FILE", help="where the model is saved after every pass")
         v.set_defaults(run=run_angryber, kept=kept_angryber)
@@ -85,7 +97,7 @@ def _phases(p: argparse.ArgumentParser) -> None:
 def run_angryber(args: argparse.Namespace) -> int:
     out = Path(args.out)
     paths = training_levels(args.levels, Path(args.generated_dir or out.parent / "generated"), args.difficulty)
-    agent = start_agent(args.variant, args.seed, args.model, args.basis)
+    agent = start_agent(args.variant, args.seed, args.model, args.basis, args.by_trajectory)
     print(
         f"training {args.variant} on {len(paths)} levels, {args.passes} passes, up to {args.retries} restarts "
         f"a level -> {out}"
@@ -101,7 +113,9 @@ def run_angryber(args: argparse.Namespace) -> int:
             bar.set_postfix_str(line[:60], refresh=False)
 
     t0 = time.perf_counter()
-    for k, results in enumerate(train(agent, paths, args.passes, out, args.seed, args.retries, reached), 1):
+    for k, results in enumerate(
+        train(agent, paths, args.passes, out, args.seed, args.retries, reached, args.shot_noise), 1
+    ):
         if k in bars:
             bars[k].update(len(paths) - bars[k].n)
             bars.pop(k).close()

@@ -108,16 +108,19 @@ class AngryBER:
         self.planner = planner or TrajectoryPlanner()
         self.departure = departure  # on a retry: no lost shot repeated, the aim jittered (module doc)
         self.rng = random.Random(seed)
-        self._pending: tuple[str, str, np.ndarray] | None = None  # the last shot's regressor and features
+        self._pending: tuple[str, str, np.ndarray, str] | None = None  # the last shot's arm and features
         self._attempt = 0  # of the current level, 1 for the first
         self._shot_nodes: dict[int, list[Shooting]] = {}  # k -> the nodes shot k-th (centre, trajectory)
         self._attempts: dict[int, int] = {}  # level -> its attempts so far, over every visit
         self._nodes: dict[int, dict[int, list[Shooting]]] = {}  # level -> its _shot_nodes
 
     @classmethod
-    def untrained(cls, variant: str, basis: GaussianBasis, seed: int | None = 0) -> AngryBER:
-        """A fresh agent: every regressor at its prior (Eq. 7.3.4)."""
-        return cls(Ensemble(basis, variant=variant), seed)
+    def untrained(
+        cls, variant: str, basis: GaussianBasis, seed: int | None = 0, by_trajectory: bool = False
+    ) -> AngryBER:
+        """A fresh agent: every regressor at its prior (Eq. 7.3.4); ``by_trajectory``: one per
+        (target class, bird, trajectory), each node's low and high shot an arm of its own."""
+        return cls(Ensemble(basis, variant=variant, by_trajectory=by_trajectory), seed)
 
     @classmethod
     def load(cls, path: str | Path, seed: int | None = 0, departure: bool = True) -> AngryBER:
@@ -135,11 +138,14 @@ class AngryBER:
         tree = build_tree(scene.objects)
         x = features(tree)
         targets = tuple(feasible_targets(tree, scene, self.planner, bird)) if scene.sling else ()
+        if self.ensemble.by_trajectory:  # each node by each trajectory that reaches it, an arm of its own
+            others = (other_trajectory(t, scene, self.planner) for t in targets)
+            targets = tuple(u for t, o in zip(targets, others) for u in (t, o) if u is not None)
         if not targets:
             empty = np.zeros(0)
             return Deliberation(bird, tree, x, (), empty, empty, empty, None)
         xv = variant_features(x, self.name)
-        candidates = [(t.node.target_class, bird, xv[t.node.id]) for t in targets]
+        candidates = [(t.node.target_class, bird, xv[t.node.id], t.trajectory) for t in targets]
         return Deliberation(bird, tree, x, targets, *self.ensemble.assess(candidates))
 
     def level_started(self, level: int) -> None:
@@ -163,7 +169,7 @@ class AngryBER:
         hit = self.planner.first_hit(scene, release)
         tap = tap_time(d.bird, self.planner, sling, release, aim, hit.point if hit else None, self.rng)
         node, retried = target.node, target is not d.targets[d.chosen]
-        self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id])
+        self._pending = (node.target_class, d.bird, variant_features(d.features, self.name)[node.id], target.trajectory)
         note = (
             f"{node.name} {node.target_class} at ({aim[0]:.0f}, {aim[1]:.0f}), "
             f"{target.trajectory}{', egg' if target.egg else ''}, {d.bird} tap {tap} ms, "
@@ -203,7 +209,8 @@ class AngryBER:
     def observe(self, outcome: Outcome) -> None:
         """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score."""
         if self._pending is not None:
-            self.ensemble.update(*self._pending, outcome.reward)
+            c, b, x, way = self._pending
+            self.ensemble.update(c, b, x, outcome.reward, way)
             self._pending = None
 
     def _fallback(self, scene: Scene, sling: Sling, bird: str) -> Decision | None:

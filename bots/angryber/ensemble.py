@@ -55,13 +55,15 @@ from arena.bots.angryber.basis import GaussianBasis
 
 TARGET_CLASSES = ("ice", "wood", "stone", "rolling_stone", "rolling_wood", "pig", "tnt")
 BIRDS = ("red", "blue", "yellow", "black", "white")
+TRAJECTORIES = ("low", "high")  # the arms of an ensemble split by trajectory (docs/agents.md, section 10)
 ALPHA = 1.0 / 10_000**2  # prior precision of a weight (score^-2)
 BETA = 1.0 / 5_000**2  # noise precision of a shot's score (score^-2)
 C_UCB = 3000.0  # the thesis' exploration constant (score units)
 FORMAT = "arena-angryber-model"
 VERSION = 1
 
-Candidate = tuple[str, str, np.ndarray]  # (target class, bird, feature vector x)
+# (target class, bird, feature vector x), and the trajectory ("low" without) after x for an ensemble split by it
+Candidate = tuple[str, str, np.ndarray] | tuple[str, str, np.ndarray, str]
 
 
 def batch_posterior(Phi: np.ndarray, t: np.ndarray, alpha: float, beta: float) -> tuple[np.ndarray, np.ndarray]:
@@ -151,12 +153,11 @@ def ranking(value: np.ndarray, mean: np.ndarray) -> np.ndarray:
     return np.lexsort((np.arange(len(value)), -mean, -value))
 
 
-def _check_key(target_class: str, bird: str) -> tuple[str, str]:
+def _check_key(target_class: str, bird: str) -> None:
     if target_class not in TARGET_CLASSES:
         raise ValueError(f"unknown target class {target_class!r} (expected one of {', '.join(TARGET_CLASSES)})")
     if bird not in BIRDS:
         raise ValueError(f"unknown bird {bird!r} (expected one of {', '.join(BIRDS)})")
-    return target_class, bird
 
 
 class Ensemble:
@@ -167,11 +168,19 @@ class Ensemble:
     """
 
     def __init__(
-        self, basis: GaussianBasis, *, variant: str = "", alpha: float = ALPHA, beta: float = BETA, C: float = C_UCB
+        self,
+        basis: GaussianBasis,
+        *,
+        variant: str = "",
+        alpha: float = ALPHA,
+        beta: float = BETA,
+        C: float = C_UCB,
+        by_trajectory: bool = False,
     ) -> None:
         if not (C >= 0 and np.isfinite(C)):
             raise ValueError(f"Ensemble: C must be finite and non-negative, got {C!r}")
         self.basis, self.variant, self.alpha, self.beta, self.C = basis, variant, float(alpha), float(beta), float(C)
+        self.by_trajectory = by_trajectory  # one regressor per (target class, bird, trajectory): 70 arms
         self.regressors = {key: BayesianRegressor(basis.M, alpha, beta) for key in self._keys()}
 
     @property
@@ -179,16 +188,19 @@ class Ensemble:
         """Total plays so far: the sum of every regressor's plays."""
         return sum(r.n for r in self.regressors.values())
 
-    def regressor(self, target_class: str, bird: str) -> BayesianRegressor:
-        """The regressor of one (target class, bird) pair."""
-        return self.regressors[_check_key(target_class, bird)]
+    def regressor(self, target_class: str, bird: str, trajectory: str = "low") -> BayesianRegressor:
+        """The regressor of one (target class, bird) pair (and ``trajectory``, when split by it)."""
+        _check_key(target_class, bird)
+        if trajectory not in TRAJECTORIES:
+            raise ValueError(f"unknown trajectory {trajectory!r} (expected one of {', '.join(TRAJECTORIES)})")
+        return self.regressors[(target_class, bird, trajectory) if self.by_trajectory else (target_class, bird)]
 
     def _evaluate(self, candidates: Sequence[Candidate]) -> tuple[list[BayesianRegressor], np.ndarray]:
         if len(candidates) == 0:
             raise ValueError("no candidates to evaluate")
-        regs = [self.regressor(c, b) for c, b, _ in candidates]
+        regs = [self.regressor(*c[:2], *c[3:]) for c in candidates]
         try:
-            X = np.array([np.asarray(x, dtype=float) for _, _, x in candidates])
+            X = np.array([np.asarray(c[2], dtype=float) for c in candidates])
         except ValueError:
             X = np.empty(0)
         if X.ndim != 2:
@@ -226,10 +238,10 @@ class Ensemble:
             bonus[played] = self.C * np.sqrt(2.0 * math.log(self.N) / plays[played])
         return mean + bonus, mean
 
-    def update(self, target_class: str, bird: str, x: np.ndarray, score: float) -> None:
+    def update(self, target_class: str, bird: str, x: np.ndarray, score: float, trajectory: str = "low") -> None:
         """Online learning after a shot at a target with features ``x`` that earned ``score``
         (Eqs. 7.3.14-7.3.15): the pair's regressor learns it; its n and N grow by one."""
-        self.regressor(target_class, bird).update(self.basis.phi(np.asarray(x, dtype=float)), score)
+        self.regressor(target_class, bird, trajectory).update(self.basis.phi(np.asarray(x, dtype=float)), score)
 
     def save(self, path: str | Path) -> None:
         """Write the whole learned state (basis, every regressor, N, C, alpha, beta, variant)
@@ -249,6 +261,7 @@ class Ensemble:
                 "N": np.int64(self.N),
                 "target_classes": np.array(TARGET_CLASSES),
                 "birds": np.array(BIRDS),
+                "trajectories": np.array(TRAJECTORIES if self.by_trajectory else ("",)),
                 "precision_upper": np.array([r.precision[np.triu_indices(self.basis.M)] for r in regs]),
                 "mu": np.array([r.mu for r in regs]),
                 "n": np.array([r.n for r in regs], dtype=np.int64),
@@ -260,7 +273,11 @@ class Ensemble:
         """Read a state written by :meth:`save`; a wrong or corrupt file raises ModelFileError."""
         entries = modelfile.read(path, FORMAT, VERSION)
         basis = GaussianBasis.from_arrays(entries, path)
-        K, M = len(TARGET_CLASSES) * len(BIRDS), basis.M
+        ways = tuple(str(s) for s in entries["trajectories"]) if "trajectories" in entries else ("",)
+        if ways not in (("",), TRAJECTORIES):
+            raise modelfile.ModelFileError(f"{path}: trajectories {ways} are neither none nor {TRAJECTORIES}")
+        by_trajectory = ways == TRAJECTORIES
+        K, M = len(TARGET_CLASSES) * len(BIRDS) * len(ways), basis.M
         for name, order in (("target_classes", TARGET_CLASSES), ("birds", BIRDS)):
             stored = tuple(str(s) for s in modelfile.entry(entries, name, (-1,), path, kind="U"))
             if stored != order:
@@ -279,9 +296,14 @@ class Ensemble:
             raise modelfile.ModelFileError(f"{path}: plays n (sum {int(n.sum())}) and N = {N} disagree")
         try:
             model = cls(
-                basis, variant=variant, alpha=float(scalar["alpha"]), beta=float(scalar["beta"]), C=float(scalar["C"])
+                basis,
+                variant=variant,
+                alpha=float(scalar["alpha"]),
+                beta=float(scalar["beta"]),
+                C=float(scalar["C"]),
+                by_trajectory=by_trajectory,
             )
-            for k, key in enumerate(cls._keys()):
+            for k, key in enumerate(model._keys()):
                 try:
                     model.regressors[key] = BayesianRegressor.from_state(
                         precision[k], mu[k], int(n[k]), model.alpha, model.beta
@@ -292,6 +314,9 @@ class Ensemble:
             raise modelfile.ModelFileError(f"{path}: {exc}") from None
         return model
 
-    @staticmethod
-    def _keys() -> Iterable[tuple[str, str]]:
+    def _keys(self) -> Iterable[tuple[str, ...]]:
+        """Every arm's key, in the file's order: (target class, bird), and the trajectory when
+        the ensemble is split by it."""
+        if self.by_trajectory:
+            return ((c, b, w) for c in TARGET_CLASSES for b in BIRDS for w in TRAJECTORIES)
         return ((c, b) for c in TARGET_CLASSES for b in BIRDS)

@@ -136,3 +136,20 @@ def test_with_no_feasible_node_it_still_shoots_at_a_pig():
     decision = agent.act(Observation(np.zeros((480, 840, 3), np.uint8), lone, 1, 0))
     assert decision.shot[2] < 0 and decision.target == far_pig.centre
     assert decision.note.startswith("pig (no feasible node)")
+
+
+def test_split_by_trajectory_each_node_is_offered_by_both_shots_and_the_shot_one_learns():
+    shipped = AngryBER.load(shipped_model("angryber2"))
+    assert not shipped.ensemble.by_trajectory  # a model file without trajectories is the thesis' 35 arms
+    agent = AngryBER.untrained("angryber2", shipped.ensemble.basis, by_trajectory=True)
+    obs = observation("episode-2", "12-keep")
+    plain, d = shipped.deliberate(obs.scene), agent.deliberate(obs.scene)
+    ways = {(t.node.id, t.trajectory) for t in d.targets}
+    assert len(ways) == len(d.targets)  # no node offered twice by the same trajectory
+    assert {t.node.id for t in d.targets} == {t.node.id for t in plain.targets}  # the same feasible nodes
+    assert {"low", "high"} <= {t.trajectory for t in d.targets} and len(d.targets) > len(plain.targets)
+    assert agent.act(obs) is not None
+    target = d.targets[d.chosen]
+    agent.observe(Outcome(20_000, GameState.PLAYING, 20_000))
+    played = {k for k, r in agent.ensemble.regressors.items() if r.n}
+    assert played == {(target.node.target_class, d.bird, target.trajectory)}

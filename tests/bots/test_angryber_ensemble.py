@@ -276,3 +276,22 @@ def test_neighbouring_clumps_share_what_is_learned():
     near_first = basis.phi(np.array([0.25 if basis.means[0, 0] == 0 else 0.75]))
     np.testing.assert_allclose(near_first, [1 / (1 + np.exp(-10)), np.exp(-10) / (1 + np.exp(-10))], rtol=1e-9)
     np.testing.assert_allclose(basis.phi(np.array([0.5])), [0.5, 0.5], rtol=1e-12)
+
+
+def test_an_ensemble_split_by_trajectory_gives_each_trajectory_its_own_arm(tmp_path):
+    # one Gaussian at 0, so phi = 1 everywhere: one score t moves the played arm's mean to
+    # t / (1 + alpha / beta) = t / 1.25 (Eq. 7.3.6) and, with N = n = 1, its bonus is 0
+    basis = GaussianBasis(np.zeros((1, 1)), np.ones((1, 1)))
+    low, high = ("pig", "red", np.array([0.0]), "low"), ("pig", "red", np.array([0.0]), "high")
+    plain, split = Ensemble(basis), Ensemble(basis, by_trajectory=True)
+    assert len(plain.regressors) == 35 and len(split.regressors) == 70
+    for ens in (plain, split):
+        ens.update("pig", "red", np.array([0.0]), 30_000, "high")
+    assert list(plain.ucb([low, high])) == pytest.approx([24_000, 24_000])  # one arm for both
+    assert list(split.ucb([low, high])) == [math.inf, pytest.approx(24_000)]  # the low shot unplayed
+    assert split.regressor("pig", "red", "low").n == 0 and split.regressor("pig", "red", "high").n == 1
+    split.save(tmp_path / "split.npz")
+    back = Ensemble.load(tmp_path / "split.npz")
+    assert back.by_trajectory and list(back.ucb([low, high])) == list(split.ucb([low, high]))
+    plain.save(tmp_path / "plain.npz")
+    assert not Ensemble.load(tmp_path / "plain.npz").by_trajectory
