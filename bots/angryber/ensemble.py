@@ -3,7 +3,9 @@
 
 A shot's score t at a target with features x is modelled as t = w^T phi(x) + eps with
 eps ~ N(0, 1/beta) (Eq. 7.3.1) and the prior w ~ N(0, alpha^-1 I) (Eq. 7.3.4); one
-regressor per (target class, bird) pair, all sharing one :class:`GaussianBasis`.
+regressor per (target class, bird) pair, all sharing one :class:`GaussianBasis`. ``by_trajectory``
+(off by default, beyond the thesis, docs/agents.md section 10) splits each pair by the
+trajectory, low or high, into 70 arms.
 
 **Hyperparameters** (the thesis gives no values; ours follow from the score scale of our
 levels, docs/level-format.md section 5: a pig 5000, a destroyed block 500; a shot earns from 0 to about
