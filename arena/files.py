@@ -54,16 +54,26 @@ def parse_levels(text: str) -> list[int]:
     """Level numbers from "1-21", "3" or "1,4,7-9" (1-based, in order, no duplicates)."""
     out: list[int] = []
     for part in text.split(","):
-        part = part.strip()
-        lo, sep, hi = part.partition("-")
-        try:
-            first, last = int(lo), int(hi) if sep else int(lo)
-        except ValueError:
-            raise ValueError(f"{text!r}: {part!r} is not a level number or a range like 7-9") from None
-        if first < 1 or last < first:
-            raise ValueError(f"{text!r}: {part!r} is not a range of levels from 1 up")
-        out += [n for n in range(first, last + 1) if n not in out]
+        numbers = number_range(part, 1, "level")
+        out += [n for n in numbers if n not in out]
     return out
+
+
+def number_range(text: str, lowest: int, what: str) -> range:
+    """The numbers ``A-B`` (both included) or ``A`` names, none below ``lowest``; an error
+    names ``what`` they count (levels, seeds).
+
+    >>> number_range("0-41", 0, "seed"), number_range(" 7", 1, "level")
+    (range(0, 42), range(7, 8))
+    """
+    lo, sep, hi = text.strip().partition("-")
+    try:
+        first, last = int(lo), int(hi) if sep else int(lo)
+    except ValueError:
+        raise ValueError(f"{text.strip()!r} is not a {what} number or a range like 7-9") from None
+    if first < lowest or last < first:
+        raise ValueError(f"{text.strip()!r} is not a range of {what}s from {lowest} up")
+    return range(first, last + 1)
 
 
 def load_level(ref: str) -> Level:

@@ -27,7 +27,7 @@ from arena.bots.angryber.basis import GaussianBasis
 from arena.bots.angryber.features import VARIANTS, features, variant_features
 from arena.bots.angryber.tree import build_tree
 from arena.bots.play import LevelResult, play
-from arena.files import level_paths, parse_levels
+from arena.files import level_paths, number_range, parse_levels
 from arena.local import local_birds_server
 from arena.sim.birds import PLAYING, Shot, World, load_any
 from arena.sim.birds.render import screenshot
@@ -48,14 +48,7 @@ def parse_seed_range(text: str) -> range:
     >>> parse_seed_range("0-41"), parse_seed_range("7")
     (range(0, 42), range(7, 8))
     """
-    lo, sep, hi = text.strip().partition("-")
-    try:
-        first, last = int(lo), int(hi) if sep else int(lo)
-    except ValueError:
-        raise ValueError(f"{text!r} is not a seed range like 0-41") from None
-    if first < 0 or last < first:
-        raise ValueError(f"{text!r} is not a range of seeds from 0 up")
-    return range(first, last + 1)
+    return number_range(text, 0, "seed")
 
 
 def parse_difficulties(text: str) -> tuple[int, ...]:
