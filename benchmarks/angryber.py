@@ -63,22 +63,22 @@ def model_sets(spec: str) -> dict[str, Path | None]:
     return found
 
 
-def angryber_bots(out: Path, name: str, folder: Path | None, plain: bool) -> list[Bot]:
-    """AngryBER1 and AngryBER2 of a model set (and their -plain twins): ours by name for the
-    shipped models, else a small agent file under ``out/agents`` that loads the model."""
+def angryber_bots(out: Path, name: str, folder: Path | None, departure: bool) -> list[Bot]:
+    """AngryBER1 and AngryBER2 of a model set (without the retry departure: their -plain twins):
+    ours by name for the shipped models, else a small agent file under ``out/agents`` that
+    loads the model."""
     bots = []
     for variant in (A1, A2):
-        for departure in (True, False) if plain else (True,):
-            label = variant if departure else f"{variant}-plain"
-            if folder is None and departure:
-                bots.append(Bot(variant))
-                continue
-            model = str((folder / f"{variant}.npz").resolve()) if folder else str(shipped_model(variant))
-            path = out / "agents" / f"{name}-{label}.py"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            state = "on" if departure else "off"
-            path.write_text(AGENT.format(variant=variant, model=model, state=state, departure=departure))
-            bots.append(Bot(label, agent=f"{path}:Trained"))
+        label = variant if departure else f"{variant}-plain"
+        if folder is None and departure:
+            bots.append(Bot(variant))
+            continue
+        model = str((folder / f"{variant}.npz").resolve()) if folder else str(shipped_model(variant))
+        path = out / "agents" / f"{name}-{label}.py"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        state = "on" if departure else "off"
+        path.write_text(AGENT.format(variant=variant, model=model, state=state, departure=departure))
+        bots.append(Bot(label, agent=f"{path}:Trained"))
     return bots
 
 
@@ -133,9 +133,10 @@ def main() -> None:
         base = tournament([Bot(NAIVE), *extras], noise, out / f"noise-{noise:g}" / "baseline")
         per_set = {}
         for name, folder in sets.items():
-            rows = tournament(
-                angryber_bots(out, name, folder, args.compare_departure), noise, out / f"noise-{noise:g}" / name
-            )
+            where = out / f"noise-{noise:g}"
+            rows = tournament(angryber_bots(out, name, folder, True), noise, where / name)
+            if args.compare_departure:  # a tournament of their own, so that the one above resumes
+                rows += tournament(angryber_bots(out, name, folder, False), noise, where / f"{name}-plain")
             per_set[name] = Scores(base + rows)
         first = next(iter(sets.values()))
         timing = decision_median(args.packs, args.timing_levels, first, noise) if args.timing_levels else None
