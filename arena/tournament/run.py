@@ -45,6 +45,7 @@ from collections.abc import Callable
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from arena.agents import make_agent
 from arena.bots.play import play
@@ -64,7 +65,7 @@ MIN_SHOT_SECONDS = 2.0  # every shot on our packs takes longer to settle: bounds
 @dataclass
 class Visit:
     """A stay of the bot on one level, read from a record: from its load until another
-    level's (``finished``: the bot moved on); the best winning score (0: never won)."""
+    level's; the best winning score (0: never won)."""
 
     level: int
     start: float
@@ -73,7 +74,6 @@ class Visit:
     won: bool = False
     shots: int = 0
     sim_seconds: float = 0.0
-    finished: bool = False
 
 
 def record_visits(path: Path) -> list[Visit]:
@@ -84,8 +84,6 @@ def record_visits(path: Path) -> list[Visit]:
         if visits:
             visits[-1].end = e["t"]
         if e["event"] == "load_level" and (not visits or e["level"] != visits[-1].level):
-            if visits:
-                visits[-1].finished = True
             visits.append(Visit(e["level"], e["t"], e["t"]))
         elif e["event"] == "shot" and e.get("accepted") and visits:
             v = visits[-1]
@@ -107,35 +105,28 @@ def play_run(run: Run) -> list[dict]:
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
     paths = [Path(p) for p in run.levels]
-    if run.bot.command is None and run.competition:
-        with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, play_seconds=run.round_seconds) as server:
-            agent = make_agent(run.bot.agent or run.bot.name, run.seed)
-            play(
-                agent,
-                *server.server_address[:2],
-                team=TEAM,
-                log=None,
-                clock=lambda: server.sim_seconds,
-                round_seconds=run.round_seconds,
-            )
-    elif run.bot.command is None:
-        with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise) as server:
-            agent = make_agent(run.bot.agent or run.bot.name, run.seed)
-            play(
-                agent,
-                *server.server_address[:2],
-                team=TEAM,
-                retries=int(run.level_seconds // MIN_SHOT_SECONDS),
-                log=None,
-                clock=lambda: server.sim_seconds,
-                level_seconds=run.level_seconds,
-            )
+    if run.bot.command is None:
+        _play_ours(run, paths, folder)
     elif run.bot.fixed_port:
         with _port_lock(AIBIRDS_PORT):
             _play_external(run, paths, folder, AIBIRDS_PORT)
     else:
         _play_external(run, paths, folder, 0)
     return result_lines(run, folder_visits(folder))
+
+
+def _play_ours(run: Run, paths: list[Path], folder: Path) -> None:
+    """Our bot, in this process, against a server of its own: one round of the pack's time
+    (competition), or each level with its own time, a lost level restarted within it."""
+    serve: dict[str, Any] = {"play_seconds": run.round_seconds} if run.competition else {}
+    pace: dict[str, Any] = (
+        {"round_seconds": run.round_seconds}
+        if run.competition
+        else {"retries": int(run.level_seconds // MIN_SHOT_SECONDS), "level_seconds": run.level_seconds}
+    )
+    with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, **serve) as server:
+        agent = make_agent(run.bot.agent or run.bot.name, run.seed)
+        play(agent, *server.server_address[:2], team=TEAM, log=None, clock=lambda: server.sim_seconds, **pace)
 
 
 def result_lines(run: Run, visits: list[Visit]) -> list[dict]:
@@ -234,9 +225,9 @@ class Played:
     skipped: int = 0
 
 
-def play_tournament(config: TournamentConfig, out_dir: Path, out: Played, progress: Progress | None = None) -> None:
-    """Play every run not yet complete in ``out_dir`` (``out.lines``: its complete runs' lines),
-    appending each run's lines to the folder and to ``out`` as it ends."""
+def play_tournament(config: TournamentConfig, out_dir: Path, progress: Progress | None = None) -> Played:
+    """Play every run not yet complete in ``out_dir``, appending each run's lines as it ends."""
+    out = Played(open_results(config, out_dir))
     done = {(line["bot"], line["pack"], line["run"]) for line in out.lines}
     runs = plan(config, out_dir)
     todo = [r for r in runs if r.key not in done]
@@ -248,6 +239,7 @@ def play_tournament(config: TournamentConfig, out_dir: Path, out: Played, progre
         out.lines += lines
         out.played += 1
         tell(out.skipped + out.played, len(runs))
+    return out
 
 
 def run_tournament(
@@ -259,11 +251,10 @@ def run_tournament(
     Interrupted (KeyboardInterrupt: Ctrl-C, or SIGTERM through the command line), it writes
     the summary of the runs finished so far, its tables without the charts, and re-raises."""
     out_dir = Path(out_dir)
-    played = Played(open_results(config, out_dir))
     levels = {pack_label(pack): config.levels(pack) for pack in config.packs}
     bots = [b.name for b in config.bots]
     try:
-        play_tournament(config, out_dir, played, progress)
+        played = play_tournament(config, out_dir, progress)
     except KeyboardInterrupt:  # the finished runs as they are on disk (the signal may come between append and count)
         finished = finished_lines(out_dir)
         if finished:
