@@ -141,7 +141,7 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
             aside.replace(path)
             self.record_file = open(path, "a", encoding="utf-8")  # noqa: SIM115 (closed with the connection)
             self._record_lock = threading.Lock()
-        self.record("connect", peer=f"{self.client_address[0]}:{self.client_address[1]}", **connect)
+        self.record("connect", peer=self.peer, **connect)
 
     def record(self, event: str, **fields) -> None:
         """One JSON line per event, flushed at once (whole lines, from any thread)."""

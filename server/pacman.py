@@ -118,8 +118,9 @@ class PacmanServer(GameServer):
         self.scoreboard = Scoreboard(len(self.mazes))
         self.record_header = None
         if config.record_dir:
-            header = record_header("pacman", config.record_dir, config.mazes, MAZES, ".txt", rules=config.rules)
-            header["ghosts"] = config.ghosts
+            header = record_header(
+                "pacman", config.record_dir, config.mazes, MAZES, ".txt", rules=config.rules, ghosts=config.ghosts
+            )
             for entry, text in zip(header["levels"], self.maze_texts):
                 entry["text"] = text  # a replay plays the mazes that were played, whatever became of their files
             self.record_header = header

@@ -234,7 +234,7 @@ def _header(path: Path, first: dict, game: str | None) -> Record:
                 f"{path}:1: a record of format {first['format']}, which this arena ({arena_version()}) does not "
                 f"read (it reads formats 1 and {FORMAT})"
             )
-        record = Record(path, _game(path, first.get("game"), game), FORMAT, str(first.get("arena")), first, [])
+        record = Record(path, game_of(path, first.get("game"), game), FORMAT, str(first.get("arena")), first, [])
         record.levels = _levels(path, record.game, first)
         return record
     if first.get("event") != "connect":
@@ -242,7 +242,7 @@ def _header(path: Path, first: dict, game: str | None) -> Record:
     kind = "pacman" if "mazes" in first else "birds" if "levels" in first else None
     if kind is None:
         raise RecordError(f"{path}:1: not an arena record (a connect event naming no levels or mazes, and no header)")
-    record = Record(path, _game(path, kind, game), 1, None, first, [])
+    record = Record(path, game_of(path, kind, game), 1, None, first, [])
     names = first["mazes" if kind == "pacman" else "levels"]
     if not _strings(names):
         raise RecordError(f"{path}:1: a malformed connect event (its level files are not a list of names)")
@@ -257,7 +257,8 @@ def _header(path: Path, first: dict, game: str | None) -> Record:
     return record
 
 
-def _game(path: Path, kind: object, asked: str | None) -> str:
+def game_of(path: Path, kind: object, asked: str | None) -> str:
+    """``kind``, a game of arena records, if it is the game ``asked`` for (None: either); else a RecordError."""
     if not isinstance(kind, str) or kind not in GAMES:
         raise RecordError(f"{path}:1: a record of an unknown game {kind!r} (arena records {', '.join(GAMES)})")
     if asked is not None and kind != asked:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from arena.errors import ArenaError
-from arena.replay.record import GAMES, LOADS, Record, RecordError, read_record
+from arena.replay.record import LOADS, Record, game_of, read_record
 from arena.sim.birds import Shot, ShotResult, World, level_sha256, load_any
 from arena.sim.pacman import load_maze, parse_maze_file
 from arena.sim.pacman.engine import Game, event_names
@@ -63,8 +63,7 @@ def as_record(record: Record | str | Path, game: str) -> Record:
     """``record`` itself (a RecordError if it is of another game), or the record read from a path."""
     if not isinstance(record, Record):
         return read_record(record, game)
-    if record.game != game:
-        raise RecordError(f"{record.path}:1: a record of {GAMES[record.game]}, not of {GAMES[game]}")
+    game_of(record.path, record.game, game)
     return record
 
 
