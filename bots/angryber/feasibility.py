@@ -34,8 +34,9 @@ start right of the first touch found.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -76,18 +77,24 @@ def feasible_targets(
     bird = bird or (scene.sling_bird.colour if scene.sling_bird else "red")
     r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
     limit = max((n.extent[2] for n in tree if n.target_class in ROLLING_LIMIT), default=math.inf)
-    everything = (*scene.objects, *scene.hills)
+    test = _egg_target if bird == "white" else _direct_target
     out = []
     for node in tree:
         if node.extent[0] >= limit:
             continue
-        test = _egg_target if bird == "white" else _direct_target
-        target = test(planner, scene, node, everything, r)
-        if target is None and node.target_class == "pig":  # sheltered by blocks, not by hills: still a target
-            target = test(planner, scene, node, (*scene.hills, *node.members), r)
+        target = _reached(partial(test, planner, scene, node, r=r), scene, node)
         if target is not None:
             out.append(target)
     return out
+
+
+def _reached(test: Callable[[Sequence[SceneObject]], Target | None], scene: Scene, node: Node) -> Target | None:
+    """``test`` with every object and hill in the way; for a pig sheltered by blocks (not by
+    hills), with the hills and its own shelter's members only: still a target (Sec. 7.3.3)."""
+    target = test((*scene.objects, *scene.hills))
+    if target is None and node.target_class == "pig":
+        target = test((*scene.hills, *node.members))
+    return target
 
 
 def _sling(scene: Scene) -> Sling:
@@ -108,11 +115,7 @@ def other_trajectory(
     planner = planner or TrajectoryPlanner()
     r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
     kind = ("high",) if target.trajectory == "low" else ("low",)
-    node = target.node
-    found = _direct_target(planner, scene, node, (*scene.objects, *scene.hills), r, kind)
-    if found is None and node.target_class == "pig":
-        found = _direct_target(planner, scene, node, (*scene.hills, *node.members), r, kind)
-    return found
+    return _reached(partial(_direct_target, planner, scene, target.node, r=r, kinds=kind), scene, target.node)
 
 
 def _direct_target(
