@@ -7,6 +7,13 @@ The tournaments go through ``arena.tournament.run_tournament``, each in its own 
 ``-o`` (``noise-<deg>/baseline`` for the naive agent and the external bots, ``noise-<deg>/<models>``
 for AngryBER), so a killed benchmark resumes where it stopped.
 
+``--format`` (default both): ``per-level`` plays each level until it is won, one level after
+another, as the thesis' training did; ``competition`` plays each pack as one AIBIRDS round of
+3 minutes a level (63 for an episode), the agent picking its levels and the score of a level
+its best, which is how the thesis measured Tables 7.2-7.3 (Sec. 7.4: "we have tried to comply
+with the AIBIRDS competition rules ... a total time of 63 minutes for each episode"). Each
+format gets its own tables (``noise-<deg>/<format>/...``; ``per-level`` keeps the old folders).
+
 ``--models shipped`` plays the shipped models; ``--models DIR`` plays every subfolder of DIR
 that holds ``angryber1.npz`` and ``angryber2.npz`` (one per training seed, docs/agents.md
 section 12) and reports the spread across seeds of AngryBER2's lead over AngryBER1.
@@ -16,7 +23,8 @@ what shot noise alone gives. The median decision time is measured as benchmarks/
 measures it, on ``--timing-levels`` levels of the first pack, one run each.
 
     python benchmarks/angryber.py -o OUT [--runs 30] [--shot-noise 0,0.5,1] [--models shipped|DIR]
-        [--packs episode-1 episode-2] [--held-out 20] [--extra-bot LABEL=cmd:CMD] [--compare-departure]
+        [--packs episode-1 episode-2] [--held-out 20] [--extra-bot LABEL=cmd:CMD] [--extra-runs N]
+        [--compare-departure] [--format per-level,competition]
 """
 
 from __future__ import annotations
@@ -102,14 +110,17 @@ def main() -> None:
     ap.add_argument("--packs", nargs="+", default=["episode-1", "episode-2"], help="e.g. episode-1:1-5")
     ap.add_argument("--held-out", type=int, default=20, help="held-out generated levels to play (0: none)")
     ap.add_argument("--extra-bot", action="append", default=[], metavar="LABEL=cmd:CMD", help="an external bot")
+    ap.add_argument("--extra-runs", type=int, default=0, help="runs of the external bots (0: --runs)")
     ap.add_argument("--compare-departure", action="store_true", help="also play AngryBER without its retry departure")
     ap.add_argument("--timing-levels", type=int, default=10, help="levels timed for the decision time (0: none)")
+    ap.add_argument("--format", default="per-level,competition", metavar="F,...", help="tournament formats")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--markdown", metavar="OUT.md", help="write the tables here too")
     args = ap.parse_args()
     out = Path(args.out)
     noises = [float(v) for v in args.shot_noise.split(",")]
+    formats = args.format.split(",")
     sets = model_sets(args.models)
     extras = [b for spec in args.extra_bot for b in parse_bots(spec)]
     packs = list(args.packs)
@@ -123,31 +134,38 @@ def main() -> None:
     t0 = time.perf_counter()
     text = []
 
-    def tournament(bots: list[Bot], noise: float, where: Path) -> list:
+    def tournament(bots: list[Bot], noise: float, form: str, where: Path, runs: int = args.runs) -> list:
         config = TournamentConfig(
-            tuple(bots), tuple(packs), args.runs, args.seed, shot_noise=noise, workers=args.workers
+            tuple(bots), tuple(packs), runs, args.seed, shot_noise=noise, workers=args.workers, format=form
         )
         return run_tournament(config, where, chart=".png").rows
 
-    for noise in noises:
-        base = tournament([Bot(NAIVE), *extras], noise, out / f"noise-{noise:g}" / "baseline")
+    for noise, form in ((n, f) for n in noises for f in formats):
+        where = out / f"noise-{noise:g}" / ("" if form == "per-level" else form)
+        base = tournament([Bot(NAIVE)], noise, form, where / "baseline")
+        if extras:  # a tournament of their own: they play in real time, so fewer runs may do
+            base += tournament(extras, noise, form, where / "external", args.extra_runs or args.runs)
         per_set = {}
         for name, folder in sets.items():
-            where = out / f"noise-{noise:g}"
-            rows = tournament(angryber_bots(out, name, folder, True), noise, where / name)
+            rows = tournament(angryber_bots(out, name, folder, True), noise, form, where / name)
             if args.compare_departure:  # a tournament of their own, so that the one above resumes
-                rows += tournament(angryber_bots(out, name, folder, False), noise, where / f"{name}-plain")
+                rows += tournament(angryber_bots(out, name, folder, False), noise, form, where / f"{name}-plain")
             per_set[name] = Scores(base + rows)
         first = next(iter(sets.values()))
-        timing = decision_median(args.packs, args.timing_levels, first, noise) if args.timing_levels else None
+        timing = None
+        if args.timing_levels and form == formats[0]:
+            timing = decision_median(args.packs, args.timing_levels, first, noise)
         for name, scores in per_set.items():
-            text.append(f"## shot noise {noise:g} degrees, models {name}, {args.runs} runs")
+            text.append(f"## shot noise {noise:g} degrees, {form} format, models {name}, {args.runs} runs")
             text.append(bot_table(scores, scores.bots, episodes, held_out))
-            text.append(check_table(checks(scores, episodes, held_out, [b.name for b in extras], timing)))
+            text.append(
+                check_table(checks(scores, episodes, held_out, [b.name for b in extras], timing, form == "competition"))
+            )
             if args.compare_departure:
                 text.append(departure_table(scores, episodes))
         if len(per_set) > 1:
-            text.append(f"## shot noise {noise:g} degrees: AngryBER2 - AngryBER1 across {len(per_set)} training seeds")
+            head = f"## shot noise {noise:g} degrees, {form} format"
+            text.append(f"{head}: AngryBER2 - AngryBER1 across {len(per_set)} training seeds")
             text.append(check_table([seed_spread(per_set, pack).check() for pack in episodes]))
     footer = (
         f"{time.perf_counter() - t0:.0f} s wall; the targets are stated at {TARGET_NOISE:g} degrees; "

@@ -113,9 +113,12 @@ def checks(
     held_out: str | None = None,
     externals: Iterable[str] = (),
     decision_ms: float | None = None,
+    competition: bool = False,
 ) -> list[Check]:
     """Every target on the ``episodes`` packs (and the ``held_out`` pack, the bots ``externals``
-    given on the command line, the median decision time)."""
+    given on the command line, the median decision time); with ``competition`` (the scores of
+    competition rounds, a level's score its best in the round) also the round's ranking:
+    AngryBER2's sum of best scores above every other bot's on each pack."""
     keys = scores.levels(episodes)
     n = len(keys)
     out = [
@@ -154,6 +157,18 @@ def checks(
         got = scores.above(A2, bot, keys)
         need = share(ABOVE_EXTERNAL, n)
         out.append(Check(f"AngryBER2's mean above {bot}'s on >= {need}/{n} levels", f"{got}/{n}", got >= need))
+    if competition:
+        for pack in episodes:
+            others = [b for b in scores.bots if b != A2]
+            first = [b for b in others if scores.total(b, [pack]) >= scores.total(A2, [pack])]
+            out.append(
+                Check(
+                    f"{pack} round: AngryBER2's sum of best scores above every other bot's",
+                    f"{scores.total(A2, [pack]):.0f} vs "
+                    + ", ".join(f"{b} {scores.total(b, [pack]):.0f}" for b in others),
+                    not first,
+                )
+            )
     if held_out is not None:
         a2, naive = scores.total(A2, [held_out]), scores.total(NAIVE, [held_out])
         ratio = a2 / naive if naive else math.inf

@@ -92,3 +92,22 @@ def test_the_bot_table_rows():
     lines = bot_table(s, ["naive", "angryber2"], ["ep1", "ep2"], "ho").splitlines()
     assert lines[2] == "| naive | 45000 | 60000 | 10000 | 3 | 0 | 4 |"  # no 3 stars; A2 above on all 4
     assert lines[3] == "| angryber2 | 72000 | 85000 | 14000 | 4 | 3 | - |"
+
+
+def test_a_competition_round_ranks_angryber2_against_every_other_bot():
+    s = Scores(rows(TABLE))
+    ranking = [(c.target, c.measured, c.holds) for c in checks(s, ["ep1", "ep2"], competition=True)][-2:]
+    assert ranking == [
+        # ep1: 72000 against naive 45000, angryber1 68000, java 56000: first
+        (
+            "ep1 round: AngryBER2's sum of best scores above every other bot's",
+            "72000 vs naive 45000, angryber1 68000, java 56000",
+            True,
+        ),
+        # ep2: 85000 ties angryber1's 85000: not above
+        (
+            "ep2 round: AngryBER2's sum of best scores above every other bot's",
+            "85000 vs naive 60000, angryber1 85000, java 81000",
+            False,
+        ),
+    ]
