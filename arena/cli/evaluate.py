@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
         agent_for = lambda: ensemble  # noqa: E731
     else:  # a fresh agent for every row
         agent_for = lambda: spec.make(args.seed, model, **mcts_options(args))  # noqa: E731
-    mazes = bundled_mazes()
+    mazes = bundled_mazes("arena")  # the thesis experiments play our own set (docs/pacman.md, section 5)
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
     t0 = time.perf_counter()

@@ -21,7 +21,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r = add_command(sub, "rl-pacman", "Fig. 6.5 (learning without ghosts) or 6.6 (with ghosts)", __doc__)
     r.add_argument("figure", choices=("fig6.5", "fig6.6"), help="the figure")
     r.add_argument("-o", "--out", required=True, metavar="FILE", help="the chart to write (.png, .svg or .pdf)")
-    r.add_argument("--maze", default="pink", help="maze file or bundled maze")
+    r.add_argument(
+        "--maze",
+        default="arena:pink",
+        help="maze file or bundled maze (default: our own pink, docs/pacman.md section 5)",
+    )
     r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
     r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
     r.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before")

@@ -2,10 +2,12 @@
 
   arena pacman render pink -o out.png          a maze's first frame (224 x 248)
   arena pacman play --policy random -n 10      games with a simple agent, summary statistics
-  arena pacman validate pink orange            load and check mazes (ours or CS188 .lay)
+  arena pacman validate pink arena:pink a.txt  load and check mazes (ours, CS188 .lay, Essex node files)
+  arena pacman convert a.txt -o pink.txt       a maze of any format in ours
 
-MAZE is a file or a bundled maze by name (pink, light-blue, orange, dark-blue) or number
-(docs/pacman.md). The server is arena serve pacman."""
+MAZE is a file (ours, a CS188 .lay layout, an Essex node file) or a bundled maze by name
+(pink, light-blue, orange, dark-blue) or number: the arcade's mazes by default, our own
+earlier set as arena:pink ... (docs/pacman.md, section 5). The server is arena serve pacman."""
 
 from __future__ import annotations
 
@@ -19,14 +21,10 @@ from pathlib import Path
 from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
 from arena.cli.options import add_command, add_pacman_game_options, add_subcommands
 from arena.pacman.episodes import GameObserver, run_episode
-from arena.sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
+from arena.sim.pacman import MazeError, load_maze, resolve_maze, resolve_mazes
 from arena.sim.pacman.engine import Game
 from arena.sim.pacman.graph import graph
 from arena.sim.pacman.render import Renderer, write_png
-
-
-def _mazes(refs: list[str] | None) -> list[Path]:
-    return [resolve_maze(r) for r in refs] if refs else bundled_maze_paths()
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -54,8 +52,16 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_convert(args: argparse.Namespace) -> int:
+    maze = load_maze(resolve_maze(args.maze))
+    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.output).write_text(maze.to_text(), encoding="utf-8")
+    print(f"{args.output}: {maze.name} {maze.width} x {maze.height}, {len(maze.pills)} pills")
+    return 0
+
+
 def cmd_play(args: argparse.Namespace) -> int:
-    mazes = [load_maze(p) for p in _mazes(args.mazes)]
+    mazes = [load_maze(p) for p in resolve_mazes(args.mazes)]
     agent = (RandomPacman if args.policy == "random" else CorridorPacman)(args.seed)
     observer = GameObserver()
     scores, ticks, levels = [], [], []
@@ -91,13 +97,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     pac = add_command(subparsers, "pacman", "the tile-based Ms. Pac-Man simulator: render, play, validate", __doc__)
     sub = add_subcommands(pac, "pacman_command")
     r = add_command(sub, "render", "a maze's first frame as PNG")
-    r.add_argument("maze", help="a maze file or bundled maze (pink, light-blue, orange, dark-blue, or 1-4)")
+    r.add_argument("maze", help="a maze file or bundled maze (pink, light-blue, orange, dark-blue, 1-4, arena:pink)")
     r.add_argument("-o", "--output", default="pacman.png", help="the PNG to write")
     r.add_argument("--tile", type=int, default=8, help="pixels per tile")
     r.set_defaults(run=cmd_render)
     v = add_command(sub, "validate", "load and check mazes")
-    v.add_argument("maze", nargs="+", help="maze files (ours or CS188 .lay) or bundled mazes")
+    v.add_argument("maze", nargs="+", help="maze files (ours, CS188 .lay, Essex node files) or bundled mazes")
     v.set_defaults(run=cmd_validate)
+    c = add_command(sub, "convert", "write a maze of any format in ours")
+    c.add_argument("maze", help="a maze file (ours, CS188 .lay, Essex node file) or bundled maze")
+    c.add_argument("-o", "--output", required=True, help="the maze file to write")
+    c.set_defaults(run=cmd_convert)
     pl = add_command(sub, "play", "play games with a simple agent and print summary statistics")
     pl.add_argument(
         "--policy",
@@ -106,7 +116,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="random moves, or along corridors with a random turn at junctions",
     )
     pl.add_argument("-n", "--episodes", type=int, default=10, help="games to play")
-    pl.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
+    pl.add_argument(
+        "--mazes", nargs="+", help="maze files, names or a set (arcade, arena; default: the arcade's four mazes)"
+    )
     pl.add_argument("--max-ticks", type=int, default=20_000, help="end a game after this many ticks")
     pl.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     add_pacman_game_options(pl)

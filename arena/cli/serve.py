@@ -31,7 +31,7 @@ from arena.server.birds import ServerConfig, serve
 from arena.server.pacman import PacmanConfig
 from arena.server.pacman import serve as serve_pacman
 from arena.sim.birds import load_any
-from arena.sim.pacman import bundled_maze_paths, resolve_maze
+from arena.sim.pacman import resolve_mazes
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -63,7 +63,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
     pacman = add_command(games, "pacman", "the Ms. Pac-Man server (AIBIRDS framing)", __doc__)
     add_address(pacman, 2005, "this server")
-    pacman.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
+    pacman.add_argument(
+        "--mazes", nargs="+", help="maze files, names or a set (arcade, arena; default: the arcade's four mazes)"
+    )
     pacman.add_argument("--realtime", action="store_true", help="25 ticks per second with the latest move")
     pacman.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
     add_round_options(pacman)
@@ -105,7 +107,7 @@ def run_birds(args: argparse.Namespace) -> int:
 
 
 def run_pacman(args: argparse.Namespace) -> int:
-    mazes = [resolve_maze(r) for r in args.mazes] if args.mazes else bundled_maze_paths()
+    mazes = resolve_mazes(args.mazes)
     _logging(args)
     with listening(args.host, args.port):
         serve_pacman(PacmanConfig(mazes=mazes, rules=args.rules, ghosts=args.ghosts, **_settings(args)))

@@ -26,13 +26,14 @@ death). It is truncated at the time limit: the level's with
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from arena.sim.pacman import bundled_mazes
+from arena.sim.pacman import bundled_mazes, load_maze
 from arena.sim.pacman.engine import GAME_TIMEOUT, LEVEL_CLEAR, LEVEL_TIMEOUT, Game, event_names
 from arena.sim.pacman.maze import Maze
 from arena.sim.pacman.render import Renderer
@@ -42,13 +43,14 @@ MAX_TIMER = 1 << 15
 
 
 class MsPacmanTileEnv(gym.Env):
-    """See the module docstring. ``mazes`` defaults to the four bundled mazes."""
+    """See the module docstring. ``mazes``: Maze objects or maze files of any format (ours, CS188
+    ``.lay``, Essex node files, docs/pacman.md section 5); by default the arcade's four mazes."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(
         self,
-        mazes: Sequence[Maze] | None = None,
+        mazes: Sequence[Maze | str | Path] | None = None,
         rules: str = "thesis",
         ghosts: Any = "thesis",
         noop: bool = False,
@@ -59,9 +61,7 @@ class MsPacmanTileEnv(gym.Env):
         tile: int = 8,
         **rules_overrides: Any,
     ):
-        if mazes is None:
-            mazes = bundled_mazes()
-        mazes = list(mazes)
+        mazes = [m if isinstance(m, Maze) else load_maze(m) for m in (bundled_mazes() if mazes is None else mazes)]
         if len({(m.width, m.height) for m in mazes}) != 1:
             raise ValueError("all mazes of an environment must have the same size")
         if observation not in ("dict", "rgb"):

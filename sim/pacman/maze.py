@@ -1,5 +1,7 @@
 """Ms. Pac-Man mazes: our plain-text format, the Berkeley CS188 ``.lay`` importer, validation.
 
+Reading a file of any format (Essex node files too) is :mod:`arena.sim.pacman.mazefiles`.
+
 Our format (``levels/pacman/*.txt``) is one character per tile, row 0 at the top;
 ``;`` starts a comment line, ``@key value`` lines carry metadata (``@name``,
 ``@colour R G B``). Legend:
@@ -255,27 +257,6 @@ def _reachable(start: Tile, floor: set[Tile] | frozenset[Tile], width: int, heig
                 seen.add(n)
                 todo.append(n)
     return seen
-
-
-def load_maze(path: str | Path) -> Maze:
-    """A maze from a file: ``.lay`` files go through :func:`parse_cs188`, others through :func:`parse_maze`."""
-    return parse_maze_file(read_maze_file(path), path)
-
-
-def read_maze_file(path: str | Path) -> str:
-    """A maze file's text; a :class:`MazeError` if it cannot be read."""
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except OSError as e:
-        raise MazeError(f"{path}: cannot read ({e.strerror})") from None
-
-
-def parse_maze_file(text: str, path: str | Path) -> Maze:
-    """The maze in ``text`` read from ``path``, whose suffix picks the format (``.lay``: CS188)."""
-    path = Path(path)
-    if path.suffix.lower() == ".lay":
-        return parse_cs188(text, name=path.stem, source=str(path))
-    return parse_maze(text, source=str(path))
 
 
 def parse_cs188(text: str, name: str = "cs188", source: str = "<cs188>") -> Maze:

@@ -43,7 +43,7 @@ def test_every_command_module_registers_the_same_way():
         "eval rl-pacman",
         "figure rl-pacman",
         *(f"levels {c}" for c in ("list", "show", "validate", "verify", "generate", "export")),
-        *(f"pacman {c}" for c in ("play", "render", "validate")),
+        *(f"pacman {c}" for c in ("play", "render", "validate", "convert")),
         *(f"train {a}" for a in ("angryber1", "angryber2", "rl-pacman", "rl-pacman-ensemble")),
     }
     for path, p in leaves:

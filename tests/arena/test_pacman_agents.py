@@ -24,6 +24,12 @@ def mazes():
     return bundled_mazes()
 
 
+@pytest.fixture(scope="module")
+def thesis_mazes():
+    """The figures' mazes: our own set, on which Figures 6.5 and 6.6 are measured (docs/pacman.md, section 5)."""
+    return bundled_mazes("arena")
+
+
 def test_mcts_plays_an_episode_deterministically(mazes):
     def run():
         return run_episode(MCTSPacman(MCTSConfig(iterations=8), seed=2), single_life_game(mazes[0], 5))
@@ -77,8 +83,8 @@ def test_trailing_mean():
     assert trailing_mean(np.array([3.0, 0.0, 0.0]), 100).tolist() == [3.0, 1.5, 1.0]
 
 
-def test_fig_6_5_curves(mazes):
-    c0, c8 = fig_6_5_curves(mazes[0], lams=(0.0, 0.8), runs=2, episodes=4, seed=1)
+def test_fig_6_5_curves(thesis_mazes):
+    c0, c8 = fig_6_5_curves(thesis_mazes[0], lams=(0.0, 0.8), runs=2, episodes=4, seed=1)
     assert c0.runs.shape == c8.runs.shape == (2, 4) and c0.x.tolist() == [1, 2, 3, 4]
     # a clear takes a step per pellet at least; an unfinished episode ends at the level's 1000 steps
     assert c0.runs.min() >= PINK_PELLETS and c8.runs.max() <= 1000
@@ -86,18 +92,24 @@ def test_fig_6_5_curves(mazes):
 
 
 @pytest.mark.slow
-def test_fig_6_5_steps_fall_as_lambda_08_learns(mazes):
+def test_fig_6_5_steps_fall_as_lambda_08_learns(thesis_mazes):
     # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes and settles by
     # episode 220 (docs/pacman.md, section 8): at 150 episodes the runs are still falling.
     # Settled, a clear takes the thesis' 260 steps or so, plus epsilon's detours (330 measured).
-    (c8,) = fig_6_5_curves(mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
+    (c8,) = fig_6_5_curves(thesis_mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
     assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
 
 
-def test_fig_6_6_curves(mazes):
+def test_fig_6_6_curves(thesis_mazes):
     told = []
     completion, wins = fig_6_6_curves(
-        mazes[0], runs=1, episodes_phase1=2, episodes_phase2=6, seed=0, window=3, progress=lambda k, n: told.append(k)
+        thesis_mazes[0],
+        runs=1,
+        episodes_phase1=2,
+        episodes_phase2=6,
+        seed=0,
+        window=3,
+        progress=lambda k, n: told.append(k),
     )
     assert told == list(range(2 + 6 + 1))  # (0, 8) first, then after each episode of both phases
     assert completion.runs.shape == wins.runs.shape == (1, 6)

@@ -29,7 +29,8 @@ from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
 @pytest.fixture(scope="module")
 def mazes():
-    return bundled_mazes()
+    """RL-PacMan's mazes: our own set, on which the thesis experiments are measured (docs/pacman.md, section 5)."""
+    return bundled_mazes("arena")
 
 
 def test_summary_statistics_by_hand():
@@ -150,7 +151,7 @@ def test_train_keeps_the_angryber_variants():
 
 def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
     """Only the protocol, yet the same game as greedy play on the engine with the same seed."""
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, seed=40)))
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, seed=40)))
     (remote,) = play_games(RLPacman.load(shipped_model(), seed=5), host, port, games=1, max_ticks=400)
     from arena.sim.pacman.engine import Game
 
@@ -160,7 +161,9 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
 
 
 def test_real_time_play_decides_within_the_tick(serving):
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, tick_rate=50.0)))
+    host, port = serving(
+        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, realtime=True, tick_rate=50.0))
+    )
     (r,) = play_games(RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40)
     assert r.ticks >= 40 and r.moves >= 20
     assert r.late <= len(r.decision_ms) // 10 and max(r.decision_ms) < 40
@@ -168,7 +171,9 @@ def test_real_time_play_decides_within_the_tick(serving):
 
 def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
     """A 0.6 s round in real time: the game in play ends there with what it scored so far."""
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, time_limit=0.01)))
+    host, port = serving(
+        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, realtime=True, time_limit=0.01))
+    )
     results = play_games(RLPacman.load(shipped_model()), host, port, games=3, realtime=True)
     assert len(results) == 1 and results[0].time_up
     assert 0 < results[0].ticks < 100 and results[0].moves > 0

@@ -65,8 +65,9 @@ def test_shortest_path_policy_flees_when_edible(setup):
 
 
 def straight_setup(pac, node, arriving, maze=None):
-    """Ghost 0 on ``node`` arriving heading ``arriving``; Ms. Pac-Man on ``pac`` (tiles)."""
-    game = Game(maze or bundled_mazes()[0], seed=0)
+    """Ghost 0 on ``node`` arriving heading ``arriving``; Ms. Pac-Man on ``pac`` (tiles); the maze by
+    default our own pink (``arena:pink``), whose tiles the tests' docstrings measure."""
+    game = Game(maze or bundled_mazes("arena")[0], seed=0)
     g = game.graph
     game.pac, n = g.index[pac], g.index[node]
     game.ghost_node[0], game.ghost_dir[0] = n, arriving
