@@ -153,7 +153,12 @@ def _layout(
         for m in n[3:7]:
             if m >= 0 and n is not lair:
                 joined.add((_tile(n[1], n[2]), _tile(nodes[m][1], nodes[m][2])))
+    at = {(n[1], n[2]): n for n in nodes if n is not lair}
     for n, k in zip(nodes, where):
+        for d in (1, 2):  # right, down
+            o = at.get((n[1] + STEP[d][0], n[2] + STEP[d][1]))
+            if n is not lair and o is not None and n[3 + d] != o[0]:
+                raise fail(k, f"nodes {n[0]} and {o[0]} are next to each other but not joined")
         a = _tile(n[1], n[2])
         for b in ((a[0] + 1, a[1]), (a[0], a[1] + 1)):
             if b in corridor and (a, b) not in joined:

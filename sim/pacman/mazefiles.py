@@ -73,6 +73,8 @@ def resolve_maze(ref: str) -> Path:
     if path.exists():
         return path
     maze_set, _, name = ref.rpartition(":")
+    if maze_set and maze_set not in MAZE_SETS:
+        raise MazeError(f"{ref}: no such maze set {maze_set!r} ({' or '.join(MAZE_SETS)})")
     for k, p in enumerate(bundled_maze_paths(maze_set or DEFAULT_SET)):
         if name in (str(k + 1), p.stem, p.stem.split("-", 1)[-1]):
             return p

@@ -1,4 +1,5 @@
-"""Maze format, CS188 import, validation errors, and the facts of docs/pacman.md, section 5 for our four mazes."""
+"""Maze format, CS188 import, validation errors, and the facts of docs/pacman.md, section 5 for both
+bundled sets (the arcade's mazes and our own)."""
 
 import pytest
 
@@ -14,9 +15,9 @@ FACTS = {
 }
 
 
-@pytest.fixture(scope="module")
-def mazes():
-    return bundled_mazes()
+@pytest.fixture(scope="module", params=["arcade", "arena"])
+def mazes(request):
+    return bundled_mazes(request.param)
 
 
 def test_four_mazes_in_arcade_order(mazes):
