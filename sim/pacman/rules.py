@@ -6,9 +6,10 @@ from a profile:
 
 * ``thesis`` (the default): MASON's Pac-Man, on which the thesis ran (section 6.4):
   ghosts at 9/10 of Ms. Pac-Man's speed, frightened ghosts at 6/10, about 40 tile
-  steps frightened, about 40 in the lair after being eaten. Where MASON's values are
-  not given (lair times at a level start, the level time limit, the decay per level),
-  the Essex constants below fill in.
+  steps frightened, about 40 in the lair after being eaten, and at a level start
+  Blinky out at once and the others after 10 tile steps (MASON's 0 and 90 steps, at
+  its 9 steps to her tile). Where MASON's values are not given (the level time limit,
+  the decay per level), the Essex constants below fill in.
 * ``essex``: the Essex "Ms. Pac-Man vs Ghosts" engine's constants in node ticks,
   divided by 4 to get tile steps: ghosts as fast as her, edible ones every second
   tick; edible 200 / 4 = 50; lair 40/60/80/100 / 4 at a level start, 40 / 4 after
@@ -18,6 +19,8 @@ from a profile:
 
 >>> THESIS.edible_time(0), ESSEX.edible_time(0), ESSEX.edible_time(1), ESSEX.edible_time(6)
 (40, 50, 45, 50)
+>>> [THESIS.lair_time(k, 0) for k in range(4)], [ESSEX.lair_time(k, 0) for k in range(4)]
+([0, 10, 10, 10], [10, 15, 20, 25])
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ class Rules:
     ghost_speed: int = 90
     edible_speed: int = 60
     edible_base: int = 40
-    lair_base: tuple[int, int, int, int] = (10, 15, 20, 25)
+    lair_base: tuple[int, int, int, int] = (0, 10, 10, 10)  # MASON's 0 and 90 of its steps, 9 to her tile
     eaten_lair_base: int = 40
     level_decay: float = 0.9  # timers * decay^(level mod decay_period)
     decay_period: int = 6

@@ -77,7 +77,7 @@ def test_an_observation_of_the_servers_symbolic_state():
     for _ in range(30):
         game.step(WEST)
     obs = Observation.from_symbolic(json.loads(json.dumps(game.state())))
-    assert (obs.tick, obs.level, obs.score, obs.lives) == (30, 0, game.score, 3)
+    assert (obs.tick, obs.level, obs.score, obs.lives) == (30, 0, game.score, game.lives)
     assert obs.view.pac == game.pac and obs.view.pellet.tolist() == list(game.pellet)
     state = game.state()
     del state["lives"]

@@ -17,8 +17,8 @@ def test_screenshot_size_and_colours():
     assert tuple(image[0, 0]) == mazes[0].colour  # the top-left wall in the pink maze's colour
     c, r = mazes[0].start
     assert tuple(image[r * 8 + 4, c * 8 + 4]) == PACMAN_COLOUR
-    hc, hr = mazes[0].ghost_homes[0]
-    assert tuple(image[hr * 8 + 3, hc * 8 + 4]) == GHOST_COLOURS[0]  # Blinky waits in the lair
+    hc, hr = mazes[0].ghost_homes[1]
+    assert tuple(image[hr * 8 + 3, hc * 8 + 4]) == GHOST_COLOURS[1]  # Pinky waits in the lair (Blinky is out)
     assert Renderer(tile=4).render(game).shape == (124, 112, 3)
 
 
@@ -33,6 +33,7 @@ def test_symbolic_state_is_json():
     state = json.loads(json.dumps(game.state()))
     assert state["pacman"] == {"pos": [13, 23], "dir": "west"}
     assert [g["name"] for g in state["ghosts"]] == ["Blinky", "Pinky", "Inky", "Sue"]
-    assert state["ghosts"][0]["lair_time"] == 10 and state["ghosts"][0]["in_lair"]
+    assert not state["ghosts"][0]["in_lair"]  # Blinky starts outside (docs/pacman.md, section 3)
+    assert state["ghosts"][1]["lair_time"] == 10 and state["ghosts"][1]["in_lair"]
     assert len(state["pills"]) == 220 and len(state["power_pills"]) == 4
     assert (state["lives"], state["score"], state["tick"], state["maze"]) == (3, 0, 0, "pink")

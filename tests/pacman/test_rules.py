@@ -85,19 +85,26 @@ def test_ghost_scores_double_and_reset_on_the_next_power_pill():
 
 
 def test_lair_release_times_at_level_start():
-    """Essex 40/60/80/100 node ticks / 4 = 10/15/20/25 tile steps (level 0), * 0.9 at level 1."""
+    """MASON: Blinky out at once, the others after 90 of its steps = 10 of her tile steps (9 a tile);
+    Essex: 40/60/80/100 node ticks / 4 = 10/15/20/25 tile steps (level 0), * 0.9 at level 1."""
     pink = bundled_mazes()[0]
-    game = Game(pink, ghosts="random", seed=3)
-    assert game.lair == [10, 15, 20, 25]
-    released = {}
-    for _ in range(30):
-        ev = game.step(None)
-        assert not ev & DEATH
-        for k in range(4):
-            if game.ghost_node[k] >= 0 and k not in released:
-                released[k] = game.tick
-                assert game.graph.tiles[game.ghost_node[k]] == pink.ghost_exit
-    assert released == {0: 10, 1: 15, 2: 20, 3: 25}
+    for rules, lair, times in (
+        ("thesis", [0, 10, 10, 10], {0: 0, 1: 10, 2: 10, 3: 10}),
+        ("essex", [10, 15, 20, 25], {0: 10, 1: 15, 2: 20, 3: 25}),
+    ):
+        game = Game(pink, rules=rules, ghosts="random", seed=3)
+        assert game.lair == lair
+        released = {k: 0 for k in range(4) if game.ghost_node[k] >= 0}
+        assert all(game.graph.tiles[game.ghost_node[k]] == pink.ghost_exit for k in released)
+        for _ in range(30):
+            ev = game.step(None)
+            assert not ev & DEATH
+            for k in range(4):
+                if game.ghost_node[k] >= 0 and k not in released:
+                    released[k] = game.tick
+                    if rules == "thesis":  # at 9/10 of her speed a ghost's first step comes a tick later
+                        assert game.graph.tiles[game.ghost_node[k]] == pink.ghost_exit
+        assert released == times, rules
     essex = Game(pink, rules="essex")
     essex.level = 1
     essex._reset_positions()
