@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if args.games:
         with Tally("Table 6.4", "game") as tell:
             t64 = table_6_4(agent_for, mazes, rows, args.games, args.seed, args.max_ticks, tell)
-    text = markdown(t63, t64)
+    text = markdown(t63, t64, args.seed)
     print(text, end="")
     print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
     if args.agent == "ensemble":

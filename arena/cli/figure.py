@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
             curves = fig_6_5_curves(
                 maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed, progress=tell
             )
-        chart = fig_6_5_figure(curves, maze.name)
+        chart = fig_6_5_figure(curves, maze.name, seed=args.seed)
         summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)
     else:
         with Tally(args.figure, "episode") as tell:
@@ -49,8 +49,8 @@ def run(args: argparse.Namespace) -> int:
                 seed=args.seed,
                 progress=tell,
             )
-        chart = fig_6_6_figure(pair, maze.name)
+        chart = fig_6_6_figure(pair, maze.name, seed=args.seed)
         summary = ", ".join(f"{c.label} at the end {c.mean[-1]:.0f}%" for c in pair)
     path = save(chart, args.out)
-    print(f"{args.figure}: {summary} ({time.perf_counter() - t0:.0f} s) -> {path}")
+    print(f"{args.figure}, seed {args.seed}: {summary} ({time.perf_counter() - t0:.0f} s) -> {path}")
     return 0

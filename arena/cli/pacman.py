@@ -18,7 +18,7 @@ from pathlib import Path
 
 from arena.bots.pacman.baselines import CorridorPacman, RandomPacman
 from arena.cli.options import add_command, add_pacman_game_options, add_subcommands
-from arena.pacman.episodes import GameObserver, run_episode
+from arena.pacman.episodes import GAMES, GameObserver, episode_seeds, run_episode
 from arena.sim.pacman import MazeError, bundled_maze_paths, load_maze, resolve_maze
 from arena.sim.pacman.engine import Game
 from arena.sim.pacman.graph import graph
@@ -60,8 +60,8 @@ def cmd_play(args: argparse.Namespace) -> int:
     observer = GameObserver()
     scores, ticks, levels = [], [], []
     start = time.perf_counter()
-    for k in range(args.episodes):
-        game = Game(mazes, rules=args.rules, ghosts=args.ghosts, seed=args.seed + k)
+    for game_seed in episode_seeds(args.seed, args.episodes, GAMES):
+        game = Game(mazes, rules=args.rules, ghosts=args.ghosts, seed=game_seed)
         episode = run_episode(agent, game, one_level=False, max_ticks=args.max_ticks, observer=observer)
         scores.append(episode.score)
         ticks.append(episode.steps)
@@ -69,6 +69,7 @@ def cmd_play(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - start
     summary = {
         "episodes": args.episodes,
+        "seed": args.seed,
         "policy": args.policy,
         "rules": args.rules,
         "ghosts": args.ghosts,

@@ -14,6 +14,11 @@ Everything here drives ``sim.pacman.Game`` directly (no socket), which is what m
   pills and power pills eaten), wins, steps, score, each with its standard deviation.
 - Table 6.4: full games, 3 lives, an extra life every 10,000 points, the levels going on
   through the maze cycle from the row's maze: average and maximum score.
+
+Every episode's game seed comes from numpy's ``SeedSequence`` of the run's seed S
+(:func:`episode_seeds`): one stream per use (training, Table 6.3, Table 6.4, the baseline
+games), spawned once per episode. Two seeds share no episode, and the same seed plays the
+same episodes (docs/pacman.md, section 7).
 """
 
 from __future__ import annotations
@@ -34,6 +39,23 @@ from arena.sim.pacman import Maze
 from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL, Game
 
 NEVER = 10**9  # lair time of ghosts kept out of phase 1
+TRAINING, TABLE_6_3, TABLE_6_4, GAMES = range(4)  # the streams of episode seeds under one seed
+
+
+def episode_seeds(seed: int, n: int, *stream: int) -> list[int]:
+    """The game seeds of ``n`` episodes: the child ``stream`` (a path of spawn keys, e.g.
+    ``TRAINING, run, phase``) of ``SeedSequence(seed)``, spawned once per episode, each child's
+    first 64-bit word. Episode k's seed is the same for any ``n``.
+
+    >>> episode_seeds(0, 3, TABLE_6_3)[:2] == episode_seeds(0, 2, TABLE_6_3)
+    True
+    >>> set(episode_seeds(0, 100, TABLE_6_3)) & set(episode_seeds(1, 100, TABLE_6_3))
+    set()
+    """
+    parent = np.random.SeedSequence(seed, spawn_key=stream)  # = SeedSequence(seed).spawn(...)[i] ... down the path
+    return [int(child.generate_state(1, np.uint64)[0]) for child in parent.spawn(n)]
+
+
 FULL_GAME_TICKS = 100_000  # a safety cap on one full game (about 100 levels at the time limit)
 
 
@@ -117,16 +139,18 @@ def train(
     episodes_phase2: int,
     seed: int = 0,
     progress: Callable[[int, int, int, list[Episode]], None] | None = None,
+    run: int = 0,
 ) -> tuple[list[Episode], list[Episode]]:
-    """The two phases of Sec. 6.4 on ``maze`` (``agent.learning`` must be set);
-    ``progress(phase, k, n, episodes)`` after each episode."""
+    """The two phases of Sec. 6.4 on ``maze`` (``agent.learning`` must be set), the games of
+    phase p from the seeds' stream ``TRAINING, run, p``; ``progress(phase, k, n, episodes)``
+    after each episode."""
     if not agent.learning:
         raise ValueError(f"train: {agent.name} is not learning (construct it with learning=True)")
     observer = GameObserver()
     out: tuple[list[Episode], list[Episode]] = ([], [])
     for phase, n in ((1, episodes_phase1), (2, episodes_phase2)):
-        for k in range(n):
-            game = single_life_game(maze, seed * 1_000_003 + phase * 100_000 + k, ghosts=phase == 2)
+        for k, game_seed in enumerate(episode_seeds(seed, n, TRAINING, run, phase)):
+            game = single_life_game(maze, game_seed, ghosts=phase == 2)
             out[phase - 1].append(run_episode(agent, game, observer=observer))
             if progress:
                 progress(phase, k + 1, n, out[phase - 1])
@@ -136,12 +160,12 @@ def train(
 def evaluate_episodes(
     agent: Agent, maze: Maze, episodes: int, seed: int = 0, played: Callable[[], None] | None = None
 ) -> list[Episode]:
-    """Table 6.3's episodes: ``episodes`` single lives on ``maze`` with seeds seed, seed+1, ...;
-    ``played()`` after each."""
+    """Table 6.3's episodes: ``episodes`` single lives on ``maze`` with the seeds' stream
+    ``TABLE_6_3`` (the same games on every maze's row); ``played()`` after each."""
     observer = GameObserver()
     out = []
-    for k in range(episodes):
-        out.append(run_episode(agent, single_life_game(maze, seed + k), observer=observer))
+    for game_seed in episode_seeds(seed, episodes, TABLE_6_3):
+        out.append(run_episode(agent, single_life_game(maze, game_seed), observer=observer))
         if played:
             played()
     return out
@@ -211,29 +235,31 @@ def table_6_4(
     max_ticks: int = FULL_GAME_TICKS,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[GameSummary]:
-    """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``,
-    each ended after ``max_ticks`` ticks if it lasts that long; ``progress(done, total)``
-    after each game."""
+    """Table 6.4: for each row's maze index, ``games`` full games over the cycle ``mazes``
+    with the seeds' stream ``TABLE_6_4``, each ended after ``max_ticks`` ticks if it lasts
+    that long; ``progress(done, total)`` after each game."""
     out = []
     observer = GameObserver()
     played = counter(len(rows) * games, progress)
+    seeds = episode_seeds(seed, games, TABLE_6_4)
     for i in rows:
         agent = agent_for()
         scores = []
-        for k in range(games):
-            game = full_game(mazes, i, seed + k)
+        for game_seed in seeds:
+            game = full_game(mazes, i, game_seed)
             scores.append(run_episode(agent, game, one_level=False, max_ticks=max_ticks, observer=observer).score)
             played()
         out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
     return out
 
 
-def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> str:
-    """Both tables in the thesis' layout (a table without rows is left out)."""
+def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary], seed: int = 0) -> str:
+    """Both tables in the thesis' layout, each title with the ``seed`` they were played with
+    (a table without rows is left out)."""
     lines: list[str] = []
     if t63:
         lines += [
-            f"Table 6.3: testing performance ({t63[0].episodes} single-life episodes per maze)",
+            f"Table 6.3: testing performance ({t63[0].episodes} single-life episodes per maze, seed {seed})",
             "",
             "| Maze | Level completion | Wins | # Steps | Score |",
             "|---|---|---|---|---|",
@@ -245,7 +271,7 @@ def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> str:
             )
     if t64:
         lines += ([""] if lines else []) + [
-            f"Table 6.4: game score ({t64[0].games} full games per maze)",
+            f"Table 6.4: game score ({t64[0].games} full games per maze, seed {seed})",
             "",
             "| Maze | Average score | Max score |",
             "|---|---|---|",
@@ -297,6 +323,7 @@ __all__ = [
     "GameObserver",
     "GameSummary",
     "csv_rows",
+    "episode_seeds",
     "evaluate_episodes",
     "full_game",
     "markdown",

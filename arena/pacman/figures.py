@@ -39,7 +39,7 @@ from matplotlib.figure import Figure
 
 from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.charts import LINESTYLES, band_line, figure, legend
-from arena.pacman.episodes import GameObserver, run_episode, single_life_game, train
+from arena.pacman.episodes import TRAINING, GameObserver, episode_seeds, run_episode, single_life_game, train
 from arena.progress import counter
 from arena.sim.pacman import Maze
 
@@ -72,7 +72,8 @@ def fig_6_5_curves(
     progress: Callable[[int, int], None] | None = None,
 ) -> list[Curve]:
     """Steps per phase-1 episode, one :class:`Curve` per lambda (run r's agent and games seeded from
-    ``seed`` and r alike for every lambda, so the lambdas differ only in lambda);
+    ``seed`` and r alike for every lambda, so the lambdas differ only in lambda: its games are
+    training run r's phase-1 games, :func:`arena.pacman.episodes.train`);
     ``progress(done, total)`` after each episode."""
     if runs < 1 or episodes < 1:
         raise ValueError(f"fig 6.5: runs {runs} and episodes {episodes} must be positive")
@@ -83,8 +84,8 @@ def fig_6_5_curves(
         for r in range(runs):
             agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r, learning=True)
             observer = GameObserver()
-            for k in range(episodes):
-                game = single_life_game(maze, seed * 1_000_003 + r * 10_000 + k, ghosts=False)
+            for k, game_seed in enumerate(episode_seeds(seed, episodes, TRAINING, r, 1)):
+                game = single_life_game(maze, game_seed, ghosts=False)
                 steps[r, k] = run_episode(agent, game, observer=observer).steps
                 played()
         out.append(Curve(f"lambda = {lam:g}", np.arange(1, episodes + 1), steps))
@@ -125,8 +126,9 @@ def fig_6_6_curves(
             maze,
             episodes_phase1,
             episodes_phase2,
-            seed * 1000 + r,
+            seed,
             lambda phase, k, n, episodes: played(),
+            run=r,
         )
         completion[r] = 100 * trailing_mean(np.array([e.completion for e in phase2]), window)
         wins[r] = 100 * trailing_mean(np.array([float(e.won) for e in phase2]), window)
@@ -161,22 +163,23 @@ def draw_curves(
         legend(ax)
 
 
-def fig_6_5_figure(curves: Sequence[Curve], maze: str = "pink") -> Figure:
-    """Fig. 6.5: the steps to clear the maze per phase-1 episode, a line per lambda."""
+def fig_6_5_figure(curves: Sequence[Curve], maze: str = "pink", seed: int = 0) -> Figure:
+    """Fig. 6.5: the steps to clear the maze per phase-1 episode, a line per lambda (the title names the seed)."""
     runs = curves[0].runs.shape[0] if curves else 0
     fig, (ax,) = figure(size=(7.0, 4.2))
     draw_curves(
         ax,
         curves,
-        f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band ±1 std)",
+        f"Fig. 6.5: learning without ghosts ({maze}, mean of {runs} runs, band ±1 std, seed {seed})",
         "episode",
         "steps to clear the maze",
     )
     return fig
 
 
-def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int = 100) -> Figure:
-    """Fig. 6.6: (a) level completion and (b) wins over the last ``window`` episodes, one panel above the other."""
+def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int = 100, seed: int = 0) -> Figure:
+    """Fig. 6.6: (a) level completion and (b) wins over the last ``window`` episodes, one panel above
+    the other (the title names the seed)."""
     runs = curves[0].runs.shape[0]
     fig, axes = figure(2, 1, size=(7.0, 6.4), sharex=True)
     for k, (ax, c) in enumerate(zip(axes, curves)):
@@ -188,7 +191,9 @@ def fig_6_6_figure(curves: tuple[Curve, Curve], maze: str = "pink", window: int 
             "%",
             ylim=(0, 100),
         )
-    fig.suptitle(f"Fig. 6.6: learning with ghosts ({maze}, {runs} run{'s' * (runs > 1)})", fontsize="medium")
+    fig.suptitle(
+        f"Fig. 6.6: learning with ghosts ({maze}, {runs} run{'s' * (runs > 1)}, seed {seed})", fontsize="medium"
+    )
     return fig
 
 

@@ -173,10 +173,13 @@ def test_the_rl_pacman_curves_are_means_over_a_band_of_one_std():
     ys = ax.collections[0].get_paths()[0].vertices[:, 1]
     assert (ys.min(), ys.max()) == pytest.approx((4, 14))
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["lambda = 0", "lambda = 0.8"]
-    (one,) = fig_6_5_figure(curves).axes
+    (one,) = fig_6_5_figure(curves, seed=4).axes
     assert one.get_ylabel() == "steps to clear the maze" and len(one.lines) == 2
-    a, b = fig_6_6_figure((Curve("level completion", x, runs), Curve("wins", x, runs)), window=3).axes
+    assert one.get_title().endswith("band ±1 std, seed 4)")
+    fig = fig_6_6_figure((Curve("level completion", x, runs), Curve("wins", x, runs)), window=3, seed=9)
+    a, b = fig.axes
     assert a.get_ylim() == b.get_ylim() == (0, 100) and "last 3 episodes" in b.get_title()
+    assert fig.get_suptitle() == "Fig. 6.6: learning with ghosts (pink, 2 runs, seed 9)"
 
 
 def test_a_box_of_no_height_shows_its_median_in_the_series_colour():

@@ -11,10 +11,14 @@ from arena.bots.pacman.state import features
 from arena.cli import build_parser, main
 from arena.cli.play import PORTS
 from arena.pacman.episodes import (
+    TABLE_6_3,
+    TABLE_6_4,
+    TRAINING,
     Episode,
     EpisodeSummary,
     GameObserver,
     csv_rows,
+    episode_seeds,
     evaluate_episodes,
     full_game,
     markdown,
@@ -37,8 +41,9 @@ def test_summary_statistics_by_hand():
     s = EpisodeSummary.of("pink", eps)
     assert (s.completion, s.completion_std, s.wins) == (75.0, 25.0, 50.0)
     assert (s.steps, s.steps_std, s.score, s.score_std) == (200.0, 100.0, 2000.0, 1000.0)
-    text = markdown([s], [])
+    text = markdown([s], [], seed=7)
     assert "| pink | 75% (±25) | 50% | 200.0 (±100) | 2000.0 (±1000) |" in text
+    assert text.startswith("Table 6.3: testing performance (2 single-life episodes per maze, seed 7)")
     assert "Table 6.4" not in text  # no games, no table
     assert csv_rows([s], [])[1] == ["6.3", "pink", 2, 75.0, 25.0, 50.0, 200.0, 100.0, 2000.0, 1000.0, ""]
 
@@ -72,6 +77,23 @@ def test_evaluation_is_deterministic_for_a_seed(mazes):
     assert first == run()
     assert all(0 < e.completion <= 1 and e.steps > 0 for e in first)
     assert len({e.steps for e in first}) > 1  # the seeds give different games
+
+
+def test_two_seeds_share_no_episode_and_one_seed_replays_its_own(mazes):
+    """Seeds S and S + 1 once shared 99 of 100 episodes (seed + k); now no game seed, and no
+    game's first random draw (the ghosts' first choice), of one is among the other's."""
+    streams = [(TABLE_6_3,), (TABLE_6_4,), (TRAINING, 0, 1), (TRAINING, 0, 2), (TRAINING, 1, 1)]
+    for seed in (0, 1):
+        all_seeds = [x for stream in streams for x in episode_seeds(seed, 100, *stream)]
+        assert len(set(all_seeds)) == len(all_seeds)  # nor do the uses of one seed share a game
+
+    def first_draws(seed):
+        return [single_life_game(mazes[0], x).rng.random() for x in episode_seeds(seed, 100, TABLE_6_3)]
+
+    assert not set(first_draws(0)) & set(first_draws(1))
+    assert first_draws(1) == first_draws(1) and episode_seeds(1, 3, TABLE_6_3) == episode_seeds(1, 5, TABLE_6_3)[:3]
+    agent = RLPacman.load(shipped_model())
+    assert evaluate_episodes(agent, mazes[0], 3, seed=0)[1:] != evaluate_episodes(agent, mazes[0], 2, seed=1)
 
 
 def test_full_game_has_three_lives(mazes):
