@@ -22,8 +22,10 @@ is up every request gets ``[0xFF]``, the game in play ends (and is recorded, not
 scored unless over), and clients are dropped ``drop_after`` seconds later.
 
 Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread
-plays 25 ticks per second with the agent's latest move (the Essex competition's
-timing, docs/pacman.md section 3).
+(:func:`run_clock`) plays a tick every ``tick_ms`` = 160 ms with the agent's latest move:
+Ms. Pac-Man's tile step at the Essex competition's pace (``pacman_protocol.TICK_MS``,
+docs/pacman.md section 3, "Real time"); a move that comes later than its tick leaves
+the previous one in force, as in Essex.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ import json
 import logging
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,7 +97,7 @@ class PacmanConfig:
     host: str = "127.0.0.1"
     port: int = 2005
     realtime: bool = False
-    tick_rate: float = 25.0  # ticks per second in real time
+    tick_ms: float = pp.TICK_MS  # a tick's wall-clock time in real time: 160 ms, the Essex pace
     record_dir: Path | None = None
     seed: int = 0
     rules: str = "thesis"
@@ -231,16 +234,17 @@ class PacmanConnection(RecordedConnection):
             self.unrecorded = []
 
     def _clock(self) -> None:
-        period = 1.0 / self.config.tick_rate
-        next_at = time.monotonic() + period
-        while not self.closed.wait(max(0.0, next_at - time.monotonic())):
-            next_at += period
-            with self.lock:
-                if self.time_up():
-                    self.end_game("time_up")
-                    return
-                self.pending |= self.play(self.latest_move)
-                self.record_ticks()
+        run_clock(round(self.config.tick_ms * 1_000_000), self._clock_tick, self.closed.wait)
+
+    def _clock_tick(self) -> bool:
+        """Real time: one tick with the latest move; False once the round's time is up."""
+        with self.lock:
+            if self.time_up():
+                self.end_game("time_up")
+                return False
+            self.pending |= self.play(self.latest_move)
+            self.record_ticks()
+            return True
 
     def tick_result(self, events: int) -> TickResult:
         g = self.game
@@ -359,13 +363,35 @@ class PacmanConnection(RecordedConnection):
 
     def _wait_ticks(self, n: int) -> TickResult:
         """Real time: reply after n more ticks (or at game over) with the events since the last reply."""
-        target = self.game.tick + n
-        deadline = time.monotonic() + n / self.config.tick_rate + 1.0
+        target, tick = self.game.tick + n, self.config.tick_ms / 1000
+        deadline = time.monotonic() + n * tick + 1.0
         while self.game.tick < target and not self.game.game_over and time.monotonic() < deadline:
-            time.sleep(0.5 / self.config.tick_rate)
+            time.sleep(tick / 2)
         with self.lock:
             events, self.pending = self.pending, 0
             return self.tick_result(events)
+
+
+def run_clock(
+    period_ns: int,
+    tick: Callable[[], bool],
+    wait: Callable[[float], bool],
+    now_ns: Callable[[], int] = time.monotonic_ns,
+) -> None:
+    """Call ``tick()`` at ``start + k * period_ns`` (k = 1, 2, ...; ``start`` the call's time on
+    ``now_ns``) until it returns False or ``wait(seconds)`` returns True (the connection closed).
+    The schedule is exact: a late tick does not delay the next, and ticks due while the thread
+    was held up are played at once."""
+    start, k = now_ns(), 1
+    while True:
+        ahead = start + k * period_ns - now_ns()
+        if ahead > 0:
+            if wait(ahead / 1e9):
+                return
+            continue
+        if not tick():
+            return
+        k += 1
 
 
 def serve(config: PacmanConfig) -> None:

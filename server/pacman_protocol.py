@@ -25,8 +25,9 @@ id    request                  body                  reply
 (``PILL`` ... ``GAME_TIMEOUT`` below: 1 pill, 2 power pill, 4 ghost eaten, 8 death, 16 level clear, 32 game
 over, 64 extra life, 128 level timeout, 256 wall, 512 game timeout). Lock-step (default):
 a move plays one tick, an advance plays n (``1 <= n <= MAX_ADVANCE``) keeping the direction.
-Real time: the game ticks 25 times a second with the latest move; a move only sets
-it, an advance waits n ticks; both reply with the events since the last tick reply.
+Real time: the game ticks every ``TICK_MS`` = 160 ms (a tile step of Ms. Pac-Man at the
+Essex pace) with the latest move; a move only sets it, an advance waits n ticks; both
+reply with the events since the last tick reply.
 A rejected request gets zeros of its reply's size; an unknown id (any other, the
 Angry Birds shots included) gets ``[0]`` and the connection is closed.
 
@@ -74,6 +75,14 @@ PILL, POWER_PILL, GHOST_EATEN, DEATH, LEVEL_CLEAR, GAME_OVER, EXTRA_LIFE, LEVEL_
 TICK_REPLY_BYTES = 16
 MAX_ADVANCE = 100_000
 NOOP = 4
+
+#: Real time at the Essex pace (docs/pacman.md, section 3, "Real time"): the Essex engine
+#: advances every 40 ms and Ms. Pac-Man crosses a tile in 4 of its ticks, so one tick of ours
+#: (her tile step) lasts 160 ms, 6.25 tiles a second; it is also an agent's time for a move.
+ESSEX_TICK_MS = 40
+ESSEX_TICKS_PER_TILE = 4
+TICK_MS = ESSEX_TICK_MS * ESSEX_TICKS_PER_TILE
+TICK_SECONDS = TICK_MS / 1000
 
 
 @dataclass(frozen=True)

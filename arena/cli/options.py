@@ -212,8 +212,8 @@ def add_mcts_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, 
         "--budget-ms",
         type=float,
         default=30.0,
-        help="MCTS: time per move when --iterations is 0 (the Essex competition's 40 ms tick "
-        "less the state's trip through the socket)",
+        help="MCTS: time per move when --iterations is 0 (in real time a move has the tile step's 160 ms, "
+        "the state's trip through the socket included)",
     )
     parser.add_argument(
         "--act",

@@ -26,6 +26,7 @@ from arena.bots.play import RETRIES, TEAM, play, summary
 from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options, port_number
 from arena.errors import UsageError
 from arena.progress import Tally, progress, say
+from arena.server import pacman_protocol
 
 PORTS = {"birds": 2004, "pacman": 2005}
 SEARCHED = 0.74  # of MCTS's ticks, those with a ghost near, which it searches (docs/pacman.md, section 9)
@@ -129,12 +130,14 @@ def _minutes(seconds: float) -> str:
 def pace(agent: Any, realtime: bool, cap: int = pacman_play.MAX_TICKS) -> str | None:
     """The line said before a long game: how an agent's ticks take their time and how long a
     game then takes (a game lasts until the last life is lost, at most ``cap`` ticks). In
-    real time every tick is 40 ms, whatever the agent; in lock-step only MCTS takes long, its
-    time budget (or its iterations) on the ticks with a ghost near. None for a quick game."""
+    real time every tick is a tile step at the Essex pace, 160 ms, whatever the agent; in
+    lock-step only MCTS takes long, its time budget (or its iterations) on the ticks with a
+    ghost near. None for a quick game."""
     if realtime:
+        tick = pacman_protocol.TICK_SECONDS
         return (
-            f"the server ticks every 40 ms: a game of 10,000 ticks takes about {_minutes(400)}, "
-            f"at most {_minutes(0.04 * cap)} (the {cap:,}-tick cap)"
+            f"the server steps a tile every {pacman_protocol.TICK_MS} ms (the Essex pace): a game of 10,000 ticks "
+            f"takes about {_minutes(10_000 * tick)}, at most {_minutes(tick * cap)} (the {cap:,}-tick cap)"
         )
     if not isinstance(agent, MCTSPacman):
         return None

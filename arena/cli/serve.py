@@ -64,7 +64,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     pacman = add_command(games, "pacman", "the Ms. Pac-Man server (AIBIRDS framing)", __doc__)
     add_address(pacman, 2005, "this server")
     pacman.add_argument("--mazes", nargs="+", help="maze files or names (default: the four bundled mazes)")
-    pacman.add_argument("--realtime", action="store_true", help="25 ticks per second with the latest move")
+    pacman.add_argument(
+        "--realtime",
+        action="store_true",
+        help="the Essex pace: a tile step every 160 ms with the latest move (a late move leaves the previous one)",
+    )
     pacman.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
     add_round_options(pacman)
     add_pacman_game_options(pacman)

@@ -37,8 +37,8 @@ The View carries no ghost speed accumulators, so each playout draws them at rand
 (``random_phase``), rather than assuming that every ghost has just stepped.
 
 The budget is either a fixed number of iterations (``iterations``, deterministic for a
-seed: the evaluation and the tests) or a time per move (``budget_ms``, 40 ms in the Essex
-competition: real-time play), whichever the config sets.
+seed: the evaluation and the tests) or a time per move (``budget_ms``, within the 160 ms
+of a tile step in real-time play, the Essex pace), whichever the config sets.
 """
 
 from __future__ import annotations

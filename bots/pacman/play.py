@@ -7,9 +7,10 @@ it: ``level_started``, then per tick ``act`` on the symbolic state, the move, an
 with the tick's events and the next state:
 
 - lock-step (the server waits): read the symbolic state (73), decide, move (71), repeat;
-- real time (the server ticks 25 times a second with the latest move): read the state,
-  and whenever its tick is new, decide and send the move at once; each decision is timed,
-  and one that took longer than a tick is counted as late. An outcome then carries the
+- real time (the server ticks every 160 ms, Ms. Pac-Man's tile step at the Essex pace,
+  ``pacman_protocol.TICK_SECONDS``, with the latest move): read the state, and whenever its
+  tick is new, decide and send the move at once; each decision is timed, and one that took
+  longer than a tick is counted as late (the server then plays the previous move). An outcome then carries the
   events the server reported since the previous move, and the first new state after it.
 
 A game ends at game over (its last outcome terminated), at ``max_ticks`` (truncated), or
@@ -85,7 +86,7 @@ def play_game(
     client: PacmanClient,
     realtime: bool = False,
     max_ticks: int = MAX_TICKS,
-    tick_seconds: float = 0.04,
+    tick_seconds: float = pp.TICK_SECONDS,
     log: Callable[[str], None] | None = None,
     maze: int = 1,
     on_move: Callable[[GameResult], None] | None = None,
@@ -154,9 +155,11 @@ def play_games(
     max_ticks: int = MAX_TICKS,
     log: Callable[[str], None] | None = None,
     on_move: Callable[[int, GameResult], None] | None = None,
+    tick_seconds: float = pp.TICK_SECONDS,
 ) -> list[GameResult]:
-    """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel);
-    ``on_move(k, result)`` after every move of game k (0-based)."""
+    """``games`` games of ``agent``, each a new game from ``maze`` (1-based, loadLevel), in real
+    time against a server whose tick lasts ``tick_seconds``; ``on_move(k, result)`` after every
+    move of game k (0-based)."""
     out: list[GameResult] = []
     client = PacmanClient(host, port)
     try:
@@ -177,7 +180,7 @@ def play_games(
             if not loaded:
                 raise ValueError(f"the server has no maze {maze}")
             moved = partial(on_move, k) if on_move else None
-            out.append(play_game(agent, client, realtime, max_ticks, log=log, maze=maze, on_move=moved))
+            out.append(play_game(agent, client, realtime, max_ticks, tick_seconds, log, maze, moved))
             r = out[-1]
             if log:
                 log(

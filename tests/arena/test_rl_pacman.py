@@ -182,8 +182,10 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
 
 
 def test_real_time_play_decides_within_the_tick(serving):
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, tick_rate=50.0)))
-    (r,) = play_games(RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40)
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, realtime=True, tick_ms=20)))
+    (r,) = play_games(
+        RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40, tick_seconds=0.02
+    )
     assert r.ticks >= 40 and r.moves >= 20
     assert r.late <= len(r.decision_ms) // 10 and max(r.decision_ms) < 40
 

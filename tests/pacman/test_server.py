@@ -9,7 +9,7 @@ import pytest
 
 from arena.replay.record import read_record
 from arena.server import pacman_protocol as pp
-from arena.server.pacman import REQUESTS, PacmanConfig, PacmanConnection, PacmanServer
+from arena.server.pacman import REQUESTS, PacmanConfig, PacmanConnection, PacmanServer, run_clock
 from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 from arena.sim.pacman.engine import PILL, Game
 from arena.sim.pacman.graph import EAST, WEST
@@ -178,8 +178,47 @@ def test_a_second_configure_keeps_the_team(start, tmp_path):
         c.close()
 
 
+def test_the_real_time_pace_is_the_essex_pace():
+    """Essex: 40 ms a tick, 4 ticks a tile; so a tile step every 160 ms, 6.25 tiles a second."""
+    assert (pp.ESSEX_TICK_MS, pp.ESSEX_TICKS_PER_TILE, pp.TICK_MS, pp.TICK_SECONDS) == (40, 4, 160, 0.16)
+    assert PacmanConfig(mazes=bundled_maze_paths()).tick_ms == 160
+
+
+def ticks_on(wait, now, count):
+    played = []
+
+    def tick():
+        played.append(now())
+        return len(played) < count
+
+    run_clock(160_000_000, tick, wait, now)
+    return played
+
+
+def test_the_clock_plays_a_tile_step_every_160_ms_exactly():
+    now = [0]
+
+    def wait(seconds):  # a punctual thread
+        now[0] += round(seconds * 1e9)
+        return False
+
+    assert ticks_on(wait, lambda: now[0], 25) == [160_000_000 * k for k in range(1, 26)]  # 25 tiles in 4 s
+    now[0] = 0
+
+    def late(seconds):  # a thread that wakes 30 ms late every time, and once 0.5 s late
+        now[0] += round(seconds * 1e9) + (500_000_000 if 1_000_000_000 <= now[0] < 1_160_000_000 else 30_000_000)
+        return False
+
+    played = ticks_on(late, lambda: now[0], 50)
+    assert all(160_000_000 * k <= t < 160_000_000 * k + 530_000_000 for k, t in enumerate(played, 1))
+    assert played[-1] < 50 * 160_000_000 + 160_000_000  # no drift: 50 tiles in 8 s, the late ticks caught up
+    # the stall (from 1.15 s to 1.78 s) held up ticks 8 to 11 (due at 1.28 ... 1.76 s): played at once
+    assert played[6:12] == [1_150_000_000] + [1_780_000_000] * 4 + [1_950_000_000] and len(set(played)) == 47
+    assert ticks_on(lambda seconds: True, lambda: now[0], 10) == []  # a closed connection stops it
+
+
 def test_realtime_ticks_with_the_latest_move(start):
-    client = Raw(start(realtime=True, tick_rate=100.0))
+    client = Raw(start(realtime=True, tick_ms=10))
     client.ask(pp.move(WEST), 16)
     reply = pp.decode_tick(client.ask(pp.advance(10), 16))
     assert reply.tick >= 10 and reply.score >= 10
@@ -219,7 +258,7 @@ def test_time_up_answers_ff_then_drops(start, tmp_path):
 
 
 def test_realtime_play_stops_when_the_time_is_up(start, tmp_path):
-    client = Raw(start(realtime=True, tick_rate=100.0, time_limit=0.3 / 60, drop_after=5, record_dir=tmp_path))
+    client = Raw(start(realtime=True, tick_ms=10, time_limit=0.3 / 60, drop_after=5, record_dir=tmp_path))
     client.ask(pp.move(WEST), 16)
     time.sleep(0.7)
     assert client.ask(b"\x0c", 1) == b"\xff"
