@@ -88,31 +88,33 @@ class MsPacmanTileEnv(gym.Env):
                     "lives": spaces.Box(0, MAX_TIMER, (1,), np.int64),
                 }
             )
-        self._static: dict[int, np.ndarray] = {}
+        self._static: dict[int, tuple[Maze, np.ndarray, np.ndarray, np.ndarray]] = {}
 
     # -- observation ---------------------------------------------------------------
 
-    def _static_grid(self) -> np.ndarray:
+    def _static_grid(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The maze's walls, door and lair, and the (row, col) of each graph node (once per maze)."""
         maze = self.game.maze
         key = id(maze)
-        if key not in self._static:
+        if key not in self._static or self._static[key][0] is not maze:
             grid = np.zeros((maze.height, maze.width), np.uint8)
             for tiles, code in ((maze.walls, WALL), (maze.door, DOOR), (maze.lair, LAIR)):
                 for c, r in tiles:
                     grid[r, c] = code
-            self._static[key] = grid
-        return self._static[key]
+            cols, rows = np.array(self.game.graph.tiles, np.intp).reshape(-1, 2).T
+            self._static[key] = (maze, grid, rows, cols)
+        return self._static[key][1:]
 
     def _observation(self) -> Any:
         game = self.game
         if self.observation_mode == "rgb":
             return self.render()
-        grid = self._static_grid().copy()
+        static, rows, cols = self._static_grid()
+        grid = static.copy()
+        pellet = np.frombuffer(game.pellet, np.uint8)
+        present = pellet > 0
+        grid[rows[present], cols[present]] = pellet[present] + (PILL - 1)  # pill 1 -> PILL, power 2 -> POWER
         tiles = game.graph.tiles
-        for n, kind in enumerate(game.pellet):
-            if kind:
-                c, r = tiles[n]
-                grid[r, c] = PILL if kind == 1 else POWER
         c, r = tiles[game.pac]
         ghosts = np.zeros((4, 6), np.int64)
         for k in range(game.n_ghosts):

@@ -47,3 +47,25 @@ def test_rgb_observation():
     env = MsPacmanTileEnv(observation="rgb")
     obs, _ = env.reset(seed=0)
     assert obs.shape == (248, 224, 3) and obs.dtype == np.uint8
+
+
+def test_maze_grid_is_the_pills_present_on_the_static_maze():
+    """Tile by tile the obvious way: 2 on a pill, 3 on a power pill, else wall 1, door 4, lair 5, floor 0."""
+    env = MsPacmanTileEnv()
+    obs, _ = env.reset(seed=4)
+    fewest = 220
+    for t in range(300):
+        game = env.game
+        expected = np.zeros((31, 28), np.uint8)
+        for tiles, code in ((game.maze.walls, 1), (game.maze.door, 4), (game.maze.lair, 5)):
+            for c, r in tiles:
+                expected[r, c] = code
+        for (c, r), kind in zip(game.graph.tiles, game.pellet):
+            if kind:
+                expected[r, c] = kind + 1
+        assert np.array_equal(obs["maze"], expected), t
+        fewest = min(fewest, (expected == 2).sum())
+        obs, _, terminated, truncated, _ = env.step(t % 3 and 1 or 2)
+        if terminated or truncated:
+            obs, _ = env.reset()
+    assert fewest < 210  # pills were eaten
