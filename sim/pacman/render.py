@@ -82,7 +82,7 @@ class Sprite:
         surf = pygame.Surface((3 * t, 3 * t))
         surf.fill(BACKGROUND)
         draw(surf, (255, 255, 255), t, t, t)
-        drawn = pygame.surfarray.array3d(surf).transpose(1, 0, 2).any(axis=2)
+        drawn = np.asarray(pygame.surfarray.array3d(surf).transpose(1, 0, 2).any(axis=2))
         ys, xs = np.nonzero(drawn)
         y0, x0 = int(ys.min()), int(xs.min())
         return cls(y0 - t, x0 - t, drawn[y0 : ys.max() + 1, x0 : xs.max() + 1].copy())
