@@ -15,7 +15,7 @@ from arena.agents import AGENTS
 from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
 from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
 from arena.progress import Tally
-from arena.sim.pacman import bundled_mazes
+from arena.sim.pacman import MAZE_SETS, bundled_mazes
 
 EVAL_MAZES = ("pink", "light-blue", "orange")
 PACMAN_AGENTS = tuple(name for name, spec in AGENTS.items() if spec.game == "pacman")
@@ -37,6 +37,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="end a full game after N ticks (a strong agent's game can last for ever)",
     )
+    r.add_argument(
+        "--mazes", choices=tuple(MAZE_SETS), default="arena", help="the maze set played (docs/pacman.md, section 5)"
+    )
     add_seed(r)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
@@ -53,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         agent_for = lambda: ensemble  # noqa: E731
     else:  # a fresh agent for every row
         agent_for = lambda: spec.make(args.seed, model, **mcts_options(args))  # noqa: E731
-    mazes = bundled_mazes("arena")  # the thesis experiments play our own set (docs/pacman.md, section 5)
+    mazes = bundled_mazes(args.mazes)
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
     t0 = time.perf_counter()
