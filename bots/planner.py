@@ -17,7 +17,7 @@ angle puts the path nearest the target. ``TrajectoryPlanner(original=True)`` ret
 the 2014 planner's release points instead, to the pixel. :meth:`TrajectoryPlanner.first_hit`
 finds the first object of a :class:`Scene` the bird would touch, which is what the
 thesis' feasibility check (ch. 7.3.3) needs. The agents' aiming helpers live here too:
-:func:`pulling_left` (the only releases they shoot), :func:`reachable_aim` and
+:func:`shootable` (the only releases they shoot), :func:`reachable_aim` and
 :func:`farthest_reachable` (where to aim when no pig is in reach).
 
 >>> from arena.vision.scene import Sling
@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from arena.server.protocol import shot_out_of_bounds
 from arena.vision import planner_model as model
 from arena.vision.planner_model import HIGHEST, SPEED_FACTOR, STRETCH, TIME_UNIT_MS
 from arena.vision.scene import Point, Scene, SceneObject, Shape, Sling
@@ -290,28 +291,30 @@ def farthest_reachable(planner: TrajectoryPlanner, sling: Sling, toward: Point) 
     return (at(lo), found) if found else None
 
 
-def pulling_left(releases: list[Release]) -> list[Release]:
-    """The release points whose drag pulls left (dx < 0), the only ones the agents shoot."""
-    return [r for r in releases if r.drag[0] < 0]
+def shootable(sling: Sling, release: Release) -> bool:
+    """Whether the agents shoot ``release``: its drag pulls left (dx < 0) and its release point
+    lies inside the server's bounds (a steep downward shot's does not: docs/protocol.md, section 7)."""
+    return release.drag[0] < 0 and shot_out_of_bounds(*sling.reference_point, *release.drag) is None
 
 
 def reachable_aim(
     planner: TrajectoryPlanner, sling: Sling, aims: Iterable[Point], pigs: Sequence[Point]
 ) -> tuple[Point, list[Release], bool] | None:
-    """The first of ``aims`` (taken one at a time) with a release pulling left, else the
+    """The first of ``aims`` (taken one at a time) with a :func:`shootable` release, else the
     farthest reachable point towards the pigs' centroid (:func:`farthest_reachable`): the
-    point, its releases pulling left, and whether it is one of ``aims``; None if no pig."""
+    point, its shootable releases, and whether it is one of ``aims``; None if no pig."""
     for aim in aims:
-        releases = pulling_left(planner.release_points(sling, aim))
+        releases = [r for r in planner.release_points(sling, aim) if shootable(sling, r)]
         if releases:
             return aim, releases, True
     if not pigs:
         return None
     centroid = (sum(p[0] for p in pigs) / len(pigs), sum(p[1] for p in pigs) / len(pigs))
     far = farthest_reachable(planner, sling, centroid)
-    if far is None or not pulling_left(far[1]):
+    if far is None:
         return None
-    return far[0], pulling_left(far[1]), False
+    releases = [r for r in far[1] if shootable(sling, r)]
+    return (far[0], releases, False) if releases else None
 
 
 def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:

@@ -115,11 +115,7 @@ class BirdsGame:
             return f"the state is {state.name}, not PLAYING"
         if self._loaded.shot_in_progress:
             return "a shot is still in flight"
-        if fx > 600 or fx + dx > 600:
-            return f"fx = {fx}, fx + dx = {fx + dx}: both must be <= 600"
-        if fy < 100 or fy + dy < 100:
-            return f"fy = {fy}, fy + dy = {fy + dy}: both must be >= 100"
-        return None
+        return p.shot_out_of_bounds(fx, fy, dx, dy)
 
     def shoot(
         self, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, safe: bool, done: Callable[[ShotResult], None]

@@ -150,6 +150,24 @@ def set_speed(speed: int) -> bytes:
     return bytes([Msg.SET_SPEED]) + i32(speed)
 
 
+SHOT_X_MAX = 600  # fx and fx + dx at most this, screenshot px (the 2014 ABServer's bounds)
+SHOT_Y_MIN = 100  # fy and fy + dy at least this
+
+
+def shot_out_of_bounds(fx: int, fy: int, dx: int, dy: int) -> str | None:
+    """Why a shot's press or release point lies outside the 2014 ABServer's bounds
+    (docs/protocol.md, section 7), or None when both are inside.
+
+    >>> shot_out_of_bounds(119, 389, -480, -308)
+    'fy = 389, fy + dy = 81: both must be >= 100'
+    """
+    if fx > SHOT_X_MAX or fx + dx > SHOT_X_MAX:
+        return f"fx = {fx}, fx + dx = {fx + dx}: both must be <= {SHOT_X_MAX}"
+    if fy < SHOT_Y_MIN or fy + dy < SHOT_Y_MIN:
+        return f"fy = {fy}, fy + dy = {fy + dy}: both must be >= {SHOT_Y_MIN}"
+    return None
+
+
 def polar_to_drag(r: int, theta_hundredths: int) -> tuple[int, int]:
     """The original's polar shot: dx = -(int)(r cos theta), dy = (int)(r sin theta),
     keeping theta's hundredths (the 2014 server truncated to whole degrees)."""

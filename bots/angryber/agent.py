@@ -60,7 +60,7 @@ from arena.bots.angryber.feasibility import Target, feasible_targets, other_traj
 from arena.bots.angryber.features import VARIANTS, features, variant_features
 from arena.bots.angryber.tap import tap_time
 from arena.bots.angryber.tree import SceneTree, build_tree
-from arena.bots.planner import Release, TrajectoryPlanner, pulling_left, reachable_aim
+from arena.bots.planner import Release, TrajectoryPlanner, reachable_aim, shootable
 from arena.vision.scene import Point, Scene, Sling
 
 DEFAULT_BIRD = "red"  # a sling bird of no known colour is planned for as a red one
@@ -202,9 +202,11 @@ class AngryBER:
         ax, ay = target.aim
         dx, dy = (self.rng.uniform(-RETRY_JITTER_PX, RETRY_JITTER_PX) for _ in range(2))
         aim = (min(max(ax + dx, x0), x1), ay if target.egg else min(max(ay + dy, y0), y1))  # an egg drops from ay
-        releases = pulling_left(self.planner.release_points(sling, aim))
+        releases = self.planner.release_points(sling, aim)
         k = 1 if target.trajectory == "high" else 0
-        return (aim, releases[k]) if len(releases) > k else (target.aim, target.release)
+        if len(releases) > k and shootable(sling, releases[k]):
+            return aim, releases[k]
+        return target.aim, target.release
 
     def observe(self, outcome: Outcome) -> None:
         """Eqs. 7.3.14-7.3.15: the chosen regressor learns the shot's score."""

@@ -41,7 +41,7 @@ from functools import partial
 import numpy as np
 
 from arena.bots.angryber.tree import Node, SceneTree
-from arena.bots.planner import Hit, Release, TrajectoryPlanner
+from arena.bots.planner import Hit, Release, TrajectoryPlanner, shootable
 from arena.vision.scene import Point, Scene, SceneObject, Shape, Sling
 
 ROLLING_LIMIT = ("pig", "rolling_stone", "rolling_wood")  # nothing right of the rightmost of these
@@ -135,7 +135,7 @@ def _direct_target(
         for i, aim in enumerate(aims):
             if i not in releases:
                 releases[i] = planner.release_points(_sling(scene), aim)
-            if len(releases[i]) <= k:
+            if len(releases[i]) <= k or not shootable(_sling(scene), releases[i][k]):
                 continue
             if _reaches(planner, scene, releases[i][k], node, obstacles, r):
                 return Target(node, releases[i][k], kind, aim)
@@ -189,6 +189,8 @@ def _egg_target(
     if not _egg_lands_on(node, obstacles, drop):
         return None
     for kind, release in zip(("low", "high"), planner.release_points(_sling(scene), drop)):
+        if not shootable(_sling(scene), release):
+            continue
         hit = _first_hit(planner, scene, release, _on_the_way(planner, scene, release, obstacles, x, r), r, until=x)
         if hit is None or hit.point[0] >= x:
             return Target(node, release, kind, drop, egg=True)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from arena.bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner
+from arena.bots.planner import HIGHEST, SPEED_FACTOR, TrajectoryPlanner, reachable_aim, shootable
 from arena.sim.birds import Shot, World, bundled_levels, load
 from arena.sim.birds.render import screenshot
 from arena.vision import segment
@@ -252,3 +252,18 @@ def test_refit_from_the_trajectory_dots_vision_sees():
     assert wrong.refit(sling, wrong.release(sling, *r.drag), dots).speed_factor == pytest.approx(
         SPEED_FACTOR, abs=0.004
     )
+
+
+def test_only_releases_the_server_accepts_are_shootable():
+    """The 2014 server refuses a release point above y = 100 or right of x = 600 (docs/protocol.md,
+    section 7): from the reference point (119, 389) a drag of dy < -289 px is refused."""
+    planner = TrajectoryPlanner()
+    assert shootable(SLING, planner.release(SLING, -480, 308))
+    assert not shootable(SLING, planner.release(SLING, -480, -308))  # 389 - 308 = 81 < 100
+    assert shootable(SLING, planner.release(SLING, -480, -289))  # 389 - 289 = 100
+    assert not shootable(SLING, planner.release(SLING, 30, 100))  # pulls right
+    below = (RX + 25, RY + 60)  # close and below the sling: its low release drags up, out of bounds
+    releases = planner.release_points(SLING, below)
+    assert releases and not shootable(SLING, releases[0])
+    found = reachable_aim(planner, SLING, [below], [below])
+    assert found is None or all(shootable(SLING, r) for r in found[1])
