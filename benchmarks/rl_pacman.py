@@ -34,7 +34,7 @@ def percentiles(ms: list[float]) -> dict:
 def training(n1: int, n2: int) -> dict:
     agent = RLPacman(seed=0, learning=True)
     t0 = time.perf_counter()
-    p1, p2 = train(agent, bundled_mazes("arena")[0], n1, n2, seed=0)
+    p1, p2 = train(agent, bundled_mazes("arcade")[0], n1, n2, seed=0)
     wall = time.perf_counter() - t0
     steps = sum(e.steps for e in p1 + p2)
     return {
@@ -48,7 +48,7 @@ def training(n1: int, n2: int) -> dict:
 def engine_decisions(episodes: int = 30, agent=None) -> dict:
     agent, observer, ms = agent or RLPacman.load(shipped_model()), GameObserver(), []
     for k in range(episodes):
-        game = single_life_game(bundled_mazes("arena")[k % 3], k)
+        game = single_life_game(bundled_mazes("arcade")[k % 3], k)
         while not game.game_over and game.level == 0:
             observation = observer(game)
             t0 = time.perf_counter()
@@ -59,7 +59,7 @@ def engine_decisions(episodes: int = 30, agent=None) -> dict:
 
 
 def socket_decisions(games: int = 3) -> dict:
-    server = PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0))
+    server = PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arcade"), port=0))
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
     try:
         host, port = server.server_address[:2]

@@ -38,7 +38,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="end a full game after N ticks (a strong agent's game can last for ever)",
     )
     r.add_argument(
-        "--mazes", choices=tuple(MAZE_SETS), default="arena", help="the maze set played (docs/pacman.md, section 5)"
+        "--mazes", choices=tuple(MAZE_SETS), default="arcade", help="the maze set played (docs/pacman.md, section 5)"
     )
     add_seed(r)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")

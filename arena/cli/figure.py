@@ -23,8 +23,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.add_argument("-o", "--out", required=True, metavar="FILE", help="the chart to write (.png, .svg or .pdf)")
     r.add_argument(
         "--maze",
-        default="arena:pink",
-        help="maze file or bundled maze (default: our own pink, docs/pacman.md section 5)",
+        default="arcade:pink",
+        help="maze file or bundled maze (default: the arcade's pink; arena:pink is our own, docs/pacman.md section 5)",
     )
     r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
     r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")

@@ -91,8 +91,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def _phases(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--maze",
-        default="arena:pink",
-        help="maze file or bundled maze (default: our own pink, docs/pacman.md section 5)",
+        default="arcade:pink",
+        help="maze file or bundled maze (default: the arcade's pink; arena:pink is our own, docs/pacman.md section 5)",
     )
     p.add_argument("--episodes-phase1", type=int, default=1000, metavar="N", help="episodes without ghosts")
     p.add_argument("--episodes-phase2", type=int, default=800, metavar="M", help="episodes with ghosts")

@@ -205,12 +205,22 @@ class EpisodeSummary:
 
 @dataclass(frozen=True)
 class GameSummary:
-    """One row of Table 6.4."""
+    """One row of Table 6.4 (std = population standard deviation of the scores)."""
 
     maze: str
     games: int
     average: float
     max: int
+    std: float
+
+
+# The thesis' own rows (Tables 6.3 and 6.4, 100 episodes and 50 games a maze), printed beside ours.
+THESIS_6_3 = {
+    "pink": EpisodeSummary("pink", 100, 80, 24, 40, 348.7, 153, 2292.3, 977),
+    "light-blue": EpisodeSummary("light-blue", 100, 70, 24, 33, 319.4, 143, 2538.4, 1045),
+    "orange": EpisodeSummary("orange", 100, 80, 20, 25, 360.8, 155, 2515.7, 1011),
+}
+THESIS_6_4 = {"pink": (9665, 20860), "light-blue": (12753, 38840), "orange": (11587, 27620)}
 
 
 def table_6_3(
@@ -249,13 +259,14 @@ def table_6_4(
             game = full_game(mazes, i, game_seed)
             scores.append(run_episode(agent, game, one_level=False, max_ticks=max_ticks, observer=observer).score)
             played()
-        out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores)))
+        out.append(GameSummary(mazes[i].name, games, statistics.fmean(scores), max(scores), statistics.pstdev(scores)))
     return out
 
 
 def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary], seed: int = 0) -> str:
     """Both tables in the thesis' layout, each title with the ``seed`` they were played with
-    (a table without rows is left out)."""
+    (a table without rows is left out); below a row of a maze the thesis played, its own
+    numbers (``THESIS_6_3``, ``THESIS_6_4``)."""
     lines: list[str] = []
     if t63:
         lines += [
@@ -265,18 +276,23 @@ def markdown(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary], seed: in
             "|---|---|---|---|---|",
         ]
         for r in t63:
-            lines.append(
-                f"| {r.maze} | {r.completion:.0f}% (±{r.completion_std:.0f}) | {r.wins:.0f}% | "
-                f"{r.steps:.1f} (±{r.steps_std:.0f}) | {r.score:.1f} (±{r.score_std:.0f}) |"
-            )
+            for name, row in ((r.maze, r), ("(thesis)", THESIS_6_3.get(r.maze))):
+                if row is not None:
+                    lines.append(
+                        f"| {name} | {row.completion:.0f}% (±{row.completion_std:.0f}) | {row.wins:.0f}% | "
+                        f"{row.steps:.1f} (±{row.steps_std:.0f}) | {row.score:.1f} (±{row.score_std:.0f}) |"
+                    )
     if t64:
         lines += ([""] if lines else []) + [
             f"Table 6.4: game score ({t64[0].games} full games per maze, seed {seed})",
             "",
-            "| Maze | Average score | Max score |",
-            "|---|---|---|",
+            "| Maze | Average score | Std | Max score |",
+            "|---|---|---|---|",
         ]
-        lines += [f"| {r.maze} | {r.average:.0f} | {r.max} |" for r in t64]
+        for g in t64:
+            lines.append(f"| {g.maze} | {g.average:.0f} | {g.std:.0f} | {g.max} |")
+            if g.maze in THESIS_6_4:
+                lines.append("| (thesis) | {} | | {} |".format(*THESIS_6_4[g.maze]))
     return "\n".join(lines) + "\n"
 
 
@@ -313,7 +329,7 @@ def csv_rows(t63: Sequence[EpisodeSummary], t64: Sequence[GameSummary]) -> list[
             ]
         )
     for g in t64:
-        rows.append(["6.4", g.maze, g.games, "", "", "", "", "", round(g.average, 2), "", g.max])
+        rows.append(["6.4", g.maze, g.games, "", "", "", "", "", round(g.average, 2), round(g.std, 2), g.max])
     return rows
 
 
@@ -322,6 +338,8 @@ __all__ = [
     "EpisodeSummary",
     "GameObserver",
     "GameSummary",
+    "THESIS_6_3",
+    "THESIS_6_4",
     "csv_rows",
     "episode_seeds",
     "evaluate_episodes",

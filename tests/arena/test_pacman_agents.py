@@ -26,8 +26,8 @@ def mazes():
 
 @pytest.fixture(scope="module")
 def thesis_mazes():
-    """The figures' mazes: our own set, on which Figures 6.5 and 6.6 are measured (docs/pacman.md, section 5)."""
-    return bundled_mazes("arena")
+    """The figures' mazes: the arcade's set, on which Figures 6.5 and 6.6 are measured (docs/pacman.md, section 5)."""
+    return bundled_mazes("arcade")
 
 
 def test_mcts_plays_an_episode_deterministically(mazes):

@@ -17,6 +17,7 @@ from arena.pacman.episodes import (
     Episode,
     EpisodeSummary,
     GameObserver,
+    GameSummary,
     csv_rows,
     episode_seeds,
     evaluate_episodes,
@@ -33,8 +34,8 @@ from arena.sim.pacman import bundled_maze_paths, bundled_mazes
 
 @pytest.fixture(scope="module")
 def mazes():
-    """RL-PacMan's mazes: our own set, on which the thesis experiments are measured (docs/pacman.md, section 5)."""
-    return bundled_mazes("arena")
+    """RL-PacMan's mazes: the arcade's set, on which the thesis experiments are measured (docs/pacman.md, section 5)."""
+    return bundled_mazes("arcade")
 
 
 def test_summary_statistics_by_hand():
@@ -47,6 +48,19 @@ def test_summary_statistics_by_hand():
     assert text.startswith("Table 6.3: testing performance (2 single-life episodes per maze, seed 7)")
     assert "Table 6.4" not in text  # no games, no table
     assert csv_rows([s], [])[1] == ["6.3", "pink", 2, 75.0, 25.0, 50.0, 200.0, 100.0, 2000.0, 1000.0, ""]
+
+
+def test_the_tables_print_the_thesis_rows_beside_ours():
+    t63 = [EpisodeSummary.of("light-blue", [Episode(100, 1000, 1.0, True, 1)])]
+    t64 = [GameSummary("orange", 2, 3000.0, 4000, 1000.0), GameSummary("dark-blue", 1, 5.0, 5, 0.0)]
+    lines = markdown(t63, t64).splitlines()
+    # Table 6.3's light blue and Table 6.4's orange as the thesis prints them
+    assert lines[lines.index("| light-blue | 100% (±0) | 100% | 100.0 (±0) | 1000.0 (±0) |") + 1] == (
+        "| (thesis) | 70% (±24) | 33% | 319.4 (±143) | 2538.4 (±1045) |"
+    )
+    assert lines[lines.index("| orange | 3000 | 1000 | 4000 |") + 1] == "| (thesis) | 11587 | | 27620 |"
+    assert lines[-1] == "| dark-blue | 5 | 0 | 5 |"  # a maze the thesis did not play: no row of its own
+    assert csv_rows([], t64)[1] == ["6.4", "orange", 2, "", "", "", "", "", 3000.0, 1000.0, 4000]
 
 
 class FollowTarget:
@@ -173,7 +187,7 @@ def test_train_keeps_the_angryber_variants():
 
 def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
     """Only the protocol, yet the same game as greedy play on the engine with the same seed."""
-    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, seed=40)))
+    host, port = serving(PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arcade"), port=0, seed=40)))
     (remote,) = play_games(RLPacman.load(shipped_model(), seed=5), host, port, games=1, max_ticks=400)
     from arena.sim.pacman.engine import Game
 
@@ -184,7 +198,7 @@ def test_lock_step_play_through_the_socket_is_the_engines_game(serving, mazes):
 
 def test_real_time_play_decides_within_the_tick(serving):
     host, port = serving(
-        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, realtime=True, tick_ms=20))
+        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arcade"), port=0, realtime=True, tick_ms=20))
     )
     (r,) = play_games(
         RLPacman.load(shipped_model()), host, port, games=1, realtime=True, max_ticks=40, tick_seconds=0.02
@@ -196,7 +210,7 @@ def test_real_time_play_decides_within_the_tick(serving):
 def test_play_stops_cleanly_when_the_rounds_time_is_up(serving):
     """A 0.6 s round in real time: the game in play ends there with what it scored so far."""
     host, port = serving(
-        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arena"), port=0, realtime=True, time_limit=0.01))
+        PacmanServer(PacmanConfig(mazes=bundled_maze_paths("arcade"), port=0, realtime=True, time_limit=0.01))
     )
     results = play_games(RLPacman.load(shipped_model()), host, port, games=3, realtime=True)
     assert len(results) == 1 and results[0].time_up
