@@ -7,11 +7,15 @@ from __future__ import annotations
 
 import argparse
 import csv
+import statistics
 import sys
 import time
 from pathlib import Path
 
 from arena.agents import AGENTS
+from arena.bots.pacman.contract import Agent, Decision, Observation, Outcome
+from arena.bots.pacman.ensemble import TacticEnsemble
+from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
 from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
 from arena.progress import Tally
@@ -28,6 +32,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.add_argument("--agent", choices=PACMAN_AGENTS, default="rl-pacman", help="the agent (docs/pacman.md)")
     r.add_argument("--model", metavar="FILE", help="RL-PacMan's Q-table (default: the one that ships)")
     r.add_argument("--ensemble", metavar="FILE", help="the ensemble file (default: the one that ships)")
+    r.add_argument(
+        "--members",
+        nargs="+",
+        choices=tuple(TACTICS),
+        metavar="TACTIC",
+        help="ensemble: play only these members of the file (one: that tactic's table alone)",
+    )
     r.add_argument("--episodes", type=int, default=100, help="single-life episodes per maze (Table 6.3)")
     r.add_argument("--games", type=int, default=50, help="full games per maze (Table 6.4)")
     r.add_argument(
@@ -48,14 +59,36 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.set_defaults(run=run)
 
 
+class Timed:
+    """An agent whose decisions are timed (ms, into ``ms``); otherwise the agent itself."""
+
+    def __init__(self, agent: Agent, ms: list[float]):
+        self.agent, self.ms, self.name = agent, ms, agent.name
+
+    def level_started(self, level: int) -> None:
+        self.agent.level_started(level)
+
+    def act(self, observation: Observation) -> Decision | None:
+        t0 = time.perf_counter()
+        decision = self.agent.act(observation)
+        self.ms.append(1000 * (time.perf_counter() - t0))
+        return decision
+
+    def observe(self, outcome: Outcome) -> None:
+        self.agent.observe(outcome)
+
+
 def run(args: argparse.Namespace) -> int:
-    spec = AGENTS[args.agent]
+    spec, ms = AGENTS[args.agent], []
     model = args.ensemble if args.agent == "ensemble" else args.model
     if args.agent == "ensemble":  # one ensemble for every row: its bandit goes on learning from row to row
         ensemble = spec.make(args.seed, model)
-        agent_for = lambda: ensemble  # noqa: E731
+        if args.members:
+            ensemble = TacticEnsemble([m for m in ensemble.members if m.tactic.name in args.members])
+        timed = Timed(ensemble, ms)
+        agent_for = lambda: timed  # noqa: E731
     else:  # a fresh agent for every row
-        agent_for = lambda: spec.make(args.seed, model, **mcts_options(args))  # noqa: E731
+        agent_for = lambda: Timed(spec.make(args.seed, model, **mcts_options(args)), ms)  # noqa: E731
     mazes = bundled_mazes(args.mazes)
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
@@ -69,7 +102,11 @@ def run(args: argparse.Namespace) -> int:
             t64 = table_6_4(agent_for, mazes, rows, args.games, args.seed, args.max_ticks, tell)
     text = markdown(t63, t64, args.seed)
     print(text, end="")
-    print(f"({args.agent} {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+    print(
+        f"({args.agent} {time.perf_counter() - t0:.1f} s; {len(ms)} decisions: median "
+        f"{statistics.median(ms) if ms else 0:.3f} ms, max {max(ms, default=0):.3f} ms)",
+        file=sys.stderr,
+    )
     if args.agent == "ensemble":
         print(
             "ensemble lives per tactic: "
