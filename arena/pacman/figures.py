@@ -6,10 +6,11 @@
   such an episode counts 1000. The thesis starts from an arbitrary Q0 and explores
   epsilon-greedily; so does the figure by default (Q0 = 0, ``prior`` 0, epsilon 0.05):
   with the shipped agent's s5 prior and epsilon 0 there is nothing to learn without
-  ghosts (she follows s5 from the first episode, 301 steps on pink, in every run alike).
+  ghosts (she follows s5 from the first episode, 257 steps on the arcade's pink, 301 on
+  our own, in every run alike).
 
-  Measured (20 runs, 500 episodes, 3047 s): lambda = 0 and 0.2 find the s5 walk within
-  five episodes, lose it after 70-100, and relearn it only slowly (694 and 563 steps at
+  Measured on our own pink (``arena:pink``; 20 runs, 500 episodes, 3047 s): lambda = 0
+  and 0.2 find the s5 walk within five episodes, lose it after 70-100, and relearn it only slowly (694 and 563 steps at
   episode 500); lambda = 0.8 stays at the limit for about 100 episodes, then settles by
   episode 220 at about 330 steps (exploration included) and stays there. The thesis'
   choice of lambda = 0.8 holds; its "faster" does not. The loss: SARSA learns the value
