@@ -126,3 +126,13 @@ def test_figure_and_eval_commands(tmp_path, capsys):
     assert main(["eval", "rl-pacman", "--agent", "mcts", "--iterations", "4", "--episodes", "1", "--games", "0"]) == 0
     out, err = capsys.readouterr()
     assert "| orange |" in out and "Table 6.3:  67%|" in err and "Table 6.4" not in err  # one episode a maze
+
+
+def test_eval_plays_one_member_of_the_ensemble_and_times_its_decisions(capsys):
+    argv = ["eval", "rl-pacman", "--agent", "ensemble", "--members", "greedy", "--episodes", "1", "--games", "0"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert "| (thesis) | 70% (±24) | 33% | 319.4 (±143) | 2538.4 (±1045) |" in out  # light blue's row in the thesis
+    # one single life on each of the three mazes, each played by the one member
+    assert "ensemble lives per tactic: greedy 3 (" in err and "thesis" not in err.split("lives per tactic")[1]
+    assert " decisions: median " in err
