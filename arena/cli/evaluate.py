@@ -79,7 +79,8 @@ class Timed:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec, ms = AGENTS[args.agent], []
+    spec = AGENTS[args.agent]
+    ms: list[float] = []  # every decision's time
     model = args.ensemble if args.agent == "ensemble" else args.model
     if args.agent == "ensemble":  # one ensemble for every row: its bandit goes on learning from row to row
         ensemble = spec.make(args.seed, model)

@@ -9,10 +9,11 @@
   ghosts (she follows s5 from the first episode, 257 steps on the arcade's pink, 301 on
   our own, in every run alike).
 
-  Measured on our own pink (``arena:pink``; 20 runs, 500 episodes, 3047 s): lambda = 0
-  and 0.2 find the s5 walk within five episodes, lose it after 70-100, and relearn it only slowly (694 and 563 steps at
-  episode 500); lambda = 0.8 stays at the limit for about 100 episodes, then settles by
-  episode 220 at about 330 steps (exploration included) and stays there. The thesis'
+  Measured on the arcade's pink (20 runs, 500 episodes, 634 s): lambda = 0 and 0.2 find
+  the s5 walk within a few episodes, lose it after 90-100, and relearn it only slowly (685
+  and 468 steps over the last ten); lambda = 0.8 stays at the limit for about 80 episodes,
+  then settles by episode 170 at about 270 steps (exploration included) and stays there
+  (on our own pink, ``arena:pink``: the same shape, 694, 563 and 330 steps). The thesis'
   choice of lambda = 0.8 holds; its "faster" does not. The loss: SARSA learns the value
   of the epsilon-greedy policy itself, and with epsilon 0.05 it walks into a wall (-100)
   every forty steps or so, so every value falls for hundreds of episodes from Q0 = 0.

@@ -95,9 +95,9 @@ def test_fig_6_5_curves(thesis_mazes):
 
 @pytest.mark.slow
 def test_fig_6_5_steps_fall_as_lambda_08_learns(thesis_mazes):
-    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes and settles by
-    # episode 220 (docs/pacman.md, section 8): at 150 episodes the runs are still falling.
-    # Settled, a clear takes the thesis' 260 steps or so, plus epsilon's detours (330 measured).
+    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes, then falls
+    # (docs/pacman.md, section 8). Settled, a clear takes the thesis' 260 steps or so (the
+    # arcade's pink has its 220 pills), plus epsilon's detours.
     (c8,) = fig_6_5_curves(thesis_mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
     assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
 
