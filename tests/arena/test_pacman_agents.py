@@ -26,8 +26,8 @@ def mazes():
 
 @pytest.fixture(scope="module")
 def thesis_mazes():
-    """The figures' mazes: our own set, on which Figures 6.5 and 6.6 are measured (docs/pacman.md, section 5)."""
-    return bundled_mazes("arena")
+    """The figures' mazes: the arcade's set, on which Figures 6.5 and 6.6 are measured (docs/pacman.md, section 5)."""
+    return bundled_mazes("arcade")
 
 
 def test_mcts_plays_an_episode_deterministically(mazes):
@@ -95,9 +95,9 @@ def test_fig_6_5_curves(thesis_mazes):
 
 @pytest.mark.slow
 def test_fig_6_5_steps_fall_as_lambda_08_learns(thesis_mazes):
-    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes and settles by
-    # episode 220 (docs/pacman.md, section 8): at 150 episodes the runs are still falling.
-    # Settled, a clear takes the thesis' 260 steps or so, plus epsilon's detours (330 measured).
+    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes, then falls
+    # (docs/pacman.md, section 8). Settled, a clear takes the thesis' 260 steps or so (the
+    # arcade's pink has its 220 pills), plus epsilon's detours.
     (c8,) = fig_6_5_curves(thesis_mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
     assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
 
@@ -126,3 +126,13 @@ def test_figure_and_eval_commands(tmp_path, capsys):
     assert main(["eval", "rl-pacman", "--agent", "mcts", "--iterations", "4", "--episodes", "1", "--games", "0"]) == 0
     out, err = capsys.readouterr()
     assert "| orange |" in out and "Table 6.3:  67%|" in err and "Table 6.4" not in err  # one episode a maze
+
+
+def test_eval_plays_one_member_of_the_ensemble_and_times_its_decisions(capsys):
+    argv = ["eval", "rl-pacman", "--agent", "ensemble", "--members", "greedy", "--episodes", "1", "--games", "0"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert "| (thesis) | 70% (±24) | 33% | 319.4 (±143) | 2538.4 (±1045) |" in out  # light blue's row in the thesis
+    # one single life on each of the three mazes, each played by the one member
+    assert "ensemble lives per tactic: greedy 3 (" in err and "thesis" not in err.split("lives per tactic")[1]
+    assert " decisions: median " in err
