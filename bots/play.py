@@ -166,11 +166,18 @@ class _Player:
             result.attempts += 1
             if result.attempts > 1 and not client.restart_level():
                 raise _Stop(f"the server refused to restart level {level}")
-            self.agent.level_started(level)
-            state, score = self.attempt(result, spent)
-            if state is GameState.WON:
-                result.won, result.best_score = True, max(result.best_score, score)
-            self.say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
+            self.play_attempt(result, spent)
+
+    def play_attempt(self, result: LevelResult, spent: Callable[[], bool]) -> tuple[bool, int]:
+        """The attempt ``result.attempts`` at the loaded level: the agent told, played (:meth:`attempt`),
+        the result's win and best score kept; whether it was won, and its score."""
+        self.agent.level_started(result.level)
+        state, score = self.attempt(result, spent)
+        won = state is GameState.WON
+        if won:
+            result.won, result.best_score = True, max(result.best_score, score)
+        self.say(f"level {result.level} attempt {result.attempts}: {state.name}, score {score}")
+        return won, score
 
     def round(
         self,
@@ -182,39 +189,24 @@ class _Player:
     ) -> None:
         """A competition round of ``seconds`` on ``clock``: attempt after attempt at the level
         ``selection`` picks, until it picks none or the time is spent; a result per level begun."""
+        client, current, end = self.client, None, clock() + seconds
+        by_level: dict[int, LevelResult] = {}
         try:
-            self._round(results, selection, clock, clock() + seconds, tell)
+            while (level := selection.next_level(end - clock())) is not None:
+                result = by_level.get(level)
+                if result is None:
+                    result = by_level[level] = LevelResult(level)
+                    results.append(result)
+                    tell(len(results), len(selection.books))
+                if not (client.restart_level() if level == current else client.load_level(level)):
+                    raise _Stop(f"the server refused to {'restart' if level == current else 'load'} level {level}")
+                current = level
+                start, shots = clock(), result.shots
+                result.attempts += 1
+                won, score = self.play_attempt(result, lambda: clock() >= end)
+                selection.attempted(level, won, score, result.shots - shots, clock() - start)
         finally:  # also when the server says the time is up
             results.sort(key=lambda r: r.level)
-
-    def _round(
-        self,
-        results: list[LevelResult],
-        selection: LevelSelection,
-        clock: Callable[[], float],
-        end: float,
-        tell: Callable[[int, int], None],
-    ) -> None:
-        client, current = self.client, None
-        by_level: dict[int, LevelResult] = {}
-        while (level := selection.next_level(end - clock())) is not None:
-            result = by_level.get(level)
-            if result is None:
-                result = by_level[level] = LevelResult(level)
-                results.append(result)
-                tell(len(results), len(selection.books))
-            if not (client.restart_level() if level == current else client.load_level(level)):
-                raise _Stop(f"the server refused to {'restart' if level == current else 'load'} level {level}")
-            current = level
-            start, shots = clock(), result.shots
-            result.attempts += 1
-            self.agent.level_started(level)
-            state, score = self.attempt(result, lambda: clock() >= end)
-            won = state is GameState.WON
-            if won:
-                result.won, result.best_score = True, max(result.best_score, score)
-            selection.attempted(level, won, score, result.shots - shots, clock() - start)
-            self.say(f"level {level} attempt {result.attempts}: {state.name}, score {score}")
 
     def attempt(self, result: LevelResult, spent: Callable[[], bool]) -> tuple[GameState, int]:
         """One attempt at the level, to WON, LOST, a stall or the level's budget spent;
