@@ -49,11 +49,14 @@ class LevelBook:
     level: int
     attempts: int = 0
     best: int = 0  # the best winning score (0: never won)
-    won: bool = False
     best_shots: int = 0  # the shots of the attempt that set the best
     failures: int = 0  # attempts since the best was set (all of them while unsolved)
     seconds: float = 0.0  # simulated seconds of all its attempts
     stalls: int = 0  # attempts without a shot
+
+    @property
+    def won(self) -> bool:
+        return self.best > 0  # every win scores (5000 a pig, docs/level-format.md)
 
     @property
     def attempt_seconds(self) -> float:
@@ -84,7 +87,7 @@ class LevelSelection:
         book.seconds += seconds
         book.stalls += shots == 0
         if won and score > book.best:
-            book.won, book.best, book.best_shots, book.failures = True, score, shots, 0
+            book.best, book.best_shots, book.failures = score, shots, 0
         else:
             book.failures += 1
 
