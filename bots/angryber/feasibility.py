@@ -129,13 +129,14 @@ def _direct_target(
     """The node's first aim point and trajectory (in the order ``kinds``) that reaches it."""
     x0, y0, x1, y1 = node.extent
     aims = [node.centre] + ([(x0 + (x1 - x0) / 4, (y0 + y1) / 2)] if x1 - x0 > y1 - y0 else [])
+    sling = _sling(scene)
     releases: dict[int, list[Release]] = {}
     for kind in kinds:
         k = ("low", "high").index(kind)
         for i, aim in enumerate(aims):
             if i not in releases:
-                releases[i] = planner.release_points(_sling(scene), aim)
-            if len(releases[i]) <= k or not shootable(_sling(scene), releases[i][k]):
+                releases[i] = planner.release_points(sling, aim)
+            if len(releases[i]) <= k or not shootable(sling, releases[i][k]):
                 continue
             if _reaches(planner, scene, releases[i][k], node, obstacles, r):
                 return Target(node, releases[i][k], kind, aim)
@@ -188,8 +189,9 @@ def _egg_target(
     drop = (x, node.extent[1] - EGG_DROP_RADII * max(r, 1.0))
     if not _egg_lands_on(node, obstacles, drop):
         return None
-    for kind, release in zip(("low", "high"), planner.release_points(_sling(scene), drop)):
-        if not shootable(_sling(scene), release):
+    sling = _sling(scene)
+    for kind, release in zip(("low", "high"), planner.release_points(sling, drop)):
+        if not shootable(sling, release):
             continue
         hit = _first_hit(planner, scene, release, _on_the_way(planner, scene, release, obstacles, x, r), r, until=x)
         if hit is None or hit.point[0] >= x:
