@@ -77,11 +77,6 @@ def generated_levels(seeds: range, folder: Path, difficulties: tuple[int, ...] =
     return paths
 
 
-def held_out_levels(folder: Path) -> list[Path]:
-    """The held-out test set: the generated levels of ``HELD_OUT_SEEDS``, in ``folder``."""
-    return generated_levels(HELD_OUT_SEEDS, folder)
-
-
 def training_seeds(text: str) -> range:
     """The seeds of ``generated:A-B``; a ValueError if they reach into the held-out set."""
     seeds = parse_seed_range(text.removeprefix(GENERATED))
