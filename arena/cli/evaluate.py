@@ -13,11 +13,10 @@ import time
 from pathlib import Path
 
 from arena.agents import AGENTS
-from arena.bots.pacman.contract import Agent, Decision, Observation, Outcome
 from arena.bots.pacman.ensemble import TacticEnsemble
 from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
-from arena.pacman.episodes import FULL_GAME_TICKS, csv_rows, markdown, table_6_3, table_6_4
+from arena.pacman.episodes import FULL_GAME_TICKS, TimedAgent, csv_rows, markdown, table_6_3, table_6_4
 from arena.progress import Tally
 from arena.sim.pacman import MAZE_SETS, bundled_mazes
 
@@ -59,25 +58,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.set_defaults(run=run)
 
 
-class Timed:
-    """An agent whose decisions are timed (ms, into ``ms``); otherwise the agent itself."""
-
-    def __init__(self, agent: Agent, ms: list[float]):
-        self.agent, self.ms, self.name = agent, ms, agent.name
-
-    def level_started(self, level: int) -> None:
-        self.agent.level_started(level)
-
-    def act(self, observation: Observation) -> Decision | None:
-        t0 = time.perf_counter()
-        decision = self.agent.act(observation)
-        self.ms.append(1000 * (time.perf_counter() - t0))
-        return decision
-
-    def observe(self, outcome: Outcome) -> None:
-        self.agent.observe(outcome)
-
-
 def run(args: argparse.Namespace) -> int:
     spec = AGENTS[args.agent]
     ms: list[float] = []  # every decision's time
@@ -86,10 +66,10 @@ def run(args: argparse.Namespace) -> int:
         ensemble = spec.make(args.seed, model)
         if args.members:
             ensemble = TacticEnsemble([m for m in ensemble.members if m.tactic.name in args.members])
-        timed = Timed(ensemble, ms)
+        timed = TimedAgent(ensemble, ms)
         agent_for = lambda: timed  # noqa: E731
     else:  # a fresh agent for every row
-        agent_for = lambda: Timed(spec.make(args.seed, model, **mcts_options(args)), ms)  # noqa: E731
+        agent_for = lambda: TimedAgent(spec.make(args.seed, model, **mcts_options(args)), ms)  # noqa: E731
     mazes = bundled_mazes(args.mazes)
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]

@@ -24,6 +24,7 @@ same episodes (docs/pacman.md, section 7).
 from __future__ import annotations
 
 import statistics
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -31,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from arena.bots.pacman.agent import RLPacman
-from arena.bots.pacman.contract import Agent, Observation, Outcome
+from arena.bots.pacman.contract import Agent, Decision, Observation, Outcome
 from arena.bots.pacman.graph import MazeGraph, maze_graph
 from arena.bots.pacman.state import Ghost, View
 from arena.progress import counter
@@ -40,6 +41,25 @@ from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL
 
 NEVER = 10**9  # lair time of ghosts kept out of phase 1
 TRAINING, TABLE_6_3, TABLE_6_4, GAMES = range(4)  # the streams of episode seeds under one seed
+
+
+class TimedAgent:
+    """An agent whose decisions are timed (ms, into ``ms``); otherwise the agent itself."""
+
+    def __init__(self, agent: Agent, ms: list[float]):
+        self.agent, self.ms, self.name = agent, ms, agent.name
+
+    def level_started(self, level: int) -> None:
+        self.agent.level_started(level)
+
+    def act(self, observation: Observation) -> Decision | None:
+        t0 = time.perf_counter()
+        decision = self.agent.act(observation)
+        self.ms.append(1000 * (time.perf_counter() - t0))
+        return decision
+
+    def observe(self, outcome: Outcome) -> None:
+        self.agent.observe(outcome)
 
 
 def episode_seeds(seed: int, n: int, *stream: int) -> list[int]:
