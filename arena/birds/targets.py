@@ -160,13 +160,13 @@ def checks(
     if competition:
         for pack in episodes:
             others = [b for b in scores.bots if b != A2]
-            first = [b for b in others if scores.total(b, [pack]) >= scores.total(A2, [pack])]
+            level_or_ahead = [b for b in others if scores.total(b, [pack]) >= scores.total(A2, [pack])]
             out.append(
                 Check(
                     f"{pack} round: AngryBER2's sum of best scores above every other bot's",
                     f"{scores.total(A2, [pack]):.0f} vs "
                     + ", ".join(f"{b} {scores.total(b, [pack]):.0f}" for b in others),
-                    not first,
+                    not level_or_ahead,
                 )
             )
     if held_out is not None:
