@@ -169,8 +169,8 @@ class Connection(RecordedConnection):
             reply = p.TIME_UP if self.time_up() else self.dispatch(row, fields)
             try:
                 sock.sendall(reply)
-            except OSError as e:
-                log.warning("%s: gone before the reply to %s: %s", self.who, _name(msg), e)
+            except OSError as e:  # the client's choice (or its kill at the round's end), not a fault
+                log.info("%s: gone before the reply to %s: %s", self.who, _name(msg), e)
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
 

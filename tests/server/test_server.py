@@ -1,6 +1,7 @@
 """The Angry Birds server over real sockets on 127.0.0.1, with bytes from the tables of docs/protocol.md."""
 
 import json
+import logging
 import socket
 import struct
 import threading
@@ -308,17 +309,22 @@ def test_a_stalled_half_message_is_dropped_without_disturbing_others(start):
     player.close()
 
 
-def test_a_client_gone_in_the_middle_of_a_shot_leaves_the_server_healthy(start):
+def test_a_client_gone_in_the_middle_of_a_shot_leaves_the_server_healthy(start, caplog):
+    """...and quiet: leaving is the client's choice (a tournament kills a program at the round's
+    end), so it is logged as information, not as a warning on a tournament's stderr."""
+    caplog.set_level(logging.INFO, logger="arena.server")
     address = start()
     raw = Raw(address)
     configure(raw)
     raw.ask(bytes([51, 3]), 1)
     raw.sock.sendall(bytes([31]) + i32(119, 389, -400, 300, 0, 900))
+    raw.sock.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))  # a reset: the reply fails
     raw.close()  # gone before the reply
     other = Raw(address)
     assert configure(other)[2] == len(TUTORIAL)
     assert other.ask(bytes([51, 3]), 1) == b"\x01"
     other.close()
+    assert not [r.message for r in caplog.records if r.levelno >= logging.WARNING]
 
 
 def test_64_clients_play_at_once_each_in_their_own_game(start):
