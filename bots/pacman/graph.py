@@ -26,7 +26,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -59,6 +59,13 @@ class MazeGraph:
     @property
     def n(self) -> int:
         return len(self.tiles)
+
+    @cached_property
+    def link_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``links`` as three flat arrays: the junction's position in ``junction_nodes``, the
+        junction it leads to (a node) and the corridor's length."""
+        rows = np.array([(c, k, n) for c, links in enumerate(self.links) for k, n in links], np.intp).reshape(-1, 3)
+        return rows[:, 0], rows[:, 1], rows[:, 2]
 
     def first_step(self, src: int, dst: int, default: int = NORTH) -> int:
         """The direction of the first step of a shortest path ``src`` -> ``dst``; the first in

@@ -3,14 +3,16 @@
     s1-s4   a wall to the north, west, south, east (1/0); all four 0 at a junction
             (three or more ways out), as the thesis defines;
     s5      the direction (0 N, 1 W, 2 S, 3 E) of the first step of a shortest path to the target:
-            - threatened (a threatening ghost exists): an escape, among the safe junctions and
+            - threatened (a threatening ghost exists) while a pill she can *leave* (below) is
+              left: the nearest such pill, as the food target below;
+            - threatened otherwise: an escape, among the safe junctions and
               the safe power pills, the one with the largest margin (the nearest dangerous
               ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe):
               the junction with the largest margin among those her shortest path to does not
               start towards a threatening ghost (among all junctions if every way does);
             - else the nearest edible ghost at most ``EDIBLE_DISTANCE`` = 5 steps away;
-            - else the nearest pill or power pill among those she reaches first (see *safe*
-              below), or the nearest of all when she reaches none first; when several are
+            - else the nearest pill or power pill among those she can leave, else among those
+              she reaches first, else of all; when several are
               equally near in different directions, the one whose way leads towards the
               fewest pellets within ``THREAT_DISTANCE`` steps (:func:`_food_target`);
     s6-s9   1 for each direction (N, W, S, E) of a first step of her shortest path to a
@@ -33,12 +35,23 @@ Definitions (distances are shortest-path tile steps on the maze graph, tunnels i
   dist(her, J) + corridor length < dist(ghost, K) for each dangerous ghost. Without the way
   on, the junction next to her would always count as safe, and a cornered Ms. Pac-Man
   steps onto it, finds nothing safe beyond and steps back, until she is caught.
+- A pill P she *can leave* is one she reaches first and from which she still reaches some
+  junction J in time to go on from it, as a safe junction: dist(her, P) + dist(P, J) <
+  dist(ghost, J), and + the corridor length < dist(ghost, K) for a K one corridor on.
+  This reads every dangerous ghost at any distance, not only the threatening ones: in a long
+  corridor two ghosts close both ends while each is still 8 or more steps away, and a pill
+  she reaches first there is a trap. (Looking two or more corridors on, with the ghosts'
+  best case at each, is too cautious: measured, it wins less on every maze.)
 
 Where this departs from the thesis' words, on purpose (measured on our engine): the escape
 goes to the safe exit with the largest margin rather than the closest one, safe power
 pills count as exits, a trapped Ms. Pac-Man does not run into a threat while another way
-is open, the food target prefers pills she reaches first, and among equally near pills it
-clears the stragglers before the crowd. The features themselves are the thesis' ten.
+is open, the food target prefers pills she can leave and then pills she reaches first, a
+threatened Ms. Pac-Man goes on eating while such a pill is left (she escapes when none is),
+and among equally near pills she clears the stragglers before the crowd. The features
+themselves are the thesis' ten. On the arcade's mazes, following s5 alone over 300 lives a
+maze (Table 6.3's episodes, seeds 0-2) won 60 / 23 / 35 % of pink / light blue / orange
+before the pills she can leave, and 79 / 54 / 54 % with them (docs/pacman.md, section 6).
 
 Tactics (Sec. 6.3.3: "which is the smallest distance between a ghost and the agent such
 as the ghost is not considered as threatening"): a :class:`Tactic` sets the two distances
@@ -46,7 +59,8 @@ above and whether the food target prefers safe pills; ``THESIS`` (8, 5, safe foo
 default, and the tactic ensemble (bots/pacman/ensemble.py) trains one table for each of
 ``TACTICS``:
 
-- ``survival``: every dangerous ghost moving towards her threatens, at any distance;
+- ``survival``: every dangerous ghost moving towards her threatens, at any distance, and a
+  threat sends her to an escape, pills or not;
 - ``greedy``: food first: only a ghost within 2 steps threatens (one that can touch her
   this tick or the next), and the food target is the nearest pill, safe or not;
 - ``hunter``: the nearest edible ghost is the target at any distance.
@@ -76,6 +90,7 @@ class Tactic(NamedTuple):
     threat_distance: int = THREAT_DISTANCE  # a dangerous ghost fewer than this many steps away may threaten
     edible_distance: int = EDIBLE_DISTANCE  # an edible ghost at most this many steps away is the target
     safe_food: bool = True  # the food target prefers pills she reaches first
+    food_exit: bool = True  # ...and among those the ones she can leave, eating on while threatened
 
 
 THESIS = Tactic("thesis")
@@ -83,7 +98,7 @@ TACTICS = {
     t.name: t
     for t in (
         THESIS,
-        Tactic("survival", threat_distance=UNREACHABLE),
+        Tactic("survival", threat_distance=UNREACHABLE, food_exit=False),
         Tactic("greedy", threat_distance=3, safe_food=False),
         Tactic("hunter", edible_distance=UNREACHABLE),
     )
@@ -170,20 +185,39 @@ def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
     return nodes[ok]
 
 
+def exit_deadlines(view: View) -> np.ndarray | None:
+    """Per junction (``junction_nodes`` order), the step count she must arrive within to go on
+    from it: arriving after ``t`` steps, she needs ``t < dist(ghost, J)`` and, for some junction
+    K one corridor on, ``t + length < dist(ghost, K)`` for every dangerous ghost. None without one."""
+    theirs = ghost_steps(view)
+    if theirs is None:
+        return None
+    g = view.graph
+    frm, to, length = g.link_arrays
+    on = np.full(len(g.junction_nodes), -UNREACHABLE, np.int64)
+    np.maximum.at(on, frm, theirs[to] - length)
+    return np.minimum(theirs[g.junction_nodes], on)
+
+
 def safe_junctions(view: View) -> np.ndarray:
     """The junctions (node indices) she reaches first and can go on from (module docstring)."""
     g, pac = view.graph, view.pac
     nodes = g.junction_nodes
-    theirs = ghost_steps(view)
-    if theirs is None:
+    deadline = exit_deadlines(view)
+    if deadline is None:
         return nodes[nodes != pac]
-    mine = g.dist[pac]
-    safe = [
-        j
-        for j, links in zip(nodes, g.links)
-        if j != pac and mine[j] < theirs[j] and any(mine[j] + length < theirs[k] for k, length in links)
-    ]
-    return np.array(safe, dtype=np.intp)
+    return nodes[(nodes != pac) & (g.dist[pac, nodes] < deadline)]
+
+
+def with_exit(view: View, nodes: np.ndarray) -> np.ndarray:
+    """Those of ``nodes`` she can leave: gone there first, from there she still reaches a
+    junction in time to go on from it (:func:`exit_deadlines`)."""
+    deadline = exit_deadlines(view)
+    if deadline is None:
+        return nodes
+    g = view.graph
+    mine = g.dist[view.pac, nodes][:, None] + g.dist[np.ix_(nodes, g.junction_nodes)]
+    return nodes[(mine < deadline[None, :]).any(axis=1)]
 
 
 def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, ...]:
@@ -224,8 +258,13 @@ def target(
     """The node s5 points to under ``tactic`` (see the module docstring); her own tile when there is none."""
     g, pac = view.graph, view.pac
     threats = threatening(view, tactic.threat_distance) if threats is None else threats
+    food = np.flatnonzero(view.pellet)
+    first = reached_first(view, food) if tactic.safe_food else food[:0]
+    leave = with_exit(view, first) if tactic.food_exit else first[:0]
     if threats:
         safe = safe_junctions(view) if safe is None else safe
+        if len(leave) and len(safe):
+            return _food_target(view, leave)
         power = reached_first(view, np.flatnonzero(view.pellet == 2))
         if len(power):
             safe = np.concatenate([safe, power])
@@ -237,11 +276,7 @@ def target(
     ]
     if edible:
         return min(edible, key=lambda n: (g.dist[pac, n], n))
-    food = np.flatnonzero(view.pellet)
-    if len(food) and tactic.safe_food:
-        safe_food = reached_first(view, food)
-        if len(safe_food):
-            food = safe_food
+    food = next((nodes for nodes in (leave, first) if len(nodes)), food)
     if len(food):
         return _food_target(view, food)
     return pac

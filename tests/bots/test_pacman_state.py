@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from arena.bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
-from arena.bots.pacman.state import Features, Ghost, View, features, safe_junctions, target, threatening
+from arena.bots.pacman.state import TACTICS, Features, Ghost, View, features, safe_junctions, target, threatening
 from tests.bots.pacman_positions import G, at, view
 
 
@@ -70,6 +70,31 @@ def test_escape_to_a_safe_junction_when_threatened():
     f = features(v)
     assert f == Features((1, 0, 1, 0), WEST, (0, 0, 0, 1), 0)
     assert sorted(G.tiles[n] for n in safe_junctions(v)) == [(8, 1)]
+
+
+def test_a_pill_she_cannot_leave_is_not_the_target():
+    """She is at (3, 1); a ghost at (15, 2), 11 steps away, threatens nobody. The pill at (2, 1),
+    1 step west, she reaches first (the ghost needs 14), but it leads into the left loop: from
+    it (8, 1) is 1 + 6 = 7 steps against the ghost's 8, and the way on to (8, 3) 9 against 8;
+    (8, 3) round the loop 11 against 8. The pill at (6, 1), 3 steps east, leaves her (8, 1) at 5
+    and (8, 3) at 7, both before the ghost's 8: that one is the target."""
+    v = view((3, 1), [((15, 2), NORTH, 0)], pills=[(2, 1), (6, 1)])
+    assert threatening(v) == [] and features(v).trapped == 0
+    assert target(v) == at(6, 1) and features(v).target == EAST
+    assert target(v, tactic=TACTICS["thesis"]._replace(food_exit=False)) == at(2, 1)  # the nearest reached first
+
+
+@pytest.mark.parametrize(
+    "pill, way",
+    [
+        ((12, 1), EAST),  # 1 step, the ghost's 2; then (8, 1) at 5 (ghost 6), (8, 3) at 7 (ghost 8): she eats on
+        ((13, 1), WEST),  # 2 steps, the ghost's 1: not hers, so the escape to (8, 1)
+    ],
+)
+def test_threatened_she_eats_on_while_a_pill_leaves_her_time(pill, way):
+    """The escape position above (she at (11, 1), a ghost at (14, 1) coming west)."""
+    v = view((11, 1), [((14, 1), WEST, 0)], pills=[pill])
+    assert threatening(v) and features(v).target == way
 
 
 def test_the_links_join_junctions_one_corridor_apart():
