@@ -67,6 +67,7 @@ class ServerConfig:
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
     dev: bool = False  # Science Birds --dev: sprite-name labels and currentLife, exact 61 and 62
     drop_after: float = 180.0  # s after the time is up until clients are dropped
+    watch: int | None = None  # the live page's port (0: a free one; None: no page; server/watch.py)
 
 
 class BirdsServer(GameServer):
@@ -205,7 +206,7 @@ class Connection(RecordedConnection):
         return 1
 
     def screenshot(self, msg: int) -> bytes:
-        return self.game.screenshot()
+        return self.show(self.game.screenshot())
 
     def state(self, msg: int) -> int:
         return self.game.state

@@ -18,6 +18,10 @@ a shot on the Ms. Pac-Man server, a move on the Angry Birds one) is answered and
 the same way; its log line says that the client is of the wrong game. The log lines
 (loggers "arena.server" and "arena.server.pacman", docs/protocol.md, section 12): INFO a line
 per connect, configure, level or game ended and disconnect; DEBUG every request.
+
+A server whose config has a ``watch`` port serves the live page there (server/watch.py):
+every recorded event, record file or not, and every screenshot sent (:meth:`RecordedConnection.show`)
+is handed to it without waiting.
 """
 
 from __future__ import annotations
@@ -31,12 +35,13 @@ import socketserver
 import threading
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from arena.server.protocol import TIME_UP
 from arena.server.round import Round
+from arena.server.watch import Watch, start_page
 
 if TYPE_CHECKING:
     from arena.server.dialects import OtherGame, Request
@@ -47,7 +52,8 @@ IDLE_POLL = 1.0  # s: how often an idle connection checks the round's clock
 
 class GameServer(socketserver.ThreadingTCPServer):
     """``server_address`` has the bound port; ``started`` is the monotonic start time, when
-    the ``round`` of ``config`` (its ``round``, ``time_limit``, ``teams``, ``drop_after``) begins."""
+    the ``round`` of ``config`` (its ``round``, ``time_limit``, ``teams``, ``drop_after``) begins;
+    ``watch`` is what the live page shows when ``config.watch`` is a port (None: no page)."""
 
     allow_reuse_address = True
     daemon_threads = True
@@ -56,6 +62,8 @@ class GameServer(socketserver.ThreadingTCPServer):
     def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler], config):
         self.started = time.monotonic()
         self.round = Round.of(config, self.started)
+        self.watch_port: int | None = getattr(config, "watch", None)
+        self.watch = Watch() if self.watch_port is not None else None
         self._connections = 0
         self._lock = threading.Lock()
         super().__init__(address, handler)
@@ -75,7 +83,14 @@ class GameServer(socketserver.ThreadingTCPServer):
             host, port = self.server_address[:2]
             limit = f", {self.round.time_limit} min" if self.round.time_limit else ""
             log.info("arena %s server on %s:%d, %s, round %d%s", game, host, port, what, self.round.number, limit)
-            self.serve_forever()
+            page = start_page(self.watch, game, host, self.watch_port) if self.watch else None
+            if page:
+                log.info("the live page on %s", page.url)
+            try:
+                self.serve_forever()
+            finally:
+                if page:
+                    page.shutdown()
 
 
 UNKNOWN_ID_DRAIN = 0.5  # s: the longest a closing connection discards its client's unread bytes
@@ -144,12 +159,29 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
         self.record("connect", peer=self.peer, **connect)
 
     def record(self, event: str, **fields) -> None:
-        """One JSON line per event, flushed at once (whole lines, from any thread)."""
+        """One JSON line per event, flushed at once (whole lines, from any thread); the live page
+        gets it too."""
+        if self.server.watch is not None:
+            self.server.watch.event(self.number, event, fields)
         if self.record_file:
             line = {"t": round(time.monotonic() - self.server.started, 4), "event": event, **fields}
             with self._record_lock:
                 self.record_file.write(json.dumps(line) + "\n")
                 self.record_file.flush()
+
+    def show(self, reply: bytes) -> bytes:
+        """A screenshot reply on its way to the client: handed to the live page (kept only
+        while a page is open), and returned."""
+        if self.server.watch is not None:
+            self.server.watch.frame(self.number, reply)
+        return reply
+
+    def offer_frame(self, frame: Callable[[], bytes]) -> None:
+        """For a server that renders a frame only for the live page: ``frame()`` handed to it
+        when a page is open and wants one now (a few a second), else not even made."""
+        watch = self.server.watch
+        if watch is not None and watch.wants_frame(self.number):
+            watch.frame(self.number, frame())
 
     def close_record(self) -> None:
         if self.record_file:

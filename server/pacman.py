@@ -1,31 +1,27 @@
 """The Ms. Pac-Man server: the tile engine behind the AIBIRDS framing (server/pacman_protocol.py).
 
-``arena serve pacman`` listens on port 2005. Each connection plays its own game
-over the server's maze cycle; the best score of every team per starting maze is kept
-for the whole run. Requests are served from one table, :data:`REQUESTS` (id -> handler,
-body, reply layout), as the Angry Birds server serves its dialects (server/dialects.py).
-Robustness as there: requests are read exactly (the id, then the body within
-``body_timeout``), every reply has its fixed size (a refused request gets its layout's
-"no" form), an unknown id gets ``[0]`` and ends the connection (its body's length is
-unknown; server/connection.py), the team is set once (a configure with another id gets ``[0][0][0]``), score lists hold
-one entry per maze, many clients are served at once, and ``record_dir`` gets one
-JSON-lines record per connection: its header (server/records.py: the mazes with their
-text, the rules profile and the ghost policy), each game's seed and start maze (from its
-first tick: a game left unplayed is not recorded), every tick's move and result, and each
-game's end, enough for ``arena replay`` to re-simulate it with ``sim.pacman.Game``.
+``arena serve pacman`` listens on port 2005. Each connection plays its own game over the server's maze
+cycle; the best score of every team per starting maze is kept for the whole run. Requests are served from
+one table, :data:`REQUESTS` (id -> handler, body, reply layout), as the Angry Birds server serves its
+dialects (server/dialects.py). Robustness as there: requests are read exactly (the id, then the body within
+``body_timeout``), every reply has its fixed size (a refused request gets its layout's "no" form), an
+unknown id gets ``[0]`` and ends the connection (its body's length is unknown; server/connection.py), the
+team is set once (a configure with another id gets ``[0][0][0]``), score lists hold one entry per maze,
+many clients are served at once, and ``record_dir`` gets one JSON-lines record per connection: its header
+(server/records.py: the mazes with their text, the rules profile and the ghost policy), each game's seed
+and start maze (from its first tick: a game left unplayed is not recorded), every tick's move and result,
+and each game's end, enough for ``arena replay`` to re-simulate it with ``sim.pacman.Game``.
 
-The round is the Angry Birds server's (server/round.py): ``round``, ``time_limit``
-(minutes; none: configure reports 127, ``protocol.NO_TIME_LIMIT``) and the roster
-``teams``; configure replies ``[round][minutes][mazes]`` or ``[0][0][0]`` for a team
-id not on the roster, whose connection then has every request refused; once the time
-is up every request gets ``[0xFF]``, the game in play ends (and is recorded, not
-scored unless over), and clients are dropped ``drop_after`` seconds later.
+The round is the Angry Birds server's (server/round.py): ``round``, ``time_limit`` (minutes; none:
+configure reports 127, ``protocol.NO_TIME_LIMIT``) and the roster ``teams``; configure replies
+``[round][minutes][mazes]`` or ``[0][0][0]`` for a team id not on the roster, whose connection then has
+every request refused; once the time is up every request gets ``[0xFF]``, the game in play ends (and is
+recorded, not scored unless over), and clients are dropped ``drop_after`` seconds later.
 
-Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread
-(:func:`run_clock`) plays a tick every ``tick_ms`` = 160 ms with the agent's latest move:
-Ms. Pac-Man's tile step at the Essex competition's pace (``pacman_protocol.TICK_MS``,
-docs/pacman.md section 3, "Real time"); a move that comes later than its tick leaves
-the previous one in force, as in Essex.
+Lock-step by default: the game waits for the agent. With ``realtime`` a clock thread (:func:`run_clock`)
+plays a tick every ``tick_ms`` = 160 ms with the agent's latest move: Ms. Pac-Man's tile step at the Essex
+competition's pace (``pacman_protocol.TICK_MS``, docs/pacman.md section 3, "Real time"); a move that comes
+later than its tick leaves the previous one in force, as in Essex.
 """
 
 from __future__ import annotations
@@ -107,6 +103,7 @@ class PacmanConfig:
     teams: set[int] | None = None  # the roster; None = every team id
     body_timeout: float = 10.0
     drop_after: float = 180.0  # s after the time is up until clients are dropped
+    watch: int | None = None  # the live page's port (0: a free one; None: no page; server/watch.py)
 
 
 class PacmanServer(GameServer):
@@ -221,7 +218,7 @@ class PacmanConnection(RecordedConnection):
             self.record("new_game", seed=self.game.seed, start_maze=self.game.start_maze + 1)
         self.moves.append(direction)
         ev = self.game.step(direction)
-        if self.record_file:
+        if self.record_file or self.server.watch is not None:
             self.unrecorded.append([self.game.tick, direction, self.game.score, self.game.lives, ev])
         if ev & GAME_OVER:
             self.end_game("game_over")
@@ -232,6 +229,7 @@ class PacmanConnection(RecordedConnection):
         if self.unrecorded:
             self.record("ticks", ticks=self.unrecorded)
             self.unrecorded = []
+        self.offer_frame(self._frame)  # for the live page, from a client that may never ask for one
 
     def _clock(self) -> None:
         run_clock(round(self.config.tick_ms * 1_000_000), self._clock_tick, self.closed.wait)
@@ -301,9 +299,11 @@ class PacmanConnection(RecordedConnection):
 
     def screenshot(self, msg: int) -> bytes:
         with self.lock:
-            if self.renderer is None:
-                self.renderer = Renderer()
-            return p.screenshot_reply(self.renderer.render(self.game))
+            return self.show(self._frame())
+
+    def _frame(self) -> bytes:  # the lock is held
+        self.renderer = self.renderer or Renderer()
+        return p.screenshot_reply(self.renderer.render(self.game))
 
     def state(self, msg: int) -> int:
         """12: playing until the game is over; then won if the game's time cap ended it with a life left."""

@@ -87,6 +87,19 @@ def add_address(parser: argparse.ArgumentParser, port: int, what: str = "the gam
     parser.add_argument("--port", type=port_number, default=port, help=f"the port of {what} (0-65535)")
 
 
+def add_watch(parser: argparse.ArgumentParser, port: int) -> None:
+    """--watch [PORT]: the server's live page (server/watch.py) on the server's host."""
+    parser.add_argument(
+        "--watch",
+        nargs="?",
+        type=port_number,
+        const=port,
+        metavar="PORT",
+        help=f"serve a live page of every connection's screenshot, shots and score on http://HOST:PORT/ "
+        f"(default port {port}; 0: a free one, printed in the log)",
+    )
+
+
 def port_number(text: str) -> int:
     """A TCP port, 0-65535 (0: any free one), for argparse."""
     try:

@@ -1,7 +1,8 @@
 """arena replay RECORD: re-simulate a game record of arena serve birds|pacman --record, list
 every shot (game) with its recorded and replayed result, and exit 1 if any differs.
 --verify prints only the first difference or a one-line summary, for scripts; --render
-films the game as an animated GIF or PNG frames. A file that is not a record is refused
+films the game as an animated GIF or PNG frames, --html writes it as one self-contained
+page that plays it in any browser (docs/tournaments-and-replays.md, section 7). A file that is not a record is refused
 with one line naming it; a record that ends mid-game (a server killed while a client
 played) replays what it has and exits 1 unless --allow-truncated."""
 
@@ -12,6 +13,7 @@ import sys
 
 from arena.cli.options import add_command
 from arena.replay.film import FPS, film_pacman, film_record
+from arena.replay.page import render_page
 from arena.replay.record import Record, read_record
 from arena.replay.verify import ReplayedGame, replay, replay_pacman
 
@@ -37,6 +39,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "--render", metavar="OUT.gif|DIR", help="also film the game: an animated GIF, or PNG frames in a folder"
     )
     p.add_argument(
+        "--html",
+        metavar="OUT.html",
+        help="also write the game as one HTML page that plays it (frames and player inlined, no network)",
+    )
+    p.add_argument(
         "--fps",
         type=float,
         help=f"frames per second of the animation (default {FPS:g}; Angry Birds: "
@@ -50,6 +57,9 @@ def run(args: argparse.Namespace) -> int:
     record = read_record(args.record)
     for note in record.notes():
         print(note, file=sys.stderr)
+    if args.html:
+        page = render_page(record, args.html)
+        print(f"wrote {page} ({page.stat().st_size / 1e6:.2f} MB): open it in a browser")
     if record.game == "pacman":
         return _run_pacman(record, args)
     path, verify, render = args.record, args.verify, args.render

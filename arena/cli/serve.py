@@ -5,7 +5,8 @@ apart by the client's first message; docs/protocol.md); pacman speaks the AIBIRD
 with the Ms. Pac-Man messages. Both write a JSON-lines record per connection with
 --record DIR, for arena replay. Each logs a line per connection, configure, level (game)
 played and disconnect; --quiet only warnings, --verbose every request too
-(docs/protocol.md, section 12)."""
+(docs/protocol.md, section 12). --watch serves a live page of the games
+(docs/tournaments-and-replays.md, section 7.2)."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ from arena.cli.options import (
     add_seed,
     add_subcommands,
     add_verbosity,
+    add_watch,
     listening,
     log_level,
     round_settings,
@@ -58,6 +60,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
         "currentLife, and exact (not noisy) 61 and 62",
     )
+    add_watch(birds, 8004)
     add_verbosity(birds)
     birds.set_defaults(run=run_birds, kept=kept)
 
@@ -74,6 +77,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     pacman.add_argument("--record", metavar="DIR", help="one JSON-lines record per connection")
     add_round_options(pacman)
     add_pacman_game_options(pacman)
+    add_watch(pacman, 8005)
     add_verbosity(pacman)
     pacman.set_defaults(run=run_pacman, kept=kept)
 
@@ -96,6 +100,7 @@ def _settings(args: argparse.Namespace) -> dict[str, Any]:
         realtime=args.realtime,
         record_dir=record_dir,
         seed=args.seed,
+        watch=args.watch,
         **round_settings(args),
     )
 

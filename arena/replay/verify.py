@@ -150,6 +150,7 @@ class ReplayedGame:
     game: Game
     difference: TickDifference | None = None
     recorded_end: tuple[int, int] | None = None  # ticks, score of the ``game`` event (None: the record ends first)
+    last_move: int | None = None  # the move of the tick last played (0-4)
 
     @property
     def replayed_end(self) -> tuple[int, int]:
@@ -166,6 +167,7 @@ class ReplayedGame:
             if self.difference is not None:
                 return
             ev = game.step(move)
+            self.last_move = move
             if watch is not None:
                 watch(self)
             replayed = (game.tick, game.score, game.lives, ev)
