@@ -5,8 +5,9 @@ agent and AngryBER2 with the model that ships, plays the levels in order against
 local AIBIRDS server of its own on a free port, screenshot in, shot out, with the
 competition's 3 minutes of simulated play a level. It prints the levels side by side
 (score, shots, the 3-star threshold), writes the tournament's files (results, the
-Table 7.2 summary, charts, every game's record) and one replay GIF, AngryBER2's game,
-re-simulated from its record (``arena.replay.film``), and says where they are.
+Table 7.2 summary, charts, every game's record, the report page) and AngryBER2's game,
+re-simulated from its record, as a GIF (``arena.replay.film``) and as an HTML replay beside
+its record (``arena.replay.page``, linked from the report), and says where they are.
 
 No network (loopback only), no display, no simulator inside the agents.
 """
@@ -19,7 +20,9 @@ from pathlib import Path
 
 from arena.files import read_lines
 from arena.replay.film import EVERY, render_record
+from arena.replay.page import render_page
 from arena.tournament.config import Bot, TournamentConfig, pack_label
+from arena.tournament.page import write_report_page
 from arena.tournament.run import run_tournament
 
 BOTS = ("naive", "angryber2")
@@ -48,12 +51,16 @@ def run_demo(levels: str = LEVELS, out: str | None = None, seed: int = 0, quick:
     record = next((out_dir / "records" / "angryber2" / "0").glob("*/*.jsonl"))
     gif = out_dir / "angryber2.gif"
     render_record(record, gif, every=EVERY * (4 if quick else 1))
+    page = render_page(record, record.with_suffix(".html"))  # beside its record, where the report links it
+    write_report_page(summary, lines, out_dir)
     print(
         f"\nfiles in {out_dir}/:\n"
+        f"  report.html              the tournament to click through: tables, charts, a link to each game\n"
         f"  summary.md, summary.csv  the levels' statistics per bot (the thesis' Table 7.2)\n"
         f"  plots/                   score per level, levels won\n"
-        f"  records/                 every game, for 'arena replay RECORD [--render OUT.gif]'\n"
-        f"  {gif.name:<24} AngryBER2's game on {label}, replayed"
+        f"  records/                 every game, for 'arena replay RECORD [--render OUT.gif] [--html OUT.html]'\n"
+        f"  {gif.name:<24} AngryBER2's game on {label}, replayed\n"
+        f"\nAngryBER2's game to watch in a browser (play, step, overlays):\n  {page}"
     )
     return 0
 

@@ -83,7 +83,7 @@ class GameServer(socketserver.ThreadingTCPServer):
             host, port = self.server_address[:2]
             limit = f", {self.round.time_limit} min" if self.round.time_limit else ""
             log.info("arena %s server on %s:%d, %s, round %d%s", game, host, port, what, self.round.number, limit)
-            page = start_page(self.watch, game, host, self.watch_port) if self.watch else None
+            page = start_page(self.watch, game, host, self.watch_port or 0) if self.watch else None
             if page:
                 log.info("the live page on %s", page.url)
             try:

@@ -34,7 +34,7 @@ from arena.server.protocol import decode_screenshot_header
 log = logging.getLogger("arena.server")
 PAGE = "watch.html"  # package data of arena.server
 FRAME_SECONDS = 0.1  # the least time between two frames of a connection sent to a page
-KEEPALIVE = 10.0  # s: a comment on an idle stream, so that a closed page is noticed
+KEEPALIVE = 1.0  # s: a comment on an idle stream, so that a closed page is noticed (within two)
 
 
 class Watch:
@@ -146,7 +146,7 @@ class WatchPage(ThreadingHTTPServer):
     @property
     def url(self) -> str:
         host, port = self.server_address[:2]
-        return f"http://{host}:{port}/"
+        return f"http://{host!s}:{port}/"
 
 
 class _Handler(BaseHTTPRequestHandler):
@@ -177,7 +177,9 @@ class _Handler(BaseHTTPRequestHandler):
         self.send_header("Cache-Control", "no-cache")
         self.end_headers()
         watch.opened()
-        seen, sent_at, due = 0, {}, {}  # due: the latest frame of a connection not sent yet
+        seen = 0
+        sent_at: dict[int, float] = {}  # when each connection's last frame went to this page
+        due: dict[int, bytes] = {}  # the latest frame of a connection not sent yet
         try:
             while True:
                 version, facts, frames = watch.changes(seen, FRAME_SECONDS if due else KEEPALIVE)

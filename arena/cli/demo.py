@@ -1,6 +1,6 @@
 """arena demo: the naive agent and AngryBER2 play a few bundled levels through the socket,
 each against a local AIBIRDS server of its own; prints the levels side by side and writes
-a small tournament's files and a replay GIF."""
+a small tournament's files, a replay GIF and the game's HTML replay."""
 
 from __future__ import annotations
 

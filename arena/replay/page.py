@@ -6,8 +6,8 @@ at full size (an Angry Birds screenshot is 840 x 480): each Angry Birds shot sta
 key frame, the screenshot the agent saw before it, whole; every later frame is only the
 rectangle that changed since the one before. Frames are lossless WebP (base64), so a key
 frame drawn on the page's canvas is our renderer's screenshot to the pixel, and the
-21-level game of the naive agent over episode-1 stays under 2 MB (the test that plays it
-checks). Ms. Pac-Man games are filmed the same way, a frame every two ticks, each game
+21-level game of the naive agent over episode-1 (148 shots, 3,711 frames) is 1.5 MB (a test that
+plays it checks the 2 MB bound). Ms. Pac-Man games are filmed the same way, a frame every two ticks, each game
 starting with a key frame.
 
 Beside the frames, per shot: the level, the shot number, the recorded score and outcome,
@@ -28,6 +28,7 @@ import math
 from collections import defaultdict, deque
 from importlib.resources import files
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from PIL import Image
@@ -103,6 +104,33 @@ def read_decisions(record: Path) -> dict[tuple, deque]:
             d = json.loads(line)
             out[(d["level"], *d["shot"])].append(d)
     return out
+
+
+class DecisionLog:
+    """An agent (any of ``arena.bots``) whose decisions are also kept, to be written beside the
+    record of the game it plays (:meth:`write`); everything else is the agent's own."""
+
+    def __init__(self, agent: Any):
+        self.agent = agent
+        self.decisions: list[dict] = []
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.agent, name)
+
+    def act(self, observation: Any) -> Any:
+        decision = self.agent.act(observation)
+        if decision is not None:
+            target = [round(float(v), 1) for v in decision.target] if decision.target is not None else None
+            self.decisions.append(
+                {"level": observation.level, "shot": list(decision.shot), "target": target, "note": decision.note}
+            )
+        return decision
+
+    def write(self, record: Path) -> Path:
+        """The decisions as :func:`decisions_path` of ``record``; returns that path."""
+        path = decisions_path(record)
+        path.write_text("".join(json.dumps(d) + "\n" for d in self.decisions), encoding="utf-8")
+        return path
 
 
 def birds_page(record: Record | str | Path, every: int = EVERY) -> dict:
@@ -183,7 +211,9 @@ def pacman_page(record: Record | str | Path, every: int = PACMAN_EVERY) -> dict:
     at each game's start, the last of each game kept) with its tick, score, lives, move and
     the ghosts' modes; per game, its first and last frame, seed, start maze and score."""
     record = as_record(record, "pacman")
-    reel, games, info, renderer = Reel(), [], [], Renderer()
+    reel, renderer = Reel(), Renderer()
+    games: list[dict] = []
+    info: list[dict] = []
 
     def watch(g: ReplayedGame) -> None:
         game = g.game

@@ -251,12 +251,17 @@ def plan(config: TournamentConfig, out_dir: Path) -> list[Run]:
                         run_seed(config.seed, bot.name, label, run),
                         config.level_minutes * 60,
                         config.shot_noise,
-                        str(out_dir / "records" / _safe(bot.name) / str(run) / _safe(label)),
+                        str(record_folder(out_dir, bot.name, run, label)),
                         config.round_seconds(pack),
                         config.competition,
                     )
                 )
     return out
+
+
+def record_folder(out_dir: Path, bot: str, run: int, pack: str) -> Path:
+    """Where the records of ``bot``'s run ``run`` over ``pack`` (its label) go: ``records/<bot>/<run>/<pack>``."""
+    return out_dir / "records" / _safe(bot) / str(run) / _safe(pack)
 
 
 def _safe(name: str) -> str:

@@ -51,8 +51,10 @@ from arena.agents import make_agent
 from arena.bots.play import play
 from arena.jobs import run_jobs
 from arena.local import birds_server
+from arena.replay.page import DecisionLog
 from arena.replay.record import read_record
 from arena.tournament.config import Run, TournamentConfig, pack_label, plan
+from arena.tournament.page import write_report_page
 from arena.tournament.report import Summary, summarise, write_summary
 from arena.tournament.results import append_run, finished_lines, open_results
 
@@ -125,8 +127,10 @@ def _play_ours(run: Run, paths: list[Path], folder: Path) -> None:
         else {"retries": int(run.level_seconds // MIN_SHOT_SECONDS), "level_seconds": run.level_seconds}
     )
     with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, **serve) as server:
-        agent = make_agent(run.bot.agent or run.bot.name, run.seed)
+        agent = DecisionLog(make_agent(run.bot.agent or run.bot.name, run.seed))
         play(agent, *server.server_address[:2], team=TEAM, log=None, clock=lambda: server.sim_seconds, **pace)
+    for record in folder.glob("*.jsonl"):  # the one connection's: what the agent aimed at, for its HTML replay
+        agent.write(record)
 
 
 def result_lines(run: Run, visits: list[Visit]) -> list[dict]:
@@ -263,4 +267,5 @@ def run_tournament(
     summary = summarise(played.lines, bots, levels, config.competition)
     summary.runs_played, summary.runs_skipped = played.played, played.skipped
     write_summary(summary, played.lines, levels, out_dir, chart)
+    summary.files.append(write_report_page(summary, played.lines, out_dir))
     return summary
