@@ -75,6 +75,9 @@ def test_demo_plays_naive_and_angryber2_through_the_socket(tmp_path, capsys):
     with Image.open(tmp_path / "angryber2.gif") as gif:
         assert gif.size == (420, 240) and gif.n_frames > 1
     assert f"files in {tmp_path}/" in out
+    page = record.with_suffix(".html")  # AngryBER2's HTML replay beside its record, its path said last
+    assert out.splitlines()[-1] == f"  {page}" and page.stat().st_size > 0
+    assert f'href="{page.relative_to(tmp_path)}"' in (tmp_path / "report.html").read_text()
 
 
 def test_serve_reports_a_missing_pack_and_a_bad_roster(tmp_path, capsys):

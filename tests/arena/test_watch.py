@@ -18,19 +18,25 @@ import pytest
 from arena.bots.naive import NaiveAgent
 from arena.bots.planner import TrajectoryPlanner
 from arena.bots.play import play
-from arena.cli import main
+from arena.cli import build_parser, main
 from arena.replay.film import EVERY
 from arena.replay.page import read_decisions
 from arena.replay.record import read_record
 from arena.replay.verify import replay
+from arena.server import pacman_protocol as pp
 from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.pacman import PacmanConfig, PacmanServer
+from arena.server.protocol import decode_screenshot_header
 from arena.server.watch import FRAME_SECONDS, Watch, start_page
 from arena.sim.birds import LEVELS
 from arena.sim.birds.render import screenshot
+from arena.sim.pacman import bundled_maze_paths
 from arena.tournament import Bot, TournamentConfig, run_tournament
 from arena.vision import segment
-from tests.arena.test_replay import _play_pacman_and_record
+from tests.arena.test_replay import PAC_MOVES, _play_pacman_and_record
 from tests.browser import canvas, chromium, console_errors, keep_screenshot
+from tests.pacman.test_server import Raw as PacRaw
+from tests.server.test_server import i32
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 PAIR = TournamentConfig((Bot("naive"), Bot("angryber2")), ("tutorial:1-2",), runs=1)
@@ -232,7 +238,32 @@ def test_a_frame_is_kept_only_for_an_open_page_and_never_waited_for():
     assert watch.changes(0, 0)[2] == {}
 
 
+def test_a_pacman_server_renders_frames_for_an_open_page_only(serving):
+    """Its clients may never ask for a screenshot: the server renders one for the page, a few a second."""
+    server = PacmanServer(PacmanConfig(mazes=bundled_maze_paths(), port=0, watch=0))
+    client = PacRaw(serving(server))
+    client.ask(b"\x01" + i32(7), 3)
+    for d in PAC_MOVES[:10]:
+        client.ask(pp.move(d), 16)
+    version, facts, frames = server.watch.changes(0, 0)
+    assert (facts[0]["tick"], facts[0]["games"], frames) == (10, 1, {})  # no page: no frame made
+    server.watch.opened()
+    for d in PAC_MOVES[:10]:
+        client.ask(pp.move(d), 16)
+    (frame,) = server.watch.changes(version, 0)[2].values()
+    assert decode_screenshot_header(frame[:8]) == (224, 248)
+    client.close()
+
+
 def test_serve_with_watch_logs_the_page_and_serves_it(caplog):
+    parse = build_parser().parse_args
+    assert [parse(["serve", game, *flag]).watch for game in ("birds", "pacman") for flag in ([], ["--watch"])] == [
+        None,
+        8004,
+        None,
+        8005,
+    ]
+    assert parse(["serve", "birds", "--watch", "0", "--port", "0"]).watch == 0
     server = BirdsServer(ServerConfig(levels=TUTORIAL[:1], port=0, watch=0))
     caplog.set_level(logging.INFO, logger="arena.server")
     thread = threading.Thread(target=server.serve_round, args=("birds", "1 level"), daemon=True)
