@@ -8,8 +8,9 @@
 
 writes out/results.jsonl (a line per level played), out/records/<bot>/<run>/<pack>/ (the
 server's records: arena replay any of them), out/summary.md and out/summary.csv (Table
-7.2's layout and the ranking) and out/plots/; shows a progress bar on stderr. Re-running
-the same command resumes it (docs/tournaments-and-replays.md)."""
+7.2's layout and the ranking), out/plots/ and out/report.html (all of it to click through, a
+link to each game); shows a progress bar on stderr. Re-running the same command resumes it
+(docs/tournaments-and-replays.md)."""
 
 from __future__ import annotations
 
