@@ -62,7 +62,7 @@ class GameServer(socketserver.ThreadingTCPServer):
     def __init__(self, address: tuple[str, int], handler: type[socketserver.BaseRequestHandler], config):
         self.started = time.monotonic()
         self.round = Round.of(config, self.started)
-        self.watch_port: int | None = getattr(config, "watch", None)
+        self.watch_port: int | None = config.watch
         self.watch = Watch() if self.watch_port is not None else None
         self._connections = 0
         self._lock = threading.Lock()
