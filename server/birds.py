@@ -7,14 +7,17 @@ level is kept for the whole run. Requests are read exactly (one id byte, then th
 body with a timeout); every reply has the size the protocol fixes, so a rejected
 request gets the reply's "no" form: ``[0]``, or zeros of the reply's size.
 
-Dialects (server/dialects.py, one table each): a connection whose first configure
-carries the Science Birds mode byte speaks that dialect from then on (release-point
-shots, 4-byte levels and counts, the ground truth of server/ground_truth.py, ids 38,
-53, 62-69); any other speaks the 2014 one. Each request's row names its body, its
-handler below and its reply; the game logic is shared. An id the connection's dialect
-does not define gets ``[0]`` (``[-1]`` once the time is up) and the connection is
-closed, since its body's length is unknown. The team is set by the first accepted
-configure; a configure with another id is refused with ``[0][0][0]``.
+Dialects (server/dialects.py, one table each; docs/protocol.md, section 2): a connection
+whose first configure carries the Science Birds mode byte speaks that dialect from then on
+(release-point shots, 4-byte levels and counts, the ground truth of server/ground_truth.py,
+ids 38, 53, 62-69); any other speaks the 2014 one until it sends an id only Science Birds
+knows, and Science Birds from then on. A Science Birds connection whose first shot has six
+ints (the early Python client's drag) shoots drags from then on. ``dialect`` pins one of them
+instead. Each request's row names its body, its handler below and its reply; the game logic
+is shared. An id the connection's dialect does not define gets ``[0]`` (``[-1]`` once the
+time is up) and the connection is closed, since its body's length is unknown. The team is
+set by the first accepted configure; a configure with another id is refused with
+``[0][0][0]``.
 
 Configure's reply (the round's minutes, whether counted by the wall clock or in simulated
 seconds of shots; 127 for no time limit), the score lists (one i32 per level of
@@ -42,7 +45,7 @@ from pathlib import Path
 from arena.server import dialects
 from arena.server import protocol as p
 from arena.server.connection import GameServer, RecordedConnection, Scoreboard
-from arena.server.dialects import AIBIRDS_2014, PACMAN_ONLY, SCIENCE_BIRDS, BadBody, GroundTruth, Request
+from arena.server.dialects import AIBIRDS_2014, AUTO, PACMAN_ONLY, BadBody, DialectChoice, GroundTruth, Request
 from arena.server.game import BirdsGame
 from arena.server.protocol import GameState, Msg
 from arena.server.records import record_header
@@ -67,6 +70,7 @@ class ServerConfig:
     body_timeout: float = 10.0  # s to receive a request's body once its id has arrived
     dev: bool = False  # Science Birds --dev: sprite-name labels and currentLife, exact 61 and 62
     drop_after: float = 180.0  # s after the time is up until clients are dropped
+    dialect: str = AUTO  # a name of server/dialects.py's DIALECTS pins it (docs/protocol.md, section 2)
 
 
 class BirdsServer(GameServer):
@@ -119,7 +123,7 @@ class Connection(RecordedConnection):
         self.config = self.server.config
         c = self.config
         self.open_record(c.record_dir, "", self.server.record_header, seed=c.seed, shot_noise=c.shot_noise)
-        self.science_birds: bool | None = None  # the dialect, set by the first configure
+        self.choice = DialectChoice(c.dialect)
         self.game = BirdsGame(c.levels, c.seed, c.realtime, c.shot_noise, stream=self.number)
         self.log_connect()
 
@@ -146,18 +150,27 @@ class Connection(RecordedConnection):
 
     @property
     def dialect(self) -> dict[int, Request]:
-        """The connection's table (the 2014 one until a configure with a mode byte)."""
-        return SCIENCE_BIRDS if self.science_birds else AIBIRDS_2014
+        """The connection's table, as far as it is known (the module docstring)."""
+        return self.choice.table
 
     @property
     def dialect_name(self) -> str:
-        return "the Science Birds dialect" if self.science_birds else "the 2014 AIBIRDS dialect"
+        return self.choice.title
+
+    def follows(self, msg: int) -> bool:
+        """An id the 2014 dialect lacks turns the connection Science Birds, if it is a Science Birds id."""
+        return self.choice.follow(msg) and self.dialect_changed(f"request {msg} is one of Science Birds")
+
+    def dialect_changed(self, why: str) -> bool:
+        log.info("%s: now in %s (%s)", self.who, self.dialect_name, why)
+        self.record("dialect", dialect=self.choice.name, reason=why)
+        return True
 
     def handle(self) -> None:
         sock = self.request
         for msg, row in self.requests():
             try:
-                fields = self._read_fields(sock, row)
+                row, fields = self._read_request(sock, row)
             except (TimeoutError, ConnectionError) as e:
                 log.warning("%s: dropped in the body of %s: %s", self.who, _name(msg), e)
                 return
@@ -174,14 +187,19 @@ class Connection(RecordedConnection):
                 return
             self.game.after_reply()  # a fast shot is simulated now, after its reply
 
-    def _read_fields(self, sock: socket.socket, row: Request) -> tuple:
-        """The request's body fields, read exactly within ``body_timeout`` by the row's layout.
-        A first configure followed at once by a mode byte gets it as a second field."""
+    def _read_request(self, sock: socket.socket, row: Request) -> tuple[Request, tuple]:
+        """The request's row and body fields, read exactly within ``body_timeout`` by the row's
+        layout. The first configure is read as the 2014 one, and a mode byte following it at
+        once as a second field; a first shot with two more ints is a drag (its row changes)."""
         deadline = time.monotonic() + self.config.body_timeout
-        fields = row.body.read(lambda n: self.read_exactly(n, deadline))
-        if row.id == Msg.CONFIGURE and self.science_birds is None and dialects.mode_byte_follows(sock):
+        first = row.id == Msg.CONFIGURE and not self.choice.configured
+        fields = (AIBIRDS_2014[Msg.CONFIGURE] if first else row).body.read(lambda n: self.read_exactly(n, deadline))
+        if first and dialects.mode_byte_follows(sock):
             fields += (self.read_exactly(1, deadline)[0],)
-        return fields
+        if self.choice.shot_layout(row.id, sock) and self.dialect_changed(f"request {row.id} has six ints"):
+            row = self.dialect[row.id]
+            fields += dialects.Fixed("2i").read(lambda n: self.read_exactly(n, deadline))
+        return row, fields
 
     def dispatch(self, row: Request, fields: tuple) -> bytes:
         """The reply to a request: its handler's value in the row's reply layout, or the
@@ -194,8 +212,7 @@ class Connection(RecordedConnection):
     # -- requests of both dialects --------------------------------------------------
 
     def configure(self, msg: int, team: int, mode: int | None = None) -> tuple[int, ...]:
-        if self.science_birds is None:  # the stream's shape, even if the team is refused
-            self.science_birds = mode is not None
+        self.choice.configure(mode)  # the stream's shape, even if the team is refused
         if not (self.keeps_team(team) and self.admit(team, mode=mode)):
             return tuple(p.REFUSED_CONFIGURE)
         return tuple(p.configure_reply(self.server.round.number, self.server.time_limit, len(self.config.levels)))
@@ -268,7 +285,12 @@ class Connection(RecordedConnection):
 
     def record_shot(self, msg: int, x: int, y: int, t1: int, t2: int, every: int) -> list[list[dict]]:
         """38: the shot and a ground truth every ``every`` steps; none if it is not executed."""
-        fx, fy, dx, dy = self.release_drag(Msg.CSHOOT, x, y)
+        return self.record_drag_shot(msg, *self.release_drag(Msg.CSHOOT, x, y), t1, t2, every)
+
+    def record_drag_shot(
+        self, msg: int, fx: int, fy: int, dx: int, dy: int, t1: int, t2: int, every: int
+    ) -> list[list[dict]]:
+        """38 of the drag shots: as :meth:`record_shot`, the shot given as a drag from (fx, fy)."""
         why = f"a ground truth every {every} frames" if every < 1 else self.game.shot_problem(fx, fy, dx, dy)
         asked = _shot_asked(msg, fx, fy, dx, dy, t1, t2)
         if why:
@@ -278,9 +300,10 @@ class Connection(RecordedConnection):
         return self.game.record_shot(fx, fy, dx, dy, t1, t2, every, dev, not dev, self._shot_done(asked))
 
     def load_next_level(self, msg: int) -> int:
-        """53: the level after the current one (level 1 if none is loaded); 0 past the last."""
+        """53: the level after the current one, level 1 if none is loaded or after the last, as the
+        game does with no attempt limit (docs/protocol.md, message 53); the level's number."""
         level = self.game.level_number + 1 if self.game.world is not None else 1
-        return level if level <= len(self.config.levels) and self.load(level) else 0
+        return self.load(level if level <= len(self.config.levels) else 1) and self.game.level_number
 
     def novelty_likelihood(
         self, msg: int, novel: float, not_novel: float, ids: list[int], level: int, description: str

@@ -195,13 +195,21 @@ class RecordedConnection(socketserver.BaseRequestHandler, ABC):
     def requests(self) -> Iterator[tuple[int, Any]]:
         """Each request's id and its row of :attr:`dialect`, as they arrive, until the client
         is gone or the round is over. An id the dialect does not define ends the stream here
-        (the module's first rule): the caller's loop simply ends."""
+        (the module's first rule), unless the connection :meth:`follows` the client into a
+        dialect that has it: the caller's loop simply ends."""
         while (msg := self.read_id()) is not None:
             row = self.dialect.get(msg)
+            if row is None and self.follows(msg):
+                row = self.dialect.get(msg)
             if row is None:
                 self.end_on_unknown_id(msg, TIME_UP if self.time_up() else b"\x00")
                 return
             yield msg, row
+
+    def follows(self, msg: int) -> bool:
+        """Whether the id ``msg``, unknown to the connection's dialect, moves it to a dialect that
+        knows it (the Angry Birds server's 2014 connections, server/birds.py); by default not."""
+        return False
 
     def read_exactly(self, n: int, deadline: float) -> bytes:
         """Exactly n bytes by the monotonic ``deadline``: TimeoutError or ConnectionError otherwise."""

@@ -1,10 +1,10 @@
-"""The two dialects of the Angry Birds server as data: request id -> body, handler, reply.
+"""The dialects of the Angry Birds server as data: request id -> body, handler, reply.
 
 A dialect is one table of :class:`Request` rows. A row names the request's body layout
 (what follows the id byte, read exactly), the connection method that serves it
 (``handler``, called with the id and the body's fields), and the reply layout (how the
 handler's value is written, and the "no" form a refused request gets, of the same
-size). The game logic is the same for both dialects; only the rows differ.
+size). The game logic is the same for every dialect; only the rows differ.
 
 - :data:`AIBIRDS_2014`: the 2014 ABServer (docs/protocol.md, section 3), plus the
   Science Birds ids 2, 15, 61 and 65, which collide with no 2014 id.
@@ -12,12 +12,16 @@ size). The game logic is the same for both dialects; only the rows differ.
   docs/protocol.md section 4 from 1 to 69 but 13 (removed in v0.1), with
   its exact layouts; where the sources are silent (33/43, polar units), our choices
   (docs/protocol.md, messages 32 and 33).
+- :data:`SCIENCE_BIRDS_DRAG`: the Science Birds dialect with the early Python client's
+  shots, the 2014 drag of six ints (docs/protocol.md, section 4, "Drag shots").
 
-A connection speaks the 2014 dialect until its first configure; a configure followed at
-once by a mode byte fixes the Science Birds dialect, any other the 2014 one.
+:class:`DialectChoice` is a connection's dialect as it learns it (docs/protocol.md,
+section 2): pinned by ``--dialect``, or followed from the client's own bytes.
 
 >>> SCIENCE_BIRDS[31].body.size, AIBIRDS_2014[31].body.size
 (16, 24)
+>>> SCIENCE_BIRDS_DRAG[31].body.size, SCIENCE_BIRDS_DRAG[51].body.size
+(24, 4)
 >>> SCIENCE_BIRDS[68].reply.refusal(3, ()).hex()
 '00000000000000000000000000000000000000'
 """
@@ -27,6 +31,7 @@ from __future__ import annotations
 import select
 import socket
 import struct
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -38,7 +43,7 @@ from arena.server.pacman_protocol import PacMsg
 Read = Callable[[int], bytes]  # read exactly n bytes of the body (or raise)
 MAX_NOVELTY_IDS = 1 << 16  # sanity bounds on the counts inside a novelty report
 MAX_TEXT = 1 << 20
-MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte
+MODE_BYTE_WAIT = 0.02  # s: how long configure waits for a Science Birds mode byte (and a shot for its last ints)
 
 
 class BadBody(ValueError):
@@ -270,6 +275,14 @@ SCIENCE_BIRDS = table(
     Request(69, "novelty_info", NONE, Pack("i")),
 )
 
+#: Science Birds with the 2014 shot bodies: 31/32/41/42 the drag (fx, fy, dx, dy, t1, t2),
+#: 33/43 sequences of those, 38 the drag and ``every`` (docs/protocol.md, section 4, "Drag shots").
+SCIENCE_BIRDS_DRAG = table(
+    *SCIENCE_BIRDS.values(),  # a later row of the same id replaces an earlier one
+    *(AIBIRDS_2014[n] for n in (31, 32, 33, 41, 42, 43)),
+    Request(38, "record_drag_shot", Fixed("7i"), GroundTruthBatch()),
+)
+
 
 def mode_byte_follows(sock: socket.socket) -> bool:
     """Whether a Science Birds mode byte (0 or 1) follows a connection's first configure at once,
@@ -279,6 +292,80 @@ def mode_byte_follows(sock: socket.socket) -> bool:
         return False
     peek = sock.recv(1, socket.MSG_PEEK)
     return bool(peek) and peek[0] in (0, 1)
+
+
+DRAG_EXTRA = 8  # bytes: the two ints a drag shot has beyond a release-point shot's body
+
+
+def drag_ints_follow(sock: socket.socket) -> bool:
+    """Whether :data:`DRAG_EXTRA` more bytes wait after a Science Birds shot's four-int body (five
+    for 38): the shot is then a drag (docs/protocol.md, section 2). Every known client sends a
+    request in one write and waits for its reply, so nothing else can be there."""
+    end = time.monotonic() + MODE_BYTE_WAIT
+    while (left := end - time.monotonic()) > 0 and select.select([sock], [], [], left)[0]:
+        waiting = sock.recv(DRAG_EXTRA, socket.MSG_PEEK)
+        if len(waiting) >= DRAG_EXTRA:
+            return True
+        if not waiting:
+            return False  # the client has closed
+        time.sleep(0.001)
+    return False
+
+
+AUTO = "auto"
+#: The dialects by the name ``arena serve birds --dialect`` takes, with the name the log gives.
+DIALECTS: dict[str, tuple[dict[int, Request], str]] = {
+    "2014": (AIBIRDS_2014, "the 2014 AIBIRDS dialect"),
+    "science-birds": (SCIENCE_BIRDS, "the Science Birds dialect"),
+    "science-birds-drag": (SCIENCE_BIRDS_DRAG, "the Science Birds dialect with drag shots"),
+}
+#: The ids whose body tells release-point shots from drags (docs/protocol.md, section 2).
+SHOTS = (31, 32, 38, 41, 42)
+
+
+class DialectChoice:
+    """A connection's dialect (docs/protocol.md, section 2): ``pinned`` by name, or :data:`AUTO`:
+    2014 until the first configure; Science Birds if a mode byte follows it, or later, at the
+    first request only Science Birds knows; its shots drags if the first one has six ints."""
+
+    def __init__(self, pinned: str = AUTO):
+        if pinned != AUTO and pinned not in DIALECTS:
+            raise ValueError(f"no dialect {pinned!r}: {AUTO} or one of {', '.join(DIALECTS)}")
+        self.name = "2014" if pinned == AUTO else pinned
+        self.following = pinned == AUTO  # still learning from the client
+        self.configured = False  # the first configure has been read
+
+    @property
+    def table(self) -> dict[int, Request]:
+        return DIALECTS[self.name][0]
+
+    @property
+    def title(self) -> str:
+        return DIALECTS[self.name][1]
+
+    def configure(self, mode: int | None) -> None:
+        """The first configure: with a mode byte the client speaks Science Birds."""
+        if self.following and not self.configured and mode is not None:
+            self.name = "science-birds"
+        self.configured = True
+
+    def follow(self, msg: int) -> bool:
+        """Whether the 2014 connection turns Science Birds for ``msg``, an id only Science Birds knows."""
+        if self.following and self.name == "2014" and msg in SCIENCE_BIRDS.keys() - AIBIRDS_2014.keys():
+            self.name = "science-birds"
+            return True
+        return False
+
+    def shot_layout(self, msg: int, sock: socket.socket) -> bool:
+        """At the connection's first Science Birds shot (its four-int body read): whether it is a
+        drag, which makes the connection's shots drags from then on."""
+        if not (self.following and self.name == "science-birds" and msg in SHOTS):
+            return False
+        self.following = False
+        if drag_ints_follow(sock):
+            self.name = "science-birds-drag"
+            return True
+        return False
 
 
 # -- the other game ------------------------------------------------------------------
@@ -293,11 +380,11 @@ class OtherGame:
     requests: Mapping[int, str]
 
 
-#: On the Ms. Pac-Man server: the Angry Birds requests of either dialect that it does not define.
+#: On the Ms. Pac-Man server: the Angry Birds requests of any dialect that it does not define.
 ANGRY_BIRDS_ONLY = OtherGame(
     "Angry Birds", {n: row.handler for n, row in (SCIENCE_BIRDS | AIBIRDS_2014).items() if n not in set(PacMsg)}
 )
-#: On the Angry Birds server: the Ms. Pac-Man requests neither dialect defines (71, 72, 73).
+#: On the Angry Birds server: the Ms. Pac-Man requests no dialect defines (71, 72, 73).
 PACMAN_ONLY = OtherGame(
     "Ms. Pac-Man", {m.value: m.name.lower() for m in PacMsg if m not in AIBIRDS_2014.keys() | SCIENCE_BIRDS.keys()}
 )

@@ -1,11 +1,11 @@
 """arena serve birds|pacman: a game server on a TCP port, one game per connection.
 
 birds speaks the 2014 AIBIRDS protocol and the Science Birds / Phy-Q dialect alike (told
-apart by the client's first message; docs/protocol.md); pacman speaks the AIBIRDS framing
-with the Ms. Pac-Man messages. Both write a JSON-lines record per connection with
---record DIR, for arena replay. Each logs a line per connection, configure, level (game)
-played and disconnect; --quiet only warnings, --verbose every request too
-(docs/protocol.md, section 12)."""
+apart by each client's own bytes, or pinned with --dialect; docs/protocol.md, section 2);
+pacman speaks the AIBIRDS framing with the Ms. Pac-Man messages. Both write a JSON-lines
+record per connection with --record DIR, for arena replay. Each logs a line per connection,
+configure, level (game) played and disconnect; --quiet only warnings, --verbose every
+request too (docs/protocol.md, section 12)."""
 
 from __future__ import annotations
 
@@ -28,6 +28,7 @@ from arena.cli.options import (
 )
 from arena.files import level_paths
 from arena.server.birds import ServerConfig, serve
+from arena.server.dialects import AUTO, DIALECTS
 from arena.server.pacman import PacmanConfig
 from arena.server.pacman import serve as serve_pacman
 from arena.sim.birds import load_any
@@ -57,6 +58,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="Science Birds ground truth as in the game's --dev mode: sprite-name labels, "
         "currentLife, and exact (not noisy) 61 and 62",
+    )
+    birds.add_argument(
+        "--dialect",
+        choices=[AUTO, *DIALECTS],
+        default=AUTO,
+        help="the wire dialect of every connection: auto (the default) follows each client; 2014, "
+        "science-birds (release-point shots) or science-birds-drag (six-int shots) pins one "
+        "(docs/protocol.md, section 2)",
     )
     add_verbosity(birds)
     birds.set_defaults(run=run_birds, kept=kept)
@@ -106,7 +115,11 @@ def run_birds(args: argparse.Namespace) -> int:
         load_any(path)
     _logging(args)
     with listening(args.host, args.port):
-        serve(ServerConfig(levels=levels, shot_noise=args.shot_noise, dev=args.dev, **_settings(args)))
+        serve(
+            ServerConfig(
+                levels=levels, shot_noise=args.shot_noise, dev=args.dev, dialect=args.dialect, **_settings(args)
+            )
+        )
     return 0
 
 

@@ -245,10 +245,24 @@ def test_shots_before_a_level_and_38_without_frames_are_refused(phyq):
     c.close()
 
 
-def test_load_next_level_runs_to_the_end_of_the_pack(phyq):
+def test_load_next_level_runs_through_the_pack_and_wraps_to_level_1(phyq):
+    # docs/protocol.md, message 53: past the last level the game goes back to the first
     c = phyq()
     c.ask("01 00000b48 01", 3)
-    assert [c.u32("35") for _ in range(N + 1)] == list(range(1, N + 1)) + [0]
+    assert [c.u32("35") for _ in range(N + 2)] == [*range(1, N + 1), 1, 2]
+    assert c.u32("0e") == 2 and c.ask("0c", 1) == b"\x05"  # level 2, PLAYING
+
+
+def test_load_next_level_after_the_last_level_is_lost(phyq):
+    c = phyq()
+    c.ask("01 00000b48 01", 3)
+    assert c.ask("33" + struct.pack(">I", N).hex(), 1) == b"\x01"  # the last level
+    for _ in range(8):  # every bird shot into the ground far left: the level is lost
+        if c.ask("0c", 1) != b"\x05":
+            break
+        c.ask("1f" + struct.pack(">iiii", 200, 470, 0, 0).hex(), 1)
+    assert c.ask("0c", 1) == b"\x07"  # LOST
+    assert c.u32("35") == 1 and c.u32("0e") == 1 and c.ask("0c", 1) == b"\x05"  # level 1, PLAYING
 
 
 def test_novelty_reports_are_read_whole(phyq):

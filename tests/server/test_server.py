@@ -162,19 +162,21 @@ UNKNOWN_BODY = bytes.fromhex("00 0c 0c 01 7c 00 00 00 0d 17 33 10 34 0b 0b 0c 01
 
 
 @pytest.mark.parametrize(
-    "configure_request, unknown",
+    "configure_request, unknown, dialect",
     [
-        (b"\x01" + i32(28888), 99),  # an id of no dialect
-        (b"\x01" + i32(28888), 62),  # Science Birds ground truth without screenshot: not a 2014 id
-        (b"\x01" + i32(28888) + b"\x01", 13),  # best scores: removed from the Science Birds dialect
-        (b"\x01" + i32(28888) + b"\x01", 70),  # batch ground truth (v0.5.1+), not served
-        (b"\x01" + i32(28888), 0),
-        (b"\x01" + i32(28888), 255),
+        (b"\x01" + i32(28888), 99, "auto"),  # an id of no dialect
+        (b"\x01" + i32(28888), 62, "2014"),  # Science Birds ground truth without screenshot: not a 2014 id
+        (b"\x01" + i32(28888) + b"\x01", 13, "auto"),  # best scores: removed from the Science Birds dialect
+        (b"\x01" + i32(28888) + b"\x01", 70, "auto"),  # batch ground truth (v0.5.1+), not served
+        (b"\x01" + i32(28888), 0, "auto"),
+        (b"\x01" + i32(28888), 255, "auto"),
     ],
     ids=["2014-99", "2014-62", "science-birds-13", "science-birds-70", "2014-0", "2014-255"],
 )
-def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(start, tmp_path, caplog, configure_request, unknown):
-    raw = Raw(start(record_dir=tmp_path))
+def test_an_unknown_id_gets_one_0_and_the_connection_ends_unread(
+    start, tmp_path, caplog, configure_request, unknown, dialect
+):
+    raw = Raw(start(record_dir=tmp_path, dialect=dialect))
     assert raw.ask(configure_request, 3) == bytes([1, 0x7F, len(TUTORIAL)])
     raw.sock.sendall(bytes([unknown]) + UNKNOWN_BODY)
     assert read_to_end(raw) == b"\x00"  # exactly one [0], then the end of the stream
