@@ -163,7 +163,6 @@ class Connection(RecordedConnection):
 
     def dialect_changed(self, why: str) -> bool:
         log.info("%s: now in %s (%s)", self.who, self.dialect_name, why)
-        self.record("dialect", dialect=self.choice.name, reason=why)
         return True
 
     def handle(self) -> None:
