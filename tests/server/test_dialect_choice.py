@@ -11,7 +11,7 @@ import pytest
 
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.server.dialects import AIBIRDS_2014, SCIENCE_BIRDS, SCIENCE_BIRDS_DRAG, DialectChoice, Fixed
-from tests.server.test_sb_dialect import N, SOLUTION, TUTORIAL, PhyQ, hx, release
+from tests.server.test_sb_dialect import SOLUTION, TUTORIAL, N, PhyQ, hx, release
 from tests.server.test_server import read_to_end
 
 SHOT = SOLUTION["shots"][0]  # tutorial level 1's winning shot, a 2014 drag
