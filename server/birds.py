@@ -317,6 +317,10 @@ class Connection(RecordedConnection):
         )
         return 1
 
+    def novelty_likelihood_pair(self, msg: int, novel: float, not_novel: float) -> int:
+        """66 of the drag-shot client: the two likelihoods, no ids, level or description."""
+        return self.novelty_likelihood(msg, novel, not_novel, [], 0, "")
+
     def novelty_description(self, msg: int, description: str) -> int:
         self.record("novelty_description", description=description)
         return 1

@@ -275,12 +275,14 @@ SCIENCE_BIRDS = table(
     Request(69, "novelty_info", NONE, Pack("i")),
 )
 
-#: Science Birds with the 2014 shot bodies: 31/32/41/42 the drag (fx, fy, dx, dy, t1, t2),
-#: 33/43 sequences of those, 38 the drag and ``every`` (docs/protocol.md, section 4, "Drag shots").
+#: Science Birds as its early Python client speaks it: 31/32/41/42 the 2014 drag (fx, fy, dx, dy,
+#: t1, t2), 33/43 sequences of those, 38 the drag and ``every``, 66 the two likelihoods alone
+#: (docs/protocol.md, section 4, "Drag shots").
 SCIENCE_BIRDS_DRAG = table(
     *SCIENCE_BIRDS.values(),  # a later row of the same id replaces an earlier one
     *(AIBIRDS_2014[n] for n in (31, 32, 33, 41, 42, 43)),
     Request(38, "record_drag_shot", Fixed("7i"), GroundTruthBatch()),
+    Request(66, "novelty_likelihood_pair", Fixed("ff"), ACK),
 )
 
 

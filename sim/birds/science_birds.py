@@ -75,7 +75,7 @@ rounded to 1e-6 like the coordinates.
 
 Export (:func:`to_science_birds`). The elements come in the order both public loaders
 read them, each searching forward from the last (docs/level-format.md, section 7):
-``Camera``, ``Score`` (``highScore`` the 3-star threshold), ``Birds``, ``Slingshot``,
+``Camera``, ``Score`` (``highScore`` the top star threshold), ``Birds``, ``Slingshot``,
 ``GameObjects``. The camera is our whole world: ``maxWidth`` =
 ``minWidth`` = W, x = 0 (the SB origin at the level's horizontal centre), and y
 chosen so that our ground maps to SB's -3.5; the sling sprite centre is 1.0 above
@@ -432,7 +432,7 @@ def to_science_birds(level: Level) -> str:
     dx, dy = w.width / 2, w.ground - SB_GROUND  # ours = SB + (dx, dy)
     root = ET.Element("Level", width="2")
     ET.SubElement(root, "Camera", x="0", y=repr(height / 2 - dy), minWidth=_num(w.width), maxWidth=_num(w.width))
-    ET.SubElement(root, "Score", highScore=str(level.stars[-1] if level.stars else 0))
+    ET.SubElement(root, "Score", highScore=str(level.stars[-1]))  # the top star
     birds = ET.SubElement(root, "Birds")
     for bird in level.birds:
         ET.SubElement(birds, "Bird", type=_SB_BIRD_NAMES[bird])

@@ -40,7 +40,8 @@ def test_the_drag_table_is_science_birds_with_the_2014_shot_bodies():
     sizes = {n: row.body.size for n, row in SCIENCE_BIRDS_DRAG.items() if isinstance(row.body, Fixed)}
     assert {n: sizes[n] for n in (31, 32, 38, 41, 42)} == {31: 24, 32: 24, 38: 28, 41: 24, 42: 24}
     assert SCIENCE_BIRDS_DRAG.keys() == SCIENCE_BIRDS.keys()
-    same = set(SCIENCE_BIRDS) - {31, 32, 33, 38, 41, 42, 43}
+    assert SCIENCE_BIRDS_DRAG[66].body.size == 8  # two f32
+    same = set(SCIENCE_BIRDS) - {31, 32, 33, 38, 41, 42, 43, 66}
     assert all(SCIENCE_BIRDS_DRAG[n] == SCIENCE_BIRDS[n] for n in same)  # 51 takes a u32, 14 answers one
     assert SCIENCE_BIRDS_DRAG[33].body == AIBIRDS_2014[33].body
 
@@ -56,6 +57,8 @@ def test_a_science_birds_client_with_six_int_shots_is_served_drags(client, caplo
     assert c.u32("35") == 2  # and its requests
     assert c.ask("34", 1) == b"\x01"
     assert c.ask("29" + DRAG, 1) == b"\x01"  # a fast shot of the same layout
+    assert c.ask("42" + struct.pack(">ff", 0.25, 0.75).hex(), 1) == b"\x01"  # its novelty report: 8 bytes
+    assert c.u32("0f") == N  # in step
     c.close()
     assert changes(caplog) == ["now in the Science Birds dialect with drag shots (request 31 has six ints)"]
 
