@@ -9,7 +9,8 @@ Two rules of the request stream hold for every game server:
 - An id the connection's dialect does not define has a body of unknown length, so no
   byte after it can be read as a request: the connection answers ``[0]`` once (``[0xFF]``
   once the round's time is up), logs and records the team id and the raw id, and closes
-  (:meth:`RecordedConnection.requests`, :meth:`end_on_unknown_id`).
+  (:meth:`RecordedConnection.requests`, :meth:`end_on_unknown_id`), unless the id moves
+  the connection into a dialect that defines it (:meth:`RecordedConnection.follows`).
 - A connection's team is fixed by its first accepted configure; a configure with
   another team id is refused and logged (:meth:`keeps_team`).
 

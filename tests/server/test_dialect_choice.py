@@ -1,7 +1,7 @@
 """A connection's dialect, learnt from the client or pinned (docs/protocol.md, section 2).
 
 Every request here is written by hand from the tables of docs/protocol.md (sections 3 and 4,
-"Drag shots"), sent in one write as the real clients send them (section 11 lists them)."""
+"Drag shots"), sent in one write as the real clients send them (section 13 lists them)."""
 
 import logging
 import struct
