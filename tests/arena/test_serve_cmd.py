@@ -80,3 +80,13 @@ def test_a_host_not_of_this_machine_and_a_port_without_the_rights_say_which_opti
     with pytest.raises(ArenaError, match=r"^port 80 needs administrator rights; choose one from 1024 up with --port$"):
         with listening("127.0.0.1", 80):
             raise PermissionError(errno.EACCES, "Permission denied")  # what bind says to a user who is not root
+
+
+def test_dialect_is_auto_or_one_of_the_three_to_pin(capsys):
+    # docs/protocol.md, section 2
+    assert build_parser().parse_args(["serve", "birds"]).dialect == "auto"
+    for name in ("2014", "science-birds", "science-birds-drag"):
+        assert build_parser().parse_args(["serve", "birds", "--dialect", name]).dialect == name
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["serve", "birds", "--dialect", "science-birds-0.3.8"])
+    assert "invalid choice: 'science-birds-0.3.8'" in capsys.readouterr().err
