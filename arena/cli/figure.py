@@ -29,6 +29,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.add_argument("--runs", type=int, help="runs averaged (default 20 for fig6.5, 1 for fig6.6)")
     r.add_argument("--episodes", type=int, help="episodes plotted (default 500 for fig6.5, phase 2's 800 for fig6.6)")
     r.add_argument("--episodes-phase1", type=int, default=1000, help="fig6.6: phase-1 episodes before")
+    r.add_argument(
+        "--epsilon-decay",
+        type=float,
+        default=0.995,
+        help="fig6.5: epsilon (0.05) times this after every episode (default 0.995; 1: a constant epsilon)",
+    )
     add_seed(r)
     r.set_defaults(run=run)
 
@@ -39,7 +45,12 @@ def run(args: argparse.Namespace) -> int:
     if args.figure == "fig6.5":
         with Tally(args.figure, "episode") as tell:
             curves = fig_6_5_curves(
-                maze, runs=args.runs or 20, episodes=args.episodes or 500, seed=args.seed, progress=tell
+                maze,
+                runs=args.runs or 20,
+                episodes=args.episodes or 500,
+                seed=args.seed,
+                epsilon_decay=args.epsilon_decay,
+                progress=tell,
             )
         chart = fig_6_5_figure(curves, maze.name, seed=args.seed)
         summary = ", ".join(f"{c.label}: {c.mean[0]:.0f} -> {c.mean[-10:].mean():.0f} steps" for c in curves)

@@ -71,6 +71,7 @@ def fig_6_5_curves(
     seed: int = 0,
     prior: float = 0.0,
     epsilon: float = 0.05,
+    epsilon_decay: float = 0.995,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[Curve]:
     """Steps per phase-1 episode, one :class:`Curve` per lambda (run r's agent and games seeded from
@@ -84,7 +85,8 @@ def fig_6_5_curves(
     for lam in lams:
         steps = np.zeros((runs, episodes))
         for r in range(runs):
-            agent = RLPacman(RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon), seed=seed * 1000 + r, learning=True)
+            config = RLPacmanConfig(lam=lam, prior=prior, epsilon=epsilon, epsilon_decay=epsilon_decay)
+            agent = RLPacman(config, seed=seed * 1000 + r, learning=True)
             observer = GameObserver()
             for k, game_seed in enumerate(episode_seeds(seed, episodes, TRAINING, r, 1)):
                 game = single_life_game(maze, game_seed, ghosts=False)
