@@ -16,9 +16,10 @@ every other body its world id ("0", "1", ...). Labels are "Object" but for Groun
 Slingshot and Trajectory; with ``dev`` they are the Science Birds sprite names
 (``wood_rect_big_1``, ``pig_basic_small_1``, ``bird_red_1``, "TNT", "Platform"; the
 last number is the damage stage, 1 intact to 4) and every object but Trajectory has
-``currentLife`` (its hit points; 3.402823e38 for the unbreakable). ``colormap`` is the
-share of each colour the object is drawn in (sim.birds.render.colour_shares), as 8-bit
-RRRGGGBB codes; [] for Ground, Slingshot and Trajectory.
+``currentLife`` (its hit points; 3.402823e38 for the unbreakable). ``colormap`` is, as in
+the real game, its sprite's colour map (vision.colour_maps: the main colours of the real
+game's sprite, as 8-bit RRRGGGBB codes, docs/vision.md section 9), not the colours our frame
+draws it in; [] for Ground, Slingshot and Trajectory and for an egg (no sprite map).
 
 Noise (``rng`` given): every pig, block and TNT is shifted by one seeded random whole
 offset in {-1, 0, 1} px per axis, and its colour shares are multiplied by 1 + N(0, 0.1)
@@ -29,25 +30,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from functools import lru_cache
 
 import numpy as np
 
 from arena.sim.birds.camera import SCREEN_WIDTH, Camera
-from arena.sim.birds.level import Level
 from arena.sim.birds.materials import PIG_HIT_POINTS, block_hit_points
-from arena.sim.birds.objects import (
-    GameObject,
-    bird_object,
-    block_object,
-    egg_object,
-    pig_object,
-    terrain_objects,
-    tnt_object,
-)
-from arena.sim.birds.render import colour_shares, queue_layout, trajectory_dots
+from arena.sim.birds.objects import GameObject, bird_object, terrain_objects
+from arena.sim.birds.render import queue_layout, trajectory_dots
 from arena.sim.birds.shapes import BLOCKS
 from arena.sim.birds.world import World
+from arena.vision.colour_maps import sprite_colour_map
 
 CIRCLE_VERTICES = 16
 UNBREAKABLE = 3.402823e38  # C#'s float.MaxValue as the game prints it
@@ -67,16 +59,6 @@ SHAPE_LABELS = {
     "TriangleHole": "triang_hole",
 }
 LEVEL_BIRD_ID = -1000  # the level's k-th bird is LEVEL_BIRD_ID - k
-
-
-def colour_code(rgb: tuple[int, int, int]) -> int:
-    """8-bit RRRGGGBB: 3 bits of red, 3 of green, 2 of blue.
-
-    >>> colour_code((255, 255, 255)), colour_code((224, 144, 32)), colour_code((0, 0, 255))
-    (255, 240, 3)
-    """
-    r, g, b = rgb
-    return (r >> 5) << 5 | (g >> 5) << 2 | b >> 6
 
 
 def feature(fid: str, label: str, geometry: dict, **properties) -> dict:
@@ -119,7 +101,7 @@ def ground_truth(
         contour = [[round(px) + shift[0], round(py) + shift[1]] for px, py in _outline(o, cam)]
         if _off_screen(contour, ground):
             continue
-        colours = _colour_map(o, cam, level)
+        colours = list(sprite_colour_map(o.kind, o.type))
         if noisy is not None:
             colours = _perturbed(colours, noisy)
         extra = {"currentLife": UNBREAKABLE if math.isinf(hp) else float(hp)} if dev else {}
@@ -198,42 +180,9 @@ def _label(o: GameObject, hp: float) -> str:
     return f"{o.type}_{SHAPE_LABELS[o.shape]}_{stage}"
 
 
-def _colour_map(o: GameObject, cam: Camera, level: Level) -> list[tuple[int, float]]:
-    if o.kind in ("hill", "platform"):
-        return _terrain_colours(level, o.id)
-    return _sprite_colours(o.kind, o.type, o.shape, cam.ppu, level.physics)
-
-
-@lru_cache(maxsize=256)
-def _sprite_colours(kind: str, type_: str, shape: str, ppu: float, physics: str) -> list[tuple[int, float]]:
-    """The colour map of a kind of body: one drawn alone, unrotated, mid-frame (as ``physics`` builds it)."""
-    cam = Camera(ppu, (0, 0, 0, 0), (0, 0, 0, 0))
-    x, y = cam.to_world(420, 240)
-    make = {
-        "block": lambda: block_object(0, shape, type_, x, y, 0.0, physics),
-        "pig": lambda: pig_object(0, type_, x, y, 0.0, physics),
-        "tnt": lambda: tnt_object(0, x, y, 0.0),
-        "bird": lambda: bird_object(0, type_, x, y),
-        "egg": lambda: egg_object(0, x, y),
-    }[kind]
-    return _codes(colour_shares(make(), cam))
-
-
-@lru_cache(maxsize=64)
-def _terrain_colours(level: Level, terrain_id: int) -> list[tuple[int, float]]:
-    (t,) = [t for t in terrain_objects(level) if t.id == terrain_id]
-    return _codes(colour_shares(t, Camera.of(level)))
-
-
-def _codes(shares: list[tuple[tuple[int, int, int], float]]) -> list[tuple[int, float]]:
-    """Colour shares by 8-bit code (two palette colours may share one), largest first."""
-    merged: dict[int, float] = {}
-    for rgb, share in shares:
-        merged[colour_code(rgb)] = merged.get(colour_code(rgb), 0.0) + share
-    return sorted(((c, round(s, 4)) for c, s in merged.items()), key=lambda cs: -cs[1])
-
-
 def _perturbed(colours: list[tuple[int, float]], rng: np.random.Generator) -> list[tuple[int, float]]:
+    if not colours:
+        return colours
     shares = np.maximum(0.0, np.array([s for _, s in colours]) * (1 + rng.normal(0.0, COLOUR_NOISE, len(colours))))
     total = shares.sum() or 1.0
     return [(c, round(float(s / total), 4)) for (c, _), s in zip(colours, shares)]

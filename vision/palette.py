@@ -45,7 +45,11 @@ BLOCK_EDGE: dict[str, RGB] = {"wood": WOOD_EDGE, "ice": ICE_EDGE, "stone": STONE
 # pigs
 PIG: RGB = (160, 232, 0)  # code 376
 PIG_SNOUT: RGB = (104, 224, 72)  # code 250, must overlap the pig
-PIG_EDGE: RGB = (64, 104, 0)  # code 152
+PIG_EDGE: RGB = (
+    80,
+    152,
+    8,
+)  # code 160, darker green: a background colour of the real-shape vision, so touching pigs stay apart
 PIG_EYE: RGB = (40, 40, 40)  # code 73 (never code 0: that is the black bird)
 
 # TNT: a 410 crate with 457 (red) and 511 (white) regions inside
@@ -78,4 +82,4 @@ SCORE: RGB = (255, 255, 255)  # pure white digits, top right
 # Trajectory dots: a light rim, the real-shape vision's trajectory class (grey above 232),
 # around a core of code 438 for the MBR vision (which takes only 365, 366 and 438).
 TRAJECTORY: RGB = (208, 208, 208)  # code 438
-TRAJECTORY_RIM: RGB = (240, 240, 240)  # code 511
+TRAJECTORY_RIM: RGB = (244, 244, 244)  # code 511; a grey of at least 242, as BamBirds' VisionTraj takes

@@ -214,7 +214,7 @@ def _draw_tnt(img: np.ndarray, cam: Camera, o: GameObject) -> None:
 
 
 def _draw_pig(img: np.ndarray, cam: Camera, o: GameObject) -> None:
-    """A 376 disc with a 152 edge, a 250 snout inside and two dark eyes."""
+    """A 376 disc with a dark green code-80 edge, a 250 snout inside and two dark eyes."""
     cx, cy = cam.to_screen(o.x, o.y)
     r = max(3.0, o.radius * cam.ppu)
     _disc(img, cx, cy, r, palette.PIG, palette.PIG_EDGE)
@@ -432,20 +432,6 @@ def render(
     _draw_sling(img, cam)
     _draw_score(img, score)
     return cv2.cvtColor(img.view(np.uint8).reshape(H, W, 4), cv2.COLOR_RGBA2RGB)
-
-
-def colour_shares(obj: GameObject, cam: Camera) -> list[tuple[RGB, float]]:
-    """The colours ``obj`` is drawn in, each with its share of the object's pixels, largest
-    first: the object drawn alone (terrain in its terrain colours), as a sprite's colour map."""
-    blank = 0xFF000000  # no palette colour has this alpha byte
-    img = np.full((H, W), blank, "<u4")
-    _DRAW.get(obj.kind, _draw_terrain)(img, cam, obj)
-    values, counts = np.unique(img[img != blank], return_counts=True)
-    total = counts.sum()
-    return [
-        ((int(v) & 0xFF, int(v) >> 8 & 0xFF, int(v) >> 16 & 0xFF), float(c / total))
-        for c, v in sorted(zip(counts, values), reverse=True)
-    ]
 
 
 def screenshot(world) -> np.ndarray:
