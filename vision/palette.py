@@ -28,6 +28,12 @@ TERRAIN_EDGE: RGB = (40, 32, 24)  # code 72
 # sling
 SLING: RGB = (160, 112, 48)  # code 345
 SLING_MARK: RGB = (48, 16, 8)  # code 64, the dark marker inside the sling box
+# The fork (docs/vision.md, section 10): two prongs beside the post in an orange-brown the
+# 2014 visions ignore (code 336, the real-shape vision's background), joined by a bar to a
+# strap down the post in a shade that is sling to them (code 345): both of hue 20-23 degrees,
+# the outline BamBirds' newer sling detector looks for.
+SLING_FORK: RGB = (160, 64, 16)  # code 336
+SLING_SHADE: RGB = (176, 96, 56)  # code 345, the real-shape vision's sling
 
 # blocks: body and 1-px outline. The outline keeps touching blocks apart: its MBR code is
 # none of the material's, and the real-shape vision's colour classifier puts it in its

@@ -1,11 +1,11 @@
 """Finding the sling post, to the pixel, and the box the original vision reports for it.
 
-The post is a solid rectangle of the sling colour (with a dark band inside), drawn
-last, so nothing covers it. On a clean screenshot its pixels give the drawn box
-exactly. On a perturbed one each side is placed with sub-pixel precision: the mean
-membership of each pixel line across the side (the pixel's projection between the
-colour just outside and the sling colour) crosses 1/2 at the side, which a symmetric
-blur, noise and JPEG leave in place. From the drawn box comes the MBR box of the
+The post is a solid rectangle of the sling colour (with a dark band and a strap in a
+shade of it inside, docs/vision.md section 10), drawn last, so nothing covers it. On a
+clean screenshot its pixels give the drawn box exactly. On a perturbed one each side is
+placed with sub-pixel precision: the mean membership of each pixel line across the side
+(the pixel's projection between the colour just outside and the sling colour) crosses 1/2
+at the side, which a symmetric blur, noise and JPEG leave in place. From the drawn box comes the MBR box of the
 vision contract (:func:`vision.sling_geometry.mbr_sling_box`), hence the scale and the
 reference point of docs/vision.md, section 5.
 """
@@ -36,7 +36,7 @@ def find_sling(labels: np.ndarray, img: np.ndarray | None = None, refine: bool =
     >>> sling.drawn, sling.bbox, sling.scale, sling.reference_point
     ((114, 396, 12, 44), (113, 382, 12, 57), 69, (119, 389))
     """
-    mask = (labels == colours.SLING).view(np.uint8)
+    mask = ((labels == colours.SLING) | (labels == colours.SLING_SHADE)).view(np.uint8)  # the post with its strap
     if refine:  # a blur or JPEG can take the dark band and the rows above it: bridge them
         bx, by, bw, bh = cv2.boundingRect(mask)
         if bw:

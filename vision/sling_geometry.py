@@ -45,3 +45,31 @@ def reference_point(box: Box) -> tuple[int, int]:
     """``((int)(x + 0.5 w), (int)(y + 0.65 w))`` of the sling box (docs/vision.md, section 5)."""
     x, y, w, _ = box
     return (int(x + 0.5 * w), int(y + 0.65 * w))
+
+
+# BamBirds' newer sling detector (dwolter/BamBirds, vision/VisionSling.java) reports the real
+# sling's box: its height is 201/65 of its width (common/database/ScreenScale.java, SLINGSHOT),
+# and its pivot, where the bird leaves from, (x + 0.56 w, y + 0.54 w) (common/objects/ab/Slingshot.java).
+BAMBIRDS_RATIO = 201 / 65
+BAMBIRDS_PIVOT = (0.56, 0.54)
+
+
+def bambirds_box(box: Box) -> Box:
+    """The box that BamBirds' newer detector should report for the sling of MBR box ``box``:
+    with the real sling's proportions, its scale (w + h) the MBR scale's and its pivot on the
+    reference point's pixel centre, to the pixel (docs/vision.md, section 10).
+
+    >>> bambirds_box((113, 382, 12, 57)), bambirds_pivot(bambirds_box((113, 382, 12, 57)))
+    ((110, 380, 17, 53), (119.52, 389.18))
+    """
+    rx, ry = reference_point(box)
+    w = round(scale(box) / (1 + BAMBIRDS_RATIO))
+    x = round(rx + 0.5 - BAMBIRDS_PIVOT[0] * w)
+    y = round(ry + 0.5 - BAMBIRDS_PIVOT[1] * w)
+    return (x, y, w, round(BAMBIRDS_RATIO * w))
+
+
+def bambirds_pivot(box: Box) -> tuple[float, float]:
+    """BamBirds' pivot of its sling box ``box``."""
+    x, y, w, _ = box
+    return (round(x + BAMBIRDS_PIVOT[0] * w, 2), round(y + BAMBIRDS_PIVOT[1] * w, 2))

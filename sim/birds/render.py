@@ -12,7 +12,7 @@ by OpenCV at the end. Outlined shapes get a 1-px edge: their pixels with a 4-nei
 outside the shape, so touching blocks are always separate 4-connected segments.
 
 Draw order: sky, ground, terrain, trajectory dots, blocks, TNT, pigs, birds in flight,
-eggs, the waiting birds, the sling post, the score. The post comes after the birds
+eggs, the waiting birds, the sling post with its fork, the score. The post comes after the birds
 because the bird on the sling, centred on the reference point, overlaps the post's
 top rows: drawn last, the post's pixels are always exactly ``camera.sling_drawn``.
 
@@ -46,7 +46,7 @@ from arena.sim.birds.camera import Camera
 from arena.sim.birds.level import Level  # noqa: E402
 from arena.sim.birds.objects import GameObject, terrain_objects  # noqa: E402
 from arena.sim.birds.shapes import BIRD_RADIUS  # noqa: E402
-from arena.vision import palette  # noqa: E402
+from arena.vision import palette, sling_geometry  # noqa: E402
 
 RGB = palette.RGB
 Point = tuple[float, float]
@@ -339,7 +339,8 @@ def queue_layout(
 
 
 def _draw_sling(img: np.ndarray, cam: Camera) -> None:
-    """The post, exactly ``cam.sling_drawn``, with a dark rubber band (code 64) inside it.
+    """The post, exactly ``cam.sling_drawn``, with a dark rubber band (code 64) inside it,
+    and the fork BamBirds' newer detector reads (:func:`_draw_fork`).
 
     The band leaves sling-coloured pixels on every side, so the flood fill of the
     original vision still covers the whole post box.
@@ -349,6 +350,40 @@ def _draw_sling(img: np.ndarray, cam: Camera) -> None:
     bx = max(1, w // 4)
     by = y + max(1, h // 10)
     img[max(0, by) : max(0, by + max(2, h // 12)), max(0, x + bx) : max(0, x + w - bx)] = _packed(palette.SLING_MARK)
+    _draw_fork(img, cam, bx, by)
+
+
+def _draw_fork(img: np.ndarray, cam: Camera, bx: int, by: int) -> None:
+    """Two prongs beside the post, the left one joined by a bar across the post to a strap
+    down it (a U of two legs): the hue-20-degree outline of the real sling that BamBirds'
+    newer detector looks for (docs/vision.md, section 10).
+
+    The detector takes the box of the left prong, bar and strap, and searches from 10 px
+    left of it and 2 px above it down to the row above the strap's foot for the sling:
+    prongs, bars and post down to there. Their box must be ``sling_geometry.bambirds_box``'s
+    (x from the left prong to the right one, y the prongs' top) and so low that the
+    detector resizes it (more than 7 px under 201/65 of its width): then its pivot is our
+    reference point and its scale ours within 1. The strap is code 345 and the prongs
+    and bars outside the post code 336, so the 2014 visions see the post as before. Not
+    drawn where the sling is too small for that (BamBirds then takes the 2014 box).
+    """
+    x, y, w, h = cam.sling_drawn
+    fx, fy, fw, _ = sling_geometry.bambirds_box(cam.sling_box)
+    low = math.ceil(sling_geometry.BAMBIRDS_RATIO * fw - 7) - 1  # the searched height: resized
+    bar = y + max(2, h // 4) - 2  # the prongs' foot, above the rows our vision measures the post's sides on
+    legs = (x + bx, x + w - bx - 1)
+    foot = fy + low + 1  # the strap's bottom row: the search stops one row above it
+    if not (0 < fx < x - 1 and fx + fw > x + w and fy > 0 and by + 2 < bar and 2 * fw < low and foot < y + h - 1):
+        return
+    fork, shade = _packed(palette.SLING_FORK), _packed(palette.SLING_SHADE)
+    img[fy : bar + 1, fx] = fork
+    img[fy : bar + 1, fx + fw] = fork
+    img[bar, fx + 1 : x] = fork
+    img[bar, x + w : fx + fw] = fork
+    img[bar, x : legs[0]] = shade
+    img[bar : foot + 1, legs[0]] = shade
+    img[bar : foot + 1, legs[1]] = shade
+    img[foot, legs[0] : legs[1] + 1] = shade
 
 
 def trajectory_dots(cam: Camera, points: Iterable[Point]) -> list[Point]:

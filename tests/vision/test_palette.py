@@ -11,6 +11,8 @@ CONTRACT = {  # name in vision.palette: code from docs/vision.md, section 3
     "GROUND": 11,
     "SLING": 345,
     "SLING_MARK": 64,
+    "SLING_FORK": 336,
+    "SLING_SHADE": 345,
     "PIG": 376,
     "PIG_SNOUT": 250,
     "WOOD": 481,
