@@ -28,6 +28,12 @@ TERRAIN_EDGE: RGB = (40, 32, 24)  # code 72
 # sling
 SLING: RGB = (160, 112, 48)  # code 345
 SLING_MARK: RGB = (48, 16, 8)  # code 64, the dark marker inside the sling box
+# The fork (docs/vision.md, section 10): two prongs beside the post in an orange-brown the
+# 2014 visions ignore (code 336, the real-shape vision's background), joined by a bar to a
+# strap down the post in a shade that is sling to them (code 345): both of hue 20-23 degrees,
+# the outline BamBirds' newer sling detector looks for.
+SLING_FORK: RGB = (160, 64, 16)  # code 336
+SLING_SHADE: RGB = (176, 96, 56)  # code 345, the real-shape vision's sling
 
 # blocks: body and 1-px outline. The outline keeps touching blocks apart: its MBR code is
 # none of the material's, and the real-shape vision's colour classifier puts it in its
@@ -45,7 +51,11 @@ BLOCK_EDGE: dict[str, RGB] = {"wood": WOOD_EDGE, "ice": ICE_EDGE, "stone": STONE
 # pigs
 PIG: RGB = (160, 232, 0)  # code 376
 PIG_SNOUT: RGB = (104, 224, 72)  # code 250, must overlap the pig
-PIG_EDGE: RGB = (64, 104, 0)  # code 152
+PIG_EDGE: RGB = (
+    80,
+    152,
+    8,
+)  # code 160, darker green: a background colour of the real-shape vision, so touching pigs stay apart
 PIG_EYE: RGB = (40, 40, 40)  # code 73 (never code 0: that is the black bird)
 
 # TNT: a 410 crate with 457 (red) and 511 (white) regions inside
@@ -78,4 +88,4 @@ SCORE: RGB = (255, 255, 255)  # pure white digits, top right
 # Trajectory dots: a light rim, the real-shape vision's trajectory class (grey above 232),
 # around a core of code 438 for the MBR vision (which takes only 365, 366 and 438).
 TRAJECTORY: RGB = (208, 208, 208)  # code 438
-TRAJECTORY_RIM: RGB = (240, 240, 240)  # code 511
+TRAJECTORY_RIM: RGB = (244, 244, 244)  # code 511; a grey of at least 242, as BamBirds' VisionTraj takes
