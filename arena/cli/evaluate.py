@@ -16,6 +16,7 @@ from arena.agents import AGENTS
 from arena.bots.pacman.ensemble import TacticEnsemble
 from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
+from arena.errors import UsageError
 from arena.pacman.episodes import FULL_GAME_TICKS, TimedAgent, csv_rows, markdown, table_6_3, table_6_4
 from arena.progress import Tally
 from arena.sim.pacman import MAZE_SETS, bundled_mazes
@@ -61,6 +62,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     spec = AGENTS[args.agent]
     ms: list[float] = []  # every decision's time
+    if args.agent == "ensemble" and args.model:
+        raise UsageError("--model is RL-PacMan's Q-table; the ensemble's file is --ensemble FILE")
+    if args.agent != "ensemble" and (args.ensemble or args.members):
+        raise UsageError(f"--ensemble and --members are the ensemble's; --agent is {args.agent}")
     model = args.ensemble if args.agent == "ensemble" else args.model
     if args.agent == "ensemble":  # one ensemble for every row: its bandit goes on learning from row to row
         ensemble = spec.make(args.seed, model)

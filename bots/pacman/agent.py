@@ -15,9 +15,9 @@ epsilon-greedily and learns in ``observe`` (Algorithm 6.1), else it plays greedi
 Measured on our engine (thesis ghosts): with epsilon 0.05 the second phase unlearns
 following s5 in threatened states (34 % pink completion, against 46 % with epsilon 0 and 52 %
 for the phase-1 table alone), so the default is epsilon 0: exploration then comes from the
-initial table's ties and from the ghosts' randomness. The shipped table was
-``arena train rl-pacman -o bots/pacman/models/rl-pacman.npz`` (defaults, seed 0) under the
-earlier lair times and episode seeds (docs/pacman.md, section 6).
+initial table's ties and from the ghosts' randomness. The shipped table is exactly
+``arena train rl-pacman -o bots/pacman/models/rl-pacman.npz`` (defaults, seed 0;
+docs/pacman.md, section 6).
 
 Model files are versioned ``.npz`` (``format`` "rl-pacman", version 1): the Q-table
 (2048 x 4), the hyper-parameters and the episodes learned.

@@ -95,11 +95,11 @@ def test_fig_6_5_curves(thesis_mazes):
 
 @pytest.mark.slow
 def test_fig_6_5_steps_fall_as_lambda_08_learns(thesis_mazes):
-    # lambda = 0.8 stays at the level's 1000-step limit for about 100 episodes, then falls
+    # lambda = 0.8 stays at the level's 1000-step limit for its first episodes, then falls
     # (docs/pacman.md, section 8). Settled, a clear takes the thesis' 260 steps or so (the
-    # arcade's pink has its 220 pills), plus epsilon's detours.
+    # arcade's pink has its 220 pills), plus what is left of epsilon's detours (0.05 x 0.995^k).
     (c8,) = fig_6_5_curves(thesis_mazes[0], lams=(0.8,), runs=3, episodes=250, seed=0)
-    assert c8.mean[:30].mean() > 950 and c8.mean[-30:].mean() < 400
+    assert c8.mean[:30].mean() > 950 and PINK_PELLETS < c8.mean[-30:].mean() < 270
 
 
 def test_fig_6_6_curves(thesis_mazes):
@@ -136,3 +136,20 @@ def test_eval_plays_one_member_of_the_ensemble_and_times_its_decisions(capsys):
     # one single life on each of the three mazes, each played by the one member
     assert "ensemble lives per tactic: greedy 3 (" in err and "thesis" not in err.split("lives per tactic")[1]
     assert " decisions: median " in err
+
+
+@pytest.mark.parametrize(
+    "words, why",
+    [
+        (
+            ["--agent", "ensemble", "--model", "q.npz"],
+            "--model is RL-PacMan's Q-table; the ensemble's file is --ensemble FILE",
+        ),
+        (["--ensemble", "e.npz"], "--ensemble and --members are the ensemble's; --agent is rl-pacman"),
+        (["--agent", "mcts", "--members", "greedy"], "--ensemble and --members are the ensemble's; --agent is mcts"),
+    ],
+)
+def test_eval_refuses_a_file_option_of_another_agent(words, why, capsys):
+    """A file given to the wrong option would be ignored silently and the shipped one played."""
+    assert main(["eval", "rl-pacman", *words, "--episodes", "1", "--games", "0"]) == 2
+    assert why in capsys.readouterr().err
