@@ -4,22 +4,23 @@
   episode, for ``runs`` runs of each trace decay lambda (0, 0.2, 0.8 in the thesis). An
   episode that does not clear the maze ends at the level's time limit (1000 steps), so
   such an episode counts 1000. The thesis starts from an arbitrary Q0 and explores
-  epsilon-greedily; so does the figure by default (Q0 = 0, ``prior`` 0, epsilon 0.05):
-  with the shipped agent's s5 prior and epsilon 0 there is nothing to learn without
-  ghosts (she follows s5 from the first episode, 257 steps on the arcade's pink, 301 on
-  our own, in every run alike).
+  epsilon-greedily (no epsilon, no schedule given); so does the figure by default (Q0 = 0,
+  ``prior`` 0, epsilon 0.05 times ``epsilon_decay`` = 0.995 after every episode): with the
+  shipped agent's s5 prior and epsilon 0 there is nothing to learn without ghosts (she
+  follows s5 from the first episode, 257 steps on the arcade's pink, 301 on our own).
 
-  Measured on the arcade's pink (20 runs, 500 episodes, 634 s): lambda = 0 and 0.2 find
-  the s5 walk within a few episodes, lose it after 90-100, and relearn it only slowly (685
-  and 468 steps over the last ten); lambda = 0.8 stays at the limit for about 80 episodes,
-  then settles by episode 170 at about 270 steps (exploration included) and stays there
-  (on our own pink, ``arena:pink``: the same shape, 694, 563 and 330 steps). The thesis'
-  choice of lambda = 0.8 holds; its "faster" does not. The loss: SARSA learns the value
-  of the epsilon-greedy policy itself, and with epsilon 0.05 it walks into a wall (-100)
-  every forty steps or so, so every value falls for hundreds of episodes from Q0 = 0.
-  The pairs played most (s, s5) fall fastest, and a rarely tried action overtakes them
-  until its own value has fallen too. The long traces of lambda = 0.8 spread each fall
-  over the pairs before it, so the values fall together and the order of actions holds.
+  Measured on the arcade's pink (20 runs, 500 episodes, docs/pacman.md section 8): with
+  the decaying epsilon all three lambdas end at the walk (258-259 steps), lambda = 0.8
+  last to reach it (by episode 100). With a constant 0.05 (``epsilon_decay`` 1),
+  lambda = 0 and 0.2 find the walk within a few episodes, lose it after 90-100 and relearn
+  it only slowly (685 and 468 steps over the last ten); lambda = 0.8 stays at the limit
+  for about 80 episodes, then settles by episode 170 at about 270 steps (exploration
+  included). The loss: SARSA learns the value of the epsilon-greedy policy itself, and
+  with epsilon 0.05 it walks into a wall (-100) every forty steps or so, so every value
+  falls for hundreds of episodes from Q0 = 0. The pairs played most (s, s5) fall fastest,
+  and a rarely tried action overtakes them until its own value has fallen too. The long
+  traces of lambda = 0.8 spread each fall over the pairs before it, so the values fall
+  together and the order of actions holds; a decaying epsilon stops the fall itself.
 - :func:`fig_6_6_curves`: phase 2 (with ghosts, from phase 1's table, the shipped agent's
   settings): level completion (%) and wins (%) over the last ``window`` = 100 episodes
   after each episode, the mean over ``runs`` runs.
