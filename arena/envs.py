@@ -11,7 +11,8 @@ Importing this module registers them (Gymnasium 1.x has no entry-point plugins):
 
 - ``arena/AngryBirds-v0``: one level of the Angry Birds simulator, one step a shot
   (``sim.birds.env``);
-- ``arena/MsPacman-tile-v0``: the Ms. Pac-Man tile engine, one step a tick (``sim.pacman.env``);
+- ``arena/MsPacman-tile-v0``: the Ms. Pac-Man tile engine, one step a tick (``sim.pacman.env``),
+  batched by ``gym.make_vec(..., vectorization_mode="vector_entry_point")`` (``sim.pacman.vector_env``);
 - the RL library's domains (``rl.gym_adapters.DOMAIN_IDS``): Mountain Car (the thesis'
   and Gymnasium's), the inverted pendulum, Boyan's chains, the puddle world.
 
@@ -31,13 +32,17 @@ ENV_IDS: dict[str, tuple[str, dict]] = {
     "arena/MsPacman-tile-v0": ("arena.sim.pacman.env:MsPacmanTileEnv", {}),
     **{env_id: ("arena.rl.gym_adapters:DomainEnv", {"factory": factory}) for env_id, factory in DOMAIN_IDS.items()},
 }
+# id -> the vector env that ``gym.make_vec(id, vectorization_mode="vector_entry_point")`` builds
+VECTOR_ENTRY_POINTS: dict[str, str] = {"arena/MsPacman-tile-v0": "arena.sim.pacman.vector_env:MsPacmanTileVectorEnv"}
 
 
 def register() -> None:
     """Register every environment of ``ENV_IDS`` (idempotent; done on import)."""
     for env_id, (entry_point, kwargs) in ENV_IDS.items():
         if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=entry_point, kwargs=kwargs)
+            gym.register(
+                id=env_id, entry_point=entry_point, vector_entry_point=VECTOR_ENTRY_POINTS.get(env_id), kwargs=kwargs
+            )
 
 
 register()
