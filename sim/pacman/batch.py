@@ -304,7 +304,8 @@ class BatchGame:
         acc = self.ghost_acc + np.where(outside, speed, 0)
         stepping = outside & (acc >= 100)
         self.ghost_acc = acc - 100 * stepping
-        key = (self.base[:, None] + np.maximum(node, 0)) * 4 + self.ghost_dir
+        here = (self.base[:, None] + np.maximum(node, 0)) * 4
+        key = here + self.ghost_dir
         nopt = self.stack.fwd_n[key]
         opts = self.stack.fwd[key]
         pick = stepping & (nopt > 1)
@@ -312,7 +313,7 @@ class BatchGame:
         if pick.any():
             d = np.where(pick, choose(self, self.slots, pick, opts, nopt), d)
         self.ghost_dir = np.where(stepping, d, self.ghost_dir)
-        self.ghost_node = np.where(stepping, self.nbr[(self.base[:, None] + np.maximum(node, 0)) * 4 + d], node)
+        self.ghost_node = np.where(stepping, self.nbr[here + d], node)
 
     def _end_of_tick(self, ev: np.ndarray) -> None:
         r = self.rules

@@ -100,6 +100,7 @@ class MsPacmanTileVectorEnv(VectorEnv):
         self._seeds: list[int | None] = [None] * num_envs
         self._autoreset = np.zeros(num_envs, bool)
         self._all = np.ones(num_envs, bool)
+        self._four_ghosts = bool(self.game.stack.active.all())  # no empty ghost slot to clear
         self._ar = np.arange(num_envs)
 
     @property
@@ -151,7 +152,8 @@ class MsPacmanTileVectorEnv(VectorEnv):
             ],
             -1,
         )
-        ghosts *= g.active[..., None]
+        if not self._four_ghosts:
+            ghosts *= g.active[..., None]
         return {
             "maze": self.maze.copy() if self.copy else self.maze,
             "pacman": pacman,
