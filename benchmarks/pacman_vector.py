@@ -3,6 +3,9 @@
 target >= 1,000,000 on one core at N = 1024) beside, in the same run, ``SyncVectorEnv`` of the
 single env at the same N and the ALE's ``ALE/MsPacman-v5`` (frameskip 1, no sticky actions)
 when ``ale_py`` is installed. Random actions, resets included (the vector envs' autoreset).
+Each is measured by the wall clock and per second of the process's CPU time, which is one
+core's work on a shared machine (numpy runs these operations on one thread); the target is
+judged on the median round per CPU second.
 
     python benchmarks/pacman_vector.py [--num-envs 1024] [--seconds 3] [--repeats 3] [--json]
 """
@@ -10,13 +13,15 @@ when ``ale_py`` is installed. Random actions, resets included (the vector envs' 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import statistics
 import time
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
-from pacman import ale_env, gym_steps  # benchmarks/pacman.py
+from pacman import ale_env  # benchmarks/pacman.py
 
 import arena.envs
 
@@ -24,21 +29,52 @@ ENV = "arena/MsPacman-tile-v0"
 TARGET, TARGET_ENVS = 1_000_000, 1024  # steps a second at N games
 
 
-def vector_steps(envs: gym.vector.VectorEnv, seconds: float, seed: int) -> int:
+def timed(step: Callable[[], int], seconds: float) -> tuple[int, int]:
+    """Steps a second of ``step()`` (which returns the steps it took): by the wall clock and per
+    second of this process's CPU time (one core's work whatever else the machine runs)."""
+    steps, wall, cpu = 0, time.perf_counter(), time.process_time()
+    while (elapsed := time.perf_counter() - wall) < seconds:
+        steps += step()
+    return round(steps / elapsed), round(steps / (time.process_time() - cpu))
+
+
+def vector_steps(envs: gym.vector.VectorEnv, seconds: float, seed: int) -> tuple[int, int]:
     """Game steps a second (vector steps times N) with random actions."""
     n = envs.num_envs
-    rng = np.random.default_rng(seed)
-    actions = rng.integers(int(envs.single_action_space.n), size=(64, n))  # type: ignore[attr-defined]
+    actions = np.random.default_rng(seed).integers(int(envs.single_action_space.n), size=(64, n))  # type: ignore[attr-defined]
     envs.reset(seed=seed)
-    steps, start = 0, time.perf_counter()
-    while (elapsed := time.perf_counter() - start) < seconds:
-        envs.step(actions[steps % 64])
-        steps += 1
-    return round(steps * n / elapsed)
+    calls = itertools.count()
+
+    def step() -> int:
+        envs.step(actions[next(calls) % 64])
+        return n
+
+    return timed(step, seconds)
 
 
-def summary(rounds: list[int]) -> dict:
-    return {"best_steps_per_second": max(rounds), "median_steps_per_second": round(statistics.median(rounds))}
+def single_steps(env: gym.Env, seconds: float, seed: int) -> tuple[int, int]:
+    """Steps a second of one env with random actions, resets (on episode end) included."""
+    actions = np.random.default_rng(seed).integers(int(env.action_space.n), size=100).tolist()  # type: ignore[attr-defined]
+    env.reset(seed=seed)
+
+    def step() -> int:
+        for action in actions:
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+        return len(actions)
+
+    return timed(step, seconds)
+
+
+def summary(rounds: list[tuple[int, int]]) -> dict:
+    wall, cpu = [r[0] for r in rounds], [r[1] for r in rounds]
+    return {
+        "best_steps_per_second": max(wall),
+        "median_steps_per_second": round(statistics.median(wall)),
+        "best_per_cpu_second": max(cpu),
+        "median_per_cpu_second": round(statistics.median(cpu)),
+    }
 
 
 def measure(num_envs: int, seconds: float, repeats: int, ale: gym.Env | None) -> dict:
@@ -46,21 +82,22 @@ def measure(num_envs: int, seconds: float, repeats: int, ale: gym.Env | None) ->
     load falls on all; the best and the median round of each and the batched env over each."""
     batched = gym.make_vec(ENV, num_envs=num_envs, vectorization_mode="vector_entry_point")
     sync = gym.make_vec(ENV, num_envs=num_envs, vectorization_mode="sync")
-    rounds: dict[str, list[int]] = {"batched": [], "sync": [], "ale": []}
+    rounds: dict[str, list[tuple[int, int]]] = {"batched": [], "sync": [], "ale": []}
     for k in range(repeats):
         rounds["batched"].append(vector_steps(batched, seconds, seed=k))
         rounds["sync"].append(vector_steps(sync, seconds, seed=k))
         if ale is not None:
-            rounds["ale"].append(gym_steps(ale, seconds, seed=k))
+            rounds["ale"].append(single_steps(ale, seconds, seed=k))
     results: dict = {name: summary(r) for name, r in rounds.items() if r}
+    ours = results["batched"]
     for name in ("sync", "ale"):
-        if name not in results:
-            continue
-        for stat in ("best", "median"):
-            key = f"{stat}_steps_per_second"
-            results["batched"][f"{stat}_over_{name}"] = round(results["batched"][key] / results[name][key], 1)
+        if name in results:  # the medians' ratios, by the wall clock and per CPU second
+            ours[f"wall_over_{name}"] = round(
+                ours["median_steps_per_second"] / results[name]["median_steps_per_second"], 1
+            )
+            ours[f"cpu_over_{name}"] = round(ours["median_per_cpu_second"] / results[name]["median_per_cpu_second"], 1)
     if num_envs == TARGET_ENVS:
-        results["batched"]["target_met"] = results["batched"]["median_steps_per_second"] >= TARGET
+        ours["target_met"] = ours["median_per_cpu_second"] >= TARGET
     return results
 
 
