@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -99,6 +100,7 @@ class MsPacmanTileVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * num_envs
         self._seeds: list[int | None] = [None] * num_envs
         self._autoreset = np.zeros(num_envs, bool)
+        self._started = False
         self._all = np.ones(num_envs, bool)
         self._four_ghosts = bool(self.game.stack.active.all())  # no empty ghost slot to clear
         self._ar = np.arange(num_envs)
@@ -192,13 +194,21 @@ class MsPacmanTileVectorEnv(VectorEnv):
         games = np.flatnonzero(mask)
         self._reset_games(games, [seeds[i] for i in games.tolist()])
         self._autoreset[games] = False
+        self._started = True
         return self._observation(), self._info(np.zeros(n, np.int64), mask.copy())
 
     def step(self, actions: Any):
         actions = np.asarray(actions)
         n = self.num_envs
-        if actions.shape != (n,) or actions.min() < 0 or actions.max() >= self._n_actions:
+        if (
+            actions.shape != (n,)
+            or actions.dtype.kind not in "iu"
+            or actions.min() < 0
+            or actions.max() >= self._n_actions
+        ):
             raise ValueError(f"actions must be {n} integers in [0, {self._n_actions})")
+        if not self._started:
+            raise ResetNeeded("call reset before step")
         g = self.game
         if self.autoreset_mode == AutoresetMode.DISABLED and self._autoreset.any():
             raise ValueError("with autoreset disabled, reset finished games (options={'reset_mask': ...}) first")
@@ -206,12 +216,11 @@ class MsPacmanTileVectorEnv(VectorEnv):
         events = g.step(actions)
         self._update_maze(events)
         reward = (g.score - before).astype(np.float64)
-        cleared = (events & LEVEL_CLEAR) > 0
+        terminated = g.game_over & ((events & GAME_TIMEOUT) == 0)
         if self.terminate_on_level_clear:
-            terminated = (g.game_over & ~(events & GAME_TIMEOUT > 0)) | cleared
+            terminated |= (events & LEVEL_CLEAR) > 0
             limit = (events & (GAME_TIMEOUT | LEVEL_TIMEOUT)) > 0
         else:
-            terminated = g.game_over & ~(events & GAME_TIMEOUT > 0)
             limit = (events & GAME_TIMEOUT) > 0
         if self.max_episode_ticks is not None:
             limit |= g.tick >= self.max_episode_ticks

@@ -139,10 +139,13 @@ def test_what_is_not_batched_is_refused():
         MsPacmanTileVectorEnv(2, ghosts=policy)
     with pytest.raises(ValueError, match="symbolic"):
         MsPacmanTileVectorEnv(2, observation="rgb")
-    with pytest.raises(ValueError, match="actions"):
-        envs = MsPacmanTileVectorEnv(2)
-        envs.reset(seed=0)
-        envs.step(np.array([0, 4]))
+    envs = MsPacmanTileVectorEnv(2)
+    with pytest.raises(gym.error.ResetNeeded):
+        envs.step(np.array([0, 1]))
+    envs.reset(seed=0)
+    for actions in ([0, 4], [0.0, 1.0], [0, 1, 2]):
+        with pytest.raises(ValueError, match="actions"):
+            envs.step(np.array(actions))
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2**31 - 2, 2**32 + 7, -5])
