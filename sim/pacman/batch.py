@@ -100,7 +100,9 @@ class BatchGame:
 
     The arguments are :class:`~arena.sim.pacman.engine.Game`'s; a ghost policy must be one of
     the ghosts module's classes. :meth:`reset` starts games from seeds, :meth:`step` plays a tick
-    of every game (none may be over) and returns each game's events as a bit mask.
+    of every game and returns each game's events as a bit mask (``Game.step``'s). The state is
+    public arrays, ``Game``'s fields with a leading game axis (``pac``, ``ghost_node``, ``score``,
+    ``pellet`` ...): read them, do not write them.
     """
 
     def __init__(
@@ -128,13 +130,7 @@ class BatchGame:
         self.lair_table = np.array([[r.lair_time(k, lv) for k in range(GHOSTS)] for lv in range(period)], np.int64)
         self.draws = Draws(n)
         z = np.zeros(n, np.int64)
-        self.tick, self.level_tick, self.level, self.score, self.lives = (
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            z.copy(),
-            z.copy(),
-        )
+        self.tick, self.level_tick, self.level, self.score, self.lives = (z.copy() for _ in range(5))
         self.extra_lives, self.maze, self.base, self.pills_left, self.power_left = (z.copy() for _ in range(5))
         self.pac, self.pac_dir, self.ghosts_eaten, self.events = z.copy(), z.copy(), z.copy(), z.copy()
         self.game_over = np.zeros(n, bool)
