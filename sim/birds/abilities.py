@@ -41,9 +41,11 @@ class Game(Protocol):
 
     rng: np.random.Generator
     time: float
-    space: pymunk.Space
     camera: Camera
     entities: dict[int, Entity]
+
+    @property
+    def space(self) -> pymunk.Space: ...
 
     def add_bird(self, bird: str, pos: tuple[float, float], velocity: tuple[float, float]) -> Entity: ...
 

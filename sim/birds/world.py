@@ -92,7 +92,8 @@ class World:
         self.camera = Camera.of(level)
         self.rng = np.random.default_rng(seed)
         self.shot_noise = shot_noise
-        self.space = self._new_space()
+        self._space = self._new_space()
+        self._stale_space = False  # a shot has ended: rebuild the space before it is used again
         self.entities: dict[int, Entity] = {}
         for obj in level_objects(level):
             self._add(obj)
@@ -112,6 +113,7 @@ class World:
         self._steps = 0
         self._release_time: float | None = None  # sim time of the release, while a shot is in progress
         self._calm_checks = 0
+        self._mover: Entity | None = None  # the body _calm last found moving
         self._shot_start = (0, 0)  # score and destroyed count before the shot
         self.last_result: ShotResult | None = None
 
@@ -138,19 +140,26 @@ class World:
         space.on_collision(begin=_on_begin, data=self)
         return space
 
+    @property
+    def space(self) -> pymunk.Space:
+        """The pymunk space of the game: after a shot, a fresh one (``_fresh_space``) once it is used."""
+        if self._stale_space:
+            self._fresh_space()
+        return self._space
+
     def _fresh_space(self) -> None:
         """Move every body into a new space, in id order, forgetting pymunk's contact cache.
 
-        Done between shots, so a snapshot (which pymunk rebuilds without its cache) and
-        the world it was taken from continue exactly alike.
+        Done between shots (when the space is next used), so a snapshot (which pymunk
+        rebuilds without its cache) and the world it was taken from continue exactly alike.
         """
-        space = self._new_space()
+        space, old = self._new_space(), self._space
         for e in sorted(self.entities.values(), key=lambda e: e.id):
-            self.space.remove(e.body, *e.shapes, *e.constraints)
+            old.remove(e.body, *e.shapes, *e.constraints)
             space.add(e.body, *e.shapes)
             e.constraints = rolling_resistance(e, space)
             space.add(*e.constraints)
-        self.space = space
+        self._space, self._stale_space = space, False
 
     def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
         if obj.kind == "block":
@@ -191,6 +200,8 @@ class World:
 
     def objects(self) -> list[GameObject]:
         """Every movable object now, in world units (for the renderer, tests and symbolic mode)."""
+        if self._stale_space:
+            self._fresh_space()  # moving the bodies re-centres them on their mass, as it always did here
         out = []
         for e in self.entities.values():
             (x, y), a = e.body.position, e.body.angle
@@ -216,6 +227,11 @@ class World:
         Between shots the copy plays on exactly like this world; taken in the middle of
         a shot it may differ slightly (pymunk does not copy its contact cache)."""
         return World.from_bytes(self.to_bytes())
+
+    def __getstate__(self) -> dict:
+        if self._stale_space:
+            self._fresh_space()  # a copy of the state the world plays on from
+        return self.__dict__
 
     def to_bytes(self) -> bytes:
         """This world as bytes (a pickle), to keep many states cheaply; see ``from_bytes``."""
@@ -314,13 +330,19 @@ class World:
         return entity
 
     def _calm(self) -> bool:
+        """No explosion or tap pending and every awake body slower than ``SETTLED_SPEED`` (and
+        turning slower than 0.3 rad/s). The body found moving at the last check is looked at
+        first: while the world moves, one body answers."""
         if self._blasts or self._fuses or self._tap_at is not None:
             return False
         if self._flying is not None and self._flying.alive and self._flying.body.velocity.length > SETTLED_SPEED:
             return False
+        mover = self._mover
+        if mover is not None and mover.alive and _moving(mover.body):
+            return False
         for e in self.entities.values():
-            b = e.body
-            if not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.3):
+            if _moving(e.body):
+                self._mover = e
                 return False
         return True
 
@@ -332,8 +354,7 @@ class World:
         for e in [e for e in self.entities.values() if e.kind in ("bird", "egg")]:
             self.remove_bird(e)
         self._tap_at, self._flying, self._expiring = None, None, []
-        self.space.damping = 1.0
-        self._fresh_space()
+        self._stale_space = True  # a world that is not played on (a search's trial shot) skips the rebuild
         if self.pigs_left == 0:
             self.score += BIRD_SCORE * len(self.waiting)
             self.state = WON
@@ -471,15 +492,18 @@ class World:
                     self.destroy(e, "left the world")
 
 
+def _moving(b: pymunk.Body) -> bool:
+    return not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.3)
+
+
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
+    """Chipmunk calls this as two shapes start touching, before the step solves them: an
+    impact is kept for ``_resolve_contacts``; a bird's first touch starts its lifetime."""
     a, b = arbiter.shapes
-    if approach_speed(arbiter, *arbiter.bodies) >= MIN_IMPACT_SPEED:  # negative: moving apart
+    if approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
-    for s in (a, b):
-        e = s.entity
-        if e is None:
-            continue
-        if e.kind in ("bird", "egg") and not e.collided:
+    for e in (a.entity, b.entity):
+        if e is not None and e.kind in ("bird", "egg") and not e.collided:
             e.collided = True
             space.damping = DEBRIS_DAMPING
             world._expiring.append((world.time + BIRD_LIFETIME, e))
