@@ -51,6 +51,7 @@ from arena.sim.birds.materials import (
     block_hit_points,
     damage_points,
 )
+from arena.sim.birds.motion import faster_than
 from arena.sim.birds.objects import (
     GameObject,
     bird_object,
@@ -65,15 +66,18 @@ from arena.vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
 SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
+SETTLED_SPIN = 0.3  # rad/s
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
 BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
 SLEEP_TIME = 0.4
+QUIET_STEPS = 5  # first steps on a fresh space that look for contacts only around birds (``_quiet_step``)
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
+_BIRD_SHAPES = 1  # collision type of birds and eggs, for the quiet steps' handler
 _TERRAIN = 0b10  # shape-filter category of terrain
 _MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
 
@@ -114,6 +118,7 @@ class World:
         self._release_time: float | None = None  # sim time of the release, while a shot is in progress
         self._calm_checks = 0
         self._mover: Entity | None = None  # the body _calm last found moving
+        self._quiet_steps = QUIET_STEPS
         self._shot_start = (0, 0)  # score and destroyed count before the shot
         self.last_result: ShotResult | None = None
 
@@ -159,7 +164,7 @@ class World:
             space.add(e.body, *e.shapes)
             e.constraints = rolling_resistance(e, space)
             space.add(*e.constraints)
-        self._space, self._stale_space = space, False
+        self._space, self._stale_space, self._quiet_steps = space, False, QUIET_STEPS
 
     def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
         if obj.kind == "block":
@@ -178,7 +183,7 @@ class World:
         for s in shapes:
             s.density, s.friction, s.elasticity = mat.density, friction, elasticity
             if obj.kind in ("bird", "egg"):
-                s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
+                s.filter, s.collision_type = pymunk.ShapeFilter(group=_SHOT_BIRDS), _BIRD_SHAPES
         entity = Entity(obj, body, shapes, hp)
         self.space.add(body, *shapes)  # gives the body its mass and moment from the densities
         entity.constraints = rolling_resistance(entity, self.space)
@@ -371,19 +376,26 @@ class World:
         not run. Bodies do not fall asleep meanwhile: a sleeping body would keep what is
         left of its start penetration. Returns the simulated seconds it took."""
         steps = calm = 0
-        self.space.sleep_time_threshold = math.inf
+        space = self.space
+        space.sleep_time_threshold = math.inf
+        space.on_collision(begin=pymunk.empty_callback)  # no damage: contacts are not looked at
         while steps * DT < max_seconds - 1e-9 and calm < SETTLED_CHECKS:
-            self.space.step(DT)
-            self._contacts.clear()
+            space.step(DT)
             steps += 1
             if steps % CHECK_EVERY == 0:
                 calm = calm + 1 if self._calm() else 0
-        self.space.sleep_time_threshold = SLEEP_TIME
+        space.on_collision(begin=_on_begin, data=self)
+        space.sleep_time_threshold = SLEEP_TIME
         return steps * DT
 
     def step(self) -> None:
         """Advance one step of DT: physics, then damage, abilities, explosions, removals."""
-        self.space.step(DT)
+        if self._stale_space:
+            self._fresh_space()
+        if self._quiet_steps:
+            self._quiet_step()
+        else:
+            self._space.step(DT)
         self.time += DT
         self._steps += 1
         flying = self._flying
@@ -409,6 +421,26 @@ class World:
                 due, self._expiring = split_due(self._expiring, self.time)
                 for bird in due:
                     self.remove_bird(bird)
+
+    def _quiet_step(self) -> None:
+        """A step of a fresh space (up to ``QUIET_STEPS``), which every resting contact begins
+        anew: while no body but the flying bird is faster than ``MIN_IMPACT_SPEED / 2``, no
+        two of them can meet as an impact, and only the contacts of birds and eggs are looked
+        at. The same impacts, in the same order, at a fraction of the calls."""
+        self._quiet_steps -= 1
+        space, flying = self._space, self._flying
+        bird = flying.body.id if flying is not None and flying.alive else None
+        if any(i != bird for i in faster_than(space, MIN_IMPACT_SPEED / 2)):
+            self._quiet_steps = 0
+            space.step(DT)
+            return
+        space.on_collision(begin=pymunk.empty_callback)
+        space.on_collision(_BIRD_SHAPES, None, begin=_on_begin, data=self)
+        try:
+            space.step(DT)
+        finally:
+            space.on_collision(_BIRD_SHAPES, None, begin=pymunk.empty_callback)
+            space.on_collision(begin=_on_begin, data=self)
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
@@ -493,7 +525,7 @@ class World:
 
 
 def _moving(b: pymunk.Body) -> bool:
-    return not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.3)
+    return not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > SETTLED_SPIN)
 
 
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
