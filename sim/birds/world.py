@@ -18,6 +18,14 @@ touching faster than ``MIN_IMPACT_SPEED``, from the impulse the solver applied i
 first step of contact (read after the step from the contact's arbiter). Resting
 contacts are never re-read, which keeps the per-step cost of damage near zero
 (``benchmarks/sim_birds.py``).
+
+What a shot costs besides pymunk's own steps is kept small without changing a result:
+the contact callback reads each contact once; in the first steps of a fresh space, which
+begin every resting contact anew, only the birds' contacts are looked at while nothing
+else is fast enough for an impact (``_quiet_step``, one ``pymunk.batch`` read); the
+settle check starts at the body it last found moving; and the space a shot leaves is
+rebuilt (``_fresh_space``) when it is next used, so a search's trial shot, whose world is
+dropped, never pays for it.
 """
 
 from __future__ import annotations
@@ -206,7 +214,7 @@ class World:
     def objects(self) -> list[GameObject]:
         """Every movable object now, in world units (for the renderer, tests and symbolic mode)."""
         if self._stale_space:
-            self._fresh_space()  # moving the bodies re-centres them on their mass, as it always did here
+            self._fresh_space()  # which re-centres each body on its mass (an ulp): as before, seen by all
         out = []
         for e in self.entities.values():
             (x, y), a = e.body.position, e.body.angle
@@ -532,7 +540,9 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
     """Chipmunk calls this as two shapes start touching, before the step solves them: an
     impact is kept for ``_resolve_contacts``; a bird's first touch starts its lifetime."""
     a, b = arbiter.shapes
-    if approach_speed(arbiter, a.body, b.body) >= MIN_IMPACT_SPEED:  # negative: moving apart
+    body_a, body_b = a.body, b.body
+    assert body_a is not None and body_b is not None  # a shape in a space has its body
+    if approach_speed(arbiter, body_a, body_b) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
     for e in (a.entity, b.entity):
         if e is not None and e.kind in ("bird", "egg") and not e.collided:

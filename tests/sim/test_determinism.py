@@ -6,7 +6,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from arena.sim.birds import Shot, World, from_dict
+from arena.sim.birds import world as world_module
 from tests.sim.docs import level_doc
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -82,3 +85,55 @@ def test_a_snapshot_plays_on_exactly_like_the_original():
     assert (
         final == sorted((o.id, o.x, o.y) for o in copy.objects()) == sorted((o.id, o.x, o.y) for o in stored.objects())
     )
+
+
+# the bird starts 0.03 from an ice block on a platform: it hits it in its first step
+POINT_BLANK = level_doc(
+    name="point-blank",
+    birds=["red", "blue"],
+    blocks=[{"shape": "RectSmall", "material": "ice", "x": 3.335, "y": 2.30, "rotation": 90}],
+    platforms=[{"x": 3.4, "y": 1.725, "width": 0.6, "height": 0.3}],
+    pigs=[{"size": "small", "x": 15, "y": 1.25}],
+)
+
+
+def _counting_contacts(monkeypatch) -> list[int]:
+    calls = [0]
+    on_begin = world_module._on_begin
+
+    def counted(arbiter, space, world):
+        calls[0] += 1
+        on_begin(arbiter, space, world)
+
+    monkeypatch.setattr(world_module, "_on_begin", counted)
+    return calls
+
+
+@pytest.mark.parametrize("doc", [LEVEL, POINT_BLANK], ids=["towers", "point-blank"])
+def test_the_quiet_first_steps_deal_the_same_impacts_as_looking_at_every_contact(doc, monkeypatch):
+    # a fresh space begins every resting contact anew; while only the bird can make an impact,
+    # only its contacts are looked at (world.QUIET_STEPS): the game must not notice
+    def game(quiet_steps: int):
+        monkeypatch.setattr(world_module, "QUIET_STEPS", quiet_steps)
+        calls = _counting_contacts(monkeypatch)
+        world = World(from_dict(doc), seed=5)
+        ref = world.camera.reference_point
+        first_step_score, results = None, []
+        for dx, dy, tap in SHOTS[: len(doc["birds"])]:
+            if world.state != "PLAYING":
+                break
+            world.begin_shot(Shot(ref[0], ref[1], dx, dy, 0, tap))
+            world.advance()
+            first_step_score = world.score if first_step_score is None else first_step_score
+            while not world.advance():
+                pass
+            r = world.last_result
+            results.append((r.score, r.outcome, r.destroyed, r.trajectory, r.sim_seconds))
+        positions = sorted((o.id, o.x, o.y, o.angle) for o in world.objects())
+        return (first_step_score, results, positions), calls[0]
+
+    (quiet, quiet_calls), (plain, plain_calls) = game(world_module.QUIET_STEPS), game(0)
+    assert quiet == plain
+    assert quiet_calls < plain_calls
+    if doc is POINT_BLANK:
+        assert quiet[0] > 0  # the impact came in the first, quiet step
