@@ -18,6 +18,14 @@ touching faster than ``MIN_IMPACT_SPEED``, from the impulse the solver applied i
 first step of contact (read after the step from the contact's arbiter). Resting
 contacts are never re-read, which keeps the per-step cost of damage near zero
 (``benchmarks/sim_birds.py``).
+
+What a shot costs besides pymunk's own steps is kept small without changing a result:
+the contact callback reads each contact once; in the first steps of a fresh space, which
+begin every resting contact anew, only the birds' contacts are looked at while nothing
+else is fast enough for an impact (``_quiet_step``, one ``pymunk.batch`` read); the
+settle check starts at the body it last found moving; and the space a shot leaves is
+rebuilt (``_fresh_space``) when it is next used, so a search's trial shot, whose world is
+dropped, never pays for it.
 """
 
 from __future__ import annotations
@@ -51,6 +59,7 @@ from arena.sim.birds.materials import (
     block_hit_points,
     damage_points,
 )
+from arena.sim.birds.motion import faster_than
 from arena.sim.birds.objects import (
     GameObject,
     bird_object,
@@ -65,15 +74,18 @@ from arena.vision import planner_model
 
 DT = 1 / 60  # simulated seconds per step
 SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
+SETTLED_SPIN = 0.3  # rad/s
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 MAX_SHOT_SECONDS = 15.0
 BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
 SLEEP_TIME = 0.4
+QUIET_STEPS = 5  # first steps on a fresh space that look for contacts only around birds (``_quiet_step``)
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
+_BIRD_SHAPES = 1  # collision type of birds and eggs, for the quiet steps' handler
 _TERRAIN = 0b10  # shape-filter category of terrain
 _MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
 
@@ -92,7 +104,8 @@ class World:
         self.camera = Camera.of(level)
         self.rng = np.random.default_rng(seed)
         self.shot_noise = shot_noise
-        self.space = self._new_space()
+        self._space = self._new_space()
+        self._stale_space = False  # a shot has ended: rebuild the space before it is used again
         self.entities: dict[int, Entity] = {}
         for obj in level_objects(level):
             self._add(obj)
@@ -112,6 +125,8 @@ class World:
         self._steps = 0
         self._release_time: float | None = None  # sim time of the release, while a shot is in progress
         self._calm_checks = 0
+        self._mover: Entity | None = None  # the body _calm last found moving
+        self._quiet_steps = QUIET_STEPS
         self._shot_start = (0, 0)  # score and destroyed count before the shot
         self.last_result: ShotResult | None = None
 
@@ -138,19 +153,26 @@ class World:
         space.on_collision(begin=_on_begin, data=self)
         return space
 
+    @property
+    def space(self) -> pymunk.Space:
+        """The pymunk space of the game: after a shot, a fresh one (``_fresh_space``) once it is used."""
+        if self._stale_space:
+            self._fresh_space()
+        return self._space
+
     def _fresh_space(self) -> None:
         """Move every body into a new space, in id order, forgetting pymunk's contact cache.
 
-        Done between shots, so a snapshot (which pymunk rebuilds without its cache) and
-        the world it was taken from continue exactly alike.
+        Done between shots (when the space is next used), so a snapshot (which pymunk
+        rebuilds without its cache) and the world it was taken from continue exactly alike.
         """
-        space = self._new_space()
+        space, old = self._new_space(), self._space
         for e in sorted(self.entities.values(), key=lambda e: e.id):
-            self.space.remove(e.body, *e.shapes, *e.constraints)
+            old.remove(e.body, *e.shapes, *e.constraints)
             space.add(e.body, *e.shapes)
             e.constraints = rolling_resistance(e, space)
             space.add(*e.constraints)
-        self.space = space
+        self._space, self._stale_space, self._quiet_steps = space, False, QUIET_STEPS
 
     def _add(self, obj: GameObject, velocity: tuple[float, float] = (0.0, 0.0)) -> Entity:
         if obj.kind == "block":
@@ -169,7 +191,7 @@ class World:
         for s in shapes:
             s.density, s.friction, s.elasticity = mat.density, friction, elasticity
             if obj.kind in ("bird", "egg"):
-                s.filter = pymunk.ShapeFilter(group=_SHOT_BIRDS)
+                s.filter, s.collision_type = pymunk.ShapeFilter(group=_SHOT_BIRDS), _BIRD_SHAPES
         entity = Entity(obj, body, shapes, hp)
         self.space.add(body, *shapes)  # gives the body its mass and moment from the densities
         entity.constraints = rolling_resistance(entity, self.space)
@@ -191,6 +213,8 @@ class World:
 
     def objects(self) -> list[GameObject]:
         """Every movable object now, in world units (for the renderer, tests and symbolic mode)."""
+        if self._stale_space:
+            self._fresh_space()  # which re-centres each body on its mass (an ulp): as before, seen by all
         out = []
         for e in self.entities.values():
             (x, y), a = e.body.position, e.body.angle
@@ -216,6 +240,11 @@ class World:
         Between shots the copy plays on exactly like this world; taken in the middle of
         a shot it may differ slightly (pymunk does not copy its contact cache)."""
         return World.from_bytes(self.to_bytes())
+
+    def __getstate__(self) -> dict:
+        if self._stale_space:
+            self._fresh_space()  # a copy of the state the world plays on from
+        return self.__dict__
 
     def to_bytes(self) -> bytes:
         """This world as bytes (a pickle), to keep many states cheaply; see ``from_bytes``."""
@@ -314,13 +343,19 @@ class World:
         return entity
 
     def _calm(self) -> bool:
+        """No explosion or tap pending and every awake body slower than ``SETTLED_SPEED`` (and
+        turning slower than 0.3 rad/s). The body found moving at the last check is looked at
+        first: while the world moves, one body answers."""
         if self._blasts or self._fuses or self._tap_at is not None:
             return False
         if self._flying is not None and self._flying.alive and self._flying.body.velocity.length > SETTLED_SPEED:
             return False
+        mover = self._mover
+        if mover is not None and mover.alive and _moving(mover.body):
+            return False
         for e in self.entities.values():
-            b = e.body
-            if not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > 0.3):
+            if _moving(e.body):
+                self._mover = e
                 return False
         return True
 
@@ -332,8 +367,7 @@ class World:
         for e in [e for e in self.entities.values() if e.kind in ("bird", "egg")]:
             self.remove_bird(e)
         self._tap_at, self._flying, self._expiring = None, None, []
-        self.space.damping = 1.0
-        self._fresh_space()
+        self._stale_space = True  # a world that is not played on (a search's trial shot) skips the rebuild
         if self.pigs_left == 0:
             self.score += BIRD_SCORE * len(self.waiting)
             self.state = WON
@@ -350,19 +384,26 @@ class World:
         not run. Bodies do not fall asleep meanwhile: a sleeping body would keep what is
         left of its start penetration. Returns the simulated seconds it took."""
         steps = calm = 0
-        self.space.sleep_time_threshold = math.inf
+        space = self.space
+        space.sleep_time_threshold = math.inf
+        space.on_collision(begin=pymunk.empty_callback)  # no damage: contacts are not looked at
         while steps * DT < max_seconds - 1e-9 and calm < SETTLED_CHECKS:
-            self.space.step(DT)
-            self._contacts.clear()
+            space.step(DT)
             steps += 1
             if steps % CHECK_EVERY == 0:
                 calm = calm + 1 if self._calm() else 0
-        self.space.sleep_time_threshold = SLEEP_TIME
+        space.on_collision(begin=_on_begin, data=self)
+        space.sleep_time_threshold = SLEEP_TIME
         return steps * DT
 
     def step(self) -> None:
         """Advance one step of DT: physics, then damage, abilities, explosions, removals."""
-        self.space.step(DT)
+        if self._stale_space:
+            self._fresh_space()
+        if self._quiet_steps:
+            self._quiet_step()
+        else:
+            self._space.step(DT)
         self.time += DT
         self._steps += 1
         flying = self._flying
@@ -388,6 +429,26 @@ class World:
                 due, self._expiring = split_due(self._expiring, self.time)
                 for bird in due:
                     self.remove_bird(bird)
+
+    def _quiet_step(self) -> None:
+        """A step of a fresh space (up to ``QUIET_STEPS``), which every resting contact begins
+        anew: while no body but the flying bird is faster than ``MIN_IMPACT_SPEED / 2``, no
+        two of them can meet as an impact, and only the contacts of birds and eggs are looked
+        at. The same impacts, in the same order, at a fraction of the calls."""
+        self._quiet_steps -= 1
+        space, flying = self._space, self._flying
+        bird = flying.body.id if flying is not None and flying.alive else None
+        if any(i != bird for i in faster_than(space, MIN_IMPACT_SPEED / 2)):
+            self._quiet_steps = 0
+            space.step(DT)
+            return
+        space.on_collision(begin=pymunk.empty_callback)
+        space.on_collision(_BIRD_SHAPES, None, begin=_on_begin, data=self)
+        try:
+            space.step(DT)
+        finally:
+            space.on_collision(_BIRD_SHAPES, None, begin=pymunk.empty_callback)
+            space.on_collision(begin=_on_begin, data=self)
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
@@ -471,15 +532,20 @@ class World:
                     self.destroy(e, "left the world")
 
 
+def _moving(b: pymunk.Body) -> bool:
+    return not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > SETTLED_SPIN)
+
+
 def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> None:
+    """Chipmunk calls this as two shapes start touching, before the step solves them: an
+    impact is kept for ``_resolve_contacts``; a bird's first touch starts its lifetime."""
     a, b = arbiter.shapes
-    if approach_speed(arbiter, *arbiter.bodies) >= MIN_IMPACT_SPEED:  # negative: moving apart
+    body_a, body_b = a.body, b.body
+    assert body_a is not None and body_b is not None  # a shape in a space has its body
+    if approach_speed(arbiter, body_a, body_b) >= MIN_IMPACT_SPEED:  # negative: moving apart
         world._contacts.append((a, b, arbiter))
-    for s in (a, b):
-        e = s.entity
-        if e is None:
-            continue
-        if e.kind in ("bird", "egg") and not e.collided:
+    for e in (a.entity, b.entity):
+        if e is not None and e.kind in ("bird", "egg") and not e.collided:
             e.collided = True
             space.damping = DEBRIS_DAMPING
             world._expiring.append((world.time + BIRD_LIFETIME, e))
