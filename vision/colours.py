@@ -189,12 +189,13 @@ def _table24() -> np.ndarray:
 def _lookup(img: np.ndarray) -> np.ndarray:
     """_table24 per pixel: fastest for a clean frame's few colours, which stay in cache."""
     packed = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_RGB2RGBA).view("<u4")[..., 0]  # bytes R, G, B, A
-    return np.take(_table24(), packed & 0xFFFFFF)
+    np.bitwise_and(packed, 0xFFFFFF, out=packed)
+    return np.take(_table24(), packed)
 
 
 def label_image(img: np.ndarray) -> np.ndarray:
     """uint8 (h, w): the palette class of every pixel (nearest colour)."""
-    return _lookup(img) & ~np.uint8(FAR_BIT)
+    return cv2.bitwise_and(_lookup(img), ~FAR_BIT & 0xFF)
 
 
 def robust_labels(img: np.ndarray) -> np.ndarray:
@@ -244,10 +245,12 @@ _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 
 
 def _unthin(nearest: np.ndarray) -> np.ndarray:
-    """``nearest`` with lines thinner than 3 px of the bird colours set VOID: a blurred ice
-    outline is nearest to the blue bird's colour, but no bird is a line. A VOID neighbour
+    """``nearest`` with lines thinner than 3 px of the bird colours and the black bird's mark
+    set VOID: a blurred ice outline is nearest to the blue bird's colour, a blurred sling
+    prong to the mark, but no bird is a line. A VOID neighbour
     does not stop a pixel from being core."""
-    mask = ((nearest >= RED) & (nearest <= BLACK)).view(np.uint8)  # the five bird colours are consecutive classes
+    # the five bird colours are consecutive classes; a blurred sling prong beside the black bird is its mark's
+    mask = (((nearest >= RED) & (nearest <= BLACK)) | (nearest == SLING_MARK)).view(np.uint8)
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return nearest
@@ -321,7 +324,8 @@ def measure(img: np.ndarray, step: int = 6) -> Photometry:
     """Sample every ``step``-th pixel and measure cleanliness, gain, sky and palette fit."""
     sample = np.ascontiguousarray(img[::step, ::step]).reshape(-1, 3)
     packed = sample[:, 0].astype(np.int32) | sample[:, 1].astype(np.int32) << 8 | sample[:, 2].astype(np.int32) << 16
-    if len(packed) and np.isin(packed, _PACKED).mean() > 0.998:
+    exact = _PACKED[np.take(_table24(), packed) & ~np.uint8(FAR_BIT)] == packed  # an exact colour is its class's
+    if len(packed) and exact.mean() > 0.998:
         return Photometry(True, 1.0, float((packed == _PACKED[SKY]).mean()), 1.0)
     coarse = (sample[:, 0] >> 4).astype(np.int32) << 8 | (sample[:, 1] >> 4).astype(np.int32) << 4 | sample[:, 2] >> 4
     mode = np.bincount(coarse, minlength=4096).argmax()

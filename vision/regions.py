@@ -32,28 +32,26 @@ class Region:
 
 
 def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
-    """uint8 0/1 mask of the pixels of any of ``classes``."""
-    mask = labels == classes[0]
+    """uint8 0/1 mask of the pixels of any of ``classes`` (one OpenCV comparison a class:
+    a label image is segmented by class, never by colour)."""
+    mask = cv2.compare(labels, classes[0], cv2.CMP_EQ)
     for k in classes[1:]:
-        mask |= labels == k
-    return mask.view(np.uint8)
+        cv2.bitwise_or(mask, cv2.compare(labels, k, cv2.CMP_EQ), dst=mask)
+    return cv2.bitwise_and(mask, 1, dst=mask)
 
 
-def _box(mask: np.ndarray) -> tuple[slice, slice] | None:
-    """Slices of the bounding box of a mask's pixels, one pixel larger; None if empty."""
+def _box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
+    """Slices of the bounding box of a mask's pixels, ``margin`` pixels larger; None if empty."""
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return None
-    return slice(max(0, y - 1), y + h + 1), slice(max(0, x - 1), x + w + 1)
+    return slice(max(0, y - margin), y + h + margin), slice(max(0, x - margin), x + w + margin)
 
 
 def cut_corners(mask: np.ndarray) -> None:
     """Where two mask pixels touch only at a corner, drop one (in place), so 8-connected
     contours follow 4-connected regions."""
-    box = _box(mask)
-    if box is None:
-        return
-    m = mask[box].view(bool)
+    m = mask.view(bool)
     a, b, r, d = m[:-1, :-1], m[1:, 1:], m[:-1, 1:], m[1:, :-1]
     diag = a & b & ~r & ~d
     anti = r & d & ~a & ~b
@@ -63,11 +61,9 @@ def cut_corners(mask: np.ndarray) -> None:
 
 def cut_between(mask: np.ndarray, labels: np.ndarray) -> None:
     """Drop mask pixels whose right or lower neighbour is a mask pixel of another class
-    (in place): regions of a union never mix classes."""
-    box = _box(mask)
-    if box is None:
-        return
-    m, labels = mask[box].view(bool), labels[box]
+    (in place): regions of a union never mix classes. ``labels`` is the label image
+    under ``mask`` (same shape)."""
+    m = mask.view(bool)
     right = m[:, :-1] & m[:, 1:] & (labels[:, :-1] != labels[:, 1:])
     m[:, :-1][right] = False
     down = m[:-1] & m[1:] & (labels[:-1] != labels[1:])
@@ -91,17 +87,19 @@ def find_regions(
     pixels (``separate`` keeps classes apart). ``close`` > 0 closes gaps narrower than
     that many pixels first.
     """
-    mask = mask_of(labels, classes)  # a new array: cut in place
+    full = mask_of(labels, classes)  # a new array: cut in place
+    box = _box(full, max(1, close))  # all the work in the bounding box of the union, one pixel wider
+    if box is None:
+        return []
+    mask = full[box]
     if separate:
-        cut_between(mask, labels)
+        cut_between(mask, labels[box])
     if close:
-        x, y, w, h = cv2.boundingRect(mask)
-        if w:
-            box = (slice(max(0, y - close), y + h + close), slice(max(0, x - close), x + w + close))
-            kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
-            mask[box] = cv2.morphologyEx(mask[box], cv2.MORPH_CLOSE, kernel)
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
+        mask[:] = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
     cut_corners(mask)
-    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
+    offset = (box[1].start, box[0].start)
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE, offset=offset)
     if hierarchy is None:
         return []
     h = hierarchy[0]

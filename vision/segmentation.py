@@ -38,7 +38,7 @@ import numpy as np
 from arena.vision import colours as C
 from arena.vision import palette
 from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
-from arena.vision.regions import Region, find_regions, ring_luma, solid
+from arena.vision.regions import Region, find_regions, mask_of, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
 
@@ -53,6 +53,10 @@ BIRD_FEATURES = {
     (C.RED, C.BLUE, C.YELLOW, C.WHITE_BIRD): (C.BEAK, C.YELLOW_MARK, C.WHITE_MARK_A, C.WHITE_MARK_B),
     (C.BLACK, C.BLACK_CORE): (C.SLING_MARK,),
 }
+# On a perturbed frame the black bird's body (0, 0, 0) and core (64, 64, 64) are mixed by JPEG into
+# the other dark classes and pixels no class claims: those join it as features, gaps of 3 px closed.
+DARK_FEATURES = (C.PIG_EYE, C.TERRAIN_EDGE)
+DARK_CLOSE = 3
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
 
@@ -157,7 +161,8 @@ def _ground(labels: np.ndarray, img: np.ndarray | None = None) -> int | None:
     With ``img`` (a perturbed frame) the rows just above are checked too: a row whose
     median colour is at least half ground, unmixed with the sky, is ground.
     """
-    rows = np.count_nonzero(labels == C.GROUND, axis=1) >= 0.5 * labels.shape[1]
+    ground = cv2.compare(labels, C.GROUND, cv2.CMP_EQ) & np.uint8(1)
+    rows = cv2.reduce(ground, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[:, 0] >= 0.5 * labels.shape[1]
     if not rows[-1]:
         return None
     above = np.nonzero(~rows)[0]
@@ -259,7 +264,10 @@ def _birds(f: _Frame) -> Iterator[SceneObject]:
     blue_area = f.min_area(8, 2 * palette.BLUE_BIRD_RADIUS_PX / f.ppu)  # blue birds are drawn tiny
     min_area = f.min_area(8, 0.3)
     for bodies, features in BIRD_FEATURES.items():
-        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies):
+        close = 0
+        if not f.clean and C.BLACK in bodies:  # JPEG turns the dark rim into VOID and other dark classes
+            features, close = (*features, *DARK_FEATURES), DARK_CLOSE
+        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies, close=close):
             if r.cls != C.BLUE and r.area < min_area:
                 continue
             if fill_ratios(r.contour)[1] < 0.4:  # the post may hide half of the sling bird
@@ -275,7 +283,7 @@ def _body_contour(labels: np.ndarray, r: Region, bodies: tuple[int, ...]) -> np.
     x, y, w, h = cv2.boundingRect(r.contour)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x, -y))
-    body = inside & np.isin(labels[y : y + h, x : x + w], bodies).view(np.uint8)
+    body = inside & mask_of(labels[y : y + h, x : x + w], bodies)
     contours, _ = cv2.findContours(body, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x, y))
     return max(contours, key=cv2.contourArea) if contours else r.contour
 
@@ -306,8 +314,8 @@ def assign_birds(
 def _trajectory(f: _Frame) -> Iterator[tuple[float, float]]:
     """Centres of the trajectory dots: light-grey blobs (a core and its lighter rim) of at
     most 6 x 6 px (docs/vision.md, section 3)."""
-    dots = (f.labels == C.TRAJECTORY) | (f.labels == C.TRAJECTORY_RIM)
-    contours, _ = cv2.findContours(dots.view(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    dots = mask_of(f.labels, (C.TRAJECTORY, C.TRAJECTORY_RIM))
+    contours, _ = cv2.findContours(dots, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     found = []
     for c in contours:
         x, y, w, h = cv2.boundingRect(c)

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from arena.vision import colours, palette
+from arena.vision.regions import mask_of
 from arena.vision.scene import Sling
 from arena.vision.sling_geometry import Box, mbr_sling_box
 
@@ -36,7 +37,7 @@ def find_sling(labels: np.ndarray, img: np.ndarray | None = None, refine: bool =
     >>> sling.drawn, sling.bbox, sling.scale, sling.reference_point
     ((114, 396, 12, 44), (113, 382, 12, 57), 69, (119, 389))
     """
-    mask = ((labels == colours.SLING) | (labels == colours.SLING_SHADE)).view(np.uint8)  # the post with its strap
+    mask = mask_of(labels, (colours.SLING, colours.SLING_SHADE))  # the post with its strap
     if refine:  # a blur or JPEG can take the dark band and the rows above it: bridge them
         bx, by, bw, bh = cv2.boundingRect(mask)
         if bw:
