@@ -195,7 +195,8 @@ def _lookup(img: np.ndarray) -> np.ndarray:
 
 def label_image(img: np.ndarray) -> np.ndarray:
     """uint8 (h, w): the palette class of every pixel (nearest colour)."""
-    return cv2.bitwise_and(_lookup(img), ~FAR_BIT & 0xFF)
+    labels = _lookup(img)
+    return np.bitwise_and(labels, ~FAR_BIT & 0xFF, out=labels)
 
 
 def robust_labels(img: np.ndarray) -> np.ndarray:
@@ -241,21 +242,32 @@ def robust_labels(img: np.ndarray) -> np.ndarray:
 
 
 _SQUARE = np.ones((3, 3), np.uint8)
+_WIDE = np.ones((4, 4), np.uint8)
+_ALONG = (np.ones((1, 7), np.uint8), np.ones((7, 1), np.uint8))  # 7-px runs across and down
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 
 
 def _unthin(nearest: np.ndarray) -> np.ndarray:
-    """``nearest`` with lines thinner than 3 px of the bird colours and the black bird's mark
-    set VOID: a blurred ice outline is nearest to the blue bird's colour, a blurred sling
-    prong to the mark, but no bird is a line. A VOID neighbour
-    does not stop a pixel from being core."""
-    # the five bird colours are consecutive classes; a blurred sling prong beside the black bird is its mark's
+    """``nearest`` with the lines no bird is set VOID: lines thinner than 3 px of the bird
+    colours and the black bird's mark, and straight runs (7 px or longer) thinner than 4 px
+    of the blue bird's colour and the mark. A blurred ice outline with the fill's border
+    row beside it is a 3-px line nearest to the blue bird's colour (blue (112, 176, 208) is
+    2/3 ice, 1/3 its outline), a blurred sling prong beside the black bird on the sling a
+    3-px line of its mark's; the blue bird is drawn 5 x 5 (docs/vision.md, section 3).
+    A VOID neighbour does not stop a pixel from being core."""
+    # the five bird colours are consecutive classes
     mask = (((nearest >= RED) & (nearest <= BLACK)) | (nearest == SLING_MARK)).view(np.uint8)
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return nearest
     box = (slice(max(0, y - 2), y + h + 2), slice(max(0, x - 2), x + w + 2))
     thin = mask[box] > cv2.morphologyEx(mask[box], cv2.MORPH_OPEN, _SQUARE)
+    for k in (BLUE, SLING_MARK):
+        one = (nearest[box] == k).view(np.uint8)
+        straight = np.zeros(one.shape, bool)
+        for run in _ALONG:
+            straight |= cv2.morphologyEx(one, cv2.MORPH_OPEN, run) > 0
+        thin |= (one > cv2.morphologyEx(one, cv2.MORPH_OPEN, _WIDE)) & straight
     if not thin.any():
         return nearest
     out = nearest.copy()

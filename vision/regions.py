@@ -32,12 +32,13 @@ class Region:
 
 
 def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
-    """uint8 0/1 mask of the pixels of any of ``classes`` (one OpenCV comparison a class:
-    a label image is segmented by class, never by colour)."""
-    mask = cv2.compare(labels, classes[0], cv2.CMP_EQ)
+    """uint8 0/1 mask of the pixels of any of ``classes`` (one comparison a class: the
+    label image is segmented by class, never by colour)."""
+    mask = np.equal(labels, classes[0])
+    step = np.empty_like(mask)
     for k in classes[1:]:
-        cv2.bitwise_or(mask, cv2.compare(labels, k, cv2.CMP_EQ), dst=mask)
-    return cv2.bitwise_and(mask, 1, dst=mask)
+        np.logical_or(mask, np.equal(labels, k, out=step), out=mask)
+    return mask.view(np.uint8)
 
 
 def _box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
@@ -127,14 +128,15 @@ def find_regions(
 
 
 def _majority(labels: np.ndarray, c: np.ndarray, body: tuple[int, ...]) -> tuple[int, float]:
-    """The most frequent ``body`` class inside a contour and its share of the pixels."""
+    """The most frequent ``body`` class inside a contour and the share of the pixels that
+    are of a body class."""
     x, y, w, h = cv2.boundingRect(c)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [c], -1, 1, -1, offset=(-x, -y))
     values = labels[y : y + h, x : x + w][inside.view(bool)]
     counts = np.bincount(values, minlength=256)
     best = max(body, key=lambda k: counts[k])
-    return best, float(counts[best]) / max(1, len(values))
+    return best, float(counts[list(body)].sum()) / max(1, len(values))
 
 
 def solid(r: Region, thickness: float = 2.0, solidity: float = 0.75) -> bool:
@@ -146,17 +148,22 @@ def solid(r: Region, thickness: float = 2.0, solidity: float = 0.75) -> bool:
     return r.area >= solidity * pixel_area(cv2.convexHull(r.contour))
 
 
+def ring(image: np.ndarray, r: Region, width: int = 2) -> np.ndarray:
+    """The values of ``image`` on the ring of pixels within ``width`` 4-steps outside a region."""
+    x, y, w, h = cv2.boundingRect(r.contour)
+    H, W = image.shape[:2]
+    x0, y0, x1, y1 = max(0, x - width), max(0, y - width), min(W, x + w + width), min(H, y + h + width)
+    inside = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x0, -y0))
+    around = cv2.dilate(inside, _CROSS, iterations=width) > inside
+    return image[y0:y1, x0:x1][around]
+
+
 def ring_luma(luma: np.ndarray, r: Region, width: int = 2, percentile: float = 25.0) -> float:
     """A low percentile of the luma of the ring of pixels within ``width`` 4-steps outside a
     region: the outline's, if the region is outlined (the outline is one of the ring's
     two pixel layers)."""
-    x, y, w, h = cv2.boundingRect(r.contour)
-    H, W = luma.shape
-    x0, y0, x1, y1 = max(0, x - width), max(0, y - width), min(W, x + w + width), min(H, y + h + width)
-    inside = np.zeros((y1 - y0, x1 - x0), np.uint8)
-    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x0, -y0))
-    ring = cv2.dilate(inside, _CROSS, iterations=width) > inside
-    values = luma[y0:y1, x0:x1][ring]
+    values = ring(luma, r, width)
     if not len(values):
         return 0.0
     k = int(percentile / 100 * (len(values) - 1))

@@ -38,7 +38,7 @@ import numpy as np
 from arena.vision import colours as C
 from arena.vision import palette
 from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
-from arena.vision.regions import Region, find_regions, mask_of, ring_luma, solid
+from arena.vision.regions import Region, find_regions, mask_of, ring, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
 
@@ -57,6 +57,7 @@ BIRD_FEATURES = {
 # the other dark classes and pixels no class claims: those join it as features, gaps of 3 px closed.
 DARK_FEATURES = (C.PIG_EYE, C.TERRAIN_EDGE)
 DARK_CLOSE = 3
+ICE_AROUND = 0.3  # a perturbed blue bird with more of its ring ice than this is blurred ice outlines
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
 
@@ -161,7 +162,7 @@ def _ground(labels: np.ndarray, img: np.ndarray | None = None) -> int | None:
     With ``img`` (a perturbed frame) the rows just above are checked too: a row whose
     median colour is at least half ground, unmixed with the sky, is ground.
     """
-    ground = cv2.compare(labels, C.GROUND, cv2.CMP_EQ) & np.uint8(1)
+    ground = np.equal(labels, C.GROUND).view(np.uint8)
     rows = cv2.reduce(ground, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[:, 0] >= 0.5 * labels.shape[1]
     if not rows[-1]:
         return None
@@ -274,6 +275,8 @@ def _birds(f: _Frame) -> Iterator[SceneObject]:
                 continue
             if not f.clean and (r.hole > 0.3 * r.area or not solid(r, 2.5, 0.8)):
                 continue
+            if not f.clean and r.cls == C.BLUE and np.mean(ring(f.labels, r) == C.ICE) > ICE_AROUND:
+                continue  # where blurred ice outlines meet they are of the blue bird's colour
             centre, radius = fit_circle(_body_contour(f.labels, r, bodies), inset=False)
             yield SceneObject(BIRD_OF[r.cls], Shape.CIRCLE, centre, (2 * radius, 2 * radius), radius=radius)
 
