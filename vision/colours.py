@@ -20,7 +20,6 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import cv2
 import numpy as np
@@ -159,44 +158,23 @@ UNMIX, MEMBERS = _unmixing_table()
 RESIDUAL = 24.0  # a pixel further than this from its best mixture is no mixture of those colours
 
 
-_SHIFT3 = (np.arange(256) >> 3).astype(np.uint8)
-
-
 def codes(img: np.ndarray) -> np.ndarray:
-    """The 15-bit colour code of every pixel (any shape ending in 3 channels), uint16."""
+    """The 15-bit colour code of every pixel (any shape ending in 3 channels), uint16: one
+    OpenCV conversion to BGR555, whose 16-bit word is ``r >> 3 << 10 | g >> 3 << 5 | b >> 3``."""
     shape = img.shape[:-1]
     flat = np.ascontiguousarray(img).reshape(-1, 1, 3)
     if not len(flat):
         return np.zeros(shape, np.uint16)
-    r, g, b = cv2.split(cv2.LUT(flat, _SHIFT3))
-    return ((r.astype(np.uint16) << 10) | (g.astype(np.uint16) << 5) | b.astype(np.uint16)).reshape(shape)
+    return cv2.cvtColor(flat, cv2.COLOR_RGB2BGR555).view("<u2").reshape(shape)
 
 
-FAR_BIT = 0x80  # set in a _table24 entry whose colour is further than NEAR from its class
+FAR_BIT = 0x80  # set in a _TABLE15 entry whose colour is further than NEAR from its class
 _TABLE15 = TABLE | np.where(DISTANCE > NEAR, np.uint8(FAR_BIT), np.uint8(0))
 
 
-@cache
-def _table24() -> np.ndarray:
-    """uint8[2**24]: for every packed RGB value ``r | g << 8 | b << 16`` its nearest class,
-    plus FAR_BIT if it is further than NEAR from it (built on first use, 16 MB: one
-    lookup per pixel is the fastest labelling numpy offers)."""
-    x = np.arange(1 << 24, dtype=np.uint32)
-    code = ((x & 0xF8) << 7) | ((x >> 6) & 0x3E0) | ((x >> 19) & 0x1F)
-    return TABLE[code] | np.where(DISTANCE[code] > NEAR, np.uint8(FAR_BIT), np.uint8(0))
-
-
-def _lookup(img: np.ndarray) -> np.ndarray:
-    """_table24 per pixel: fastest for a clean frame's few colours, which stay in cache."""
-    packed = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_RGB2RGBA).view("<u4")[..., 0]  # bytes R, G, B, A
-    np.bitwise_and(packed, 0xFFFFFF, out=packed)
-    return np.take(_table24(), packed)
-
-
 def label_image(img: np.ndarray) -> np.ndarray:
-    """uint8 (h, w): the palette class of every pixel (nearest colour)."""
-    labels = _lookup(img)
-    return np.bitwise_and(labels, ~FAR_BIT & 0xFF, out=labels)
+    """uint8 (h, w): the palette class of every pixel (nearest colour), one lookup a pixel."""
+    return np.take(TABLE, codes(img))
 
 
 def robust_labels(img: np.ndarray) -> np.ndarray:
@@ -213,7 +191,7 @@ def robust_labels(img: np.ndarray) -> np.ndarray:
     15 for JPEG or sensor noise). Outline pixels are not, so touching blocks of one
     material stay apart.
     """
-    c = codes(img)  # through the 15-bit table: a perturbed frame's many colours would miss the 24-bit one's cache
+    c = codes(img)
     looked = np.take(_TABLE15, c)
     core = looked < FAR_BIT
     nearest = looked & ~np.uint8(FAR_BIT)
@@ -336,7 +314,7 @@ def measure(img: np.ndarray, step: int = 6) -> Photometry:
     """Sample every ``step``-th pixel and measure cleanliness, gain, sky and palette fit."""
     sample = np.ascontiguousarray(img[::step, ::step]).reshape(-1, 3)
     packed = sample[:, 0].astype(np.int32) | sample[:, 1].astype(np.int32) << 8 | sample[:, 2].astype(np.int32) << 16
-    exact = _PACKED[np.take(_table24(), packed) & ~np.uint8(FAR_BIT)] == packed  # an exact colour is its class's
+    exact = _PACKED[np.take(TABLE, codes(sample))] == packed  # an exact colour is its class's
     if len(packed) and exact.mean() > 0.998:
         return Photometry(True, 1.0, float((packed == _PACKED[SKY]).mean()), 1.0)
     coarse = (sample[:, 0] >> 4).astype(np.int32) << 8 | (sample[:, 1] >> 4).astype(np.int32) << 4 | sample[:, 2] >> 4
