@@ -162,10 +162,10 @@ def codes(img: np.ndarray) -> np.ndarray:
     """The 15-bit colour code of every pixel (any shape ending in 3 channels), uint16: one
     OpenCV conversion to BGR555, whose 16-bit word is ``r >> 3 << 10 | g >> 3 << 5 | b >> 3``."""
     shape = img.shape[:-1]
-    flat = np.ascontiguousarray(img).reshape(-1, 1, 3)
-    if not len(flat):
+    if not img.size:
         return np.zeros(shape, np.uint16)
-    return cv2.cvtColor(flat, cv2.COLOR_RGB2BGR555).view("<u2").reshape(shape)
+    rows = np.ascontiguousarray(img).reshape(-1, shape[-1] if shape else 1, 3)  # OpenCV converts row by row
+    return cv2.cvtColor(rows, cv2.COLOR_RGB2BGR555).view("<u2").reshape(shape)
 
 
 FAR_BIT = 0x80  # set in a _TABLE15 entry whose colour is further than NEAR from its class

@@ -41,7 +41,7 @@ def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
     return mask.view(np.uint8)
 
 
-def _box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
+def bounding_box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
     """Slices of the bounding box of a mask's pixels, ``margin`` pixels larger; None if empty."""
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
@@ -78,6 +78,7 @@ def find_regions(
     body: tuple[int, ...] = (),
     close: int = 0,
     separate: bool = False,
+    within: tuple[slice, slice] | None = None,
 ) -> list[Region]:
     """The regions of the union of ``classes`` with at least ``min_area`` pixels.
 
@@ -86,20 +87,23 @@ def find_regions(
     region less than half body is dropped (a red bird's beak is no blue bird). Without
     ``body`` every class is a body class and the region's class is read at one of its
     pixels (``separate`` keeps classes apart). ``close`` > 0 closes gaps narrower than
-    that many pixels first.
+    that many pixels first. ``within``: a window of the labels holding every pixel of
+    ``classes`` at least ``close`` + 1 pixels inside its sides (or on the frame's).
     """
-    full = mask_of(labels, classes)  # a new array: cut in place
-    box = _box(full, max(1, close))  # all the work in the bounding box of the union, one pixel wider
+    window = labels if within is None else labels[within]
+    full = mask_of(window, classes)  # a new array: cut in place
+    box = bounding_box(full, max(1, close))  # all the work in the bounding box of the union, one pixel wider
     if box is None:
         return []
     mask = full[box]
     if separate:
-        cut_between(mask, labels[box])
+        cut_between(mask, window[box])
     if close:
         kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
         mask[:] = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
     cut_corners(mask)
-    offset = (box[1].start, box[0].start)
+    y0, x0 = (within[0].start or 0, within[1].start or 0) if within else (0, 0)
+    offset = (x0 + box[1].start, y0 + box[0].start)
     contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE, offset=offset)
     if hierarchy is None:
         return []

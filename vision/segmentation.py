@@ -38,7 +38,7 @@ import numpy as np
 from arena.vision import colours as C
 from arena.vision import palette
 from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
-from arena.vision.regions import Region, find_regions, mask_of, ring, ring_luma, solid
+from arena.vision.regions import Region, bounding_box, find_regions, mask_of, ring, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
 
@@ -57,6 +57,7 @@ BIRD_FEATURES = {
 # the other dark classes and pixels no class claims: those join it as features, gaps of 3 px closed.
 DARK_FEATURES = (C.PIG_EYE, C.TERRAIN_EDGE)
 DARK_CLOSE = 3
+WINDOW = 32  # px around the object pixels the finders work in: more than any closing reaches
 ICE_AROUND = 0.3  # a perturbed blue bird with more of its ring ice than this is blurred ice outlines
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
@@ -85,7 +86,7 @@ def segment(screenshot: np.ndarray) -> Scene:
     x0, y0, x1, y1 = SCORE_REGION
     labels[y0 : y1 + 1, x0 : x1 + 1] = C.SKY
     sling = find_sling(labels, img, refine=not photo.clean)
-    f = _Frame(labels, photo.clean, img, zoom(sling))
+    f = _Frame(labels, photo.clean, img, zoom(sling), bounding_box((labels > C.GROUND).view(np.uint8), WINDOW))
     birds = list(_birds(f))
     objects = [*_blocks(f), *_pigs(f), *_tnt(f)]
     if not photo.clean:  # colour mixtures inside a bird (JPEG) are not objects behind it
@@ -137,6 +138,7 @@ class _Frame:
     clean: bool
     img: np.ndarray
     ppu: float
+    box: tuple[slice, slice] | None = None  # the window of every object pixel (not sky, not ground)
     _luma: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -181,7 +183,7 @@ def _ground(labels: np.ndarray, img: np.ndarray | None = None) -> int | None:
 
 def _terrain(f: _Frame) -> Iterator[SceneObject]:
     """Hills and platforms: outlined terrain regions as polygons (rectangles if they are)."""
-    for r in find_regions(f.labels, (C.TERRAIN,), f.min_area(4, 0.3)):
+    for r in find_regions(f.labels, (C.TERRAIN,), f.min_area(4, 0.3), within=f.box):
         if not f.clean and not solid(r, 3.0, 0.5):
             continue
         if fill_ratios(r.contour, rect_only=True)[0] > 0.95 and len(cv2.approxPolyDP(r.contour, 1.5, True)) == 4:
@@ -216,7 +218,7 @@ def _blocks(f: _Frame) -> Iterator[SceneObject]:
     darker than its fill): colour mixtures around other objects (JPEG halos, blurred
     beaks) can look like a material, but are not framed by its outline.
     """
-    for r in find_regions(f.labels, tuple(MATERIAL_OF), f.min_area(2, 0.22, 0.3), separate=True):
+    for r in find_regions(f.labels, tuple(MATERIAL_OF), f.min_area(2, 0.22, 0.3), separate=True, within=f.box):
         if not f.clean and not (solid(r, 2.0, 0.6) and ring_luma(f.luma, r) <= _LUMA[r.cls] - 15):
             continue
         yield block_shape(MATERIAL_OF[r.cls], r)
@@ -240,7 +242,7 @@ def block_shape(kind: ABType, r: Region) -> SceneObject:
 
 def _pigs(f: _Frame) -> Iterator[SceneObject]:
     """Pigs: the pig colour with the snout and eyes drawn on it, as outlined circles."""
-    for r in find_regions(f.labels, (C.PIG, C.PIG_SNOUT, C.PIG_EYE), f.min_area(4, 0.3), body=(C.PIG,)):
+    for r in find_regions(f.labels, (C.PIG, C.PIG_SNOUT, C.PIG_EYE), f.min_area(4, 0.3), body=(C.PIG,), within=f.box):
         if not f.clean and not solid(r):
             continue
         centre, radius = fit_circle(r.contour, inset=True)
@@ -250,7 +252,9 @@ def _pigs(f: _Frame) -> Iterator[SceneObject]:
 def _tnt(f: _Frame) -> Iterator[SceneObject]:
     """TNT crates: the crate colour with its red band and white letters drawn on it."""
     close = 0 if f.clean else max(3, round(0.1 * f.ppu)) * 2 + 1  # JPEG can wipe out the band: bridge it
-    for r in find_regions(f.labels, (C.TNT, C.TNT_RED, C.WHITE), f.min_area(4, 0.3), body=(C.TNT,), close=close):
+    for r in find_regions(
+        f.labels, (C.TNT, C.TNT_RED, C.WHITE), f.min_area(4, 0.3), body=(C.TNT,), close=close, within=f.box
+    ):
         if not f.clean and not solid(r, 3.0):
             continue
         centre, size, angle = fit_rect(r.contour, inset=False)
@@ -268,7 +272,7 @@ def _birds(f: _Frame) -> Iterator[SceneObject]:
         close = 0
         if not f.clean and C.BLACK in bodies:  # JPEG turns the dark rim into VOID and other dark classes
             features, close = (*features, *DARK_FEATURES), DARK_CLOSE
-        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies, close=close):
+        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies, close=close, within=f.box):
             if r.cls != C.BLUE and r.area < min_area:
                 continue
             if fill_ratios(r.contour)[1] < 0.4:  # the post may hide half of the sling bird
