@@ -196,11 +196,14 @@ def robust_labels(img: np.ndarray) -> np.ndarray:
     core = looked < FAR_BIT
     nearest = looked & ~np.uint8(FAR_BIT)
     seen = _unthin(nearest)
-    core &= seen != VOID
-    core[1:] &= (seen[1:] == seen[:-1]) | (seen[:-1] == VOID)
-    core[:-1] &= (seen[:-1] == seen[1:]) | (seen[1:] == VOID)
-    core[:, 1:] &= (seen[:, 1:] == seen[:, :-1]) | (seen[:, :-1] == VOID)
-    core[:, :-1] &= (seen[:, :-1] == seen[:, 1:]) | (seen[:, 1:] == VOID)
+    void = seen == VOID
+    core &= ~void
+    same = seen[1:] == seen[:-1]  # vertical neighbours agree
+    core[1:] &= same | void[:-1]
+    core[:-1] &= same | void[1:]
+    same = seen[:, 1:] == seen[:, :-1]
+    core[:, 1:] &= same | void[:, :-1]
+    core[:, :-1] &= same | void[:, 1:]
     sample = (slice(None, None, 3), slice(None, None, 3))
     dist = np.take(DISTANCE, c[sample][core[sample] & (nearest[sample] > GROUND)])
     counts = np.cumsum(np.bincount(dist, minlength=256))
@@ -264,8 +267,7 @@ def _grow_step(
     h, w = nearest.shape
     nb = np.stack([pad[ys - 1, xs], pad[ys + 1, xs], pad[ys, xs - 1], pad[ys, xs + 1]], 1)  # (n, 4)
     px = pixels[(ys - 1) * w + xs - 1].astype(np.float32)
-    d = ((COLOUR_OF[nb] - px[:, None, :]) ** 2).sum(2)
-    d[~REGION[nb]] = np.inf
+    d = ((REGION_COLOUR[nb] - px[:, None, :]) ** 2).sum(2)  # over _FAR for a neighbour of no region
     side = d.argmin(1)  # the neighbour region whose colour is nearest
     rows = np.arange(len(ys))
     k = nb[rows, side]
@@ -274,7 +276,7 @@ def _grow_step(
     o = nearest[oy, ox]
     weights = np.einsum("nij,nj->ni", UNMIX[k, o], np.concatenate([px, np.full((len(px), 1), _LAMBDA, np.float32)], 1))
     residual = ((np.einsum("ni,nic->nc", weights, MEMBERS[k, o]) - px) ** 2).sum(1)
-    ok = (weights[:, 0] >= JOIN) & (residual <= residual_max**2) & np.isfinite(d[rows, side])
+    ok = (weights[:, 0] >= JOIN) & (residual <= residual_max**2) & (d[rows, side] < _FAR)
     ys, xs = ys[ok], xs[ok]
     pad[ys, xs] = k[ok]
     ny = np.concatenate([ys - 1, ys + 1, ys, ys])
@@ -286,8 +288,9 @@ def _grow_step(
     return flat // (w + 2) - 1, flat % (w + 2) - 1
 
 
-COLOUR_OF = np.full((256, 3), 1e4, np.float32)  # per label its colour (VOID: far from everything)
-COLOUR_OF[: len(CLASSES)] = COLOURS
+REGION_COLOUR = np.full((256, 3), 1e4, np.float32)  # per label its colour; far from everything unless REGION
+REGION_COLOUR[REGION] = np.concatenate([COLOURS, np.zeros((256 - len(CLASSES), 3), np.float32)])[REGION]
+_FAR = 1e8  # a squared distance to REGION_COLOUR beyond this is to a label of no region
 
 
 @dataclass(frozen=True)
