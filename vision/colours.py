@@ -310,16 +310,17 @@ class Photometry:
 
 
 _SKY = np.array(palette.SKY, np.float32)
-_PACKED = np.array([r | g << 8 | b << 16 for _, (r, g, b) in CLASSES], np.int32)  # exact colours, packed
+_EXACT = COLOURS.astype(np.uint8)  # every class's exact colour
 
 
 def measure(img: np.ndarray, step: int = 6) -> Photometry:
     """Sample every ``step``-th pixel and measure cleanliness, gain, sky and palette fit."""
     sample = np.ascontiguousarray(img[::step, ::step]).reshape(-1, 3)
-    packed = sample[:, 0].astype(np.int32) | sample[:, 1].astype(np.int32) << 8 | sample[:, 2].astype(np.int32) << 16
-    exact = _PACKED[np.take(TABLE, codes(sample))] == packed  # an exact colour is its class's
-    if len(packed) and exact.mean() > 0.998:
-        return Photometry(True, 1.0, float((packed == _PACKED[SKY]).mean()), 1.0)
+    c = codes(sample)
+    cls = np.take(TABLE, c)
+    exact = (_EXACT[cls] == sample).all(1)  # an exact colour is its class's
+    if len(sample) and exact.mean() > 0.998:
+        return Photometry(True, 1.0, float((exact & (cls == SKY)).mean()), 1.0)
     coarse = (sample[:, 0] >> 4).astype(np.int32) << 8 | (sample[:, 1] >> 4).astype(np.int32) << 4 | sample[:, 2] >> 4
     mode = np.bincount(coarse, minlength=4096).argmax()
     centre = np.array([(mode >> 8) & 15, (mode >> 4) & 15, mode & 15], np.float32) * 16 + 7.5
@@ -333,8 +334,7 @@ def measure(img: np.ndarray, step: int = 6) -> Photometry:
         if ok.any() and ratios.max() - ratios.min() < 0.08 and 0.6 < ratios.mean() < 1.4:
             gain = float(ratios.mean())
     if abs(gain - 1.0) > 0.01:
-        sample = np.clip(px / gain + 0.5, 0, 255).astype(np.uint8)
-    c = codes(sample)
+        c = codes(np.clip(px / gain + 0.5, 0, 255).astype(np.uint8))
     near_palette = DISTANCE[c] < 30
     return Photometry(False, gain, float((near_palette & (TABLE[c] == SKY)).mean()), float(near_palette.mean()))
 
