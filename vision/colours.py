@@ -267,7 +267,8 @@ def _grow_step(
     h, w = nearest.shape
     nb = np.stack([pad[ys - 1, xs], pad[ys + 1, xs], pad[ys, xs - 1], pad[ys, xs + 1]], 1)  # (n, 4)
     px = pixels[(ys - 1) * w + xs - 1].astype(np.float32)
-    d = ((REGION_COLOUR[nb] - px[:, None, :]) ** 2).sum(2)  # over _FAR for a neighbour of no region
+    diff = REGION_COLOUR[nb] - px[:, None, :]
+    d = np.einsum("nkc,nkc->nk", diff, diff)  # over _FAR for a neighbour of no region
     side = d.argmin(1)  # the neighbour region whose colour is nearest
     rows = np.arange(len(ys))
     k = nb[rows, side]
@@ -275,7 +276,8 @@ def _grow_step(
     ox = np.clip(xs - 1 - 2 * _STEPS[side, 1], 0, w - 1)
     o = nearest[oy, ox]
     weights = np.einsum("nij,nj->ni", UNMIX[k, o], np.concatenate([px, np.full((len(px), 1), _LAMBDA, np.float32)], 1))
-    residual = ((np.einsum("ni,nic->nc", weights, MEMBERS[k, o]) - px) ** 2).sum(1)
+    miss = np.einsum("ni,nic->nc", weights, MEMBERS[k, o]) - px
+    residual = np.einsum("nc,nc->n", miss, miss)
     ok = (weights[:, 0] >= JOIN) & (residual <= residual_max**2) & (d[rows, side] < _FAR)
     ys, xs = ys[ok], xs[ok]
     pad[ys, xs] = k[ok]
