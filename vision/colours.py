@@ -312,7 +312,7 @@ class Photometry:
 
 
 _SKY = np.array(palette.SKY, np.float32)
-_EXACT = COLOURS.astype(np.uint8)  # every class's exact colour
+_PACKED = np.array([r | g << 8 | b << 16 | 255 << 24 for _, (r, g, b) in CLASSES], np.uint32)  # exact RGBA, as words
 
 
 def measure(img: np.ndarray, step: int = 6) -> Photometry:
@@ -320,14 +320,16 @@ def measure(img: np.ndarray, step: int = 6) -> Photometry:
     sample = np.ascontiguousarray(img[::step, ::step]).reshape(-1, 3)
     c = codes(sample)
     cls = np.take(TABLE, c)
-    exact = (_EXACT[cls] == sample).all(1)  # an exact colour is its class's
+    packed = cv2.cvtColor(sample.reshape(1, -1, 3), cv2.COLOR_RGB2RGBA).view("<u4").reshape(-1)
+    exact = _PACKED[cls] == packed  # an exact colour is its class's
     if len(sample) and exact.mean() > 0.998:
         return Photometry(True, 1.0, float((exact & (cls == SKY)).mean()), 1.0)
     coarse = (sample[:, 0] >> 4).astype(np.int32) << 8 | (sample[:, 1] >> 4).astype(np.int32) << 4 | sample[:, 2] >> 4
     mode = np.bincount(coarse, minlength=4096).argmax()
     centre = np.array([(mode >> 8) & 15, (mode >> 4) & 15, mode & 15], np.float32) * 16 + 7.5
     px = sample.astype(np.float32)
-    near = px[((px - centre) ** 2).sum(1) < 30.0**2]
+    off = px - centre
+    near = px[np.einsum("nc,nc->n", off, off) < 30.0**2]
     gain = 1.0
     if len(near):
         m = near.mean(0)
