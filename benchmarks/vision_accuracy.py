@@ -8,10 +8,13 @@ matched to the ground truth per kind (greedy by IoU, a match needs IoU >= 0.7 on
 outlines: rotated rectangles, circles, triangles, hill polygons). Reported per type:
 precision, recall and F1; for matched objects the material (blocks) and colour (birds)
 accuracy, the shape accuracy and the angle error of rectangles; the sling scale error;
-and the median time per screenshot with the OpenCV thread count.
+and the median time per screenshot with the OpenCV thread count. Each time is also given
+as a ratio to a plain OpenCV pass over the same frame, timed right after it (grey, a
+threshold, every contour: ``plain_pass``), so that runs on a busy machine compare.
 
-Targets: clean F1 >= 0.98 for every type and sling scale error <= 1 px; F1 >= 0.93
-under each perturbation; median <= 15 ms per screenshot on one core.
+Targets (issue 27): clean F1 >= 0.98 for every type and sling scale error <= 1 px; F1 >= 0.95
+under each perturbation; on one core a clean screenshot in a median <= 2 ms (p95 <= 3 ms), a
+perturbed one in a median <= 5 ms. Times on a shared machine move; the ratios hold better.
 
     python benchmarks/vision_accuracy.py [--screens 300] [--seed 0] [--threads 1] [--json OUT]
 """
@@ -241,6 +244,13 @@ def _sequence(
 # --------------------------------------------------------------------------- scoring
 
 
+def plain_pass(frame: np.ndarray) -> int:
+    """The time baseline: one grey conversion, one threshold and all contours of the frame."""
+    grey = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+    _, mask = cv2.threshold(grey, 128, 255, cv2.THRESH_BINARY)
+    return len(cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)[0])
+
+
 @dataclass
 class Tally:
     tp: dict[str, int] = field(default_factory=lambda: dict.fromkeys(TYPES, 0))
@@ -253,6 +263,7 @@ class Tally:
     scale: list[float] = field(default_factory=list)
     no_sling: int = 0
     seconds: list[float] = field(default_factory=list)
+    baseline: list[float] = field(default_factory=list)  # plain_pass on the same frames
     failures: list[str] = field(default_factory=list)
 
 
@@ -341,6 +352,9 @@ def run(screens: int, seed: int, threads: int, verbose: int, only: list[str] | N
             scene = segment(frame)
             t = by_zoom[zoom_of(truth)]
             t.seconds.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            plain_pass(frame)
+            t.baseline.append(time.perf_counter() - start)
             score(scene, truth, t)
         report["conditions"][name] = summarise(name, by_zoom["40"])
         report["conditions"][name]["zooms"] = {}
@@ -387,7 +401,9 @@ def summarise(name: str, t: Tally) -> dict:
         },
         "ms_median": 1000 * statistics.median(t.seconds),
         "ms_p95": 1000 * sorted(t.seconds)[int(0.95 * (len(t.seconds) - 1))],
+        "plain_ms_median": 1000 * statistics.median(t.baseline),
     }
+    out["ratio_median"] = out["ms_median"] / out["plain_ms_median"]
     a = out["angle_error_deg"]
     s = out["sling_scale_error_px"]
     print(
@@ -395,7 +411,8 @@ def summarise(name: str, t: Tally) -> dict:
         f"bird colour {out['bird_colour_accuracy']:.2f} %, shape {out['shape_accuracy']:.2f} %; "
         f"rectangle angle error median {a['median']:.2f} deg, p95 {a['p95']:.2f}, max {a['max']:.2f}; "
         f"sling scale error max {s['max']} px, mean {s['mean']:.3f} px, missing {s['missing']}; "
-        f"time median {out['ms_median']:.2f} ms, p95 {out['ms_p95']:.2f} ms"
+        f"time median {out['ms_median']:.2f} ms, p95 {out['ms_p95']:.2f} ms; "
+        f"plain OpenCV pass median {out['plain_ms_median']:.3f} ms, ratio {out['ratio_median']:.1f}"
     )
     return out
 
@@ -419,16 +436,18 @@ def main(argv: list[str] | None = None) -> int:
     if set(c) != {"clean", *PERTURBATIONS}:
         return 0
     clean_ok = c["clean"]["min_f1"] >= 0.98 and (c["clean"]["sling_scale_error_px"]["max"] or 0) <= 1
-    perturbed_ok = all(v["min_f1"] >= 0.93 for k, v in c.items() if k != "clean")
-    fast = c["clean"]["ms_median"] <= 15.0
+    perturbed_ok = all(v["min_f1"] >= 0.95 for k, v in c.items() if k != "clean")
+    fast = c["clean"]["ms_median"] <= 2.0 and c["clean"]["ms_p95"] <= 3.0
+    fast_perturbed = all(v["ms_median"] <= 5.0 for k, v in c.items() if k != "clean")
     print(
         f"\ntargets (bundled zoom): clean F1 >= 0.98 and sling <= 1 px: {'met' if clean_ok else 'NOT met'}; "
-        f"perturbed F1 >= 0.93: {'met' if perturbed_ok else 'NOT met'}; "
-        f"median <= 15 ms ({report['threads']} thread): {'met' if fast else 'NOT met'}"
+        f"perturbed F1 >= 0.95: {'met' if perturbed_ok else 'NOT met'}; "
+        f"clean median <= 2 ms, p95 <= 3 ms ({report['threads']} thread): {'met' if fast else 'NOT met'}; "
+        f"perturbed median <= 5 ms: {'met' if fast_perturbed else 'NOT met'}"
     )
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
-    return 0 if clean_ok and perturbed_ok and fast else 1
+    return 0 if clean_ok and perturbed_ok and fast and fast_perturbed else 1
 
 
 if __name__ == "__main__":
