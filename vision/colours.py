@@ -291,7 +291,7 @@ def _grow_step(
 
 
 REGION_COLOUR = np.full((256, 3), 1e4, np.float32)  # per label its colour; far from everything unless REGION
-REGION_COLOUR[REGION] = np.concatenate([COLOURS, np.zeros((256 - len(CLASSES), 3), np.float32)])[REGION]
+REGION_COLOUR[np.flatnonzero(REGION)] = COLOURS[np.flatnonzero(REGION)]
 _FAR = 1e8  # a squared distance to REGION_COLOUR beyond this is to a label of no region
 
 
