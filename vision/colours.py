@@ -20,7 +20,6 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import cv2
 import numpy as np
@@ -159,42 +158,23 @@ UNMIX, MEMBERS = _unmixing_table()
 RESIDUAL = 24.0  # a pixel further than this from its best mixture is no mixture of those colours
 
 
-_SHIFT3 = (np.arange(256) >> 3).astype(np.uint8)
-
-
 def codes(img: np.ndarray) -> np.ndarray:
-    """The 15-bit colour code of every pixel (any shape ending in 3 channels), uint16."""
+    """The 15-bit colour code of every pixel (any shape ending in 3 channels), uint16: one
+    OpenCV conversion to BGR555, whose 16-bit word is ``r >> 3 << 10 | g >> 3 << 5 | b >> 3``."""
     shape = img.shape[:-1]
-    flat = np.ascontiguousarray(img).reshape(-1, 1, 3)
-    if not len(flat):
+    if not img.size:
         return np.zeros(shape, np.uint16)
-    r, g, b = cv2.split(cv2.LUT(flat, _SHIFT3))
-    return ((r.astype(np.uint16) << 10) | (g.astype(np.uint16) << 5) | b.astype(np.uint16)).reshape(shape)
+    rows = np.ascontiguousarray(img).reshape(-1, shape[-1] if shape else 1, 3)  # OpenCV converts row by row
+    return cv2.cvtColor(rows, cv2.COLOR_RGB2BGR555).view("<u2").reshape(shape)
 
 
-FAR_BIT = 0x80  # set in a _table24 entry whose colour is further than NEAR from its class
+FAR_BIT = 0x80  # set in a _TABLE15 entry whose colour is further than NEAR from its class
 _TABLE15 = TABLE | np.where(DISTANCE > NEAR, np.uint8(FAR_BIT), np.uint8(0))
 
 
-@cache
-def _table24() -> np.ndarray:
-    """uint8[2**24]: for every packed RGB value ``r | g << 8 | b << 16`` its nearest class,
-    plus FAR_BIT if it is further than NEAR from it (built on first use, 16 MB: one
-    lookup per pixel is the fastest labelling numpy offers)."""
-    x = np.arange(1 << 24, dtype=np.uint32)
-    code = ((x & 0xF8) << 7) | ((x >> 6) & 0x3E0) | ((x >> 19) & 0x1F)
-    return TABLE[code] | np.where(DISTANCE[code] > NEAR, np.uint8(FAR_BIT), np.uint8(0))
-
-
-def _lookup(img: np.ndarray) -> np.ndarray:
-    """_table24 per pixel: fastest for a clean frame's few colours, which stay in cache."""
-    packed = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_RGB2RGBA).view("<u4")[..., 0]  # bytes R, G, B, A
-    return np.take(_table24(), packed & 0xFFFFFF)
-
-
 def label_image(img: np.ndarray) -> np.ndarray:
-    """uint8 (h, w): the palette class of every pixel (nearest colour)."""
-    return _lookup(img) & ~np.uint8(FAR_BIT)
+    """uint8 (h, w): the palette class of every pixel (nearest colour), one lookup a pixel."""
+    return np.take(TABLE, codes(img))
 
 
 def robust_labels(img: np.ndarray) -> np.ndarray:
@@ -211,16 +191,19 @@ def robust_labels(img: np.ndarray) -> np.ndarray:
     15 for JPEG or sensor noise). Outline pixels are not, so touching blocks of one
     material stay apart.
     """
-    c = codes(img)  # through the 15-bit table: a perturbed frame's many colours would miss the 24-bit one's cache
+    c = codes(img)
     looked = np.take(_TABLE15, c)
     core = looked < FAR_BIT
     nearest = looked & ~np.uint8(FAR_BIT)
     seen = _unthin(nearest)
-    core &= seen != VOID
-    core[1:] &= (seen[1:] == seen[:-1]) | (seen[:-1] == VOID)
-    core[:-1] &= (seen[:-1] == seen[1:]) | (seen[1:] == VOID)
-    core[:, 1:] &= (seen[:, 1:] == seen[:, :-1]) | (seen[:, :-1] == VOID)
-    core[:, :-1] &= (seen[:, :-1] == seen[:, 1:]) | (seen[:, 1:] == VOID)
+    void = seen == VOID
+    core &= ~void
+    same = seen[1:] == seen[:-1]  # vertical neighbours agree
+    core[1:] &= same | void[:-1]
+    core[:-1] &= same | void[1:]
+    same = seen[:, 1:] == seen[:, :-1]
+    core[:, 1:] &= same | void[:, :-1]
+    core[:, :-1] &= same | void[:, 1:]
     sample = (slice(None, None, 3), slice(None, None, 3))
     dist = np.take(DISTANCE, c[sample][core[sample] & (nearest[sample] > GROUND)])
     counts = np.cumsum(np.bincount(dist, minlength=256))
@@ -240,19 +223,32 @@ def robust_labels(img: np.ndarray) -> np.ndarray:
 
 
 _SQUARE = np.ones((3, 3), np.uint8)
+_WIDE = np.ones((4, 4), np.uint8)
+_ALONG = (np.ones((1, 7), np.uint8), np.ones((7, 1), np.uint8))  # 7-px runs across and down
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 
 
 def _unthin(nearest: np.ndarray) -> np.ndarray:
-    """``nearest`` with lines thinner than 3 px of the bird colours set VOID: a blurred ice
-    outline is nearest to the blue bird's colour, but no bird is a line. A VOID neighbour
-    does not stop a pixel from being core."""
-    mask = ((nearest >= RED) & (nearest <= BLACK)).view(np.uint8)  # the five bird colours are consecutive classes
+    """``nearest`` with the lines no bird is set VOID: lines thinner than 3 px of the bird
+    colours and the black bird's mark, and straight runs (7 px or longer) thinner than 4 px
+    of the blue bird's colour and the mark. A blurred ice outline with the fill's border
+    row beside it is a 3-px line nearest to the blue bird's colour (blue (112, 176, 208) is
+    2/3 ice, 1/3 its outline), a blurred sling prong beside the black bird on the sling a
+    3-px line of its mark's; the blue bird is drawn 5 x 5 (docs/vision.md, section 3).
+    A VOID neighbour does not stop a pixel from being core."""
+    # the five bird colours are consecutive classes
+    mask = (((nearest >= RED) & (nearest <= BLACK)) | (nearest == SLING_MARK)).view(np.uint8)
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return nearest
     box = (slice(max(0, y - 2), y + h + 2), slice(max(0, x - 2), x + w + 2))
     thin = mask[box] > cv2.morphologyEx(mask[box], cv2.MORPH_OPEN, _SQUARE)
+    for k in (BLUE, SLING_MARK):
+        one = (nearest[box] == k).view(np.uint8)
+        straight = np.zeros(one.shape, bool)
+        for run in _ALONG:
+            straight |= cv2.morphologyEx(one, cv2.MORPH_OPEN, run) > 0
+        thin |= (one > cv2.morphologyEx(one, cv2.MORPH_OPEN, _WIDE)) & straight
     if not thin.any():
         return nearest
     out = nearest.copy()
@@ -271,8 +267,8 @@ def _grow_step(
     h, w = nearest.shape
     nb = np.stack([pad[ys - 1, xs], pad[ys + 1, xs], pad[ys, xs - 1], pad[ys, xs + 1]], 1)  # (n, 4)
     px = pixels[(ys - 1) * w + xs - 1].astype(np.float32)
-    d = ((COLOUR_OF[nb] - px[:, None, :]) ** 2).sum(2)
-    d[~REGION[nb]] = np.inf
+    diff = REGION_COLOUR[nb] - px[:, None, :]
+    d = np.einsum("nkc,nkc->nk", diff, diff)  # over _FAR for a neighbour of no region
     side = d.argmin(1)  # the neighbour region whose colour is nearest
     rows = np.arange(len(ys))
     k = nb[rows, side]
@@ -280,8 +276,9 @@ def _grow_step(
     ox = np.clip(xs - 1 - 2 * _STEPS[side, 1], 0, w - 1)
     o = nearest[oy, ox]
     weights = np.einsum("nij,nj->ni", UNMIX[k, o], np.concatenate([px, np.full((len(px), 1), _LAMBDA, np.float32)], 1))
-    residual = ((np.einsum("ni,nic->nc", weights, MEMBERS[k, o]) - px) ** 2).sum(1)
-    ok = (weights[:, 0] >= JOIN) & (residual <= residual_max**2) & np.isfinite(d[rows, side])
+    miss = np.einsum("ni,nic->nc", weights, MEMBERS[k, o]) - px
+    residual = np.einsum("nc,nc->n", miss, miss)
+    ok = (weights[:, 0] >= JOIN) & (residual <= residual_max**2) & (d[rows, side] < _FAR)
     ys, xs = ys[ok], xs[ok]
     pad[ys, xs] = k[ok]
     ny = np.concatenate([ys - 1, ys + 1, ys, ys])
@@ -293,8 +290,9 @@ def _grow_step(
     return flat // (w + 2) - 1, flat % (w + 2) - 1
 
 
-COLOUR_OF = np.full((256, 3), 1e4, np.float32)  # per label its colour (VOID: far from everything)
-COLOUR_OF[: len(CLASSES)] = COLOURS
+REGION_COLOUR = np.full((256, 3), 1e4, np.float32)  # per label its colour; far from everything unless REGION
+REGION_COLOUR[np.flatnonzero(REGION)] = COLOURS[np.flatnonzero(REGION)]
+_FAR = 1e8  # a squared distance to REGION_COLOUR beyond this is to a label of no region
 
 
 @dataclass(frozen=True)
@@ -314,20 +312,24 @@ class Photometry:
 
 
 _SKY = np.array(palette.SKY, np.float32)
-_PACKED = np.array([r | g << 8 | b << 16 for _, (r, g, b) in CLASSES], np.int32)  # exact colours, packed
+_PACKED = np.array([r | g << 8 | b << 16 | 255 << 24 for _, (r, g, b) in CLASSES], np.uint32)  # exact RGBA, as words
 
 
 def measure(img: np.ndarray, step: int = 6) -> Photometry:
     """Sample every ``step``-th pixel and measure cleanliness, gain, sky and palette fit."""
     sample = np.ascontiguousarray(img[::step, ::step]).reshape(-1, 3)
-    packed = sample[:, 0].astype(np.int32) | sample[:, 1].astype(np.int32) << 8 | sample[:, 2].astype(np.int32) << 16
-    if len(packed) and np.isin(packed, _PACKED).mean() > 0.998:
-        return Photometry(True, 1.0, float((packed == _PACKED[SKY]).mean()), 1.0)
+    c = codes(sample)
+    cls = np.take(TABLE, c)
+    packed = cv2.cvtColor(sample.reshape(1, -1, 3), cv2.COLOR_RGB2RGBA).view("<u4").reshape(-1)
+    exact = _PACKED[cls] == packed  # an exact colour is its class's
+    if len(sample) and exact.mean() > 0.998:
+        return Photometry(True, 1.0, float((exact & (cls == SKY)).mean()), 1.0)
     coarse = (sample[:, 0] >> 4).astype(np.int32) << 8 | (sample[:, 1] >> 4).astype(np.int32) << 4 | sample[:, 2] >> 4
     mode = np.bincount(coarse, minlength=4096).argmax()
     centre = np.array([(mode >> 8) & 15, (mode >> 4) & 15, mode & 15], np.float32) * 16 + 7.5
     px = sample.astype(np.float32)
-    near = px[((px - centre) ** 2).sum(1) < 30.0**2]
+    off = px - centre
+    near = px[np.einsum("nc,nc->n", off, off) < 30.0**2]
     gain = 1.0
     if len(near):
         m = near.mean(0)
@@ -336,8 +338,7 @@ def measure(img: np.ndarray, step: int = 6) -> Photometry:
         if ok.any() and ratios.max() - ratios.min() < 0.08 and 0.6 < ratios.mean() < 1.4:
             gain = float(ratios.mean())
     if abs(gain - 1.0) > 0.01:
-        sample = np.clip(px / gain + 0.5, 0, 255).astype(np.uint8)
-    c = codes(sample)
+        c = codes(np.clip(px / gain + 0.5, 0, 255).astype(np.uint8))
     near_palette = DISTANCE[c] < 30
     return Photometry(False, gain, float((near_palette & (TABLE[c] == SKY)).mean()), float(near_palette.mean()))
 

@@ -32,28 +32,27 @@ class Region:
 
 
 def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
-    """uint8 0/1 mask of the pixels of any of ``classes``."""
-    mask = labels == classes[0]
+    """uint8 0/1 mask of the pixels of any of ``classes`` (one comparison a class: the
+    label image is segmented by class, never by colour)."""
+    mask = np.equal(labels, classes[0])
+    step = np.empty_like(mask)
     for k in classes[1:]:
-        mask |= labels == k
+        np.logical_or(mask, np.equal(labels, k, out=step), out=mask)
     return mask.view(np.uint8)
 
 
-def _box(mask: np.ndarray) -> tuple[slice, slice] | None:
-    """Slices of the bounding box of a mask's pixels, one pixel larger; None if empty."""
+def bounding_box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
+    """Slices of the bounding box of a mask's pixels, ``margin`` pixels larger; None if empty."""
     x, y, w, h = cv2.boundingRect(mask)
     if w == 0:
         return None
-    return slice(max(0, y - 1), y + h + 1), slice(max(0, x - 1), x + w + 1)
+    return slice(max(0, y - margin), y + h + margin), slice(max(0, x - margin), x + w + margin)
 
 
 def cut_corners(mask: np.ndarray) -> None:
     """Where two mask pixels touch only at a corner, drop one (in place), so 8-connected
     contours follow 4-connected regions."""
-    box = _box(mask)
-    if box is None:
-        return
-    m = mask[box].view(bool)
+    m = mask.view(bool)
     a, b, r, d = m[:-1, :-1], m[1:, 1:], m[:-1, 1:], m[1:, :-1]
     diag = a & b & ~r & ~d
     anti = r & d & ~a & ~b
@@ -63,11 +62,9 @@ def cut_corners(mask: np.ndarray) -> None:
 
 def cut_between(mask: np.ndarray, labels: np.ndarray) -> None:
     """Drop mask pixels whose right or lower neighbour is a mask pixel of another class
-    (in place): regions of a union never mix classes."""
-    box = _box(mask)
-    if box is None:
-        return
-    m, labels = mask[box].view(bool), labels[box]
+    (in place): regions of a union never mix classes. ``labels`` is the label image
+    under ``mask`` (same shape)."""
+    m = mask.view(bool)
     right = m[:, :-1] & m[:, 1:] & (labels[:, :-1] != labels[:, 1:])
     m[:, :-1][right] = False
     down = m[:-1] & m[1:] & (labels[:-1] != labels[1:])
@@ -81,6 +78,7 @@ def find_regions(
     body: tuple[int, ...] = (),
     close: int = 0,
     separate: bool = False,
+    within: tuple[slice, slice] | None = None,
 ) -> list[Region]:
     """The regions of the union of ``classes`` with at least ``min_area`` pixels.
 
@@ -89,19 +87,24 @@ def find_regions(
     region less than half body is dropped (a red bird's beak is no blue bird). Without
     ``body`` every class is a body class and the region's class is read at one of its
     pixels (``separate`` keeps classes apart). ``close`` > 0 closes gaps narrower than
-    that many pixels first.
+    that many pixels first. ``within``: a window of the labels holding every pixel of
+    ``classes`` at least ``close`` + 1 pixels inside its sides (or on the frame's).
     """
-    mask = mask_of(labels, classes)  # a new array: cut in place
+    window = labels if within is None else labels[within]
+    full = mask_of(window, classes)  # a new array: cut in place
+    box = bounding_box(full, max(1, close))  # all the work in the bounding box of the union, one pixel wider
+    if box is None:
+        return []
+    mask = full[box]
     if separate:
-        cut_between(mask, labels)
+        cut_between(mask, window[box])
     if close:
-        x, y, w, h = cv2.boundingRect(mask)
-        if w:
-            box = (slice(max(0, y - close), y + h + close), slice(max(0, x - close), x + w + close))
-            kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
-            mask[box] = cv2.morphologyEx(mask[box], cv2.MORPH_CLOSE, kernel)
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close, close))
+        mask[:] = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
     cut_corners(mask)
-    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
+    y0, x0 = (within[0].start or 0, within[1].start or 0) if within else (0, 0)
+    offset = (x0 + box[1].start, y0 + box[0].start)
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE, offset=offset)
     if hierarchy is None:
         return []
     h = hierarchy[0]
@@ -129,14 +132,15 @@ def find_regions(
 
 
 def _majority(labels: np.ndarray, c: np.ndarray, body: tuple[int, ...]) -> tuple[int, float]:
-    """The most frequent ``body`` class inside a contour and its share of the pixels."""
+    """The most frequent ``body`` class inside a contour and the share of the pixels that
+    are of a body class."""
     x, y, w, h = cv2.boundingRect(c)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [c], -1, 1, -1, offset=(-x, -y))
     values = labels[y : y + h, x : x + w][inside.view(bool)]
     counts = np.bincount(values, minlength=256)
     best = max(body, key=lambda k: counts[k])
-    return best, float(counts[best]) / max(1, len(values))
+    return best, float(counts[list(body)].sum()) / max(1, len(values))
 
 
 def solid(r: Region, thickness: float = 2.0, solidity: float = 0.75) -> bool:
@@ -148,17 +152,22 @@ def solid(r: Region, thickness: float = 2.0, solidity: float = 0.75) -> bool:
     return r.area >= solidity * pixel_area(cv2.convexHull(r.contour))
 
 
+def ring(image: np.ndarray, r: Region, width: int = 2) -> np.ndarray:
+    """The values of ``image`` on the ring of pixels within ``width`` 4-steps outside a region."""
+    x, y, w, h = cv2.boundingRect(r.contour)
+    H, W = image.shape[:2]
+    x0, y0, x1, y1 = max(0, x - width), max(0, y - width), min(W, x + w + width), min(H, y + h + width)
+    inside = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x0, -y0))
+    around = cv2.dilate(inside, _CROSS, iterations=width) > inside
+    return image[y0:y1, x0:x1][around]
+
+
 def ring_luma(luma: np.ndarray, r: Region, width: int = 2, percentile: float = 25.0) -> float:
     """A low percentile of the luma of the ring of pixels within ``width`` 4-steps outside a
     region: the outline's, if the region is outlined (the outline is one of the ring's
     two pixel layers)."""
-    x, y, w, h = cv2.boundingRect(r.contour)
-    H, W = luma.shape
-    x0, y0, x1, y1 = max(0, x - width), max(0, y - width), min(W, x + w + width), min(H, y + h + width)
-    inside = np.zeros((y1 - y0, x1 - x0), np.uint8)
-    cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x0, -y0))
-    ring = cv2.dilate(inside, _CROSS, iterations=width) > inside
-    values = luma[y0:y1, x0:x1][ring]
+    values = ring(luma, r, width)
     if not len(values):
         return 0.0
     k = int(percentile / 100 * (len(values) - 1))

@@ -38,7 +38,7 @@ import numpy as np
 from arena.vision import colours as C
 from arena.vision import palette
 from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
-from arena.vision.regions import Region, find_regions, ring_luma, solid
+from arena.vision.regions import Region, bounding_box, find_regions, mask_of, ring, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
 
@@ -53,6 +53,12 @@ BIRD_FEATURES = {
     (C.RED, C.BLUE, C.YELLOW, C.WHITE_BIRD): (C.BEAK, C.YELLOW_MARK, C.WHITE_MARK_A, C.WHITE_MARK_B),
     (C.BLACK, C.BLACK_CORE): (C.SLING_MARK,),
 }
+# On a perturbed frame the black bird's body (0, 0, 0) and core (64, 64, 64) are mixed by JPEG into
+# the other dark classes and pixels no class claims: those join it as features, gaps of 3 px closed.
+DARK_FEATURES = (C.PIG_EYE, C.TERRAIN_EDGE)
+DARK_CLOSE = 3
+WINDOW = 32  # px around the object pixels the finders work in: more than any closing reaches
+ICE_AROUND = 0.3  # a perturbed blue bird with more of its ring ice than this is blurred ice outlines
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
 
 
@@ -80,7 +86,7 @@ def segment(screenshot: np.ndarray) -> Scene:
     x0, y0, x1, y1 = SCORE_REGION
     labels[y0 : y1 + 1, x0 : x1 + 1] = C.SKY
     sling = find_sling(labels, img, refine=not photo.clean)
-    f = _Frame(labels, photo.clean, img, zoom(sling))
+    f = _Frame(labels, photo.clean, img, zoom(sling), bounding_box((labels > C.GROUND).view(np.uint8), WINDOW))
     birds = list(_birds(f))
     objects = [*_blocks(f), *_pigs(f), *_tnt(f)]
     if not photo.clean:  # colour mixtures inside a bird (JPEG) are not objects behind it
@@ -132,6 +138,7 @@ class _Frame:
     clean: bool
     img: np.ndarray
     ppu: float
+    box: tuple[slice, slice] | None = None  # the window of every object pixel (not sky, not ground)
     _luma: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -157,7 +164,8 @@ def _ground(labels: np.ndarray, img: np.ndarray | None = None) -> int | None:
     With ``img`` (a perturbed frame) the rows just above are checked too: a row whose
     median colour is at least half ground, unmixed with the sky, is ground.
     """
-    rows = np.count_nonzero(labels == C.GROUND, axis=1) >= 0.5 * labels.shape[1]
+    ground = np.equal(labels, C.GROUND).view(np.uint8)
+    rows = cv2.reduce(ground, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[:, 0] >= 0.5 * labels.shape[1]
     if not rows[-1]:
         return None
     above = np.nonzero(~rows)[0]
@@ -175,7 +183,7 @@ def _ground(labels: np.ndarray, img: np.ndarray | None = None) -> int | None:
 
 def _terrain(f: _Frame) -> Iterator[SceneObject]:
     """Hills and platforms: outlined terrain regions as polygons (rectangles if they are)."""
-    for r in find_regions(f.labels, (C.TERRAIN,), f.min_area(4, 0.3)):
+    for r in find_regions(f.labels, (C.TERRAIN,), f.min_area(4, 0.3), within=f.box):
         if not f.clean and not solid(r, 3.0, 0.5):
             continue
         if fill_ratios(r.contour, rect_only=True)[0] > 0.95 and len(cv2.approxPolyDP(r.contour, 1.5, True)) == 4:
@@ -210,7 +218,7 @@ def _blocks(f: _Frame) -> Iterator[SceneObject]:
     darker than its fill): colour mixtures around other objects (JPEG halos, blurred
     beaks) can look like a material, but are not framed by its outline.
     """
-    for r in find_regions(f.labels, tuple(MATERIAL_OF), f.min_area(2, 0.22, 0.3), separate=True):
+    for r in find_regions(f.labels, tuple(MATERIAL_OF), f.min_area(2, 0.22, 0.3), separate=True, within=f.box):
         if not f.clean and not (solid(r, 2.0, 0.6) and ring_luma(f.luma, r) <= _LUMA[r.cls] - 15):
             continue
         yield block_shape(MATERIAL_OF[r.cls], r)
@@ -234,7 +242,7 @@ def block_shape(kind: ABType, r: Region) -> SceneObject:
 
 def _pigs(f: _Frame) -> Iterator[SceneObject]:
     """Pigs: the pig colour with the snout and eyes drawn on it, as outlined circles."""
-    for r in find_regions(f.labels, (C.PIG, C.PIG_SNOUT, C.PIG_EYE), f.min_area(4, 0.3), body=(C.PIG,)):
+    for r in find_regions(f.labels, (C.PIG, C.PIG_SNOUT, C.PIG_EYE), f.min_area(4, 0.3), body=(C.PIG,), within=f.box):
         if not f.clean and not solid(r):
             continue
         centre, radius = fit_circle(r.contour, inset=True)
@@ -244,7 +252,9 @@ def _pigs(f: _Frame) -> Iterator[SceneObject]:
 def _tnt(f: _Frame) -> Iterator[SceneObject]:
     """TNT crates: the crate colour with its red band and white letters drawn on it."""
     close = 0 if f.clean else max(3, round(0.1 * f.ppu)) * 2 + 1  # JPEG can wipe out the band: bridge it
-    for r in find_regions(f.labels, (C.TNT, C.TNT_RED, C.WHITE), f.min_area(4, 0.3), body=(C.TNT,), close=close):
+    for r in find_regions(
+        f.labels, (C.TNT, C.TNT_RED, C.WHITE), f.min_area(4, 0.3), body=(C.TNT,), close=close, within=f.box
+    ):
         if not f.clean and not solid(r, 3.0):
             continue
         centre, size, angle = fit_rect(r.contour, inset=False)
@@ -259,13 +269,18 @@ def _birds(f: _Frame) -> Iterator[SceneObject]:
     blue_area = f.min_area(8, 2 * palette.BLUE_BIRD_RADIUS_PX / f.ppu)  # blue birds are drawn tiny
     min_area = f.min_area(8, 0.3)
     for bodies, features in BIRD_FEATURES.items():
-        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies):
+        close = 0
+        if not f.clean and C.BLACK in bodies:  # JPEG turns the dark rim into VOID and other dark classes
+            features, close = (*features, *DARK_FEATURES), DARK_CLOSE
+        for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies, close=close, within=f.box):
             if r.cls != C.BLUE and r.area < min_area:
                 continue
             if fill_ratios(r.contour)[1] < 0.4:  # the post may hide half of the sling bird
                 continue
             if not f.clean and (r.hole > 0.3 * r.area or not solid(r, 2.5, 0.8)):
                 continue
+            if not f.clean and r.cls == C.BLUE and np.mean(ring(f.labels, r) == C.ICE) > ICE_AROUND:
+                continue  # where blurred ice outlines meet they are of the blue bird's colour
             centre, radius = fit_circle(_body_contour(f.labels, r, bodies), inset=False)
             yield SceneObject(BIRD_OF[r.cls], Shape.CIRCLE, centre, (2 * radius, 2 * radius), radius=radius)
 
@@ -275,7 +290,7 @@ def _body_contour(labels: np.ndarray, r: Region, bodies: tuple[int, ...]) -> np.
     x, y, w, h = cv2.boundingRect(r.contour)
     inside = np.zeros((h, w), np.uint8)
     cv2.drawContours(inside, [r.contour], -1, 1, -1, offset=(-x, -y))
-    body = inside & np.isin(labels[y : y + h, x : x + w], bodies).view(np.uint8)
+    body = inside & mask_of(labels[y : y + h, x : x + w], bodies)
     contours, _ = cv2.findContours(body, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x, y))
     return max(contours, key=cv2.contourArea) if contours else r.contour
 
@@ -306,8 +321,8 @@ def assign_birds(
 def _trajectory(f: _Frame) -> Iterator[tuple[float, float]]:
     """Centres of the trajectory dots: light-grey blobs (a core and its lighter rim) of at
     most 6 x 6 px (docs/vision.md, section 3)."""
-    dots = (f.labels == C.TRAJECTORY) | (f.labels == C.TRAJECTORY_RIM)
-    contours, _ = cv2.findContours(dots.view(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    dots = mask_of(f.labels, (C.TRAJECTORY, C.TRAJECTORY_RIM))
+    contours, _ = cv2.findContours(dots, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     found = []
     for c in contours:
         x, y, w, h = cv2.boundingRect(c)
