@@ -3,8 +3,9 @@
     s1-s4   a wall to the north, west, south, east (1/0); all four 0 at a junction
             (three or more ways out), as the thesis defines;
     s5      the direction (0 N, 1 W, 2 S, 3 E) of the first step of a shortest path to the target:
-            - threatened (a threatening ghost exists) while a pill she can *leave* (below) is
-              left: the nearest such pill, as the food target below;
+            - threatened (a threatening ghost exists), not trapped (a safe junction exists),
+              while a pill she can *leave* (below) is left: the nearest such pill, as the
+              food target below;
             - threatened otherwise: an escape, among the safe junctions and
               the safe power pills, the one with the largest margin (the nearest dangerous
               ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe):
