@@ -31,6 +31,7 @@ thesis' feasibility check (ch. 7.3.3) needs. The agents' aiming helpers live her
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -155,7 +156,12 @@ class TrajectoryPlanner:
         back, truncated). Otherwise: the release angle within ``AIM_BOUND`` of the 2014
         one whose path, through the model, passes nearest the target, then the whole-pixel
         drag whose own path passes nearest; a release missing by more than ``MISS_PX`` is
-        dropped."""
+        dropped. The answers are remembered (a pure function of the planner, the sling and the
+        target: the agents ask again for the same points, e.g. a level's pigs after a restart)."""
+        return list(_remembered_releases(self, sling, (target[0], target[1])))
+
+    def computed_release_points(self, sling: Sling, target: Point) -> list[Release]:
+        """:meth:`release_points`, computed afresh."""
         angles = self.release_angles(sling, target)
         if self.original:
             rx, ry = sling.reference_point
@@ -211,14 +217,7 @@ class TrajectoryPlanner:
             return None
         sling = scene.sling
         r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
-        ground = scene.ground if scene.ground is not None else 480
-        rx = sling.reference_point[0]
-        xs = np.arange(rx, 840.0, 0.5)
-        xn = (xs - rx) / sling.scale
-        ys = sling.reference_point[1] - sling.scale * (-0.5 / release.ux**2 * xn**2 + release.uy / release.ux * xn)
-        below = np.nonzero(ys + r >= ground)[0]
-        end = int(below[0]) + 1 if len(below) else len(xs)
-        pts = np.stack([xs[:end], ys[:end]], 1)
+        pts = _path_points(sling, release, r, scene.ground if scene.ground is not None else 480)
         best: tuple[int, SceneObject] | None = None
         for o in objects if objects is not None else (*scene.objects, *scene.hills):
             i = _first_touch(pts, o, r)
@@ -257,6 +256,28 @@ class TrajectoryPlanner:
             return self
         lo, hi = SPEED_FACTOR * (1 - REFIT_RANGE), SPEED_FACTOR * (1 + REFIT_RANGE)
         return dataclasses.replace(self, speed_factor=min(hi, max(lo, 1.0 / math.sqrt(k))))
+
+
+@functools.lru_cache(maxsize=4096)
+def _remembered_releases(planner: TrajectoryPlanner, sling: Sling, target: Point) -> tuple[Release, ...]:
+    """:meth:`TrajectoryPlanner.release_points`, remembered."""
+    return tuple(planner.computed_release_points(sling, target))
+
+
+@functools.lru_cache(maxsize=1024)
+def _path_points(sling: Sling, release: Release, r: float, ground: int) -> np.ndarray:
+    """The predicted path (screen px, every half pixel of x from the reference point) up to
+    where the disc of radius ``r`` reaches the ground or the frame's right edge; read-only,
+    remembered (:meth:`TrajectoryPlanner.first_hit` asks it once per object in the way)."""
+    (rx, ry), s = sling.reference_point, sling.scale
+    xs = np.arange(rx, 840.0, 0.5)
+    xn = (xs - rx) / s
+    ys = ry - s * (-0.5 / release.ux**2 * xn**2 + release.uy / release.ux * xn)
+    below = np.nonzero(ys + r >= ground)[0]
+    end = int(below[0]) + 1 if len(below) else len(xs)
+    pts = np.stack([xs[:end], ys[:end]], 1)
+    pts.flags.writeable = False
+    return pts
 
 
 # -- aiming helpers of the agents ----------------------------------------------------

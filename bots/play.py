@@ -2,7 +2,8 @@
 
 After configure the client checks that the server is an Angry Birds one
 (:meth:`BirdsClient.check_game`; a Ms. Pac-Man server raises WrongGame at once). For each
-requested level: load it, then shot after shot: screenshot, ``vision.segment``,
+requested level: load it, then shot after shot: screenshot, ``vision.segment`` (not again
+for a restart's first screenshot equal to the level's first one: its scene is kept),
 ``agent.act``, a safe shot, then the level's score (message 65) and the game state, told
 to the agent as an :class:`Outcome` (reward = the score gained). WON: the next level.
 LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
@@ -36,10 +37,13 @@ import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from arena.bots.agent import Agent, Observation, Outcome
 from arena.bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
 from arena.bots.selection import LevelSelection
 from arena.vision import segment
+from arena.vision.scene import Scene
 
 RETRIES = 3  # restarts after a loss (docs/agents.md, section 2: up to 3)
 PATIENCE = 5  # fruitless screenshots before the level restarts
@@ -156,6 +160,19 @@ class _Player:
     patience: int
     wait: float
     say: Callable[[str], None]
+    starts: dict[int, tuple[np.ndarray, Scene]] = field(default_factory=dict)  # level -> its first frame, seen
+
+    def see(self, level: int, frame: np.ndarray, first: bool) -> Scene:
+        """``vision.segment`` of a screenshot. The ``first`` of an attempt is most often the level's
+        starting picture again (a restart), so its scene is kept per level and reused for a frame
+        equal to it, pixel for pixel: segmenting is a function of the pixels alone."""
+        kept = self.starts.get(level) if first else None
+        if kept is not None and np.array_equal(kept[0], frame):
+            return kept[1]
+        scene = segment(frame)
+        if first:
+            self.starts[level] = (frame, scene)
+        return scene
 
     def level(self, result: LevelResult, retries: int, spent: Callable[[], bool]) -> None:
         """The level of ``result``: attempts until it is won, ``retries`` restarts are used or the budget is spent."""
@@ -223,7 +240,7 @@ class _Player:
                 shots, score = 0, 0
             frame = client.screenshot()
             seen = time.perf_counter()
-            scene = segment(frame)
+            scene = self.see(result.level, frame, shots == 0)
             vision_done = time.perf_counter()
             decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
             if decision is not None:

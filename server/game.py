@@ -39,6 +39,7 @@ class BirdsGame:
         self._levels: dict[int, Level] = {}  # level number -> the level, read at its first load
         self._loads = 0
         self._frame: tuple[tuple, bytes] | None = None
+        self._starts: dict[int, bytes] = {}  # level number -> the reply of its starting picture
         self._pending: Callable[[ShotResult], None] | None = None  # a fast shot still in flight
         self._shot_clock: tuple[float, float] | None = None  # (wall, sim) time at a real-time release
         self._level_birds: dict[int, int] = {}  # world id of a launched bird -> its index in the level's birds
@@ -173,12 +174,20 @@ class BirdsGame:
     # -- observations -----------------------------------------------------------
 
     def screenshot(self) -> bytes:
-        """The doScreenShot reply, cached until the world changes."""
+        """The doScreenShot reply, cached until the world changes; a level's starting picture
+        (loaded, nothing shot yet) is rendered once per connection, as a fresh world is a
+        function of its level alone (the seed only turns launches)."""
         self._catch_up()
-        key = (self._loads, self.world.time if self.world else None)
+        world = self.world
+        key = (self._loads, world.time if world else None)
         if self._frame is None or self._frame[0] != key:
-            image = menu_frame() if self.world is None else screenshot(self.world)
-            self._frame = (key, p.screenshot_reply(image))
+            fresh = world is not None and world.time == 0 and not self._level_birds
+            reply = self._starts.get(self.level_number) if fresh else None
+            if reply is None:
+                reply = p.screenshot_reply(menu_frame() if world is None else screenshot(world))
+                if fresh:
+                    self._starts[self.level_number] = reply
+            self._frame = (key, reply)
         return self._frame[1]
 
     def ground_truth(self, dev: bool = False, noisy: bool = False) -> list[dict]:
