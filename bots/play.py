@@ -2,9 +2,9 @@
 
 After configure the client checks that the server is an Angry Birds one
 (:meth:`BirdsClient.check_game`; a Ms. Pac-Man server raises WrongGame at once). For each
-requested level: load it, then shot after shot: screenshot, ``vision.segment`` (not again
-for a restart's first screenshot equal to the level's first one: its scene is kept),
-``agent.act``, a safe shot, then the level's score (message 65) and the game state, told
+requested level: load it, then shot after shot: screenshot, ``vision.segment`` (an attempt's
+first screenshot is most often a picture seen before: :class:`StartScenes` keeps its scene),
+``agent.act``, a safe shot, then the game state and the level's score (message 65), told
 to the agent as an :class:`Outcome` (reward = the score gained). WON: the next level.
 LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
 is won, with such a cap). The agent never stalls: a screenshot without a sling (a bird
@@ -32,8 +32,11 @@ its time is spent or the strategy picks nothing (docs/tournaments-and-replays.md
 
 from __future__ import annotations
 
+import hashlib
 import statistics
+import threading
 import time
+from collections import OrderedDict
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
@@ -160,19 +163,6 @@ class _Player:
     patience: int
     wait: float
     say: Callable[[str], None]
-    starts: dict[int, tuple[np.ndarray, Scene]] = field(default_factory=dict)  # level -> its first frame, seen
-
-    def see(self, level: int, frame: np.ndarray, first: bool) -> Scene:
-        """``vision.segment`` of a screenshot. The ``first`` of an attempt is most often the level's
-        starting picture again (a restart), so its scene is kept per level and reused for a frame
-        equal to it, pixel for pixel: segmenting is a function of the pixels alone."""
-        kept = self.starts.get(level) if first else None
-        if kept is not None and np.array_equal(kept[0], frame):
-            return kept[1]
-        scene = segment(frame)
-        if first:
-            self.starts[level] = (frame, scene)
-        return scene
 
     def level(self, result: LevelResult, retries: int, spent: Callable[[], bool]) -> None:
         """The level of ``result``: attempts until it is won, ``retries`` restarts are used or the budget is spent."""
@@ -240,7 +230,7 @@ class _Player:
                 shots, score = 0, 0
             frame = client.screenshot()
             seen = time.perf_counter()
-            scene = self.see(result.level, frame, shots == 0)
+            scene = STARTS.scene(frame) if shots == 0 else segment(frame)
             vision_done = time.perf_counter()
             decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
             if decision is not None:
@@ -251,7 +241,8 @@ class _Player:
                     result.shots += 1
                     result.decision_ms.append((sent - seen) * 1000)
                     result.vision_ms.append((vision_done - seen) * 1000)
-                    new_score, state = client.level_score(), client.state()
+                    state = client.state()
+                    new_score = client.level_score()  # asked after the state: final if that is WON or LOST
                     agent.observe(Outcome(new_score - score, state, new_score))
                     say(
                         f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
@@ -259,6 +250,8 @@ class _Player:
                         f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
                     )
                     score = new_score
+                    if state in (GameState.WON, GameState.LOST):
+                        return state, score
                     continue
             fruitless += 1
             why = "no sling" if scene.sling is None else "no shot" if decision is None else "shot rejected"
@@ -268,9 +261,41 @@ class _Player:
                 return GameState.LOST, score
             time.sleep(self.wait)
             state = client.state()  # a win may have come late
-        if state in (GameState.WON, GameState.LOST):  # the last shot the budget allowed ended it
+        if state in (GameState.WON, GameState.LOST):  # a late win after the budget's last wait
             return state, client.level_score()
         return GameState.LOST, score
+
+
+class StartScenes:
+    """The scenes of the attempts' first screenshots, by the frame's sha256, the last ``size``
+    distinct ones: a level's starting picture comes again at every restart and in every run of a
+    tournament, and segmenting is a function of the pixels alone. Thread-safe."""
+
+    def __init__(self, size: int = 256):
+        self.size = size
+        self._scenes: OrderedDict[bytes, Scene] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def scene(self, frame: np.ndarray) -> Scene:
+        """``vision.segment(frame)``, or the scene it gave for the same pixels before."""
+        pixels = np.ascontiguousarray(frame)
+        digest = hashlib.sha256(f"{pixels.shape} {pixels.dtype.str}".encode())
+        digest.update(pixels.data)
+        key = digest.digest()
+        with self._lock:
+            scene = self._scenes.get(key)
+            if scene is not None:
+                self._scenes.move_to_end(key)
+                return scene
+        scene = segment(frame)
+        with self._lock:
+            self._scenes[key] = scene
+            while len(self._scenes) > self.size:
+                self._scenes.popitem(last=False)
+        return scene
+
+
+STARTS = StartScenes()  # the play loop's, for every game played in this process
 
 
 def summary(results: list[LevelResult]) -> str:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +18,30 @@ from arena.sim.birds.render import menu_frame, screenshot
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
 REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progress
+
+
+@dataclass
+class LevelFile:
+    """A level file as read, and the screenshot reply of its starting picture once drawn (a fresh
+    world is a function of its level alone: the seed only turns launches)."""
+
+    level: Level
+    start: bytes | None = None
+
+
+_FILES: dict[tuple[Path, int, int], LevelFile] = {}
+
+
+def level_file(path: Path) -> LevelFile:
+    """The level file at ``path``, read once per process while it is unchanged (the same size and
+    modification time): a tournament starts a server per run over the same pack, each of whose
+    connections restarts the same levels."""
+    stat = path.stat()
+    key = (path, stat.st_mtime_ns, stat.st_size)
+    found = _FILES.get(key)
+    if found is None:
+        found = _FILES[key] = LevelFile(load_any(path))
+    return found
 
 
 class BirdsGame:
@@ -36,10 +61,9 @@ class BirdsGame:
         self.world: World | None = None
         self.score_kept = False  # the won level's score is on the scoreboard
         self._end_told = True  # level_end has said how the level in play ended (none is loaded)
-        self._levels: dict[int, Level] = {}  # level number -> the level, read at its first load
+        self._levels: dict[int, LevelFile] = {}  # level number -> its file, read at its first load
         self._loads = 0
         self._frame: tuple[tuple, bytes] | None = None
-        self._starts: dict[int, bytes] = {}  # level number -> the reply of its starting picture
         self._pending: Callable[[ShotResult], None] | None = None  # a fast shot still in flight
         self._shot_clock: tuple[float, float] | None = None  # (wall, sim) time at a real-time release
         self._level_birds: dict[int, int] = {}  # world id of a launched bird -> its index in the level's birds
@@ -90,11 +114,10 @@ class BirdsGame:
         flight is first caught up to the wall clock, so a win it reached by now counts."""
         self._catch_up()
         if level not in self._levels:
-            path = self.paths[level - 1]
-            self._levels[level] = load_any(path)
+            self._levels[level] = level_file(Path(self.paths[level - 1]))
         self._pending, self._shot_clock = None, None
         self.world_seed = self._world_seed()
-        self.world = World(self._levels[level], self.world_seed, self.shot_noise)
+        self.world = World(self._levels[level].level, self.world_seed, self.shot_noise)
         self.level_number, self.score_kept, self._end_told = level, False, False
         self._level_birds = {}
         self._loads += 1
@@ -175,18 +198,18 @@ class BirdsGame:
 
     def screenshot(self) -> bytes:
         """The doScreenShot reply, cached until the world changes; a level's starting picture
-        (loaded, nothing shot yet) is rendered once per connection, as a fresh world is a
-        function of its level alone (the seed only turns launches)."""
+        (loaded, nothing shot yet) is drawn once per process (:class:`LevelFile`)."""
         self._catch_up()
         world = self.world
         key = (self._loads, world.time if world else None)
         if self._frame is None or self._frame[0] != key:
             fresh = world is not None and world.time == 0 and not self._level_birds
-            reply = self._starts.get(self.level_number) if fresh else None
+            file = self._levels[self.level_number] if fresh else None
+            reply = file.start if file else None
             if reply is None:
                 reply = p.screenshot_reply(menu_frame() if world is None else screenshot(world))
-                if fresh:
-                    self._starts[self.level_number] = reply
+                if file:
+                    file.start = reply
             self._frame = (key, reply)
         return self._frame[1]
 

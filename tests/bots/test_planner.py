@@ -4,6 +4,7 @@ The 2014 model is written out independently in ``tests.sim.model`` (the step tab
 docs/vision.md, section 6); numbers come from it, not from the planner.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -267,3 +268,14 @@ def test_only_releases_the_server_accepts_are_shootable():
     assert releases and not shootable(SLING, releases[0])
     found = reachable_aim(planner, SLING, [below], [below])
     assert found is None or all(shootable(SLING, r) for r in found[1])
+
+
+def test_remembered_release_points_are_the_computed_ones_in_a_list_of_their_own():
+    planner, sling = TrajectoryPlanner(), SLING
+    for target in [(600, 420), (600.0, 420.0), (450.5, 300.25), (900, 100)]:
+        asked = planner.release_points(sling, target)
+        assert asked == planner.computed_release_points(sling, target)
+        asked.clear()  # the caller's list: what is remembered is untouched
+        assert planner.release_points(sling, target) == planner.computed_release_points(sling, target)
+    refit = dataclasses.replace(planner, speed_factor=1.05)  # another planner: its own answers
+    assert refit.release_points(sling, (600, 420)) != planner.release_points(sling, (600, 420))

@@ -1,16 +1,20 @@
 """The play driver against a live in-process server (127.0.0.1, port 0): the naive agent
 plays tutorial levels, a level whose pigs are out of reach, an agent that never shoots,
-and a round whose time runs out."""
+and a round whose time runs out; the requests it sends, and the scenes it keeps."""
 
 import json
+import logging
 import time
+from collections import Counter
 
 import pytest
 
 from arena.bots.naive import NaiveAgent
-from arena.bots.play import play, summary
+from arena.bots.play import StartScenes, play, summary
 from arena.server.birds import BirdsServer, ServerConfig
-from arena.sim.birds import LEVELS, from_dict, load_bundled, save, to_dict
+from arena.sim.birds import LEVELS, World, from_dict, load_bundled, save, to_dict
+from arena.sim.birds.render import screenshot
+from arena.vision import segment
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 TEAM = 28888
@@ -131,3 +135,30 @@ def test_levels_the_server_does_not_have_are_an_error(start):
     server, host, port = start(TUTORIAL[:2])
     with pytest.raises(ValueError, match=r"levels \[3\] are not on the server \(it has 1-2\)"):
         play(NaiveAgent(), host, port, TEAM, [1, 3], log=None)
+
+
+def test_the_play_loop_asks_the_state_and_the_score_once_a_shot(start, tmp_path, caplog):
+    """Per shot: screenshot, shot, state, score; per attempt one state before its first shot, and
+    no score again when the shot's own state and score have ended the attempt."""
+    caplog.set_level(logging.DEBUG, logger="arena.server")
+    server, host, port = start([out_of_reach_level(tmp_path)])
+    (result,) = play(NaiveAgent(seed=1), host, port, TEAM, [1], retries=2, log=None)
+    assert (result.attempts, result.shots, result.won) == (3, 9, False)
+    asked = Counter(
+        m.split(" request ")[1].split()[1].split("(")[0]
+        for m in (r.getMessage() for r in caplog.records)
+        if " request " in m
+    )
+    assert (asked["screenshot"], asked["drag_shot"], asked["level_score"]) == (9, 9, 9)
+    assert asked["state"] == 9 + 3 and asked["restart_level"] == 2
+
+
+def test_start_scenes_segment_a_picture_once_and_keep_the_last_few(tmp_path):
+    frames = [screenshot(World(load_bundled("tutorial", name))) for name in ("01-first-shot", "02-blue-ice")]
+    scenes = StartScenes(size=1)
+    first = scenes.scene(frames[0])
+    assert first == segment(frames[0]) and first.sling is not None
+    assert scenes.scene(frames[0].copy()) is first  # the same pixels: the scene kept
+    assert scenes.scene(frames[1]) == segment(frames[1]) != first
+    again = scenes.scene(frames[0])  # pushed out by the other picture: segmented afresh
+    assert again == first and again is not first

@@ -11,7 +11,9 @@ import pytest
 
 from arena.replay.record import read_record
 from arena.server.birds import BirdsServer, ServerConfig
-from arena.sim.birds import LEVELS
+from arena.server.game import level_file
+from arena.sim.birds import LEVELS, World, load_any
+from arena.sim.birds.render import screenshot
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 SOLUTION = json.loads((LEVELS / "tutorial" / "solutions" / "01-first-shot.json").read_text())
@@ -426,3 +428,37 @@ def test_realtime_runs_the_world_with_the_wall_clock(start):
     assert raw.ask(bytes([31]) + i32(s["fx"], s["fy"], s["dx"], s["dy"], 0, 0), 1) == b"\x01"
     safe = time.monotonic() - t0  # a safe shot replies once the shot is over, in real time
     assert 0.5 * elapsed < safe < 2 * elapsed + 0.5 and safe > 0.3
+
+
+def screenshot_pixels(raw):
+    assert raw.ask(b"\x0b", 8) == i32(840, 480)
+    return raw.read(840 * 480 * 3)
+
+
+@pytest.mark.parametrize("shot_noise", [0.0, 1.0])
+def test_a_restarted_level_shows_the_picture_of_a_fresh_world(start, shot_noise):
+    """The starting picture is drawn once a process (server/game.py, LevelFile); whatever was shot
+    and whichever seed the load drew, a restart shows the pixels a fresh world of the level renders."""
+    level = load_any(TUTORIAL[0])
+    fresh = screenshot(World(level, seed=12345))
+    address = start(shot_noise=shot_noise)
+    raw, other = Raw(address), Raw(address)
+    configure(raw)
+    assert win_level_1(raw) == b"\x01"
+    after_shot = screenshot_pixels(raw)
+    assert raw.ask(bytes([52]), 1) == b"\x01"  # restartLevel
+    restarted = screenshot_pixels(raw)
+    configure(other)
+    assert other.ask(bytes([51, 1]), 1) == b"\x01"
+    assert restarted == screenshot_pixels(other) == fresh.tobytes() != after_shot
+    raw.close()
+    other.close()
+
+
+def test_a_level_file_is_read_once_while_it_is_unchanged(tmp_path):
+    path = tmp_path / "level.json"
+    path.write_bytes(TUTORIAL[0].read_bytes())
+    first = level_file(path)
+    assert level_file(path) is first and first.level == load_any(TUTORIAL[0])
+    path.write_bytes(TUTORIAL[1].read_bytes())  # another size: read again
+    assert level_file(path).level == load_any(TUTORIAL[1]) != first.level
