@@ -339,9 +339,13 @@ def reachable_aim(
 
 
 def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:
-    """Index of the first path point within ``r`` px of an object's outline (or inside it)."""
+    """Index of the first path point (in increasing x, as :func:`_path_points` has them) within
+    ``r`` px of an object's outline (or inside it)."""
     x0, y0, x1, y1 = o.extent
-    near = np.nonzero((pts[:, 0] >= x0 - r) & (pts[:, 0] <= x1 + r) & (pts[:, 1] >= y0 - r) & (pts[:, 1] <= y1 + r))[0]
+    xs = pts[:, 0]
+    lo, hi = int(np.searchsorted(xs, x0 - r, "left")), int(np.searchsorted(xs, x1 + r, "right"))
+    ys = pts[lo:hi, 1]
+    near = lo + np.nonzero((ys >= y0 - r) & (ys <= y1 + r))[0]
     if not len(near):
         return None
     p = pts[near]
@@ -354,16 +358,12 @@ def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:
 
 
 def _polygon_distance(p: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Distance from points (m, 2) to a simple polygon (n, 2); 0 inside."""
-    a, b = v, np.roll(v, -1, 0)
-    ab = b - a
-    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(2) / np.maximum((ab * ab).sum(1), 1e-12)[None], 0, 1)
-    closest = a[None] + t[..., None] * ab[None]
-    d = np.hypot(*(p[:, None, :] - closest).transpose(2, 0, 1)).min(1)
-    ay, by = a[:, 1][None], b[:, 1][None]
-    py, px = p[:, 1][:, None], p[:, 0][:, None]
-    crosses = ((ay > py) != (by > py)) & (
-        px < a[:, 0][None] + (py - ay) * ab[:, 0][None] / np.where(ab[:, 1] == 0, 1e-12, ab[:, 1])[None]
-    )
-    inside = crosses.sum(1) % 2 == 1
-    return np.where(inside, 0.0, d)
+    """Distance from points (m, 2) to a simple polygon (n, 2); 0 inside (the even-odd rule)."""
+    px, py = p[:, :1], p[:, 1:]  # (m, 1): against every edge at once
+    ax, ay = v[:, 0], v[:, 1]
+    by = np.concatenate((ay[1:], ay[:1]))  # each edge from a to b, the next vertex
+    abx, aby = np.concatenate((ax[1:], ax[:1])) - ax, by - ay
+    t = np.minimum(np.maximum(((px - ax) * abx + (py - ay) * aby) / np.maximum(abx * abx + aby * aby, 1e-12), 0), 1)
+    d = np.hypot(px - (ax + t * abx), py - (ay + t * aby)).min(1)
+    crosses = ((ay > py) != (by > py)) & (px < ax + (py - ay) * abx / np.where(aby == 0, 1e-12, aby))
+    return np.where(crosses.sum(1) % 2 == 1, 0.0, d)
