@@ -22,7 +22,8 @@ forked processes inherit what this process has loaded). A level play is a result
   shots, sim/birds), ``render`` and ``encode`` (the screenshot drawn, and packed for message 11),
   ``vision`` (``vision.segment`` in the play loop), ``decision`` (the agent's ``act``), ``round
   trips`` (the client's requests but the server work above: the socket, the protocol, the server's
-  bookkeeping and records) and ``other`` (the play loop, the run's set-up, its records read back).
+  bookkeeping and records), ``summary`` (the tournament's tables, charts and report page, once a
+  tournament) and ``other`` (the play loop, each run's set-up, its records read back).
 
     python benchmarks/tournament.py [--runs 6] [--pack episode-1] [--json OUT.json]
 """
@@ -51,12 +52,14 @@ from arena.replay.verify import replay  # noqa: E402
 from arena.server import game as server_game  # noqa: E402
 from arena.server import protocol  # noqa: E402
 from arena.tournament import Bot, TournamentConfig, run_tournament  # noqa: E402
+from arena.tournament import run as tournament_run  # noqa: E402
 
 BOTS = ("naive", "angryber2")
 TARGETS = {"naive": 2000.0, "angryber2": 1000.0}  # level plays a minute a core (issue 27)
 REQUESTS = ("configure", "level_count", "load_level", "restart_level", "screenshot", "state", "level_score", "shoot")
 SERVER_PARTS = ("simulation", "render", "encode")
-PARTS = ("simulation", "render", "encode", "vision", "decision", "round trips", "other")
+PARTS = ("simulation", "render", "encode", "vision", "decision", "round trips", "summary", "other")
+TIMED = ("simulation", "render", "encode", "vision", "decision", "summary")  # timed as such
 
 
 def _cpu() -> float:
@@ -139,6 +142,8 @@ class Split:
                 (protocol, "screenshot_reply", "encode"),
                 (play_loop, "segment", "vision"),
                 (DecisionLog, "act", "decision"),
+                (tournament_run, "write_summary", "summary"),
+                (tournament_run, "write_report_page", "summary"),
                 *((BirdsClient, request, "requests") for request in REQUESTS),
             ):
                 stack.callback(self.timer(owner, name, part))
@@ -147,10 +152,10 @@ class Split:
     def parts(self, wall: float) -> dict[str, float]:
         """Seconds per part of :data:`PARTS` in a tournament of ``wall`` seconds."""
         s = self.seconds
-        out = {part: s[part] for part in PARTS[:5]}
+        out = {part: s[part] for part in TIMED}
         out["round trips"] = max(0.0, s["requests"] - sum(s[part] for part in SERVER_PARTS))
         out["other"] = max(0.0, wall - sum(out.values()))
-        return out
+        return {part: out[part] for part in PARTS}
 
 
 def split(bot: str, pack: str, runs: int) -> dict:
@@ -198,12 +203,13 @@ def main() -> None:
             f"replayed, no server): {one['floor_s']:.2f} s, {one['level_plays'] / one['floor_s'] * 60:.0f} plays/min; "
             f"the tournament x{one['x_floor']:.2f} the floor"
         )
-    print(f"\nms a level play (one worker, timed parts){'':4}" + "".join(f"{p:>12}" for p in PARTS) + f"{'total':>9}")
+    print("\nms a level play, one worker, by part (wall clock, timers on):")
+    print(f"{'bot':10}" + "".join(f"{p:>12}" for p in PARTS) + f"{'total':>8}")
     for s in splits:
         print(
-            f"{s['bot']:46}" + "".join(f"{s['ms_per_play'][p]:12.2f}" for p in PARTS) + f"{s['wall_ms_per_play']:9.2f}"
+            f"{s['bot']:10}" + "".join(f"{s['ms_per_play'][p]:12.2f}" for p in PARTS) + f"{s['wall_ms_per_play']:8.2f}"
         )
-        print(f"{'  share':46}" + "".join(f"{s['share'][p]:12.1%}" for p in PARTS))
+        print(f"{'  share':10}" + "".join(f"{s['share'][p]:12.1%}" for p in PARTS))
     for bot in BOTS:
         one = next(r for r in rows if r["bot"] == bot)
         wall, cpu, target = one["plays_per_min_per_core"], one["plays_per_cpu_min"], TARGETS[bot]
