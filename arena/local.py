@@ -18,6 +18,8 @@ from pathlib import Path
 
 from arena.server.birds import BirdsServer, ServerConfig
 
+POLL = 0.01  # s: how often the serving thread looks for the shutdown (a run's end waits half of it)
+
 
 @contextmanager
 def birds_server(
@@ -42,7 +44,7 @@ def birds_server(
             play_seconds=play_seconds,
         )
     )
-    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": POLL}, daemon=True).start()
     try:
         yield server
     finally:
