@@ -163,6 +163,14 @@ class _Player:
     patience: int
     wait: float
     say: Callable[[str], None]
+    first: tuple[np.ndarray, Scene] | None = None  # the last attempt's first screenshot and its scene
+
+    def see_first(self, frame: np.ndarray) -> Scene:
+        """The scene of an attempt's first screenshot: the last attempt's if the pixels are the same
+        (a restart), else :data:`STARTS`'."""
+        if self.first is None or not np.array_equal(self.first[0], frame):
+            self.first = (frame, STARTS.scene(frame))
+        return self.first[1]
 
     def level(self, result: LevelResult, retries: int, spent: Callable[[], bool]) -> None:
         """The level of ``result``: attempts until it is won, ``retries`` restarts are used or the budget is spent."""
@@ -230,7 +238,7 @@ class _Player:
                 shots, score = 0, 0
             frame = client.screenshot()
             seen = time.perf_counter()
-            scene = STARTS.scene(frame) if shots == 0 else segment(frame)
+            scene = self.see_first(frame) if shots == 0 else segment(frame)
             vision_done = time.perf_counter()
             decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
             if decision is not None:
