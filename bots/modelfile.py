@@ -30,8 +30,26 @@ def write(path: str | Path, fmt: str, version: int, arrays: dict[str, Any]) -> N
         np.savez_compressed(f, format=np.str_(fmt), version=np.int64(version), **arrays)
 
 
+_READ: dict[tuple[Path, int, int, str, int], dict[str, np.ndarray]] = {}
+
+
 def read(path: str | Path, fmt: str, version: int) -> dict[str, np.ndarray]:
-    """Every entry of the ``fmt`` file ``path``, checked for format and version."""
+    """Every entry of the ``fmt`` file ``path``, checked for format and version; each a copy of
+    its own (the agent may learn on it) of what the file held when it was first read in this
+    process with its size and modification time (a tournament makes an agent afresh each run)."""
+    try:
+        stat = Path(path).stat()
+    except OSError:
+        return _read(path, fmt, version)  # as a file that cannot be read
+    key = (Path(path).resolve(), stat.st_mtime_ns, stat.st_size, fmt, version)
+    entries = _READ.get(key)
+    if entries is None:
+        entries = _READ[key] = _read(path, fmt, version)
+    return {name: value.copy() for name, value in entries.items()}
+
+
+def _read(path: str | Path, fmt: str, version: int) -> dict[str, np.ndarray]:
+    """:func:`read`, from the file."""
     try:
         data = np.load(path, allow_pickle=False)
     except FileNotFoundError:
