@@ -10,10 +10,10 @@ forked processes inherit what this process has loaded). A level play is a result
 
 - **Rates.** ``plays/min`` is by the wall clock; ``per core`` divides it by the workers; ``per cpu-min``
   is by the CPU time the tournament's processes used (this one's threads, or the workers'), which
-  other work on a shared machine's cores disturbs less than the wall clock. BLAS runs one thread,
-  and OpenCV one in each run (``arena.tournament.run.play_run``): a worker is one core. Targets
-  (issue 27): 2,000 level plays a minute a core for the naive agent, 1,000 for AngryBER2 (the real
-  competition allows 3 minutes a level: 0.33 a minute).
+  other work on a shared machine's cores disturbs less than the wall clock. BLAS and OpenCV run one
+  thread each, so that a worker is one core. Targets (issue 27): 2,000 level plays a minute a core
+  for the naive agent, 1,000 for AngryBER2 (the real competition allows 3 minutes a level: 0.33 a
+  minute).
 - **Floor.** The one-worker tournament's records replayed (``arena.replay.verify.replay``): every
   load and shot of those level plays simulated again with no server, no screenshots, no vision
   and no decisions, which also checks that every record verifies. A tournament cannot be faster
@@ -45,6 +45,9 @@ from typing import Any
 for _threads in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_threads, "1")
 
+import cv2  # noqa: E402
+
+cv2.setNumThreads(1)  # a worker is one core: OpenCV's own threads (vision, the renderer) would borrow another
 
 from arena.bots import play as play_loop  # noqa: E402
 from arena.bots.client import BirdsClient  # noqa: E402

@@ -47,8 +47,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import cv2
-
 from arena.agents import make_agent
 from arena.bots.play import play
 from arena.jobs import run_jobs
@@ -104,10 +102,7 @@ def folder_visits(folder: Path) -> list[Visit]:
 
 
 def play_run(run: Run) -> list[dict]:
-    """Play one run from scratch (its old records removed); its result lines, one per level played.
-    A run is one core's work: OpenCV's own threads (the screenshots' drawing and vision) are turned
-    off in the process that plays it, where they would only wait for a core (the same pixels)."""
-    cv2.setNumThreads(1)
+    """Play one run from scratch (its old records removed); its result lines, one per level played."""
     folder = Path(run.record_dir)
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
