@@ -31,6 +31,7 @@ thesis' feasibility check (ch. 7.3.3) needs. The agents' aiming helpers live her
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -155,7 +156,12 @@ class TrajectoryPlanner:
         back, truncated). Otherwise: the release angle within ``AIM_BOUND`` of the 2014
         one whose path, through the model, passes nearest the target, then the whole-pixel
         drag whose own path passes nearest; a release missing by more than ``MISS_PX`` is
-        dropped."""
+        dropped. The answers are remembered (a pure function of the planner, the sling and the
+        target: the agents ask again for the same points, e.g. a level's pigs after a restart)."""
+        return list(_remembered_releases(self, sling, (target[0], target[1])))
+
+    def computed_release_points(self, sling: Sling, target: Point) -> list[Release]:
+        """:meth:`release_points`, computed afresh."""
         angles = self.release_angles(sling, target)
         if self.original:
             rx, ry = sling.reference_point
@@ -211,14 +217,7 @@ class TrajectoryPlanner:
             return None
         sling = scene.sling
         r = radius if radius is not None else (scene.sling_bird.radius if scene.sling_bird else 0.0)
-        ground = scene.ground if scene.ground is not None else 480
-        rx = sling.reference_point[0]
-        xs = np.arange(rx, 840.0, 0.5)
-        xn = (xs - rx) / sling.scale
-        ys = sling.reference_point[1] - sling.scale * (-0.5 / release.ux**2 * xn**2 + release.uy / release.ux * xn)
-        below = np.nonzero(ys + r >= ground)[0]
-        end = int(below[0]) + 1 if len(below) else len(xs)
-        pts = np.stack([xs[:end], ys[:end]], 1)
+        pts = _path_points(sling, release, r, scene.ground if scene.ground is not None else 480)
         best: tuple[int, SceneObject] | None = None
         for o in objects if objects is not None else (*scene.objects, *scene.hills):
             i = _first_touch(pts, o, r)
@@ -257,6 +256,28 @@ class TrajectoryPlanner:
             return self
         lo, hi = SPEED_FACTOR * (1 - REFIT_RANGE), SPEED_FACTOR * (1 + REFIT_RANGE)
         return dataclasses.replace(self, speed_factor=min(hi, max(lo, 1.0 / math.sqrt(k))))
+
+
+@functools.lru_cache(maxsize=4096)
+def _remembered_releases(planner: TrajectoryPlanner, sling: Sling, target: Point) -> tuple[Release, ...]:
+    """:meth:`TrajectoryPlanner.release_points`, remembered."""
+    return tuple(planner.computed_release_points(sling, target))
+
+
+@functools.lru_cache(maxsize=1024)
+def _path_points(sling: Sling, release: Release, r: float, ground: int) -> np.ndarray:
+    """The predicted path (screen px, every half pixel of x from the reference point) up to
+    where the disc of radius ``r`` reaches the ground or the frame's right edge; read-only,
+    remembered (:meth:`TrajectoryPlanner.first_hit` asks it once per object in the way)."""
+    (rx, ry), s = sling.reference_point, sling.scale
+    xs = np.arange(rx, 840.0, 0.5)
+    xn = (xs - rx) / s
+    ys = ry - s * (-0.5 / release.ux**2 * xn**2 + release.uy / release.ux * xn)
+    below = np.nonzero(ys + r >= ground)[0]
+    end = int(below[0]) + 1 if len(below) else len(xs)
+    pts = np.stack([xs[:end], ys[:end]], 1)
+    pts.flags.writeable = False
+    return pts
 
 
 # -- aiming helpers of the agents ----------------------------------------------------
@@ -318,9 +339,13 @@ def reachable_aim(
 
 
 def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:
-    """Index of the first path point within ``r`` px of an object's outline (or inside it)."""
+    """Index of the first path point (in increasing x, as :func:`_path_points` has them) within
+    ``r`` px of an object's outline (or inside it)."""
     x0, y0, x1, y1 = o.extent
-    near = np.nonzero((pts[:, 0] >= x0 - r) & (pts[:, 0] <= x1 + r) & (pts[:, 1] >= y0 - r) & (pts[:, 1] <= y1 + r))[0]
+    xs = pts[:, 0]
+    lo, hi = int(np.searchsorted(xs, x0 - r, "left")), int(np.searchsorted(xs, x1 + r, "right"))
+    ys = pts[lo:hi, 1]
+    near = lo + np.nonzero((ys >= y0 - r) & (ys <= y1 + r))[0]
     if not len(near):
         return None
     p = pts[near]
@@ -333,16 +358,12 @@ def _first_touch(pts: np.ndarray, o: SceneObject, r: float) -> int | None:
 
 
 def _polygon_distance(p: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Distance from points (m, 2) to a simple polygon (n, 2); 0 inside."""
-    a, b = v, np.roll(v, -1, 0)
-    ab = b - a
-    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(2) / np.maximum((ab * ab).sum(1), 1e-12)[None], 0, 1)
-    closest = a[None] + t[..., None] * ab[None]
-    d = np.hypot(*(p[:, None, :] - closest).transpose(2, 0, 1)).min(1)
-    ay, by = a[:, 1][None], b[:, 1][None]
-    py, px = p[:, 1][:, None], p[:, 0][:, None]
-    crosses = ((ay > py) != (by > py)) & (
-        px < a[:, 0][None] + (py - ay) * ab[:, 0][None] / np.where(ab[:, 1] == 0, 1e-12, ab[:, 1])[None]
-    )
-    inside = crosses.sum(1) % 2 == 1
-    return np.where(inside, 0.0, d)
+    """Distance from points (m, 2) to a simple polygon (n, 2); 0 inside (the even-odd rule)."""
+    px, py = p[:, :1], p[:, 1:]  # (m, 1): against every edge at once
+    ax, ay = v[:, 0], v[:, 1]
+    by = np.concatenate((ay[1:], ay[:1]))  # each edge from a to b, the next vertex
+    abx, aby = np.concatenate((ax[1:], ax[:1])) - ax, by - ay
+    t = np.minimum(np.maximum(((px - ax) * abx + (py - ay) * aby) / np.maximum(abx * abx + aby * aby, 1e-12), 0), 1)
+    d = np.hypot(px - (ax + t * abx), py - (ay + t * aby)).min(1)
+    crosses = ((ay > py) != (by > py)) & (px < ax + (py - ay) * abx / np.where(aby == 0, 1e-12, aby))
+    return np.where(crosses.sum(1) % 2 == 1, 0.0, d)
