@@ -72,6 +72,7 @@ The state index packs the features compactly into 0..2047 (4 x 2^9, Table 6.1):
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -152,7 +153,11 @@ class Features(NamedTuple):
 
 def dangerous(view: View) -> list[Ghost]:
     """The ghosts outside the lair that are not edible."""
-    return [g for g in view.ghosts if g.node >= 0 and g.edible <= 0]
+    return _dangerous(view.ghosts)
+
+
+def _dangerous(ghosts: tuple[Ghost, ...]) -> list[Ghost]:
+    return [g for g in ghosts if g.node >= 0 and g.edible <= 0]
 
 
 def threatening(view: View, threat_distance: int = THREAT_DISTANCE) -> list[Ghost]:
@@ -170,11 +175,19 @@ def threatening(view: View, threat_distance: int = THREAT_DISTANCE) -> list[Ghos
 
 
 def ghost_steps(view: View) -> np.ndarray | None:
-    """Per tile, the fewest steps any dangerous ghost needs to reach it; None without one."""
-    danger = dangerous(view)
+    """Per tile, the fewest steps any dangerous ghost needs to reach it; None without one
+    (read-only: one array per position of the ghosts, shared by every feature of a move)."""
+    return _ghost_steps(view.graph, view.ghosts)
+
+
+@lru_cache(maxsize=4)
+def _ghost_steps(graph: MazeGraph, ghosts: tuple[Ghost, ...]) -> np.ndarray | None:
+    danger = _dangerous(ghosts)
     if not danger:
         return None
-    return np.min([view.graph.dist[gh.node] for gh in danger], axis=0)
+    steps = np.min([graph.dist[gh.node] for gh in danger], axis=0)
+    steps.setflags(write=False)
+    return steps
 
 
 def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
@@ -189,15 +202,22 @@ def reached_first(view: View, nodes: np.ndarray) -> np.ndarray:
 def exit_deadlines(view: View) -> np.ndarray | None:
     """Per junction (``junction_nodes`` order), the step count she must arrive within to go on
     from it: arriving after ``t`` steps, she needs ``t < dist(ghost, J)`` and, for some junction
-    K one corridor on, ``t + length < dist(ghost, K)`` for every dangerous ghost. None without one."""
-    theirs = ghost_steps(view)
+    K one corridor on, ``t + length < dist(ghost, K)`` for every dangerous ghost. None without one
+    (read-only, shared as :func:`ghost_steps`' is)."""
+    return _exit_deadlines(view.graph, view.ghosts)
+
+
+@lru_cache(maxsize=4)
+def _exit_deadlines(graph: MazeGraph, ghosts: tuple[Ghost, ...]) -> np.ndarray | None:
+    theirs = _ghost_steps(graph, ghosts)
     if theirs is None:
         return None
-    g = view.graph
-    frm, to, length = g.link_arrays
-    on = np.full(len(g.junction_nodes), -UNREACHABLE, np.int64)
+    frm, to, length = graph.link_arrays
+    on = np.full(len(graph.junction_nodes), -UNREACHABLE, np.int64)
     np.maximum.at(on, frm, theirs[to] - length)
-    return np.minimum(theirs[g.junction_nodes], on)
+    deadline = np.minimum(theirs[graph.junction_nodes], on)
+    deadline.setflags(write=False)
+    return deadline
 
 
 def safe_junctions(view: View) -> np.ndarray:
