@@ -87,8 +87,8 @@ def _mcts(
     return MCTSPacman(MCTSConfig(iterations=iterations, budget_ms=budget_ms, act=act), seed, table)
 
 
-def _ensemble(seed: int, model: str | None, **_: Any) -> TacticEnsemble:
-    return TacticEnsemble.load(model or shipped_ensemble(), seed=seed)
+def _ensemble(seed: int, model: str | None, selection: str = "move", **_: Any) -> TacticEnsemble:
+    return TacticEnsemble.load(model or shipped_ensemble(), seed=seed, selection=selection)
 
 
 AGENTS: dict[str, AgentSpec] = {
@@ -101,7 +101,7 @@ AGENTS: dict[str, AgentSpec] = {
     ),
     "rl-pacman": AgentSpec("rl-pacman", "pacman", _rl_pacman, "SARSA(lambda) on the 10-feature state (Ch. 6)"),
     "mcts": AgentSpec("mcts", "pacman", _mcts, "RL-PacMan's target (feature s5) chosen by tree search"),
-    "ensemble": AgentSpec("ensemble", "pacman", _ensemble, "one RL-PacMan table per tactic, chosen by UCB1"),
+    "ensemble": AgentSpec("ensemble", "pacman", _ensemble, "RL-PacMan tables by tactic; UCB1 picks one a move"),
 }
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from arena.agents import AGENTS
 from arena.bots.pacman.ensemble import TacticEnsemble
 from arena.bots.pacman.state import TACTICS
-from arena.cli.options import add_command, add_mcts_options, add_seed, add_subcommands, mcts_options
+from arena.cli.options import add_command, add_search_options, add_seed, add_subcommands, search_options
 from arena.errors import UsageError
 from arena.pacman.episodes import FULL_GAME_TICKS, TimedAgent, csv_rows, markdown, table_6_3, table_6_4
 from arena.progress import Tally
@@ -54,7 +54,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     add_seed(r)
     r.add_argument("--markdown", metavar="OUT", help="write the tables as Markdown")
     r.add_argument("--csv", metavar="OUT", help="write the tables as CSV")
-    add_mcts_options(r, iterations=50)
+    add_search_options(r, iterations=50)
     r.add_argument("--save-ensemble", metavar="FILE", help="write the ensemble with what its bandit learned")
     r.set_defaults(run=run)
 
@@ -68,13 +68,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--ensemble and --members are the ensemble's; --agent is {args.agent}")
     model = args.ensemble if args.agent == "ensemble" else args.model
     if args.agent == "ensemble":  # one ensemble for every row: its bandit goes on learning from row to row
-        ensemble = spec.make(args.seed, model)
+        ensemble = spec.make(args.seed, model, **search_options(args))
         if args.members:
-            ensemble = TacticEnsemble([m for m in ensemble.members if m.tactic.name in args.members])
+            members = [m for m in ensemble.members if m.tactic.name in args.members]
+            ensemble = TacticEnsemble(members, selection=args.select, seed=args.seed)
         timed = TimedAgent(ensemble, ms)
         agent_for = lambda: timed  # noqa: E731
     else:  # a fresh agent for every row
-        agent_for = lambda: TimedAgent(spec.make(args.seed, model, **mcts_options(args)), ms)  # noqa: E731
+        agent_for = lambda: TimedAgent(spec.make(args.seed, model, **search_options(args)), ms)  # noqa: E731
     mazes = bundled_mazes(args.mazes)
     names = [m.name for m in mazes]
     rows = [names.index(n) for n in EVAL_MAZES]
@@ -93,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
         f"{statistics.median(ms) if ms else 0:.3f} ms, max {max(ms, default=0):.3f} ms)",
         file=sys.stderr,
     )
-    if args.agent == "ensemble":
+    if args.agent == "ensemble" and ensemble.selection == "life":
         print(
             "ensemble lives per tactic: "
             + ", ".join(
@@ -102,8 +103,14 @@ def run(args: argparse.Namespace) -> int:
             ),
             file=sys.stderr,
         )
-        if args.save_ensemble:
-            ensemble.save(args.save_ensemble)
+    if args.agent == "ensemble" and ensemble.selection == "move":
+        print(
+            "ensemble moves where the members disagreed, followed per tactic: "
+            + ", ".join(f"{n} {k}" for n, k in zip(ensemble.tactics, ensemble.followed)),
+            file=sys.stderr,
+        )
+    if args.agent == "ensemble" and args.save_ensemble:
+        ensemble.save(args.save_ensemble)
     if args.markdown:
         Path(args.markdown).write_text(text, encoding="utf-8")
     if args.csv:

@@ -14,6 +14,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from arena.birds.training import DIFFICULTIES, parse_difficulties
+from arena.bots.pacman.ensemble import SELECTIONS
 from arena.errors import ArenaError
 from arena.files import parse_levels
 from arena.jobs import BACKENDS
@@ -216,8 +217,8 @@ def add_pacman_game_options(parser: argparse.ArgumentParser) -> None:
     add_seed(parser)
 
 
-def add_mcts_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, iterations: int) -> None:
-    """MCTS's options (bots/pacman/mcts.py), for the agents that take them."""
+def add_search_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, iterations: int) -> None:
+    """The options of MCTS (bots/pacman/mcts.py) and of the ensemble (bots/pacman/ensemble.py)."""
     parser.add_argument(
         "--iterations", type=int, default=iterations, help="MCTS: iterations per move (0: the time budget instead)"
     )
@@ -234,8 +235,14 @@ def add_mcts_options(parser: argparse.ArgumentParser | argparse._ArgumentGroup, 
         default="direct",
         help="MCTS: move to the chosen target (direct) or let RL-PacMan's table act on it",
     )
+    parser.add_argument(
+        "--select",
+        choices=SELECTIONS,
+        default="move",
+        help="ensemble: its bandit chooses a member at each move, by playouts (move), or for each life (life)",
+    )
 
 
-def mcts_options(args: argparse.Namespace) -> dict:
-    """The MCTS options of parsed arguments, as agent options (arena.agents)."""
-    return {"iterations": args.iterations, "budget_ms": args.budget_ms, "act": args.act}
+def search_options(args: argparse.Namespace) -> dict:
+    """The MCTS and ensemble options of parsed arguments, as agent options (arena.agents)."""
+    return {"iterations": args.iterations, "budget_ms": args.budget_ms, "act": args.act, "selection": args.select}

@@ -23,7 +23,7 @@ from arena.agents import AGENTS, resolve
 from arena.bots.pacman import play as pacman_play
 from arena.bots.pacman.mcts import MCTSPacman
 from arena.bots.play import RETRIES, TEAM, play, summary
-from arena.cli.options import add_command, add_mcts_options, add_seed, level_numbers, mcts_options, port_number
+from arena.cli.options import add_command, add_search_options, add_seed, level_numbers, port_number, search_options
 from arena.errors import UsageError
 from arena.progress import Tally, progress, say
 from arena.server import pacman_protocol
@@ -70,14 +70,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="end a game after N ticks (a game otherwise lasts until the last life is lost)",
     )
-    add_mcts_options(pacman, iterations=0)
+    add_search_options(pacman, iterations=0)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Play until the levels (games) are done or the round is over; print the summary."""
     spec = resolve(args.agent)
-    agent = spec.make(args.seed, args.model, **mcts_options(args))
+    agent = spec.make(args.seed, args.model, **search_options(args))
     if args.save and not callable(getattr(agent, "save", None)):
         raise UsageError(f"--save: the {spec.name} agent learns nothing (it has no save method)")
     port = args.port or PORTS[spec.game]

@@ -33,8 +33,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numpy as np
+
 from arena.bots.pacman.graph import DELTA, MazeGraph, reverse
-from arena.bots.pacman.state import View
+from arena.bots.pacman.state import Ghost, View
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,7 @@ class ModelTables:
     """One maze's graph as Python lists: neighbours, ghosts' ways on, distances, junctions, tiles."""
 
     def __init__(self, graph: MazeGraph):
+        self.graph = graph
         self.tiles = graph.tiles
         self.width = graph.width
         self.nbr = [list(row) for row in graph.nbr]
@@ -116,6 +119,11 @@ class Sim:
     @property
     def cleared(self) -> bool:
         return self.left == 0
+
+    def view(self) -> View:
+        """What the features would read in this state (an agent's table can play in the model)."""
+        ghosts = tuple(Ghost(n, d, e) for n, d, e in zip(self.gnode, self.gdir, self.gedible))
+        return View(self.t.graph, self.pac, self.pac_dir, ghosts, np.frombuffer(bytes(self.pellet), np.uint8))
 
     def step(self, action: int) -> None:
         """One tick with her requested direction ``action`` (0 N, 1 W, 2 S, 3 E)."""

@@ -105,6 +105,20 @@ class Node:
         return self.total / self.visits if self.visits else 0.0
 
 
+def playout_value(sim: Sim, food: list[int], d0: int, horizon: int) -> float:
+    """A finished playout's value in [0, 1] (see the module docstring): 0 dead, 1 the maze clear,
+    else survival, points and closing in on the food; ``food`` are the pellets' nodes at the
+    playout's start, ``d0`` her distance to the nearest one there, ``horizon`` its ticks."""
+    if sim.dead:
+        return 0.0
+    if sim.cleared:
+        return 1.0
+    points = min(1.0, sim.score / (sim.rules.pill_score * horizon))
+    row, pellet = sim.t.dist[sim.pac], sim.pellet
+    d = min((row[n] for n in food if pellet[n]), default=0)
+    return 0.5 + 0.3 * points + 0.2 * (1.0 - min(1.0, d / (d0 + horizon)))
+
+
 def follow_corridor(sim: Sim, direction: int, ticks_left: int) -> int:
     """Step ``sim`` from her tile in ``direction`` along the corridor up to the next junction
     (or until ``ticks_left`` run out, she dies or the maze is clear); the ticks used."""
@@ -133,17 +147,8 @@ class MCTS:
         self.last_iterations = 0
 
     def value(self, sim: Sim, food: list[int], d0: int) -> float:
-        """A finished playout's value in [0, 1] (see the module docstring); ``food`` are the
-        pellets' nodes at the root, ``d0`` her distance to the nearest one there."""
-        if sim.dead:
-            return 0.0
-        if sim.cleared:
-            return 1.0
-        h = self.config.horizon
-        points = min(1.0, sim.score / (self.config.rules.pill_score * h))
-        row, pellet = sim.t.dist[sim.pac], sim.pellet
-        d = min((row[n] for n in food if pellet[n]), default=0)
-        return 0.5 + 0.3 * points + 0.2 * (1.0 - min(1.0, d / (d0 + h)))
+        """A finished playout's value in [0, 1] (:func:`playout_value` over the search's horizon)."""
+        return playout_value(sim, food, d0, self.config.horizon)
 
     def playout(self, sim: Sim, ticks_left: int) -> None:
         """Her playout policy for ``ticks_left`` ticks (or to her death / a clear maze): at a
@@ -253,4 +258,4 @@ class MCTSPacman:
         """Nothing to learn."""
 
 
-__all__ = ["ACTS", "MCTS", "MCTSConfig", "MCTSPacman", "Node", "follow_corridor", "ucb1"]
+__all__ = ["ACTS", "MCTS", "MCTSConfig", "MCTSPacman", "Node", "follow_corridor", "playout_value", "ucb1"]

@@ -71,7 +71,9 @@ def test_an_mcts_game_at_the_competitions_40_ms_takes_minutes():
 def test_the_ensemble_rewards_each_life_with_its_score(mazes):
     table = RLPacman.load(shipped_model()).q
     ens = TacticEnsemble(
-        [TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())], score_scale=1e9
+        [TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())],
+        score_scale=1e9,
+        selection="life",
     )
     score = run_episode(ens, full_game(mazes, 0, seed=3), one_level=False).score
     lives = 3 + score // 10_000  # 3 lives and an extra one every 10,000 points
@@ -130,12 +132,21 @@ def test_figure_and_eval_commands(tmp_path, capsys):
 
 def test_eval_plays_one_member_of_the_ensemble_and_times_its_decisions(capsys):
     argv = ["eval", "rl-pacman", "--agent", "ensemble", "--members", "greedy", "--episodes", "1", "--games", "0"]
-    assert main(argv) == 0
+    assert main([*argv, "--select", "life"]) == 0
     out, err = capsys.readouterr()
     assert "| (thesis) | 70% (±24) | 33% | 319.4 (±143) | 2538.4 (±1045) |" in out  # light blue's row in the thesis
     # one single life on each of the three mazes, each played by the one member
     assert "ensemble lives per tactic: greedy 3 (" in err and "thesis" not in err.split("lives per tactic")[1]
     assert " decisions: median " in err
+
+
+def test_eval_tells_which_members_the_move_bandit_followed(capsys):
+    argv = ["eval", "rl-pacman", "--agent", "ensemble", "--members", "thesis", "greedy", "--episodes", "1"]
+    assert main([*argv, "--games", "0"]) == 0
+    err = capsys.readouterr().err
+    followed = err.split("followed per tactic: ")[1].split("\n")[0]  # e.g. "thesis 12, greedy 30"
+    names, counts = zip(*(part.split() for part in followed.split(", ")))
+    assert names == ("thesis", "greedy") and sum(map(int, counts)) > 0  # they disagree somewhere in 3 lives
 
 
 @pytest.mark.parametrize(

@@ -56,7 +56,9 @@ def test_only_a_learning_rl_pacman_learns_from_its_outcomes():
 def test_the_ensemble_ends_a_life_on_a_death_and_at_the_episodes_end():
     table = np.zeros((2048, 4))
     ens = TacticEnsemble(
-        [TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())], score_scale=1000
+        [TacticPacman(q=table.copy()), TacticPacman(TACTICS["survival"], q=table.copy())],
+        score_scale=1000,
+        selection="life",
     )
     ens.level_started(1)
     assert ens.act(seen(POSITION, score=0)).note == "thesis"

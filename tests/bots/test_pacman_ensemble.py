@@ -1,4 +1,4 @@
-"""Tactics on hand-built positions, and the tactic ensemble's UCB1 and files (bots/pacman/ensemble.py)."""
+"""Tactics on hand-built positions, and the tactic ensemble's two bandits and files (bots/pacman/ensemble.py)."""
 
 import math
 
@@ -7,10 +7,11 @@ import pytest
 
 from arena.bots.modelfile import ModelFileError
 from arena.bots.pacman.contract import Decision
-from arena.bots.pacman.ensemble import TacticEnsemble, TacticPacman
+from arena.bots.pacman.ensemble import MoveBandit, TacticEnsemble, TacticPacman
+from arena.bots.pacman.forward import Sim
 from arena.bots.pacman.graph import EAST, NORTH, WEST
-from arena.bots.pacman.state import TACTICS, THESIS, features, tactic_named
-from tests.bots.pacman_positions import seen, view
+from arena.bots.pacman.state import N_STATES, TACTICS, THESIS, features, tactic_named
+from tests.bots.pacman_positions import at, seen, view
 
 
 def test_survival_sees_a_far_ghost_as_a_threat():
@@ -61,7 +62,7 @@ def members(k=3):
 
 
 def test_ucb1_tries_every_member_then_trades_mean_against_visits():
-    ens = TacticEnsemble(members(2), c=math.sqrt(2), score_scale=1000)
+    ens = TacticEnsemble(members(2), c=math.sqrt(2), score_scale=1000, selection="life")
     assert ens.start_life() == "thesis"
     ens.end_life(500)  # reward 0.5
     assert ens.start_life() == "survival"
@@ -97,5 +98,57 @@ def test_act_plays_the_current_members_table():
     ms = members(2)
     v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
     ms[1].q[features(v, TACTICS["survival"]).row] = [5.0, 0.0, 0.0, 0.0]  # survival says north
-    ens = TacticEnsemble(ms, counts=np.array([1, 0]), sums=np.array([0.1, 0.0]))
+    ens = TacticEnsemble(ms, counts=np.array([1, 0]), sums=np.array([0.1, 0.0]), selection="life")
     assert ens.act(seen(v)) == Decision(NORTH, "survival") and ens.tactics[ens.current] == "survival"
+
+
+def always(direction, tactic="thesis"):
+    """A member whose table moves ``direction`` in every state."""
+    q = np.zeros((N_STATES, 4))
+    q[:, direction] = 1.0
+    return TacticPacman(TACTICS[tactic], q=q)
+
+
+def test_the_move_bandit_plays_no_playout_where_the_members_agree():
+    v = view((6, 1), [((9, 1), WEST, 0)], pills=[(7, 1), (1, 3)], pac_dir=EAST)
+    ens = TacticEnsemble([always(WEST), always(WEST, "greedy")], seed=0)
+    state = ens.rng.getstate()
+    assert ens.act(seen(v)) == Decision(WEST, "thesis")
+    assert ens.rng.getstate() == state and ens.followed.tolist() == [0, 0]  # no future drawn
+
+
+def test_the_move_bandit_follows_the_member_whose_future_clears_the_maze():
+    # no ghost out: the model is certain. East eats the last pill at once (value 1); west walks
+    # to the corner (1, 1) in 5 ticks and stays there: 0.5 + 0.2 (1 - 6 / (1 + 30)) = 0.661
+    v = view((6, 1), [(None, WEST, 0)] * 4, pills=[(7, 1)], pac_dir=EAST)
+    members = [always(WEST), always(EAST, "greedy")]
+    ens = TacticEnsemble(members, bandit=MoveBandit(pulls=4, horizon=30, calm_distance=0))
+    assert ens.act(seen(v)) == Decision(EAST, "greedy") and ens.followed.tolist() == [0, 1]
+    calm = TacticEnsemble(members)  # by default no ghost out is calm: the first member, no playout
+    assert calm.act(seen(v)) == Decision(WEST, "thesis") and calm.followed.tolist() == [0, 0]
+
+
+def test_the_move_bandit_leaves_the_member_that_walks_into_a_ghost():
+    # a dangerous ghost on the next tile east: east touches it in every future (value 0); west
+    # outruns it for the 4 ticks (she steps first, it at most one tile a tick)
+    v = view((6, 1), [((7, 1), WEST, 0)], pills=[(5, 1), (10, 1)], pac_dir=EAST)
+    ens = TacticEnsemble([always(EAST), always(WEST, "survival")], bandit=MoveBandit(pulls=6, horizon=4))
+    assert ens.act(seen(v)) == Decision(WEST, "survival")
+    start = Sim(v)
+    assert ens.pull(ens.members[0], start, 1, [at(5, 1), at(10, 1)], 1) == 0.0
+    assert ens.pull(ens.members[1], start, 1, [at(5, 1), at(10, 1)], 1) > 0.5
+
+
+def test_the_move_bandit_is_reproducible_from_its_seed():
+    v = view((8, 1), [((12, 1), WEST, 0), ((8, 3), NORTH, 0)], pills=[(5, 1), (10, 3), (1, 3)], pac_dir=EAST)
+    tables = [always(d) for d in (WEST, EAST)]
+    one, two = TacticEnsemble(tables, seed=7), TacticEnsemble(tables, seed=7)
+    assert [one.act(seen(v)) for _ in range(5)] == [two.act(seen(v)) for _ in range(5)]
+    assert one.followed.sum() == 5
+
+
+def test_the_move_bandit_refuses_bad_settings():
+    with pytest.raises(ValueError, match="pulls 0"):
+        MoveBandit(pulls=0)
+    with pytest.raises(ValueError, match="selection 'vote'"):
+        TacticEnsemble(members(1), selection="vote")
