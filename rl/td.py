@@ -245,3 +245,117 @@ class TabularSarsaLambda(EpsilonGreedy):
             self.epsilon *= c.epsilon_decay
         else:
             self.e *= c.gamma * c.lam
+
+
+class ParallelTabularSarsaLambda:
+    """N learners of ``learner`` (a :class:`TabularSarsaLambda`) on its one table, each with its
+    own eligibility trace: N episodes played at once, one transition each a step.
+
+    A step's deltas (Eq. 6.3.3) are all taken from the table as it was before the step, then
+    Q <- Q + alpha sum_i delta_i e_i (Eqs. 6.3.2, 6.3.4): synchronous parallel learners, so
+    the table differs from N episodes learned one after the other. Each learner's a' is drawn
+    epsilon-greedily (ties at random) from that table too, with ``learner``'s generator; the
+    episodes and epsilon's decay count every learner's episodes (``learner.episodes``).
+
+    A trace is kept sparse: the (state, action) pairs its episode touched, in slots, with their
+    values, so a step costs the pairs touched, not the table (a pair of the replacing trace's
+    cleared actions stays at 0). Its values are Eq. 6.3.5's, as :class:`TabularSarsaLambda`'s
+    dense trace, and it is cleared at the end of the learner's episode.
+
+    >>> base = TabularSarsaLambda(2, 2, TDConfig(alpha=0.5, gamma=1.0, lam=0.0, epsilon=0.0), seed=0)
+    >>> both = ParallelTabularSarsaLambda(base, 2)
+    >>> both.observe(np.array([0, 1]), np.array([0, 0]), np.array([1, 1]), np.array([1.0, 3.0]),
+    ...              np.array([1, 1]), np.array([True, True]), np.array([False, False]))
+    >>> base.q.tolist(), base.episodes
+    ([[0.0, 2.0], [0.0, 0.0]], 2)
+    """
+
+    def __init__(self, learner: TabularSarsaLambda, n: int):
+        self.learner, self.n = learner, n
+        self.pairs = learner.n_states * learner.n_actions
+        self.slot = np.full((n, self.pairs), -1, np.int64)  # per learner and (s, a): its slot, -1 none
+        self.pair = np.zeros((n, 16), np.int64)  # per learner and slot: the pair s * n_actions + a
+        self.trace = np.zeros((n, 16))
+        self.used = np.zeros(n, np.int64)
+        self.next_action = np.full(n, -1, np.int64)  # SARSA's a', drawn while the last transition was learned
+
+    def behaviour(self, states: np.ndarray) -> np.ndarray:
+        """Epsilon-greedy actions for ``states`` from the shared table (exact ties at random)."""
+        learner = self.learner
+        q = learner.q[states]
+        best = q == q.max(1, keepdims=True)
+        actions = best.argmax(1)
+        tied = np.flatnonzero(best.sum(1) > 1)
+        if len(tied):
+            actions[tied] = np.where(best[tied], learner.rng.random((len(tied), q.shape[1])), -1.0).argmax(1)
+        if learner.epsilon > 0.0:
+            explore = np.flatnonzero(learner.rng.random(len(states)) < learner.epsilon)
+            actions[explore] = learner.rng.integers(q.shape[1], size=len(explore))
+        return actions
+
+    def act(self, learners: np.ndarray, states: np.ndarray) -> np.ndarray:
+        """The actions of ``learners`` in ``states``: each one's a' if drawn, else a new draw."""
+        actions = self.next_action[learners]
+        fresh = actions < 0
+        if fresh.any():
+            actions[fresh] = self.behaviour(states[fresh])
+        self.next_action[learners] = -1
+        return actions
+
+    def observe(
+        self,
+        learners: np.ndarray,
+        states: np.ndarray,
+        actions: np.ndarray,
+        rewards: np.ndarray,
+        next_states: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+    ) -> None:
+        """One transition of each of ``learners`` (distinct), learned together (see the class)."""
+        learner, c = self.learner, self.learner.config
+        q = learner.q
+        done = terminated | truncated
+        v_next = np.zeros(len(learners))
+        going = np.flatnonzero(~done)
+        a_next = self.behaviour(next_states[going])
+        v_next[going] = q[next_states[going], a_next]
+        v_next[truncated] = q[next_states[truncated]].max(1)
+        delta = rewards + np.where(terminated, 0.0, c.gamma * v_next) - q[states, actions]  # Eq. 6.3.3
+        self._touch(learners, states, actions, c.trace == "replacing")
+        width = int(self.used[learners].max())
+        live = np.arange(width) < self.used[learners][:, None]
+        pairs = self.pair[learners, :width][live]
+        step = ((c.alpha * delta)[:, None] * self.trace[learners, :width])[live]
+        np.add.at(q.reshape(-1), pairs, step)  # Eqs. 6.3.2, 6.3.4, every learner's trace
+        self.trace[learners[going]] *= c.gamma * c.lam
+        self.next_action[learners[going]] = a_next
+        for i in learners[done].tolist():
+            self.slot[i, self.pair[i, : self.used[i]]] = -1
+            self.trace[i] = 0.0
+            self.used[i] = 0
+            learner.episodes += 1
+            learner.epsilon *= c.epsilon_decay
+
+    def _touch(self, learners: np.ndarray, states: np.ndarray, actions: np.ndarray, replacing: bool) -> None:
+        """Eq. 6.3.5 on each learner's (s, a): replacing, e(s, .) = 0 then e(s, a) = 1; else e(s, a) += 1."""
+        n_actions = self.learner.n_actions
+        pairs = states * n_actions + actions
+        slots = self.slot[learners, pairs]
+        new = np.flatnonzero(slots < 0)
+        if len(new):
+            slots[new] = self.used[learners[new]]
+            self.used[learners[new]] += 1
+            if self.used.max() > self.pair.shape[1]:
+                grow = self.pair.shape[1]
+                self.pair = np.concatenate([self.pair, np.zeros((self.n, grow), np.int64)], 1)
+                self.trace = np.concatenate([self.trace, np.zeros((self.n, grow))], 1)
+            self.slot[learners[new], pairs[new]] = slots[new]
+            self.pair[learners[new], slots[new]] = pairs[new]
+        if replacing:
+            same = self.slot[learners[:, None], states[:, None] * n_actions + np.arange(n_actions)]
+            rows, cols = np.nonzero(same >= 0)
+            self.trace[learners[rows], same[rows, cols]] = 0.0
+            self.trace[learners, slots] = 1.0
+        else:
+            self.trace[learners, slots] += 1.0

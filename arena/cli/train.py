@@ -24,6 +24,7 @@ from arena.bots.pacman.agent import RLPacman, RLPacmanConfig
 from arena.bots.pacman.ensemble import DEFAULT_TACTICS
 from arena.bots.pacman.state import TACTICS
 from arena.cli.options import add_command, add_generated, add_seed, add_subcommands
+from arena.pacman.batch_training import train_batched
 from arena.pacman.ensemble import train_ensemble
 from arena.pacman.episodes import Episode
 from arena.pacman.episodes import train as train_rl_pacman
@@ -70,6 +71,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     r.add_argument("--gamma", type=float, default=0.99, help="the discount gamma")
     r.add_argument("--lam", type=float, default=0.8, help="the trace decay lambda")
     r.add_argument("--epsilon", type=float, default=0.0, help="epsilon-greedy exploration")
+    r.add_argument(
+        "--envs",
+        type=int,
+        default=1,
+        metavar="N",
+        help="games played at once by N learners on one table (1: one episode after another, the shipped "
+        "table's training; docs/pacman.md section 6)",
+    )
     add_seed(r)
     r.add_argument("-o", "--out", required=True, metavar="FILE", help="the Q-table file (.npz) to write")
     r.set_defaults(run=run_rl_pacman)
@@ -162,10 +171,13 @@ def run_rl_pacman(args: argparse.Namespace) -> int:
     out = Path(args.out)
     print(
         f"training rl-pacman on {maze.name}: {args.episodes_phase1} episodes without ghosts, "
-        f"{args.episodes_phase2} with -> {out}"
+        f"{args.episodes_phase2} with{f', {args.envs} games at once' if args.envs > 1 else ''} -> {out}"
     )
     t0 = time.perf_counter()
-    train_rl_pacman(agent, maze, args.episodes_phase1, args.episodes_phase2, args.seed, _episodes_bar(""))
+    if args.envs == 1:
+        train_rl_pacman(agent, maze, args.episodes_phase1, args.episodes_phase2, args.seed, _episodes_bar(""))
+    else:
+        train_batched(agent, maze, args.episodes_phase1, args.episodes_phase2, args.envs, args.seed, _episodes_bar(""))
     agent.save(out)
     wall = time.perf_counter() - t0
     print(f"{agent.episodes} episodes in {wall:.1f} s ({agent.episodes / max(wall, 1e-9):.1f} episodes/s) -> {out}")

@@ -106,6 +106,22 @@ def reward(events: int, config: RLPacmanConfig = RLPacmanConfig()) -> float:
     return r
 
 
+def rewards(events: np.ndarray, config: RLPacmanConfig = RLPacmanConfig()) -> np.ndarray:
+    """:func:`reward` of each tick's events in ``events`` (an array of event masks), the same floats.
+
+    >>> rewards(np.array([PILL, 0, WALL, DEATH, PILL | GHOST_EATEN])).tolist()
+    [1.2, -0.5, -100.5, -35.5, 2.4]
+    """
+    events = np.asarray(events)
+    r = np.zeros(events.shape)
+    r += np.where(events & (PILL | POWER_PILL), config.reward_pill, 0.0)
+    r += np.where(events & GHOST_EATEN, config.reward_ghost, 0.0)
+    r += np.where(events & (PILL | POWER_PILL | GHOST_EATEN), 0.0, config.reward_step)
+    r += np.where(events & DEATH, config.reward_lose, 0.0)
+    r += np.where(events & WALL, config.reward_wall, 0.0)
+    return r
+
+
 class RLPacman:
     """The agent (the contract's :class:`~bots.pacman.contract.Learner`): act / observe,
     learning while ``learning`` is set, greedy play otherwise; save / load."""
