@@ -20,6 +20,7 @@ N alpha = 2.56 phase 1 no longer clears pink, all its games being the same walk)
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -82,7 +83,7 @@ def _phase(
     done_episodes: list[Episode] = []
     if not m:
         return done_episodes
-    overrides = {} if ghosts else {"lair_base": (NEVER,) * 4}
+    overrides: dict[str, Any] = {} if ghosts else {"lair_base": (NEVER,) * 4}
     game = BatchGame([maze], m, rules="thesis", ghosts="thesis", lives=1, extra_life_every=None, **overrides)
     total = int(game.stack.pills[0] + game.stack.power[0])
     playing = np.arange(m)

@@ -23,7 +23,8 @@ Two identities make it cheap (``D`` the all-pairs distances, ``J`` the junctions
     >>> g = maze_graph(("#######", "#_____#", "#_###_#", "#_____#", "#######"))
     >>> pellet = np.zeros(g.n, np.uint8); pellet[g.index[(5, 3)]] = 1
     >>> v = View(g, g.index[(1, 1)], 3, (Ghost(g.index[(3, 1)], 1, 0),), pellet)
-    >>> int(batch_rows(stack_views([v, v._replace(ghosts=())]))[1]) == features(v._replace(ghosts=())).row
+    >>> views = [v, v._replace(ghosts=(Ghost(-1, 1, 0),))]  # a ghost two steps east of her; in the lair
+    >>> batch_rows(stack_views(views)).tolist() == [features(w).row for w in views]
     True
 """
 
@@ -115,10 +116,11 @@ def _tables(g: MazeGraph) -> _Tables:
     exits = np.full((n, 2), len(js), np.int64)
     exit_dist = np.zeros((n, 2), np.int32)
     for v in range(n):
-        ends = sorted({position[e] for e in _corridor_ends(g, v)})
-        exits[v, : len(ends)] = ends
-        exits[v, len(ends) :] = ends[0] if ends else len(js)
-    exit_dist[:] = np.where(exits < len(js), dist[np.arange(n)[:, None], js[np.minimum(exits, len(js) - 1)]], 0)
+        ends = sorted(_corridor_ends(g, v))
+        for k in range(2):  # one end: twice; none (a maze without junctions): the padding column
+            if ends:
+                e = ends[min(k, len(ends) - 1)]
+                exits[v, k], exit_dist[v, k] = position[e], dist[v, e]
     far = np.vstack([dist, np.full((1, n), FAR, np.int32)])
     return _Tables(
         dist,
@@ -209,7 +211,7 @@ def batch_features(view: BatchView, tactic: Tactic = THESIS) -> np.ndarray:
     first = food & not_hers & (mine < theirs) if tactic.safe_food else np.zeros_like(food)
     leave = first.copy() if tactic.food_exit else np.zeros_like(food)
     if tactic.food_exit and len(hot):  # min_j D[p, j] - deadline[j] through p's corridor ends x
-        spare = (t.jj[None] - deadline[hot][:, None, :]).min(2)  # (R, J): min_j D[x, j] - deadline[j]
+        spare = (t.jj[None] - deadline[hot][:, None, :]).min(2, initial=FAR)  # (R, J): min_j D[x, j] - deadline[j]
         spare = np.concatenate([spare, np.full((len(hot), 1), FAR, spare.dtype)], 1)
         via = (t.exit_dist[None] + spare[:, t.exits]).min(2)  # (R, n)
         leave[hot] &= mine[hot] + via < 0
@@ -226,9 +228,9 @@ def batch_features(view: BatchView, tactic: Tactic = THESIS) -> np.ndarray:
         r = np.flatnonzero(hunt)
         key = np.where(edible[r], t.dist[pac[r, None], at[r]] * (n + 1) + at[r], np.iinfo(np.int64).max)
         goal[r] = at[r, key.argmin(1)]
-    menu = np.where(
-        (eat_on | (feed & has_leave))[:, None], leave, np.where((feed & first.any(1))[:, None], first, food)
-    )
+    on_leave: np.ndarray = eat_on | (feed & has_leave)
+    on_first: np.ndarray = feed & np.any(first, axis=1)
+    menu = np.where(on_leave[:, None], leave, np.where(on_first[:, None], first, food))
     eating = (eat_on | feed) & menu.any(1)
     if eating.any():
         r = np.flatnonzero(eating)

@@ -84,6 +84,29 @@ def test_random_positions_of_the_ladder():
     assert seen["trapped"] > 100 and seen["threatened"] > 200, seen
 
 
+SMALL = {
+    "ring without a junction": ("#######", "#_____#", "#_###_#", "#_____#", "#######"),
+    "dead ends and a tunnel": (
+        "#########",
+        "#___#___#",
+        "____#____",
+        "#_#___#_#",
+        "#_#####_#",
+        "#_______#",
+        "#########",
+    ),
+    "one corridor": ("######", "#____#", "######"),
+}
+
+
+@pytest.mark.parametrize("layout", SMALL.values(), ids=SMALL)
+def test_random_positions_of_small_mazes(layout):
+    """Where the corridor shortcut has the least to go on: no junction at all, dead ends, a tunnel."""
+    seen: Counter = Counter()
+    agree(random_view(maze_graph(layout), 200, np.random.default_rng(5)), seen)
+    assert seen["trapped"] > 0
+
+
 def test_single_views_stack_and_come_back():
     g = maze_graph(tuple(ARCADE[0].floor_rows))
     view = random_view(g, 5, np.random.default_rng(0))
