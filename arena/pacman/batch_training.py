@@ -31,7 +31,7 @@ from arena.pacman.episodes import NEVER, TRAINING, Episode, episode_seeds
 from arena.rl.td import ParallelTabularSarsaLambda
 from arena.sim.pacman import Maze
 from arena.sim.pacman.batch import BatchGame
-from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, PILL, POWER_PILL
+from arena.sim.pacman.engine import LEVEL_CLEAR, LEVEL_TIMEOUT, NOOP, PILL, POWER_PILL
 from arena.sim.pacman.graph import graph as engine_graph
 
 
@@ -64,8 +64,7 @@ def train_batched(
     out: tuple[list[Episode], list[Episode]] = ([], [])
     for phase, n in ((1, episodes_phase1), (2, episodes_phase2)):
         seeds = episode_seeds(seed, n, TRAINING, run, phase)
-        tell = (lambda k, e, p=phase, n=n: progress(p, k, n, e)) if progress else None
-        out[phase - 1].extend(_phase(agent, learners, graph, maze, seeds, phase == 2, tell))
+        out[phase - 1].extend(_phase(agent, learners, graph, maze, seeds, phase, progress))
     return out
 
 
@@ -75,15 +74,16 @@ def _phase(
     graph: MazeGraph,
     maze: Maze,
     seeds: list[int],
-    ghosts: bool,
-    tell: Callable[[int, list[Episode]], None] | None,
+    phase: int,
+    progress: Callable[[int, int, int, list[Episode]], None] | None,
 ) -> list[Episode]:
-    """One phase's episodes of ``seeds``, ``learners.n`` at a time (fewer once the seeds run out)."""
+    """Phase ``phase``'s episodes of ``seeds`` (phase 1 without ghosts), ``learners.n`` at a time
+    (fewer once the seeds run out)."""
     m = min(learners.n, len(seeds))
     done_episodes: list[Episode] = []
     if not m:
         return done_episodes
-    overrides: dict[str, Any] = {} if ghosts else {"lair_base": (NEVER,) * 4}
+    overrides: dict[str, Any] = {"lair_base": (NEVER,) * 4} if phase == 1 else {}
     game = BatchGame([maze], m, rules="thesis", ghosts="thesis", lives=1, extra_life_every=None, **overrides)
     total = int(game.stack.pills[0] + game.stack.power[0])
     playing = np.arange(m)
@@ -91,7 +91,7 @@ def _phase(
     started = m
     eaten = np.zeros(m, np.int64)
     state = np.zeros(m, np.int64)
-    action = np.full(m, 4, np.int64)  # a game with no episode left keeps going (its state is never read)
+    action = np.full(m, NOOP, np.int64)  # a game with no episode left keeps going (its state is never read)
     state[playing] = _rows(game, graph, playing)
     action[playing] = learners.act(playing, state[playing])
     while len(playing):
@@ -105,10 +105,10 @@ def _phase(
         state[playing] = nxt
         ended = playing[terminated | truncated]
         for i, won in zip(ended.tolist(), ((ev[terminated | truncated] & LEVEL_CLEAR) > 0).tolist()):
-            episode = Episode(int(game.tick[i]), int(game.score[i]), eaten[i] / total, won, int(game.level[i]))
+            episode = Episode(int(game.tick[i]), int(game.score[i]), int(eaten[i]) / total, won, int(game.level[i]))
             done_episodes.append(episode)
-            if tell:
-                tell(len(done_episodes), done_episodes)
+            if progress:
+                progress(phase, len(done_episodes), len(seeds), done_episodes)
         again = ended[: max(0, len(seeds) - started)]
         if len(again):
             game.reset(again, seeds[started : started + len(again)])
@@ -116,7 +116,7 @@ def _phase(
             eaten[again] = 0
             state[again] = _rows(game, graph, again)
         stopped = np.setdiff1d(ended, again)
-        action[stopped] = 4
+        action[stopped] = NOOP
         playing = np.setdiff1d(playing, stopped)
         if len(playing):
             action[playing] = learners.act(playing, state[playing])

@@ -86,7 +86,7 @@ class _Tables(NamedTuple):
     junctions: np.ndarray  # (J,) node indices
     link_to: np.ndarray  # (J, links) the junction one corridor on (a node), 0 padding
     link_len: np.ndarray  # (J, links) the corridor's length, FAR padding
-    jj: np.ndarray  # (J, J) distances between junctions
+    jj: np.ndarray  # (J, J) distances between junctions, transposed: jj[j, x] = D[x, j]
     exits: np.ndarray  # (n, 2) a tile's corridor ends (junction positions), J (a padding column) when none
     exit_dist: np.ndarray  # (n, 2) the distance to each
 
@@ -132,7 +132,7 @@ def _tables(g: MazeGraph) -> _Tables:
         js,
         link_to,
         link_len,
-        dist[np.ix_(js, js)],
+        np.ascontiguousarray(dist[np.ix_(js, js)].T),
         exits,
         exit_dist,
     )
@@ -184,9 +184,11 @@ def batch_features(view: BatchView, tactic: Tactic = THESIS) -> np.ndarray:
     threats = np.zeros(danger.shape, bool)
     if len(hot):
         g_hot, p_hot = gn[hot], pac[hot, None]
-        theirs[hot] = t.far_dist[np.where(danger[hot], g_hot, n)].min(1)
+        rows = np.where(danger[hot], g_hot, n)
+        theirs[hot] = np.minimum.reduce([t.far_dist[rows[:, k]] for k in range(rows.shape[1])])
         # the best way on, a corridor further (a junction without one: below every distance)
-        on = (theirs[hot][:, t.link_to] - t.link_len).max(2)
+        ahead = theirs[hot]
+        on = np.maximum.reduce([ahead[:, t.link_to[:, s]] - t.link_len[:, s] for s in range(t.link_to.shape[1])])
         deadline[hot] = np.minimum(theirs[hot][:, t.junctions], on)
         # threatening: fewer than threat_distance steps away, with a way on that brings it nearer
         at_hot = np.maximum(g_hot, 0)
@@ -211,9 +213,11 @@ def batch_features(view: BatchView, tactic: Tactic = THESIS) -> np.ndarray:
     first = food & not_hers & (mine < theirs) if tactic.safe_food else np.zeros_like(food)
     leave = first.copy() if tactic.food_exit else np.zeros_like(food)
     if tactic.food_exit and len(hot):  # min_j D[p, j] - deadline[j] through p's corridor ends x
-        spare = (t.jj[None] - deadline[hot][:, None, :]).min(2, initial=FAR)  # (R, J): min_j D[x, j] - deadline[j]
+        late = np.ascontiguousarray(deadline[hot].T)  # (J, R): the reduction runs over the first axis
+        spare = (t.jj[:, None, :] - late[:, :, None]).min(0, initial=FAR)  # (R, J): min_j D[x, j] - deadline[j]
         spare = np.concatenate([spare, np.full((len(hot), 1), FAR, spare.dtype)], 1)
-        via = (t.exit_dist[None] + spare[:, t.exits]).min(2)  # (R, n)
+        ends, end_dist = t.exits, t.exit_dist
+        via = np.minimum(end_dist[:, 0] + spare[:, ends[:, 0]], end_dist[:, 1] + spare[:, ends[:, 1]])  # (R, n)
         leave[hot] &= mine[hot] + via < 0
 
     # s5's target, branch by branch (state.target)
