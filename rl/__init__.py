@@ -10,7 +10,8 @@ Modules (each cites the thesis equations it implements):
 - ``rl.features``: state aggregation, tile coding, Gaussian RBFs, state-action products.
 - ``rl.gym_adapters``: Domain <-> Gymnasium env, the domains' ids (``DOMAIN_IDS``; registered by ``arena.envs``).
 - ``rl.dp``: value iteration (Sec. 1.4.1's epsilon bound), policy iteration.
-- ``rl.td``: TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda).
+- ``rl.td``: TD(lambda), SARSA(lambda), Q-learning, Watkins' Q(lambda); tabular SARSA(lambda), alone
+  or as N parallel learners on one table.
 - ``rl.lstd``: LSTD, LSTD-Q, LSPI, online LSPI.
 - ``rl.kernels``, ``rl.gptd``, ``rl.rvm``, ``rl.rvmtd``, ``rl.kernel_agents``: ALD
   sparsification, GPTD (Alg. 2.1), the fast RVM, RVMTD (Alg. 2.2) and their agents.

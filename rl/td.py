@@ -8,6 +8,8 @@ Tabular methods are the special case ``OneHot`` features. Every class here is an
 - ``SarsaLambda``: on-policy control with traces over phi(s, a).
 - ``QLearning``: off-policy control, the gradient-descent rule of Eq. 1.4.4.
 - ``WatkinsQLambda``: Q-learning with traces cut after exploratory actions.
+- ``TabularSarsaLambda``: tabular SARSA(lambda), Eqs. 6.3.2-6.3.5 (RL-PacMan's);
+  ``ParallelTabularSarsaLambda``: N of its learners on one table, each with its own trace.
 
     >>> from arena.rl.core import run_episode
     >>> from arena.rl.domains import BoyanChain
