@@ -280,8 +280,11 @@ def _escape(
 ) -> np.ndarray:
     """``state._escape`` for each game: among the safe junctions and the power pills she reaches
     first, the largest margin, then the nearest, then the junctions (by tile) before the power
-    pills (by tile), the order of ``np.lexsort`` over their concatenation; trapped, the same
-    among the junctions whose way does not start towards a threat (all of them if every way does)."""
+    pills (by tile), the order of ``np.lexsort`` over their concatenation; trapped on a junction,
+    the junction one corridor on she reaches first, its way not towards a threat, of the largest
+    margin, then the shorter corridor, then the higher tile; trapped otherwise (or without such a
+    way on), the same as untrapped among the junctions whose way does not start towards a threat
+    (all of them if every way does)."""
     n_games, n = mine.shape
     tiles = np.arange(n)
     is_safe = np.zeros((n_games, n), bool)
@@ -302,4 +305,15 @@ def _escape(
     near = np.where(best, mine, FAR)
     best &= near == near.min(1, keepdims=True)
     pick = np.where(best, rank, 3 * n).argmin(1)
-    return np.where(cand.any(1), pick, pac)
+    goal = np.where(cand.any(1), pick, pac)
+    stuck = np.flatnonzero(trapped & t.junction[pac])  # trapped on a junction: a way on first
+    if len(stuck):
+        c = np.searchsorted(t.junctions, pac[stuck])
+        to, length = t.link_to[c], t.link_len[c]  # (S, links), FAR-long padding
+        their = theirs[stuck[:, None], to]
+        way = np.maximum(t.first[pac[stuck, None], to], 0)
+        ok = (length < their) & ~threat[stuck[:, None], way].astype(bool)
+        key = np.where(ok, ((their - length).astype(np.int64) * 4096 - length) * 4096 + to, -1)
+        has = ok.any(1)
+        goal[stuck[has]] = to[has, key[has].argmax(1)]
+    return goal

@@ -8,9 +8,12 @@
               food target below;
             - threatened otherwise: an escape, among the safe junctions and
               the safe power pills, the one with the largest margin (the nearest dangerous
-              ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe):
-              the junction with the largest margin among those her shortest path to does not
-              start towards a threatening ghost (among all junctions if every way does);
+              ghost's steps to it minus hers; the nearer on a tie); trapped (nothing safe)
+              on a junction: the junction one corridor on (``MazeGraph.links``) she reaches
+              first, its way not towards a threat, with the largest margin; trapped
+              elsewhere, or with none of those: the junction with the largest margin among
+              those her shortest path to does not start towards a threatening ghost (among
+              all junctions if every way does);
             - else the nearest edible ghost at most ``EDIBLE_DISTANCE`` = 5 steps away;
             - else the nearest pill or power pill among those she can leave, else among those
               she reaches first, else of all; when several are
@@ -35,7 +38,12 @@ Definitions (distances are shortest-path tile steps on the maze graph, tunnels i
   which she can go on: for some junction K one corridor away from J (``MazeGraph.links``),
   dist(her, J) + corridor length < dist(ghost, K) for each dangerous ghost. Without the way
   on, the junction next to her would always count as safe, and a cornered Ms. Pac-Man
-  steps onto it, finds nothing safe beyond and steps back, until she is caught.
+  steps onto it, finds nothing safe beyond and steps back, until she is caught. In the
+  same spirit a Ms. Pac-Man trapped on a junction heads for a junction one corridor on
+  that she reaches first: from the tile before, her junction counted as safe because of
+  such a way on, and standing on it she no longer counts her own tile (measured with the
+  table retrained, Table 6.3 on pink / light blue / orange: completion 94 / 84 / 79 % ->
+  95 / 84 / 81 %, wins 80 / 45 / 46 % -> 82 / 48 / 50 %).
 - A pill P she *can leave* is one she reaches first and from which she still reaches some
   junction J in time to go on from it, as a safe junction: dist(her, P) + dist(P, J) <
   dist(ghost, J), and + the corridor length < dist(ghost, K) for a K one corridor on.
@@ -255,9 +263,17 @@ def threat_directions(view: View, threats: list[Ghost]) -> tuple[int, ...]:
 
 
 def _escape(view: View, safe: np.ndarray, threat: tuple[int, ...]) -> int:
-    """The escape target among ``safe``: the largest margin; trapped (``safe`` empty), the
-    same among the junctions whose way does not start towards a threat (all if none)."""
+    """The escape target among ``safe``: the largest margin; trapped (``safe`` empty) on a
+    junction, the junction one corridor on she reaches first, its way not towards a threat, with
+    the largest margin (the shorter corridor on a tie); else the largest margin among the junctions whose way does
+    not start towards a threat (all if none)."""
     g, pac = view.graph, view.pac
+    theirs = ghost_steps(view)
+    if not len(safe) and g.junction[pac] and theirs is not None:
+        links = g.links[int(np.searchsorted(g.junction_nodes, pac))]
+        on = [(theirs[k] - n, -n, k) for k, n in links if n < theirs[k] and not threat[g.first_step(pac, k)]]
+        if on:
+            return max(on)[2]
     nodes = safe
     if not len(nodes):
         nodes = g.junction_nodes[g.junction_nodes != pac]
@@ -267,7 +283,6 @@ def _escape(view: View, safe: np.ndarray, threat: tuple[int, ...]) -> int:
         if away.any():
             nodes = nodes[away]
     mine = g.dist[pac, nodes]
-    theirs = ghost_steps(view)
     margin = np.zeros(len(nodes)) if theirs is None else theirs[nodes] - mine  # equal without a dangerous ghost
     order = np.lexsort((mine, -margin))  # the largest margin first, then the nearest
     return int(nodes[order[0]])

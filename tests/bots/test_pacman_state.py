@@ -183,3 +183,47 @@ def test_bad_layouts_are_named():
         maze_graph(("####", "#_#"))
     with pytest.raises(ValueError, match="characters other than"):
         maze_graph(("#.#",))
+
+
+def test_trapped_on_a_junction_she_takes_a_corridor_on_that_she_reaches_first():
+    # junctions (3, 1), (5, 1), (3, 3), (5, 3); she on (3, 1), a ghost next to her west, another
+    # at (7, 2) going south. The ghosts reach (5, 1) and (3, 3) in 3 steps, she in 2, but from
+    # neither can she go on (every junction beyond is theirs first): trapped. One corridor on
+    # from her junction, (5, 1) east and (3, 3) south are hers first by 1 step, with corridors
+    # of 2: a tie, the higher tile, (3, 3), south. (Before, the trapped escape took the first
+    # junction of the largest margin, (5, 1).)
+    g = maze_graph(("#########", "#_______#", "#_#_#_#_#", "#_______#", "#########"))
+    i = g.index
+    v = View(g, i[(3, 1)], WEST, (Ghost(i[(2, 1)], EAST, 0), Ghost(i[(7, 2)], SOUTH, 0)), np.zeros(g.n, np.uint8))
+    f = features(v)
+    assert f.trapped == 1 and f.threat == (0, 1, 0, 0) and f.target == SOUTH
+
+
+def test_trapped_on_a_junction_she_follows_the_best_corridor_on():
+    """Brute force on the orange maze: trapped on a junction with a threat, when a junction one
+    corridor on is hers first (its corridor shorter than every dangerous ghost's way to it) and
+    its way is not towards a threat, s5 starts along one of largest margin."""
+    from arena.bots.pacman.state import threat_directions
+    from arena.sim.pacman import bundled_mazes
+
+    g = maze_graph(tuple(bundled_mazes()[2].floor_rows))
+    rng = np.random.default_rng(3)
+    pellet = np.zeros(g.n, np.uint8)
+    checked = 0
+    for _ in range(6000):
+        pac = int(rng.choice(g.junction_nodes))
+        nodes = rng.choice(np.flatnonzero(g.dist[pac] < 10), 3)
+        v = View(g, pac, WEST, tuple(Ghost(n, int(rng.integers(4)), 0) for n in nodes), pellet)
+        f = features(v)
+        threat = threat_directions(v, threatening(v))
+        if not (f.trapped and any(threat)):
+            continue
+        theirs = g.dist[nodes].min(0)
+        links = g.links[int(np.searchsorted(g.junction_nodes, pac))]
+        on = [(theirs[k] - n, g.first_step(pac, k)) for k, n in links if n < theirs[k]]
+        on = [(m, way) for m, way in on if not threat[way]]
+        if on:
+            checked += 1
+            best = max(m for m, _ in on)
+            assert f.target in {way for m, way in on if m == best}
+    assert checked > 50
