@@ -1,12 +1,14 @@
-"""Which bodies move fast, read for all of them at once (``pymunk.batch``).
+"""Which bodies move, read for all of them at once (``pymunk.batch``).
 
 A fresh space's first steps begin every resting contact anew; the world looks at none of
-them while no two bodies can meet fast enough for an impact (``World._quiet_step``). One
-batch read of the velocities tells that for a 160-body level in about 8 us, where reading
-each body in Python takes about 70 us (``benchmarks/sim_birds.py``).
+them while no two bodies can meet fast enough for an impact (``World._quiet_step``); and
+the settle check, once the body it last found moving has stopped, looks only at the bodies
+that may still move (``World._calm``). One batch read of the velocities tells either for a
+160-body level in about 8 us, where reading each body in Python takes about 70 us
+(``benchmarks/sim_birds.py``).
 
-:func:`faster_than` returns a superset: bodies up to ``MARGIN`` slower than the limit are in
-it too, so that a caller that needs a strict bound has one whatever NumPy's rounding.
+:func:`faster_than` returns a superset: bodies up to ``MARGIN`` below the limits are in it
+too, so that a caller that needs a strict bound has one whatever NumPy's rounding.
 
 >>> import pymunk
 >>> space = pymunk.Space()
@@ -16,9 +18,14 @@ it too, so that a caller that needs a strict bound has one whatever NumPy's roun
 >>> index = {b.id: i for i, b in enumerate(bodies)}
 >>> sorted(index[i] for i in faster_than(space, 1.5)), sorted(index[i] for i in faster_than(space, 0.9995))
 ([1], [1, 2])
+>>> bodies[0].angular_velocity = -1.5
+>>> faster_than(space, 2.5, spin=1.6), [index[i] for i in faster_than(space, 2.5, spin=1.0)]
+([], [0])
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pymunk
@@ -26,17 +33,21 @@ import pymunk.batch
 
 MARGIN = 1e-3  # relative: bodies this much slower than the limit are returned too
 
-_FIELDS = pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.VELOCITY
+_FIELDS = pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY
 _LAYOUT = pymunk.batch.get_body_layout(_FIELDS)
+_STRIDE = _LAYOUT.float_stride
 _VX = _LAYOUT[pymunk.batch.BodyFields.VELOCITY][0]
+_W = _LAYOUT[pymunk.batch.BodyFields.ANGULAR_VELOCITY][0]
 
 
-def faster_than(space: pymunk.Space, speed: float) -> list[int]:
-    """``Body.id`` of every body in ``space`` (sleeping ones too) faster than ``speed``, and
-    of some up to ``MARGIN`` slower."""
+def faster_than(space: pymunk.Space, speed: float, spin: float = math.inf) -> list[int]:
+    """``Body.id`` of every body in ``space`` (sleeping ones too) faster than ``speed`` or
+    turning faster than ``spin`` (rad/s), and of some up to ``MARGIN`` below either."""
     buffer = pymunk.batch.Buffer()
     pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
-    rows = np.frombuffer(buffer.float_buf(), dtype=np.float64).reshape(-1, _LAYOUT.float_stride)
-    vx, vy = rows[:, _VX], rows[:, _VX + 1]
-    fast = vx * vx + vy * vy > (speed * (1 - MARGIN)) ** 2
+    rows = np.frombuffer(buffer.float_buf(), dtype=np.float64).reshape(-1, _STRIDE)
+    squares = rows * rows
+    fast = squares[:, _VX] + squares[:, _VX + 1] > (speed * (1 - MARGIN)) ** 2
+    if spin < math.inf:
+        fast |= squares[:, _W] > (spin * (1 - MARGIN)) ** 2
     return np.frombuffer(buffer.int_buf(), dtype=np.uintp)[fast].tolist()

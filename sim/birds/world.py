@@ -38,7 +38,7 @@ import pymunk
 
 from arena.sim.birds import abilities
 from arena.sim.birds.camera import Camera
-from arena.sim.birds.contacts import MIN_IMPACT_SPEED, approach_speed, rolling_resistance
+from arena.sim.birds.contacts import MIN_IMPACT_SPEED, is_impact, rolling_resistance
 from arena.sim.birds.entity import Entity, split_due
 from arena.sim.birds.geometry import object_shapes, terrain_shapes
 from arena.sim.birds.launch import Shot, ShotResult
@@ -85,6 +85,7 @@ DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none,
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
+_SHOT_KINDS = ("bird", "egg")  # what a shot puts in flight
 _BIRD_SHAPES = 1  # collision type of birds and eggs, for the quiet steps' handler
 _TERRAIN = 0b10  # shape-filter category of terrain
 _MOVABLE = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ _TERRAIN)  # queries for bodies only
@@ -107,6 +108,7 @@ class World:
         self._space = self._new_space()
         self._stale_space = False  # a shot has ended: rebuild the space before it is used again
         self.entities: dict[int, Entity] = {}
+        self._by_body: dict[int, Entity] | None = None  # the entities by ``Body.id`` (``_entity_of``)
         for obj in level_objects(level):
             self._add(obj)
         self._next_id = len(self.entities)
@@ -116,7 +118,7 @@ class World:
         self.state = PLAYING
         self.trajectory: list[tuple[float, float]] = []  # world points of the last shot's bird
         self.destroyed: list[dict] = []  # everything destroyed, in order
-        self._contacts: list[tuple[pymunk.Shape, pymunk.Shape, pymunk.Arbiter]] = []  # begun this step
+        self._contacts: list[tuple[Entity | None, Entity | None, pymunk.Arbiter]] = []  # begun this step
         self._blasts: list[tuple[tuple[float, float], str]] = []
         self._tap_at: float | None = None
         self._flying: Entity | None = None
@@ -125,7 +127,7 @@ class World:
         self._steps = 0
         self._release_time: float | None = None  # sim time of the release, while a shot is in progress
         self._calm_checks = 0
-        self._mover: Entity | None = None  # the body _calm last found moving
+        self._movers: list[Entity] = []  # the bodies _calm may still find moving, the last looked at first
         self._quiet_steps = QUIET_STEPS
         self._shot_start = (0, 0)  # score and destroyed count before the shot
         self.last_result: ShotResult | None = None
@@ -244,7 +246,10 @@ class World:
     def __getstate__(self) -> dict:
         if self._stale_space:
             self._fresh_space()  # a copy of the state the world plays on from
-        return self.__dict__
+        return {**self.__dict__, "_by_body": None}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)  # (a copied body has a new ``Body.id``: ``_by_body`` is None)
 
     def to_bytes(self) -> bytes:
         """This world as bytes (a pickle), to keep many states cheaply; see ``from_bytes``."""
@@ -344,20 +349,34 @@ class World:
 
     def _calm(self) -> bool:
         """No explosion or tap pending and every awake body slower than ``SETTLED_SPEED`` (and
-        turning slower than 0.3 rad/s). The body found moving at the last check is looked at
-        first: while the world moves, one body answers."""
+        turning slower than 0.3 rad/s). While the world moves one body answers: the bodies a
+        batch read of the velocities (``motion.faster_than``) named as maybe moving are looked
+        at one by one, those found still dropped, and only once none is left is the batch
+        read again; the world is calm when a fresh read leaves none moving."""
         if self._blasts or self._fuses or self._tap_at is not None:
             return False
         if self._flying is not None and self._flying.alive and self._flying.body.velocity.length > SETTLED_SPEED:
             return False
-        mover = self._mover
-        if mover is not None and mover.alive and _moving(mover.body):
-            return False
-        for e in self.entities.values():
-            if _moving(e.body):
-                self._mover = e
-                return False
+        movers = self._movers
+        for fresh in (False, True):
+            if fresh:
+                movers.extend(self._entity_of(i) for i in faster_than(self._space, SETTLED_SPEED, SETTLED_SPIN))
+            while movers:
+                e = movers[-1]
+                if e.alive and _moving(e.body):
+                    return False
+                movers.pop()
         return True
+
+    def _entity_of(self, body_id: int) -> Entity:
+        """The live entity whose body has ``Body.id`` ``body_id`` (a body in the space). The
+        table is built when first needed and again when it names a new body or a dead entity
+        (whose id a new body may have been given)."""
+        entity = self._by_body.get(body_id) if self._by_body is not None else None
+        if entity is None or not entity.alive:
+            self._by_body = {e.body.id: e for e in self.entities.values()}
+            entity = self._by_body[body_id]
+        return entity
 
     def light_fuse(self, bird: Entity, at: float) -> None:
         """The black bird explodes by itself at sim time ``at`` (unless tapped before)."""
@@ -385,6 +404,8 @@ class World:
         left of its start penetration. Returns the simulated seconds it took."""
         steps = calm = 0
         space = self.space
+        if 0 < self._quiet_steps < QUIET_STEPS:  # settling between two quiet steps ends them
+            self._end_quiet_steps()
         space.sleep_time_threshold = math.inf
         space.on_collision(begin=pymunk.empty_callback)  # no damage: contacts are not looked at
         while steps * DT < max_seconds - 1e-9 and calm < SETTLED_CHECKS:
@@ -434,40 +455,55 @@ class World:
         """A step of a fresh space (up to ``QUIET_STEPS``), which every resting contact begins
         anew: while no body but the flying bird is faster than ``MIN_IMPACT_SPEED / 2``, no
         two of them can meet as an impact, and only the contacts of birds and eggs are looked
-        at. The same impacts, in the same order, at a fraction of the calls."""
-        self._quiet_steps -= 1
+        at. The same impacts, in the same order, at a fraction of the calls. The handlers are
+        switched as the quiet steps begin and as they end, not around each step."""
         space, flying = self._space, self._flying
         bird = flying.body.id if flying is not None and flying.alive else None
         if any(i != bird for i in faster_than(space, MIN_IMPACT_SPEED / 2)):
-            self._quiet_steps = 0
+            self._end_quiet_steps()
             space.step(DT)
             return
-        space.on_collision(begin=pymunk.empty_callback)
-        space.on_collision(_BIRD_SHAPES, None, begin=_on_begin, data=self)
-        try:
-            space.step(DT)
-        finally:
-            space.on_collision(_BIRD_SHAPES, None, begin=pymunk.empty_callback)
-            space.on_collision(begin=_on_begin, data=self)
+        if self._quiet_steps == QUIET_STEPS:
+            self._quiet_handlers(True)
+        self._quiet_steps -= 1
+        space.step(DT)
+        if not self._quiet_steps:
+            self._quiet_handlers(False)
+
+    def _end_quiet_steps(self) -> None:
+        """No more quiet steps (their handlers are on once the first has been taken)."""
+        if self._quiet_steps < QUIET_STEPS:
+            self._quiet_handlers(False)
+        self._quiet_steps = 0
+
+    def _quiet_handlers(self, on: bool) -> None:
+        """Look only at the contacts of birds and eggs (on), or at every contact (off)."""
+        self._space.on_collision(begin=pymunk.empty_callback if on else _on_begin, data=self)
+        self._space.on_collision(_BIRD_SHAPES, None, begin=_on_begin if on else pymunk.empty_callback, data=self)
 
     def _resolve_contacts(self) -> None:
         contacts, self._contacts = self._contacts, []
-        for a, b, arbiter in contacts:
-            ea, eb = a.entity, b.entity
+        for ea, eb, arbiter in contacts:
             if (ea is not None and not ea.alive) or (eb is not None and not eb.alive):
                 continue
             # Chipmunk keeps the arbiter of a live contact after the step: this is the
             # impulse applied in the step the contact began
-            impulse = arbiter.total_impulse.length
+            amount = DAMAGE_PER_IMPULSE * arbiter.total_impulse.length
+            if (ea is None or ea.kind not in _SHOT_KINDS) and (eb is None or eb.kind not in _SHOT_KINDS):
+                if amount >= MIN_DAMAGE:  # (what ``damage`` deals at all)
+                    for this in (ea, eb):
+                        if this is not None:
+                            self.damage(this, amount, cause="impact")
+                continue
             for this, other in ((ea, eb), (eb, ea)):
-                if this is None or this.kind in ("bird", "egg"):
+                if this is None or this.kind in _SHOT_KINDS:
                     continue
                 mult = (
                     DAMAGE_MULTIPLIER[other.type][this.material()]
                     if other is not None and other.kind == "bird"
                     else 1.0
                 )
-                self.damage(this, DAMAGE_PER_IMPULSE * impulse * mult, cause="impact")
+                self.damage(this, amount * mult, cause="impact")
 
     def damage(self, entity: Entity, amount: float, cause: str) -> None:
         """Deal ``amount`` hit points; destroy the body when none are left."""
@@ -540,13 +576,18 @@ def _on_begin(arbiter: pymunk.Arbiter, space: pymunk.Space, world: World) -> Non
     """Chipmunk calls this as two shapes start touching, before the step solves them: an
     impact is kept for ``_resolve_contacts``; a bird's first touch starts its lifetime."""
     a, b = arbiter.shapes
-    body_a, body_b = a.body, b.body
-    assert body_a is not None and body_b is not None  # a shape in a space has its body
-    if approach_speed(arbiter, body_a, body_b) >= MIN_IMPACT_SPEED:  # negative: moving apart
-        world._contacts.append((a, b, arbiter))
-    for e in (a.entity, b.entity):
-        if e is not None and e.kind in ("bird", "egg") and not e.collided:
-            e.collided = True
-            space.damping = DEBRIS_DAMPING
-            world._expiring.append((world.time + BIRD_LIFETIME, e))
-            abilities.first_impact(world, e)
+    ea, eb = a.entity, b.entity
+    if is_impact(arbiter, ea, eb):
+        world._contacts.append((ea, eb, arbiter))
+    if ea is not None and ea.kind in _SHOT_KINDS and not ea.collided:
+        _first_touch(world, space, ea)
+    if eb is not None and eb.kind in _SHOT_KINDS and not eb.collided:
+        _first_touch(world, space, eb)
+
+
+def _first_touch(world: World, space: pymunk.Space, e: Entity) -> None:
+    """A bird's (or egg's) first contact: it vanishes ``BIRD_LIFETIME`` later, the debris is damped."""
+    e.collided = True
+    space.damping = DEBRIS_DAMPING
+    world._expiring.append((world.time + BIRD_LIFETIME, e))
+    abilities.first_impact(world, e)
