@@ -355,11 +355,12 @@ class World:
         read again; the world is calm when a fresh read leaves none moving."""
         if self._blasts or self._fuses or self._tap_at is not None:
             return False
-        if self._flying is not None and self._flying.alive and self._flying.body.velocity.length > SETTLED_SPEED:
-            return False
         movers = self._movers
         for fresh in (False, True):
             if fresh:
+                flying = self._flying
+                if flying is not None and flying.alive and flying.body.velocity.length > SETTLED_SPEED:
+                    return False
                 movers.extend(self._entity_of(i) for i in faster_than(self._space, SETTLED_SPEED, SETTLED_SPIN))
             while movers:
                 e = movers[-1]
