@@ -20,12 +20,14 @@ contacts are never re-read, which keeps the per-step cost of damage near zero
 (``benchmarks/sim_birds.py``).
 
 What a shot costs besides pymunk's own steps is kept small without changing a result:
-the contact callback reads each contact once; in the first steps of a fresh space, which
-begin every resting contact anew, only the birds' contacts are looked at while nothing
-else is fast enough for an impact (``_quiet_step``, one ``pymunk.batch`` read); the
-settle check starts at the body it last found moving; and the space a shot leaves is
-rebuilt (``_fresh_space``) when it is next used, so a search's trial shot, whose world is
-dropped, never pays for it.
+the contact callback reads each contact once, and the contact normal only when the two
+bodies' relative speed could make an impact (``contacts.is_impact``); in the first steps
+of a fresh space, which begin every resting contact anew, only the birds' contacts are
+looked at while nothing else is fast enough for an impact (``_quiet_step``, one
+``pymunk.batch`` read); the settle check asks the bodies a batch read last named as
+maybe moving, one at a time, and reads the batch again only when none of them still
+moves; and the space a shot leaves is rebuilt (``_fresh_space``) when it is next used,
+so a search's trial shot, whose world is dropped, never pays for it.
 """
 
 from __future__ import annotations

@@ -137,3 +137,29 @@ def test_the_quiet_first_steps_deal_the_same_impacts_as_looking_at_every_contact
     assert quiet_calls < plain_calls
     if doc is POINT_BLANK:
         assert quiet[0] > 0  # the impact came in the first, quiet step
+
+
+def test_the_settle_check_ends_each_shot_where_looking_at_every_body_does(monkeypatch):
+    # the settle check asks the bodies a batch read named as maybe moving (``World._calm``):
+    # each shot must end at the same step as with its definition, every body looked at
+    def calm_by_definition(world):
+        if world._blasts or world._fuses or world._tap_at is not None:
+            return False
+        flying = world._flying
+        if flying is not None and flying.alive and flying.body.velocity.length > world_module.SETTLED_SPEED:
+            return False
+        return not any(world_module._moving(e.body) for e in world.entities.values())
+
+    def shots():
+        out = []
+        for dx, dy, tap in SHOTS:  # each from the start: the towers fall differently
+            world = World(from_dict(LEVEL), seed=5)
+            ref = world.camera.reference_point
+            r = world.shoot(Shot(ref[0], ref[1], dx, dy, 0, tap))
+            positions = sorted((o.id, o.x, o.y, o.angle) for o in world.objects())
+            out.append((r.score, r.destroyed, r.trajectory, r.sim_seconds, positions))
+        return out
+
+    fast = shots()
+    monkeypatch.setattr(World, "_calm", calm_by_definition)
+    assert shots() == fast
