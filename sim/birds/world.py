@@ -24,9 +24,9 @@ the contact callback reads each contact once, and the contact normal only when t
 bodies' relative speed could make an impact (``contacts.is_impact``); in the first steps
 of a fresh space, which begin every resting contact anew, only the birds' contacts are
 looked at while nothing else is fast enough for an impact (``_quiet_step``, one
-``pymunk.batch`` read); the settle check asks the bodies a batch read last named as
-maybe moving, one at a time, and reads the batch again only when none of them still
-moves; and the space a shot leaves is rebuilt (``_fresh_space``) when it is next used,
+``pymunk.batch`` read); the settle check asks the bodies that may be moving one at a
+time, dropping those found still, and names them again (on a large level, by one batch
+read) only when none is left; and the space a shot leaves is rebuilt (``_fresh_space``) when it is next used,
 so a search's trial shot, whose world is dropped, never pays for it.
 """
 
@@ -79,6 +79,7 @@ SETTLED_SPEED = 0.05  # world units/s (about 2 px/s)
 SETTLED_SPIN = 0.3  # rad/s
 SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
+BATCH_CALM = 32  # bodies from which one batch read names the movers faster than looking at each
 MAX_SHOT_SECONDS = 15.0
 BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
 SLEEP_TIME = 0.4
@@ -351,10 +352,11 @@ class World:
 
     def _calm(self) -> bool:
         """No explosion or tap pending and every awake body slower than ``SETTLED_SPEED`` (and
-        turning slower than 0.3 rad/s). While the world moves one body answers: the bodies a
-        batch read of the velocities (``motion.faster_than``) named as maybe moving are looked
-        at one by one, those found still dropped, and only once none is left is the batch
-        read again; the world is calm when a fresh read leaves none moving."""
+        turning slower than 0.3 rad/s). While the world moves one body answers: the bodies
+        that may be moving are looked at one by one and those found still dropped, and only
+        once none is left are they named again, all of them or, from ``BATCH_CALM`` bodies
+        on, those a batch read of the velocities (``motion.faster_than``) finds fast enough;
+        the world is calm when a fresh list leaves none moving."""
         if self._blasts or self._fuses or self._tap_at is not None:
             return False
         movers = self._movers
@@ -363,7 +365,10 @@ class World:
                 flying = self._flying
                 if flying is not None and flying.alive and flying.body.velocity.length > SETTLED_SPEED:
                     return False
-                movers.extend(self._entity_of(i) for i in faster_than(self._space, SETTLED_SPEED, SETTLED_SPIN))
+                if len(self.entities) < BATCH_CALM:
+                    movers.extend(reversed(self.entities.values()))
+                else:
+                    movers.extend(self._entity_of(i) for i in faster_than(self._space, SETTLED_SPEED, SETTLED_SPIN))
             while movers:
                 e = movers[-1]
                 if e.alive and _moving(e.body):
