@@ -139,9 +139,12 @@ def test_the_quiet_first_steps_deal_the_same_impacts_as_looking_at_every_contact
         assert quiet[0] > 0  # the impact came in the first, quiet step
 
 
-def test_the_settle_check_ends_each_shot_where_looking_at_every_body_does(monkeypatch):
-    # the settle check asks the bodies a batch read named as maybe moving (``World._calm``):
-    # each shot must end at the same step as with its definition, every body looked at
+@pytest.mark.parametrize("batch_from", [0, 10**6], ids=["batch-read", "each-body"])
+def test_the_settle_check_ends_each_shot_where_looking_at_every_body_does(batch_from, monkeypatch):
+    # the settle check asks the bodies that may be moving, named by a batch read or all of
+    # them (``World._calm``): each shot must end at the same step as with its definition
+    monkeypatch.setattr(world_module, "BATCH_CALM", batch_from)
+
     def calm_by_definition(world):
         if world._blasts or world._fuses or world._tap_at is not None:
             return False
