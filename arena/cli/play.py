@@ -21,6 +21,7 @@ from tqdm import tqdm
 
 from arena.agents import AGENTS, resolve
 from arena.bots.pacman import play as pacman_play
+from arena.bots.pacman.ensemble import TacticEnsemble
 from arena.bots.pacman.mcts import MCTSPacman
 from arena.bots.play import RETRIES, TEAM, play, summary
 from arena.cli.options import add_command, add_search_options, add_seed, level_numbers, port_number, search_options
@@ -32,6 +33,7 @@ PORTS = {"birds": 2004, "pacman": 2005}
 SEARCHED = 0.74  # of MCTS's ticks, those with a ghost near, which it searches (docs/pacman.md, section 9)
 MEASURED_TICKS = (6_000, 51_000)  # the shortest and the longest MCTS game measured (docs/pacman.md, section 9)
 ITERATION_MS = 3.9 / 50  # MCTS at 50 iterations a move: 3.9 ms median (docs/benchmarks.md)
+ENSEMBLE_TICK_MS = 3.1  # the ensemble's playouts spread over its ticks, on average (docs/pacman.md, section 9)
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -131,13 +133,20 @@ def pace(agent: Any, realtime: bool, cap: int = pacman_play.MAX_TICKS) -> str | 
     """The line said before a long game: how an agent's ticks take their time and how long a
     game then takes (a game lasts until the last life is lost, at most ``cap`` ticks). In
     real time every tick is a tile step at the Essex pace, 160 ms, whatever the agent; in
-    lock-step only MCTS takes long, its time budget (or its iterations) on the ticks with a
+    lock-step only MCTS and the ensemble's bandit per move take long, on the ticks with a
     ghost near. None for a quick game."""
     if realtime:
         tick = pacman_protocol.TICK_SECONDS
         return (
             f"the server steps a tile every {pacman_protocol.TICK_MS} ms (the Essex pace): a game of 10,000 ticks "
             f"takes about {_minutes(10_000 * tick)}, at most {_minutes(tick * cap)} (the {cap:,}-tick cap)"
+        )
+    if isinstance(agent, TacticEnsemble) and agent.selection == "move":
+        typical, top = (ticks * ENSEMBLE_TICK_MS / 1000 for ticks in (20_000, cap))
+        return (
+            f"the ensemble plays its members out where they disagree near a ghost ({ENSEMBLE_TICK_MS:g} ms a tick "
+            f"on average): a game of 20,000 ticks takes about {_minutes(typical)}, at most {_minutes(top)} "
+            f"(the {cap:,}-tick cap)"
         )
     if not isinstance(agent, MCTSPacman):
         return None

@@ -63,6 +63,10 @@ def test_an_mcts_game_at_the_competitions_40_ms_takes_minutes():
     assert "decides in 40 ms" in line and "about 3 minutes to 25 minutes" in line
     assert line.endswith("at most 49 minutes (the 100,000-tick cap)")
     assert pace(RLPacman(), False) is None  # RL-PacMan's lock-step game takes seconds
+    # the ensemble's bandit per move: 3.1 ms a tick, 20,000 ticks 62 s, 100,000 ticks 310 s
+    line = pace(TacticEnsemble([TacticPacman()]), False, 100_000)
+    assert line is not None and "about 62 s, at most 5 minutes" in line
+    assert pace(TacticEnsemble([TacticPacman()], selection="life"), False) is None
     # in real time every tick is a tile step at the Essex pace, 4 x 40 ms: 10,000 ticks 1600 s, 100,000 ticks 16,000 s
     line = pace(RLPacman(), True)
     assert "every 160 ms" in line and "about 27 minutes" in line and "at most 267 minutes" in line
