@@ -31,6 +31,7 @@ True
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from typing import overload
 
 import numpy as np
@@ -67,7 +68,13 @@ def normalised(
 
 
 def _correction(theta: float | np.ndarray) -> float | np.ndarray:
-    """``C[i-1]`` for the first ``i >= 1`` with ``L[i-1] < theta < L[i]``, else ``C[12]``."""
+    """``C[i-1]`` for the first ``i >= 1`` with ``L[i-1] < theta < L[i]``, else ``C[12]``
+    (a number looked up in the tuples: a shot's launch asks for one, and numpy's
+    per-call cost was a third of it)."""
+    if not isinstance(theta, np.ndarray):
+        i = bisect_right(BREAKPOINTS, theta)  # L[i-1] <= theta < L[i]
+        inside = 1 <= i < len(BREAKPOINTS) and BREAKPOINTS[i - 1] != theta
+        return CORRECTIONS[i - 1] if inside else CORRECTIONS[-1]
     k = np.searchsorted(_L, theta, side="right")  # L[k-1] <= theta < L[k]
     inside = (k >= 1) & (k < len(_L)) & (_L[np.clip(k - 1, 0, len(_L) - 1)] != theta)
     c = np.where(inside, _C[np.clip(k - 1, 0, len(_C) - 1)], _C[-1])
@@ -99,6 +106,8 @@ def speed(flight: float, factor: float = SPEED_FACTOR) -> float: ...
 def speed(flight: np.ndarray, factor: float = SPEED_FACTOR) -> np.ndarray: ...
 def speed(flight: float | np.ndarray, factor: float = SPEED_FACTOR) -> float | np.ndarray:
     """The 2014 ``getVelocity``: normalised launch speed for a flight angle, times ``factor``."""
+    if not isinstance(flight, np.ndarray):
+        return SPEEDS[max(bisect_right(BREAKPOINTS, flight) - 1, 0)] * factor
     k = np.searchsorted(_L, flight, side="right")  # the first i with flight < L[i] is k
     v = _V[np.clip(k - 1, 0, len(_V) - 1)] * factor
     return float(v) if np.ndim(v) == 0 else v
