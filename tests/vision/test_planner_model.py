@@ -67,9 +67,12 @@ def test_speed_is_looked_up_by_the_flight_angle(phi, v):
 def test_tables_vectorise_like_scalars():
     import numpy as np
 
-    thetas = np.array([0.05, 0.130, above(0.130), 0.5, 0.657, 1.2])
+    edges = np.array(m.BREAKPOINTS)  # every breakpoint and the floats either side of it
+    thetas = np.concatenate([[0.05, 0.5, 1.2, 1.5], edges, np.nextafter(edges, 0), np.nextafter(edges, 2)])
     assert list(m.flight_angle(thetas)) == [m.flight_angle(float(t)) for t in thetas]
+    assert list(m.release_angle(thetas)) == [m.release_angle(float(t)) for t in thetas]
     assert list(m.speed(thetas)) == [m.speed(float(t)) for t in thetas]
+    assert list(m.speed(thetas, 0.93)) == [m.speed(float(t), 0.93) for t in thetas]
 
 
 def test_launch_speed_scales_with_a_short_drag():
