@@ -17,6 +17,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from arena.server.birds import BirdsServer, ServerConfig
+from arena.server.dialects import MODE_BYTE_WAIT
 
 POLL = 0.01  # s: how often the serving thread looks for the shutdown (a run's end waits half of it)
 
@@ -29,10 +30,13 @@ def birds_server(
     port: int = 0,
     shot_noise: float = 0.0,
     play_seconds: float = 0.0,
+    mode_byte_wait: float = MODE_BYTE_WAIT,
 ) -> Iterator[BirdsServer]:
     """An Angry Birds server over ``levels`` (simulated time) serving on 127.0.0.1 while the
     block runs (``port`` 0: a free one; ``server_address`` has it); shut down after it.
-    ``play_seconds``: the round's time, counted in simulated seconds of shots (0: none)."""
+    ``play_seconds``: the round's time, counted in simulated seconds of shots (0: none);
+    ``mode_byte_wait``: how long a first configure waits for a Science Birds mode byte (0 for
+    our own client, which never sends one: docs/protocol.md, section 2)."""
     server = BirdsServer(
         ServerConfig(
             levels=list(levels),
@@ -42,6 +46,7 @@ def birds_server(
             record_dir=record_dir,
             shot_noise=shot_noise,
             play_seconds=play_seconds,
+            mode_byte_wait=mode_byte_wait,
         )
     )
     threading.Thread(target=server.serve_forever, kwargs={"poll_interval": POLL}, daemon=True).start()

@@ -72,6 +72,9 @@ class ServerConfig:
     drop_after: float = 180.0  # s after the time is up until clients are dropped
     watch: int | None = None  # the live page's port (0: a free one; None: no page; server/watch.py)
     dialect: str = AUTO  # a name of server/dialects.py's DIALECTS pins it (docs/protocol.md, section 2)
+    # s the first configure waits for a Science Birds mode byte to follow it; 0 takes only a byte
+    # already there (for a server whose one client is known, e.g. a tournament's for our own bots)
+    mode_byte_wait: float = dialects.MODE_BYTE_WAIT
 
 
 class BirdsServer(GameServer):
@@ -194,7 +197,7 @@ class Connection(RecordedConnection):
         deadline = time.monotonic() + self.config.body_timeout
         first = row.id == Msg.CONFIGURE and not self.choice.configured
         fields = (AIBIRDS_2014[Msg.CONFIGURE] if first else row).body.read(lambda n: self.read_exactly(n, deadline))
-        if first and dialects.mode_byte_follows(sock):
+        if first and dialects.mode_byte_follows(sock, self.config.mode_byte_wait):
             fields += (self.read_exactly(1, deadline)[0],)
         if self.choice.shot_layout(row.id, sock) and self.dialect_changed(f"request {row.id} has six ints"):
             row = self.dialect[row.id]

@@ -286,11 +286,11 @@ SCIENCE_BIRDS_DRAG = table(
 )
 
 
-def mode_byte_follows(sock: socket.socket) -> bool:
-    """Whether a Science Birds mode byte (0 or 1) follows a connection's first configure at once,
-    which fixes the dialect (docs/protocol.md, section 2). A 2014 client sends nothing more before
-    the reply, so a byte there belongs to configure."""
-    if not select.select([sock], [], [], MODE_BYTE_WAIT)[0]:
+def mode_byte_follows(sock: socket.socket, wait: float = MODE_BYTE_WAIT) -> bool:
+    """Whether a Science Birds mode byte (0 or 1) follows a connection's first configure within
+    ``wait`` s, which fixes the dialect (docs/protocol.md, section 2). A 2014 client sends nothing
+    more before the reply, so a byte there belongs to configure."""
+    if not select.select([sock], [], [], wait)[0]:
         return False
     peek = sock.recv(1, socket.MSG_PEEK)
     return bool(peek) and peek[0] in (0, 1)

@@ -126,7 +126,8 @@ def _play_ours(run: Run, paths: list[Path], folder: Path) -> None:
         if run.competition
         else {"retries": int(run.level_seconds // MIN_SHOT_SECONDS), "level_seconds": run.level_seconds}
     )
-    with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, **serve) as server:
+    # our client sends no mode byte: its server need not wait 20 ms for one (docs/protocol.md, section 2)
+    with birds_server(paths, run.seed, folder, shot_noise=run.shot_noise, mode_byte_wait=0.0, **serve) as server:
         agent = DecisionLog(make_agent(run.bot.agent or run.bot.name, run.seed))
         play(agent, *server.server_address[:2], team=TEAM, log=None, clock=lambda: server.sim_seconds, **pace)
     for record in folder.glob("*.jsonl"):  # the one connection's: what the agent aimed at, for its HTML replay

@@ -143,3 +143,22 @@ def test_a_pinned_choice_does_not_follow():
     assert not auto.follow(99)
     with pytest.raises(ValueError):
         DialectChoice("science-birds-0.9")
+
+
+def test_the_first_configure_waits_for_a_mode_byte_as_long_as_configured(client):
+    # a 2014 configure (no mode byte) is answered once the wait is over, with no wait at once; a mode
+    # byte sent in the configure's own write is there all the same (docs/protocol.md, section 2)
+    wait = 0.5
+
+    def answered_in(c) -> float:
+        start = time.monotonic()
+        assert c.ask("01 000070d8", 3) == bytes([1, 0x7F, N])
+        c.close()
+        return time.monotonic() - start
+
+    assert answered_in(client(mode_byte_wait=wait)) >= wait
+    assert answered_in(client(mode_byte_wait=0.0)) < wait
+    c = client(mode_byte_wait=0.0)
+    c.ask("01 000070d8 01", 3)
+    assert c.ask("33 00000001", 1) == b"\x01" and c.u32("0e") == 1  # Science Birds: a u32 current level
+    c.close()
