@@ -208,9 +208,9 @@ def decode_configure(data: bytes) -> Configuration:
 
 
 def screenshot_reply(image: np.ndarray) -> bytes:
-    """``[w][h]`` then w*h*3 bytes RGB, row-major, origin top-left."""
+    """``[w][h]`` then w*h*3 bytes RGB, row-major, origin top-left (the pixels copied once)."""
     h, w, _ = image.shape
-    return i32(w, h) + np.ascontiguousarray(image, dtype=np.uint8).tobytes()
+    return b"".join((i32(w, h), np.ascontiguousarray(image, dtype=np.uint8).data))
 
 
 def decode_screenshot_header(data: bytes) -> tuple[int, int]:

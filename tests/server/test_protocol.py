@@ -246,6 +246,14 @@ def test_screenshot_reply_row_major_rgb():
     assert pixels[9:12] == hx("112233")  # (x=0, y=1) at offset 3w
 
 
+def test_screenshot_reply_of_a_mirrored_view():
+    # a view of the pixels (here mirrored left-right) is sent in its own row-major order
+    image = np.arange(18, dtype=np.uint8).reshape(2, 3, 3)  # pixel (x, y) is 3 (3y + x) .. 3 (3y + x) + 2
+    data = p.screenshot_reply(image[:, ::-1])
+    assert data[:8] == hx("00000003 00000002")
+    assert data[8:] == bytes([6, 7, 8, 3, 4, 5, 0, 1, 2, 15, 16, 17, 12, 13, 14, 9, 10, 11])
+
+
 def test_decode_screenshot():
     data = hx(SCREEN_3x2)
     assert p.decode_screenshot_header(data[:8]) == (3, 2)
