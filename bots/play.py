@@ -275,7 +275,8 @@ class _Player:
 
 
 class StartScenes:
-    """The scenes of the attempts' first screenshots, by the frame's sha256, the last ``size``
+    """The scenes of the attempts' first screenshots, by the frame's SHA-1 (a cache key, twice as
+    fast as SHA-256 on a 1.2 MB frame; no adversary picks the pixels), the last ``size``
     distinct ones: a level's starting picture comes again at every restart and in every run of a
     tournament, and segmenting is a function of the pixels alone. Thread-safe."""
 
@@ -287,7 +288,7 @@ class StartScenes:
     def scene(self, frame: np.ndarray) -> Scene:
         """``vision.segment(frame)``, or the scene it gave for the same pixels before."""
         pixels = np.ascontiguousarray(frame)
-        digest = hashlib.sha256(f"{pixels.shape} {pixels.dtype.str}".encode())
+        digest = hashlib.sha1(f"{pixels.shape} {pixels.dtype.str}".encode(), usedforsecurity=False)
         digest.update(pixels.data)
         key = digest.digest()
         with self._lock:
