@@ -5,7 +5,8 @@ After configure the client checks that the server is an Angry Birds one
 requested level: load it, then shot after shot: screenshot, ``vision.segment`` (an attempt's
 first screenshot is most often a picture seen before: :class:`StartScenes` keeps its scene),
 ``agent.act``, a safe shot, then the game state and the level's score (message 65), told
-to the agent as an :class:`Outcome` (reward = the score gained). WON: the next level.
+to the agent as an :class:`Outcome` (reward = the score gained). As the 2014 naive agent, an
+attempt begins with its screenshot, the state asked after each shot and each fruitless screenshot. WON: the next level.
 LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
 is won, with such a cap). The agent never stalls: a screenshot without a sling (a bird
 still in flight, a zoom), a shot the agent declines (``act`` returns None) or the server
@@ -228,7 +229,7 @@ class _Player:
         the final state and score."""
         client, agent, say = self.client, self.agent, self.say
         shots, score, fruitless = 0, 0, 0
-        state = client.state()
+        state = GameState.PLAYING  # just loaded: the first screenshot tells, as the 2014 agent's does
         while shots < MAX_SHOTS and not spent():
             if state in (GameState.WON, GameState.LOST):
                 return state, client.level_score()

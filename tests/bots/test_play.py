@@ -138,8 +138,8 @@ def test_levels_the_server_does_not_have_are_an_error(start):
 
 
 def test_the_play_loop_asks_the_state_and_the_score_once_a_shot(start, tmp_path, caplog):
-    """Per shot: screenshot, shot, state, score; per attempt one state before its first shot, and
-    no score again when the shot's own state and score have ended the attempt."""
+    """Per shot: screenshot, shot, state, score; an attempt begins with its screenshot (no state
+    before its first shot), and no score again when the shot's own state and score have ended it."""
     caplog.set_level(logging.DEBUG, logger="arena.server")
     server, host, port = start([out_of_reach_level(tmp_path)])
     (result,) = play(NaiveAgent(seed=1), host, port, TEAM, [1], retries=2, log=None)
@@ -150,7 +150,7 @@ def test_the_play_loop_asks_the_state_and_the_score_once_a_shot(start, tmp_path,
         if " request " in m
     )
     assert (asked["screenshot"], asked["drag_shot"], asked["level_score"]) == (9, 9, 9)
-    assert asked["state"] == 9 + 3 and asked["restart_level"] == 2
+    assert asked["state"] == 9 and asked["restart_level"] == 2
 
 
 def test_start_scenes_segment_a_picture_once_and_keep_the_last_few(tmp_path):
