@@ -5,7 +5,10 @@ An agent sees only what an AIBIRDS competitor sees: the screenshot (and the Scen
 vision makes of it), the level number and the score the server reports. It never sees
 the simulator. The driver (``bots.play``) asks :meth:`Agent.act` for a shot, plays it
 through the socket in safe mode, and tells the agent the outcome with
-:meth:`Agent.observe`; :meth:`Agent.level_started` marks a new attempt at a level.
+:meth:`Agent.observe`; :meth:`Agent.level_started` marks a new attempt at a level. An agent
+that reads only some parts of the Scene may say which in a ``looks_at`` attribute (a subset of
+``vision.segmentation.PARTS``): the driver's vision then looks for only those (and the sling
+and the birds, always); without one, for everything.
 
 >>> class Lazy:
 ...     name = "lazy"
@@ -30,8 +33,9 @@ from arena.vision.scene import Point, Scene
 
 @dataclass(frozen=True)
 class Observation:
-    """What the agent sees before a shot: the screenshot, our vision's Scene of it, the
-    level (1-based) and how many shots this attempt at the level has taken."""
+    """What the agent sees before a shot: the screenshot, our vision's Scene of it (at least the
+    parts the agent ``looks_at``), the level (1-based) and how many shots this attempt at the
+    level has taken."""
 
     frame: np.ndarray
     scene: Scene

@@ -2,8 +2,9 @@
 
 After configure the client checks that the server is an Angry Birds one
 (:meth:`BirdsClient.check_game`; a Ms. Pac-Man server raises WrongGame at once). For each
-requested level: load it, then shot after shot: screenshot, ``vision.segment`` (an attempt's
-first screenshot is most often a picture seen before: :class:`StartScenes` keeps its scene),
+requested level: load it, then shot after shot: screenshot, ``vision.segment`` of the parts the
+agent ``looks_at`` (an attempt's first screenshot is most often a picture seen before:
+:class:`StartScenes` keeps its whole scene),
 ``agent.act``, a safe shot, then the game state and the level's score (message 65), told
 to the agent as an :class:`Outcome` (reward = the score gained). As the 2014 naive agent, an
 attempt begins with its screenshot, the state asked after each shot and each fruitless screenshot. WON: the next level.
@@ -46,8 +47,8 @@ import numpy as np
 from arena.bots.agent import Agent, Observation, Outcome
 from arena.bots.client import TEAM, BirdsClient, ConnectionClosed, GameState, ServerTimeout, TimeUp
 from arena.bots.selection import LevelSelection
-from arena.vision import segment
 from arena.vision.scene import Scene
+from arena.vision.segmentation import PARTS, segment
 
 RETRIES = 3  # restarts after a loss (docs/agents.md, section 2: up to 3)
 PATIENCE = 5  # fruitless screenshots before the level restarts
@@ -166,6 +167,11 @@ class _Player:
     say: Callable[[str], None]
     first: tuple[np.ndarray, Scene] | None = None  # the last attempt's first screenshot and its scene
 
+    @property
+    def looks_at(self) -> frozenset[str]:
+        """The parts of a scene the agent reads (bots/agent.py): everything unless it says."""
+        return frozenset(getattr(self.agent, "looks_at", PARTS))
+
     def see_first(self, frame: np.ndarray) -> Scene:
         """The scene of an attempt's first screenshot: the last attempt's if the pixels are the same
         (a restart), else :data:`STARTS`'."""
@@ -239,7 +245,7 @@ class _Player:
                 shots, score = 0, 0
             frame = client.screenshot()
             seen = time.perf_counter()
-            scene = self.see_first(frame) if shots == 0 else segment(frame)
+            scene = self.see_first(frame) if shots == 0 else segment(frame, self.looks_at)
             vision_done = time.perf_counter()
             decision = agent.act(Observation(frame, scene, result.level, shots)) if scene.sling else None
             if decision is not None:

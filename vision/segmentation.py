@@ -17,6 +17,11 @@ The pipeline (each step a small function below):
 6. birds: the one on the reference point is on the sling, those left of the post are
    the queue, the rest are in flight; trajectory dots are the small light-grey blobs.
 
+The sling and the birds are always looked for; the other :data:`PARTS` only if asked
+(``segment(frame, parts)``): an agent that reads the pigs alone, as the 2014 naive agent's
+vision finds only the sling, the pigs and the bird on the sling, is spared the rest. A part
+not asked for is empty in the scene; the parts asked for are what the whole scene has.
+
 A perturbed frame also has colour mixtures that look like some class (a JPEG halo
 around a red bird is ice-coloured): there regions must be solid, outlined where the
 class is outlined, and of a size the zoom allows.
@@ -29,7 +34,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Set
 from dataclasses import dataclass, field
 
 import cv2
@@ -60,14 +65,19 @@ DARK_CLOSE = 3
 WINDOW = 32  # px around the object pixels the finders work in: more than any closing reaches
 ICE_AROUND = 0.3  # a perturbed blue bird with more of its ring ice than this is blurred ice outlines
 _LUMA = np.array([0.299, 0.587, 0.114]) @ C.COLOURS.T  # luma of every class colour
+#: What a scene holds besides the sling and the birds, each found only if asked for.
+PARTS = frozenset({"pigs", "blocks", "tnt", "hills", "ground", "trajectory"})
 
 
-def segment(screenshot: np.ndarray) -> Scene:
-    """The :class:`Scene` of a screenshot ((h, w, 3) uint8 RGB, normally 480 x 840).
+def segment(screenshot: np.ndarray, parts: Set[str] = PARTS) -> Scene:
+    """The :class:`Scene` of a screenshot ((h, w, 3) uint8 RGB, normally 480 x 840): its sling,
+    its birds and the ``parts`` of :data:`PARTS` (the others empty).
 
     >>> segment(np.zeros((480, 840, 3), np.uint8)).reason
     'no sky: not a screenshot of the arena renderer'
     """
+    if not parts <= PARTS:
+        raise ValueError(f"no such parts of a scene: {sorted(parts - PARTS)} (parts: {sorted(PARTS)})")
     start = time.perf_counter()
     img, reason = _check(screenshot)
     if img is None:
@@ -88,21 +98,22 @@ def segment(screenshot: np.ndarray) -> Scene:
     sling = find_sling(labels, img, refine=not photo.clean)
     f = _Frame(labels, photo.clean, img, zoom(sling), bounding_box((labels > C.GROUND).view(np.uint8), WINDOW))
     birds = list(_birds(f))
-    objects = [*_blocks(f), *_pigs(f), *_tnt(f)]
+    found = (("blocks", _blocks), ("pigs", _pigs), ("tnt", _tnt))
+    objects = [o for part, finder in found if part in parts for o in finder(f)]
     if not photo.clean:  # colour mixtures inside a bird (JPEG) are not objects behind it
         objects = [o for o in objects if not any(math.dist(o.centre, b.centre) < b.radius for b in birds)]
     objects.sort(key=lambda o: (o.centre[0], o.centre[1]))
     sling_bird, queue, flying = assign_birds(birds, sling)
-    ground = _ground(labels, None if photo.clean else img)
+    ground = _ground(labels, None if photo.clean else img) if "ground" in parts else None
     return Scene(
         sling,
         ground,
-        tuple(_terrain(f)),
+        tuple(_terrain(f)) if "hills" in parts else (),
         tuple(objects),
         sling_bird,
         queue,
         flying,
-        tuple(_trajectory(f)),
+        tuple(_trajectory(f)) if "trajectory" in parts else (),
         "" if sling else "no sling found",
         seconds=time.perf_counter() - start,
     )

@@ -7,6 +7,7 @@ import logging
 import time
 from collections import Counter
 
+import numpy as np
 import pytest
 
 from arena.bots.naive import NaiveAgent
@@ -15,6 +16,7 @@ from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS, World, from_dict, load_bundled, save, to_dict
 from arena.sim.birds.render import screenshot
 from arena.vision import segment
+from arena.vision.segmentation import PARTS
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 TEAM = 28888
@@ -106,6 +108,37 @@ def test_the_naive_agent_never_stalls_on_a_level_whose_pigs_are_out_of_reach(sta
     shots = shots_recorded(records)
     assert len(shots) == 9 and all(s["accepted"] and s["dx"] < 0 for s in shots)
     assert all("farthest reachable point towards the pigs" in line for line in lines if " shot " in line)
+
+
+class Shown(NaiveAgent):
+    """The naive agent looking at ``looks_at``, keeping what it was shown and the shots it chose."""
+
+    def __init__(self, looks_at):
+        super().__init__(seed=1)
+        self.looks_at, self.shown, self.shots = looks_at, [], []
+
+    def act(self, observation):
+        decision = super().act(observation)
+        self.shown.append(observation)
+        self.shots.append(decision.shot)
+        return decision
+
+
+def test_after_the_first_screenshot_vision_looks_for_what_the_agent_reads(start, tmp_path):
+    """The first screenshot's whole scene is kept (:class:`StartScenes`); later ones are looked at
+    for the naive agent's parts alone, the stone block left out, and it shoots the same shots."""
+    path = out_of_reach_level(tmp_path)
+    agents = {}
+    for parts in (PARTS, NaiveAgent.looks_at):
+        server, host, port = start([path])
+        agents[parts] = Shown(parts)
+        play(agents[parts], host, port, TEAM, [1], retries=0, log=None)
+    everything, naive = agents[PARTS], agents[NaiveAgent.looks_at]
+    assert [o.shots for o in naive.shown] == [0, 1, 2] and naive.shots == everything.shots
+    for whole, seen in zip(everything.shown, naive.shown):
+        assert whole.scene == segment(whole.frame) and np.array_equal(seen.frame, whole.frame)
+        assert seen.scene == (whole.scene if seen.shots == 0 else segment(seen.frame, NaiveAgent.looks_at))
+    assert len(naive.shown[0].scene.blocks) == 1 and all(not o.scene.blocks for o in naive.shown[1:])
 
 
 def test_an_agent_without_a_shot_restarts_the_level_then_moves_on(start):

@@ -43,6 +43,18 @@ def test_counts_and_materials(catalogue_scene):
     assert scene.reason == "" and not scene.empty
 
 
+def test_the_parts_not_asked_for_are_left_empty(catalogue_scene):
+    lvl, objs, whole = catalogue_scene
+    image = frame(objs, lvl, waiting=("yellow", "blue", "red"))
+    pigs = segment(image, {"pigs"})
+    assert len(pigs.objects) == len(PIGS) and pigs.objects == whole.pigs  # the same pigs, and nothing else
+    assert (pigs.hills, pigs.trajectory, pigs.ground) == ((), (), None)
+    assert (pigs.sling, pigs.birds) == (whole.sling, whole.birds)  # the sling and the birds always
+    assert segment(image, {"blocks", "tnt"}).objects == tuple(o for o in whole.objects if o.type is not ABType.PIG)
+    with pytest.raises(ValueError, match="'walls'"):
+        segment(image, {"pigs", "walls"})
+
+
 def _nearest(scene, x, y):
     return min(scene.objects, key=lambda o: math.dist(o.centre, (x, y)))
 
