@@ -9,6 +9,7 @@ fills), so masks are first cut where two pixels touch only at a corner
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import cv2
@@ -32,13 +33,39 @@ class Region:
 
 
 def mask_of(labels: np.ndarray, classes: tuple[int, ...]) -> np.ndarray:
-    """uint8 0/1 mask of the pixels of any of ``classes`` (one comparison a class: the
-    label image is segmented by class, never by colour)."""
-    mask = np.equal(labels, classes[0])
-    step = np.empty_like(mask)
-    for k in classes[1:]:
-        np.logical_or(mask, np.equal(labels, k, out=step), out=mask)
+    """uint8 0/1 mask of the pixels of any of ``classes`` (the label image is segmented by
+    class, never by colour): one comparison a class, or for a uint8 image one a run of
+    consecutive classes (``lo <= k <= hi`` is ``(k - lo) mod 256 <= hi - lo``)."""
+    runs = class_runs(classes) if labels.dtype == np.uint8 else tuple((k, k) for k in classes)
+    mask = step = shifted = None
+    for lo, hi in runs:
+        if lo == hi:
+            step = np.equal(labels, lo, out=step)
+        else:
+            shifted = np.subtract(labels, np.uint8(lo), out=shifted)
+            step = np.less_equal(shifted, np.uint8(hi - lo), out=step)
+        if mask is None:
+            mask, step = step, None
+        else:
+            np.logical_or(mask, step, out=mask)
+    assert mask is not None, "a mask of no class"
     return mask.view(np.uint8)
+
+
+@functools.cache
+def class_runs(classes: tuple[int, ...]) -> tuple[tuple[int, int], ...]:
+    """The classes as runs of consecutive labels, ``(lo, hi)`` inclusive.
+
+    >>> class_runs((22, 23, 24, 25, 21, 27, 28, 29))
+    ((21, 25), (27, 29))
+    """
+    runs: list[list[int]] = []
+    for k in sorted(set(classes)):
+        if runs and runs[-1][1] == k - 1:
+            runs[-1][1] = k
+        else:
+            runs.append([k, k])
+    return tuple((lo, hi) for lo, hi in runs)
 
 
 def bounding_box(mask: np.ndarray, margin: int = 1) -> tuple[slice, slice] | None:
