@@ -331,9 +331,12 @@ def assign_birds(
 
 def _trajectory(f: _Frame) -> Iterator[tuple[float, float]]:
     """Centres of the trajectory dots: light-grey blobs (a core and its lighter rim) of at
-    most 6 x 6 px (docs/vision.md, section 3)."""
-    dots = mask_of(f.labels, (C.TRAJECTORY, C.TRAJECTORY_RIM))
-    contours, _ = cv2.findContours(dots, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    most 6 x 6 px (docs/vision.md, section 3), looked for in the window of the object pixels."""
+    if f.box is None:  # no pixel but sky and ground
+        return
+    dots = mask_of(f.labels[f.box], (C.TRAJECTORY, C.TRAJECTORY_RIM))
+    offset = (f.box[1].start or 0, f.box[0].start or 0)
+    contours, _ = cv2.findContours(dots, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=offset)
     found = []
     for c in contours:
         x, y, w, h = cv2.boundingRect(c)
