@@ -11,6 +11,9 @@ play through the socket (training, benchmarks, tournaments).
 
 from __future__ import annotations
 
+import selectors
+import socket
+import socketserver
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -18,8 +21,6 @@ from pathlib import Path
 
 from arena.server.birds import BirdsServer, ServerConfig
 from arena.server.dialects import MODE_BYTE_WAIT
-
-POLL = 0.01  # s: how often the serving thread looks for the shutdown (a run's end waits half of it)
 
 
 @contextmanager
@@ -49,12 +50,27 @@ def birds_server(
             mode_byte_wait=mode_byte_wait,
         )
     )
-    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": POLL}, daemon=True).start()
+    stop, stopper = socket.socketpair()
+    serving = threading.Thread(target=serve_until, args=(server, stop), daemon=True)
+    serving.start()
     try:
         yield server
     finally:
-        server.shutdown()
+        stopper.send(b"\0")
+        serving.join()
         server.server_close()
+        stop.close()
+        stopper.close()
+
+
+def serve_until(server: socketserver.BaseServer, stop: socket.socket) -> None:
+    """Accept ``server``'s connections until ``stop`` is readable: ``serve_forever``, but stopped at
+    once (``serve_forever`` looks for its shutdown only every so often: a run's end waited for it)."""
+    with selectors.DefaultSelector() as selector:
+        selector.register(server, selectors.EVENT_READ)
+        selector.register(stop, selectors.EVENT_READ)
+        while not any(key.fileobj is stop for key, _ in selector.select()):
+            server.handle_request()  # the connection waiting: accepted, served in a thread of its own
 
 
 @contextmanager
