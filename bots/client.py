@@ -169,8 +169,7 @@ class BirdsClient:
         return None if self.timeout is None else time.monotonic() + self.timeout
 
     def _read_exactly(self, n: int, what: str = "reply", deadline: float | None = None) -> bytearray:
-        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline; writable,
-        so a screenshot's pixels become an array without a copy."""
+        """Exactly n bytes (loops on recv_into), within the timeout or by the deadline."""
         buf = bytearray(n)
         self._fill(memoryview(buf), what, self._deadline() if deadline is None else deadline)
         return buf
@@ -227,8 +226,9 @@ class BirdsClient:
     def _image(self, header: bytes, what: str) -> np.ndarray:
         """The pixels after a screenshot's ``[w][h]`` header, as (h, w, 3) uint8 RGB."""
         w, h = p.decode_screenshot_header(header)
-        pixels = self._read_exactly(w * h * 3, what, self.last_deadline)
-        return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3)  # writable, no copy
+        pixels = np.empty((h, w, 3), np.uint8)  # received into as it is: not zeroed first, never copied
+        self._fill(memoryview(pixels.reshape(-1)), what, self.last_deadline)
+        return pixels
 
     def state(self) -> GameState:
         return p.decode_state(self._simple(Msg.GET_STATE, 1))
