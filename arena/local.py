@@ -63,7 +63,7 @@ def birds_server(
         stopper.close()
 
 
-def serve_until(server: socketserver.BaseServer, stop: socket.socket) -> None:
+def serve_until(server: socketserver.TCPServer, stop: socket.socket) -> None:
     """Accept ``server``'s connections until ``stop`` is readable: ``serve_forever``, but stopped at
     once (``serve_forever`` looks for its shutdown only every so often: a run's end waited for it)."""
     with selectors.DefaultSelector() as selector:

@@ -227,7 +227,7 @@ class BirdsClient:
         """The pixels after a screenshot's ``[w][h]`` header, as (h, w, 3) uint8 RGB."""
         w, h = p.decode_screenshot_header(header)
         pixels = np.empty((h, w, 3), np.uint8)  # received into as it is: not zeroed first, never copied
-        self._fill(memoryview(pixels.reshape(-1)), what, self.last_deadline)
+        self._fill(pixels.reshape(-1).data, what, self.last_deadline)
         return pixels
 
     def state(self) -> GameState:
