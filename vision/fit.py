@@ -164,6 +164,17 @@ def fill_ratios(contour: np.ndarray, rect_only: bool = False) -> tuple[float, fl
     rect = a / max(w * h, 1e-9)
     if rect_only:
         return rect, 0.0, 0.0
-    _, r = cv2.minEnclosingCircle(hull)
     tri_area, _ = cv2.minEnclosingTriangle(hull.astype(np.float32))
-    return rect, a / max(math.pi * r * r, 1e-9), a / max(float(tri_area), 1e-9)
+    return rect, _circle_fill(hull, a), a / max(float(tri_area), 1e-9)
+
+
+def circle_fill(contour: np.ndarray) -> float:
+    """The enclosing-circle ratio of :func:`fill_ratios` alone (about 1 for a disc, 2/pi for a square)."""
+    hull = cv2.convexHull(contour)
+    a = float(cv2.contourArea(hull))
+    return _circle_fill(hull, a) if a > 0 else 0.0
+
+
+def _circle_fill(hull: np.ndarray, area: float) -> float:
+    _, r = cv2.minEnclosingCircle(hull)
+    return area / max(math.pi * r * r, 1e-9)

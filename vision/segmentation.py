@@ -42,7 +42,7 @@ import numpy as np
 
 from arena.vision import colours as C
 from arena.vision import palette
-from arena.vision.fit import fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
+from arena.vision.fit import circle_fill, fill_ratios, fit_circle, fit_polygon, fit_rect, pixel_area
 from arena.vision.regions import Region, bounding_box, find_regions, mask_of, ring, ring_luma, solid
 from arena.vision.scene import BIRD_TYPES, MATERIAL_TYPES, ABType, Scene, SceneObject, Shape, Sling
 from arena.vision.sling import find_sling
@@ -286,7 +286,7 @@ def _birds(f: _Frame) -> Iterator[SceneObject]:
         for r in find_regions(f.labels, (*bodies, *features), blue_area, body=bodies, close=close, within=f.box):
             if r.cls != C.BLUE and r.area < min_area:
                 continue
-            if fill_ratios(r.contour)[1] < 0.4:  # the post may hide half of the sling bird
+            if circle_fill(r.contour) < 0.4:  # the post may hide half of the sling bird
                 continue
             if not f.clean and (r.hole > 0.3 * r.area or not solid(r, 2.5, 0.8)):
                 continue
