@@ -8,7 +8,9 @@ through the socket in safe mode, and tells the agent the outcome with
 :meth:`Agent.observe`; :meth:`Agent.level_started` marks a new attempt at a level. An agent
 that reads only some parts of the Scene may say which in a ``looks_at`` attribute (a subset of
 ``vision.segmentation.PARTS``): the driver's vision then looks for only those (and the sling
-and the birds, always); without one, for everything.
+and the birds, always); without one, for everything. An agent whose :meth:`Agent.observe` does
+nothing may say so with ``observes = False``: the driver then tells it no outcome (and need not
+ask the score of a shot that leaves the level in play).
 
 >>> class Lazy:
 ...     name = "lazy"

@@ -48,6 +48,7 @@ class NaiveAgent:
     for the 2014 release points)."""
 
     name = "naive"
+    observes = False  # it learns nothing from a shot's score (observe below)
     looks_at = frozenset({"pigs", "trajectory"})  # with the sling and its bird, all the 2014 agent's vision finds
 
     def __init__(self, seed: int | None = 0, planner: TrajectoryPlanner | None = None):

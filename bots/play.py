@@ -2,23 +2,24 @@
 
 After configure the client checks that the server is an Angry Birds one
 (:meth:`BirdsClient.check_game`; a Ms. Pac-Man server raises WrongGame at once). For each
-requested level: load it, then shot after shot: screenshot, ``vision.segment`` of the parts the
-agent ``looks_at`` (an attempt's first screenshot is most often a picture seen before:
-:class:`StartScenes` keeps its whole scene),
-``agent.act``, a safe shot, then the game state and the level's score (message 65), told
-to the agent as an :class:`Outcome` (reward = the score gained). As the 2014 naive agent, an
-attempt begins with its screenshot, the state asked after each shot and each fruitless screenshot. WON: the next level.
-LOST: restart, at most ``retries`` times (AngryBER's training stays on a level until it
-is won, with such a cap). The agent never stalls: a screenshot without a sling (a bird
-still in flight, a zoom), a shot the agent declines (``act`` returns None) or the server
-rejects is retried, ``wait`` s apart, until ``patience`` screenshots in a row gave no shot;
-then the attempt counts as lost and the level restarts. An attempt also ends after
-``MAX_SHOTS`` shots, so every level ends after at most ``retries + 1`` attempts of bounded
-length; with a ``shot_budget`` (a competition's time per level, counted in shots) the
-level also ends once that many shots are spent, and with a ``clock`` (seconds of play so
-far, e.g. the simulated time the server has played) and ``level_seconds``, once that much
-of the clock has passed on the level. Play stops cleanly when the server says the time is
-up or closes the connection.
+requested level: load it, then shot after shot: screenshot, ``vision.segment`` of the parts
+the agent ``looks_at`` (an attempt's first screenshot is most often a picture seen before:
+:class:`StartScenes` keeps its whole scene), ``agent.act``, a safe shot, then the game state
+and the level's score (message 65), told to the agent as an :class:`Outcome` (reward = the
+score gained; an agent that ``observes`` nothing is told nothing, and the score of a shot
+that leaves the level in play is then asked only for the log). As the 2014 naive agent's,
+an attempt begins with its screenshot, the state asked after each shot and each fruitless
+screenshot. WON: the next level. LOST: restart, at most ``retries`` times (AngryBER's
+training stays on a level until it is won, with such a cap). The agent never stalls: a
+screenshot without a sling (a bird still in flight, a zoom), a shot the agent declines
+(``act`` returns None) or the server rejects is retried, ``wait`` s apart, until
+``patience`` screenshots in a row gave no shot; then the attempt counts as lost and the
+level restarts. An attempt also ends after ``MAX_SHOTS`` shots, so every level ends after
+at most ``retries + 1`` attempts of bounded length; with a ``shot_budget`` (a competition's
+time per level, counted in shots) the level also ends once that many shots are spent, and
+with a ``clock`` (seconds of play so far, e.g. the simulated time the server has played)
+and ``level_seconds``, once that much of the clock has passed on the level. Play stops
+cleanly when the server says the time is up or closes the connection.
 
 **A competition round** (``round_seconds`` and a ``clock``): the agent has that much of the
 clock for all the levels together and plays them in the order a level-selection strategy
@@ -111,7 +112,7 @@ def play(
         client.connect()
     except OSError as e:
         raise OSError(f"cannot reach the server at {host}:{port}: {e}") from e
-    player = _Player(client, agent, patience, wait, say)
+    player = _Player(client, agent, patience, wait, say, logs=log is not None)
     with client:
         try:
             config = client.configure(team)
@@ -158,14 +159,20 @@ def _budget(
 @dataclass
 class _Player:
     """An agent at a server: how long it waits for a shot (``patience`` screenshots ``wait`` s
-    apart) and where its lines go (``say``)."""
+    apart) and where its lines go (``say``; ``logs``: somewhere)."""
 
     client: BirdsClient
     agent: Agent
     patience: int
     wait: float
     say: Callable[[str], None]
+    logs: bool = True
     first: tuple[np.ndarray, Scene] | None = None  # the last attempt's first screenshot and its scene
+
+    @property
+    def observes(self) -> bool:
+        """Whether the agent is told the outcome of its shots (bots/agent.py): unless it says not."""
+        return bool(getattr(self.agent, "observes", True))
 
     @property
     def looks_at(self) -> frozenset[str]:
@@ -257,15 +264,18 @@ class _Player:
                     result.decision_ms.append((sent - seen) * 1000)
                     result.vision_ms.append((vision_done - seen) * 1000)
                     state = client.state()
-                    new_score = client.level_score()  # asked after the state: final if that is WON or LOST
-                    agent.observe(Outcome(new_score - score, state, new_score))
-                    say(
-                        f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
-                        f"+{new_score - score} = {new_score}, {state.name} "
-                        f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
-                    )
-                    score = new_score
-                    if state in (GameState.WON, GameState.LOST):
+                    ended = state in (GameState.WON, GameState.LOST)
+                    if ended or self.observes or self.logs:  # no one reads the score of a shot that played on
+                        new_score = client.level_score()  # asked after the state: final if that is WON or LOST
+                        if self.observes:
+                            agent.observe(Outcome(new_score - score, state, new_score))
+                        say(
+                            f"level {result.level} attempt {result.attempts} shot {shots}: {decision.note} -> "
+                            f"+{new_score - score} = {new_score}, {state.name} "
+                            f"({result.decision_ms[-1]:.0f} ms, vision {result.vision_ms[-1]:.0f} ms)"
+                        )
+                        score = new_score
+                    if ended:
                         return state, score
                     continue
             fruitless += 1

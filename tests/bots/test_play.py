@@ -170,20 +170,38 @@ def test_levels_the_server_does_not_have_are_an_error(start):
         play(NaiveAgent(), host, port, TEAM, [1, 3], log=None)
 
 
-def test_the_play_loop_asks_the_state_and_the_score_once_a_shot(start, tmp_path, caplog):
-    """Per shot: screenshot, shot, state, score; an attempt begins with its screenshot (no state
-    before its first shot), and no score again when the shot's own state and score have ended it."""
+class Observing(NaiveAgent):
+    """The naive agent, told every outcome."""
+
+    observes = True
+
+    def __init__(self, seed):
+        super().__init__(seed)
+        self.outcomes = []
+
+    def observe(self, outcome):
+        self.outcomes.append(outcome)
+
+
+@pytest.mark.parametrize("observing", [True, False])
+def test_the_play_loop_asks_the_state_once_a_shot_and_the_score_if_anyone_reads_it(start, caplog, tmp_path, observing):
+    """Per shot: screenshot, shot, state, and the score if the attempt ended or the agent observes
+    (the naive agent does not); an attempt begins with its screenshot (no state before its first
+    shot), and no score again when the shot's own state and score have ended it."""
     caplog.set_level(logging.DEBUG, logger="arena.server")
     server, host, port = start([out_of_reach_level(tmp_path)])
-    (result,) = play(NaiveAgent(seed=1), host, port, TEAM, [1], retries=2, log=None)
-    assert (result.attempts, result.shots, result.won) == (3, 9, False)
+    agent = Observing(seed=1) if observing else NaiveAgent(seed=1)
+    (result,) = play(agent, host, port, TEAM, [1], retries=2, log=None)
+    assert (result.attempts, result.shots, result.won) == (3, 9, False)  # 3 attempts of 3 birds, each lost
     asked = Counter(
         m.split(" request ")[1].split()[1].split("(")[0]
         for m in (r.getMessage() for r in caplog.records)
         if " request " in m
     )
-    assert (asked["screenshot"], asked["drag_shot"], asked["level_score"]) == (9, 9, 9)
-    assert asked["state"] == 9 and asked["restart_level"] == 2
+    assert (asked["screenshot"], asked["drag_shot"], asked["state"], asked["restart_level"]) == (9, 9, 9, 2)
+    assert asked["level_score"] == (9 if observing else 3)  # every shot's, or the 3 that lost an attempt
+    if observing:
+        assert [o.state.name for o in agent.outcomes] == ["PLAYING", "PLAYING", "LOST"] * 3
 
 
 def test_start_scenes_segment_a_picture_once_and_keep_the_last_few(tmp_path):
