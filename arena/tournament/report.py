@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from arena.charts import bar_chart, box_plot, figure, grouped_bars, legend, save
-from arena.sim.birds import load_any
+from arena.server.game import level_file
 
 COLUMNS = (
     "pack",
@@ -173,7 +173,7 @@ def summarise(lines: list[dict], bots: list[str], levels: dict[str, list[Path]],
     rows = []
     for pack, paths in levels.items():
         for number, path in enumerate(paths, 1):
-            stars = load_any(path).stars
+            stars = level_file(path).level.stars  # read once a process, as the runs' servers read it
             three = stars[2] if len(stars) >= 3 else None
             rows += [
                 LevelStats.of(pack, number, path.stem, three, bot, by[(pack, number, bot)])
