@@ -11,14 +11,16 @@ play through the socket (training, benchmarks, tournaments).
 
 from __future__ import annotations
 
+import selectors
+import socket
+import socketserver
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 from arena.server.birds import BirdsServer, ServerConfig
-
-POLL = 0.01  # s: how often the serving thread looks for the shutdown (a run's end waits half of it)
+from arena.server.dialects import MODE_BYTE_WAIT
 
 
 @contextmanager
@@ -29,10 +31,13 @@ def birds_server(
     port: int = 0,
     shot_noise: float = 0.0,
     play_seconds: float = 0.0,
+    mode_byte_wait: float = MODE_BYTE_WAIT,
 ) -> Iterator[BirdsServer]:
     """An Angry Birds server over ``levels`` (simulated time) serving on 127.0.0.1 while the
     block runs (``port`` 0: a free one; ``server_address`` has it); shut down after it.
-    ``play_seconds``: the round's time, counted in simulated seconds of shots (0: none)."""
+    ``play_seconds``: the round's time, counted in simulated seconds of shots (0: none);
+    ``mode_byte_wait``: how long a first configure waits for a Science Birds mode byte (0 for
+    our own client, which never sends one: docs/protocol.md, section 2)."""
     server = BirdsServer(
         ServerConfig(
             levels=list(levels),
@@ -42,14 +47,30 @@ def birds_server(
             record_dir=record_dir,
             shot_noise=shot_noise,
             play_seconds=play_seconds,
+            mode_byte_wait=mode_byte_wait,
         )
     )
-    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": POLL}, daemon=True).start()
+    stop, stopper = socket.socketpair()
+    serving = threading.Thread(target=serve_until, args=(server, stop), daemon=True)
+    serving.start()
     try:
         yield server
     finally:
-        server.shutdown()
+        stopper.send(b"\0")
+        serving.join()
         server.server_close()
+        stop.close()
+        stopper.close()
+
+
+def serve_until(server: socketserver.TCPServer, stop: socket.socket) -> None:
+    """Accept ``server``'s connections until ``stop`` is readable: ``serve_forever``, but stopped at
+    once (``serve_forever`` looks for its shutdown only every so often: a run's end waited for it)."""
+    with selectors.DefaultSelector() as selector:
+        selector.register(server, selectors.EVENT_READ)
+        selector.register(stop, selectors.EVENT_READ)
+        while not any(key.fileobj is stop for key, _ in selector.select()):
+            server.handle_request()  # the connection waiting: accepted, served in a thread of its own
 
 
 @contextmanager

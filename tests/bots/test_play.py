@@ -7,6 +7,7 @@ import logging
 import time
 from collections import Counter
 
+import numpy as np
 import pytest
 
 from arena.bots.naive import NaiveAgent
@@ -15,6 +16,7 @@ from arena.server.birds import BirdsServer, ServerConfig
 from arena.sim.birds import LEVELS, World, from_dict, load_bundled, save, to_dict
 from arena.sim.birds.render import screenshot
 from arena.vision import segment
+from arena.vision.segmentation import PARTS
 
 TUTORIAL = sorted((LEVELS / "tutorial").glob("*.json"))
 TEAM = 28888
@@ -108,6 +110,37 @@ def test_the_naive_agent_never_stalls_on_a_level_whose_pigs_are_out_of_reach(sta
     assert all("farthest reachable point towards the pigs" in line for line in lines if " shot " in line)
 
 
+class Shown(NaiveAgent):
+    """The naive agent looking at ``looks_at``, keeping what it was shown and the shots it chose."""
+
+    def __init__(self, looks_at):
+        super().__init__(seed=1)
+        self.looks_at, self.shown, self.shots = looks_at, [], []
+
+    def act(self, observation):
+        decision = super().act(observation)
+        self.shown.append(observation)
+        self.shots.append(decision.shot)
+        return decision
+
+
+def test_after_the_first_screenshot_vision_looks_for_what_the_agent_reads(start, tmp_path):
+    """The first screenshot's whole scene is kept (:class:`StartScenes`); later ones are looked at
+    for the naive agent's parts alone, the stone block left out, and it shoots the same shots."""
+    path = out_of_reach_level(tmp_path)
+    agents = {}
+    for parts in (PARTS, NaiveAgent.looks_at):
+        server, host, port = start([path])
+        agents[parts] = Shown(parts)
+        play(agents[parts], host, port, TEAM, [1], retries=0, log=None)
+    everything, naive = agents[PARTS], agents[NaiveAgent.looks_at]
+    assert [o.shots for o in naive.shown] == [0, 1, 2] and naive.shots == everything.shots
+    for whole, seen in zip(everything.shown, naive.shown):
+        assert whole.scene == segment(whole.frame) and np.array_equal(seen.frame, whole.frame)
+        assert seen.scene == (whole.scene if seen.shots == 0 else segment(seen.frame, NaiveAgent.looks_at))
+    assert len(naive.shown[0].scene.blocks) == 1 and all(not o.scene.blocks for o in naive.shown[1:])
+
+
 def test_an_agent_without_a_shot_restarts_the_level_then_moves_on(start):
     server, host, port = start(TUTORIAL[:2])
     agent = Idle()
@@ -137,20 +170,38 @@ def test_levels_the_server_does_not_have_are_an_error(start):
         play(NaiveAgent(), host, port, TEAM, [1, 3], log=None)
 
 
-def test_the_play_loop_asks_the_state_and_the_score_once_a_shot(start, tmp_path, caplog):
-    """Per shot: screenshot, shot, state, score; per attempt one state before its first shot, and
-    no score again when the shot's own state and score have ended the attempt."""
+class Observing(NaiveAgent):
+    """The naive agent, told every outcome."""
+
+    observes = True
+
+    def __init__(self, seed):
+        super().__init__(seed)
+        self.outcomes = []
+
+    def observe(self, outcome):
+        self.outcomes.append(outcome)
+
+
+@pytest.mark.parametrize("observing", [True, False])
+def test_the_play_loop_asks_the_state_once_a_shot_and_the_score_if_anyone_reads_it(start, caplog, tmp_path, observing):
+    """Per shot: screenshot, shot, state, and the score if the attempt ended or the agent observes
+    (the naive agent does not); an attempt begins with its screenshot (no state before its first
+    shot), and no score again when the shot's own state and score have ended it."""
     caplog.set_level(logging.DEBUG, logger="arena.server")
     server, host, port = start([out_of_reach_level(tmp_path)])
-    (result,) = play(NaiveAgent(seed=1), host, port, TEAM, [1], retries=2, log=None)
-    assert (result.attempts, result.shots, result.won) == (3, 9, False)
+    agent = Observing(seed=1) if observing else NaiveAgent(seed=1)
+    (result,) = play(agent, host, port, TEAM, [1], retries=2, log=None)
+    assert (result.attempts, result.shots, result.won) == (3, 9, False)  # 3 attempts of 3 birds, each lost
     asked = Counter(
         m.split(" request ")[1].split()[1].split("(")[0]
         for m in (r.getMessage() for r in caplog.records)
         if " request " in m
     )
-    assert (asked["screenshot"], asked["drag_shot"], asked["level_score"]) == (9, 9, 9)
-    assert asked["state"] == 9 + 3 and asked["restart_level"] == 2
+    assert (asked["screenshot"], asked["drag_shot"], asked["state"], asked["restart_level"]) == (9, 9, 9, 2)
+    assert asked["level_score"] == (9 if observing else 3)  # every shot's, or the 3 that lost an attempt
+    if observing:
+        assert [o.state.name for o in agent.outcomes] == ["PLAYING", "PLAYING", "LOST"] * 3
 
 
 def test_start_scenes_segment_a_picture_once_and_keep_the_last_few(tmp_path):
