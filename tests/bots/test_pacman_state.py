@@ -4,7 +4,18 @@ import numpy as np
 import pytest
 
 from arena.bots.pacman.graph import EAST, NORTH, SOUTH, WEST, maze_graph
-from arena.bots.pacman.state import TACTICS, Features, Ghost, View, features, safe_junctions, target, threatening
+from arena.bots.pacman.state import (
+    TACTICS,
+    Features,
+    Ghost,
+    View,
+    features,
+    safe_junctions,
+    target,
+    threat_directions,
+    threatening,
+)
+from arena.sim.pacman import bundled_mazes
 from tests.bots.pacman_positions import G, at, view
 
 
@@ -127,30 +138,34 @@ def test_trapped_between_two_ghosts():
     assert len(safe_junctions(v)) == 0
 
 
+def trapped_positions(maze: int, seed: int, tries: int, near: int, pellet: int, on_junction: bool = False):
+    """Random positions of three dangerous ghosts fewer than ``near`` steps from her (on a
+    junction, or anywhere) in which she is trapped and threatened: (view, features, s6-s9)."""
+    g = maze_graph(tuple(bundled_mazes()[maze].floor_rows))
+    rng = np.random.default_rng(seed)
+    pellets = np.full(g.n, pellet, np.uint8)
+    for _ in range(tries):
+        pac = int(rng.choice(g.junction_nodes)) if on_junction else int(rng.integers(g.n))
+        nodes = rng.choice(np.flatnonzero(g.dist[pac] < near), 3)
+        v = View(g, pac, WEST, tuple(Ghost(n, int(rng.integers(4)), 0) for n in nodes), pellets)
+        f = features(v)
+        threat = threat_directions(v, threatening(v))
+        if f.trapped and any(threat):
+            yield v, f, threat
+
+
 def test_trapped_she_never_heads_into_a_threat_while_another_way_is_open():
     """Brute force on the pink maze: in every trapped position with a threat, when some
     junction's shortest path does not start towards a threat, s5 does not point at one."""
-    from arena.bots.pacman.state import target, threat_directions
-    from arena.sim.pacman import bundled_mazes
-
-    g = maze_graph(tuple(bundled_mazes()[0].floor_rows))
-    rng = np.random.default_rng(5)
-    pellet = np.ones(g.n, np.uint8)
     checked = 0
-    for _ in range(3000):
-        pac = int(rng.integers(g.n))
-        nodes = rng.choice(np.flatnonzero(g.dist[pac] < 8), 3)  # three ghosts near her
-        v = View(g, pac, WEST, tuple(Ghost(n, int(rng.integers(4)), 0) for n in nodes), pellet)
-        f = features(v)
-        threat = threat_directions(v, threatening(v))
-        if not (f.trapped and any(threat)):
-            continue
+    for v, f, threat in trapped_positions(0, seed=5, tries=3000, near=8, pellet=1):
+        g, pac = v.graph, v.pac
         open_ways = {g.first_step(pac, int(j)) for j in g.junction_nodes if j != pac} - {
             k for k in range(4) if threat[k]
         }
         if open_ways:
             checked += 1
-            assert not threat[g.first_step(pac, target(v))], (g.tiles[pac], [g.tiles[n] for n in nodes])
+            assert not threat[g.first_step(pac, target(v))], (g.tiles[pac], [g.tiles[x.node] for x in v.ghosts])
     assert checked > 200
 
 
@@ -163,7 +178,6 @@ def test_state_index_packs_into_2048():
 
 def test_graph_matches_the_engine_on_every_bundled_maze():
     """Our BFS all-pairs table equals the engine's (scipy's Dijkstra), tunnels included."""
-    from arena.sim.pacman import bundled_mazes
     from arena.sim.pacman.graph import graph
 
     for maze in bundled_mazes():
@@ -203,22 +217,10 @@ def test_trapped_on_a_junction_she_follows_the_best_corridor_on():
     """Brute force on the orange maze: trapped on a junction with a threat, when a junction one
     corridor on is hers first (its corridor shorter than every dangerous ghost's way to it) and
     its way is not towards a threat, s5 starts along one of largest margin."""
-    from arena.bots.pacman.state import threat_directions
-    from arena.sim.pacman import bundled_mazes
-
-    g = maze_graph(tuple(bundled_mazes()[2].floor_rows))
-    rng = np.random.default_rng(3)
-    pellet = np.zeros(g.n, np.uint8)
     checked = 0
-    for _ in range(6000):
-        pac = int(rng.choice(g.junction_nodes))
-        nodes = rng.choice(np.flatnonzero(g.dist[pac] < 10), 3)
-        v = View(g, pac, WEST, tuple(Ghost(n, int(rng.integers(4)), 0) for n in nodes), pellet)
-        f = features(v)
-        threat = threat_directions(v, threatening(v))
-        if not (f.trapped and any(threat)):
-            continue
-        theirs = g.dist[nodes].min(0)
+    for v, f, threat in trapped_positions(2, seed=3, tries=6000, near=10, pellet=0, on_junction=True):
+        g, pac = v.graph, v.pac
+        theirs = g.dist[[x.node for x in v.ghosts]].min(0)
         links = g.links[int(np.searchsorted(g.junction_nodes, pac))]
         on = [(theirs[k] - n, g.first_step(pac, k)) for k, n in links if n < theirs[k]]
         on = [(m, way) for m, way in on if not threat[way]]
