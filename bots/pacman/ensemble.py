@@ -53,7 +53,7 @@ from arena.bots.modelfile import ModelFileError
 from arena.bots.pacman.agent import N_ACTIONS, RLPacman, RLPacmanConfig
 from arena.bots.pacman.contract import Decision, Observation, Outcome
 from arena.bots.pacman.forward import ModelRules, Sim
-from arena.bots.pacman.mcts import playout_value, ucb1
+from arena.bots.pacman.mcts import calm, playout_value, ucb1
 from arena.bots.pacman.state import N_STATES, THESIS, Tactic, View, features, tactic_named
 from arena.server.pacman_protocol import DEATH
 
@@ -175,16 +175,13 @@ class TacticEnsemble:
             sim.step(member.greedy(sim.view()))
         return playout_value(sim, food, d0, self.bandit.horizon)
 
-    def calm(self, view: View) -> bool:
-        """No ghost outside the lair is fewer than ``calm_distance`` steps away (and the setting is on)."""
-        d, near = view.graph.dist[view.pac], self.bandit.calm_distance
-        return near > 0 and all(g.node < 0 or d[g.node] >= near for g in view.ghosts)
-
     def move_choice(self, view: View) -> tuple[int, int]:
         """The per-move bandit (the module docstring): the member followed and its move."""
-        moves = [m.greedy(view) for m in self.members]
         bandit, k = self.bandit, len(self.members)
-        if len(set(moves)) == 1 or self.calm(view):
+        if calm(view, bandit.calm_distance):
+            return 0, self.members[0].greedy(view)
+        moves = [m.greedy(view) for m in self.members]
+        if len(set(moves)) == 1:
             return 0, moves[0]
         start = Sim(view, bandit.rules)
         food = np.flatnonzero(view.pellet).tolist()

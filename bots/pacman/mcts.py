@@ -119,6 +119,13 @@ def playout_value(sim: Sim, food: list[int], d0: int, horizon: int) -> float:
     return 0.5 + 0.3 * points + 0.2 * (1.0 - min(1.0, d / (d0 + horizon)))
 
 
+def calm(view: View, distance: int) -> bool:
+    """No ghost outside the lair is fewer than ``distance`` steps from her (never with ``distance`` 0):
+    nothing for a search to weigh but the food."""
+    d = view.graph.dist[view.pac]
+    return distance > 0 and all(g.node < 0 or d[g.node] >= distance for g in view.ghosts)
+
+
 def follow_corridor(sim: Sim, direction: int, ticks_left: int) -> int:
     """Step ``sim`` from her tile in ``direction`` along the corridor up to the next junction
     (or until ``ticks_left`` run out, she dies or the maze is clear); the ticks used."""
@@ -234,9 +241,8 @@ class MCTSPacman:
         self.table = table
 
     def calm(self, view: View) -> bool:
-        """No ghost outside the lair is fewer than ``calm_distance`` steps away (and the setting is on)."""
-        d, near = view.graph.dist[view.pac], self.config.calm_distance
-        return near > 0 and all(g.node < 0 or d[g.node] >= near for g in view.ghosts)
+        """No ghost outside the lair is fewer than ``calm_distance`` steps away (:func:`calm`)."""
+        return calm(view, self.config.calm_distance)
 
     def level_started(self, level: int) -> None:
         """Nothing to prepare: every move is a fresh search."""
@@ -258,4 +264,4 @@ class MCTSPacman:
         """Nothing to learn."""
 
 
-__all__ = ["ACTS", "MCTS", "MCTSConfig", "MCTSPacman", "Node", "follow_corridor", "playout_value", "ucb1"]
+__all__ = ["ACTS", "MCTS", "MCTSConfig", "MCTSPacman", "Node", "calm", "follow_corridor", "playout_value", "ucb1"]
