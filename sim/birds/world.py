@@ -26,8 +26,8 @@ of a fresh space, which begin every resting contact anew, only the birds' contac
 looked at while nothing else is fast enough for an impact (``_quiet_step``, one
 ``pymunk.batch`` read); the settle check asks the bodies that may be moving one at a
 time, dropping those found still, and names them again (on a large level, by one batch
-read) only when none is left; and the space a shot leaves is rebuilt (``_fresh_space``) when it is next used,
-so a search's trial shot, whose world is dropped, never pays for it.
+read) only when none is left; and the space a shot leaves is rebuilt (``_fresh_space``)
+when it is next used, so a search's trial shot, whose world is dropped, never pays for it.
 """
 
 from __future__ import annotations
