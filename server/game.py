@@ -15,6 +15,7 @@ from arena.server.protocol import GameState
 from arena.server.sb_protocol import MAX_GT_FRAMES
 from arena.sim.birds import Level, Shot, ShotResult, World, load_any
 from arena.sim.birds.render import menu_frame, screenshot
+from arena.sim.birds.world import MAX_SHOT_STEPS
 
 STATES = {"PLAYING": GameState.PLAYING, "WON": GameState.WON, "LOST": GameState.LOST}
 REALTIME_TICK = 1 / 60  # s between catch-ups while a real-time shot is in progress
@@ -172,7 +173,7 @@ class BirdsGame:
         """Play the shot in flight to its end at once, real time or not (the client is gone)."""
         if self._pending is None:
             return
-        while not self._loaded.advance():
+        while not self._loaded.advance(MAX_SHOT_STEPS):
             pass
         self._shot_over()
 

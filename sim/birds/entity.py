@@ -12,11 +12,13 @@ from arena.sim.birds.objects import GameObject
 
 
 class Entity:
-    """A movable body of the game: block, pig, TNT, bird or egg."""
+    """A movable body of the game: block, pig, TNT, bird or egg, its ``body`` with its mass
+    (in a space, or given) and ``shapes``."""
 
     def __init__(self, obj: GameObject, body: pymunk.Body, shapes: list[pymunk.Shape], hit_points: float):
         self.id, self.kind, self.type, self.shape = obj.id, obj.kind, obj.type, obj.shape
         self.body, self.shapes = body, shapes
+        self.mass, self.moment = body.mass, body.moment  # bounds on its speed from its kinetic energy
         self.constraints: list[pymunk.Constraint] = []
         self.hit_points = hit_points
         self.alive = True

@@ -81,10 +81,13 @@ SETTLED_CHECKS = 6  # checks, every CHECK_EVERY steps
 CHECK_EVERY = 6
 BATCH_CALM = 32  # bodies from which one batch read names the movers faster than looking at each
 MAX_SHOT_SECONDS = 15.0
+MAX_SHOT_STEPS = round(MAX_SHOT_SECONDS / DT) + 1  # (the clock sums DT, which may leave it an ulp short)
 BIRD_LIFETIME = 5.0  # s after its first impact a bird vanishes, as in the game
 SLEEP_TIME = 0.4
 QUIET_STEPS = 5  # first steps on a fresh space that look for contacts only around birds (``_quiet_step``)
 DEBRIS_DAMPING = 0.8  # space damping once the bird has hit something (1 = none, in flight)
+_STILL_MARGIN = 1 - 1e-9  # (``_moving``) an energy this far below a bound is below it whatever the rounding
+_STILL_SPEED, _STILL_SPIN = SETTLED_SPEED**2 * _STILL_MARGIN, SETTLED_SPIN**2 * _STILL_MARGIN
 
 PLAYING, WON, LOST = "PLAYING", "WON", "LOST"
 _SHOT_BIRDS = 1  # shape-filter group: birds (and eggs) of a shot never collide with each other
@@ -197,8 +200,8 @@ class World:
             s.density, s.friction, s.elasticity = mat.density, friction, elasticity
             if obj.kind in ("bird", "egg"):
                 s.filter, s.collision_type = pymunk.ShapeFilter(group=_SHOT_BIRDS), _BIRD_SHAPES
-        entity = Entity(obj, body, shapes, hp)
         self.space.add(body, *shapes)  # gives the body its mass and moment from the densities
+        entity = Entity(obj, body, shapes, hp)
         entity.constraints = rolling_resistance(entity, self.space)
         self.space.add(*entity.constraints)
         self.entities[obj.id] = entity
@@ -270,7 +273,7 @@ class World:
     def shoot(self, shot: Shot) -> ShotResult:
         """Launch the next bird with ``shot`` and simulate until the world has settled."""
         self.begin_shot(shot)
-        while not self.advance():
+        while not self.advance(MAX_SHOT_STEPS):
             pass
         assert self.last_result is not None  # advance() sets it as the shot ends
         return self.last_result
@@ -293,20 +296,24 @@ class World:
     def shot_in_progress(self) -> bool:
         return self._release_time is not None
 
-    def advance(self) -> bool:
-        """One step of the shot in progress; True once it is over (and ``last_result`` is set).
+    def advance(self, steps: int = 1) -> bool:
+        """Up to ``steps`` steps of the shot in progress; True once it is over (and
+        ``last_result`` is set), False if it goes on after them.
 
         Over means settled, ``SETTLED_CHECKS`` calm checks in a row, or ``MAX_SHOT_SECONDS``
-        after the release."""
+        after the release (at most ``MAX_SHOT_STEPS`` steps)."""
         if self._release_time is None:
             return True
-        self.step()
-        if self._steps % CHECK_EVERY == 0:
-            self._calm_checks = self._calm_checks + 1 if self._calm() else 0
-        if self._calm_checks < SETTLED_CHECKS and self.time < self._release_time + MAX_SHOT_SECONDS - 1e-9:
+        for _ in range(steps):
+            self.step()
+            if self._steps % CHECK_EVERY == 0:
+                self._calm_checks = self._calm_checks + 1 if self._calm() else 0
+            if self._calm_checks >= SETTLED_CHECKS or self.time >= self._release_time + MAX_SHOT_SECONDS - 1e-9:
+                break
+        else:
             return False
         seconds, self._release_time = self.time - self._release_time, None
-        trajectory = [self.camera.to_screen(x, y) for x, y in self.trajectory]
+        trajectory = self.camera.points_to_screen(self.trajectory)
         self._end_shot()
         score0, destroyed0 = self._shot_start
         self.last_result = ShotResult(
@@ -371,7 +378,7 @@ class World:
                     movers.extend(self._entity_of(i) for i in faster_than(self._space, SETTLED_SPEED, SETTLED_SPIN))
             while movers:
                 e = movers[-1]
-                if e.alive and _moving(e.body):
+                if e.alive and _moving(e):
                     return False
                 movers.pop()
         return True
@@ -576,7 +583,14 @@ class World:
                     self.destroy(e, "left the world")
 
 
-def _moving(b: pymunk.Body) -> bool:
+def _moving(e: Entity) -> bool:
+    """Awake and faster than ``SETTLED_SPEED`` or turning faster than ``SETTLED_SPIN``. A body
+    whose kinetic energy ``m |v|^2 + I w^2`` is below both ``m SETTLED_SPEED^2`` and
+    ``I SETTLED_SPIN^2`` is neither, which one call to pymunk tells (the velocity takes three)."""
+    b = e.body
+    energy = b.kinetic_energy
+    if energy < e.mass * _STILL_SPEED and energy < e.moment * _STILL_SPIN:
+        return False
     return not b.is_sleeping and (b.velocity.length > SETTLED_SPEED or abs(b.angular_velocity) > SETTLED_SPIN)
 
 

@@ -1,15 +1,20 @@
 """Same level, seed and shots: same score, outcome and final positions, in and across processes."""
 
 import json
+import math
 import os
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pymunk
 import pytest
 
 from arena.sim.birds import Shot, World, from_dict
 from arena.sim.birds import world as world_module
+from arena.sim.birds.entity import Entity
+from arena.sim.birds.objects import block_object
 from tests.sim.docs import level_doc
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -151,7 +156,7 @@ def test_the_settle_check_ends_each_shot_where_looking_at_every_body_does(batch_
         flying = world._flying
         if flying is not None and flying.alive and flying.body.velocity.length > world_module.SETTLED_SPEED:
             return False
-        return not any(world_module._moving(e.body) for e in world.entities.values())
+        return not any(_moving_by_definition(e.body) for e in world.entities.values())
 
     def shots():
         out = []
@@ -166,3 +171,46 @@ def test_the_settle_check_ends_each_shot_where_looking_at_every_body_does(batch_
     fast = shots()
     monkeypatch.setattr(World, "_calm", calm_by_definition)
     assert shots() == fast
+
+
+def _moving_by_definition(body) -> bool:
+    return not body.is_sleeping and (
+        body.velocity.length > world_module.SETTLED_SPEED or abs(body.angular_velocity) > world_module.SETTLED_SPIN
+    )
+
+
+def test_the_settle_checks_energy_bound_tells_what_its_definition_does():
+    # ``_moving`` answers "still" from the kinetic energy m |v|^2 + I w^2 alone when it is below
+    # both m SETTLED_SPEED^2 and I SETTLED_SPIN^2: speeds and spins a few ulps either side of
+    # the limits, on light and heavy, long and round bodies, must get the definition's answer
+    rng = np.random.default_rng(11)
+    speed, spin = world_module.SETTLED_SPEED, world_module.SETTLED_SPIN
+    near = [1 - 1e-6, 1 - 1e-12, 1 - 2**-52, 1.0, 1 + 2**-52, 1 + 1e-12, 1 + 1e-6]
+    checked = 0
+    for mass, moment in ((0.05, 0.0004), (1.0, 1.0), (40.0, 0.5), (3.0, 300.0)):
+        for v_scale in [0.0, 0.3, *near]:
+            for w_scale in [0.0, 0.5, *near]:
+                heading = rng.uniform(0, 2 * math.pi)
+                body = pymunk.Body(mass, moment)
+                body.velocity = (speed * v_scale * math.cos(heading), speed * v_scale * math.sin(heading))
+                body.angular_velocity = spin * w_scale * rng.choice([-1, 1])
+                entity = Entity(block_object(0, "SquareSmall", "wood", 0.0, 0.0, 0.0), body, [], 1.0)
+                assert world_module._moving(entity) == _moving_by_definition(body), (mass, moment, v_scale, w_scale)
+                checked += 1
+    assert checked == 4 * 9 * 9
+
+
+def test_advancing_several_steps_at_a_time_plays_the_shot_step_by_step():
+    def played(steps: int):
+        world = World(from_dict(LEVEL), seed=2)
+        ref = world.camera.reference_point
+        world.begin_shot(Shot(ref[0], ref[1], -40, 20, 0, 1300))
+        calls = 1
+        while not world.advance(steps):
+            calls += 1
+        r = world.last_result
+        return (r.score, r.destroyed, r.trajectory, r.sim_seconds, world.time), calls
+
+    (one, one_calls), (seven, seven_calls) = played(1), played(7)
+    assert one == seven
+    assert seven_calls == math.ceil(one_calls / 7)  # the last call ends the shot within its 7 steps
