@@ -25,8 +25,9 @@ bodies' relative speed could make an impact (``contacts.is_impact``); in the fir
 of a fresh space, which begin every resting contact anew, only the birds' contacts are
 looked at while nothing else is fast enough for an impact (``_quiet_step``, one
 ``pymunk.batch`` read); the settle check asks the bodies that may be moving one at a
-time, dropping those found still, and names them again (on a large level, by one batch
-read) only when none is left; and the space a shot leaves is rebuilt (``_fresh_space``)
+time (each by its kinetic energy first, ``_moving``), dropping those found still, and
+names them again (on a large level, by one batch read) only when none is left; a shot is
+played by one ``advance`` call; and the space a shot leaves is rebuilt (``_fresh_space``)
 when it is next used, so a search's trial shot, whose world is dropped, never pays for it.
 """
 
