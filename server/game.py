@@ -173,8 +173,7 @@ class BirdsGame:
         """Play the shot in flight to its end at once, real time or not (the client is gone)."""
         if self._pending is None:
             return
-        while not self._loaded.advance(MAX_SHOT_STEPS):
-            pass
+        self._loaded.advance(MAX_SHOT_STEPS)  # (a shot ends within them)
         self._shot_over()
 
     def _catch_up(self) -> None:

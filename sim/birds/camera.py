@@ -23,7 +23,6 @@ agent computes exactly this box, its planner's model is exact for our world.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass
 
 from arena.sim.birds.level import Level, Sling, World
@@ -68,11 +67,6 @@ class Camera:
 
     def to_screen(self, x: float, y: float) -> tuple[float, float]:
         return (x * self.ppu, SCREEN_HEIGHT - y * self.ppu)
-
-    def points_to_screen(self, points: Iterable[tuple[float, float]]) -> list[tuple[float, float]]:
-        """``to_screen`` of each world point."""
-        ppu = self.ppu
-        return [(x * ppu, SCREEN_HEIGHT - y * ppu) for x, y in points]
 
     def to_world(self, px: float, py: float) -> tuple[float, float]:
         return (px / self.ppu, (SCREEN_HEIGHT - py) / self.ppu)

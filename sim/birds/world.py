@@ -274,9 +274,8 @@ class World:
     def shoot(self, shot: Shot) -> ShotResult:
         """Launch the next bird with ``shot`` and simulate until the world has settled."""
         self.begin_shot(shot)
-        while not self.advance(MAX_SHOT_STEPS):
-            pass
-        assert self.last_result is not None  # advance() sets it as the shot ends
+        self.advance(MAX_SHOT_STEPS)
+        assert self.last_result is not None and not self.shot_in_progress  # a shot ends within MAX_SHOT_STEPS
         return self.last_result
 
     def begin_shot(self, shot: Shot) -> Entity:
@@ -314,7 +313,7 @@ class World:
         else:
             return False
         seconds, self._release_time = self.time - self._release_time, None
-        trajectory = self.camera.points_to_screen(self.trajectory)
+        trajectory = [self.camera.to_screen(x, y) for x, y in self.trajectory]
         self._end_shot()
         score0, destroyed0 = self._shot_start
         self.last_result = ShotResult(

@@ -130,8 +130,7 @@ def test_the_quiet_first_steps_deal_the_same_impacts_as_looking_at_every_contact
             world.begin_shot(Shot(ref[0], ref[1], dx, dy, 0, tap))
             world.advance()
             first_step_score = world.score if first_step_score is None else first_step_score
-            while not world.advance():
-                pass
+            assert world.advance(world_module.MAX_SHOT_STEPS)
             r = world.last_result
             results.append((r.score, r.outcome, r.destroyed, r.trajectory, r.sim_seconds))
         positions = sorted((o.id, o.x, o.y, o.angle) for o in world.objects())
